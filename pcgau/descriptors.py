@@ -1,0 +1,60 @@
+"""Spectral descriptors used by NO17: wave kernel signature and landmark heat-kernel maps.
+
+Both are computed from LB eigenpairs (any count, 200 in the reference code) and can then be
+projected onto any orthonormal basis with :func:`project`.
+"""
+
+import numpy as np
+
+from .errors import InputError
+
+
+def _nonconstant(evals, evecs):
+    keep = np.abs(evals) > 1e-8 * max(1.0, np.abs(evals).max())
+    return np.abs(evals[keep]), evecs[:, keep]
+
+
+def wks(evals, evecs, n_energies=200, variance=7.0):
+    """Wave kernel signature (Aubry et al. 2011).
+
+    ``WKS(x, e) = sum_i phi_i(x)^2 exp(-(e - log l_i)^2 / 2s^2) / sum_i exp(-(e - log l_i)^2 / 2s^2)``
+    with ``n_energies`` log-energies ``e`` evenly spaced in ``[log l_2 + 2s, log l_max - 2s]``
+    and ``s = variance * (log l_max - log l_2) / n_energies``. The constant eigenpair is dropped.
+
+    Returns (n, n_energies) float64.
+    """
+    lam, phi = _nonconstant(np.asarray(evals), np.asarray(evecs))
+    loglam = np.log(lam)
+    emin, emax = loglam.min(), loglam.max()
+    s = variance * (emax - emin) / n_energies
+    e = np.linspace(emin + 2 * s, emax - 2 * s, n_energies)
+    coef = np.exp(-((e[:, None] - loglam[None, :]) ** 2) / (2 * s**2))  # (E, K)
+    return (phi**2 @ coef.T) / coef.sum(axis=1)
+
+
+def heat_kernel_maps(evals, evecs, landmarks, n_times=200):
+    """Heat kernel from each landmark, ``h_t(x, l) = sum_i exp(-t l_i) phi_i(x) phi_i(l)``.
+
+    Times are log-spaced in ``[4 ln 10 / l_max, 4 ln 10 / l_2]`` (Sun et al. 2009).
+    Returns (n, len(landmarks) * n_times) float64, landmark-major (all times of landmark 0
+    first).
+    """
+    evals = np.asarray(evals)
+    evecs = np.asarray(evecs)
+    landmarks = np.asarray(landmarks, dtype=np.int64)
+    if landmarks.size and (landmarks.min() < 0 or landmarks.max() >= evecs.shape[0]):
+        raise InputError("landmarks", f"vertex ids must be in 0..{evecs.shape[0] - 1}")
+    lam = np.abs(evals)
+    pos = lam[lam > 1e-8 * max(1.0, lam.max())]
+    t = np.geomspace(4 * np.log(10) / pos.max(), 4 * np.log(10) / pos.min(), n_times)
+    decay = np.exp(-np.outer(lam, t))  # (K, T)
+    coef = evecs[landmarks][:, :, None] * decay[None]  # (p, K, T)
+    out = np.einsum("nk,pkt->npt", evecs, coef)
+    return out.reshape(evecs.shape[0], -1)
+
+
+def project(desc, Phi, mass):
+    """Coefficients of functions in an A-orthonormal basis: ``Phi.T @ A @ desc``, (k, d)."""
+    from .bases import mass_vector
+
+    return Phi.T @ (mass_vector(mass)[:, None] * desc)

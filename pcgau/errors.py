@@ -1,0 +1,28 @@
+"""The one exception the library raises for bad input.
+
+Every check at a boundary (a file, a parameter, a correspondence) raises
+:class:`InputError` with a one-line message that names the offending file or
+parameter and the problem. The command line and the workflow print that line
+and exit with code 2, without a traceback.
+"""
+
+
+class InputError(ValueError):
+    """Bad input: the message is one line naming the file (or parameter) and the problem."""
+
+    def __init__(self, what, problem):
+        self.what = str(what)
+        self.problem = str(problem)
+        super().__init__(f"{self.what}: {self.problem}")
+
+
+def check_positive_int(name, value, upper=None, upper_name=None):
+    """Validate an integer parameter ``1 <= value (<= upper)``; return it as int."""
+    if isinstance(value, bool) or not float(value).is_integer():
+        raise InputError(name, f"must be a positive integer, got {value!r}")
+    value = int(value)
+    if value < 1:
+        raise InputError(name, f"must be a positive integer, got {value}")
+    if upper is not None and value > upper:
+        raise InputError(name, f"{name}={value} exceeds {upper_name or 'the limit'} ({upper})")
+    return value

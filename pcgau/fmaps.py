@@ -1,0 +1,147 @@
+"""Functional maps for any orthonormal basis: ground truth, NO17, ICP and ZoomOut.
+
+``C`` has shape (k_N, k_M) and maps coefficients of a function on the source M to the
+coefficients of its transfer on the target N. Bases are (n, k) arrays orthonormal in their
+lumped mass; nothing here assumes they are LB eigenfunctions.
+"""
+
+import numpy as np
+import scipy.optimize as so
+
+from .bases import mass_vector
+from .descriptors import heat_kernel_maps, project, wks
+from .p2p import p2p_from_fmap
+
+
+def fmap_from_p2p(p2p, Phi_M, Phi_N, mass_N):
+    """C from a full point-wise map N -> M by projection: ``C = Phi_N.T A_N Phi_M[p2p]``.
+
+    Parameters
+    ----------
+    p2p : (n_N,) int, source vertex for every target vertex
+    Phi_M : (n_M, k_M), Phi_N : (n_N, k_N), mass_N : lumped mass of N
+
+    Returns (k_N, k_M) float64.
+    """
+    a = mass_vector(mass_N)
+    return Phi_N.T @ (a[:, None] * Phi_M[np.asarray(p2p)])
+
+
+def fmap_from_pairs(idx_M, idx_N, Phi_M, Phi_N):
+    """C from sparse corresponding pairs (M[idx_M[r]] ~ N[idx_N[r]]) by least squares.
+
+    Solves ``min_C || Phi_N[idx_N] C - Phi_M[idx_M] ||_F`` (the reference code's
+    ``Phi_N(T,:) \\ Phi_M(T,:)``). Needs at least k_N pairs. Returns (k_N, k_M).
+    """
+    C, *_ = np.linalg.lstsq(Phi_N[np.asarray(idx_N)], Phi_M[np.asarray(idx_M)], rcond=None)
+    return C
+
+
+def icp_refine(C, Phi_M, Phi_N, n_iter=5):
+    """Orthogonal ICP refinement of C (Ovsjanikov et al. 2012): alternate the point-wise map
+    and the orthogonal C that best aligns ``Phi_M[p2p] C.T`` with ``Phi_N``."""
+    kN, kM = C.shape
+    for _ in range(n_iter):
+        p2p = p2p_from_fmap(C, Phi_M, Phi_N)
+        U, _, Vt = np.linalg.svd(Phi_M[p2p, :kM].T @ Phi_N[:, :kN], full_matrices=False)
+        C = (U @ Vt).T
+    return C
+
+
+def zoomout(C0, Phi_M, Phi_N, mass_N, k=60, step=1):
+    """ZoomOut (Melzi et al. 2019): grow C from (k0, k0) to (k, k), ``step`` atoms at a time.
+
+    Each iteration converts C to a point-wise map and projects that map back with one more
+    atom on each side. Returns the final C (k, k) and its point-wise map (n_N,).
+    """
+    kN, kM = C0.shape
+    C = C0
+    while kN < k or kM < k:
+        kN, kM = min(kN + step, k), min(kM + step, k)
+        p2p = p2p_from_fmap(C, Phi_M, Phi_N)
+        C = fmap_from_p2p(p2p, Phi_M[:, :kM], Phi_N[:, :kN], mass_N)
+    return C, p2p_from_fmap(C, Phi_M, Phi_N)
+
+
+def no17_descriptors(lb_M, lb_N, mass_M, landmarks_M, landmarks_N, n_wks=200, n_hk=200, subsample=10):
+    """The reference code's NO17 descriptors: WKS (200 energies) and heat-kernel maps (200
+    times) of each landmark, from LB eigenpairs, every ``subsample``-th column kept, all
+    divided by the source descriptors' norms.
+
+    Parameters
+    ----------
+    lb_M, lb_N : (evals (K,), evecs (n, K)) LB eigenpairs of each shape (K = 200 in the paper)
+    landmarks_M, landmarks_N : (p,) corresponding vertex ids (p may be 0)
+
+    Returns desc_M (n_M, d), desc_N (n_N, d).
+    """
+    out = []
+    for (evals, evecs), lm in ((lb_M, landmarks_M), (lb_N, landmarks_N)):
+        parts = [wks(evals, evecs, n_wks)]
+        if len(lm):
+            parts.append(heat_kernel_maps(evals, evecs, lm, n_hk))
+        out.append(np.hstack(parts)[:, ::subsample])
+    desc_M, desc_N = out
+    norms = np.sqrt(mass_vector(mass_M) @ desc_M**2)
+    return desc_M / norms, desc_N / norms
+
+
+def _sandwich_sum(X, Y):
+    """A function ``C -> sum_i X[i] @ C @ Y[i]`` for stacks of symmetric matrices X, Y.
+
+    For maps up to 80 x 80 the sum is one precomputed (k_N k_M)^2 matrix (a single GEMM to
+    build, one matrix-vector product per call); larger ones use batched products.
+    """
+    d, kN, kM = X.shape[0], X.shape[1], Y.shape[1]
+    if kN * kM <= 6400:
+        K = (X.reshape(d, -1).T @ Y.reshape(d, -1)).reshape(kN, kN, kM, kM)
+        K = np.ascontiguousarray(K.transpose(0, 2, 1, 3)).reshape(kN * kM, kN * kM)
+        return lambda C: (K @ C.ravel()).reshape(kN, kM)
+    return lambda C: np.matmul(np.matmul(X, C), Y).sum(axis=0)
+
+
+def no17(Phi_M, Phi_N, mass_M, mass_N, desc_M, desc_N, lap_M, lap_N,
+         weights=(1e-1, 1.0, 1e-3), maxiter=500, icp=0):
+    """NO17 (Nogneng & Ovsjanikov 2017): descriptor preservation with commutativity.
+
+    Minimizes, from C = 0 with L-BFGS,
+
+    ``a/2 |C F_M - F_N|^2 + b/2 sum_i |X^N_i C - C X^M_i|^2 + c/2 |L_N C - C L_M|^2``
+
+    where ``F = Phi.T A desc`` are the descriptors' coefficients, ``X_i = Phi.T A diag(f_i)
+    Phi`` their multiplication operators and ``L = Phi.T S Phi`` the Laplacian in the basis
+    (diagonal only for LB). Weights a, b, c = 0.1, 1, 1e-3 as in the reference code.
+
+    Parameters
+    ----------
+    Phi_M (n_M, k_M), Phi_N (n_N, k_N) : any A-orthonormal bases
+    desc_M (n_M, d), desc_N (n_N, d) : corresponding descriptor functions
+    lap_M (k_M, k_M), lap_N (k_N, k_N) : ``Phi.T @ S @ Phi``
+    icp : passes of :func:`icp_refine` after the optimization (the reference code: 5)
+
+    Returns C (k_N, k_M).
+    """
+    a, b, c = weights
+    kN, kM = Phi_N.shape[1], Phi_M.shape[1]
+    aM, aN = mass_vector(mass_M), mass_vector(mass_N)
+    F_M, F_N = project(desc_M, Phi_M, aM), project(desc_N, Phi_N, aN)
+    X_M = np.stack([Phi_M.T @ ((aM * f)[:, None] * Phi_M) for f in desc_M.T])
+    X_N = np.stack([Phi_N.T @ ((aN * f)[:, None] * Phi_N) for f in desc_N.T])
+    XX_N, XX_M = np.einsum("ipq,iqr->pr", X_N, X_N), np.einsum("ipq,iqr->pr", X_M, X_M)
+    cross = _sandwich_sum(X_N, X_M)
+    LL_N, LL_M = lap_N @ lap_N, lap_M @ lap_M
+
+    def energy(x):
+        C = x.reshape(kN, kM)
+        R = C @ F_M - F_N
+        # gradient of 1/2 sum |X C - C Y|^2 for symmetric X, Y: X^2 C + C Y^2 - 2 X C Y
+        G_b = XX_N @ C + C @ XX_M - 2.0 * cross(C)
+        G_c = LL_N @ C + C @ LL_M - 2.0 * lap_N @ C @ lap_M
+        f = 0.5 * a * np.sum(R * R) + 0.5 * b * np.sum(C * G_b) + 0.5 * c * np.sum(C * G_c)
+        g = a * R @ F_M.T + b * G_b + c * G_c
+        return f, g.ravel()
+
+    res = so.minimize(energy, np.zeros(kN * kM), jac=True, method="L-BFGS-B",
+                      options={"maxiter": maxiter, "maxcor": 20, "ftol": 1e-14, "gtol": 1e-10})
+    C = res.x.reshape(kN, kM)
+    return icp_refine(C, Phi_M, Phi_N, icp) if icp else C

@@ -1,0 +1,205 @@
+"""Triangle meshes: loading, validation, unit-area normalization, mass and stiffness.
+
+A mesh is a pair of arrays ``V`` (n, 3) float64 and ``F`` (m, 3) int64. Vertex count and
+order are those of the file, exactly: ground truth is given by vertex index.
+"""
+
+import os
+
+import numpy as np
+import scipy.sparse as sp
+
+from .errors import InputError
+
+MESH_EXTENSIONS = (".off", ".ply", ".obj", ".stl", ".mat")
+
+
+def load_mesh(path, normalize=False, check=True):
+    """Read a triangle mesh.
+
+    Any format pymeshlab reads (.off .ply .obj .stl ...) and MATLAB ``.mat`` files holding
+    a struct (or top-level variables) with ``VERT``/``TRIV`` or ``X, Y, Z``/``TRIV``
+    (1-based faces), as the method's reference code stores them. Polygons are triangulated.
+
+    Parameters
+    ----------
+    path : str or path-like
+    normalize : bool
+        Scale (no translation) to unit total area.
+    check : bool
+        Run :func:`validate_mesh` (finite coordinates, valid faces, no degenerate triangles,
+        manifold edges).
+
+    Returns
+    -------
+    V : (n, 3) float64
+    F : (m, 3) int64
+    """
+    path = os.fspath(path)
+    if not os.path.isfile(path):
+        raise InputError(path, "no such file")
+    if os.path.getsize(path) == 0:
+        raise InputError(path, "empty file")
+    ext = os.path.splitext(path)[1].lower()
+    if ext == ".mat":
+        V, F = _load_mat(path)
+    else:
+        V, F = _load_pymeshlab(path)
+    if check:
+        validate_mesh(V, F, path)
+    if normalize:
+        V = normalize_area(V, F)
+    return V, F
+
+
+def _load_pymeshlab(path):
+    import pymeshlab
+
+    ms = pymeshlab.MeshSet()
+    try:
+        ms.load_new_mesh(path)
+    except Exception as exc:  # pymeshlab raises its own PyMeshLabException
+        msg = " ".join(str(exc).split()) or type(exc).__name__
+        raise InputError(path, f"cannot read mesh ({msg})") from None
+    m = ms.current_mesh()
+    V = np.ascontiguousarray(m.vertex_matrix(), dtype=np.float64)
+    F = np.ascontiguousarray(m.face_matrix(), dtype=np.int64)
+    if V.shape[0] == 0:
+        raise InputError(path, "no vertices")
+    if F.shape[0] == 0:
+        raise InputError(path, "no triangles (a point cloud is not a mesh)")
+    return V, F
+
+
+def _load_mat(path):
+    import scipy.io
+
+    try:
+        data = scipy.io.loadmat(path, squeeze_me=True, struct_as_record=False)
+    except Exception as exc:
+        raise InputError(path, f"cannot read MATLAB file ({' '.join(str(exc).split())})") from None
+    candidates = [data] + [v for k, v in data.items() if not k.startswith("__")]
+    for c in candidates:
+        get = (lambda key, c=c: c.get(key)) if isinstance(c, dict) else (lambda key, c=c: getattr(c, key, None))
+        tri = get("TRIV")
+        if tri is None:
+            continue
+        vert = get("VERT")
+        if vert is None and all(get(a) is not None for a in "XYZ"):
+            vert = np.column_stack([np.ravel(get(a)) for a in "XYZ"])
+        if vert is None:
+            continue
+        V = np.asarray(vert, dtype=np.float64).reshape(-1, 3)
+        F = np.asarray(tri, dtype=np.float64).reshape(-1, 3)
+        if F.size and F.min() < 1:
+            raise InputError(path, "TRIV must hold 1-based vertex indices")
+        return V, F.astype(np.int64) - 1
+    raise InputError(path, "no struct with VERT/TRIV or X,Y,Z/TRIV found")
+
+
+def face_areas(V, F):
+    """Area of each triangle, (m,) float64."""
+    return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
+
+
+def validate_mesh(V, F, name="mesh"):
+    """Raise :class:`InputError` naming ``name`` if the mesh cannot be used by the method.
+
+    Checks: at least one triangle; finite coordinates; face indices within range; every
+    vertex used by a triangle; no zero-area triangle; every edge shared by at most two
+    triangles. Connectivity is checked separately (:func:`connected_components`).
+    """
+    V = np.asarray(V)
+    F = np.asarray(F)
+    if V.ndim != 2 or V.shape[1] != 3 or V.shape[0] == 0:
+        raise InputError(name, f"vertices must be an (n, 3) array, got shape {V.shape}")
+    if F.ndim != 2 or F.shape[1] != 3 or F.shape[0] == 0:
+        raise InputError(name, f"faces must be an (m, 3) array of triangles, got shape {F.shape}")
+    bad = ~np.isfinite(V).all(axis=1)
+    if bad.any():
+        raise InputError(name, f"{int(bad.sum())} vertices have NaN or infinite coordinates (first: {int(np.argmax(bad))})")
+    if F.min() < 0 or F.max() >= V.shape[0]:
+        raise InputError(name, f"faces index vertices outside 0..{V.shape[0] - 1} (min {int(F.min())}, max {int(F.max())})")
+    used = np.zeros(V.shape[0], bool)
+    used[F.ravel()] = True
+    if not used.all():
+        raise InputError(name, f"{int((~used).sum())} vertices belong to no triangle (first: {int(np.argmax(~used))})")
+    areas = face_areas(V, F)
+    tol = 1e-14 * max(float(np.median(areas)), np.finfo(float).tiny)
+    if (areas <= tol).any():
+        raise InputError(name, f"{int((areas <= tol).sum())} degenerate (zero-area) triangles (first: {int(np.argmax(areas <= tol))})")
+    E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    _, counts = np.unique(E[:, 0] * V.shape[0] + E[:, 1], return_counts=True)
+    if (counts > 2).any():
+        raise InputError(name, f"{int((counts > 2).sum())} non-manifold edges (shared by more than two triangles)")
+
+
+def normalize_area(V, F):
+    """Scale ``V`` (no translation) so that the total surface area is 1; (n, 3) float64."""
+    return np.asarray(V, dtype=np.float64) / np.sqrt(face_areas(V, F).sum())
+
+
+def massmatrix(V, F):
+    """Lumped mass: diagonal ``A`` with one third of the adjacent triangles' area per vertex.
+
+    Returns a (n, n) scipy.sparse.csr_matrix (diagonal).
+    """
+    a = np.zeros(V.shape[0])
+    np.add.at(a, F.ravel(), np.repeat(face_areas(V, F) / 3.0, 3))
+    return sp.diags(a).tocsr()
+
+
+def cotmatrix(V, F):
+    """Cotangent stiffness ``S`` (positive semi-definite): ``S_ij = -(cot a_ij + cot b_ij) / 2``.
+
+    Rows sum to zero; ``f.T @ S @ f`` is the Dirichlet energy of ``f``. (n, n) csr_matrix.
+    """
+    n = V.shape[0]
+    rows, cols, vals = [], [], []
+    for i, j, o in ((1, 2, 0), (2, 0, 1), (0, 1, 2)):
+        u = V[F[:, i]] - V[F[:, o]]
+        w = V[F[:, j]] - V[F[:, o]]
+        cot = np.einsum("ij,ij->i", u, w) / np.linalg.norm(np.cross(u, w), axis=1)
+        rows += [F[:, i], F[:, j]]
+        cols += [F[:, j], F[:, i]]
+        vals += [-0.5 * cot, -0.5 * cot]
+    W = sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)).tocsr()
+    return (W - sp.diags(np.asarray(W.sum(axis=1)).ravel())).tocsr()
+
+
+def connected_components(F, n):
+    """Label the connected components of the triangle graph: (count, labels (n,) int)."""
+    from scipy.sparse.csgraph import connected_components as cc
+
+    E = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+    G = sp.coo_matrix((np.ones(len(E)), (E[:, 0], E[:, 1])), shape=(n, n))
+    return cc(G, directed=False)
+
+
+def largest_component(V, F):
+    """Keep the largest connected component.
+
+    Returns
+    -------
+    V : (n', 3) float64, F : (m', 3) int64, kept : (n',) int64
+        ``kept[i]`` is the original index of new vertex ``i``.
+    """
+    count, labels = connected_components(F, V.shape[0])
+    if count == 1:
+        return V, F, np.arange(V.shape[0])
+    big = np.argmax(np.bincount(labels))
+    kept = np.flatnonzero(labels == big)
+    remap = -np.ones(V.shape[0], np.int64)
+    remap[kept] = np.arange(len(kept))
+    F2 = remap[F]
+    F2 = F2[(F2 >= 0).all(axis=1)]
+    return V[kept], F2, kept
+
+
+def check_connected(V, F, name="mesh"):
+    """Raise :class:`InputError` if the mesh has more than one connected component."""
+    count, labels = connected_components(F, V.shape[0])
+    if count > 1:
+        sizes = np.sort(np.bincount(labels))[::-1]
+        raise InputError(name, f"mesh is disconnected ({count} components of {', '.join(map(str, sizes[:4]))}{'...' if count > 4 else ''} vertices); "
+                         "use its largest component (--largest-component / largest_component: true)")

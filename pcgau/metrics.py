@@ -1,0 +1,135 @@
+"""The paper's metrics: geodesic error and AGE, relative error, Dis, EGDC, MGD, Dirichlet
+energy, orthonormality and function-approximation error.
+
+Geodesic distances are edge-graph shortest paths on a unit-area mesh (the reference code's
+``dijkstra`` evaluation). Where a full (n, n) matrix would be too large, pass a function
+that returns rows of it instead (see :func:`embedding_metrics`).
+"""
+
+import numpy as np
+
+from .bases import mass_vector
+
+
+def geodesic_errors(p2p, corr_M, corr_N, D_M=None, V=None, F=None):
+    """Per-point geodesic error ``e = d_M(p2p[corr_N[r]], corr_M[r])`` (equation 1).
+
+    Parameters
+    ----------
+    p2p : (n_N,) int, the estimated map N -> M
+    corr_M, corr_N : (R,) int, ground-truth pairs (M[corr_M[r]] corresponds to N[corr_N[r]]);
+        for a full correspondence ``corr_N = arange(n_N)``
+    D_M : (n_M, n_M) geodesic matrix of M, or None to compute only the needed distances
+        from ``V, F`` (the mesh M) with bounded memory
+
+    Returns (R,) float64.
+    """
+    p2p = np.asarray(p2p)
+    est = p2p[np.asarray(corr_N)]
+    gt = np.asarray(corr_M)
+    if D_M is not None:
+        return np.asarray(D_M[est, gt], dtype=np.float64)
+    from .geodesics import geodesic_pairs
+
+    return geodesic_pairs(V, F, est, gt)
+
+
+def age(errors):
+    """Average geodesic error."""
+    return float(np.mean(errors))
+
+
+def relative_error(age_ours, age_lb):
+    """RE = (AGE_ours - AGE_LB) / AGE_LB; negative means PC-GAU is better."""
+    return (age_ours - age_lb) / age_lb
+
+
+def _rows(geodesics, idx):
+    if callable(geodesics):
+        return np.asarray(geodesics(idx), dtype=np.float64)
+    return np.asarray(geodesics[idx], dtype=np.float64)
+
+
+def embedding_metrics(Phi, geodesics, s=80, t=10, chunk=512):
+    """Per-vertex Dis, EGDC and MGD of the embedding ``Emb(x) = Phi[x]`` (section 3.3).
+
+    As in the reference code, the neighbour lists include x itself (embedding and geodesic
+    distance 0):
+
+    - ``Dis(x) = |Emb(x) - Emb(y)| / d(x, y)``, y the vertex (other than x) with the nearest
+      embedding;
+    - ``EGDC(x)``: Pearson correlation between the embedding distances of the s nearest
+      embeddings and their geodesic distances from x;
+    - ``MGD(x)``: mean geodesic distance of the t nearest embeddings divided by the mean of
+      the t smallest geodesic distances from x.
+
+    Parameters
+    ----------
+    Phi : (n, k) basis
+    geodesics : (n, n) geodesic matrix, or a callable ``idx -> (len(idx), n)`` rows of it
+    s, t : neighbourhood sizes (the paper: 80 and 10)
+
+    Returns dict of (n,) float64 arrays ``dis``, ``egdc``, ``mgd``.
+    """
+    Phi = np.ascontiguousarray(Phi, dtype=np.float64)
+    n = Phi.shape[0]
+    s, t = min(s, n), min(t, n)
+    m = max(s, t, 2)
+    sq = np.einsum("ij,ij->i", Phi, Phi)
+    dis, egdc, mgd = np.empty(n), np.empty(n), np.empty(n)
+    for start in range(0, n, chunk):
+        idx = np.arange(start, min(start + chunk, n))
+        d2 = sq[idx, None] + sq[None, :] - 2.0 * Phi[idx] @ Phi.T
+        d2[np.arange(len(idx)), idx] = -1.0  # x itself comes first
+        nn = np.argpartition(d2, m - 1, axis=1)[:, :m]
+        order = np.take_along_axis(d2, nn, axis=1).argsort(axis=1, kind="stable")
+        nn = np.take_along_axis(nn, order, axis=1)  # (c, m) by embedding distance
+        emb = np.sqrt(np.maximum(np.take_along_axis(d2, nn, axis=1), 0.0))
+        emb[:, 0] = 0.0
+        G = _rows(geodesics, idx)  # (c, n)
+        geo = np.take_along_axis(G, nn, axis=1)
+        dis[idx] = emb[:, 1] / geo[:, 1]
+        e, g = emb[:, :s] - emb[:, :s].mean(1, keepdims=True), geo[:, :s] - geo[:, :s].mean(1, keepdims=True)
+        egdc[idx] = (e * g).sum(1) / np.sqrt((e * e).sum(1) * (g * g).sum(1))
+        closest = np.partition(G, t - 1, axis=1)[:, :t]
+        mgd[idx] = geo[:, :t].mean(1) / closest.mean(1)
+    return {"dis": dis, "egdc": egdc, "mgd": mgd}
+
+
+def dirichlet_energy(Phi, stiffness, mass):
+    """Dirichlet energy ``phi.T S phi / phi.T A phi`` of each atom (its frequency); (k,)."""
+    a = mass_vector(mass)
+    return np.einsum("ij,ij->j", Phi, stiffness @ Phi) / (a @ Phi**2)
+
+
+def orthonormality_error(Phi, mass):
+    """``max |Phi.T A Phi - I|``."""
+    a = mass_vector(mass)
+    return float(np.abs(Phi.T @ (a[:, None] * Phi) - np.eye(Phi.shape[1])).max())
+
+
+def approximation_error(Phi, mass, funcs):
+    """Relative L2(A) error of projecting each function onto the basis; (f,) float64.
+
+    ``|f - Phi Phi.T A f|_A / |f|_A`` for each column f of ``funcs`` (n, f).
+    """
+    a = mass_vector(mass)
+    funcs = np.asarray(funcs, dtype=np.float64).reshape(len(a), -1)
+    rec = Phi @ (Phi.T @ (a[:, None] * funcs))
+    return np.sqrt(a @ (funcs - rec) ** 2) / np.sqrt(a @ funcs**2)
+
+
+def test_functions(V, F, D_rows=None, count=5, radius=0.2, seed=0):
+    """Test functions for :func:`approximation_error`, neither spectral nor Gaussian:
+    the three coordinates, and for ``count`` random vertices p the geodesic distance
+    ``d(., p)`` and the indicator of the geodesic ball of ``radius`` around p.
+
+    ``D_rows``: (count, n) geodesic rows from the chosen vertices, computed if None.
+    Returns (n, 3 + 2 * count) float64.
+    """
+    from .geodesics import geodesics_from
+
+    rng = np.random.default_rng(seed)
+    p = rng.choice(V.shape[0], size=count, replace=False)
+    Dp = geodesics_from(V, F, p).T if D_rows is None else np.asarray(D_rows)
+    return np.column_stack([V - V.mean(0), Dp.T, (Dp.T < radius).astype(float)])
