@@ -1,0 +1,125 @@
+"""The method end to end on a pair of shapes, shared by the command line and the workflow.
+
+    M = load_shape("source.off"); N = load_shape("target.off")
+    corr = Correspondence.identity(M.n, N.n)
+    C, p2p = match(M, N, "pcgau", "zoomout", corr, landmarks=[500, 1500, 2500])
+    print(evaluate(M, p2p, corr))
+
+Defaults are the paper's: k=60, PC-GAU with q=1000, sigma=0.05 and normalization; NO17 with
+WKS and landmark heat-kernel maps from 200 LB eigenpairs, weights 0.1/1/1e-3, 5 ICP passes;
+ZoomOut from NO17 at k0=20.
+"""
+
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import fmaps, metrics
+from .bases import lb_basis, pc_gau_basis
+from .errors import InputError, check_positive_int
+from .mesh import check_connected, cotmatrix, largest_component, load_mesh, massmatrix
+from .p2p import p2p_from_fmap
+
+BASES = ("pcgau", "lb")
+METHODS = ("gt", "no17", "zoomout")
+DEFAULTS = {"k": 60, "q": 1000, "sigma": 0.05, "normalize": True, "k0": 20, "icp": 5, "n_lb_descr": 200}
+
+
+@dataclass
+class Shape:
+    """A mesh scaled to unit area with its lumped mass and cotangent stiffness."""
+
+    name: str
+    V: np.ndarray
+    F: np.ndarray
+    mass: object = None
+    stiffness: object = None
+    kept: np.ndarray = None  # original vertex ids when only the largest component is kept
+    cache: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def n(self):
+        return self.V.shape[0]
+
+    def lb(self, k):
+        """LB eigenpairs (evals (k,), Phi (n, k)), computed once per k."""
+        for kk, pair in self.cache.items():
+            if isinstance(kk, tuple) and kk[0] == "lb" and kk[1] >= k:
+                return pair[0][:k], pair[1][:, :k]
+        pair = lb_basis(self.V, self.F, k, self.mass, self.stiffness)
+        self.cache[("lb", k)] = pair
+        return pair
+
+
+def load_shape(path, largest=False):
+    """Load, validate and scale a mesh to unit area; build its mass and stiffness.
+
+    A disconnected mesh is an :class:`InputError` unless ``largest`` keeps only its largest
+    component (then ``Shape.kept`` maps new vertex ids to the file's).
+    """
+    V, F = load_mesh(path)
+    kept = None
+    if largest:
+        V, F, kept = largest_component(V, F)
+    else:
+        check_connected(V, F, path)
+    from .mesh import normalize_area
+
+    V = normalize_area(V, F)
+    name = os.path.splitext(os.path.basename(os.fspath(path)))[0]
+    return Shape(name, V, F, massmatrix(V, F), cotmatrix(V, F), kept)
+
+
+def basis(shape, kind="pcgau", k=60, q=1000, sigma=0.05, normalize=True, sampling="euclidean", workers=None):
+    """Atoms (n, k) of ``kind`` (``pcgau`` or ``lb``) on a :class:`Shape`."""
+    if kind == "pcgau":
+        return pc_gau_basis(shape.V, shape.F, shape.mass, q=q, sigma=sigma, k=k, normalize=normalize,
+                            sampling=sampling, workers=workers)
+    if kind == "lb":
+        return shape.lb(k)[1]
+    raise InputError("basis", f"unknown basis {kind!r}; choose one of {', '.join(BASES)}")
+
+
+def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=5, n_lb_descr=200):
+    """Estimate C (k, k) and the point-wise map N -> M with ``method``.
+
+    Parameters
+    ----------
+    M, N : :class:`Shape` source and target
+    Phi_M, Phi_N : (n, >= k) bases (any A-orthonormal basis)
+    method : ``gt`` (C from the ground truth ``corr``), ``no17`` or ``zoomout`` (NO17 at k0,
+        then ZoomOut to k)
+    corr : :class:`~pcgau.correspondence.Correspondence`, needed by ``gt``
+    landmarks : (lm_M, lm_N) vertex-id pairs used by NO17's heat-kernel descriptors
+
+    Returns C (k, k), p2p (n_N,) int64.
+    """
+    k = check_positive_int("k", k, min(Phi_M.shape[1], Phi_N.shape[1]), "the basis size")
+    PM, PN = Phi_M[:, :k], Phi_N[:, :k]
+    if method == "gt":
+        if corr is None:
+            raise InputError("gt", "the ground-truth method needs a correspondence")
+        if corr.full:
+            C = fmaps.fmap_from_p2p(corr.corr_M, PM, PN, N.mass)
+        else:
+            if len(corr.corr_N) < k:
+                raise InputError("correspondence", f"{len(corr.corr_N)} corresponding points are fewer than k={k}")
+            C = fmaps.fmap_from_pairs(corr.corr_M, corr.corr_N, PM, PN)
+        return C, p2p_from_fmap(C, PM, PN)
+    if method not in ("no17", "zoomout"):
+        raise InputError("method", f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    lm_M, lm_N = (np.asarray(landmarks[0]), np.asarray(landmarks[1])) if len(landmarks) else (np.zeros(0, int),) * 2
+    kk = k if method == "no17" else check_positive_int("k0", k0, k, "k")
+    dM, dN = fmaps.no17_descriptors(M.lb(n_lb_descr), N.lb(n_lb_descr), M.mass, lm_M, lm_N)
+    PM0, PN0 = PM[:, :kk], PN[:, :kk]
+    C = fmaps.no17(PM0, PN0, M.mass, N.mass, dM, dN, PM0.T @ (M.stiffness @ PM0), PN0.T @ (N.stiffness @ PN0), icp=icp)
+    if method == "zoomout":
+        return fmaps.zoomout(C, PM, PN, N.mass, k)
+    return C, p2p_from_fmap(C, PM, PN)
+
+
+def evaluate(M, p2p, corr, D_M=None):
+    """Per-point geodesic errors on M (unit area) at the corresponded points, and their mean."""
+    err = metrics.geodesic_errors(p2p, corr.corr_M, corr.corr_N, D_M, M.V, M.F)
+    return err, metrics.age(err)
