@@ -22,13 +22,15 @@ def _read_ints(path):
             text = fh.read()
     except OSError as exc:
         raise InputError(path, f"cannot read ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise InputError(path, "not a text file of integers") from None
     try:
         values = np.array(text.split(), dtype=np.float64)
     except ValueError:
         raise InputError(path, "expected integers only") from None
     if values.size == 0:
         raise InputError(path, "empty correspondence file")
-    if not np.all(values == np.round(values)):
+    if not np.all(np.isfinite(values) & (values == np.round(values))):
         raise InputError(path, "expected integers only")
     return values.astype(np.int64)
 

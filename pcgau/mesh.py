@@ -5,6 +5,7 @@ order are those of the file, exactly: ground truth is given by vertex index.
 """
 
 import os
+import re
 
 import numpy as np
 import scipy.sparse as sp
@@ -36,8 +37,12 @@ def load_mesh(path, normalize=False, check=True):
     F : (m, 3) int64
     """
     path = os.fspath(path)
+    if os.path.isdir(path):
+        raise InputError(path, "is a directory, not a mesh file")
     if not os.path.isfile(path):
         raise InputError(path, "no such file")
+    if not os.access(path, os.R_OK):
+        raise InputError(path, "cannot read (permission denied)")
     if os.path.getsize(path) == 0:
         raise InputError(path, "empty file")
     ext = os.path.splitext(path)[1].lower()
@@ -45,6 +50,7 @@ def load_mesh(path, normalize=False, check=True):
         V, F = _load_mat(path)
     else:
         V, F = _load_pymeshlab(path)
+        _check_nothing_dropped(path, V, F, _declared_counts(path, ext))
     if check:
         validate_mesh(V, F, path)
     if normalize:
@@ -69,6 +75,44 @@ def _load_pymeshlab(path):
     if F.shape[0] == 0:
         raise InputError(path, "no triangles (a point cloud is not a mesh)")
     return V, F
+
+
+def _declared_counts(path, ext):
+    """Vertex and face counts a file declares: OFF and PLY headers, OBJ ``v``/``f`` lines.
+
+    Returns (n, m), or None for formats (STL, binary OFF ...) that declare no counts.
+    """
+    with open(path, "rb") as fh:
+        if ext == ".obj":
+            heads = [line[:2] for line in fh]
+            return heads.count(b"v ") + heads.count(b"v\t"), heads.count(b"f ") + heads.count(b"f\t")
+        head = fh.read(1 << 16).decode("latin-1").split("end_header")[0]
+    lines = [ln.split() for ln in head.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    if ext == ".off" and lines and re.fullmatch(r"(ST)?C?N?OFF", lines[0][0]) and "BINARY" not in lines[0]:
+        counts = lines[0][1:] or (lines[1] if len(lines) > 1 else [])
+        if len(counts) >= 2 and all(c.isdigit() for c in counts[:2]):
+            return int(counts[0]), int(counts[1])
+    if ext == ".ply":
+        elements = {ln[1]: ln[2] for ln in lines if len(ln) == 3 and ln[0] == "element" and ln[2].isdigit()}
+        if "vertex" in elements and "face" in elements:
+            return int(elements["vertex"]), int(elements["face"])
+    return None
+
+
+def _check_nothing_dropped(path, V, F, declared):
+    """Refuse a file whose vertices or faces pymeshlab silently dropped on reading.
+
+    pymeshlab skips vertices with NaN or infinite coordinates (renumbering the others) and
+    faces that index missing vertices or repeat a vertex; ground truth is given by vertex
+    index, so such a file is an error rather than a silently different mesh.
+    """
+    if declared is None:
+        return
+    n, m = declared
+    if V.shape[0] != n:
+        raise InputError(path, f"{n - V.shape[0]} of {n} vertices have NaN or infinite coordinates")
+    if F.shape[0] < m:
+        raise InputError(path, f"{m - F.shape[0]} of {m} faces index vertices outside 0..{n - 1} or repeat a vertex")
 
 
 def _load_mat(path):
