@@ -1,0 +1,311 @@
+"""The ``pcgau`` command line: a basis of one mesh, a match between two, an artifact's contents.
+
+    pcgau basis shape.off --kind pcgau -o shape_pcgau.h5
+    pcgau match source.off target.off --basis pcgau --method zoomout \\
+        --correspondence identity identity --landmarks 500,1500,2500 -o map.txt
+    pcgau inspect shape_pcgau.h5
+
+A thin layer over :mod:`pcgau.pipeline`, :mod:`pcgau.store` and
+:mod:`pcgau.correspondence`: progress goes to stderr, results to stdout. Bad input ends with
+exit code 2 and one line ``pcgau: error: <file or parameter>: <problem>`` on stderr, and
+leaves no output file behind.
+"""
+
+import argparse
+import contextlib
+import json
+import os
+import sys
+import time
+
+import numpy as np
+
+from . import __version__, metrics, pipeline, store
+from .bases import check_sigma
+from .correspondence import Correspondence
+from .errors import InputError, check_positive_int
+from .sampling import METHODS as SAMPLINGS
+
+EXIT_BAD_INPUT = 2
+LABELS = {"pcgau": "PC-GAU", "lb": "LB"}
+DEFAULTS = pipeline.DEFAULTS
+
+
+class UsageError(Exception):
+    """A command-line usage error, reported like an :class:`InputError`."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line, like the library's errors."""
+
+    def error(self, message):
+        raise UsageError(f"{message.removeprefix('argument ')} (see {self.prog} --help)")
+
+
+def progress(message):
+    """Write a progress message to stderr."""
+    print(message, file=sys.stderr, flush=True)
+
+
+def landmark_list(text):
+    """Parse ``I,J,...`` into a list of ints (argparse type)."""
+    try:
+        return [int(t) for t in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated integers such as 500,1500,2500, got {text!r}") \
+            from None
+
+
+@contextlib.contextmanager
+def writing(path):
+    """Turn an OS error while writing ``path`` into an :class:`InputError` naming it."""
+    try:
+        yield
+    except OSError as exc:
+        raise InputError(path, f"cannot write ({exc.strerror or exc})") from None
+
+
+def write_map(path, p2p):
+    """Write a point-wise map, one 0-based source index per line, atomically."""
+    path = os.fspath(path)
+    folder = os.path.dirname(os.path.abspath(path))
+    tmp = os.path.join(folder, f".{os.path.basename(path)}.{os.getpid()}.tmp")
+    with writing(path):
+        os.makedirs(folder, exist_ok=True)
+        try:
+            with open(tmp, "w") as fh:
+                np.savetxt(fh, np.asarray(p2p), fmt="%d")
+            os.replace(tmp, path)
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+
+
+def load(path, largest=False):
+    """A :class:`pipeline.Shape` scaled to unit area, with a progress message."""
+    progress(f"loading {path}...")
+    return pipeline.load_shape(path, largest=largest)
+
+
+def check_basis_params(kind, k, q, sigma, shapes, paths):
+    """Validate k, q and sigma against every mesh before any long computation.
+
+    The checks are the library's, with the offending file named in the limit.
+    """
+    for shape, path in zip(shapes, paths):
+        if kind == "pcgau":
+            check_positive_int("q", q, shape.n, f"the number of vertices of {path}")
+            check_positive_int("k", k, q, "q, the number of Gaussians")
+            check_sigma(sigma, shape.n, q)
+        else:
+            check_positive_int("k", k, shape.n - 1, f"the number of vertices of {path} minus one")
+
+
+def compute_basis(shape, path, kind, k, q, sigma, normalize=True, sampling="euclidean"):
+    """Atoms (n, k) of ``kind`` on ``shape``, with a progress message."""
+    detail = f"q={q}, sigma={sigma}, k={k}" if kind == "pcgau" else f"k={k}"
+    progress(f"computing {LABELS[kind]} basis of {path} ({detail})...")
+    return pipeline.basis(shape, kind, k=k, q=q, sigma=sigma, normalize=normalize, sampling=sampling)
+
+
+def cmd_basis(args):
+    """``pcgau basis``: compute a basis and store it as an HDF5 artifact."""
+    shape = load(args.mesh, args.largest_component)
+    check_basis_params(args.kind, args.k, args.q, args.sigma, [shape], [args.mesh])
+    normalize = not args.no_normalize
+    t0 = time.perf_counter()
+    Phi = compute_basis(shape, args.mesh, args.kind, args.k, args.q, args.sigma, normalize, args.sampling)
+    seconds = time.perf_counter() - t0
+    datasets = {"phi": Phi, "mass": shape.mass.diagonal()}
+    params = {"kind": args.kind, "k": args.k, "largest_component": args.largest_component}
+    if args.kind == "lb":
+        datasets["evals"] = shape.lb(args.k)[0]
+    else:
+        params.update(q=args.q, sigma=args.sigma, normalize=normalize, sampling=args.sampling)
+    if shape.kept is not None:
+        datasets["kept"] = shape.kept
+    with writing(args.output):
+        store.write_artifact(args.output, datasets, params, inputs=[args.mesh])
+    err = metrics.orthonormality_error(Phi, shape.mass)
+    print(f"{args.output}: {LABELS[args.kind]} basis of {args.mesh}, n={shape.n}, k={Phi.shape[1]}, "
+          f"orthonormality error {err:.1e}, {seconds:.1f} s")
+    return 0
+
+
+def correspondence(specs, M, N):
+    """The :class:`Correspondence` of two ``--correspondence`` specs, or None without them."""
+    if specs is None:
+        return None
+    return Correspondence.from_specs(specs[0], specs[1], M.n, N.n)
+
+
+def landmark_pairs(indices, corr):
+    """Landmark vertex pairs (lm_M, lm_N) from indices into the correspondence, or ()."""
+    if not indices:
+        return ()
+    if corr is None:
+        raise InputError("landmarks", "landmarks index the correspondence: give --correspondence too")
+    return corr.landmarks(indices)
+
+
+def cmd_match(args):
+    """``pcgau match``: match two shapes, write the map, print a JSON summary."""
+    M, N = load(args.source), load(args.target)
+    corr = correspondence(args.correspondence, M, N)
+    if args.method == "gt" and corr is None:
+        raise InputError("method", "gt needs a ground-truth correspondence (--correspondence identity identity, "
+                                   "two .vts files, or map MAPFILE)")
+    landmarks = landmark_pairs(args.landmarks, corr)
+    check_basis_params(args.basis, args.k, args.q, args.sigma, [M, N], [args.source, args.target])
+    if args.method == "zoomout":
+        check_positive_int("k0", args.k0, args.k, "k")
+    for shape, path in ((M, args.source), (N, args.target)) if args.method != "gt" else ():
+        check_positive_int("lb-descriptors", args.lb_descriptors, shape.n - 1,
+                           f"the number of vertices of {path} minus one")
+    t0 = time.perf_counter()
+    Phi_M = compute_basis(M, args.source, args.basis, args.k, args.q, args.sigma)
+    Phi_N = compute_basis(N, args.target, args.basis, args.k, args.q, args.sigma)
+    progress(f"matching {args.target} to {args.source} with {args.method} (k={args.k})...")
+    _, p2p = pipeline.match(M, N, Phi_M, Phi_N, args.method, corr, landmarks, k=args.k, k0=args.k0,
+                            n_lb_descr=args.lb_descriptors)
+    seconds = time.perf_counter() - t0
+    age = None
+    if corr is not None:
+        progress(f"evaluating the geodesic error on {args.source}...")
+        age = pipeline.evaluate(M, p2p, corr)[1]
+    if args.output:
+        write_map(args.output, p2p)
+    result = {"age": age, "seconds": round(seconds, 3), "basis": args.basis, "method": args.method, "k": args.k,
+              "n_source": M.n, "n_target": N.n, "correspondence": corr.kind if corr else None,
+              "n_landmarks": len(args.landmarks or ()), "map": args.output}
+    if args.basis == "pcgau":
+        result.update(q=args.q, sigma=args.sigma)
+    if args.method != "gt":
+        result["lb_descriptors"] = args.lb_descriptors
+    if args.method == "zoomout":
+        result["k0"] = args.k0
+    print(json.dumps(result))
+    return 0
+
+
+def cmd_inspect(args):
+    """``pcgau inspect``: print what an artifact holds and the parameters that made it."""
+    if not os.path.isfile(args.file):
+        raise InputError(args.file, "no such file")
+    for line in store.describe_artifact(args.file):
+        print(line)
+    return 0
+
+
+BASIS_HELP = f"""\
+Compute the PC-GAU or the LB basis of a mesh and store it in an HDF5 artifact.
+
+The mesh is scaled to unit total area first. The artifact holds the atoms `phi` (n, k),
+orthonormal in the lumped mass, the mass diagonal `mass` (n,), the eigenvalues `evals` (k,)
+for LB, `kept` (original vertex ids) with --largest-component, and as attributes the
+parameters, the pcgau version and the SHA-256 of the mesh. PC-GAU defaults are the paper's:
+q={DEFAULTS['q']} Gaussians of sigma={DEFAULTS['sigma']} centred by Euclidean farthest point sampling,
+normalized, k={DEFAULTS['k']} atoms.
+
+example:
+  pcgau basis tr_reg_000.off --kind pcgau --q 1000 --sigma 0.05 --k 60 -o tr_reg_000_pcgau.h5
+"""
+
+MATCH_HELP = f"""\
+Match TARGET to SOURCE: point-wise map from TARGET vertices to SOURCE vertices.
+
+Both meshes are scaled to unit total area. Methods: gt (C from the ground-truth
+correspondence), no17 (Nogneng & Ovsjanikov 2017: WKS and landmark heat-kernel
+descriptors), zoomout (NO17 at k0, refined by ZoomOut up to k). The correspondence is two
+specs: `identity identity` (same vertex order), two .vts files (1-based, one per mesh; row r
+is the same template point), or `map MAPFILE` (one 0-based SOURCE index per TARGET vertex).
+Omit it when there is none: gt is then impossible and age is null. Landmarks index the
+correspondence: vertex ids for identity and map (TARGET ids), rows (0-based) for vts.
+
+-o writes the map, one 0-based SOURCE index per TARGET vertex per line. The last line on
+stdout is one JSON object: age (mean geodesic error on SOURCE at the corresponded points,
+unit area), seconds (bases and matching), basis, method, k, n_source, n_target, ...
+
+example:
+  pcgau match tr_reg_000.off tr_reg_007.off --basis pcgau --method zoomout \\
+      --correspondence identity identity --landmarks 500,1500,2500,3500,4500,5500 -o map.txt
+"""
+
+INSPECT_HELP = """\
+Print the datasets (shape, dtype) of an HDF5 artifact and its attributes: the parameters
+that made it, the pcgau version and its inputs' digests.
+
+example:
+  pcgau inspect tr_reg_000_pcgau.h5
+"""
+
+
+def add_basis_parameters(p):
+    """The basis parameters shared by ``basis`` and ``match``."""
+    p.add_argument("--k", type=int, default=DEFAULTS["k"], help="number of atoms (default: %(default)s)")
+    p.add_argument("--q", type=int, default=DEFAULTS["q"],
+                   help="PC-GAU: number of Gaussians, 1 <= k <= q <= n (default: %(default)s)")
+    p.add_argument("--sigma", type=float, default=DEFAULTS["sigma"],
+                   help="PC-GAU: Gaussian amplitude, > 0, for unit area (default: %(default)s)")
+
+
+def build_parser():
+    """The argument parser of ``pcgau`` and its subcommands."""
+    parser = _Parser(prog="pcgau", description="PC-GAU: functional bases and shape matching with functional maps.",
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"pcgau {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
+
+    p = sub.add_parser("basis", help="compute a basis of a mesh into an HDF5 artifact", description=BASIS_HELP,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("mesh", metavar="MESH", help="mesh file (.off .ply .obj .stl .mat)")
+    p.add_argument("--kind", choices=pipeline.BASES, default="pcgau", help="which basis (default: %(default)s)")
+    add_basis_parameters(p)
+    p.add_argument("--no-normalize", action="store_true", help="PC-GAU: do not normalize the Gaussians")
+    p.add_argument("--sampling", choices=SAMPLINGS, default="euclidean",
+                   help="PC-GAU: how the q centres are chosen (default: %(default)s)")
+    p.add_argument("--largest-component", action="store_true",
+                   help="keep only the largest connected component (otherwise a disconnected mesh is an error)")
+    p.add_argument("-o", "--output", required=True, metavar="OUT.h5", help="artifact to write")
+    p.set_defaults(run=cmd_basis)
+
+    p = sub.add_parser("match", help="match two shapes, write the map, print a JSON summary", description=MATCH_HELP,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("source", metavar="SOURCE", help="source mesh M (the map's values are its vertex ids)")
+    p.add_argument("target", metavar="TARGET", help="target mesh N (the map has one entry per vertex)")
+    p.add_argument("--basis", choices=pipeline.BASES, default="pcgau", help="which basis (default: %(default)s)")
+    add_basis_parameters(p)
+    p.add_argument("--method", choices=pipeline.METHODS, required=True, help="how C is estimated")
+    p.add_argument("--correspondence", nargs=2, metavar=("SPEC_SOURCE", "SPEC_TARGET"), default=None,
+                   help="ground truth: 'identity identity', SOURCE.vts TARGET.vts, or 'map MAPFILE' (default: none)")
+    p.add_argument("--landmarks", type=landmark_list, default=None, metavar="I,J,...",
+                   help="NO17/ZoomOut landmarks, indices into the correspondence (default: none, WKS only)")
+    p.add_argument("--k0", type=int, default=DEFAULTS["k0"],
+                   help="zoomout: size of the initial NO17 map (default: %(default)s)")
+    p.add_argument("--lb-descriptors", type=int, default=DEFAULTS["n_lb_descr"], metavar="N",
+                   help="no17/zoomout: LB eigenpairs behind the WKS and heat-kernel descriptors (default: %(default)s)")
+    p.add_argument("-o", "--output", default=None, metavar="MAP.txt", help="write the map here")
+    p.set_defaults(run=cmd_match)
+
+    p = sub.add_parser("inspect", help="print what an HDF5 artifact holds and its parameters",
+                       description=INSPECT_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("file", metavar="FILE.h5", help="artifact written by pcgau or the workflow")
+    p.set_defaults(run=cmd_inspect)
+    return parser
+
+
+def main(argv=None):
+    """Run ``pcgau``; return the exit code (0, or 2 for bad input, 130 when interrupted)."""
+    try:
+        args = build_parser().parse_args(argv)
+        return args.run(args)
+    except (InputError, UsageError) as exc:
+        print(f"pcgau: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("pcgau: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
