@@ -3,12 +3,14 @@
 import numpy as np
 
 
-def nearest_neighbors(X, Y, chunk_bytes=64 * 2**20):
+def nearest_neighbors(X, Y, chunk_bytes=1 << 21):
     """For each row of ``Y``, the index of its nearest row of ``X`` (Euclidean).
 
-    Exact up to float64 rounding: squared distances ``|x|^2 - 2 x.y`` (``|y|^2`` is constant
-    per query) computed by blocked matrix products (BLAS), which beats a KD-tree in the
-    20-200 dimensions of spectral embeddings. Ties go to the lowest index.
+    Exact up to float64 rounding: the squared distance minus the per-query constant
+    ``|y|^2``, ``|x|^2 - 2 x.y``, is one matrix product of the augmented arrays
+    ``[y, 1]`` and ``[-2x, |x|^2]`` (BLAS), taken over blocks of queries small enough to stay
+    in cache; in the 20-200 dimensions of spectral embeddings this beats a KD-tree by far.
+    Ties go to the lowest index.
 
     Parameters
     ----------
@@ -18,16 +20,14 @@ def nearest_neighbors(X, Y, chunk_bytes=64 * 2**20):
     -------
     (n,) int64
     """
-    X = np.ascontiguousarray(X, dtype=np.float64)
-    Y = np.ascontiguousarray(Y, dtype=np.float64)
-    xx = np.einsum("ij,ij->i", X, X)
+    X = np.asarray(X, dtype=np.float64)
+    Y = np.asarray(Y, dtype=np.float64)
+    Xa = np.ascontiguousarray(np.hstack([-2.0 * X, np.einsum("ij,ij->i", X, X)[:, None]]).T)
+    Ya = np.hstack([Y, np.ones((Y.shape[0], 1))])
     out = np.empty(Y.shape[0], np.int64)
-    step = max(1, int(chunk_bytes // (8 * max(1, X.shape[0]))))
-    for s in range(0, Y.shape[0], step):
-        d = Y[s:s + step] @ X.T
-        d *= -2.0
-        d += xx
-        out[s:s + step] = np.argmin(d, axis=1)
+    rows = int(np.clip(chunk_bytes // (8 * max(1, X.shape[0])), 16, 4096))
+    for s in range(0, Y.shape[0], rows):
+        out[s:s + rows] = np.argmin(Ya[s:s + rows] @ Xa, axis=1)
     return out
 
 

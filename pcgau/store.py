@@ -38,6 +38,9 @@ def write_artifact(path, datasets, params=None, inputs=(), compression=None):
     os.makedirs(folder, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".h5", dir=folder)
     os.close(fd)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the file the usual mode
     try:
         with h5py.File(tmp, "w") as f:
             for name, value in datasets.items():
