@@ -1,0 +1,62 @@
+"""PC-GAU workflow: meshes -> bases -> functional maps -> metrics -> tables, figures, report.
+
+    snakemake -c2                                # the default synthetic experiment
+    snakemake -c2 --configfile mine.yaml         # your meshes (see README.md)
+    snakemake --report reports/report.html       # one self-contained HTML file
+
+Every stage writes one HDF5 artifact per unit of work under results/; see
+workflow/rules/*.smk (one file per stage) and pcgau/workflow_config.py (the plan).
+"""
+
+import os
+import sys
+
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import min_version, validate
+
+import pcgau
+from pcgau import workflow_config as wfc
+
+min_version("8.0")
+
+configfile: os.path.join(workflow.basedir, "config", "config.yaml")
+
+
+try:
+    validate(config, os.path.join(workflow.basedir, "config", "schema.yaml"))
+    plan = wfc.make_plan(config, cache_file=os.path.join(".snakemake", "pcgau", "meshes.json"))
+except WorkflowError as exc:
+    sys.exit("pcgau config error: " + wfc.schema_error_line(str(exc)))
+except pcgau.InputError as exc:
+    sys.exit(f"pcgau config error: {exc}")
+
+wildcard_constraints:
+    **plan.wildcard_constraints(),
+
+report: os.path.join(workflow.basedir, "reports", "workflow.rst")
+
+
+def mem(stage, n_of=None, q=None):
+    """A ``mem_mb`` callable for ``stage``: the estimate for the job's mesh size and q."""
+    def f(wc):
+        n = plan.datasets[wc.dataset].n.get(getattr(wc, n_of or "shape", None)) if hasattr(wc, "dataset") else None
+        return wfc.resources_mb(stage, n, int(getattr(wc, "q", None) or plan.qs[-1]), plan.kmax)
+    return f
+
+
+rule all:
+    input:
+        plan.targets(),
+    default_target: True
+
+
+include: "workflow/rules/meshes.smk"
+include: "workflow/rules/shapes.smk"
+include: "workflow/rules/sampling.smk"
+include: "workflow/rules/geodesics.smk"
+include: "workflow/rules/bases.smk"
+include: "workflow/rules/descriptors.smk"
+include: "workflow/rules/maps.smk"
+include: "workflow/rules/metrics.smk"
+include: "workflow/rules/tables.smk"
+include: "workflow/rules/figures.smk"

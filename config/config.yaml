@@ -1,0 +1,36 @@
+# PC-GAU workflow configuration (validated against config/schema.yaml).
+# A --configfile given on the command line is merged into this one key by key, so a file
+# holding only `bases: {pcgau: {sigma: 0.07}}` changes sigma and nothing else.
+# Every key is described in README.md ("Configuration").
+
+datasets:
+  # The default dataset, generated from a seed by pcgau.synthetic: shapes with a massive core
+  # and thin extremities in several near-isometric poses, plus remeshed copies, all with an
+  # exact correspondence through their .vts files.
+  synthetic:
+    enabled: true
+    generate: {seed: 0, n_poses: 4, n_remeshed: 1}
+    correspondence: vts
+    landmarks: [0, 1, 2, 3, 4, 5]       # rows of the .vts files (template points)
+    pairs: all
+
+  # Bring your own meshes (see README.md), e.g.:
+  # mine:
+  #   meshes: /data/faust/*.off          # a glob; any format pcgau.load_mesh reads
+  #   correspondence: identity           # identity | vts | map | none
+  #   landmarks: [500, 1500, 2500, 3500, 4500, 5500]
+  #   pairs: all                         # all | [[source, target], ...] | {random: 20, seed: 0}
+
+bases:
+  pcgau: {q: 1000, sigma: 0.05, normalize: true}   # each may be a list: the grid is run
+  lb: {}
+
+k: 60                                   # basis size; may be a list
+methods: [gt, no17, zoomout]
+
+no17: {n_lb: 200, icp: 5}               # LB eigenpairs for the WKS/heat-kernel descriptors; ICP passes
+zoomout: {k0: 20}                       # ZoomOut starts from NO17 at k0 atoms
+metrics: {s: 80, t: 10}                 # EGDC neighbourhood s, MGD neighbourhood t
+evaluation: {full_geodesics_max_n: 12000}   # above this vertex count, no n x n matrix is stored
+figures:
+  atoms: [1, 2, 3, 5, 10, 20]           # atoms drawn in Figure 2 (0 is the first)

@@ -1,0 +1,102 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: Configuration of the PC-GAU workflow (see README.md, "Configuration").
+type: object
+additionalProperties: false
+$defs:
+  posint: {type: integer, minimum: 1}
+  posints:
+    oneOf:
+      - {$ref: "#/$defs/posint"}
+      - {type: array, items: {$ref: "#/$defs/posint"}, minItems: 1, uniqueItems: true}
+  vertex_ids: {type: array, items: {type: integer, minimum: 0}, minItems: 1}
+  dataset:
+    type: object
+    additionalProperties: false
+    properties:
+      enabled: {type: boolean, description: "false skips the dataset"}
+      generate:
+        type: object
+        description: "synthetic shapes made by pcgau.synthetic.write_dataset"
+        additionalProperties: false
+        properties:
+          seed: {type: integer, minimum: 0}
+          n_poses: {type: integer, minimum: 1}
+          n_remeshed: {type: integer, minimum: 0}
+      meshes: {type: string, minLength: 1, description: "glob of the user's mesh files"}
+      correspondence: {enum: [identity, vts, map, none]}
+      maps: {type: string, minLength: 1, description: "map file (pattern with {source}, {target})"}
+      landmarks:
+        description: "vertex ids (identity), .vts rows (vts), target vertex ids (map); for none, one list per shape"
+        oneOf:
+          - {$ref: "#/$defs/vertex_ids"}
+          - {type: object, additionalProperties: {$ref: "#/$defs/vertex_ids"}}
+      pairs:
+        oneOf:
+          - {const: all}
+          - type: array
+            minItems: 1
+            items: {type: array, items: {type: string}, minItems: 2, maxItems: 2}
+          - type: object
+            additionalProperties: false
+            required: [random]
+            properties:
+              random: {type: integer, minimum: 1}
+              seed: {type: integer, minimum: 0}
+      methods: {$ref: "#/properties/methods"}
+      up: {enum: [auto, x, y, z, -x, -y, -z], description: "vertical axis of the mesh views"}
+properties:
+  datasets:
+    type: object
+    minProperties: 1
+    additionalProperties: {$ref: "#/$defs/dataset"}
+  bases:
+    type: object
+    additionalProperties: false
+    properties:
+      pcgau:
+        type: object
+        additionalProperties: false
+        properties:
+          q: {$ref: "#/$defs/posints"}
+          sigma:
+            oneOf:
+              - {type: number, exclusiveMinimum: 0}
+              - {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true}
+          normalize:
+            oneOf:
+              - {type: boolean}
+              - {type: array, items: {type: boolean}, minItems: 1, uniqueItems: true}
+      lb: {type: object, additionalProperties: false, properties: {}}
+  k: {$ref: "#/$defs/posints"}
+  methods:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {enum: [gt, no17, zoomout]}
+  no17:
+    type: object
+    additionalProperties: false
+    properties:
+      n_lb: {type: integer, minimum: 2}
+      icp: {type: integer, minimum: 0}
+  zoomout:
+    type: object
+    additionalProperties: false
+    properties:
+      k0: {$ref: "#/$defs/posint"}
+  metrics:
+    type: object
+    additionalProperties: false
+    properties:
+      s: {type: integer, minimum: 2}
+      t: {type: integer, minimum: 1}
+  evaluation:
+    type: object
+    additionalProperties: false
+    properties:
+      full_geodesics_max_n: {type: integer, minimum: 0}
+  figures:
+    type: object
+    additionalProperties: false
+    properties:
+      atoms: {type: array, items: {type: integer, minimum: 0}, minItems: 1, maxItems: 8}

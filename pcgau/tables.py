@@ -1,0 +1,218 @@
+"""The paper's tables from per-pair and per-shape records: plain functions on lists of dicts.
+
+A record is the ``params`` of a metrics artifact: identifying keys (dataset, source/target or
+shape, basis, method, k and the PC-GAU parameters q, sigma, normalize) plus the values
+(``age``; ``egdc``, ``mgd``, ``dis``, ...). LB rows have no q/sigma/normalize; in Table 1 and
+Table 2 each PC-GAU parameter setting is compared with LB at the same k.
+
+    rows = pair_rows(records)
+    write_table(rows, PAIR_COLUMNS, "results/tables/pairs")   # .csv, .md, .html
+"""
+
+import csv
+import html
+import math
+import os
+from collections import defaultdict
+
+PARAMS = ("k", "q", "sigma", "normalize")
+PAIR_COLUMNS = ("dataset", "source", "target", "basis", "method", "age") + PARAMS
+SHAPE_COLUMNS = ("dataset", "shape", "basis") + PARAMS + (
+    "egdc", "mgd", "dis", "orthonormality", "approximation_error", "dirichlet_mean")
+TABLE1_COLUMNS = ("dataset",) + PARAMS + ("shapes", "egdc_pcgau", "egdc_lb", "mgd_pcgau", "mgd_lb", "dis_pcgau", "dis_lb")
+TABLE2_COLUMNS = ("dataset", "method") + PARAMS + ("pairs", "age_pcgau", "age_lb", "mre")
+
+
+def _pick(record, columns):
+    return {c: record.get(c) for c in columns}
+
+
+def _mean(values):
+    values = [v for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))]
+    return sum(values) / len(values) if values else None
+
+
+def _sort_key(row, columns):
+    return tuple((v is None, str(type(v)), v if v is not None else 0) for v in (row.get(c) for c in columns))
+
+
+def pair_rows(records):
+    """One row per dataset, source, target, basis, parameters and method (``age`` may be None
+    when the dataset has no ground truth)."""
+    rows = [_pick(r, PAIR_COLUMNS) for r in records]
+    return sorted(rows, key=lambda r: _sort_key(r, ("dataset", "source", "target", "basis", "method") + PARAMS))
+
+
+def shape_rows(records):
+    """One row per dataset, shape, basis and parameters."""
+    rows = [_pick(r, SHAPE_COLUMNS) for r in records]
+    return sorted(rows, key=lambda r: _sort_key(r, ("dataset", "shape", "basis") + PARAMS))
+
+
+def _pcgau_groups(rows, keys):
+    """PC-GAU rows grouped by ``keys`` + q, sigma, normalize; LB rows by ``keys`` alone."""
+    pc, lb = defaultdict(list), defaultdict(list)
+    for r in rows:
+        if r["basis"] == "lb":
+            lb[tuple(r[c] for c in keys)].append(r)
+        else:
+            pc[tuple(r[c] for c in keys) + (r["q"], r["sigma"], r["normalize"])].append(r)
+    return pc, lb
+
+
+def table1(rows):
+    """The paper's Table 1: mean EGDC and MGD (and Dis) over the shapes of each dataset.
+
+    ``rows``: :func:`shape_rows`. One row per dataset, k and PC-GAU setting, over the shapes
+    that have both bases.
+    """
+    keys = ("dataset", "k")
+    pc, lb = _pcgau_groups(rows, keys)
+    out = []
+    for key, group in pc.items():
+        lb_by_shape = {r["shape"]: r for r in lb.get(key[:2], [])}
+        both = [(r, lb_by_shape[r["shape"]]) for r in group if r["shape"] in lb_by_shape]
+        row = dict(zip(keys + ("q", "sigma", "normalize"), key), shapes=len(both))
+        for m in ("egdc", "mgd", "dis"):
+            row[f"{m}_pcgau"] = _mean([a[m] for a, _ in both])
+            row[f"{m}_lb"] = _mean([b[m] for _, b in both])
+        out.append(_pick(row, TABLE1_COLUMNS))
+    return sorted(out, key=lambda r: _sort_key(r, ("dataset",) + PARAMS))
+
+
+def table2(rows):
+    """The paper's Table 2: per dataset and method, mean AGE of PC-GAU and LB over the pairs
+    matched with both, and the mean relative error ``mean((AGE_pcgau - AGE_lb) / AGE_lb)``.
+
+    ``rows``: :func:`pair_rows`; rows without an AGE (no ground truth) are left out.
+    """
+    rows = [r for r in rows if r.get("age") is not None and not math.isnan(r["age"])]
+    keys = ("dataset", "method", "k")
+    pc, lb = _pcgau_groups(rows, keys)
+    out = []
+    for key, group in pc.items():
+        lb_by_pair = {(r["source"], r["target"]): r["age"] for r in lb.get(key[:3], [])}
+        both = [(r["age"], lb_by_pair[(r["source"], r["target"])]) for r in group if (r["source"], r["target"]) in lb_by_pair]
+        row = dict(zip(keys + ("q", "sigma", "normalize"), key), pairs=len(both))
+        row["age_pcgau"] = _mean([a for a, _ in both])
+        row["age_lb"] = _mean([b for _, b in both])
+        row["mre"] = _mean([(a - b) / b for a, b in both if b > 0])
+        out.append(_pick(row, TABLE2_COLUMNS))
+    return sorted(out, key=lambda r: _sort_key(r, ("dataset", "method") + PARAMS))
+
+
+# ----- output ---------------------------------------------------------------------------------
+
+def _cell(value, digits=4):
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return format(value, f".{digits}g")
+    return str(value)
+
+
+def write_csv(rows, columns, path):
+    """CSV with a header; floats written in full precision, None as an empty cell."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(columns)
+        for r in rows:
+            w.writerow(["" if r.get(c) is None else (_cell(r[c]) if isinstance(r[c], bool) else r[c]) for c in columns])
+
+
+def read_csv(path):
+    """Rows of a CSV written by :func:`write_csv`, numbers parsed, empty cells as None."""
+    def parse(v):
+        if v == "":
+            return None
+        if v in ("true", "false"):
+            return v == "true"
+        for t in (int, float):
+            try:
+                return t(v)
+            except ValueError:
+                pass
+        return v
+
+    with open(path, newline="") as fh:
+        return [{k: parse(v) for k, v in r.items()} for r in csv.DictReader(fh)]
+
+
+def to_markdown(rows, columns, digits=4):
+    """A GitHub-flavoured Markdown table."""
+    lines = ["| " + " | ".join(columns) + " |", "|" + "|".join("---" for _ in columns) + "|"]
+    lines += ["| " + " | ".join(_cell(r.get(c), digits) for c in columns) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def to_html(rows, columns, title, description="", digits=4):
+    """A small standalone HTML page holding the table (for the report)."""
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
+    body = "\n".join("<tr>" + "".join(f"<td>{html.escape(_cell(r.get(c), digits))}</td>" for c in columns) + "</tr>" for r in rows)
+    style = ("body{font-family:sans-serif;font-size:13px;margin:12px}table{border-collapse:collapse}"
+             "th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
+             "td:first-child,th:first-child{text-align:left}")
+    desc = f"<p>{html.escape(description)}</p>" if description else ""
+    empty = "" if rows else "<p><em>no rows</em></p>"
+    return (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+            f"<style>{style}</style></head><body><h3>{html.escape(title)}</h3>{desc}"
+            f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>{empty}</body></html>\n")
+
+
+def write_table(rows, columns, stem, title=None, description=""):
+    """Write ``stem``.csv, ``stem``.md and ``stem``.html."""
+    write_csv(rows, columns, stem + ".csv")
+    with open(stem + ".md", "w") as fh:
+        fh.write(to_markdown(rows, columns))
+    with open(stem + ".html", "w") as fh:
+        fh.write(to_html(rows, columns, title or os.path.basename(stem), description))
+
+
+def write_notes(notes, stem):
+    """The run's notes (skipped methods, ...) as ``stem``.md and ``stem``.html."""
+    items = notes or ["nothing was skipped"]
+    with open(stem + ".md", "w") as fh:
+        fh.write("# Notes\n\n" + "".join(f"- {n}\n" for n in items))
+    with open(stem + ".html", "w") as fh:
+        fh.write("<!doctype html><html><head><meta charset='utf-8'><title>Notes</title></head>"
+                 "<body style='font-family:sans-serif'><h3>Notes</h3><ul>"
+                 + "".join(f"<li>{html.escape(n)}</li>" for n in items) + "</ul></body></html>\n")
+
+
+def sweep_rows(rows, param, reference):
+    """Pair rows for a sweep of ``param``: PC-GAU rows with every other parameter at its
+    ``reference`` value (dict q, sigma, normalize, k), and LB rows at the reference k (all k
+    when ``param`` is k)."""
+    def same(r, key):
+        v, ref = r.get(key), reference[key]
+        return v == ref if not isinstance(ref, float) else v is not None and abs(float(v) - ref) <= 1e-9 * max(1.0, abs(ref))
+
+    out = []
+    for r in rows:
+        others = [p for p in PARAMS if p != param and (r["basis"] != "lb" or p == "k")]
+        if all(same(r, p) for p in others):
+            out.append(r)
+    return out
+
+
+def benchmark_records(folder):
+    """(rule, seconds) of every benchmark file under ``folder``/<rule>/..., as Snakemake writes
+    them (a TSV whose first column ``s`` is the wall-clock time)."""
+    out = []
+    for root, _, files in os.walk(folder):
+        for name in files:
+            if not name.endswith(".tsv"):
+                continue
+            rule = os.path.relpath(root, folder).split(os.sep)[0]
+            rule = os.path.splitext(name)[0] if rule == "." else rule
+            with open(os.path.join(root, name)) as fh:
+                lines = fh.read().splitlines()
+            for line in lines[1:]:
+                try:
+                    out.append((rule, float(line.split("\t")[0])))
+                except ValueError:
+                    pass
+    return sorted(out)

@@ -1,0 +1,641 @@
+"""The workflow's configuration, expanded into a plan of shapes, pairs and parameter grids.
+
+Pure Python (no snakemake import), so that every check can be unit-tested and reused. The
+Snakefile validates the config against ``config/schema.yaml`` first (types, ranges, unknown
+keys), then calls :func:`make_plan`, which checks what a schema cannot (globs that match
+nothing, meshes that fail to load, k > q, missing ``.vts`` or map files, unknown shape names
+in ``pairs``) and raises :class:`ConfigError` with one line naming the key and the problem.
+
+Paths of the artifacts are in :data:`PATHS`; each encodes exactly the parameters its stage
+depends on, so that a parameter change creates new files for the affected stages only.
+"""
+
+import glob
+import itertools
+import json
+import os
+import re
+from dataclasses import dataclass, field
+
+from .errors import InputError
+
+METHODS = ("gt", "no17", "zoomout")
+CORRESPONDENCES = ("identity", "vts", "map", "none")
+RESERVED = ("tables", "figures", "benchmarks")
+NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
+
+# One artifact per unit of work; the wildcards are the parameters the stage depends on.
+PATHS = {
+    "mesh": "results/{dataset}/meshes/{shape}.off",  # generated (synthetic) datasets only
+    "shape": "results/{dataset}/shapes/{shape}.h5",
+    "fps": "results/{dataset}/fps/{shape}_q{q}.h5",
+    "geodesics": "results/{dataset}/geodesics/{shape}_q{q}.h5",
+    "evalgeo": "results/{dataset}/evalgeo/{shape}.h5",
+    "pcgau": "results/{dataset}/bases/{shape}/pcgau_q{q}_s{sigma}_n{normalize}_k{kmax}.h5",
+    "lb": "results/{dataset}/bases/{shape}/lb_k{kmax}.h5",
+    "descriptors": "results/{dataset}/descriptors/{source}__{target}_lb{nlb}.h5",
+    "fmap": "results/{dataset}/maps/{source}__{target}/{basis}_{method}_k{k}.h5",
+    "pair_metrics": "results/{dataset}/metrics/pairs/{source}__{target}/{basis}_{method}_k{k}.h5",
+    "shape_metrics": "results/{dataset}/metrics/shapes/{shape}/{basis}_k{k}_s{s}_t{t}.h5",
+}
+TABLES = ("pairs", "shapes", "table1", "table2", "notes")
+FIGURES = ("fig1_transfer", "fig2_atoms", "fig4_dirichlet", "fig5_spatial", "locality")
+# Each {param} slug also has a fixed syntax, used as a wildcard constraint.
+WILDCARDS = {
+    "q": r"\d+",
+    "k": r"\d+",
+    "kmax": r"\d+",
+    "nlb": r"\d+",
+    "s": r"\d+",
+    "t": r"\d+",
+    "sigma": r"[0-9][0-9.e+-]*",
+    "normalize": r"[01]",
+    "method": "|".join(METHODS),
+    "basis": r"lb|pcgau_q\d+_s[0-9][0-9.e+-]*_n[01]",
+    "param": "q|sigma|normalize|k",
+}
+
+
+class ConfigError(InputError):
+    """A bad configuration: ``config <key>: <problem>`` on one line."""
+
+    def __init__(self, key, problem):
+        super().__init__(f"config {key}", problem)
+
+
+def as_list(value):
+    """A scalar or a list of them, as a list."""
+    return list(value) if isinstance(value, (list, tuple)) else [value]
+
+
+def fmt_number(x):
+    """A number as it appears in paths: ``0.05``, ``1e-05``, ``1000`` (6 significant digits)."""
+    return format(float(x), ".6g")
+
+
+@dataclass(frozen=True)
+class PcgauParams:
+    """One point of the PC-GAU grid."""
+
+    q: int
+    sigma: float
+    normalize: bool
+
+    @property
+    def slug(self):
+        return f"pcgau_q{self.q}_s{fmt_number(self.sigma)}_n{int(self.normalize)}"
+
+    def as_dict(self):
+        return {"q": self.q, "sigma": float(fmt_number(self.sigma)), "normalize": self.normalize}
+
+
+def parse_basis_slug(slug):
+    """``lb`` or ``pcgau_q{q}_s{sigma}_n{0|1}`` -> (kind, params dict)."""
+    if slug == "lb":
+        return "lb", {}
+    m = re.fullmatch(r"pcgau_q(\d+)_s([0-9][0-9.e+-]*)_n([01])", slug)
+    if not m:
+        raise InputError("basis", f"unknown basis slug {slug!r}")
+    return "pcgau", {"q": int(m.group(1)), "sigma": float(m.group(2)), "normalize": m.group(3) == "1"}
+
+
+@dataclass
+class Dataset:
+    """One dataset of the plan: its shapes (name -> mesh path), pairs and how they correspond."""
+
+    name: str
+    kind: str  # "user" or "synthetic"
+    meshes: dict
+    correspondence: str
+    pairs: list
+    methods: list
+    landmarks: object = None  # list of ints, dict shape -> list, or None
+    maps: dict = field(default_factory=dict)  # (source, target) -> map file (correspondence: map)
+    generate: dict = field(default_factory=dict)  # synthetic parameters
+    n: dict = field(default_factory=dict)  # shape -> vertex count, when known at parse time
+    up: str = "auto"  # vertical axis in the figures
+    notes: list = field(default_factory=list)
+
+    @property
+    def shapes(self):
+        return sorted(self.meshes)
+
+    @property
+    def has_gt(self):
+        return self.correspondence != "none"
+
+    def vts(self, shape):
+        return os.path.splitext(self.meshes[shape])[0] + ".vts"
+
+    def corr_files(self, source, target):
+        """The files that define the ground truth of a pair (none for identity)."""
+        if self.correspondence == "vts":
+            return [self.vts(source), self.vts(target)]
+        if self.correspondence == "map":
+            return [self.maps[(source, target)]]
+        return []
+
+    def template_files(self):
+        """Per-shape files that relate each shape to a common template (vts), else []."""
+        return [self.vts(s) for s in self.shapes] if self.correspondence == "vts" else []
+
+    def landmark_spec(self, source, target):
+        """Landmark indices for a pair, as the descriptor stage takes them.
+
+        Returns (indices, indices_N): for a correspondence, ``indices`` are resolved through
+        it (``indices_N`` is None); for ``none`` they are vertex ids on each shape.
+        """
+        lm = self.landmarks
+        if lm is None:
+            return None, None
+        if isinstance(lm, dict):
+            return list(lm[source]), list(lm[target])
+        return list(lm), (list(lm) if self.correspondence == "none" else None)
+
+
+@dataclass
+class Plan:
+    """Everything the rules need, derived from the config once at parse time."""
+
+    datasets: dict
+    pcgau: list
+    ks: list
+    n_lb: int
+    k0: int
+    icp: int
+    s: int
+    t: int
+    full_geodesics_max_n: int
+    figures: dict
+
+    @property
+    def kmax(self):
+        return max(self.ks)
+
+    @property
+    def qs(self):
+        return sorted({p.q for p in self.pcgau})
+
+    @property
+    def reference(self):
+        """The parameters the per-dataset figures use: the first value of every list."""
+        return self.pcgau[0], self.ks[0]
+
+    def lb_k(self, dataset):
+        """LB eigenpairs to compute: k atoms, or the NO17 descriptors' count if more."""
+        ds = self.datasets[dataset]
+        needs_descr = any(m in ("no17", "zoomout") for m in ds.methods)
+        return max(self.kmax, self.n_lb) if needs_descr else self.kmax
+
+    def basis_slugs(self):
+        return [p.slug for p in self.pcgau] + ["lb"]
+
+    def swept(self):
+        """Parameters with more than one value."""
+        out = []
+        for name, values in (("q", {p.q for p in self.pcgau}), ("sigma", {p.sigma for p in self.pcgau}),
+                             ("normalize", {p.normalize for p in self.pcgau}), ("k", set(self.ks))):
+            if len(values) > 1:
+                out.append(name)
+        return out
+
+    # ----- artifact paths -----------------------------------------------------------------
+    def path(self, stage, **wc):
+        return PATHS[stage].format(**wc)
+
+    def mesh_file(self, dataset, shape):
+        return self.datasets[dataset].meshes[shape]
+
+    def basis_file(self, dataset, shape, basis):
+        if basis == "lb":
+            return self.path("lb", dataset=dataset, shape=shape, kmax=self.lb_k(dataset))
+        return f"results/{dataset}/bases/{shape}/{basis}_k{self.kmax}.h5"
+
+    def descriptors_file(self, dataset, source, target):
+        return self.path("descriptors", dataset=dataset, source=source, target=target, nlb=self.n_lb)
+
+    def map_files(self, dataset):
+        ds = self.datasets[dataset]
+        return [self.path("fmap", dataset=dataset, source=s, target=t, basis=b, method=m, k=k)
+                for (s, t) in ds.pairs for b in self.basis_slugs() for m in ds.methods for k in self.ks]
+
+    def pair_metric_files(self, dataset):
+        return [f.replace("/maps/", "/metrics/pairs/", 1) for f in self.map_files(dataset)] if self.datasets[dataset].has_gt else []
+
+    def shape_metric_files(self, dataset, shapes=None, bases=None, ks=None):
+        ds = self.datasets[dataset]
+        return [self.path("shape_metrics", dataset=dataset, shape=sh, basis=b, k=k, s=self.s, t=self.t)
+                for sh in (shapes or ds.shapes) for b in (bases or self.basis_slugs()) for k in (ks or self.ks)]
+
+    def table_inputs(self):
+        """Files the tables read: pair metrics (or maps, without ground truth) and shape metrics."""
+        out = []
+        for name, ds in self.datasets.items():
+            out += self.pair_metric_files(name) if ds.has_gt else self.map_files(name)
+            out += self.shape_metric_files(name)
+        return out
+
+    def figure_files(self):
+        out = [f"results/figures/{d}/{f}.png" for d in self.datasets for f in FIGURES]
+        out += [f"results/figures/sweep_{p}.png" for p in self.swept()]
+        return out + ["results/figures/times.png"]
+
+    def table_files(self):
+        return [f"results/tables/{t}.{ext}" for t in TABLES for ext in ("csv", "md", "html") if not (t == "notes" and ext == "csv")]
+
+    def targets(self):
+        return self.table_files() + self.figure_files()
+
+    # ----- figures ----------------------------------------------------------------------------
+    def reference_shape(self, dataset):
+        """The shape the per-dataset figures are drawn on: the first by name."""
+        return self.datasets[dataset].shapes[0]
+
+    def figure_method(self, dataset):
+        """The method of the maps in Figures 1 and 5: the dataset's first, or None."""
+        methods = self.datasets[dataset].methods
+        return methods[0] if methods else None
+
+    def figure_inputs(self, figure, dataset):
+        """Named inputs of a per-dataset figure (the reference parameters: first of each list)."""
+        ds = self.datasets[dataset]
+        ref, (pc, k) = self.reference_shape(dataset), self.reference
+        shape = lambda s: self.path("shape", dataset=dataset, shape=s)
+        metrics = lambda b, shapes: self.shape_metric_files(dataset, shapes, [b], [k])
+        method = self.figure_method(dataset)
+        pairs_of = lambda b, pairs: [self.path("pair_metrics" if ds.has_gt else "fmap", dataset=dataset, source=a, target=t, basis=b, method=method, k=k)
+                                     for a, t in pairs] if method else []
+        if figure == "fig2_atoms":
+            return {"shape": shape(ref), "pcgau": self.basis_file(dataset, ref, pc.slug), "lb": self.basis_file(dataset, ref, "lb")}
+        if figure in ("fig4_dirichlet", "locality"):
+            return {"shape": shape(ref), "pcgau": metrics(pc.slug, [ref])[0], "lb": metrics("lb", [ref])[0]}
+        if figure == "fig5_spatial":
+            out = {"shape": shape(ref), "pcgau": metrics(pc.slug, ds.shapes), "lb": metrics("lb", ds.shapes),
+                   "templates": ds.template_files()}
+            if ds.has_gt and method:
+                out.update(err_pcgau=pairs_of(pc.slug, ds.pairs), err_lb=pairs_of("lb", ds.pairs), target=shape(ds.pairs[0][1]))
+            return out
+        if figure == "fig1_transfer":
+            a, t = ds.pairs[0]
+            out = {"source": shape(a), "target": shape(t)}
+            if method:
+                out.update(map_pcgau=self.path("fmap", dataset=dataset, source=a, target=t, basis=pc.slug, method=method, k=k),
+                           map_lb=self.path("fmap", dataset=dataset, source=a, target=t, basis="lb", method=method, k=k))
+                if ds.has_gt:
+                    out.update(err_pcgau=pairs_of(pc.slug, [(a, t)])[0], err_lb=pairs_of("lb", [(a, t)])[0])
+            return out
+        raise KeyError(figure)
+
+    def figure_params(self, dataset):
+        ds = self.datasets[dataset]
+        pc, k = self.reference
+        return {"dataset": dataset, "up": ds.up, "atoms": [a for a in self.figures.get("atoms", [1, 2, 3, 5, 10, 20]) if a < self.kmax][:8],
+                "correspondence": ds.correspondence, "method": self.figure_method(dataset), "k": k, "pcgau": pc.as_dict(),
+                "shapes": ds.shapes, "pairs": [list(p) for p in ds.pairs], "reference": self.reference_shape(dataset)}
+
+    def notes(self):
+        return [f"{name}: {note}" for name, ds in self.datasets.items() for note in ds.notes]
+
+    def mem_mb(self, stage, dataset, shape=None, q=None):
+        """``mem_mb`` of one job of ``stage`` (see :func:`resources_mb`)."""
+        ds = self.datasets[dataset]
+        n = ds.n.get(shape) or ds.generate.get("n_estimate")
+        return resources_mb(stage, n, q or max(self.qs), max(self.kmax, self.lb_k(dataset)))
+
+    def wildcard_constraints(self):
+        shapes = sorted({s for ds in self.datasets.values() for s in ds.shapes}, key=lambda s: (-len(s), s))
+        shape_re = "|".join(re.escape(s) for s in shapes) or "(?!)"
+        out = dict(WILDCARDS)
+        out.update(dataset="|".join(re.escape(d) for d in self.datasets) or "(?!)",
+                   shape=shape_re, source=shape_re, target=shape_re)
+        return out
+
+
+# ----- building the plan ----------------------------------------------------------------------
+
+def make_plan(config, check_meshes=True, cache_file=None):
+    """Check ``config`` (already validated against the schema) and expand it into a :class:`Plan`.
+
+    Parameters
+    ----------
+    config : dict, the merged Snakemake config
+    check_meshes : load every user mesh once (cached in ``cache_file`` by path, size and
+        modification time) so that a mesh that fails to load stops the run before any job
+
+    Raises :class:`ConfigError` (one line) on the first problem found.
+    """
+    bases = config.get("bases") or {}
+    pc = bases.get("pcgau") or {}
+    qs = _ints("bases.pcgau.q", pc.get("q", 1000))
+    sigmas = [float(s) for s in as_list(pc.get("sigma", 0.05))]
+    for s in sigmas:
+        if not s > 0:
+            raise ConfigError("bases.pcgau.sigma", f"must be > 0, got {s}")
+    norms = [bool(v) for v in as_list(pc.get("normalize", True))]
+    ks = _ints("k", config.get("k", 60))
+    grid = [PcgauParams(q, s, nz) for q in _unique(qs) for s in _unique(sigmas) for nz in _unique(norms)]
+    if len({p.slug for p in grid}) < len(grid):
+        raise ConfigError("bases.pcgau.sigma", "two sigma values round to the same 6 significant digits")
+    if max(ks) > min(qs):
+        raise ConfigError("k", f"k={max(ks)} exceeds q={min(qs)}: a PC-GAU basis has at most q atoms")
+    methods = list(config.get("methods", list(METHODS)))
+    for m in methods:
+        if m not in METHODS:
+            raise ConfigError("methods", f"unknown method {m!r}; choose from {', '.join(METHODS)}")
+    no17 = config.get("no17") or {}
+    zo = config.get("zoomout") or {}
+    mt = config.get("metrics") or {}
+    ev = config.get("evaluation") or {}
+    k0 = int(zo.get("k0", 20))
+    if "zoomout" in methods and k0 > min(ks):
+        raise ConfigError("zoomout.k0", f"k0={k0} exceeds k={min(ks)}: ZoomOut grows the map from k0 to k")
+    plan = Plan(datasets={}, pcgau=grid, ks=_unique(ks), n_lb=int(no17.get("n_lb", 200)), k0=k0,
+                icp=int(no17.get("icp", 5)), s=int(mt.get("s", 80)), t=int(mt.get("t", 10)),
+                full_geodesics_max_n=int(ev.get("full_geodesics_max_n", 12000)),
+                figures=dict(config.get("figures") or {}))
+    cache = _MeshCache(cache_file) if check_meshes else None
+    for name, entry in (config.get("datasets") or {}).items():
+        entry = entry or {}
+        if not entry.get("enabled", True):
+            continue
+        plan.datasets[name] = _dataset(name, entry, methods, cache)
+    if cache is not None:
+        cache.save()
+    if not plan.datasets:
+        raise ConfigError("datasets", "no dataset enabled")
+    for ds in plan.datasets.values():
+        for shape, n in ds.n.items():
+            if n is not None and n <= max(qs):
+                raise ConfigError("bases.pcgau.q", f"q={max(qs)} is not below the {n} vertices of {ds.meshes[shape]} (dataset {ds.name})")
+            if n is not None and n <= plan.lb_k(ds.name):
+                raise ConfigError("k", f"{plan.lb_k(ds.name)} LB eigenpairs need more than the {n} vertices of {ds.meshes[shape]}")
+    return plan
+
+
+def _ints(key, value):
+    out = []
+    for v in as_list(value):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not float(v).is_integer() or v < 1:
+            raise ConfigError(key, f"must be a positive integer or a list of them, got {v!r}")
+        out.append(int(v))
+    if not out:
+        raise ConfigError(key, "empty list")
+    return out
+
+
+def _unique(values):
+    seen = []
+    for v in values:
+        if v not in seen:
+            seen.append(v)
+    return seen
+
+
+def synthetic_names(n_poses=4, n_remeshed=1):
+    """Shape names of the synthetic dataset (as :func:`pcgau.synthetic.write_dataset` names them)."""
+    return [f"pose{i}" for i in range(n_poses)] + [f"remesh{i}" for i in range(n_remeshed)]
+
+
+def _dataset(name, entry, methods, cache):
+    key = f"datasets.{name}"
+    if not NAME_RE.match(name) or "__" in name or name in RESERVED:
+        raise ConfigError(key, f"dataset name {name!r} must be letters, digits, '_', '.', '+', '-' (no '__'), not {'/'.join(RESERVED)}")
+    gen, pattern = entry.get("generate"), entry.get("meshes")
+    if (gen is None) == (pattern is None):
+        raise ConfigError(key, "give exactly one of 'meshes' (a glob of your files) or 'generate' (synthetic shapes)")
+    n = {}
+    if gen is not None:
+        gen = dict(gen)
+        gen.setdefault("seed", 0)
+        gen.setdefault("n_poses", 4)
+        gen.setdefault("n_remeshed", 1)
+        names = synthetic_names(gen["n_poses"], gen["n_remeshed"])
+        meshes = {s: PATHS["mesh"].format(dataset=name, shape=s) for s in names}
+        corr = entry.get("correspondence", "vts")
+        if corr not in ("vts", "none"):
+            raise ConfigError(f"{key}.correspondence", "a synthetic dataset corresponds by its .vts files: use vts or none")
+        kind = "synthetic"
+    else:
+        files = sorted(glob.glob(os.path.expanduser(str(pattern))))
+        files = [f for f in files if os.path.isfile(f)]
+        if not files:
+            raise ConfigError(f"{key}.meshes", f"glob {pattern!r} matches no file")
+        meshes = {}
+        for f in files:
+            stem = os.path.splitext(os.path.basename(f))[0]
+            if stem in meshes:
+                raise ConfigError(f"{key}.meshes", f"two meshes named {stem!r}: {meshes[stem]} and {f}")
+            if not NAME_RE.match(stem) or "__" in stem:
+                raise ConfigError(f"{key}.meshes", f"mesh name {stem!r} ({f}) must be letters, digits, '_', '.', '+', '-' without '__'")
+            meshes[stem] = f
+        if "correspondence" not in entry:
+            raise ConfigError(f"{key}.correspondence", f"missing; choose one of {', '.join(CORRESPONDENCES)}")
+        corr = entry["correspondence"]
+        kind = "user"
+        if cache is not None:
+            n = {s: cache.vertex_count(f) for s, f in meshes.items()}
+    if corr not in CORRESPONDENCES:
+        raise ConfigError(f"{key}.correspondence", f"unknown {corr!r}; choose one of {', '.join(CORRESPONDENCES)}")
+    shapes = sorted(meshes)
+    if len(shapes) < 2:
+        raise ConfigError(key, f"needs at least two shapes to match, found {len(shapes)}")
+    pairs = _pairs(f"{key}.pairs", entry.get("pairs", "all"), shapes)
+    ds = Dataset(name, kind, meshes, corr, pairs, [], entry.get("landmarks"), generate=gen or {}, n=n, up=entry.get("up", "auto"))
+    if corr == "identity" and n:
+        counts = {c for c in n.values() if c is not None}
+        if len(counts) > 1:
+            raise ConfigError(f"{key}.correspondence", f"identity needs equal vertex counts, found {sorted(counts)}")
+    if corr == "vts" and kind == "user":
+        for s in shapes:
+            if not os.path.isfile(ds.vts(s)):
+                raise ConfigError(f"{key}.correspondence", f"vts: missing {ds.vts(s)} beside {meshes[s]}")
+    if corr == "map":
+        ds.maps = _maps(f"{key}.maps", entry.get("maps"), pairs)
+    elif entry.get("maps") is not None:
+        raise ConfigError(f"{key}.maps", "only used with correspondence: map")
+    _check_landmarks(f"{key}.landmarks", ds)
+    ds.methods = list(entry.get("methods", methods))
+    for m in ds.methods:
+        if m not in METHODS:
+            raise ConfigError(f"{key}.methods", f"unknown method {m!r}; choose from {', '.join(METHODS)}")
+    if corr == "none" and "gt" in ds.methods:
+        ds.methods.remove("gt")
+        ds.notes.append("GT skipped: no ground-truth correspondence (correspondence: none); no errors are computed")
+    if ds.landmarks is None and any(m in ds.methods for m in ("no17", "zoomout")):
+        skipped = [m for m in ds.methods if m in ("no17", "zoomout")]
+        ds.methods = [m for m in ds.methods if m not in skipped]
+        ds.notes.append(f"{' and '.join(m.upper() if m == 'gt' else {'no17': 'NO17', 'zoomout': 'ZoomOut'}[m] for m in skipped)} skipped: no landmarks given")
+    if not ds.methods:
+        ds.notes.append("no matching method left: only bases and their metrics are computed")
+    return ds
+
+
+def _pairs(key, spec, shapes):
+    ordered = [(a, b) for a, b in itertools.permutations(shapes, 2)]
+    if spec == "all":
+        return ordered
+    if isinstance(spec, dict):
+        if set(spec) - {"random", "seed"} or "random" not in spec:
+            raise ConfigError(key, "a random selection is {random: N, seed: S}")
+        import numpy as np
+
+        count = int(spec["random"])
+        if not 1 <= count <= len(ordered):
+            raise ConfigError(key, f"random: {count} must be between 1 and the {len(ordered)} ordered pairs")
+        idx = np.random.default_rng(int(spec.get("seed", 0))).choice(len(ordered), size=count, replace=False)
+        return [ordered[i] for i in sorted(idx)]
+    if isinstance(spec, (list, tuple)):
+        out = []
+        for p in spec:
+            if not isinstance(p, (list, tuple)) or len(p) != 2:
+                raise ConfigError(key, f"each pair is [source, target], got {p!r}")
+            a, b = str(p[0]), str(p[1])
+            for s in (a, b):
+                if s not in shapes:
+                    raise ConfigError(key, f"unknown shape {s!r}; shapes are {', '.join(shapes[:8])}{'...' if len(shapes) > 8 else ''}")
+            if a == b:
+                raise ConfigError(key, f"a pair needs two different shapes, got [{a}, {b}]")
+            if (a, b) not in out:
+                out.append((a, b))
+        if not out:
+            raise ConfigError(key, "empty list of pairs")
+        return out
+    raise ConfigError(key, f"use all, a list of [source, target], or {{random: N, seed: S}}; got {spec!r}")
+
+
+def _maps(key, pattern, pairs):
+    if not pattern:
+        raise ConfigError(key, "correspondence: map needs a 'maps' file pattern such as /data/{source}_to_{target}.txt")
+    pattern = os.path.expanduser(str(pattern))
+    templated = "{source}" in pattern or "{target}" in pattern
+    if not templated and len(pairs) > 1:
+        raise ConfigError(key, f"a single map file serves one pair, but {len(pairs)} pairs are selected; use {{source}} and {{target}} in the pattern or list the pair")
+    out = {}
+    for a, b in pairs:
+        try:
+            path = pattern.format(source=a, target=b) if templated else pattern
+        except (KeyError, IndexError, ValueError):
+            raise ConfigError(key, f"bad pattern {pattern!r}: only {{source}} and {{target}} may be used") from None
+        if not os.path.isfile(path):
+            raise ConfigError(key, f"no map file {path} for the pair ({a}, {b})")
+        out[(a, b)] = path
+    return out
+
+
+def _check_landmarks(key, ds):
+    lm = ds.landmarks
+    if lm is None:
+        return
+    if isinstance(lm, dict):
+        if ds.correspondence != "none":
+            raise ConfigError(key, "per-shape landmarks are for correspondence: none; otherwise give one list")
+        missing = [s for s in ds.shapes if s not in lm]
+        if missing:
+            raise ConfigError(key, f"no landmarks for shape(s) {', '.join(missing[:5])}")
+        lists = {s: _landmark_list(f"{key}.{s}", lm[s]) for s in ds.shapes}
+        if len({len(v) for v in lists.values()}) > 1:
+            raise ConfigError(key, "every shape needs the same number of landmarks")
+        ds.landmarks = lists
+        values = [(s, v) for s, v in lists.items()]
+    else:
+        ds.landmarks = _landmark_list(key, lm)
+        values = [(s, ds.landmarks) for s in ds.shapes] if ds.correspondence in ("identity", "none") else []
+    for s, v in values:
+        n = ds.n.get(s)
+        if n is not None and max(v) >= n:
+            raise ConfigError(key, f"vertex id {max(v)} out of range for {ds.meshes[s]} ({n} vertices)")
+
+
+def _landmark_list(key, value):
+    if not isinstance(value, (list, tuple)) or not value:
+        raise ConfigError(key, f"must be a non-empty list of vertex ids, got {value!r}")
+    out = []
+    for v in value:
+        if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+            raise ConfigError(key, f"must hold 0-based non-negative integers, got {v!r}")
+        out.append(int(v))
+    return out
+
+
+class _MeshCache:
+    """Vertex counts of meshes that loaded, keyed by path, size and modification time."""
+
+    def __init__(self, path):
+        self.path = path
+        self.data = {}
+        self.dirty = False
+        if path and os.path.isfile(path):
+            try:
+                with open(path) as fh:
+                    self.data = json.load(fh)
+            except (OSError, ValueError):
+                self.data = {}
+
+    def vertex_count(self, mesh):
+        st = os.stat(mesh)
+        key = os.path.abspath(mesh)
+        rec = self.data.get(key)
+        if rec and rec.get("size") == st.st_size and rec.get("mtime_ns") == st.st_mtime_ns:
+            return rec["n"]
+        from .mesh import check_connected, load_mesh
+
+        V, F = load_mesh(mesh)  # InputError names the file and the problem
+        check_connected(V, F, mesh)
+        self.data[key] = {"size": st.st_size, "mtime_ns": st.st_mtime_ns, "n": int(V.shape[0])}
+        self.dirty = True
+        return int(V.shape[0])
+
+    def save(self):
+        if not (self.path and self.dirty):
+            return
+        try:
+            os.makedirs(os.path.dirname(os.path.abspath(self.path)), exist_ok=True)
+            tmp = self.path + ".tmp"
+            with open(tmp, "w") as fh:
+                json.dump(self.data, fh)
+            os.replace(tmp, self.path)
+        except OSError:
+            pass
+
+
+def resources_mb(stage, n=None, q=1000, k=200, max_full=12000):
+    """A memory estimate (MB) for one job of ``stage`` on a mesh of ``n`` vertices.
+
+    ``q`` Gaussians, ``k`` atoms (or LB eigenpairs), evaluation matrices kept in full up to
+    ``max_full`` vertices. Generous by design: Python with numpy, scipy and h5py takes about
+    300 MB before any data. Used as the rules' ``mem_mb`` so that a cluster executor (SLURM,
+    Kubernetes) can place the jobs; an unknown ``n`` is taken as 20000.
+    """
+    n = int(n or 20000)
+    full = n <= max_full
+    MB = 1e-6 * 8  # one float64 in MB
+    est = {
+        "synthetic": 100,
+        "shape": 60 * n * MB,
+        "fps": 10 * n * MB,
+        "geodesics": 3 * n * q * MB,  # the (n, q) matrix, its shared-memory copy, the file
+        "pcgau": 4 * n * q * MB + 3 * q * q * MB,  # D, G and its weighted copy; the Gram matrix
+        "lb": 30 * n * k * MB,  # shift-invert factorization and Lanczos vectors
+        "descriptors": 8 * n * k * MB + 6 * n * 20 * k * MB,
+        "fmap": 6 * n * k * MB + (k * k) ** 2 * MB,  # NO17's (k^2, k^2) operator
+        "evalgeo": (1.5 * n * n * 4e-6) if full else 20 * n * MB,  # float32 matrix + shm copy
+        "metrics": (n * n * 4e-6 + 6 * 512 * n * MB) if full else 40 * 512 * n * MB,
+        "figure": 40 * n * MB,
+    }[stage]
+    return int(min(300 + est, 512000))
+
+
+def schema_error_line(text):
+    """One line from Snakemake's schema-validation error: ``<key>: <problem>``.
+
+    ``text`` is the message of the WorkflowError raised by ``snakemake.utils.validate``, which
+    holds the jsonschema message (``ValidationError: ...``) and the instance path
+    (``On instance['a']['b']:``) among a dump of the schema.
+    """
+    message = next((ln.split(":", 1)[1].strip() for ln in text.splitlines() if ln.startswith("ValidationError:")), None)
+    where = next((ln for ln in text.splitlines() if ln.startswith("On instance")), "")
+    keys = re.findall(r"\[(?:'([^']*)'|(\d+))\]", where)
+    key = ".".join(a or b for a, b in keys) or "(top level)"
+    if message is None:
+        message = " ".join(text.split())[:300]
+    return f"config {key}: {message}"

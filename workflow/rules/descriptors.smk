@@ -1,0 +1,23 @@
+# Stage 5: NO17 descriptors of a pair (WKS and landmark heat-kernel maps). They depend on
+# the LB eigenpairs and the landmarks only, never on PC-GAU.
+
+
+rule descriptors:
+    input:
+        source="results/{dataset}/shapes/{source}.h5",
+        target="results/{dataset}/shapes/{target}.h5",
+        lb_source=lambda wc: plan.basis_file(wc.dataset, wc.source, "lb"),
+        lb_target=lambda wc: plan.basis_file(wc.dataset, wc.target, "lb"),
+        corr=lambda wc: plan.datasets[wc.dataset].corr_files(wc.source, wc.target),
+    output:
+        "results/{dataset}/descriptors/{source}__{target}_lb{nlb}.h5",
+    params:
+        correspondence=lambda wc: plan.datasets[wc.dataset].correspondence,
+        landmarks=lambda wc: plan.datasets[wc.dataset].landmark_spec(wc.source, wc.target),
+    benchmark:
+        "results/benchmarks/descriptors/{dataset}/{source}__{target}_lb{nlb}.tsv"
+    threads: 1
+    resources:
+        mem_mb=lambda wc: plan.mem_mb("descriptors", wc.dataset, wc.source),
+    script:
+        "../scripts/descriptors.py"

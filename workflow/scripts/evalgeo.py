@@ -1,0 +1,8 @@
+"""Stage 3 adapter: all-pairs geodesics for evaluation, (n, n) float32 (if n <= max_n)."""
+
+from pcgau.artifacts import one_line_errors, provenance, read_shape, write_evalgeo
+
+with one_line_errors("evalgeo"):
+    shape = read_shape(snakemake.input.shape)
+    write_evalgeo(snakemake.output[0], shape, snakemake.params.max_n, workers=snakemake.threads,
+                  params=provenance(snakemake.wildcards, stage="evalgeo"), inputs=snakemake.input)

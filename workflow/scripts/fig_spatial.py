@@ -1,0 +1,41 @@
+"""Figure 5 adapter: Dis averaged over the shapes and geodesic error averaged over the pairs,
+on the reference shape (for shapes that share a template: identity or vts)."""
+
+import numpy as np
+
+from pcgau import plots
+from pcgau.artifacts import one_line_errors, read_shape
+from pcgau.correspondence import read_vts
+from pcgau.store import read_artifact
+
+with one_line_errors("fig_spatial"):
+    f, inp = snakemake.params.fig, snakemake.input
+    ref = read_shape(inp.shape)
+    dis = {"PC-GAU": [read_artifact(p, required=("dis",))[0]["dis"] for p in inp.pcgau],
+           "LB": [read_artifact(p, required=("dis",))[0]["dis"] for p in inp.lb]}
+    errs = {}
+    if "err_pcgau" in inp.keys():
+        errs = {label: [read_artifact(p, required=("error", "corr_N"))[0] for p in files]
+                for label, files in (("PC-GAU", inp.err_pcgau), ("LB", inp.err_lb))}
+    kind = f["correspondence"]
+    shared = kind in ("identity", "vts")
+    if shared:  # rows[i][r]: the vertex of template point r on shape i
+        rows = [read_vts(p) for p in inp.templates] if kind == "vts" else [np.arange(len(d)) for d in dis["LB"]]
+        dis_maps = {b: plots.template_to_vertices(plots.template_mean(v, rows), rows[0], ref.V) for b, v in dis.items()}
+        err_maps = {b: plots.template_to_vertices(np.mean([d["error"] for d in v], axis=0), rows[0], ref.V) for b, v in errs.items()}
+        where = f"averaged over {len(f['shapes'])} shapes and {len(f['pairs'])} pairs ({f['method']})"
+        meshes = (ref.V, ref.F, f["up"])
+    else:  # no common template: the reference's Dis, and the first pair's error on its target
+        dis_maps = {b: v[0] for b, v in dis.items()}
+        meshes = {"Dis": (ref.V, ref.F, f["up"])}
+        err_maps = {}
+        if errs:
+            tgt = read_shape(inp.target)
+            err_maps = {b: plots.on_vertices(v[0]["error"], v[0]["corr_N"], tgt.n) for b, v in errs.items()}
+            meshes["geodesic error"] = (tgt.V, tgt.F, f["up"])
+        where = f"on {f['reference']} and the first pair's target (no common template)"
+    if not shared:
+        meshes.setdefault("geodesic error", meshes["Dis"])
+    none = {"PC-GAU": None, "LB": None}  # drawn as "not available" (no ground truth or no method)
+    plots.plot_metric_maps(meshes, [("Dis", dis_maps, "magma"), ("geodesic error", err_maps or none, "magma_r")],
+                           snakemake.output[0], f"Dis and geodesic error, {where}; darker is worse")

@@ -1,0 +1,23 @@
+"""Figure 1 adapter: the first pair's maps shown by colour transfer, with their error maps."""
+
+from pcgau import plots
+from pcgau.artifacts import one_line_errors, read_shape
+from pcgau.store import read_artifact
+
+with one_line_errors("fig_transfer"):
+    f, inp = snakemake.params.fig, snakemake.input
+    M, N = read_shape(inp.source), read_shape(inp.target)
+    (a, t), method = f["pairs"][0], f["method"]
+    if method is None:
+        plots.mesh_figure([{"V": M.V, "F": M.F, "rgb": plots.coordinate_colors(M.V), "title": a, "up": f["up"]},
+                           {"text": "no matching method ran\n(see the notes)"}], snakemake.output[0], title=f"{a} -> {t}")
+    else:
+        p2p = {label: read_artifact(path, required=("p2p",))[0]["p2p"] for label, path in (("PC-GAU", inp.map_pcgau), ("LB", inp.map_lb))}
+        errors = None
+        if "err_pcgau" in inp.keys():
+            errors = {}
+            for label, path in (("PC-GAU", inp.err_pcgau), ("LB", inp.err_lb)):
+                d = read_artifact(path, required=("error", "corr_N"))[0]
+                errors[label] = plots.on_vertices(d["error"], d["corr_N"], N.n)
+        plots.plot_transfer((M.V, M.F), (N.V, N.F), p2p, errors, snakemake.output[0],
+                            f"{f['dataset']}: {t} -> {a} by {method}, k={f['k']} (colours transferred from the source)", up=f["up"])

@@ -1,0 +1,9 @@
+"""Stage 1 adapter: load a mesh, scale it to unit area, store it with mass and stiffness."""
+
+from pcgau import pipeline
+from pcgau.artifacts import one_line_errors, provenance, write_shape
+
+with one_line_errors("shape"):
+    shape = pipeline.load_shape(snakemake.input.mesh)
+    shape.name = snakemake.wildcards.shape
+    write_shape(snakemake.output[0], shape, provenance(snakemake.wildcards, stage="shape"), [snakemake.input.mesh])

@@ -1,0 +1,25 @@
+"""Stage 7 adapter: a basis's per-vertex Dis, EGDC, MGD, Dirichlet energies, orthonormality
+and approximation error of test functions on one shape."""
+
+import numpy as np
+
+from pcgau import metrics
+from pcgau.artifacts import evaluation_geodesics, geodesic_rows, one_line_errors, provenance, read_basis, read_shape
+from pcgau.store import write_artifact
+from pcgau.workflow_config import parse_basis_slug
+
+with one_line_errors("shape_metrics"):
+    wc = snakemake.wildcards
+    shape = read_shape(snakemake.input.shape)
+    Phi, _, _ = read_basis(snakemake.input.basis, int(wc.k))
+    rows = geodesic_rows(evaluation_geodesics(snakemake.input.evalgeo, shape), shape, snakemake.threads)
+    emb = metrics.embedding_metrics(Phi, rows, s=int(wc.s), t=int(wc.t))
+    energy = metrics.dirichlet_energy(Phi, shape.stiffness, shape.mass)
+    funcs = metrics.test_functions(shape.V, shape.F)
+    approx = metrics.approximation_error(Phi, shape.mass, funcs)
+    kind, bparams = parse_basis_slug(wc.basis)
+    params = provenance(wc, stage="shape_metrics", basis=kind, slug=wc.basis, **bparams)
+    params.update({m: float(np.mean(v)) for m, v in emb.items()})
+    params.update(orthonormality=metrics.orthonormality_error(Phi, shape.mass),
+                  approximation_error=float(np.mean(approx)), dirichlet_mean=float(np.mean(energy)))
+    write_artifact(snakemake.output[0], dict(emb, dirichlet=energy, approximation=approx), params, snakemake.input)

@@ -1,0 +1,15 @@
+"""Stage 0 adapter: generate a synthetic dataset (pcgau.synthetic.write_dataset)."""
+
+import os
+
+from pcgau.artifacts import one_line_errors
+from pcgau.errors import InputError
+
+with one_line_errors("synthetic"):
+    from pcgau import synthetic
+
+    p = snakemake.params
+    names = synthetic.write_dataset(p.outdir, seed=p.seed, n_poses=p.n_poses, n_remeshed=p.n_remeshed)
+    missing = [f for f in list(snakemake.output.meshes) + list(snakemake.output.vts) if not os.path.isfile(f)]
+    if missing:
+        raise InputError("synthetic", f"write_dataset made {sorted(names)}, but {missing[0]} is missing")

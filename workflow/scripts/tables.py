@@ -1,0 +1,21 @@
+"""Stage 8 adapter: read the metrics artifacts' parameters, build and write the tables."""
+
+from pcgau import tables
+from pcgau.artifacts import one_line_errors
+from pcgau.store import read_artifact
+
+with one_line_errors("tables"):
+    records = [read_artifact(f)[1] for f in snakemake.input]
+    pairs = tables.pair_rows([r for r in records if r.get("stage") in ("pair_metrics", "fmap")])
+    shapes = tables.shape_rows([r for r in records if r.get("stage") == "shape_metrics"])
+    out = snakemake.output
+    stem = lambda path: path.rsplit(".", 1)[0]
+    tables.write_table(pairs, tables.PAIR_COLUMNS, stem(out.pairs_csv), "Pairs: average geodesic error per pair, basis, method and parameters",
+                       "AGE is the mean geodesic error on the source (unit area) at the ground-truth points; empty without ground truth.")
+    tables.write_table(shapes, tables.SHAPE_COLUMNS, stem(out.shapes_csv), "Shapes: locality and discrimination metrics per shape and basis",
+                       "Means over vertices of EGDC, MGD and Dis; max |Phi^T A Phi - I|; mean relative approximation error of the test functions; mean Dirichlet energy of the atoms.")
+    tables.write_table(tables.table1(shapes), tables.TABLE1_COLUMNS, stem(out.table1_csv), "Table 1: EGDC and MGD averaged over the shapes of each dataset",
+                       "Higher EGDC and lower MGD (1 is ideal) mean better locality preservation.")
+    tables.write_table(tables.table2(pairs), tables.TABLE2_COLUMNS, stem(out.table2_csv), "Table 2: mean AGE of PC-GAU and LB and mean relative error",
+                       "mre = mean over pairs of (AGE_pcgau - AGE_lb) / AGE_lb; negative means PC-GAU is better.")
+    tables.write_notes(list(snakemake.params.notes), stem(out.notes_md))
