@@ -39,20 +39,23 @@ def default_workers():
 _GRAPH = None
 
 
+def _fill(out, G, sources, col0, limit):
+    for start in range(0, len(sources), 64):
+        block = sources[start:start + 64]
+        out[:, col0 + start:col0 + start + len(block)] = dijkstra(G, directed=False, indices=block, limit=limit).T
+
+
 def _worker(args):
-    name, shape, dtype, col0, sources = args
+    name, shape, dtype, col0, sources, limit = args
     shm = shared_memory.SharedMemory(name=name)
     try:
-        out = np.ndarray(shape, dtype=dtype, buffer=shm.buf)
-        for start in range(0, len(sources), 64):
-            block = sources[start:start + 64]
-            out[:, col0 + start:col0 + start + len(block)] = dijkstra(_GRAPH, directed=False, indices=block).T
+        _fill(np.ndarray(shape, dtype=dtype, buffer=shm.buf), _GRAPH, sources, col0, limit)
     finally:
         shm.close()
     return None
 
 
-def geodesics_from(V, F, sources, dtype=np.float64, workers=None, graph=None):
+def geodesics_from(V, F, sources, dtype=np.float64, workers=None, graph=None, limit=np.inf):
     """Edge-graph geodesic distance from each source to every vertex.
 
     Parameters
@@ -61,11 +64,13 @@ def geodesics_from(V, F, sources, dtype=np.float64, workers=None, graph=None):
     sources : (q,) int vertex ids
     dtype : float64 (default) or float32 (halves memory; used for stored evaluation matrices)
     workers : processes to use (default: the cores available)
+    graph : the mesh's :func:`edge_graph`, if already built (then V, F are not read)
+    limit : stop each search at this distance (farther vertices get ``inf``)
 
     Returns
     -------
     D : (n, q) array, ``D[i, j]`` = distance from vertex ``sources[j]`` to vertex ``i``.
-        Unreachable vertices (disconnected mesh) are ``inf``.
+        Unreachable vertices (disconnected mesh, or beyond ``limit``) are ``inf``.
     """
     global _GRAPH
     sources = np.asarray(sources, dtype=np.int64)
@@ -74,16 +79,14 @@ def geodesics_from(V, F, sources, dtype=np.float64, workers=None, graph=None):
     workers = min(workers or default_workers(), max(1, q // 32))
     if workers <= 1 or "fork" not in mp.get_all_start_methods():
         D = np.empty((n, q), dtype=dtype)
-        for start in range(0, q, 64):
-            block = sources[start:start + 64]
-            D[:, start:start + len(block)] = dijkstra(G, directed=False, indices=block).T
+        _fill(D, G, sources, 0, limit)
         return D
     itemsize = np.dtype(dtype).itemsize
     shm = shared_memory.SharedMemory(create=True, size=max(1, n * q * itemsize))
     try:
         _GRAPH = G
         bounds = np.linspace(0, q, 4 * workers + 1).astype(int)
-        tasks = [(shm.name, (n, q), np.dtype(dtype).str, int(a), sources[a:b]) for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
+        tasks = [(shm.name, (n, q), np.dtype(dtype).str, int(a), sources[a:b], limit) for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
         with mp.get_context("fork").Pool(workers) as pool:
             pool.map(_worker, tasks, chunksize=1)
         D = np.ndarray((n, q), dtype=dtype, buffer=shm.buf).copy()
@@ -100,22 +103,33 @@ def geodesic_matrix(V, F, dtype=np.float32, workers=None):
 
 
 def geodesic_pairs(V, F, a, b, workers=None, graph=None):
-    """Distances ``d(a[i], b[i])`` without an n x n matrix: Dijkstra from the unique ``a``.
+    """Exact distances ``d(a[i], b[i])`` without an n x n matrix.
 
-    Memory is bounded by processing the unique sources in blocks. Returns (len(a),) float64.
+    Most pairs of an evaluation are close (a map's errors are small), so a first pass runs a
+    Dijkstra bounded at twice the 95th percentile of the pairs' Euclidean distances (a lower
+    bound of the geodesic one) from each unique ``a``; the few pairs found beyond that bound
+    get an unbounded Dijkstra. Sources are processed in blocks of about 200 MB.
+    Returns (len(a),) float64.
     """
     a = np.asarray(a, dtype=np.int64)
     b = np.asarray(b, dtype=np.int64)
     G = edge_graph(V, F) if graph is None else graph
-    uniq, inv = np.unique(a, return_inverse=True)
-    out = np.empty(len(a))
-    block = max(1, int(2e8 // (8 * G.shape[0])))  # about 200 MB of distances at a time
-    order = np.argsort(inv, kind="stable")
-    bounds = np.searchsorted(inv[order], np.arange(0, len(uniq) + block, block))
-    for bi, start in enumerate(range(0, len(uniq), block)):
-        D = geodesics_from(V, F, uniq[start:start + block], workers=workers, graph=G)  # (n, block)
-        sel = order[bounds[bi]:bounds[bi + 1]]
-        out[sel] = D[b[sel], inv[sel] - start]
+    out = np.full(len(a), np.inf)
+    if len(a) == 0:
+        return out
+    euclid = np.linalg.norm(V[a] - V[b], axis=1)
+    limit = 2.0 * np.quantile(euclid, 0.95) + 2.0 * G.data.max()
+    for bound in (limit, np.inf):
+        todo = np.flatnonzero(~np.isfinite(out))
+        if len(todo) == 0:
+            break
+        uniq, inv = np.unique(a[todo], return_inverse=True)
+        block = max(64, int(2e8 // (8 * G.shape[0])))
+        for start in range(0, len(uniq), block):
+            sel = todo[(inv >= start) & (inv < start + block)]
+            cols = np.searchsorted(uniq, a[sel]) - start
+            D = geodesics_from(V, F, uniq[start:start + block], workers=workers, graph=G, limit=bound)
+            out[sel] = D[b[sel], cols]
     return out
 
 

@@ -30,3 +30,12 @@ def data_dir():
             pytest.fail(msg + " and PCGAU_REQUIRE_DATA=1")
         pytest.skip(msg)
     return path
+
+
+@pytest.fixture(scope="session")
+def real(data_dir):
+    """The :mod:`realdata` cache, pointed at the data folder."""
+    import realdata
+
+    realdata.set_root(data_dir)
+    return realdata
