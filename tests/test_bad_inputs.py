@@ -11,7 +11,8 @@ import h5py
 import numpy as np
 import pytest
 
-from test_cli import FAST_BASIS, cli, pair, run_subprocess, torus, write_ints, write_off  # noqa: F401 (fixtures)
+from meshes import torus, write_ints, write_off
+from test_cli import FAST_BASIS, cli, pair, run_subprocess  # noqa: F401 (fixtures)
 
 N_VERTS = 500
 
