@@ -32,3 +32,14 @@ def write_ints(path, values):
     """Write one integer per line; return the path."""
     np.savetxt(path, np.asarray(values), fmt="%d")
     return path
+
+
+def lumpy_torus(nu=30, nv=18, stretch=(1.0, 1.0, 1.0)):
+    """A torus whose tube radius varies without symmetry along the ring (so that a map to
+    a deformed copy is unambiguous), then stretched along the axes by ``stretch``: two
+    different stretches give a non-isometric pair with ground truth = identity."""
+    V, F = torus(nu, nv)
+    u = np.repeat(2 * np.pi * np.arange(nu) / nu, nv)
+    ring = V * np.array([1.0, 1.0, 0.0]) / np.linalg.norm(V[:, :2], axis=1, keepdims=True)
+    profile = 1 + 0.35 * np.cos(u) + 0.25 * np.sin(2 * u + 1)
+    return (ring + (V - ring) * profile[:, None]) * np.asarray(stretch), F

@@ -143,26 +143,34 @@ def test_bad_parameters_are_rejected(tmp_path):
         syn.write_dataset(tmp_path, n_remeshed=-1)
 
 
-def gt_age(shapes, folder, a, b, kind, k=30, q=500):
-    M, N = shapes[a], shapes[b]
-    corr = Correspondence.from_vts(folder / f"{a}.vts", folder / f"{b}.vts", M.n, N.n)
-    PhiM = basis(M, kind, k=k, q=q, workers=1)
-    PhiN = basis(N, kind, k=k, q=q, workers=1)
-    _, p2p = match(M, N, PhiM, PhiN, "gt", corr, k=k)
-    return evaluate(M, p2p, corr)
+@pytest.fixture(scope="module")
+def gt_errors(shapes, folder):
+    """GT-map errors on pose0 (k=30, q=500) for pose0 -> pose1 and pose0 -> remesh0."""
+    from pcgau.geodesics import geodesic_matrix
+
+    M = shapes["pose0"]
+    D = geodesic_matrix(M.V, M.F)
+    bases = {(n, kind): basis(shapes[n], kind, k=30, q=500)
+             for n in ("pose0", "pose1", "remesh0") for kind in ("pcgau", "lb")}
+    out = {}
+    for target in ("pose1", "remesh0"):
+        N = shapes[target]
+        corr = Correspondence.from_vts(folder / "pose0.vts", folder / f"{target}.vts", M.n, N.n)
+        for kind in ("pcgau", "lb"):
+            _, p2p = match(M, N, bases["pose0", kind], bases[target, kind], "gt", corr, k=30)
+            out[target, kind] = evaluate(M, p2p, corr, D)
+    return out
 
 
-def test_pcgau_beats_lb_with_the_ground_truth_map(shapes, folder, template):
-    """The paper's claim on this data: GT functional map, k=30, q=500 (measured on seed 0:
-    pose0->pose1 AGE 0.0026 vs 0.0066, pose0->remesh0 0.0127 vs 0.0168), with LB's error
+def test_pcgau_beats_lb_with_the_ground_truth_map(gt_errors, template):
+    """The paper's claim on this data (GT functional map, k=30, q=500; seed 0 measured
+    pose0->pose1 AGE 0.0046 vs 0.0069, pose0->remesh0 0.0082 vs 0.0134), with LB's error
     on the thin limbs."""
     chain, _ = syn.rig(template[0], syn.make_body(0))
     limbs = chain > 0                                      # rows of the vts = template vertices
-    err_pc, age_pc = gt_age(shapes, folder, "pose0", "pose1", "pcgau")
-    err_lb, age_lb = gt_age(shapes, folder, "pose0", "pose1", "lb")
+    (err_pc, age_pc), (err_lb, age_lb) = gt_errors["pose1", "pcgau"], gt_errors["pose1", "lb"]
     assert age_pc < 0.8 * age_lb, (age_pc, age_lb)
     assert err_lb[limbs].mean() > 3 * err_lb[~limbs].mean()      # LB fails on the extremities
     assert err_pc[limbs].mean() < err_lb[limbs].mean()
-    _, age_pc = gt_age(shapes, folder, "pose0", "remesh0", "pcgau")
-    _, age_lb = gt_age(shapes, folder, "pose0", "remesh0", "lb")
-    assert age_pc < age_lb, (age_pc, age_lb)
+    (_, age_pc), (_, age_lb) = gt_errors["remesh0", "pcgau"], gt_errors["remesh0", "lb"]
+    assert age_pc < 0.9 * age_lb, (age_pc, age_lb)

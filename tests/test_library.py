@@ -1,0 +1,250 @@
+"""The library's building blocks on small generated meshes, against brute force or theory."""
+
+import numpy as np
+import pytest
+import scipy.io
+import scipy.sparse.csgraph as csgraph
+from scipy.spatial import cKDTree
+
+import pcgau
+from pcgau import bases, fmaps, geodesics, metrics
+from meshes import lumpy_torus, torus, write_off
+
+
+@pytest.fixture(scope="module")
+def mesh():
+    V, F = torus(30, 18)
+    return pcgau.normalize_area(V, F), F
+
+
+def test_normalization_mass_and_stiffness(mesh):
+    V, F = mesh
+    A, S = pcgau.massmatrix(V, F), pcgau.cotmatrix(V, F)
+    assert np.isclose(A.diagonal().sum(), 1.0)
+    assert np.allclose(np.asarray(S.sum(axis=1)).ravel(), 0, atol=1e-10)
+    assert abs(S - S.T).max() < 1e-12
+    f = np.random.default_rng(0).standard_normal(len(V))
+    assert f @ S @ f > 0
+    # the Dirichlet energy of a linear function x on a closed surface is the area-weighted
+    # squared norm of its tangential gradient: positive and bounded by the area (=1)
+    x = V[:, 0]
+    assert 0 < x @ S @ x <= 1.0 + 1e-9
+
+
+def test_loaders_preserve_vertex_order(tmp_path, mesh):
+    V, F = mesh
+    off = write_off(tmp_path / "m.off", V, F)
+    V1, F1 = pcgau.load_mesh(off)
+    assert np.allclose(V1, V) and np.array_equal(F1, F)
+    for name, data in [("vert.mat", {"S": {"VERT": V, "TRIV": F + 1}}),
+                       ("xyz.mat", {"surface": {"X": V[:, 0], "Y": V[:, 1], "Z": V[:, 2], "TRIV": F + 1}})]:
+        scipy.io.savemat(tmp_path / name, data)
+        V2, F2 = pcgau.load_mesh(tmp_path / name)
+        assert np.allclose(V2, V) and np.array_equal(F2, F)
+    import pymeshlab
+
+    for ext in ("ply", "obj"):
+        ms = pymeshlab.MeshSet()
+        ms.add_mesh(pymeshlab.Mesh(V, F.astype(np.int32)))
+        ms.save_current_mesh(str(tmp_path / f"m.{ext}"))
+        V3, F3 = pcgau.load_mesh(tmp_path / f"m.{ext}")
+        assert np.allclose(V3, V, atol=1e-6) and np.array_equal(F3, F)
+
+
+def test_load_normalizes_to_unit_area_by_scaling_only(tmp_path, mesh):
+    V, F = mesh
+    path = write_off(tmp_path / "big.off", 3.0 * V + 1.0, F)
+    V1, _ = pcgau.load_mesh(path, normalize=True)
+    assert np.isclose(pcgau.face_areas(V1, F).sum(), 1.0)
+    assert np.allclose(V1, (3.0 * V + 1.0) / 3.0)
+
+
+def test_fps_is_deterministic_and_spread(mesh):
+    V, F = mesh
+    a, b = pcgau.fps_euclidean(V, 40), pcgau.fps_euclidean(V, 40)
+    assert np.array_equal(a, b) and len(np.unique(a)) == 40
+    # each new point is the farthest from the previous ones
+    d = np.linalg.norm(V[:, None] - V[a[:10]][None], axis=2)
+    assert np.isclose(d.min(axis=1).max(), np.linalg.norm(V[a[10]] - V[a[:10]], axis=1).min())
+    g = pcgau.fps_geodesic(V, F, 40)
+    assert len(np.unique(g)) == 40 and np.array_equal(g, pcgau.fps_geodesic(V, F, 40))
+    r = pcgau.random_sample(len(V), 40, seed=3)
+    assert np.array_equal(r, pcgau.random_sample(len(V), 40, seed=3)) and len(np.unique(r)) == 40
+
+
+def test_geodesics_parallel_equals_scipy(mesh):
+    V, F = mesh
+    G = geodesics.edge_graph(V, F)
+    src = np.arange(0, len(V), 7)
+    ref = csgraph.dijkstra(G, directed=False, indices=src).T
+    assert np.allclose(geodesics.geodesics_from(V, F, src, workers=2), ref)
+    assert np.allclose(geodesics.geodesics_from(V, F, src, workers=1), ref)
+    full = geodesics.geodesic_matrix(V, F)
+    assert full.dtype == np.float32 and np.allclose(full, csgraph.dijkstra(G, directed=False), atol=1e-6)
+    rng = np.random.default_rng(0)
+    a, b = rng.integers(0, len(V), 300), rng.integers(0, len(V), 300)
+    assert np.allclose(geodesics.geodesic_pairs(V, F, a, b), full[a, b], atol=1e-6)
+
+
+def test_pcgau_basis_is_orthonormal_deterministic_and_matches_svd(mesh):
+    V, F = mesh
+    A = pcgau.massmatrix(V, F)
+    Phi, centers = pcgau.pc_gau_basis(V, F, A, q=100, sigma=0.05, k=30, return_centers=True)
+    assert Phi.shape == (len(V), 30)
+    assert metrics.orthonormality_error(Phi, A) <= 1e-10
+    assert np.array_equal(Phi, pcgau.pc_gau_basis(V, F, A, q=100, sigma=0.05, k=30))
+    # the same subspace as the area-weighted SVD of the (normalized) Gaussians
+    a = A.diagonal()
+    D = geodesics.geodesics_from(V, F, centers)
+    G = np.exp(-D**2 / 0.05)
+    G /= np.sqrt(a @ G**2)
+    U = np.linalg.svd(np.sqrt(a)[:, None] * G, full_matrices=False)[0][:, :30] / np.sqrt(a)[:, None]
+    overlap = np.abs(Phi.T @ (a[:, None] * U))
+    assert np.allclose(np.diag(overlap)[:20], 1, atol=1e-6)
+    # k = q uses the whole span and stays orthonormal
+    full = bases.pc_gau_from_geodesics(D, A, 0.05, k=100)
+    assert metrics.orthonormality_error(full, A) <= 1e-8
+
+
+def test_per_vertex_sigma_and_validation(mesh):
+    V, F = mesh
+    A = pcgau.massmatrix(V, F)
+    c = pcgau.fps_euclidean(V, 50)
+    D = geodesics.geodesics_from(V, F, c)
+    same = bases.pc_gau_from_geodesics(D, A, np.full(len(V), 0.05), 20, centers=c)
+    assert np.allclose(same, bases.pc_gau_from_geodesics(D, A, 0.05, 20))
+    for bad, what in [(dict(sigma=0.0), "sigma"), (dict(sigma=-1), "sigma"), (dict(k=51), "k")]:
+        kw = dict(sigma=0.05, k=20) | bad
+        with pytest.raises(pcgau.InputError, match=what):
+            bases.pc_gau_from_geodesics(D, A, kw["sigma"], kw["k"])
+    with pytest.raises(pcgau.InputError, match="q"):
+        pcgau.pc_gau_basis(V, F, A, q=len(V) + 1, k=10)
+
+
+def test_lb_basis_solves_the_generalized_problem(mesh):
+    V, F = mesh
+    A, S = pcgau.massmatrix(V, F), pcgau.cotmatrix(V, F)
+    evals, Phi = pcgau.lb_basis(V, F, 20)
+    assert metrics.orthonormality_error(Phi, A) <= 1e-10
+    assert np.allclose(S @ Phi, (A @ Phi) * evals, atol=1e-8 * evals[-1])
+    assert abs(evals[0]) < 1e-9 and np.all(np.diff(evals) >= -1e-10)
+
+
+def test_sign_convention_is_intrinsic(mesh):
+    V, F = mesh
+    A = pcgau.massmatrix(V, F)
+    Phi = pcgau.pc_gau_basis(V, F, A, q=80, k=15)
+    flipped = bases.sign_convention(-Phi, A)
+    assert np.array_equal(flipped, Phi)
+
+
+def test_nearest_neighbors_is_exact():
+    rng = np.random.default_rng(0)
+    X, Y = rng.standard_normal((2000, 40)), rng.standard_normal((1500, 40))
+    assert np.array_equal(pcgau.nearest_neighbors(X, Y), cKDTree(X).query(Y)[1])
+
+
+def test_identity_map_gives_identity_fmap_and_zoomout_keeps_it(mesh):
+    V, F = mesh
+    A = pcgau.massmatrix(V, F)
+    Phi = pcgau.pc_gau_basis(V, F, A, q=120, k=40)
+    idx = np.arange(len(V))
+    C = pcgau.fmap_from_p2p(idx, Phi, Phi, A)
+    assert np.allclose(C, np.eye(40), atol=1e-10)
+    assert np.array_equal(pcgau.p2p_from_fmap(C, Phi, Phi), idx)
+    C2, p2p = pcgau.zoomout(np.eye(10), Phi, Phi, A, k=40)
+    assert C2.shape == (40, 40) and np.array_equal(p2p, idx)
+    # sparse pairs by least squares recover the same C
+    Cs = pcgau.fmap_from_pairs(idx[::2], idx[::2], Phi, Phi)
+    assert np.allclose(Cs, np.eye(40), atol=1e-8)
+
+
+def test_no17_and_zoomout_on_a_deformed_pair():
+    """NO17 with landmarks finds a good map between an asymmetric torus and a stretched copy
+    (non-isometric, same connectivity, ground truth = identity), for both bases."""
+    from pcgau.pipeline import Shape, match
+
+    def shape(stretch):
+        V, F = lumpy_torus(stretch=stretch)
+        V = pcgau.normalize_area(V, F)
+        return Shape("t", V, F, pcgau.massmatrix(V, F), pcgau.cotmatrix(V, F))
+
+    M, N = shape((1.0, 1.0, 1.0)), shape((1.2, 0.85, 1.3))
+    D = geodesics.geodesic_matrix(M.V, M.F)
+    idx = np.arange(M.n)
+    lm = pcgau.fps_euclidean(M.V, 6)
+    from pcgau.correspondence import Correspondence
+
+    corr = Correspondence.identity(M.n, N.n)
+    scale = D.max()
+    for kind in ("pcgau", "lb"):
+        PM = pcgau.pc_gau_basis(M.V, M.F, M.mass, q=150, k=30) if kind == "pcgau" else M.lb(30)[1]
+        PN = pcgau.pc_gau_basis(N.V, N.F, N.mass, q=150, k=30) if kind == "pcgau" else N.lb(30)[1]
+        ages = {}
+        for method in ("gt", "no17", "zoomout"):
+            _, p2p = match(M, N, PM, PN, method, corr, (lm, lm), k=30, k0=10, n_lb_descr=60)
+            ages[method] = metrics.age(D[p2p, idx])
+        # measured: gt 6e-4 / 5e-5, no17 8e-3 / 1e-2, zoomout 8e-4 / 2.7e-2 (PC-GAU / LB)
+        assert ages["gt"] < 0.005 * scale, (kind, ages)
+        assert ages["no17"] < 0.03 * scale, (kind, ages)
+        assert ages["zoomout"] < 0.05 * scale, (kind, ages)
+
+
+def brute_force_locality(Phi, D, s, t):
+    """The reference code's loops, verbatim in numpy: one vertex at a time, full sorts."""
+    n = len(Phi)
+    dis, egdc, mgd = np.empty(n), np.empty(n), np.empty(n)
+    for x in range(n):
+        emb = np.linalg.norm(Phi - Phi[x], axis=1)
+        order = np.argsort(emb, kind="stable")
+        order = np.concatenate([[x], order[order != x]])
+        y = order[1]
+        dis[x] = emb[y] / D[x, y]
+        egdc[x] = np.corrcoef(emb[order[:s]], D[x, order[:s]])[0, 1]
+        mgd[x] = D[x, order[:t]].mean() / np.sort(D[x])[:t].mean()
+    return dis, egdc, mgd
+
+
+def test_embedding_metrics_match_brute_force(mesh):
+    V, F = mesh
+    A = pcgau.massmatrix(V, F)
+    Phi = pcgau.pc_gau_basis(V, F, A, q=100, k=20)
+    D = geodesics.geodesic_matrix(V, F).astype(np.float64)
+    got = metrics.embedding_metrics(Phi, D, s=30, t=5, chunk=97)
+    ref = brute_force_locality(Phi, D, 30, 5)
+    for name, r in zip(("dis", "egdc", "mgd"), ref):
+        assert np.allclose(got[name], r, rtol=1e-8), name
+    rows = metrics.embedding_metrics(Phi, lambda idx: D[idx], s=30, t=5)
+    assert np.allclose(rows["egdc"], got["egdc"])
+
+
+def test_dirichlet_energy_orthonormality_and_approximation(mesh):
+    V, F = mesh
+    A, S = pcgau.massmatrix(V, F), pcgau.cotmatrix(V, F)
+    evals, Phi = pcgau.lb_basis(V, F, 30)
+    assert np.allclose(metrics.dirichlet_energy(Phi, S, A), evals, atol=1e-8 * evals[-1])
+    assert metrics.orthonormality_error(2 * Phi, A) == pytest.approx(3.0)
+    funcs = metrics.test_functions(V, F, count=3)
+    assert funcs.shape == (len(V), 9)
+    err_small, err_big = metrics.approximation_error(Phi[:, :10], A, funcs), metrics.approximation_error(Phi, A, funcs)
+    assert np.all(err_big <= err_small + 1e-12) and np.all(err_big >= 0)
+    assert np.allclose(metrics.approximation_error(Phi, A, Phi[:, 3]), 0, atol=1e-10)
+    assert metrics.relative_error(0.8, 1.0) == pytest.approx(-0.2)
+
+
+def test_descriptors(mesh):
+    V, F = mesh
+    A = pcgau.massmatrix(V, F)
+    evals, Phi = pcgau.lb_basis(V, F, 50)
+    w = pcgau.wks(evals, Phi, 20)
+    assert w.shape == (len(V), 20) and (w > 0).all()
+    h = pcgau.heat_kernel_maps(evals, Phi, [0, 10], 7)
+    assert h.shape == (len(V), 14)
+    # for the shortest time a heat kernel map peaks at its landmark or a neighbour of it
+    # (50 eigenpairs cannot resolve a single vertex)
+    G = geodesics.edge_graph(V, F)
+    for col, lm in ((0, 0), (7, 10)):
+        peak = np.argmax(h[:, col])
+        assert peak == lm or G[lm, peak] > 0
+    coef = pcgau.project(w, Phi, A)
+    assert np.allclose(Phi @ coef, w, atol=0.05 * np.abs(w).max())

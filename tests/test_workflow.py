@@ -1,0 +1,313 @@
+"""The Snakemake workflow: config checks, tables, and end-to-end runs in temporary folders.
+
+Each run calls ``python -m snakemake --snakefile <repo>/Snakefile --directory <tmp>`` with a
+small config, so the repository itself is never written to. Runs on the real meshes use the
+``data_dir`` fixture (``PCGAU_DATA``; skipped when missing unless ``PCGAU_REQUIRE_DATA=1``).
+"""
+
+import math
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from pcgau import tables
+from pcgau import workflow_config as wfc
+
+REPO = Path(__file__).resolve().parent.parent
+SNAKEFILE = REPO / "Snakefile"
+DEFAULT_CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+
+# A tiny synthetic experiment: 3 shapes of ~1000 vertices, 2 pairs, all three methods.
+TINY = {
+    "datasets": {"synthetic": {"generate": {"seed": 0, "n_poses": 2, "n_remeshed": 1, "resolution": 1000},
+                               "landmarks": {"fps": 6}, "pairs": [["pose0", "pose1"], ["pose1", "remesh0"]]}},
+    "bases": {"pcgau": {"q": 150, "sigma": 0.05, "normalize": True}},
+    "k": 20,
+    "no17": {"n_lb": 40, "icp": 2},
+    "zoomout": {"k0": 10},
+    "figures": {"atoms": [1, 2, 5]},
+}
+
+
+def run_snakemake(workdir, config=None, *args, timeout=1800):
+    """Run the workflow in ``workdir`` with ``config`` (written to cfg.yaml) merged over the default."""
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(SNAKEFILE), "--directory", str(workdir), "--cores", "2"]
+    if config is not None:
+        (workdir / "cfg.yaml").write_text(yaml.safe_dump(config))
+        cmd += ["--configfile", str(workdir / "cfg.yaml")]
+    return subprocess.run(cmd + list(args), capture_output=True, text=True, timeout=timeout, cwd=workdir)
+
+
+def check_ok(proc):
+    assert proc.returncode == 0, f"snakemake failed ({proc.returncode}):\n{proc.stderr[-4000:]}"
+    return proc
+
+
+def planned_jobs(workdir, config):
+    """Rule -> job count of a dry run (the "Job stats" table), {} when nothing is to be done."""
+    proc = check_ok(run_snakemake(workdir, config, "--dry-run", "--quiet", "rules"))
+    text = proc.stdout + proc.stderr
+    if "Nothing to be done" in text:
+        return {}
+    jobs = {}
+    block = text.split("Job stats:", 1)[1]
+    for line in block.splitlines()[3:]:
+        m = re.match(r"^(\S+)\s+(\d+)$", line.strip())
+        if not m or m.group(1) == "total":
+            break
+        jobs[m.group(1)] = int(m.group(2))
+    return jobs
+
+
+def with_datasets(base, **datasets):
+    """``base`` with the default synthetic dataset switched off and ``datasets`` added."""
+    cfg = {k: v for k, v in base.items() if k != "datasets"}
+    cfg["datasets"] = {"synthetic": {"enabled": False}, **datasets}
+    return cfg
+
+
+# ----- the plan, without Snakemake ---------------------------------------------------------------
+
+def merged(config):
+    """What Snakemake's recursive merge makes of the default config and ``config``."""
+    def merge(a, b):
+        out = dict(a)
+        for k, v in b.items():
+            out[k] = merge(a[k], v) if isinstance(v, dict) and isinstance(a.get(k), dict) else v
+        return out
+    return merge(DEFAULT_CONFIG, config)
+
+
+@pytest.fixture(scope="module")
+def tiny_meshes(tmp_path_factory):
+    """Three small synthetic meshes with .vts files, as a user would bring them."""
+    from pcgau.synthetic import write_dataset
+
+    out = tmp_path_factory.mktemp("meshes")
+    write_dataset(out, seed=1, n_poses=2, n_remeshed=1, resolution=1000)
+    return out
+
+
+def test_default_plan_is_the_synthetic_experiment():
+    plan = wfc.make_plan(DEFAULT_CONFIG)
+    assert list(plan.datasets) == ["synthetic"]
+    ds = plan.datasets["synthetic"]
+    assert ds.kind == "synthetic" and ds.correspondence == "vts"
+    assert ds.methods == ["gt", "no17", "zoomout"]
+    assert any(t.startswith("remesh") for _, t in ds.pairs) and any(s.startswith("remesh") for s, _ in ds.pairs)
+    assert plan.pcgau[0].slug == "pcgau_q1000_s0.05_n1" and plan.ks == [60] and plan.lb_k("synthetic") == 200
+    assert "results/tables/table2.csv" in plan.targets()
+
+
+def test_sigma_only_config_changes_sigma_only():
+    a, b = wfc.make_plan(DEFAULT_CONFIG), wfc.make_plan(merged({"bases": {"pcgau": {"sigma": 0.07}}}))
+    assert [p.sigma for p in b.pcgau] == [0.07] and [p.q for p in b.pcgau] == [1000]
+    assert a.ks == b.ks and a.datasets["synthetic"].pairs == b.datasets["synthetic"].pairs
+    # the files of every stage upstream of PC-GAU keep their paths
+    assert a.basis_file("synthetic", "pose0", "lb") == b.basis_file("synthetic", "pose0", "lb")
+    assert a.basis_file("synthetic", "pose0", a.pcgau[0].slug) != b.basis_file("synthetic", "pose0", b.pcgau[0].slug)
+
+
+def test_grid_and_pairs(tiny_meshes):
+    cfg = with_datasets({"bases": {"pcgau": {"q": [100, 200], "sigma": [0.03, 0.05], "normalize": True}}, "k": [10, 20]},
+                        mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts", "pairs": {"random": 3, "seed": 1}})
+    plan = wfc.make_plan(cfg)
+    assert len(plan.pcgau) == 4 and plan.kmax == 20 and set(plan.swept()) == {"q", "sigma", "k"}
+    ds = plan.datasets["mine"]
+    assert len(ds.pairs) == 3 and len(set(ds.pairs)) == 3 and all(a != b for a, b in ds.pairs)
+    assert ds.n["pose0"] > 200 and ds.methods == ["gt"]  # no landmarks: NO17 and ZoomOut skipped, with a note
+    assert any("NO17 and ZoomOut skipped" in n for n in ds.notes)
+    assert len(plan.map_files("mine")) == 3 * 5 * 1 * 2
+    all_pairs = wfc.make_plan(with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20}, mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts"}))
+    assert len(all_pairs.datasets["mine"].pairs) == 6
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"k": 200, "bases": {"pcgau": {"q": 100}}}, "config k: k=200 exceeds q=100"),
+    ({"zoomout": {"k0": 90}}, "config zoomout.k0"),
+    ({"datasets": {"mine": {"meshes": "/nonexistent/*.off", "correspondence": "identity"}}}, "matches no file"),
+    ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "identity"}}}, "identity needs equal vertex counts"),
+    ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "vts", "pairs": [["pose0", "nope"]]}}}, "unknown shape 'nope'"),
+    ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "map", "maps": "/nonexistent/{source}_{target}"}}}, "no map file"),
+    ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "none", "landmarks": {"fps": 4}}}}, "needs a correspondence"),
+    ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "none", "landmarks": [5, 100000]}}}, "out of range"),
+    ({"datasets": {"mine": {"meshes": "MESHES"}}}, "correspondence: missing"),
+    ({"datasets": {"synthetic": {"enabled": False}}}, "no dataset enabled"),
+])
+def test_bad_configs_raise_one_line(tiny_meshes, change, message):
+    change = yaml.safe_load(yaml.safe_dump(change).replace("MESHES", str(tiny_meshes / "*.off")))
+    with pytest.raises(wfc.ConfigError) as exc:
+        wfc.make_plan(merged(change))
+    assert message in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_broken_mesh_is_reported_at_parse_time(tmp_path, tiny_meshes):
+    (tmp_path / "a.off").write_text((tiny_meshes / "pose0.off").read_text())
+    (tmp_path / "b.off").write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n")  # truncated
+    cfg = with_datasets({}, mine={"meshes": str(tmp_path / "*.off"), "correspondence": "none"})
+    with pytest.raises(wfc.InputError) as exc:
+        wfc.make_plan(cfg)
+    assert "b.off" in str(exc.value)
+
+
+def test_schema_error_line():
+    text = ("Error validating config file.\nValidationError: Additional properties are not allowed ('b' was unexpected)\n\n"
+            "Failed validating 'additionalProperties' in schema['properties']['sub']:\n    {'type': 'object'}\n\n"
+            "On instance['datasets']['mine']:\n    {'b': 2}")
+    assert wfc.schema_error_line(text) == "config datasets.mine: Additional properties are not allowed ('b' was unexpected)"
+
+
+# ----- tables ----------------------------------------------------------------------------------
+
+def test_tables_compare_each_pcgau_setting_with_lb():
+    pc = {"basis": "pcgau", "q": 100, "sigma": 0.05, "normalize": True, "k": 20, "dataset": "d", "method": "gt"}
+    lb = {"basis": "lb", "k": 20, "dataset": "d", "method": "gt"}
+    pairs = [dict(pc, source="a", target="b", age=1.0), dict(lb, source="a", target="b", age=2.0),
+             dict(pc, source="b", target="a", age=3.0), dict(lb, source="b", target="a", age=3.0),
+             dict(pc, sigma=0.1, source="a", target="b", age=4.0)]
+    t2 = tables.table2(tables.pair_rows(pairs))
+    row = [r for r in t2 if r["sigma"] == 0.05][0]
+    assert row["pairs"] == 2 and row["age_pcgau"] == 2.0 and row["age_lb"] == 2.5
+    assert math.isclose(row["mre"], ((1 - 2) / 2 + 0) / 2)
+    assert [r for r in t2 if r["sigma"] == 0.1][0]["pairs"] == 1
+    shapes = [dict(pc, shape="a", egdc=0.8, mgd=1.1, dis=9.0), dict(lb, shape="a", egdc=0.7, mgd=1.4, dis=5.0)]
+    t1 = tables.table1(tables.shape_rows(shapes))
+    assert t1 == [{"dataset": "d", "k": 20, "q": 100, "sigma": 0.05, "normalize": True, "shapes": 1, "egdc_pcgau": 0.8,
+                   "egdc_lb": 0.7, "mgd_pcgau": 1.1, "mgd_lb": 1.4, "dis_pcgau": 9.0, "dis_lb": 5.0}]
+
+
+def test_csv_round_trip(tmp_path):
+    rows = [{"dataset": "d", "source": "a", "target": "b", "basis": "lb", "method": "gt", "age": 0.25, "k": 20,
+             "q": None, "sigma": None, "normalize": None}]
+    tables.write_table(rows, tables.PAIR_COLUMNS, str(tmp_path / "pairs"))
+    assert tables.read_csv(tmp_path / "pairs.csv") == rows
+    assert (tmp_path / "pairs.md").read_text().startswith("| dataset | source |")
+    assert "<table>" in (tmp_path / "pairs.html").read_text()
+
+
+# ----- the workflow end to end ------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    """The tiny synthetic experiment run once, to the end."""
+    work = tmp_path_factory.mktemp("tiny")
+    check_ok(run_snakemake(work, TINY))
+    return work
+
+
+def test_tiny_run_makes_every_table_and_figure(tiny_run):
+    plan = wfc.make_plan(merged(TINY), check_meshes=False)
+    for f in plan.targets():
+        assert (tiny_run / f).is_file() and (tiny_run / f).stat().st_size > 0, f
+    pairs = tables.read_csv(tiny_run / "results/tables/pairs.csv")
+    assert list(pairs[0]) == list(tables.PAIR_COLUMNS)
+    assert len(pairs) == 2 * 2 * 3 and all(r["age"] is not None and r["age"] >= 0 for r in pairs)
+    assert {r["method"] for r in pairs} == {"gt", "no17", "zoomout"} and {r["basis"] for r in pairs} == {"pcgau", "lb"}
+    t2 = tables.read_csv(tiny_run / "results/tables/table2.csv")
+    assert {r["method"] for r in t2} == {"gt", "no17", "zoomout"} and all(r["pairs"] == 2 for r in t2)
+    shapes = tables.read_csv(tiny_run / "results/tables/shapes.csv")
+    assert len(shapes) == 3 * 2 and all(r["orthonormality"] < 1e-8 for r in shapes)
+    from pcgau.store import read_artifact
+
+    d, p = read_artifact(tiny_run / "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_k20.h5")
+    assert d["Phi"].shape[1] == 20 and p["sigma"] == 0.05 and p["q"] == 150 and p["normalize"] is True
+
+
+def test_sigma_change_reruns_only_pcgau_and_downstream(tiny_run):
+    assert planned_jobs(tiny_run, TINY) == {}
+    changed = dict(TINY, bases={"pcgau": {"q": 150, "sigma": 0.08, "normalize": True}})
+    jobs = planned_jobs(tiny_run, changed)
+    upstream = {"shape", "fps", "geodesics", "evalgeo", "basis_lb", "descriptors", "synthetic_synthetic"}
+    assert not upstream & set(jobs), jobs
+    assert jobs["basis_pcgau"] == 3 and jobs["shape_metrics"] == 3
+    # the maps and metrics of PC-GAU only: 2 pairs x 3 methods
+    assert jobs["fmap"] == 6 and jobs["pair_metrics"] == 6
+    assert set(jobs) <= {"basis_pcgau", "fmap", "pair_metrics", "shape_metrics", "tables", "all"} | {
+        r for r in jobs if r.startswith("fig_")}
+
+
+def test_report_is_one_html_file(tiny_run):
+    check_ok(run_snakemake(tiny_run, TINY, "--report", "report.html"))
+    html = (tiny_run / "report.html").read_text()
+    assert len(html) > 100_000 and "fig5_spatial.png" in html and "table2.html" in html
+
+
+def test_user_meshes_without_correspondence(tmp_path, tiny_meshes):
+    cfg = with_datasets({"bases": {"pcgau": {"q": 120}}, "k": 16, "methods": ["gt", "no17"], "no17": {"n_lb": 30, "icp": 1}},
+                        mine={"meshes": str(tiny_meshes / "pose*.off"), "correspondence": "none",
+                              "landmarks": {"pose0": [0, 100, 200, 300], "pose1": [0, 100, 200, 300]}})
+    check_ok(run_snakemake(tmp_path, cfg))
+    pairs = tables.read_csv(tmp_path / "results/tables/pairs.csv")
+    assert len(pairs) == 2 * 2 and {r["method"] for r in pairs} == {"no17"} and all(r["age"] is None for r in pairs)
+    assert "GT skipped" in (tmp_path / "results/tables/notes.md").read_text()
+    assert len(tables.read_csv(tmp_path / "results/tables/table1.csv")) == 1
+    assert tables.read_csv(tmp_path / "results/tables/table2.csv") == []
+
+
+@pytest.mark.parametrize("name, change, message", [
+    ("unknown_key", {"sigmaa": 0.05}, "config (top level): Additional properties are not allowed ('sigmaa' was unexpected)"),
+    ("unknown_nested", {"bases": {"pcgau": {"sgima": 0.05}}}, "config bases.pcgau: Additional properties"),
+    ("sigma_zero", {"bases": {"pcgau": {"sigma": 0}}}, "config bases.pcgau.sigma"),
+    ("sigma_negative", {"bases": {"pcgau": {"sigma": [0.05, -0.1]}}}, "config bases.pcgau.sigma"),
+    ("glob", {"datasets": {"mine": {"meshes": "/nonexistent/*.ply", "correspondence": "identity"}}}, "matches no file"),
+    ("bad_mesh", {"datasets": {"mine": {"meshes": "BAD/*.off", "correspondence": "none"}}}, "bad.off"),
+])
+def test_bad_config_stops_before_any_job(tmp_path, tiny_meshes, name, change, message):
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "good.off").write_text((tiny_meshes / "pose0.off").read_text())
+    (bad / "bad.off").write_text("OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\nnot a number\n3 0 1 2\n3 0 2 3\n")
+    change = yaml.safe_load(yaml.safe_dump(change).replace("BAD", str(bad)))
+    proc = run_snakemake(tmp_path / "work", change, timeout=300)
+    assert proc.returncode != 0
+    err = proc.stderr
+    lines = [ln for ln in err.splitlines() if "pcgau config error" in ln]
+    assert len(lines) == 1 and message in lines[0], err[-3000:]
+    assert "Traceback" not in err
+    assert not (tmp_path / "work" / "results").exists()
+
+
+def test_faust_user_dataset_reproduces_the_paper(tmp_path, data_dir):
+    """FAUST, identity correspondence, the reference landmarks: PC-GAU beats LB on the GT C
+    (Table 2) and on locality (Table 1)."""
+    faust = data_dir / "faust"
+    cfg = with_datasets({"methods": ["gt"]}, faust={
+        "meshes": str(faust / "*.off"), "correspondence": "identity",
+        "landmarks": [500, 1500, 2500, 3500, 4500, 5500], "up": "y",
+        "pairs": [["tr_reg_000", "tr_reg_007"], ["tr_reg_007", "tr_reg_000"], ["tr_reg_020", "tr_reg_023"], ["tr_reg_000", "tr_reg_020"]]})
+    check_ok(run_snakemake(tmp_path, cfg))
+    t1 = tables.read_csv(tmp_path / "results/tables/table1.csv")
+    t2 = tables.read_csv(tmp_path / "results/tables/table2.csv")
+    (row1,), (row2,) = t1, t2
+    print("FAUST table1:", row1, "\nFAUST table2:", row2)
+    assert row1["shapes"] == 4 and row1["egdc_pcgau"] > row1["egdc_lb"] and row1["mgd_pcgau"] < row1["mgd_lb"]
+    assert row2["method"] == "gt" and row2["pairs"] == 4 and row2["age_pcgau"] < row2["age_lb"]
+    assert row2["mre"] <= -0.15
+
+
+def test_cat_lion_with_a_map_file(tmp_path, data_dir):
+    """A non-isometric pair with different connectivity: correspondence by a map file (lion -> cat),
+    landmarks given as lion (target) vertex ids; the cat is above the full-geodesics threshold."""
+    cl = data_dir / "cat_lion"
+    lion_ids = [int(line.split()[1]) for line in (cl / "landmarks.txt").read_text().split("\n") if line.strip()][:6]
+    cfg = with_datasets({"bases": {"pcgau": {"q": 300}}, "k": 30, "methods": ["gt", "no17"], "no17": {"n_lb": 100, "icp": 2},
+                         "evaluation": {"full_geodesics_max_n": 6000}},
+                        catlion={"meshes": str(cl / "*-00.off"), "correspondence": "map", "maps": str(cl / "lion2cat"),
+                                 "landmarks": lion_ids, "pairs": [["cat-00", "lion-00"]]})
+    check_ok(run_snakemake(tmp_path, cfg))
+    pairs = tables.read_csv(tmp_path / "results/tables/pairs.csv")
+    assert len(pairs) == 4 and all(0 < r["age"] < 0.5 for r in pairs)
+    from pcgau.store import read_artifact
+
+    assert "D" not in read_artifact(tmp_path / "results/catlion/evalgeo/cat-00.h5")[0]  # 7207 > 6000: rows on demand
+    assert read_artifact(tmp_path / "results/catlion/evalgeo/lion-00.h5")[0]["D"].shape == (5000, 5000)
+    shapes = tables.read_csv(tmp_path / "results/tables/shapes.csv")
+    assert len(shapes) == 4 and all(np.isfinite(r["egdc"]) for r in shapes)
