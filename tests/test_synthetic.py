@@ -164,7 +164,7 @@ def gt_errors(shapes, folder):
 
 def test_pcgau_beats_lb_with_the_ground_truth_map(gt_errors, template):
     """The paper's claim on this data (GT functional map, k=30, q=500; seed 0 measured
-    pose0->pose1 AGE 0.0046 vs 0.0069, pose0->remesh0 0.0082 vs 0.0134), with LB's error
+    pose0->pose1 AGE 0.0035 vs 0.0061, pose0->remesh0 0.0114 vs 0.0164), with LB's error
     on the thin limbs."""
     chain, _ = syn.rig(template[0], syn.make_body(0))
     limbs = chain > 0                                      # rows of the vts = template vertices
