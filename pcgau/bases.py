@@ -79,18 +79,24 @@ def pc_gau_from_geodesics(D, mass, sigma=0.05, k=60, normalize=True, centers=Non
     if not np.isfinite(D).all():
         raise InputError("geodesics", "infinite distances: the mesh is disconnected")
     a = mass_vector(mass)
-    G = np.exp(-(D.astype(np.float64) ** 2) / s)
+    # X = A^{1/2} G, built in place: one (n, q) float64 array is the peak memory
+    X = D.astype(np.float64)
+    X **= 2
+    X /= -s
+    np.exp(X, out=X)
     if normalize:
-        G /= np.sqrt(a @ G**2)
-    # Gram route: K = G^T A G = W S^2 W^T; atoms G W S^-1. Fast (one GEMM + a q x q eigh).
-    K = G.T @ (a[:, None] * G)
-    evals, W = la.eigh(K, subset_by_index=[q - k, q - 1])
+        X /= np.sqrt(np.einsum("i,ij,ij->j", a, X, X))  # no (n, q) temporary
+    ra = np.sqrt(a)
+    X *= ra[:, None]
+    # Gram route: X^T X = W S^2 W^T, atoms A^{-1/2} X W S^-1: one GEMM and a q x q eigh
+    evals, W = la.eigh(X.T @ X, subset_by_index=[q - k, q - 1])
     evals, W = evals[::-1], W[:, ::-1]
     if evals[-1] > 1e-9 * evals[0]:
-        Phi = G @ (W / np.sqrt(evals))
+        Phi = X @ (W / np.sqrt(evals))
     else:  # near the numerical rank the Gram matrix loses accuracy: use the SVD
-        U, _, _ = la.svd(np.sqrt(a)[:, None] * G, full_matrices=False)
-        Phi = U[:, :k] / np.sqrt(a)[:, None]
+        Phi = la.svd(X, full_matrices=False)[0][:, :k]
+    del X
+    Phi /= ra[:, None]
     Phi = reorthonormalize(Phi, a)
     return sign_convention(Phi, a)
 
@@ -135,13 +141,16 @@ def pc_gau_basis(V, F, mass=None, q=1000, sigma=0.05, k=60, normalize=True, samp
     check_sigma(sigma, n, q)
     mass = massmatrix(V, F) if mass is None else mass
     centers = sample_vertices(V, F, q, sampling, seed)
-    D = geodesics_from(V, F, centers, workers=workers)
+    D = geodesics_from(V, F, centers, dtype=np.float32, workers=workers)
     Phi = pc_gau_from_geodesics(D, mass, sigma, k, normalize, centers)
     return (Phi, centers) if return_centers else Phi
 
 
 def lb_basis(V, F, k=60, mass=None, stiffness=None):
-    """Laplace-Beltrami eigenpairs: the k smallest of ``S phi = lambda A phi`` (shift-invert).
+    """Laplace-Beltrami eigenpairs: the k smallest of ``S phi = lambda A phi``.
+
+    Shift-invert Lanczos (``eigsh``) near 0, or a dense solver for meshes of at most 1500
+    vertices.
 
     Returns
     -------
@@ -151,8 +160,11 @@ def lb_basis(V, F, k=60, mass=None, stiffness=None):
     k = check_positive_int("k", k, n - 1, "the number of vertices minus one")
     A = massmatrix(V, F) if mass is None else sp.csr_matrix(mass)
     S = cotmatrix(V, F) if stiffness is None else sp.csr_matrix(stiffness)
-    v0 = np.random.default_rng(0).standard_normal(n)  # deterministic Lanczos start
-    evals, Phi = sla.eigsh(S, k=k, M=A, sigma=-0.01, which="LM", v0=v0)
+    if n <= 1500:  # small meshes: the dense solver is faster and exact (and k may be near n)
+        evals, Phi = la.eigh(S.toarray(), A.toarray(), subset_by_index=[0, k - 1])
+    else:
+        v0 = np.random.default_rng(0).standard_normal(n)  # deterministic Lanczos start
+        evals, Phi = sla.eigsh(S, k=k, M=A, sigma=-0.01, which="LM", v0=v0)
     order = np.argsort(evals)
     evals, Phi = evals[order], Phi[:, order]
     a = mass_vector(A)
