@@ -11,8 +11,10 @@ datasets:
     enabled: true
     generate: {seed: 0, n_poses: 4, n_remeshed: 1}
     correspondence: vts
-    landmarks: [0, 1, 2, 3, 4, 5]       # rows of the .vts files (template points)
-    pairs: all
+    landmarks: {fps: 6}                 # 6 corresponding points spread by farthest point sampling
+    # two near-isometric pairs (same connectivity) and two with the remeshed shape (as target,
+    # then as source); `pairs: all` (all 20 ordered pairs) takes about five times longer
+    pairs: [[pose0, pose1], [pose2, pose3], [pose1, remesh0], [remesh0, pose3]]
 
   # Bring your own meshes (see README.md), e.g.:
   # mine:

@@ -4,10 +4,12 @@ type: object
 additionalProperties: false
 $defs:
   posint: {type: integer, minimum: 1}
-  posints:
-    oneOf:
-      - {$ref: "#/$defs/posint"}
-      - {type: array, items: {$ref: "#/$defs/posint"}, minItems: 1, uniqueItems: true}
+  posints:  # one value or a list of them (a sweep); no oneOf, so that errors name the bad value
+    type: [integer, array]
+    minimum: 1
+    items: {$ref: "#/$defs/posint"}
+    minItems: 1
+    uniqueItems: true
   vertex_ids: {type: array, items: {type: integer, minimum: 0}, minItems: 1}
   dataset:
     type: object
@@ -22,14 +24,16 @@ $defs:
           seed: {type: integer, minimum: 0}
           n_poses: {type: integer, minimum: 1}
           n_remeshed: {type: integer, minimum: 0}
+          resolution: {type: integer, minimum: 200, description: "template vertex count (approximate)"}
       meshes: {type: string, minLength: 1, description: "glob of the user's mesh files"}
       correspondence: {enum: [identity, vts, map, none]}
       maps: {type: string, minLength: 1, description: "map file (pattern with {source}, {target})"}
       landmarks:
-        description: "vertex ids (identity), .vts rows (vts), target vertex ids (map); for none, one list per shape"
+        description: "vertex ids (identity), .vts rows (vts), target vertex ids (map); {fps: N}; for none, one list per shape"
         oneOf:
           - {$ref: "#/$defs/vertex_ids"}
-          - {type: object, additionalProperties: {$ref: "#/$defs/vertex_ids"}}
+          - {type: object, additionalProperties: false, required: [fps], properties: {fps: {type: integer, minimum: 1}}}
+          - {type: object, not: {required: [fps]}, additionalProperties: {$ref: "#/$defs/vertex_ids"}}
       pairs:
         oneOf:
           - {const: all}
@@ -59,13 +63,16 @@ properties:
         properties:
           q: {$ref: "#/$defs/posints"}
           sigma:
-            oneOf:
-              - {type: number, exclusiveMinimum: 0}
-              - {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true}
+            type: [number, array]
+            exclusiveMinimum: 0
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 1
+            uniqueItems: true
           normalize:
-            oneOf:
-              - {type: boolean}
-              - {type: array, items: {type: boolean}, minItems: 1, uniqueItems: true}
+            type: [boolean, array]
+            items: {type: boolean}
+            minItems: 1
+            uniqueItems: true
       lb: {type: object, additionalProperties: false, properties: {}}
   k: {$ref: "#/$defs/posints"}
   methods:

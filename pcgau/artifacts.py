@@ -67,13 +67,28 @@ def correspondence(kind, files, n_M, n_N):
     raise InputError("correspondence", f"unknown kind {kind!r}")
 
 
-def landmark_pairs(corr, indices, indices_N=None):
-    """Landmark vertex ids (lm_M, lm_N): resolved through ``corr``, or given per shape."""
-    if indices is None:
+def landmark_pairs(spec, corr=None, source=None):
+    """Landmark vertex ids (lm_M, lm_N) of a pair, each (p,) int64, from a spec:
+
+    - None: no landmarks;
+    - ``{"indices": [...]}``: indices resolved through ``corr`` (vertex ids for identity, rows
+      for vts, target vertex ids for map; :meth:`Correspondence.landmarks`);
+    - ``{"M": [...], "N": [...]}``: vertex ids on each shape;
+    - ``{"fps": N}``: N corresponded points spread by Euclidean farthest point sampling on the
+      ``source`` Shape (deterministic).
+    """
+    from .sampling import fps_euclidean
+
+    if not spec:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
-    if indices_N is not None or corr is None:
-        return np.asarray(indices, np.int64), np.asarray(indices_N if indices_N is not None else indices, np.int64)
-    return corr.landmarks(indices)
+    if "M" in spec:
+        return np.asarray(spec["M"], np.int64), np.asarray(spec["N"], np.int64)
+    if corr is None:
+        raise InputError("landmarks", "landmarks given as indices or {fps: N} need a correspondence")
+    if "fps" in spec:
+        rows = fps_euclidean(source.V[corr.corr_M], spec["fps"])
+        return corr.corr_M[rows], corr.corr_N[rows]
+    return corr.landmarks(spec["indices"])
 
 
 def write_evalgeo(path, shape, max_n, workers=None, params=None, inputs=()):

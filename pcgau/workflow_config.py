@@ -140,17 +140,19 @@ class Dataset:
         return [self.vts(s) for s in self.shapes] if self.correspondence == "vts" else []
 
     def landmark_spec(self, source, target):
-        """Landmark indices for a pair, as the descriptor stage takes them.
-
-        Returns (indices, indices_N): for a correspondence, ``indices`` are resolved through
-        it (``indices_N`` is None); for ``none`` they are vertex ids on each shape.
-        """
+        """The landmarks of a pair as the descriptor stage takes them (see
+        :func:`pcgau.artifacts.landmark_pairs`): None, ``{"fps": N}``, ``{"indices": [...]}``
+        (resolved through the correspondence) or ``{"M": [...], "N": [...]}`` (vertex ids)."""
         lm = self.landmarks
         if lm is None:
-            return None, None
+            return None
+        if isinstance(lm, dict) and set(lm) == {"fps"}:
+            return {"fps": int(lm["fps"])}
         if isinstance(lm, dict):
-            return list(lm[source]), list(lm[target])
-        return list(lm), (list(lm) if self.correspondence == "none" else None)
+            return {"M": list(lm[source]), "N": list(lm[target])}
+        if self.correspondence == "none":
+            return {"M": list(lm), "N": list(lm)}
+        return {"indices": list(lm)}
 
 
 @dataclass
@@ -299,7 +301,7 @@ class Plan:
     def mem_mb(self, stage, dataset, shape=None, q=None):
         """``mem_mb`` of one job of ``stage`` (see :func:`resources_mb`)."""
         ds = self.datasets[dataset]
-        n = ds.n.get(shape) or ds.generate.get("n_estimate")
+        n = ds.n.get(shape) or (int(1.6 * ds.generate.get("resolution", 3000)) if ds.kind == "synthetic" else None)
         return resources_mb(stage, n, q or max(self.qs), max(self.kmax, self.lb_k(dataset)))
 
     def wildcard_constraints(self):
@@ -347,8 +349,6 @@ def make_plan(config, check_meshes=True, cache_file=None):
     mt = config.get("metrics") or {}
     ev = config.get("evaluation") or {}
     k0 = int(zo.get("k0", 20))
-    if "zoomout" in methods and k0 > min(ks):
-        raise ConfigError("zoomout.k0", f"k0={k0} exceeds k={min(ks)}: ZoomOut grows the map from k0 to k")
     plan = Plan(datasets={}, pcgau=grid, ks=_unique(ks), n_lb=int(no17.get("n_lb", 200)), k0=k0,
                 icp=int(no17.get("icp", 5)), s=int(mt.get("s", 80)), t=int(mt.get("t", 10)),
                 full_geodesics_max_n=int(ev.get("full_geodesics_max_n", 12000)),
@@ -363,6 +363,8 @@ def make_plan(config, check_meshes=True, cache_file=None):
         cache.save()
     if not plan.datasets:
         raise ConfigError("datasets", "no dataset enabled")
+    if any("zoomout" in ds.methods for ds in plan.datasets.values()) and k0 > min(ks):
+        raise ConfigError("zoomout.k0", f"k0={k0} exceeds k={min(ks)}: ZoomOut grows the map from k0 to k")
     for ds in plan.datasets.values():
         for shape, n in ds.n.items():
             if n is not None and n <= max(qs):
@@ -409,6 +411,11 @@ def _dataset(name, entry, methods, cache):
         gen.setdefault("seed", 0)
         gen.setdefault("n_poses", 4)
         gen.setdefault("n_remeshed", 1)
+        from . import synthetic
+
+        low = getattr(synthetic, "MIN_RESOLUTION", 0)
+        if gen.get("resolution", low) < low:
+            raise ConfigError(f"{key}.generate.resolution", f"must be at least {low} vertices, got {gen['resolution']}")
         names = synthetic_names(gen["n_poses"], gen["n_remeshed"])
         meshes = {s: PATHS["mesh"].format(dataset=name, shape=s) for s in names}
         corr = entry.get("correspondence", "vts")
@@ -526,6 +533,12 @@ def _check_landmarks(key, ds):
     lm = ds.landmarks
     if lm is None:
         return
+    if isinstance(lm, dict) and "fps" in lm:
+        if set(lm) != {"fps"} or isinstance(lm["fps"], bool) or not isinstance(lm["fps"], int) or lm["fps"] < 1:
+            raise ConfigError(key, "a farthest-point selection is {fps: N} with N >= 1")
+        if ds.correspondence == "none":
+            raise ConfigError(key, "{fps: N} picks corresponding points: it needs a correspondence (not none)")
+        return
     if isinstance(lm, dict):
         if ds.correspondence != "none":
             raise ConfigError(key, "per-shape landmarks are for correspondence: none; otherwise give one list")
@@ -638,4 +651,11 @@ def schema_error_line(text):
     key = ".".join(a or b for a, b in keys) or "(top level)"
     if message is None:
         message = " ".join(text.split())[:300]
-    return f"config {key}: {message}"
+    hint = SCHEMA_HINTS.get(key.split(".")[-1]) if "is not valid under any of the given schemas" in message else None
+    return f"config {key}: {message}" + (f"; {hint}" if hint else "")
+
+
+SCHEMA_HINTS = {
+    "pairs": "use all, a list of [source, target], or {random: N, seed: S}",
+    "landmarks": "use a list of vertex ids (or .vts rows), {fps: N}, or (correspondence: none) one list per shape",
+}

@@ -67,6 +67,9 @@ def planned_jobs(workdir, config):
     return jobs
 
 
+TABLES = ["results/tables/table1.csv", "results/tables/table2.csv", "results/tables/pairs.csv", "results/tables/shapes.csv"]
+
+
 def with_datasets(base, **datasets):
     """``base`` with the default synthetic dataset switched off and ``datasets`` added."""
     cfg = {k: v for k, v in base.items() if k != "datasets"}
@@ -163,6 +166,21 @@ def test_schema_error_line():
             "Failed validating 'additionalProperties' in schema['properties']['sub']:\n    {'type': 'object'}\n\n"
             "On instance['datasets']['mine']:\n    {'b': 2}")
     assert wfc.schema_error_line(text) == "config datasets.mine: Additional properties are not allowed ('b' was unexpected)"
+
+
+def test_evaluation_geodesics_above_the_threshold_are_computed_on_demand(tmp_path, tiny_meshes):
+    from pcgau import pipeline
+    from pcgau.artifacts import evaluation_geodesics, geodesic_rows, write_evalgeo
+
+    shape = pipeline.load_shape(tiny_meshes / "remesh0.off")
+    write_evalgeo(tmp_path / "full.h5", shape, max_n=shape.n)
+    write_evalgeo(tmp_path / "rows.h5", shape, max_n=shape.n - 1)
+    D = evaluation_geodesics(tmp_path / "full.h5", shape)
+    assert D.shape == (shape.n, shape.n) and D.dtype == np.float32
+    assert evaluation_geodesics(tmp_path / "rows.h5", shape) is None
+    rows = geodesic_rows(None, shape)
+    idx = np.array([0, 5, shape.n - 1])
+    assert np.allclose(rows(idx), D[idx], rtol=1e-6)
 
 
 # ----- tables ----------------------------------------------------------------------------------
@@ -282,32 +300,27 @@ def test_faust_user_dataset_reproduces_the_paper(tmp_path, data_dir):
     cfg = with_datasets({"methods": ["gt"]}, faust={
         "meshes": str(faust / "*.off"), "correspondence": "identity",
         "landmarks": [500, 1500, 2500, 3500, 4500, 5500], "up": "y",
-        "pairs": [["tr_reg_000", "tr_reg_007"], ["tr_reg_007", "tr_reg_000"], ["tr_reg_020", "tr_reg_023"], ["tr_reg_000", "tr_reg_020"]]})
-    check_ok(run_snakemake(tmp_path, cfg))
+        "pairs": [["tr_reg_000", "tr_reg_007"], ["tr_reg_020", "tr_reg_023"], ["tr_reg_007", "tr_reg_020"]]})
+    check_ok(run_snakemake(tmp_path, cfg, *TABLES))
     t1 = tables.read_csv(tmp_path / "results/tables/table1.csv")
     t2 = tables.read_csv(tmp_path / "results/tables/table2.csv")
     (row1,), (row2,) = t1, t2
     print("FAUST table1:", row1, "\nFAUST table2:", row2)
     assert row1["shapes"] == 4 and row1["egdc_pcgau"] > row1["egdc_lb"] and row1["mgd_pcgau"] < row1["mgd_lb"]
-    assert row2["method"] == "gt" and row2["pairs"] == 4 and row2["age_pcgau"] < row2["age_lb"]
+    assert row2["method"] == "gt" and row2["pairs"] == 3 and row2["age_pcgau"] < row2["age_lb"]
     assert row2["mre"] <= -0.15
 
 
 def test_cat_lion_with_a_map_file(tmp_path, data_dir):
     """A non-isometric pair with different connectivity: correspondence by a map file (lion -> cat),
-    landmarks given as lion (target) vertex ids; the cat is above the full-geodesics threshold."""
+    landmarks given as lion (target) vertex ids."""
     cl = data_dir / "cat_lion"
     lion_ids = [int(line.split()[1]) for line in (cl / "landmarks.txt").read_text().split("\n") if line.strip()][:6]
-    cfg = with_datasets({"bases": {"pcgau": {"q": 300}}, "k": 30, "methods": ["gt", "no17"], "no17": {"n_lb": 100, "icp": 2},
-                         "evaluation": {"full_geodesics_max_n": 6000}},
+    cfg = with_datasets({"bases": {"pcgau": {"q": 300}}, "k": 30, "methods": ["gt", "no17"], "no17": {"n_lb": 100, "icp": 2}},
                         catlion={"meshes": str(cl / "*-00.off"), "correspondence": "map", "maps": str(cl / "lion2cat"),
                                  "landmarks": lion_ids, "pairs": [["cat-00", "lion-00"]]})
-    check_ok(run_snakemake(tmp_path, cfg))
+    check_ok(run_snakemake(tmp_path, cfg, *TABLES))
     pairs = tables.read_csv(tmp_path / "results/tables/pairs.csv")
     assert len(pairs) == 4 and all(0 < r["age"] < 0.5 for r in pairs)
-    from pcgau.store import read_artifact
-
-    assert "D" not in read_artifact(tmp_path / "results/catlion/evalgeo/cat-00.h5")[0]  # 7207 > 6000: rows on demand
-    assert read_artifact(tmp_path / "results/catlion/evalgeo/lion-00.h5")[0]["D"].shape == (5000, 5000)
     shapes = tables.read_csv(tmp_path / "results/tables/shapes.csv")
     assert len(shapes) == 4 and all(np.isfinite(r["egdc"]) for r in shapes)

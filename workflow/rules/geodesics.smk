@@ -1,4 +1,4 @@
-# Stage 3: edge-graph geodesic distances. From the q centres (n x q, shared by every sigma
+# Stage 3: edge-graph geodesic distances. From the q centres (n x q float32, shared by every sigma
 # and normalization of PC-GAU) and, for evaluation, between all vertices (n x n float32).
 
 

@@ -10,7 +10,7 @@ with one_line_errors("descriptors"):
     Phi_M, ev_M, _ = read_basis(snakemake.input.lb_source, nlb)
     Phi_N, ev_N, _ = read_basis(snakemake.input.lb_target, nlb)
     corr = correspondence(snakemake.params.correspondence, snakemake.input.corr, M.n, N.n)
-    lm_M, lm_N = landmark_pairs(corr, *snakemake.params.landmarks)
+    lm_M, lm_N = landmark_pairs(snakemake.params.landmarks, corr, M)
     desc_M, desc_N = no17_descriptors((ev_M, Phi_M), (ev_N, Phi_N), M.mass, lm_M, lm_N)
     write_artifact(snakemake.output[0], {"desc_M": desc_M, "desc_N": desc_N, "landmarks_M": lm_M, "landmarks_N": lm_N},
                    provenance(snakemake.wildcards, stage="descriptors"), snakemake.input)

@@ -20,4 +20,4 @@ with one_line_errors("fig_transfer"):
                 d = read_artifact(path, required=("error", "corr_N"))[0]
                 errors[label] = plots.on_vertices(d["error"], d["corr_N"], N.n)
         plots.plot_transfer((M.V, M.F), (N.V, N.F), p2p, errors, snakemake.output[0],
-                            f"{f['dataset']}: {t} -> {a} by {method}, k={f['k']} (colours transferred from the source)", up=f["up"])
+                            f"{f['dataset']}: source {a}, target {t}, {method}, k={f['k']} (target vertices take the colour of their matched source vertex)", up=f["up"])

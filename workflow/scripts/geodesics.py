@@ -1,4 +1,7 @@
-"""Stage 3 adapter: edge-graph geodesic distances from the q centres, (n, q) float64."""
+"""Stage 3 adapter: edge-graph geodesic distances from the q centres, (n, q) float32
+(the precision pcgau.pc_gau_basis uses)."""
+
+import numpy as np
 
 from pcgau import geodesics_from
 from pcgau.artifacts import one_line_errors, provenance, read_shape
@@ -8,7 +11,7 @@ from pcgau.store import read_artifact, write_artifact
 with one_line_errors("geodesics"):
     shape = read_shape(snakemake.input.shape)
     centers = read_artifact(snakemake.input.fps, required=("centers",))[0]["centers"]
-    D = geodesics_from(shape.V, shape.F, centers, workers=snakemake.threads)
+    D = geodesics_from(shape.V, shape.F, centers, dtype=np.float32, workers=snakemake.threads)
     require_finite(D, shape.name)
     write_artifact(snakemake.output[0], {"D": D, "centers": centers},
                    provenance(snakemake.wildcards, stage="geodesics"), snakemake.input)

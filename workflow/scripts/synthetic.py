@@ -9,7 +9,8 @@ with one_line_errors("synthetic"):
     from pcgau import synthetic
 
     p = snakemake.params
-    names = synthetic.write_dataset(p.outdir, seed=p.seed, n_poses=p.n_poses, n_remeshed=p.n_remeshed)
+    extra = {"resolution": p.resolution} if "resolution" in p.keys() else {}
+    names = synthetic.write_dataset(p.outdir, seed=p.seed, n_poses=p.n_poses, n_remeshed=p.n_remeshed, **extra)
     missing = [f for f in list(snakemake.output.meshes) + list(snakemake.output.vts) if not os.path.isfile(f)]
     if missing:
         raise InputError("synthetic", f"write_dataset made {sorted(names)}, but {missing[0]} is missing")
