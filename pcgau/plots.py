@@ -103,7 +103,15 @@ def mesh_figure(panels, path, ncols=None, title=None, panel_size=2.6, colorbars=
     """
     ncols = ncols or len(panels)
     nrows = int(np.ceil(len(panels) / ncols))
-    fig = plt.figure(figsize=(panel_size * ncols, panel_size * 1.15 * nrows + (0.6 if title else 0)))
+    aspects = []
+    for p in panels:
+        if p is not None and "V" in p:
+            ext = np.ptp(view_frame(p["V"], p.get("up", "auto")), axis=0)
+            aspects.append(ext[2] / max(ext[0], 1e-12))
+    aspect = float(np.clip(np.median(aspects), 0.75, 1.8)) if aspects else 1.0
+    extra = 0.9 if colorbars else 0.5  # inches for each panel's title and colour bar
+    height = (panel_size * aspect + extra) * nrows + (0.7 if title else 0.1)
+    fig = plt.figure(figsize=(panel_size * ncols, height))
     for i, p in enumerate(panels):
         if p is None:
             continue
@@ -122,7 +130,8 @@ def mesh_figure(panels, path, ncols=None, title=None, panel_size=2.6, colorbars=
         import textwrap
 
         fig.suptitle("\n".join(textwrap.wrap(title, int(11 * panel_size * ncols))), fontsize=10)
-    fig.subplots_adjust(left=0.01, right=0.97, bottom=0.02, top=0.9 if title else 0.95, wspace=0.05, hspace=0.12)
+    fig.subplots_adjust(left=0.01, right=0.97, bottom=0.15 / height, top=1 - (0.75 if title else 0.3) / height,
+                        wspace=0.05, hspace=0.3)
     _save(fig, path)
 
 
