@@ -648,3 +648,23 @@ def write_dataset(outdir, seed=0, n_poses=4, n_remeshed=1, resolution=DEFAULT_RE
         write_off(os.path.join(outdir, name + ".off"), V, F)
         write_vts(os.path.join(outdir, name + ".vts"), vts)
     return list(shapes)
+
+
+def subdivide(V, F, levels=1):
+    """Midpoint subdivision: every triangle split into four, ``levels`` times.
+
+    New vertices are the edge midpoints, appended after the old ones (which keep their ids),
+    so two meshes sharing connectivity still share it after subdivision. Vertex count grows
+    about fourfold per level (n + edges). Returns (V, F).
+    """
+    V = np.asarray(V, dtype=np.float64)
+    F = np.asarray(F, dtype=np.int64)
+    for _ in range(levels):
+        E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+        edges, inv = np.unique(E, axis=0, return_inverse=True)
+        mid = len(V) + inv.reshape(3, -1).T  # (m, 3): midpoints of edges 01, 12, 20
+        V = np.vstack([V, 0.5 * (V[edges[:, 0]] + V[edges[:, 1]])])
+        a, b, c = F.T
+        ab, bc, ca = mid.T
+        F = np.concatenate([np.stack(t, axis=1) for t in ((a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca))])
+    return V, F

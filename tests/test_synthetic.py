@@ -174,3 +174,19 @@ def test_pcgau_beats_lb_with_the_ground_truth_map(gt_errors, template):
     assert err_pc[limbs].mean() < err_lb[limbs].mean()
     (_, age_pc), (_, age_lb) = gt_errors["remesh0", "pcgau"], gt_errors["remesh0", "lb"]
     assert age_pc < 0.9 * age_lb, (age_pc, age_lb)
+
+
+def test_subdivide_keeps_ids_area_and_shared_connectivity():
+    from pcgau.mesh import face_areas, validate_mesh
+
+    V, F = syn.make_template(resolution=1000)
+    V1, F1 = syn.subdivide(V, F, 1)
+    n_edges = len(np.unique(np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1), axis=0))
+    assert V1.shape[0] == V.shape[0] + n_edges and F1.shape[0] == 4 * F.shape[0]
+    assert np.array_equal(V1[:len(V)], V)
+    assert np.isclose(face_areas(V1, F1).sum(), face_areas(V, F).sum())
+    validate_mesh(V1, F1)
+    check_connected(V1, F1)
+    P, _ = syn.make_pose(V, F, pose=1)
+    P1, G1 = syn.subdivide(P, F, 1)
+    assert np.array_equal(G1, F1)
