@@ -324,3 +324,33 @@ def test_cat_lion_with_a_map_file(tmp_path, data_dir):
     assert len(pairs) == 4 and all(0 < r["age"] < 0.5 for r in pairs)
     shapes = tables.read_csv(tmp_path / "results/tables/shapes.csv")
     assert len(shapes) == 4 and all(np.isfinite(r["egdc"]) for r in shapes)
+
+
+def test_sweep_rows_and_plots(tmp_path):
+    from pcgau import plots
+
+    ref = {"q": 100, "sigma": 0.05, "normalize": True, "k": 20}
+    rows = [{"dataset": "d", "method": "gt", "basis": "pcgau", "age": a, "k": 20, "q": 100, "sigma": s, "normalize": True}
+            for s, a in ((0.05, 1.0), (0.08, 2.0))]
+    rows += [{"dataset": "d", "method": "gt", "basis": "pcgau", "age": 9.0, "k": 20, "q": 200, "sigma": 0.08, "normalize": True},
+             {"dataset": "d", "method": "gt", "basis": "lb", "age": 1.5, "k": 20, "q": None, "sigma": None, "normalize": None},
+             {"dataset": "d", "method": "gt", "basis": "lb", "age": 7.0, "k": 10, "q": None, "sigma": None, "normalize": None}]
+    sel = tables.sweep_rows(rows, "sigma", ref)
+    assert sorted(r["age"] for r in sel) == [1.0, 1.5, 2.0]
+    assert sorted(r["age"] for r in tables.sweep_rows(rows, "k", ref)) == [1.0, 1.5, 7.0]
+    plots.plot_sweep(sel, "sigma", tmp_path / "sweep.png")
+    plots.plot_times([("fmap", 1.0), ("fmap", 2.0), ("shape", 0.5)], tmp_path / "times.png")
+    assert (tmp_path / "sweep.png").stat().st_size > 1000 and (tmp_path / "times.png").stat().st_size > 1000
+
+
+def test_template_averaging():
+    from pcgau import plots
+
+    V_ref = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0]])
+    # two shapes, template of 2 points: on the reference at vertices 0 and 2
+    rows = [np.array([0, 2]), np.array([1, 0])]
+    values = [np.array([1.0, 5.0, 3.0]), np.array([7.0, 5.0])]
+    on_template = plots.template_mean(values, rows)
+    assert np.allclose(on_template, [(1 + 5) / 2, (3 + 7) / 2])
+    assert np.allclose(plots.template_to_vertices(on_template, rows[0], V_ref), [3.0, 3.0, 5.0])  # vertex 1: nearest has 3
+    assert np.allclose(plots.on_vertices(np.array([2.0]), np.array([1]), 3), [np.nan, 2.0, np.nan], equal_nan=True)
