@@ -1,0 +1,211 @@
+"""Side-by-side benchmarks of pcgau against pyFM and scipy, in one run.
+
+    python benchmarks/run.py                 # everything, Markdown table on stdout
+    python benchmarks/run.py --only zoomout  # one section
+    python benchmarks/run.py --sizes 10000,50000 --reps 3 -o benchmarks/RESULTS.md
+
+Every timing is the median of ``--reps`` repetitions (3 by default) measured in this one
+process, so ratios compare like with like on a shared, noisy machine. Scaling rows run each
+measurement in a fresh subprocess to read its peak resident memory. Real meshes come from
+``PCGAU_DATA`` (default ``../shared/data``).
+"""
+
+import argparse
+import json
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parent.parent
+SECTIONS = ("basis", "geodesics", "zoomout", "p2p", "scaling", "orchestration")
+
+
+def data_dir():
+    path = Path(os.environ.get("PCGAU_DATA", REPO.parent / "shared" / "data"))
+    return path if path.is_absolute() else (REPO / path).resolve()
+
+
+def median_time(fn, reps):
+    """(median seconds, last result) of ``reps`` calls of ``fn``."""
+    times, out = [], None
+    for _ in range(reps):
+        t = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times), out
+
+
+def row(task, ours, ref, ref_name, note=""):
+    ratio = f"{ours / ref:.2f}" if ref else ""
+    return f"| {task} | {ours:.2f} | {ref:.2f} ({ref_name}) | {ratio} | {note} |" if ref else f"| {task} | {ours:.2f} | | | {note} |"
+
+
+def faust_shape(name="tr_reg_000"):
+    from pcgau.pipeline import load_shape
+
+    return load_shape(data_dir() / "faust" / f"{name}.off")
+
+
+def bench_basis(reps):
+    from pyFM.mesh import TriMesh
+
+    from pcgau import pipeline
+
+    M = faust_shape()
+    t_pc, _ = median_time(lambda: pipeline.basis(M, "pcgau", k=200, q=1000, sigma=0.05), reps)
+    t_fm, _ = median_time(lambda: TriMesh(M.V, M.F).process(k=200, intrinsic=False, verbose=False), reps)
+    t_lb, _ = median_time(lambda: pipeline.lb_basis(M.V, M.F, 200, M.mass, M.stiffness), reps)
+    return [row(f"PC-GAU basis, q=1000 k=200, FAUST n={M.n}", t_pc, t_fm, "pyFM LB k=200"),
+            row(f"our LB basis k=200, FAUST n={M.n}", t_lb, t_fm, "pyFM LB k=200")]
+
+
+def bench_geodesics(reps):
+    from scipy.sparse.csgraph import dijkstra
+
+    from pcgau import geodesics, sampling
+
+    M = faust_shape()
+    G = geodesics.edge_graph(M.V, M.F)
+    src = sampling.fps_euclidean(M.V, 1000)
+    t_q, _ = median_time(lambda: geodesics.geodesics_from(M.V, M.F, src, dtype=np.float32, graph=G), reps)
+    t_qs, _ = median_time(lambda: dijkstra(G, directed=False, indices=src), reps)
+    t_n, _ = median_time(lambda: geodesics.geodesic_matrix(M.V, M.F), reps)
+    t_ns, _ = median_time(lambda: dijkstra(G, directed=False), reps)
+    return [row(f"geodesics n x q (q=1000), FAUST", t_q, t_qs, "one scipy dijkstra call"),
+            row(f"geodesics n x n, FAUST n={M.n}", t_n, t_ns, "one scipy dijkstra call")]
+
+
+def bench_zoomout(reps):
+    from pyFM.refine.zoomout import zoomout_refine
+
+    from pcgau import fmaps, geodesics, metrics, pipeline
+    from pcgau.correspondence import Correspondence
+
+    M, N = faust_shape("tr_reg_000"), faust_shape("tr_reg_020")
+    PM, PN = M.lb(60)[1], N.lb(60)[1]
+    corr = Correspondence.identity(M.n, N.n)
+    lm = corr.landmarks([500, 1500, 2500, 3500, 4500, 5500])
+    C0, _ = pipeline.match(M, N, PM, PN, "no17", corr, lm, k=20)
+    t_ours, (C, p_ours) = median_time(lambda: fmaps.zoomout(C0, PM, PN, N.mass, k=60), reps)
+    t_fm, (C2, p_fm) = median_time(lambda: zoomout_refine(C0, PM, PN, nit=40, step=1, A2=N.mass, return_p2p=True), reps)
+    idx = np.arange(M.n)
+    a1 = metrics.age(geodesics.geodesic_pairs(M.V, M.F, p_ours, idx))
+    a2 = metrics.age(geodesics.geodesic_pairs(M.V, M.F, p_fm, idx))
+    return [row("ZoomOut 20 -> 60, FAUST 000 -> 020 (LB, same initial C)", t_ours, t_fm, "pyFM zoomout_refine",
+                f"AGE ours {a1:.5f}, pyFM {a2:.5f} ({100 * (a1 - a2) / a2:+.2f}%)")]
+
+
+def bench_p2p(reps):
+    from scipy.spatial import cKDTree
+
+    from pcgau import p2p
+
+    M, N = faust_shape("tr_reg_000"), faust_shape("tr_reg_020")
+    PM, PN = M.lb(60)[1], N.lb(60)[1]
+    t_ours, a = median_time(lambda: p2p.nearest_neighbors(PM, PN), reps)
+    t_kd, b = median_time(lambda: cKDTree(PM).query(PN, workers=-1)[1], reps)
+    same = np.mean(a == b)
+    return [row(f"point-wise conversion n={M.n}, k=60", t_ours, t_kd, "cKDTree build + query, all cores",
+                f"{100 * same:.2f}% identical matches")]
+
+
+def child_scaling(kind, n):
+    """Run one scaling measurement (in a subprocess); print JSON with seconds and peak RSS."""
+    from pcgau import bases, geodesics, metrics, mesh, synthetic
+    from pcgau.fmaps import fmap_from_p2p
+    from pcgau.p2p import p2p_from_fmap
+
+    levels = max(0, int(np.ceil(np.log(n / 3000) / np.log(4))))
+    base = int(round(n / 4**levels))
+    V0, F0 = synthetic.make_template(resolution=base)
+    V, F = synthetic.subdivide(V0, F0, levels)
+    V = mesh.normalize_area(V, F)
+    A = mesh.massmatrix(V, F)
+    t = time.perf_counter()
+    if kind == "pcgau":
+        bases.pc_gau_basis(V, F, A, q=1000, sigma=0.05, k=60)
+    elif kind == "lb":
+        bases.lb_basis(V, F, 60, A)
+    elif kind == "age":
+        P0, _ = synthetic.make_pose(V0, F0, pose=1)
+        P, _ = synthetic.subdivide(P0, F0, levels)
+        P = mesh.normalize_area(P, F)
+        evals, PhiM = bases.lb_basis(V, F, 60, A)
+        _, PhiN = bases.lb_basis(P, F, 60)
+        t = time.perf_counter()  # time the evaluation itself: GT C, p2p and exact AGE
+        idx = np.arange(len(V))
+        p2p = p2p_from_fmap(fmap_from_p2p(idx, PhiM, PhiN, mesh.massmatrix(P, F)), PhiM, PhiN)
+        age = metrics.age(geodesics.geodesic_pairs(V, F, p2p, idx))
+    seconds = time.perf_counter() - t
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # MB (Linux: KiB)
+    print(json.dumps({"kind": kind, "n": len(V), "seconds": seconds, "peak_rss_mb": rss}))
+
+
+def bench_scaling(sizes):
+    rows = []
+    for n in sizes:
+        for kind, label in (("pcgau", "PC-GAU q=1000 k=60"), ("lb", "LB k=60"), ("age", "AGE of a GT map, exact, no n x n")):
+            res = subprocess.run([sys.executable, __file__, "--child", kind, str(n)], capture_output=True, text=True)
+            if res.returncode != 0:
+                rows.append(f"| {label}, n~{n} | failed | | | {res.stderr.strip().splitlines()[-1] if res.stderr else ''} |")
+                continue
+            r = json.loads(res.stdout.strip().splitlines()[-1])
+            rows.append(f"| {label}, synthetic n={r['n']} | {r['seconds']:.1f} | | | peak RSS {r['peak_rss_mb']:.0f} MB |")
+    return rows
+
+
+def bench_orchestration():
+    """Default workflow in a scratch folder: wall time vs the sum of the rules' benchmarks."""
+    import csv
+    import shutil
+    import tempfile
+
+    work = Path(tempfile.mkdtemp(prefix="pcgau-bench-"))
+    t = time.perf_counter()
+    subprocess.run(["snakemake", "-c2", "--snakefile", str(REPO / "Snakefile"), "--directory", str(work), "--quiet"],
+                   check=True, capture_output=True)
+    wall = time.perf_counter() - t
+    total = 0.0
+    for f in (work / "results").rglob("benchmarks/**/*.tsv"):
+        with open(f) as fh:
+            total += float(next(csv.DictReader(fh, delimiter="\t"))["s"])
+    shutil.rmtree(work, ignore_errors=True)
+    # with 2 cores the rules' times can add up to twice the wall time
+    return [f"| default `snakemake -c2` run | {wall:.1f} | {total:.1f} (sum of rules' benchmark s) | | "
+            f"outside rules' work: {max(0.0, 1 - total / (2 * wall)) * 100:.0f}% of 2 x wall (core-seconds) |"]
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--only", choices=SECTIONS, action="append", help="run only these sections (repeatable)")
+    ap.add_argument("--reps", type=int, default=3, help="repetitions per timing (median)")
+    ap.add_argument("--sizes", default="10000,50000,100000,200000", help="vertex counts of the scaling meshes")
+    ap.add_argument("-o", "--output", help="also write the Markdown table to this file")
+    ap.add_argument("--child", nargs=2, metavar=("KIND", "N"), help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.child:
+        return child_scaling(args.child[0], int(args.child[1]))
+    sections = args.only or SECTIONS
+    lines = ["| task | ours (s) | reference (s) | ratio | note |", "|---|---|---|---|---|"]
+    for name in sections:
+        print(f"benchmark: {name}...", file=sys.stderr, flush=True)
+        if name == "scaling":
+            lines += bench_scaling([int(s) for s in args.sizes.split(",")])
+        elif name == "orchestration":
+            lines += bench_orchestration()
+        else:
+            lines += globals()[f"bench_{name}"](args.reps)
+    table = "\n".join(lines)
+    print(table)
+    if args.output:
+        Path(args.output).write_text(table + "\n")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
