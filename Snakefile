@@ -36,14 +36,6 @@ wildcard_constraints:
 report: os.path.join(workflow.basedir, "reports", "workflow.rst")
 
 
-def mem(stage, n_of=None, q=None):
-    """A ``mem_mb`` callable for ``stage``: the estimate for the job's mesh size and q."""
-    def f(wc):
-        n = plan.datasets[wc.dataset].n.get(getattr(wc, n_of or "shape", None)) if hasattr(wc, "dataset") else None
-        return wfc.resources_mb(stage, n, int(getattr(wc, "q", None) or plan.qs[-1]), plan.kmax)
-    return f
-
-
 rule all:
     input:
         plan.targets(),

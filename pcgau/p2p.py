@@ -9,8 +9,8 @@ def nearest_neighbors(X, Y, chunk_bytes=32 << 20):
     Exact up to float64 rounding: the squared distance minus the per-query constant
     ``|y|^2``, ``|x|^2 - 2 x.y``, is one matrix product of the augmented arrays
     ``[y, 1]`` and ``[-2x, |x|^2]`` (BLAS), over blocks of about 32 MB of distances (large
-    enough for BLAS threads to pay off, small enough to bound memory); in the 20-200 dimensions of spectral embeddings this beats a KD-tree by far.
-    Ties go to the lowest index.
+    enough for BLAS threads to pay off, small enough to bound memory); in the 20-200 dimensions of spectral
+    embeddings this beats a KD-tree by far. Ties go to the lowest index.
 
     Parameters
     ----------

@@ -626,8 +626,8 @@ def resources_mb(stage, n=None, q=1000, k=200, max_full=12000):
         "synthetic": 100,
         "shape": 60 * n * MB,
         "fps": 10 * n * MB,
-        "geodesics": 3 * n * q * MB,  # the (n, q) matrix, its shared-memory copy, the file
-        "pcgau": 4 * n * q * MB + 3 * q * q * MB,  # D, G and its weighted copy; the Gram matrix
+        "geodesics": 1.5 * n * q * MB,  # the (n, q) float32 matrix, its shared-memory copy
+        "pcgau": 2 * n * q * MB + 3 * q * q * MB,  # float32 D, the float64 Gaussians; the Gram matrix
         "lb": 30 * n * k * MB,  # shift-invert factorization and Lanczos vectors
         "descriptors": 8 * n * k * MB + 6 * n * 20 * k * MB,
         "fmap": 6 * n * k * MB + (k * k) ** 2 * MB,  # NO17's (k^2, k^2) operator

@@ -252,6 +252,12 @@ def test_sigma_change_reruns_only_pcgau_and_downstream(tiny_run):
         r for r in jobs if r.startswith("fig_")}
 
 
+def test_k0_change_reruns_only_zoomout_maps(tiny_run):
+    jobs = planned_jobs(tiny_run, dict(TINY, zoomout={"k0": 12}))
+    assert jobs["fmap"] == 2 * 2 and jobs["pair_metrics"] == 2 * 2  # 2 pairs x 2 bases, ZoomOut only
+    assert not {"basis_pcgau", "basis_lb", "descriptors", "shape_metrics"} & set(jobs), jobs
+
+
 def test_report_is_one_html_file(tiny_run):
     check_ok(run_snakemake(tiny_run, TINY, "--report", "report.html"))
     html = (tiny_run / "report.html").read_text()

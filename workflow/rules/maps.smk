@@ -22,10 +22,10 @@ rule fmap:
         unpack(fmap_inputs),
     output:
         "results/{dataset}/maps/{source}__{target}/{basis}_{method}_k{k}.h5",
-    params:
-        correspondence=lambda wc: plan.datasets[wc.dataset].correspondence,
-        k0=plan.k0,
-        icp=plan.icp,
+    params:  # only what the method uses, so that e.g. a new k0 reruns ZoomOut maps only
+        correspondence=lambda wc: plan.datasets[wc.dataset].correspondence if wc.method == "gt" else None,
+        k0=lambda wc: plan.k0 if wc.method == "zoomout" else None,
+        icp=lambda wc: plan.icp if wc.method != "gt" else None,
     benchmark:
         "results/benchmarks/fmap/{dataset}/{source}__{target}/{basis}_{method}_k{k}.tsv"
     threads: 1
