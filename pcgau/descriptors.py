@@ -48,9 +48,8 @@ def heat_kernel_maps(evals, evecs, landmarks, n_times=200):
     pos = lam[lam > 1e-8 * max(1.0, lam.max())]
     t = np.geomspace(4 * np.log(10) / pos.max(), 4 * np.log(10) / pos.min(), n_times)
     decay = np.exp(-np.outer(lam, t))  # (K, T)
-    coef = evecs[landmarks][:, :, None] * decay[None]  # (p, K, T)
-    out = np.einsum("nk,pkt->npt", evecs, coef)
-    return out.reshape(evecs.shape[0], -1)
+    coef = evecs[landmarks].T[:, :, None] * decay[:, None, :]  # (K, p, T)
+    return evecs @ coef.reshape(len(lam), -1)  # one GEMM, (n, p * T), landmark-major
 
 
 def project(desc, Phi, mass):

@@ -127,7 +127,7 @@ def no17(Phi_M, Phi_N, mass_M, mass_N, desc_M, desc_N, lap_M, lap_N,
     F_M, F_N = project(desc_M, Phi_M, aM), project(desc_N, Phi_N, aN)
     X_M = np.stack([Phi_M.T @ ((aM * f)[:, None] * Phi_M) for f in desc_M.T])
     X_N = np.stack([Phi_N.T @ ((aN * f)[:, None] * Phi_N) for f in desc_N.T])
-    XX_N, XX_M = np.einsum("ipq,iqr->pr", X_N, X_N), np.einsum("ipq,iqr->pr", X_M, X_M)
+    XX_N, XX_M = np.matmul(X_N, X_N).sum(axis=0), np.matmul(X_M, X_M).sum(axis=0)
     cross = _sandwich_sum(X_N, X_M)
     LL_N, LL_M = lap_N @ lap_N, lap_M @ lap_M
 
