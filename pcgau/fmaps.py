@@ -86,6 +86,23 @@ def no17_descriptors(lb_M, lb_N, mass_M, landmarks_M, landmarks_N, n_wks=200, n_
     return desc_M / norms, desc_N / norms
 
 
+def multiplication_operators(Phi, mass, funcs, block_bytes=32 << 20):
+    """The operators ``Phi.T A diag(f) Phi`` of each function f, as one stack (d, k, k).
+
+    All d operators come from one product per block of vertices, ``(A f)[block].T`` times the
+    row-wise outer products ``Phi[v] Phi[v].T`` of the block (about 32 MB at a time).
+    """
+    a = mass_vector(mass)
+    n, k = Phi.shape
+    W = a[:, None] * funcs  # (n, d)
+    out = np.zeros((funcs.shape[1], k * k))
+    rows = max(1, block_bytes // (8 * k * k))
+    for s in range(0, n, rows):
+        P = Phi[s:s + rows]
+        out += W[s:s + rows].T @ (P[:, :, None] * P[:, None, :]).reshape(len(P), k * k)
+    return out.reshape(-1, k, k)
+
+
 def _sandwich_sum(X, Y):
     """A function ``C -> sum_i X[i] @ C @ Y[i]`` for stacks of symmetric matrices X, Y.
 
@@ -125,8 +142,7 @@ def no17(Phi_M, Phi_N, mass_M, mass_N, desc_M, desc_N, lap_M, lap_N,
     kN, kM = Phi_N.shape[1], Phi_M.shape[1]
     aM, aN = mass_vector(mass_M), mass_vector(mass_N)
     F_M, F_N = project(desc_M, Phi_M, aM), project(desc_N, Phi_N, aN)
-    X_M = np.stack([Phi_M.T @ ((aM * f)[:, None] * Phi_M) for f in desc_M.T])
-    X_N = np.stack([Phi_N.T @ ((aN * f)[:, None] * Phi_N) for f in desc_N.T])
+    X_M, X_N = multiplication_operators(Phi_M, aM, desc_M), multiplication_operators(Phi_N, aN, desc_N)
     XX_N, XX_M = np.matmul(X_N, X_N).sum(axis=0), np.matmul(X_M, X_M).sum(axis=0)
     cross = _sandwich_sum(X_N, X_M)
     LL_N, LL_M = lap_N @ lap_N, lap_M @ lap_M

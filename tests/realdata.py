@@ -32,7 +32,7 @@ def pcgau_basis(rel, k=K, q=Q, sigma=SIGMA):
 
 
 def lb_basis(rel, k=K):
-    return shape(rel).lb(max(k, 200))[1][:, :k]
+    return shape(rel).lb(k)[1]
 
 
 @functools.lru_cache(maxsize=2)

@@ -248,3 +248,13 @@ def test_descriptors(mesh):
         assert peak == lm or G[lm, peak] > 0
     coef = pcgau.project(w, Phi, A)
     assert np.allclose(Phi @ coef, w, atol=0.05 * np.abs(w).max())
+
+
+def test_multiplication_operators_match_the_definition(mesh):
+    V, F = mesh
+    A = pcgau.massmatrix(V, F)
+    Phi = pcgau.pc_gau_basis(V, F, A, q=60, k=12)
+    funcs = np.random.default_rng(1).standard_normal((len(V), 5))
+    a = A.diagonal()
+    ref = np.stack([Phi.T @ ((a * f)[:, None] * Phi) for f in funcs.T])
+    assert np.allclose(fmaps.multiplication_operators(Phi, A, funcs, block_bytes=8 * 144 * 37), ref, atol=1e-12)

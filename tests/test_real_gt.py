@@ -40,8 +40,10 @@ def test_faust_gt_pcgau_beats_lb(real):
     assert all(r[2] < 0 for r in res.values())
 
 
-@pytest.mark.parametrize("cls,count", [("wolf", 3), ("centaur", 6)])
+@pytest.mark.parametrize("cls,count", [("wolf", 3), ("centaur", 4)])
 def test_tosca_gt_pcgau_beats_lb(real, cls, count):
+    """All ordered pairs of wolf0-2 and of centaur0-3 (the 30 pairs of all six centaurs give
+    mean RE -0.40; four keep the test within CI's time)."""
     res = gt_relative_errors(real, [f"tosca/{cls}{i}.off" for i in range(count)])
     assert len(res) == count * (count - 1)
     mre = np.mean([r[2] for r in res.values()])

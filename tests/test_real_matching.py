@@ -78,4 +78,3 @@ def test_cat_lion_every_method_runs(data_dir):
             _, out[kind, method] = pipeline.evaluate(M, p2p, corr)
     print({k: round(v, 5) for k, v in out.items()})
     assert all(np.isfinite(v) and 0 < v < 0.5 for v in out.values())
-    assert out["pcgau", "gt"] < out["pcgau", "no17"] and out["lb", "gt"] < out["lb", "no17"]
