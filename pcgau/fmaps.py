@@ -52,14 +52,17 @@ def zoomout(C0, Phi_M, Phi_N, mass_N, k=60, step=1):
     """ZoomOut (Melzi et al. 2019): grow C from (k0, k0) to (k, k), ``step`` atoms at a time.
 
     Each iteration converts C to a point-wise map and projects that map back with one more
-    atom on each side. Returns the final C (k, k) and its point-wise map (n_N,).
+    atom on each side (``C = Phi_N.T A_N Phi_M[p2p]``, as :func:`fmap_from_p2p`). Returns the
+    final C (k, k) and its point-wise map (n_N,).
     """
     kN, kM = C0.shape
     C = C0
+    Phi_M = np.ascontiguousarray(Phi_M[:, :k])
+    APhi_N = np.ascontiguousarray((mass_vector(mass_N)[:, None] * Phi_N[:, :k]).T)  # (k, n_N)
     while kN < k or kM < k:
         kN, kM = min(kN + step, k), min(kM + step, k)
         p2p = p2p_from_fmap(C, Phi_M, Phi_N)
-        C = fmap_from_p2p(p2p, Phi_M[:, :kM], Phi_N[:, :kN], mass_N)
+        C = APhi_N[:kN] @ Phi_M[p2p, :kM]
     return C, p2p_from_fmap(C, Phi_M, Phi_N)
 
 
