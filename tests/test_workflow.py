@@ -40,10 +40,11 @@ def run_snakemake(workdir, config=None, *args, timeout=1800):
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(SNAKEFILE), "--directory", str(workdir), "--cores", "2"]
+    cmd += list(args)  # before --configfile, which takes every following word as a file
     if config is not None:
         (workdir / "cfg.yaml").write_text(yaml.safe_dump(config))
         cmd += ["--configfile", str(workdir / "cfg.yaml")]
-    return subprocess.run(cmd + list(args), capture_output=True, text=True, timeout=timeout, cwd=workdir)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=workdir)
 
 
 def check_ok(proc):
