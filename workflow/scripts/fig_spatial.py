@@ -33,7 +33,8 @@ with one_line_errors("fig_spatial"):
             tgt = read_shape(inp.target)
             err_maps = {b: plots.on_vertices(v[0]["error"], v[0]["corr_N"], tgt.n) for b, v in errs.items()}
             meshes["geodesic error"] = (tgt.V, tgt.F, f["up"])
-        where = f"on {f['reference']} and the first pair's target (no common template)"
+        where = (f"on {f['reference']} and the first pair's target (no common template)" if errs
+                 else f"on {f['reference']} (no ground truth, no error)")
     if not shared:
         meshes.setdefault("geodesic error", meshes["Dis"])
     none = {"PC-GAU": None, "LB": None}  # drawn as "not available" (no ground truth or no method)
