@@ -11,8 +11,10 @@ import pytest
 from pcgau import metrics, pipeline
 from pcgau.correspondence import Correspondence
 
+# same person (000/007, 020/023) and across persons; all 12 ordered pairs are in
+# benchmarks/paper_numbers.py (NO17 -28.6%, ZoomOut -23.4% mean RE), four keep CI's time
 PAIRS = [("tr_reg_000", "tr_reg_007"), ("tr_reg_000", "tr_reg_020"), ("tr_reg_007", "tr_reg_023"),
-         ("tr_reg_020", "tr_reg_023"), ("tr_reg_023", "tr_reg_000"), ("tr_reg_020", "tr_reg_007")]
+         ("tr_reg_023", "tr_reg_020")]
 
 
 @functools.lru_cache(maxsize=None)
