@@ -240,6 +240,26 @@ def test_tiny_run_makes_every_table_and_figure(tiny_run):
     assert d["Phi"].shape[1] == 20 and p["sigma"] == 0.05 and p["q"] == 150 and p["normalize"] is True
 
 
+@pytest.mark.parametrize("method", ["no17", "zoomout"])
+def test_workflow_maps_equal_pipeline_match(tiny_run, method):
+    """The map stage (from the stored descriptors) gives what pcgau.pipeline.match gives."""
+    from pcgau import pipeline
+    from pcgau.artifacts import read_basis, read_shape, with_lb
+    from pcgau.store import read_artifact
+
+    r = tiny_run / "results/synthetic"
+    M, N = read_shape(r / "shapes/pose1.h5"), read_shape(r / "shapes/remesh0.h5")
+    with_lb(M, r / "bases/pose1/lb_k40.h5")
+    with_lb(N, r / "bases/remesh0/lb_k40.h5")
+    lm = read_artifact(r / "descriptors/pose1__remesh0_lb40.h5")[0]
+    for basis in ("lb", "pcgau_q150_s0.05_n1"):
+        kmax = 40 if basis == "lb" else 20
+        PM, PN = read_basis(r / f"bases/pose1/{basis}_k{kmax}.h5")[0], read_basis(r / f"bases/remesh0/{basis}_k{kmax}.h5")[0]
+        C, p2p = pipeline.match(M, N, PM, PN, method, landmarks=(lm["landmarks_M"], lm["landmarks_N"]), k=20, k0=10, icp=2, n_lb_descr=40)
+        stored = read_artifact(r / f"maps/pose1__remesh0/{basis}_{method}_k20.h5")[0]
+        assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p)
+
+
 def test_sigma_change_reruns_only_pcgau_and_downstream(tiny_run):
     assert planned_jobs(tiny_run, TINY) == {}
     changed = dict(TINY, bases={"pcgau": {"q": 150, "sigma": 0.08, "normalize": True}})
