@@ -103,7 +103,7 @@ def write_evalgeo(path, shape, max_n, workers=None, params=None, inputs=()):
     write_artifact(path, data, dict(params or {}, full=shape.n <= max_n, max_n=max_n), inputs)
 
 
-def evaluation_geodesics(path, shape, workers=None):
+def evaluation_geodesics(path, shape):
     """The full matrix of an evaluation-geodesics artifact, or None when it was too large."""
     d, _ = read_artifact(path, required=("n",))
     if int(d["n"]) != shape.n:
