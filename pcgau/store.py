@@ -31,7 +31,7 @@ def write_artifact(path, datasets, params=None, inputs=(), compression=None):
     """Write ``datasets`` (name -> array) to ``path`` atomically.
 
     Attributes: ``params`` (stored as JSON and one attribute per scalar), ``pcgau_version``,
-    and ``inputs`` (JSON: input path -> SHA-256).
+    and ``inputs`` (JSON: input path, as given, -> SHA-256).
     """
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
@@ -53,7 +53,7 @@ def write_artifact(path, datasets, params=None, inputs=(), compression=None):
                 if isinstance(val, (int, float, str, bool, np.integer, np.floating)):
                     f.attrs[f"param.{key}"] = val
             f.attrs["pcgau_version"] = __version__
-            f.attrs["inputs"] = json.dumps({os.path.basename(os.fspath(p)): file_digest(p) for p in inputs}, sort_keys=True)
+            f.attrs["inputs"] = json.dumps({os.fspath(p): file_digest(p) for p in inputs}, sort_keys=True)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
