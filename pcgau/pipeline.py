@@ -81,7 +81,8 @@ def basis(shape, kind="pcgau", k=60, q=1000, sigma=0.05, normalize=True, samplin
     raise InputError("basis", f"unknown basis {kind!r}; choose one of {', '.join(BASES)}")
 
 
-def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=5, n_lb_descr=200):
+def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=5, n_lb_descr=200,
+          descriptors=None):
     """Estimate C (k, k) and the point-wise map N -> M with ``method``.
 
     Parameters
@@ -92,6 +93,8 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=
         then ZoomOut to k)
     corr : :class:`~pcgau.correspondence.Correspondence`, needed by ``gt``
     landmarks : (lm_M, lm_N) vertex-id pairs used by NO17's heat-kernel descriptors
+    descriptors : (desc_M, desc_N) precomputed :func:`~pcgau.fmaps.no17_descriptors`, or None
+        to compute them from ``n_lb_descr`` LB eigenpairs and ``landmarks``
 
     Returns C (k, k), p2p (n_N,) int64.
     """
@@ -109,9 +112,11 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=
         return C, p2p_from_fmap(C, PM, PN)
     if method not in ("no17", "zoomout"):
         raise InputError("method", f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
-    lm_M, lm_N = (np.asarray(landmarks[0]), np.asarray(landmarks[1])) if len(landmarks) else (np.zeros(0, int),) * 2
     kk = k if method == "no17" else check_positive_int("k0", k0, k, "k")
-    dM, dN = fmaps.no17_descriptors(M.lb(n_lb_descr), N.lb(n_lb_descr), M.mass, lm_M, lm_N)
+    if descriptors is None:
+        lm_M, lm_N = (np.asarray(landmarks[0]), np.asarray(landmarks[1])) if len(landmarks) else (np.zeros(0, int),) * 2
+        descriptors = fmaps.no17_descriptors(M.lb(n_lb_descr), N.lb(n_lb_descr), M.mass, lm_M, lm_N)
+    dM, dN = descriptors
     PM0, PN0 = PM[:, :kk], PN[:, :kk]
     C = fmaps.no17(PM0, PN0, M.mass, N.mass, dM, dN, PM0.T @ (M.stiffness @ PM0), PN0.T @ (N.stiffness @ PN0), icp=icp)
     if method == "zoomout":

@@ -1,12 +1,11 @@
 """Stage 6 adapter: functional map C (k, k) and point-wise map (target -> source) of a pair.
 
-gt: pcgau.pipeline.match with the ground truth. no17/zoomout: the same steps as
-pipeline.match, but from the descriptors stored by the descriptor stage.
+gt: pcgau.pipeline.match with the ground truth; no17/zoomout: pcgau.pipeline.match with the
+descriptors stored by the descriptor stage.
 """
 
-from pcgau import fmaps, p2p_from_fmap, pipeline
+from pcgau import pipeline
 from pcgau.artifacts import correspondence, one_line_errors, provenance, read_basis, read_shape
-from pcgau.errors import check_positive_int
 from pcgau.store import read_artifact, write_artifact
 from pcgau.workflow_config import parse_basis_slug
 
@@ -21,11 +20,8 @@ with one_line_errors("fmap"):
         C, p2p = pipeline.match(M, N, PM, PN, "gt", corr, k=k)
     else:
         d = read_artifact(snakemake.input.descriptors, required=("desc_M", "desc_N"))[0]
-        k0 = k if wc.method == "no17" else check_positive_int("k0", p.k0, k, "k")
-        PM0, PN0 = PM[:, :k0], PN[:, :k0]
-        C = fmaps.no17(PM0, PN0, M.mass, N.mass, d["desc_M"], d["desc_N"],
-                       PM0.T @ (M.stiffness @ PM0), PN0.T @ (N.stiffness @ PN0), icp=p.icp)
-        C, p2p = fmaps.zoomout(C, PM, PN, N.mass, k) if wc.method == "zoomout" else (C, p2p_from_fmap(C, PM, PN))
+        k0 = p.k0 if wc.method == "zoomout" else k
+        C, p2p = pipeline.match(M, N, PM, PN, wc.method, k=k, k0=k0, icp=p.icp, descriptors=(d["desc_M"], d["desc_N"]))
     kind, bparams = parse_basis_slug(wc.basis)
     params = provenance(wc, stage="fmap", basis=kind, slug=wc.basis, **bparams)
     if wc.method != "gt":
