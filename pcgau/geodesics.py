@@ -105,11 +105,16 @@ def geodesic_matrix(V, F, dtype=np.float32, workers=None):
 def geodesic_pairs(V, F, a, b, workers=None, graph=None):
     """Exact distances ``d(a[i], b[i])`` without an n x n matrix.
 
-    Most pairs of an evaluation are close (a map's errors are small), so a first pass runs a
-    Dijkstra bounded at twice the 95th percentile of the pairs' Euclidean distances (a lower
-    bound of the geodesic one) from each unique ``a``; the few pairs found beyond that bound
-    get an unbounded Dijkstra. Sources are processed in blocks of about 200 MB.
-    Returns (len(a),) float64.
+    Most pairs of an evaluation are close (a map's errors are small), so the distances are
+    found by Dijkstra searches bounded at a radius ``r``, each on the small subgraph of the
+    vertices within Euclidean distance ``r`` of a cell of nearby sources. A path of length
+    at most ``r`` never leaves that subgraph (a geodesic is at least as long as the straight
+    segment), so every distance found at most ``r`` is exact. ``r`` starts at twice the 95th
+    percentile of the pairs' Euclidean distances (a lower bound of the geodesic ones) and at
+    least doubles for the pairs left; once a subgraph would hold most of the mesh, the last
+    pairs get unbounded searches on the whole graph.
+
+    Returns (len(a),) float64 (``inf`` for pairs in different connected components).
     """
     a = np.asarray(a, dtype=np.int64)
     b = np.asarray(b, dtype=np.int64)
@@ -118,18 +123,65 @@ def geodesic_pairs(V, F, a, b, workers=None, graph=None):
     if len(a) == 0:
         return out
     euclid = np.linalg.norm(V[a] - V[b], axis=1)
-    limit = 2.0 * np.quantile(euclid, 0.95) + 2.0 * G.data.max()
-    for bound in (limit, np.inf):
-        todo = np.flatnonzero(~np.isfinite(out))
-        if len(todo) == 0:
-            break
-        uniq, inv = np.unique(a[todo], return_inverse=True)
-        block = max(64, int(2e8 // (8 * G.shape[0])))
+    extent = float(np.ptp(V, axis=0).max())
+    h = float(G.data.max()) if G.nnz else 0.0
+    # cells of sources: at least the radius, and large enough that there are only a few
+    # hundred of them (each costs one pass over V and one Dijkstra call)
+    area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1).sum()
+    cell = float(np.sqrt(area / 300.0))
+    todo = np.arange(len(a))
+    radius = 0.0
+    while len(todo) and radius < extent / 3:
+        radius = max(2.0 * float(np.quantile(euclid[todo], 0.95)) + 2.0 * h, 2.0 * radius)
+        found = _bounded_local(V, G, a[todo], b[todo], radius, max(radius, cell))
+        out[todo] = found
+        todo = todo[~np.isfinite(found)]
+    if len(todo):
+        out[todo] = _unbounded(V, F, G, a[todo], b[todo], workers)
+    return out
+
+
+def _bounded_local(V, G, a, b, radius, side):
+    """``d(a[i], b[i])`` where it is at most ``radius`` (else ``inf``): the sources are grouped
+    in cubes of ``side``, each searched on the subgraph within ``radius`` of its cube."""
+    out = np.full(len(a), np.inf)
+    cell = np.floor((V[a] - V.min(axis=0)) / side).astype(np.int64)
+    _, cell_of = np.unique(cell, axis=0, return_inverse=True)
+    cell_of = cell_of.ravel()
+    order = np.argsort(cell_of, kind="stable")
+    splits = np.flatnonzero(np.diff(cell_of[order])) + 1
+    local = np.full(G.shape[0], -1, dtype=np.int64)
+    for sel in np.split(order, splits):
+        lo = V[a[sel]].min(axis=0) - radius
+        hi = V[a[sel]].max(axis=0) + radius
+        sub = np.flatnonzero(np.all((V >= lo) & (V <= hi), axis=1))
+        local[sub] = np.arange(len(sub))
+        Gs = G[sub][:, sub]
+        uniq, inv = np.unique(a[sel], return_inverse=True)
+        inv = inv.ravel()
+        lb = local[b[sel]]
+        block = max(1, int(2e8 // (8 * len(sub))))
         for start in range(0, len(uniq), block):
-            sel = todo[(inv >= start) & (inv < start + block)]
-            cols = np.searchsorted(uniq, a[sel]) - start
-            D = geodesics_from(V, F, uniq[start:start + block], workers=workers, graph=G, limit=bound)
-            out[sel] = D[b[sel], cols]
+            mine = np.flatnonzero((inv >= start) & (inv < start + block) & (lb >= 0))
+            if len(mine) == 0:
+                continue
+            D = dijkstra(Gs, directed=False, indices=local[uniq[start:start + block]], limit=radius)
+            out[sel[mine]] = D[inv[mine] - start, lb[mine]]
+        local[sub] = -1
+    out[out > radius] = np.inf
+    return out
+
+
+def _unbounded(V, F, G, a, b, workers):
+    """``d(a[i], b[i])`` by full Dijkstra searches from the unique ``a``, in ~200 MB blocks."""
+    out = np.empty(len(a))
+    uniq, inv = np.unique(a, return_inverse=True)
+    inv = inv.ravel()
+    block = max(64, int(2e8 // (8 * G.shape[0])))
+    for start in range(0, len(uniq), block):
+        sel = np.flatnonzero((inv >= start) & (inv < start + block))
+        D = geodesics_from(V, F, uniq[start:start + block], workers=workers, graph=G)
+        out[sel] = D[b[sel], inv[sel] - start]
     return out
 
 

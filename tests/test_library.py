@@ -86,6 +86,32 @@ def test_geodesics_parallel_equals_scipy(mesh):
     assert np.allclose(geodesics.geodesic_pairs(V, F, a, b), full[a, b], atol=1e-6)
 
 
+def test_geodesic_pairs_exact_for_near_and_far_pairs():
+    """The bounded local searches and the unbounded fallback together give exact distances,
+    for a map that is mostly a few edges off with some pairs across the shape, and ``inf``
+    between two components."""
+    from pcgau import synthetic
+
+    V, F = synthetic.make_template(resolution=3000)
+    V = pcgau.normalize_area(V, F)
+    G = geodesics.edge_graph(V, F)
+    rng = np.random.default_rng(1)
+    b = np.arange(len(V))
+    a = b.copy()
+    for _ in range(4):  # a random walk of 4 steps along edges
+        step = G.indices[G.indptr[a] + rng.integers(0, np.diff(G.indptr)[a])]
+        a = np.where(rng.random(len(a)) < 0.7, step, a)
+    far = rng.random(len(a)) < 0.05
+    a[far] = rng.integers(0, len(V), far.sum())
+    ref = csgraph.dijkstra(G, directed=False)[a, b]
+    got = geodesics.geodesic_pairs(V, F, a, b, graph=G)
+    assert np.abs(got - ref).max() < 1e-12
+    # two copies side by side: pairs across them are unreachable
+    V2, F2 = np.vstack([V, V + [10.0, 0, 0]]), np.vstack([F, F + len(V)])
+    d = geodesics.geodesic_pairs(V2, F2, np.array([0, 0]), np.array([1, len(V) + 1]))
+    assert np.isfinite(d[0]) and np.isinf(d[1])
+
+
 def test_pcgau_basis_is_orthonormal_deterministic_and_matches_svd(mesh):
     V, F = mesh
     A = pcgau.massmatrix(V, F)
