@@ -16,32 +16,37 @@ to coefficients on N.
 
 __version__ = "0.1.0"
 
-from .errors import InputError
-from .mesh import (
-    load_mesh,
-    normalize_area,
-    massmatrix,
-    cotmatrix,
-    face_areas,
-    validate_mesh,
-    connected_components,
-    largest_component,
-)
-from .sampling import fps_euclidean, fps_geodesic, random_sample, sample_vertices
-from .geodesics import edge_graph, geodesics_from, geodesic_matrix, geodesic_pairs
-from .bases import pc_gau_basis, pc_gau_from_geodesics, lb_basis, sign_convention
-from .p2p import p2p_from_fmap, nearest_neighbors
-from .fmaps import fmap_from_p2p, fmap_from_pairs, zoomout, no17, icp_refine
-from .descriptors import wks, heat_kernel_maps, project
-from .correspondence import Correspondence, read_vts, read_map
-from . import metrics
+# The names below are imported on first use (PEP 562), so that ``import pcgau`` is cheap:
+# a workflow job pays only for the modules it touches (scipy.optimize, for instance, only
+# where NO17 runs).
+_EXPORTS = {
+    "errors": ["InputError"],
+    "mesh": ["load_mesh", "normalize_area", "massmatrix", "cotmatrix", "face_areas", "validate_mesh",
+             "connected_components", "largest_component"],
+    "sampling": ["fps_euclidean", "fps_geodesic", "random_sample", "sample_vertices"],
+    "geodesics": ["edge_graph", "geodesics_from", "geodesic_matrix", "geodesic_pairs"],
+    "bases": ["pc_gau_basis", "pc_gau_from_geodesics", "lb_basis", "sign_convention"],
+    "p2p": ["p2p_from_fmap", "nearest_neighbors"],
+    "fmaps": ["fmap_from_p2p", "fmap_from_pairs", "zoomout", "no17", "icp_refine"],
+    "descriptors": ["wks", "heat_kernel_maps", "project"],
+    "correspondence": ["Correspondence", "read_vts", "read_map"],
+}
+_WHERE = {name: module for module, names in _EXPORTS.items() for name in names}
+__all__ = [name for names in _EXPORTS.values() for name in names] + ["metrics"]
 
-__all__ = [
-    "InputError", "load_mesh", "normalize_area", "massmatrix", "cotmatrix", "face_areas",
-    "validate_mesh", "connected_components", "largest_component", "fps_euclidean",
-    "fps_geodesic", "random_sample", "sample_vertices", "edge_graph", "geodesics_from",
-    "geodesic_matrix", "geodesic_pairs", "pc_gau_basis", "pc_gau_from_geodesics", "lb_basis",
-    "sign_convention", "p2p_from_fmap", "nearest_neighbors", "fmap_from_p2p",
-    "fmap_from_pairs", "zoomout", "no17", "icp_refine", "wks", "heat_kernel_maps", "project",
-    "Correspondence", "read_vts", "read_map", "metrics",
-]
+
+def __getattr__(name):
+    import importlib
+
+    if name in _WHERE:
+        value = getattr(importlib.import_module(f".{_WHERE[name]}", __name__), name)
+    elif name == "metrics":
+        value = importlib.import_module(".metrics", __name__)
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

@@ -6,7 +6,6 @@ lumped mass; nothing here assumes they are LB eigenfunctions.
 """
 
 import numpy as np
-import scipy.optimize as so
 
 from .bases import mass_vector
 from .descriptors import heat_kernel_maps, project, wks
@@ -160,7 +159,9 @@ def no17(Phi_M, Phi_N, mass_M, mass_N, desc_M, desc_N, lap_M, lap_N,
         g = a * R @ F_M.T + b * G_b + c * G_c
         return f, g.ravel()
 
-    res = so.minimize(energy, np.zeros(kN * kM), jac=True, method="L-BFGS-B",
+    from scipy.optimize import minimize  # imported here: it costs ~0.5 s and only NO17 needs it
+
+    res = minimize(energy, np.zeros(kN * kM), jac=True, method="L-BFGS-B",
                       options={"maxiter": maxiter, "maxcor": 20, "ftol": 1e-14, "gtol": 1e-10})
     C = res.x.reshape(kN, kM)
     return icp_refine(C, Phi_M, Phi_N, icp) if icp else C
