@@ -105,37 +105,44 @@ def geodesic_matrix(V, F, dtype=np.float32, workers=None):
 def geodesic_pairs(V, F, a, b, workers=None, graph=None):
     """Exact distances ``d(a[i], b[i])`` without an n x n matrix.
 
-    Most pairs of an evaluation are close (a map's errors are small), so the distances are
-    found by Dijkstra searches bounded at a radius ``r``, each on the small subgraph of the
-    vertices within Euclidean distance ``r`` of a cell of nearby sources. A path of length
-    at most ``r`` never leaves that subgraph (a geodesic is at least as long as the straight
-    segment), so every distance found at most ``r`` is exact. ``r`` starts at twice the 95th
-    percentile of the pairs' Euclidean distances (a lower bound of the geodesic ones) and at
-    least doubles for the pairs left; once a subgraph would hold most of the mesh, the last
-    pairs get unbounded searches on the whole graph.
+    Most pairs of an evaluation are close (a map's errors are small), so each pair is first
+    searched by a Dijkstra bounded at a radius a little above its Euclidean distance (a lower
+    bound of the geodesic one), on the small subgraph of the vertices within that radius of
+    a cell of nearby sources. A path of length at most ``r`` never leaves that subgraph, so
+    every distance found within its radius is exact. Pairs not found get twice the radius,
+    and so on; once a radius nears the size of the mesh, the last pairs get unbounded
+    searches on the whole graph. The cost follows the errors: about one small ball per pair.
 
     Returns (len(a),) float64 (``inf`` for pairs in different connected components).
     """
     a = np.asarray(a, dtype=np.int64)
     b = np.asarray(b, dtype=np.int64)
     G = edge_graph(V, F) if graph is None else graph
-    out = np.full(len(a), np.inf)
-    if len(a) == 0:
+    out = np.where(a == b, 0.0, np.inf)
+    todo = np.flatnonzero(a != b)
+    if len(todo) == 0:
         return out
-    euclid = np.linalg.norm(V[a] - V[b], axis=1)
+    h = float(G.data.max())
     extent = float(np.ptp(V, axis=0).max())
-    h = float(G.data.max()) if G.nnz else 0.0
-    # cells of sources: at least the radius, and large enough that there are only a few
-    # hundred of them (each costs one pass over V and one Dijkstra call)
+    # cells of sources at least as wide as the radius, and large enough that there are only
+    # a few hundred of them (each costs one pass over V and one Dijkstra call)
     area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1).sum()
     cell = float(np.sqrt(area / 300.0))
-    todo = np.arange(len(a))
-    radius = 0.0
-    while len(todo) and radius < extent / 3:
-        radius = max(2.0 * float(np.quantile(euclid[todo], 0.95)) + 2.0 * h, 2.0 * radius)
-        found = _bounded_local(V, G, a[todo], b[todo], radius, max(radius, cell))
+    # radius of each pair, rounded up to 2h * 2^j so that pairs share searches
+    need = 1.5 * np.linalg.norm(V[a[todo]] - V[b[todo]], axis=1) + 2.0 * h
+    level = np.ceil(np.log2(np.maximum(need / (2.0 * h), 1.0))).astype(int)
+    while len(todo):
+        radius = 2.0 * h * 2.0 ** level
+        if radius.min() >= extent / 3:
+            break
+        found = np.full(len(todo), np.inf)
+        for j in np.unique(level[radius < extent / 3]):
+            sel = np.flatnonzero(level == j)
+            r = 2.0 * h * 2.0 ** j
+            found[sel] = _bounded_local(V, G, a[todo[sel]], b[todo[sel]], r, max(r, cell))
         out[todo] = found
-        todo = todo[~np.isfinite(found)]
+        left = ~np.isfinite(found)
+        todo, level = todo[left], level[left] + 1
     if len(todo):
         out[todo] = _unbounded(V, F, G, a[todo], b[todo], workers)
     return out
