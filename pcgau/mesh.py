@@ -18,9 +18,18 @@ MESH_EXTENSIONS = (".off", ".ply", ".obj", ".stl", ".mat")
 def load_mesh(path, normalize=False, check=True):
     """Read a triangle mesh.
 
-    Any format pymeshlab reads (.off .ply .obj .stl ...) and MATLAB ``.mat`` files holding
-    a struct (or top-level variables) with ``VERT``/``TRIV`` or ``X, Y, Z``/``TRIV``
-    (1-based faces), as the method's reference code stores them. Polygons are triangulated.
+    ``.off .ply .obj .stl`` files (read by pymeshlab; polygons are triangulated) and MATLAB
+    ``.mat`` files holding a struct (or top-level variables) with ``VERT``/``TRIV`` or
+    ``X, Y, Z``/``TRIV`` (1-based faces), as the method's reference code stores them.
+
+    Every problem is an :class:`InputError` naming the file: a missing, empty or unreadable
+    file, an unsupported extension, content of another format than the extension says (an
+    OBJ file named ``.off``), binary garbage, and anything pymeshlab would otherwise drop
+    silently on reading (vertices with NaN or infinite coordinates, faces indexing missing
+    vertices or repeating one, STL facets with non-finite corners). Vertex count and order
+    are those of the file, so that ground truth given by vertex index stays valid; nothing
+    is repaired, merged or dropped. With ``check`` the mesh must also pass
+    :func:`validate_mesh`.
 
     Parameters
     ----------
@@ -28,8 +37,8 @@ def load_mesh(path, normalize=False, check=True):
     normalize : bool
         Scale (no translation) to unit total area.
     check : bool
-        Run :func:`validate_mesh` (finite coordinates, valid faces, no degenerate triangles,
-        manifold edges).
+        Run :func:`validate_mesh` (finite coordinates, valid faces, no isolated or
+        duplicated vertex, no degenerate triangle, manifold edges).
 
     Returns
     -------
@@ -46,10 +55,17 @@ def load_mesh(path, normalize=False, check=True):
     if os.path.getsize(path) == 0:
         raise InputError(path, "empty file")
     ext = os.path.splitext(path)[1].lower()
+    content = sniff_format(path)
+    if ext not in MESH_EXTENSIONS:
+        hint = f"; its content looks like {content.upper()}: rename it to .{content}" if content else ""
+        what = f"unsupported extension {ext!r}" if ext else "no file extension"
+        raise InputError(path, f"{what} (pcgau reads {' '.join(MESH_EXTENSIONS)}){hint}")
+    if content is not None and content != ext[1:]:
+        raise InputError(path, f"named {ext} but its content is {content.upper()}: rename it to .{content}")
     if ext == ".mat":
         V, F = _load_mat(path)
     else:
-        V, F = _load_pymeshlab(path)
+        V, F = _load_pymeshlab(path, ext)
         _check_nothing_dropped(path, V, F, _declared_counts(path, ext))
     if check:
         validate_mesh(V, F, path)
@@ -58,15 +74,53 @@ def load_mesh(path, normalize=False, check=True):
     return V, F
 
 
-def _load_pymeshlab(path):
+def sniff_format(path):
+    """The format a file's first bytes announce: ``off``, ``ply``, ``obj``, ``stl``, ``mat`` or None.
+
+    OFF and PLY by their header keyword, MATLAB by its ``MATLAB`` text header, binary STL by
+    its size (84 + 50 bytes per facet), ASCII STL by ``solid`` ... ``facet``, OBJ by ``v``
+    lines among its first lines. None for anything else (garbage, an unknown format).
+    """
+    size = os.path.getsize(path)
+    with open(path, "rb") as fh:
+        head = fh.read(1 << 14)
+    if head.startswith(b"MATLAB"):
+        return "mat"
+    if head.startswith(b"ply"):
+        return "ply"
+    if len(head) >= 84 and 84 + 50 * int.from_bytes(head[80:84], "little") == size:
+        return "stl"
+    text = head.decode("latin-1")
+    lines = [ln.strip() for ln in text.splitlines()[:200]]
+    lines = [ln for ln in lines if ln and not ln.startswith("#")]
+    if not lines:
+        return None
+    if re.fullmatch(r"(ST)?C?N?4?n?OFF", lines[0].split()[0]):
+        return "off"
+    if lines[0].startswith("solid") and "facet" in text:
+        return "stl"
+    if lines[0].split()[0] in OBJ_KEYWORDS and any(ln.startswith(("v ", "v\t")) for ln in lines):
+        return "obj"
+    return None
+
+
+OBJ_KEYWORDS = {"v", "vt", "vn", "vp", "f", "l", "p", "o", "g", "s", "mtllib", "usemtl", "cstype", "deg", "curv",
+                "surf", "parm", "end"}
+
+
+def _load_pymeshlab(path, ext):
     import pymeshlab
 
     ms = pymeshlab.MeshSet()
+    cwd = os.getcwd()
     try:
-        ms.load_new_mesh(path)
+        ms.load_new_mesh(os.path.abspath(path))
     except Exception as exc:  # pymeshlab raises its own PyMeshLabException
         msg = " ".join(str(exc).split()) or type(exc).__name__
-        raise InputError(path, f"cannot read mesh ({msg})") from None
+        details = msg.rsplit("Error details:", 1)[-1].strip() if "Error details:" in msg else msg
+        raise InputError(path, f"cannot read mesh: not a valid {ext[1:].upper()} file ({details})") from None
+    finally:
+        os.chdir(cwd)  # pymeshlab moves to the file's folder and stays there when loading fails
     m = ms.current_mesh()
     V = np.ascontiguousarray(m.vertex_matrix(), dtype=np.float64)
     F = np.ascontiguousarray(m.face_matrix(), dtype=np.int64)
@@ -78,14 +132,22 @@ def _load_pymeshlab(path):
 
 
 def _declared_counts(path, ext):
-    """Vertex and face counts a file declares: OFF and PLY headers, OBJ ``v``/``f`` lines.
+    """Vertex and face counts a file declares: OFF and PLY headers, OBJ ``v``/``f`` lines, STL
+    facets (binary count or ASCII ``facet`` lines; no vertex count: STL corners are merged).
 
-    Returns (n, m), or None for formats (STL, binary OFF ...) that declare no counts.
+    Returns (n, m) with n None for STL, or None for formats (binary OFF ...) that declare no
+    counts.
     """
     with open(path, "rb") as fh:
         if ext == ".obj":
-            heads = [line[:2] for line in fh]
+            heads = [line.lstrip()[:2] for line in fh]
             return heads.count(b"v ") + heads.count(b"v\t"), heads.count(b"f ") + heads.count(b"f\t")
+        if ext == ".stl":
+            count = int.from_bytes(fh.read(84)[80:84], "little")
+            if 84 + 50 * count == os.path.getsize(path):  # binary
+                return None, count
+            fh.seek(0)
+            return None, sum(line.lstrip().startswith(b"facet") for line in fh)
         head = fh.read(1 << 16).decode("latin-1").split("end_header")[0]
     lines = [ln.split() for ln in head.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
     if ext == ".off" and lines and re.fullmatch(r"(ST)?C?N?OFF", lines[0][0]) and "BINARY" not in lines[0]:
@@ -102,13 +164,18 @@ def _declared_counts(path, ext):
 def _check_nothing_dropped(path, V, F, declared):
     """Refuse a file whose vertices or faces pymeshlab silently dropped on reading.
 
-    pymeshlab skips vertices with NaN or infinite coordinates (renumbering the others) and
-    faces that index missing vertices or repeat a vertex; ground truth is given by vertex
-    index, so such a file is an error rather than a silently different mesh.
+    pymeshlab skips vertices with NaN or infinite coordinates (renumbering the others),
+    faces that index missing vertices or repeat a vertex, and STL facets with such corners;
+    ground truth is given by vertex index, so such a file is an error rather than a silently
+    different mesh.
     """
     if declared is None:
         return
     n, m = declared
+    if n is None:  # STL: facets only
+        if F.shape[0] < m:
+            raise InputError(path, f"{m - F.shape[0]} of {m} facets have NaN or infinite coordinates or repeat a corner")
+        return
     if V.shape[0] != n:
         raise InputError(path, f"{n - V.shape[0]} of {n} vertices have NaN or infinite coordinates")
     if F.shape[0] < m:
@@ -133,10 +200,16 @@ def _load_mat(path):
             vert = np.column_stack([np.ravel(get(a)) for a in "XYZ"])
         if vert is None:
             continue
-        V = np.asarray(vert, dtype=np.float64).reshape(-1, 3)
-        F = np.asarray(tri, dtype=np.float64).reshape(-1, 3)
-        if F.size and F.min() < 1:
-            raise InputError(path, "TRIV must hold 1-based vertex indices")
+        try:
+            V, F = np.asarray(vert, dtype=np.float64), np.asarray(tri, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise InputError(path, "VERT (or X, Y, Z) and TRIV must be numeric arrays") from None
+        V, F = (V.reshape(1, 3) if V.shape == (3,) else V), (F.reshape(1, 3) if F.shape == (3,) else F)
+        for label, A in (("VERT", V), ("TRIV", F)):
+            if A.ndim != 2 or A.shape[1] != 3 or A.shape[0] == 0:
+                raise InputError(path, f"{label} must be an (n, 3) array, got shape {A.shape}")
+        if not (np.isfinite(F).all() and (F == np.round(F)).all() and F.min() >= 1):
+            raise InputError(path, "TRIV must hold 1-based integer vertex indices")
         return V, F.astype(np.int64) - 1
     raise InputError(path, "no struct with VERT/TRIV or X,Y,Z/TRIV found")
 
@@ -149,9 +222,23 @@ def face_areas(V, F):
 def validate_mesh(V, F, name="mesh"):
     """Raise :class:`InputError` naming ``name`` if the mesh cannot be used by the method.
 
-    Checks: at least one triangle; finite coordinates; face indices within range; every
-    vertex used by a triangle; no zero-area triangle; every edge shared by at most two
-    triangles. Connectivity is checked separately (:func:`connected_components`).
+    What is refused, and why nothing is repaired: correspondences index the file's vertices,
+    so dropping or merging vertices would silently shift every ground-truth index.
+
+    - fewer than one triangle, or arrays of the wrong shape;
+    - NaN or infinite coordinates;
+    - faces indexing vertices outside ``0..n-1``;
+    - isolated vertices (used by no triangle): they have no area (zero lumped mass), no
+      Laplacian row and no geodesic distance to the rest, so neither basis is defined there;
+    - zero-area triangles: their cotangent weights are infinite;
+    - duplicated vertices (two used vertices at exactly the same position, as in an OBJ
+      export with UV seams or a triangle soup): the surface is cut along them, so geodesics
+      and the Laplacian see a boundary (or separate pieces) that is not there;
+    - non-manifold edges (shared by more than two triangles).
+
+    Accepted: open boundaries (holes). The cotangent Laplacian then has natural (Neumann)
+    boundary conditions, the lumped mass is unchanged, and both bases stay orthonormal.
+    Connectivity is checked separately (:func:`check_connected`).
     """
     V = np.asarray(V)
     F = np.asarray(F)
@@ -167,15 +254,29 @@ def validate_mesh(V, F, name="mesh"):
     used = np.zeros(V.shape[0], bool)
     used[F.ravel()] = True
     if not used.all():
-        raise InputError(name, f"{int((~used).sum())} vertices belong to no triangle (first: {int(np.argmax(~used))})")
+        raise InputError(name, f"{int((~used).sum())} vertices belong to no triangle (first: {int(np.argmax(~used))}); "
+                               "remove the unreferenced vertices (e.g. MeshLab's Remove Unreferenced Vertices)")
     areas = face_areas(V, F)
     tol = 1e-14 * max(float(np.median(areas)), np.finfo(float).tiny)
     if (areas <= tol).any():
         raise InputError(name, f"{int((areas <= tol).sum())} degenerate (zero-area) triangles (first: {int(np.argmax(areas <= tol))})")
+    _, first, inverse = np.unique(V, axis=0, return_index=True, return_inverse=True)
+    original = first[inverse.ravel()]  # the lowest-numbered vertex at each vertex's position
+    dup = np.flatnonzero(original != np.arange(V.shape[0]))
+    if dup.size:
+        raise InputError(name, f"{dup.size} duplicated vertices (first: {int(dup[0])}, at the position of {int(original[dup[0]])}): "
+                               "the surface is cut there; merge them first (e.g. MeshLab's Merge Close Vertices)")
     E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
     _, counts = np.unique(E[:, 0] * V.shape[0] + E[:, 1], return_counts=True)
     if (counts > 2).any():
         raise InputError(name, f"{int((counts > 2).sum())} non-manifold edges (shared by more than two triangles)")
+
+
+def boundary_edges(F):
+    """Edges used by exactly one triangle (the border of holes): (b, 2) int64, sorted rows."""
+    E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    edges, counts = np.unique(E, axis=0, return_counts=True)
+    return edges[counts == 1]
 
 
 def normalize_area(V, F):
@@ -246,4 +347,4 @@ def check_connected(V, F, name="mesh"):
     if count > 1:
         sizes = np.sort(np.bincount(labels))[::-1]
         raise InputError(name, f"mesh is disconnected ({count} components of {', '.join(map(str, sizes[:4]))}{'...' if count > 4 else ''} vertices); "
-                         "use its largest component (--largest-component / largest_component: true)")
+                         "keep its largest component (pcgau basis --largest-component, pcgau.largest_component) or repair the file")
