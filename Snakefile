@@ -24,7 +24,8 @@ configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 try:
     validate(config, os.path.join(workflow.basedir, "config", "schema.yaml"))
-    plan = wfc.make_plan(config, cache_file=os.path.join(".snakemake", "pcgau", "meshes.json"))
+    # unusable meshes stop the run, or are left out under --keep-going: see workflow/rules/shapes.smk
+    plan = wfc.make_plan(config, cache_file=os.path.join(".snakemake", "pcgau", "meshes.json"), bad_meshes="collect")
 except WorkflowError as exc:
     sys.exit("pcgau config error: " + wfc.schema_error_line(str(exc)))
 except pcgau.InputError as exc:
@@ -39,6 +40,7 @@ report: os.path.join(workflow.basedir, "reports", "workflow.rst")
 rule all:
     input:
         plan.targets(),
+        plan.unusable_files(),
     default_target: True
 
 

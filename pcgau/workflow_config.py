@@ -13,6 +13,7 @@ depends on, so that a parameter change creates new files for the affected stages
 import glob
 import itertools
 import json
+import math
 import os
 import re
 from dataclasses import dataclass, field
@@ -37,6 +38,7 @@ PATHS = {
     "fmap": "results/{dataset}/maps/{source}__{target}/{basis}_{method}_k{k}.h5",
     "pair_metrics": "results/{dataset}/metrics/pairs/{source}__{target}/{basis}_{method}_k{k}.h5",
     "shape_metrics": "results/{dataset}/metrics/shapes/{shape}/{basis}_k{k}_s{s}_t{t}.h5",
+    "unusable": "results/{dataset}/unusable/{shape}.txt",  # never made: its job fails with the mesh's message
 }
 TABLES = ("pairs", "shapes", "table1", "table2", "notes")
 FIGURES = ("fig1_transfer", "fig2_atoms", "fig4_dirichlet", "fig5_spatial", "locality")
@@ -115,6 +117,7 @@ class Dataset:
     n: dict = field(default_factory=dict)  # shape -> vertex count, when known at parse time
     up: str = "auto"  # vertical axis in the figures
     notes: list = field(default_factory=list)
+    bad: dict = field(default_factory=dict)  # shape -> one-line message (make_plan(bad_meshes="collect"))
 
     @property
     def shapes(self):
@@ -169,6 +172,10 @@ class Plan:
     t: int
     full_geodesics_max_n: int
     figures: dict
+    # (dataset, shape) -> (mesh file, one-line message): meshes left out of the plan
+    # (``make_plan(bad_meshes="collect")``), see :meth:`unusable_mesh_report`
+    bad_meshes: dict = field(default_factory=dict)
+    left_out: list = field(default_factory=list)  # notes on datasets left out entirely
 
     @property
     def kmax(self):
@@ -206,7 +213,36 @@ class Plan:
         return PATHS[stage].format(**wc)
 
     def mesh_file(self, dataset, shape):
+        if (dataset, shape) in self.bad_meshes:
+            return self.bad_meshes[(dataset, shape)][0]
         return self.datasets[dataset].meshes[shape]
+
+    # ----- meshes left out (make_plan(bad_meshes="collect")) ---------------------------------
+    def unusable_files(self):
+        """One target per mesh left out, made by a job that fails with the mesh's message
+        (the ``unusable_mesh`` rule), so that a ``--keep-going`` run reports it and ends in error."""
+        return [PATHS["unusable"].format(dataset=d, shape=s) for d, s in sorted(self.bad_meshes)]
+
+    def unusable_message(self, dataset, shape):
+        """The one-line message (``<file>: <problem>``) of a mesh left out."""
+        return self.bad_meshes[(dataset, shape)][1]
+
+    def unusable_mesh_report(self, keep_going):
+        """What the workflow says about the meshes left out: (stop, lines).
+
+        Without ``keep_going`` (or when no dataset is left to run) the run stops before any
+        job with one ``pcgau config error: <file>: <problem>`` line per mesh; with it, one
+        warning line per mesh, and the other meshes and datasets go on.
+        """
+        messages = [self.bad_meshes[key][1] for key in sorted(self.bad_meshes)]
+        if not messages:
+            return False, []
+        if not keep_going or not self.datasets:
+            lines = [f"pcgau config error: {m}" for m in messages]
+            lines[-1] += (" (no dataset has two usable meshes left)" if keep_going
+                          else " (snakemake --keep-going runs the other meshes and leaves these out)")
+            return True, lines
+        return False, [f"pcgau warning: {m} (left out of the tables: --keep-going)" for m in messages]
 
     def basis_file(self, dataset, shape, basis):
         if basis == "lb":
@@ -296,7 +332,7 @@ class Plan:
                 "shapes": ds.shapes, "pairs": [list(p) for p in ds.pairs], "reference": self.reference_shape(dataset)}
 
     def notes(self):
-        return [f"{name}: {note}" for name, ds in self.datasets.items() for note in ds.notes]
+        return [f"{name}: {note}" for name, ds in self.datasets.items() for note in ds.notes] + list(self.left_out)
 
     def mem_mb(self, stage, dataset, shape=None, q=None):
         """``mem_mb`` of one job of ``stage`` (see :func:`resources_mb`)."""
@@ -305,34 +341,46 @@ class Plan:
         return resources_mb(stage, n, q or max(self.qs), max(self.kmax, self.lb_k(dataset)))
 
     def wildcard_constraints(self):
-        shapes = sorted({s for ds in self.datasets.values() for s in ds.shapes}, key=lambda s: (-len(s), s))
+        shapes = {s for ds in self.datasets.values() for s in ds.shapes} | {s for _, s in self.bad_meshes}
+        shapes = sorted(shapes, key=lambda s: (-len(s), s))
         shape_re = "|".join(re.escape(s) for s in shapes) or "(?!)"
+        datasets = list(self.datasets) + sorted({d for d, _ in self.bad_meshes} - set(self.datasets))
         out = dict(WILDCARDS)
-        out.update(dataset="|".join(re.escape(d) for d in self.datasets) or "(?!)",
+        out.update(dataset="|".join(re.escape(d) for d in datasets) or "(?!)",
                    shape=shape_re, source=shape_re, target=shape_re)
         return out
 
 
 # ----- building the plan ----------------------------------------------------------------------
 
-def make_plan(config, check_meshes=True, cache_file=None):
+def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise"):
     """Check ``config`` (already validated against the schema) and expand it into a :class:`Plan`.
 
     Parameters
     ----------
     config : dict, the merged Snakemake config
     check_meshes : load every user mesh once (cached in ``cache_file`` by path, size and
-        modification time) so that a mesh that fails to load stops the run before any job
+        modification time) so that a mesh that fails to load stops the run before any job;
+        the ``.vts`` and map files and the landmarks are then checked against the meshes too
+    bad_meshes : ``"raise"`` (the first unusable mesh raises) or ``"collect"``: a mesh that
+        fails to load, is disconnected or has too few vertices for q (or the LB eigenpairs)
+        is left out of its dataset (with its pairs, and the dataset itself when fewer than
+        two shapes or no pair remain) and recorded in ``Plan.bad_meshes``; the Snakefile
+        then stops or goes on, as :meth:`Plan.unusable_mesh_report` says.
 
-    Raises :class:`ConfigError` (one line) on the first problem found.
+    Raises :class:`ConfigError` (one line) on the first problem found; bad correspondences
+    and parameters always raise.
     """
+    if bad_meshes not in ("raise", "collect"):
+        raise ValueError(f"bad_meshes must be 'raise' or 'collect', got {bad_meshes!r}")
+    collect = bad_meshes == "collect"
     bases = config.get("bases") or {}
     pc = bases.get("pcgau") or {}
     qs = _ints("bases.pcgau.q", pc.get("q", 1000))
     sigmas = [float(s) for s in as_list(pc.get("sigma", 0.05))]
     for s in sigmas:
-        if not s > 0:
-            raise ConfigError("bases.pcgau.sigma", f"must be > 0, got {s}")
+        if not (s > 0 and math.isfinite(s)):
+            raise ConfigError("bases.pcgau.sigma", f"must be > 0 and finite, got {s}")
     norms = [bool(v) for v in as_list(pc.get("normalize", True))]
     ks = _ints("k", config.get("k", 60))
     grid = [PcgauParams(q, s, nz) for q in _unique(qs) for s in _unique(sigmas) for nz in _unique(norms)]
@@ -358,20 +406,43 @@ def make_plan(config, check_meshes=True, cache_file=None):
         entry = entry or {}
         if not entry.get("enabled", True):
             continue
-        plan.datasets[name] = _dataset(name, entry, methods, cache)
+        plan.datasets[name] = _dataset(name, entry, methods, cache, collect)
     if cache is not None:
         cache.save()
     if not plan.datasets:
         raise ConfigError("datasets", "no dataset enabled")
     if any("zoomout" in ds.methods for ds in plan.datasets.values()) and k0 > min(ks):
         raise ConfigError("zoomout.k0", f"k0={k0} exceeds k={min(ks)}: ZoomOut grows the map from k0 to k")
-    for ds in plan.datasets.values():
+    for ds in list(plan.datasets.values()):
         for shape, n in ds.n.items():
+            error = None
             if n is not None and n <= max(qs):
-                raise ConfigError("bases.pcgau.q", f"q={max(qs)} is not below the {n} vertices of {ds.meshes[shape]} (dataset {ds.name})")
-            if n is not None and n <= plan.lb_k(ds.name):
-                raise ConfigError("k", f"{plan.lb_k(ds.name)} LB eigenpairs need more than the {n} vertices of {ds.meshes[shape]}")
+                error = ConfigError("bases.pcgau.q", f"q={max(qs)} is not below the {n} vertices of {ds.meshes[shape]} (dataset {ds.name})")
+            elif n is not None and n <= plan.lb_k(ds.name):
+                error = ConfigError("k", f"{plan.lb_k(ds.name)} LB eigenpairs need more than the {n} vertices of {ds.meshes[shape]}")
+            if error is not None and not collect:
+                raise error
+            if error is not None:
+                ds.bad.setdefault(shape, str(error))
+        if ds.bad:
+            _leave_out_bad_meshes(plan, ds)
     return plan
+
+
+def _leave_out_bad_meshes(plan, ds):
+    """Move the unusable meshes of ``ds`` to ``plan.bad_meshes``, with their pairs; drop the
+    dataset when fewer than two shapes or no pair remain. Notes say what was left out."""
+    for shape, message in sorted(ds.bad.items()):
+        plan.bad_meshes[(ds.name, shape)] = (ds.meshes[shape], message)
+        ds.notes.append(f"shape {shape} left out ({message})")
+    ds.meshes = {s: f for s, f in ds.meshes.items() if s not in ds.bad}
+    ds.n = {s: n for s, n in ds.n.items() if s not in ds.bad}
+    ds.pairs = [(a, b) for a, b in ds.pairs if a not in ds.bad and b not in ds.bad]
+    if len(ds.meshes) < 2 or not ds.pairs:
+        del plan.datasets[ds.name]
+        plan.left_out += [f"{ds.name}: {note}" for note in ds.notes]
+        plan.left_out.append(f"{ds.name}: dataset left out: {len(ds.bad)} unusable mesh(es) leave "
+                             f"{len(ds.meshes)} shape(s) and {len(ds.pairs)} pair(s) to match")
 
 
 def _ints(key, value):
@@ -398,14 +469,14 @@ def synthetic_names(n_poses=4, n_remeshed=1):
     return [f"pose{i}" for i in range(n_poses)] + [f"remesh{i}" for i in range(n_remeshed)]
 
 
-def _dataset(name, entry, methods, cache):
+def _dataset(name, entry, methods, cache, collect=False):
     key = f"datasets.{name}"
     if not NAME_RE.match(name) or "__" in name or name in RESERVED:
         raise ConfigError(key, f"dataset name {name!r} must be letters, digits, '_', '.', '+', '-' (no '__'), not {'/'.join(RESERVED)}")
     gen, pattern = entry.get("generate"), entry.get("meshes")
     if (gen is None) == (pattern is None):
         raise ConfigError(key, "give exactly one of 'meshes' (a glob of your files) or 'generate' (synthetic shapes)")
-    n = {}
+    n, bad = {}, {}  # shape -> vertex count; shape -> message of an unusable mesh
     if gen is not None:
         gen = dict(gen)
         gen.setdefault("seed", 0)
@@ -440,27 +511,41 @@ def _dataset(name, entry, methods, cache):
         corr = entry["correspondence"]
         kind = "user"
         if cache is not None:
-            n = {s: cache.vertex_count(f) for s, f in meshes.items()}
+            for s, f in meshes.items():
+                try:
+                    n[s] = cache.vertex_count(f)
+                except InputError as exc:  # names the file and the problem
+                    if not collect:
+                        raise
+                    bad[s] = str(exc)
     if corr not in CORRESPONDENCES:
         raise ConfigError(f"{key}.correspondence", f"unknown {corr!r}; choose one of {', '.join(CORRESPONDENCES)}")
     shapes = sorted(meshes)
     if len(shapes) < 2:
         raise ConfigError(key, f"needs at least two shapes to match, found {len(shapes)}")
     pairs = _pairs(f"{key}.pairs", entry.get("pairs", "all"), shapes)
-    ds = Dataset(name, kind, meshes, corr, pairs, [], entry.get("landmarks"), generate=gen or {}, n=n, up=entry.get("up", "auto"))
+    ds = Dataset(name, kind, meshes, corr, pairs, [], entry.get("landmarks"), generate=gen or {}, n=n, up=entry.get("up", "auto"),
+                 bad=bad)
     if corr == "identity" and n:
         counts = {c for c in n.values() if c is not None}
         if len(counts) > 1:
             raise ConfigError(f"{key}.correspondence", f"identity needs equal vertex counts, found {sorted(counts)}")
+    rows = None  # corresponded points per pair, when known: the landmarks index them
     if corr == "vts" and kind == "user":
         for s in shapes:
             if not os.path.isfile(ds.vts(s)):
                 raise ConfigError(f"{key}.correspondence", f"vts: missing {ds.vts(s)} beside {meshes[s]}")
+        if cache is not None:
+            rows = _check_vts(f"{key}.correspondence", ds)
     if corr == "map":
         ds.maps = _maps(f"{key}.maps", entry.get("maps"), pairs)
+        if cache is not None:
+            _check_maps(f"{key}.maps", ds)
     elif entry.get("maps") is not None:
         raise ConfigError(f"{key}.maps", "only used with correspondence: map")
-    _check_landmarks(f"{key}.landmarks", ds)
+    if corr == "identity" and n:
+        rows = min(n.values())
+    _check_landmarks(f"{key}.landmarks", ds, rows)
     ds.methods = list(entry.get("methods", methods))
     for m in ds.methods:
         if m not in METHODS:
@@ -529,7 +614,10 @@ def _maps(key, pattern, pairs):
     return out
 
 
-def _check_landmarks(key, ds):
+def _check_landmarks(key, ds, rows=None):
+    """Landmarks against the correspondence: vertex ids (identity, none: every shape; map: every
+    pair's target) within the mesh, ``.vts`` rows below ``rows``, ``{fps: N}`` with N at most
+    the corresponded points (``rows``, or each map pair's target vertex count)."""
     lm = ds.landmarks
     if lm is None:
         return
@@ -538,6 +626,9 @@ def _check_landmarks(key, ds):
             raise ConfigError(key, "a farthest-point selection is {fps: N} with N >= 1")
         if ds.correspondence == "none":
             raise ConfigError(key, "{fps: N} picks corresponding points: it needs a correspondence (not none)")
+        counts = [rows] if rows is not None else [ds.n[t] for _, t in ds.pairs if t in ds.n] if ds.correspondence == "map" else []
+        if counts and lm["fps"] > min(counts):
+            raise ConfigError(key, f"fps: {lm['fps']} exceeds the {min(counts)} corresponded points")
         return
     if isinstance(lm, dict):
         if ds.correspondence != "none":
@@ -553,10 +644,44 @@ def _check_landmarks(key, ds):
     else:
         ds.landmarks = _landmark_list(key, lm)
         values = [(s, ds.landmarks) for s in ds.shapes] if ds.correspondence in ("identity", "none") else []
+        if ds.correspondence == "map":
+            values = [(t, ds.landmarks) for t in sorted({t for _, t in ds.pairs})]
+        if ds.correspondence == "vts" and rows is not None and max(ds.landmarks) >= rows:
+            raise ConfigError(key, f"vts row {max(ds.landmarks)} out of range: the .vts files have {rows} rows (0-based rows 0..{rows - 1})")
     for s, v in values:
         n = ds.n.get(s)
         if n is not None and max(v) >= n:
             raise ConfigError(key, f"vertex id {max(v)} out of range for {ds.meshes[s]} ({n} vertices)")
+
+
+def _check_vts(key, ds):
+    """Read every ``.vts`` file of a user dataset: integers, 1-based ids within the mesh, the
+    same row count in every file. Returns that row count."""
+    from .correspondence import read_vts
+
+    rows = {}
+    for s in ds.shapes:
+        try:
+            rows[s] = len(read_vts(ds.vts(s), ds.n.get(s)))
+        except InputError as exc:  # names the .vts file and the problem
+            raise ConfigError(key, str(exc)) from None
+    counts = sorted(set(rows.values()))
+    if len(counts) > 1:
+        a = min(rows, key=lambda s: (rows[s] != counts[-1], s))
+        b = min(rows, key=lambda s: (rows[s] == counts[-1], s))
+        raise ConfigError(key, f"{ds.vts(b)} has {rows[b]} rows but {ds.vts(a)} has {rows[a]}: .vts files must list the same template points")
+    return counts[0]
+
+
+def _check_maps(key, ds):
+    """Read every map file of a user dataset: one 0-based source id per target vertex."""
+    from .correspondence import read_map
+
+    for (a, b), path in ds.maps.items():
+        try:
+            read_map(path, ds.n.get(a), ds.n.get(b))
+        except InputError as exc:  # names the map file and the problem
+            raise ConfigError(key, f"{exc} (source {a}, target {b})") from None
 
 
 def _landmark_list(key, value):
@@ -570,11 +695,15 @@ def _landmark_list(key, value):
     return out
 
 
+MESH_CHECKS = 2  # version of the mesh checks: a cached verdict from other checks is not reused
+
+
 class _MeshCache:
-    """Vertex counts of meshes that loaded, keyed by path, size and modification time."""
+    """What loading each mesh gave (its vertex count, or the one-line message of its error),
+    keyed by path, size, modification time and :data:`MESH_CHECKS`."""
 
     def __init__(self, path):
-        self.path = path
+        self.path = os.fspath(path) if path else None
         self.data = {}
         self.dirty = False
         if path and os.path.isfile(path):
@@ -588,13 +717,21 @@ class _MeshCache:
         st = os.stat(mesh)
         key = os.path.abspath(mesh)
         rec = self.data.get(key)
-        if rec and rec.get("size") == st.st_size and rec.get("mtime_ns") == st.st_mtime_ns:
+        if rec and (rec.get("size"), rec.get("mtime_ns"), rec.get("checks")) == (st.st_size, st.st_mtime_ns, MESH_CHECKS):
+            if "error" in rec:
+                raise InputError(mesh, rec["error"])
             return rec["n"]
         from .mesh import check_connected, load_mesh
 
-        V, F = load_mesh(mesh)  # InputError names the file and the problem
-        check_connected(V, F, mesh)
-        self.data[key] = {"size": st.st_size, "mtime_ns": st.st_mtime_ns, "n": int(V.shape[0])}
+        rec = {"size": st.st_size, "mtime_ns": st.st_mtime_ns, "checks": MESH_CHECKS}
+        try:
+            V, F = load_mesh(mesh)  # InputError names the file and the problem
+            check_connected(V, F, mesh)
+        except InputError as exc:
+            self.data[key] = dict(rec, error=exc.problem)
+            self.dirty = True
+            raise InputError(mesh, exc.problem) from None
+        self.data[key] = dict(rec, n=int(V.shape[0]))
         self.dirty = True
         return int(V.shape[0])
 
