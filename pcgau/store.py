@@ -1,15 +1,33 @@
 """HDF5 artifacts: one file per unit of work, written atomically, with provenance.
 
-Each artifact holds named datasets and attributes: the parameters that made it, the package
-version and the SHA-256 digests of its input files. A file is written under a temporary name
-in the same folder and renamed when complete, so a killed job never leaves a half-written
-artifact under the final name.
+Each artifact holds named datasets and attributes: the parameters that made it
+(``params``), the package version (``pcgau_version``), the versions of Python, numpy, scipy
+and h5py (``environment``), the SHA-256 digests of its input files (``inputs``) and of each
+of its own datasets (``datasets_sha256``). No attribute records a time or a host, so the same
+inputs give the same attributes, and the same bytes, on every run.
+
+A file is written under a temporary name in its folder (``.<stem>.tmp-<random><ext>``),
+flushed to disk and renamed when complete, so a killed job never leaves a half-written
+artifact under the final name; a later write of the same path removes the temporary files a
+killed writer left. :func:`atomic_path` and :func:`atomic_dir` do the same for other files
+(tables, figures, generated meshes).
+
+Reading checks what can go wrong with a cached file: one that cannot be opened as HDF5
+(truncated, garbage, empty), lacks an expected dataset, or whose data no longer match their
+stored digests raises :class:`InputError` with one line naming the file and how to rebuild
+it, never returns garbage.
 """
 
+import glob
 import hashlib
 import json
 import os
-import tempfile
+import platform
+import re
+import secrets
+import shutil
+from contextlib import contextmanager
+from importlib import metadata
 
 import h5py
 import numpy as np
@@ -27,38 +45,151 @@ def file_digest(path, chunk=1 << 20):
     return h.hexdigest()
 
 
+def array_digest(value):
+    """SHA-256 hex digest of an array's dtype, shape and bytes (C order)."""
+    a = np.asarray(value)
+    h = hashlib.sha256(f"{a.dtype.str}{a.shape}".encode())
+    if a.dtype.kind == "O":  # variable-length strings or bytes
+        h.update(json.dumps(a.tolist(), default=repr).encode())
+    else:
+        h.update(memoryview(np.ascontiguousarray(a)).cast("B"))
+    return h.hexdigest()
+
+
+def rebuild_hint(path):
+    """How to rebuild an artifact of the workflow (its path is a Snakemake target)."""
+    return f"delete it or rerun snakemake with --forcerun {path}"
+
+
+def environment():
+    """Versions of the software that determines the numbers: Python, numpy, scipy, h5py."""
+    env = {"python": platform.python_version()}
+    for pkg in ("numpy", "scipy", "h5py"):
+        try:
+            env[pkg] = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            env[pkg] = None
+    return env
+
+
+# ----- atomic writing ---------------------------------------------------------------------------
+
+def _temp_parts(path):
+    folder, name = os.path.split(os.path.abspath(os.fspath(path)))
+    stem, ext = os.path.splitext(name)
+    return folder, f".{stem}.tmp-", ext
+
+
+def _temp_path(path):
+    """A fresh temporary name beside ``path`` (same extension, so writers that go by the
+    extension, like matplotlib, still work); stale ones of the same path are removed first."""
+    folder, prefix, ext = _temp_parts(path)
+    os.makedirs(folder, exist_ok=True)
+    _remove_stale(path)
+    return os.path.join(folder, f"{prefix}{secrets.token_hex(4)}{ext}")
+
+
+def _remove_stale(path):
+    """Remove what a killed writer of ``path`` left: its temporary files or folders. Only one
+    writer of a path runs at a time (Snakemake locks its outputs), so any is stale."""
+    folder, prefix, ext = _temp_parts(path)
+    for old in glob.glob(os.path.join(glob.escape(folder), glob.escape(prefix) + "*" + glob.escape(ext))):
+        if os.path.isdir(old) and not os.path.islink(old):
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            try:
+                os.unlink(old)
+            except FileNotFoundError:
+                pass
+
+
+def _fsync(path):
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _publish(tmp, path):
+    """Flush ``tmp`` to disk and rename it to ``path``."""
+    _fsync(tmp)
+    os.replace(tmp, path)
+
+
+def _sync_folder(folder):
+    try:
+        _fsync(folder)
+    except OSError:  # some file systems cannot fsync a directory; the rename is still atomic
+        pass
+
+
+@contextmanager
+def atomic_path(path):
+    """A temporary path to write ``path`` through: renamed to ``path`` when the block ends
+    without error, removed otherwise.
+
+        with atomic_path("results/figures/x.png") as tmp:
+            fig.savefig(tmp)
+    """
+    path = os.fspath(path)
+    tmp = _temp_path(path)
+    try:
+        yield tmp
+        _publish(tmp, path)
+        _sync_folder(os.path.dirname(os.path.abspath(path)))
+    finally:
+        if os.path.lexists(tmp):
+            os.unlink(tmp)
+
+
+@contextmanager
+def atomic_dir(folder, name):
+    """A temporary folder inside ``folder`` to write several files into; when the block ends
+    without error each file is renamed into ``folder`` (each rename is atomic, so every file
+    under its final name is complete), otherwise the temporary folder is removed. ``name``
+    identifies the writer, so that what a killed one left is removed by the next.
+    """
+    folder = os.fspath(folder)
+    marker = os.path.join(folder, name)
+    tmp = _temp_path(marker)
+    os.mkdir(tmp)
+    try:
+        yield tmp
+        for entry in sorted(os.listdir(tmp)):
+            _publish(os.path.join(tmp, entry), os.path.join(folder, entry))
+        _sync_folder(folder)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
 def write_artifact(path, datasets, params=None, inputs=(), compression=None):
     """Write ``datasets`` (name -> array) to ``path`` atomically.
 
     Attributes: ``params`` (stored as JSON and one attribute per scalar), ``pcgau_version``,
-    and ``inputs`` (JSON: input path, as given, -> SHA-256).
+    ``environment`` (JSON: Python, numpy, scipy, h5py versions), ``inputs`` (JSON: input
+    path, as given, -> SHA-256 of the file) and ``datasets_sha256`` (JSON: dataset name ->
+    :func:`array_digest`, checked by :func:`read_artifact`).
     """
     path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".h5", dir=folder)
-    os.close(fd)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the file the usual mode
-    try:
+    inputs = {os.fspath(p): file_digest(p) for p in inputs}
+    with atomic_path(path) as tmp:
         with h5py.File(tmp, "w") as f:
+            digests = {}
             for name, value in datasets.items():
                 value = np.asarray(value)
                 kw = {"compression": compression} if compression and value.size > 1024 else {}
                 f.create_dataset(name, data=value, **kw)
+                digests[name] = array_digest(value)
             params = dict(params or {})
             f.attrs["params"] = json.dumps(params, sort_keys=True, default=_jsonable)
             for key, val in params.items():
                 if isinstance(val, (int, float, str, bool, np.integer, np.floating)):
                     f.attrs[f"param.{key}"] = val
             f.attrs["pcgau_version"] = __version__
-            f.attrs["inputs"] = json.dumps({os.fspath(p): file_digest(p) for p in inputs}, sort_keys=True)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+            f.attrs["environment"] = json.dumps(environment(), sort_keys=True)
+            f.attrs["inputs"] = json.dumps(inputs, sort_keys=True)
+            f.attrs["datasets_sha256"] = json.dumps(digests, sort_keys=True)
 
 
 def _jsonable(value):
@@ -69,33 +200,74 @@ def _jsonable(value):
     return str(value)
 
 
-def read_artifact(path, required=()):
+# ----- reading ------------------------------------------------------------------------------------
+
+def _open_error(path, exc, stage="open as HDF5"):
+    reason = " ".join(str(exc).split())
+    inner = re.search(r"\(([^()]*)\)\s*$", reason)  # h5py: "Unable to ... (the reason)"
+    reason = (inner.group(1) if inner else reason)[:120]
+    return InputError(path, f"unreadable or corrupted HDF5 artifact (cannot {stage}: {reason}); {rebuild_hint(path)}")
+
+
+def _check_digests(path, f, data):
+    """Raise :class:`InputError` if a dataset read does not match its stored digest."""
+    stored = f.attrs.get("datasets_sha256")
+    if stored is None:  # written before digests were stored
+        return
+    stored = json.loads(stored)
+    bad = [name for name, value in data.items() if name in stored and array_digest(value) != stored[name]]
+    gone = [name for name in stored if name not in f]
+    if bad or gone:
+        what = (f"data of dataset(s) {', '.join(bad)} differ from the digests stored when it was written" if bad
+                else f"dataset(s) {', '.join(gone)} written with it are missing")
+        raise InputError(path, f"corrupted artifact: {what}; {rebuild_hint(path)}")
+
+
+def read_artifact(path, required=(), verify=True):
     """Read all datasets and the parameters of an artifact.
 
-    Returns (datasets: dict name -> ndarray, params: dict). An unreadable file, or one that
-    lacks a ``required`` dataset, raises :class:`InputError` naming the path and how to
-    rebuild it.
+    Returns (datasets: dict name -> ndarray, params: dict). A missing file, one that cannot be
+    opened as HDF5, one that lacks a ``required`` dataset, or (``verify``) one whose datasets
+    do not match their stored digests raises :class:`InputError`: one line with the path, the
+    problem and how to rebuild the file.
     """
     path = os.fspath(path)
-    hint = f"delete it and rerun (snakemake --forcerun {path}) to rebuild it"
+    if not os.path.exists(path):
+        raise InputError(path, "no such artifact (run snakemake to build it)")
+    stage = "open as HDF5"
     try:
         with h5py.File(path, "r") as f:
+            stage = "read its contents"
             missing = [r for r in required if r not in f]
             if missing:
-                raise InputError(path, f"artifact lacks dataset(s) {', '.join(missing)}; {hint}")
+                raise InputError(path, f"incomplete artifact: lacks dataset(s) {', '.join(missing)}; {rebuild_hint(path)}")
             data = {name: f[name][()] for name in f.keys() if isinstance(f[name], h5py.Dataset)}
+            if verify:
+                _check_digests(path, f, data)
             params = json.loads(f.attrs.get("params", "{}"))
     except InputError:
         raise
-    except FileNotFoundError:
-        raise InputError(path, "no such artifact") from None
-    except (OSError, ValueError) as exc:
-        raise InputError(path, f"unreadable or corrupted HDF5 artifact ({' '.join(str(exc).split())[:120]}); {hint}") from None
+    except (OSError, ValueError, KeyError) as exc:
+        raise _open_error(path, exc, stage) from None
     return data, params
 
 
+def verify_artifact(path):
+    """None if every dataset of the artifact matches its stored digest, else the problem
+    (one line); raises :class:`InputError` if it cannot be opened."""
+    try:
+        read_artifact(path)
+    except InputError as exc:
+        if "corrupted artifact" in exc.problem:
+            return exc.problem.split(";")[0]
+        raise
+    return None
+
+
 def describe_artifact(path):
-    """Lines describing an artifact: datasets with shape and dtype, then every attribute."""
+    """Lines describing an artifact: datasets with shape and dtype, every attribute (the
+    provenance), and whether the datasets match their stored digests."""
+    path = os.fspath(path)
     lines = [path]
     try:
         with h5py.File(path, "r") as f:
@@ -104,9 +276,15 @@ def describe_artifact(path):
             lines.append("attributes:")
             for key in sorted(f.attrs):
                 val = f.attrs[key]
-                if key in ("params", "inputs"):
+                if key in ("params", "inputs", "environment", "datasets_sha256"):
                     val = json.dumps(json.loads(val), indent=None, sort_keys=True)
                 lines.append(f"  {key} = {val}")
-    except (OSError, ValueError) as exc:
-        raise InputError(path, f"unreadable or corrupted HDF5 artifact ({' '.join(str(exc).split())[:120]})") from None
+            has_digests = "datasets_sha256" in f.attrs
+    except (OSError, ValueError, KeyError) as exc:
+        raise _open_error(path, exc) from None
+    if has_digests:
+        problem = verify_artifact(path)
+        lines.append(f"integrity: {problem}" if problem else "integrity: every dataset matches its stored SHA-256")
+    else:
+        lines.append("integrity: no stored digests (written by an older pcgau)")
     return lines
