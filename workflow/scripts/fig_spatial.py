@@ -6,9 +6,9 @@ import numpy as np
 from pcgau import plots
 from pcgau.artifacts import one_line_errors, read_shape
 from pcgau.correspondence import read_vts
-from pcgau.store import read_artifact
+from pcgau.store import atomic_path, read_artifact
 
-with one_line_errors("fig_spatial"):
+with one_line_errors("fig_spatial"), atomic_path(snakemake.output[0]) as out:
     f, inp = snakemake.params.fig, snakemake.input
     ref = read_shape(inp.shape)
     dis = {"PC-GAU": [read_artifact(p, required=("dis",))[0]["dis"] for p in inp.pcgau],
@@ -39,4 +39,4 @@ with one_line_errors("fig_spatial"):
         meshes.setdefault("geodesic error", meshes["Dis"])
     none = {"PC-GAU": None, "LB": None}  # drawn as "not available" (no ground truth or no method)
     plots.plot_metric_maps(meshes, [("Dis", dis_maps, "magma"), ("geodesic error", err_maps or none, "magma_r")],
-                           snakemake.output[0], f"Dis and geodesic error, {where}; darker is worse")
+                           out, f"Dis and geodesic error, {where}; darker is worse")

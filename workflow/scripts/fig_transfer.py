@@ -2,15 +2,15 @@
 
 from pcgau import plots
 from pcgau.artifacts import one_line_errors, read_shape
-from pcgau.store import read_artifact
+from pcgau.store import atomic_path, read_artifact
 
-with one_line_errors("fig_transfer"):
+with one_line_errors("fig_transfer"), atomic_path(snakemake.output[0]) as out:
     f, inp = snakemake.params.fig, snakemake.input
     M, N = read_shape(inp.source), read_shape(inp.target)
     (a, t), method = f["pairs"][0], f["method"]
     if method is None:
         plots.mesh_figure([{"V": M.V, "F": M.F, "rgb": plots.coordinate_colors(M.V), "title": a, "up": f["up"]},
-                           {"text": "no matching method ran\n(see the notes)"}], snakemake.output[0], title=f"{a} -> {t}")
+                           {"text": "no matching method ran\n(see the notes)"}], out, title=f"{a} -> {t}")
     else:
         p2p = {label: read_artifact(path, required=("p2p",))[0]["p2p"] for label, path in (("PC-GAU", inp.map_pcgau), ("LB", inp.map_lb))}
         errors = None
@@ -19,5 +19,5 @@ with one_line_errors("fig_transfer"):
             for label, path in (("PC-GAU", inp.err_pcgau), ("LB", inp.err_lb)):
                 d = read_artifact(path, required=("error", "corr_N"))[0]
                 errors[label] = plots.on_vertices(d["error"], d["corr_N"], N.n)
-        plots.plot_transfer((M.V, M.F), (N.V, N.F), p2p, errors, snakemake.output[0],
+        plots.plot_transfer((M.V, M.F), (N.V, N.F), p2p, errors, out,
                             f"{f['dataset']}: source {a}, target {t}, {method}, k={f['k']} (target vertices take the colour of their matched source vertex)", up=f["up"])

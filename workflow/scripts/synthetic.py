@@ -4,13 +4,16 @@ import os
 
 from pcgau.artifacts import one_line_errors
 from pcgau.errors import InputError
+from pcgau.store import atomic_dir
 
 with one_line_errors("synthetic"):
     from pcgau import synthetic
 
     p = snakemake.params
     extra = {"resolution": p.resolution} if "resolution" in p.keys() else {}
-    names = synthetic.write_dataset(p.outdir, seed=p.seed, n_poses=p.n_poses, n_remeshed=p.n_remeshed, **extra)
+    os.makedirs(p.outdir, exist_ok=True)
+    with atomic_dir(p.outdir, "synthetic") as tmp:  # no half-written mesh under its final name
+        names = synthetic.write_dataset(tmp, seed=p.seed, n_poses=p.n_poses, n_remeshed=p.n_remeshed, **extra)
     missing = [f for f in list(snakemake.output.meshes) + list(snakemake.output.vts) if not os.path.isfile(f)]
     if missing:
         raise InputError("synthetic", f"write_dataset made {sorted(names)}, but {missing[0]} is missing")

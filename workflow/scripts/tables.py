@@ -1,15 +1,23 @@
-"""Stage 8 adapter: read the metrics artifacts' parameters, build and write the tables."""
+"""Stage 8 adapter: read the metrics artifacts' parameters, build and write the tables.
+
+The files are written into a temporary folder and renamed into results/tables/ when all are
+complete, so a killed job leaves no half-written table.
+"""
+
+import os
 
 from pcgau import tables
 from pcgau.artifacts import one_line_errors
-from pcgau.store import read_artifact
+from pcgau.store import atomic_dir, read_artifact
 
-with one_line_errors("tables"):
+out = snakemake.output
+folder = os.path.dirname(out.pairs_csv)  # every output of the rule is in results/tables/
+
+with one_line_errors("tables"), atomic_dir(folder, "tables") as tmp:
     records = [read_artifact(f)[1] for f in snakemake.input]
     pairs = tables.pair_rows([r for r in records if r.get("stage") in ("pair_metrics", "fmap")])
     shapes = tables.shape_rows([r for r in records if r.get("stage") == "shape_metrics"])
-    out = snakemake.output
-    stem = lambda path: path.rsplit(".", 1)[0]
+    stem = lambda path: os.path.join(tmp, os.path.basename(path).rsplit(".", 1)[0])
     tables.write_table(pairs, tables.PAIR_COLUMNS, stem(out.pairs_csv), "Pairs: average geodesic error per pair, basis, method and parameters",
                        "AGE is the mean geodesic error on the source (unit area) at the ground-truth points; empty without ground truth.")
     tables.write_table(shapes, tables.SHAPE_COLUMNS, stem(out.shapes_csv), "Shapes: locality and discrimination metrics per shape and basis",
