@@ -33,7 +33,10 @@ def _install():
         path = os.path.abspath(path or ".")
         if not (path == _ROOT or path.startswith(_ROOT + os.sep)):
             return
-        if event == "os.listdir" and path in {os.path.abspath(p or ".") for p in sys.path}:
+        if kind == "open" and path.endswith((".py", ".pyc", ".so")):
+            return  # code (the workflow's folder may be the working directory)
+        if event == "os.listdir" and (path in {os.path.abspath(p or ".") for p in sys.path}
+                                      or os.path.isfile(os.path.join(path, "__init__.py"))):
             return  # the import system looking for modules
         busy.append(1)
         try:
