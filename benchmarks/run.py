@@ -160,25 +160,42 @@ def bench_scaling(sizes):
     return rows
 
 
-def bench_orchestration():
-    """Default workflow in a scratch folder: wall time vs the sum of the rules' benchmarks."""
+def bench_orchestration(configfile=None):
+    """The default workflow (or ``configfile``) in a scratch folder: wall time against the
+    rules' own ``benchmark:`` times. A job's interval is [end - s, end], its end being the
+    mtime of its benchmark file; "no job running" is the wall time outside their union
+    (Snakemake's start, DAG building and scheduling gaps)."""
     import csv
     import shutil
     import tempfile
 
     work = Path(tempfile.mkdtemp(prefix="pcgau-bench-"))
-    t = time.perf_counter()
-    subprocess.run(["snakemake", "-c2", "--snakefile", str(REPO / "Snakefile"), "--directory", str(work), "--quiet"],
-                   check=True, capture_output=True)
-    wall = time.perf_counter() - t
-    total = 0.0
-    for f in (work / "results").rglob("benchmarks/**/*.tsv"):
+    cmd = ["snakemake", "-c2", "--snakefile", str(REPO / "Snakefile"), "--directory", str(work), "--quiet"]
+    if configfile:
+        cmd += ["--configfile", str(Path(configfile).resolve())]
+    t0 = time.time()
+    subprocess.run(cmd, check=True, capture_output=True)
+    wall = time.time() - t0
+    jobs = []
+    for f in (work / "results" / "benchmarks").rglob("*.tsv"):
         with open(f) as fh:
-            total += float(next(csv.DictReader(fh, delimiter="\t"))["s"])
+            s = float(next(csv.DictReader(fh, delimiter="\t"))["s"])
+        end = f.stat().st_mtime
+        jobs.append((end - s, end, f.relative_to(work / "results" / "benchmarks").parts[0]))
     shutil.rmtree(work, ignore_errors=True)
-    # with 2 cores the rules' times can add up to twice the wall time
-    return [f"| default `snakemake -c2` run | {wall:.1f} | {total:.1f} (sum of rules' benchmark s) | | "
-            f"outside rules' work: {max(0.0, 1 - total / (2 * wall)) * 100:.0f}% of 2 x wall (core-seconds) |"]
+    busy, last = 0.0, t0
+    for a, b, _ in sorted(jobs):
+        a, b = max(a, last), max(b, last)
+        busy, last = busy + (b - a), b
+    total = sum(b - a for a, b, _ in jobs)
+    per_rule = {}
+    for a, b, rule in jobs:
+        per_rule.setdefault(rule, []).append(b - a)
+    small = ", ".join(f"{r} {len(v)} x {np.median(v):.2f} s" for r, v in sorted(per_rule.items()) if len(v) >= 10)
+    name = Path(configfile).name if configfile else "default"
+    return [f"| `snakemake -c2` run ({name} config), {len(jobs)} jobs | {wall:.1f} | {total:.1f} (sum of the jobs' benchmark s) | "
+            f"{total / wall:.2f} cores busy | no job running {100 * (1 - busy / wall):.0f}% of the wall time; "
+            f"median job: {small} |"]
 
 
 def main(argv=None):
@@ -186,6 +203,7 @@ def main(argv=None):
     ap.add_argument("--only", choices=SECTIONS, action="append", help="run only these sections (repeatable)")
     ap.add_argument("--reps", type=int, default=3, help="repetitions per timing (median)")
     ap.add_argument("--sizes", default="10000,50000,100000,200000", help="vertex counts of the scaling meshes")
+    ap.add_argument("--configfile", help="orchestration: run this workflow config instead of the default")
     ap.add_argument("-o", "--output", help="also write the Markdown table to this file")
     ap.add_argument("--child", nargs=2, metavar=("KIND", "N"), help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -198,7 +216,7 @@ def main(argv=None):
         if name == "scaling":
             lines += bench_scaling([int(s) for s in args.sizes.split(",")])
         elif name == "orchestration":
-            lines += bench_orchestration()
+            lines += bench_orchestration(args.configfile)
         else:
             lines += globals()[f"bench_{name}"](args.reps)
     table = "\n".join(lines)
