@@ -88,13 +88,16 @@ def _ancestors(paths):
 
 
 def _temporary_of(path, outputs):
-    """Inside a hidden temporary beside a declared output (``.x.tmp-1234.h5``, a folder
-    ``.stage.tmp-1234/``), or a glob pattern for such names: how outputs are written atomically."""
+    """Inside a temporary beside a declared output (``.x.tmp-1234.h5``, a folder
+    ``.stage.tmp-1234/``, ``x.h5.partial``), or a glob pattern for such names: how outputs are
+    written atomically."""
     for o in outputs:
-        d = os.path.dirname(o)
+        d, name = os.path.split(o)
         rel = os.path.relpath(path, d or ".")
         first = rel.split(os.sep, 1)[0]
-        if not rel.startswith("..") and first.startswith(".") and "tmp" in first and first != os.path.basename(o):
+        if rel.startswith("..") or first == name:
+            continue
+        if (first.startswith(".") and "tmp" in first) or first.startswith(name):
             return True
     return False
 
