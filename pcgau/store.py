@@ -170,9 +170,19 @@ def write_artifact(path, datasets, params=None, inputs=(), compression=None):
     ``environment`` (JSON: Python, numpy, scipy, h5py versions), ``inputs`` (JSON: input
     path, as given, -> SHA-256 of the file) and ``datasets_sha256`` (JSON: dataset name ->
     :func:`array_digest`, checked by :func:`read_artifact`).
+
+    A failure to write (full disk, no permission) raises :class:`InputError` naming ``path``;
+    the file previously there, if any, is left unchanged.
     """
     path = os.fspath(path)
     inputs = {os.fspath(p): file_digest(p) for p in inputs}
+    try:
+        _write_h5(path, datasets, params, inputs, compression)
+    except OSError as exc:
+        raise InputError(path, f"cannot write ({exc.strerror or _h5_reason(exc)}); the file previously there, if any, is unchanged") from None
+
+
+def _write_h5(path, datasets, params, inputs, compression):
     with atomic_path(path) as tmp:
         with h5py.File(tmp, "w") as f:
             digests = {}
@@ -202,10 +212,15 @@ def _jsonable(value):
 
 # ----- reading ------------------------------------------------------------------------------------
 
-def _open_error(path, exc, stage="open as HDF5"):
+def _h5_reason(exc):
+    """The short reason of an h5py error: "Unable to ... (the reason)" -> "the reason"."""
     reason = " ".join(str(exc).split())
-    inner = re.search(r"\(([^()]*)\)\s*$", reason)  # h5py: "Unable to ... (the reason)"
-    reason = (inner.group(1) if inner else reason)[:120]
+    inner = re.search(r"\(([^()]*)\)\s*$", reason)
+    return (inner.group(1) if inner else reason)[:120]
+
+
+def _open_error(path, exc, stage="open as HDF5"):
+    reason = _h5_reason(exc)
     return InputError(path, f"unreadable or corrupted HDF5 artifact (cannot {stage}: {reason}); {rebuild_hint(path)}")
 
 

@@ -83,6 +83,26 @@ def test_a_failed_write_keeps_the_previous_file_and_leaves_no_temporary(tmp_path
     assert path.read_bytes() == before and leftovers(tmp_path) == []
 
 
+def test_a_full_disk_is_one_line_and_keeps_the_previous_file(tmp_path, monkeypatch):
+    import errno
+
+    path = tmp_path / "a.h5"
+    write_example(path)
+    before = path.read_bytes()
+
+    class FullDisk(h5py.File):
+        def create_dataset(self, *args, **kwargs):
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(store.h5py, "File", FullDisk)
+    with pytest.raises(InputError) as exc:
+        write_example(path)
+    assert str(exc.value) == f"{path}: cannot write (No space left on device); the file previously there, if any, is unchanged"
+    assert path.read_bytes() == before and leftovers(tmp_path) == []
+    with pytest.raises(InputError, match="cannot write"):
+        store.write_artifact(tmp_path, {"x": np.zeros(2)})  # a folder is in the way
+
+
 def test_sigkill_while_writing_leaves_the_previous_file_whole(tmp_path):
     """A writer killed in the middle of an artifact: the final name still holds the previous,
     complete version; the temporary file it left is removed by the next write of that path."""
