@@ -4,16 +4,25 @@
 import os
 import sys
 
+
+def read_status(jobdir):
+    try:
+        with open(os.path.join(jobdir, "status")) as fh:
+            return fh.read().strip()
+    except FileNotFoundError:
+        return None
+
+
 jobdir = sys.argv[1]
-try:
-    with open(os.path.join(jobdir, "status")) as fh:
-        print(fh.read().strip())
-except FileNotFoundError:
+status = read_status(jobdir)
+if status is None:
     try:
         with open(os.path.join(jobdir, "pid")) as fh:
             os.kill(int(fh.read()), 0)  # the job's runner is still there
-        print("running")
+        status = "running"
     except (FileNotFoundError, ValueError):
-        print("running")  # just submitted
+        status = "running"  # just submitted
     except ProcessLookupError:
-        print("failed")  # the runner died without writing a status (killed)
+        # the runner has ended: it wrote its status just now, or it was killed before it could
+        status = read_status(jobdir) or "failed"
+print(status)
