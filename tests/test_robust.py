@@ -292,8 +292,10 @@ def test_corrupted_cached_artifacts_stop_the_jobs_that_read_them(clean, tmp_path
     shutil.copytree(clean, work, symlinks=True)
     (work / "cfg.yaml").write_text(yaml.safe_dump(SMALL))
     r = "results/synthetic"
-    truncated = f"{r}/maps/pose0__remesh0/lb_gt_k20.h5"  # read by a pair_metrics job
-    flipped = f"{r}/metrics/shapes/pose0/lb_k20_s80_t10.h5"  # read by fig_dirichlet (and tables, ...)
+    # read by the tables job (which reads the pair metrics before the shape metrics) and figures
+    truncated = f"{r}/metrics/pairs/pose0__remesh0/lb_gt_k20.h5"
+    # read by fig_dirichlet (its only artifact of that kind), and by tables and other figures
+    flipped = f"{r}/metrics/shapes/pose0/lb_k20_s80_t10.h5"
     stat = {f: (work / f).stat() for f in (truncated, flipped)}
     data = (work / truncated).read_bytes()
     (work / truncated).write_bytes(data[: len(data) // 2])
@@ -307,12 +309,12 @@ def test_corrupted_cached_artifacts_stop_the_jobs_that_read_them(clean, tmp_path
     dry = check_ok(run(work, "--dry-run"))
     assert "Nothing to be done" in dry.stdout + dry.stderr
 
-    readers = [f"{r}/metrics/pairs/pose0__remesh0/lb_gt_k20.h5", "results/figures/synthetic/fig4_dirichlet.png"]
+    readers = ["results/tables/pairs.csv", "results/figures/synthetic/fig4_dirichlet.png"]
     proc = run(work, *readers, "--keep-going", "--forcerun", *readers)
     assert proc.returncode != 0
     err = proc.stderr
     assert "Traceback" not in err
-    for path, rule, problem in ((truncated, "pair_metrics", "unreadable or corrupted HDF5 artifact (cannot open as HDF5: truncated file"),
+    for path, rule, problem in ((truncated, "tables", "unreadable or corrupted HDF5 artifact (cannot open as HDF5: truncated file"),
                                 (flipped, "fig_dirichlet", "corrupted artifact: data of dataset(s) dirichlet differ from the digests")):
         lines = [ln for ln in err.splitlines() if ln.startswith(f"pcgau {rule}: ")]
         assert len(lines) == 1, err[-3000:]
