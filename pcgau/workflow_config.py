@@ -338,7 +338,13 @@ class Plan:
         """``mem_mb`` of one job of ``stage`` (see :func:`resources_mb`)."""
         ds = self.datasets[dataset]
         n = ds.n.get(shape) or (int(1.6 * ds.generate.get("resolution", 3000)) if ds.kind == "synthetic" else None)
-        return resources_mb(stage, n, q or max(self.qs), max(self.kmax, self.lb_k(dataset)))
+        k = self.kmax if stage in ("fmap", "pair") else max(self.kmax, self.lb_k(dataset))
+        return resources_mb(stage, n, q or max(self.qs), k, self.full_geodesics_max_n)
+
+    def dataset_regex(self, has_gt):
+        """Regex of the datasets with (or without) ground truth; one that matches nothing if none."""
+        names = [d for d, ds in self.datasets.items() if ds.has_gt == has_gt]
+        return "|".join(re.escape(d) for d in names) or "(?!)"
 
     def wildcard_constraints(self):
         shapes = {s for ds in self.datasets.values() for s in ds.shapes} | {s for _, s in self.bad_meshes}
@@ -767,11 +773,15 @@ def resources_mb(stage, n=None, q=1000, k=200, max_full=12000):
         "pcgau": 2 * n * q * MB + 3 * q * q * MB,  # float32 D, the float64 Gaussians; the Gram matrix
         "lb": 30 * n * k * MB,  # shift-invert factorization and Lanczos vectors
         "descriptors": 8 * n * k * MB + 6 * n * 20 * k * MB,
-        "fmap": 6 * n * k * MB + (k * k) ** 2 * MB,  # NO17's (k^2, k^2) operator
+        # the bases and ZoomOut's products; NO17's (k^2, k^2) operator (formed up to k = 80)
+        "fmap": 6 * n * k * MB + (k * k) ** 2 * MB * (k <= 80),
         "evalgeo": (1.5 * n * n * 4e-6) if full else 20 * n * MB,  # float32 matrix + shm copy
         "metrics": (n * n * 4e-6 + 6 * 512 * n * MB) if full else 40 * 512 * n * MB,
         "figure": 40 * n * MB,
-    }[stage]
+    }
+    # map, then AGE: the full matrix, or exact bounded searches in ~200 MB blocks
+    est["pair"] = est["fmap"] + ((n * n * 4e-6) if full else 200 + 10 * n * MB)
+    est = est[stage]
     return int(min(300 + est, 512000))
 
 

@@ -67,7 +67,7 @@ def test_every_job_ran_in_a_sandbox_of_its_declared_inputs(runs):
         assert not (job / "sandbox").exists(), job.name  # removed after a successful job
         assert (job / "undeclared.txt").read_text() == "", f"{job.name} touched undeclared files:\n{(job / 'undeclared.txt').read_text()}"
     assert {j.name.split("-")[0] for j in jobs} >= {"synthetic_synthetic", "shape", "fps", "geodesics", "evalgeo",
-                                                    "basis_pcgau", "basis_lb", "descriptors", "fmap", "pair_metrics",
+                                                    "basis_pcgau", "basis_lb", "descriptors", "pair",
                                                     "shape_metrics", "tables"}
 
 

@@ -267,15 +267,15 @@ def test_sigma_change_reruns_only_pcgau_and_downstream(tiny_run):
     upstream = {"shape", "fps", "geodesics", "evalgeo", "basis_lb", "descriptors", "synthetic_synthetic"}
     assert not upstream & set(jobs), jobs
     assert jobs["basis_pcgau"] == 3 and jobs["shape_metrics"] == 3
-    # the maps and metrics of PC-GAU only: 2 pairs x 3 methods
-    assert jobs["fmap"] == 6 and jobs["pair_metrics"] == 6
-    assert set(jobs) <= {"basis_pcgau", "fmap", "pair_metrics", "shape_metrics", "tables", "all"} | {
+    # the maps and metrics of PC-GAU only (one job each): 2 pairs x 3 methods
+    assert jobs["pair"] == 6
+    assert set(jobs) <= {"basis_pcgau", "pair", "shape_metrics", "tables", "all"} | {
         r for r in jobs if r.startswith("fig_")}
 
 
 def test_k0_change_reruns_only_zoomout_maps(tiny_run):
     jobs = planned_jobs(tiny_run, dict(TINY, zoomout={"k0": 12}))
-    assert jobs["fmap"] == 2 * 2 and jobs["pair_metrics"] == 2 * 2  # 2 pairs x 2 bases, ZoomOut only
+    assert jobs["pair"] == 2 * 2  # 2 pairs x 2 bases, ZoomOut only (map and metrics, one job each)
     assert not {"basis_pcgau", "basis_lb", "descriptors", "shape_metrics"} & set(jobs), jobs
 
 

@@ -1,35 +1,65 @@
-# Stage 6: the functional map C of a pair, for one basis, method and k, with its point-wise
-# map (target -> source).
+# Stages 6 and 7a, batched: one job per pair, basis, method and k computes the functional map
+# C with its point-wise map (target -> source), and then, on a dataset with ground truth, the
+# geodesic error of that map at every corresponded point and its mean (AGE). Both artifacts
+# are kept; one job instead of two halves the Python starts of the per-pair stages, which
+# dominate when hundreds of pairs are run.
 
 
-def fmap_inputs(wc):
+def pair_inputs(wc):
     ds = plan.datasets[wc.dataset]
     out = {
         "source": plan.path("shape", dataset=wc.dataset, shape=wc.source),
         "target": plan.path("shape", dataset=wc.dataset, shape=wc.target),
         "basis_source": plan.basis_file(wc.dataset, wc.source, wc.basis),
         "basis_target": plan.basis_file(wc.dataset, wc.target, wc.basis),
+        "corr": ds.corr_files(wc.source, wc.target),
     }
-    if wc.method == "gt":
-        out["corr"] = ds.corr_files(wc.source, wc.target)
-    else:
+    if wc.method != "gt":
         out["descriptors"] = plan.descriptors_file(wc.dataset, wc.source, wc.target)
+    if ds.has_gt:
+        out["evalgeo"] = plan.path("evalgeo", dataset=wc.dataset, shape=wc.source)
     return out
 
 
-rule fmap:
+PAIR_PARAMS = dict(  # only what the method uses, so that e.g. a new k0 reruns ZoomOut maps only
+    correspondence=lambda wc: plan.datasets[wc.dataset].correspondence,
+    k0=lambda wc: plan.k0 if wc.method == "zoomout" else None,
+    icp=lambda wc: plan.icp if wc.method != "gt" else None,
+)
+
+
+rule pair:  # datasets with ground truth: the map and its metrics
     input:
-        unpack(fmap_inputs),
+        unpack(pair_inputs),
     output:
-        "results/{dataset}/maps/{source}__{target}/{basis}_{method}_k{k}.h5",
-    params:  # only what the method uses, so that e.g. a new k0 reruns ZoomOut maps only
-        correspondence=lambda wc: plan.datasets[wc.dataset].correspondence if wc.method == "gt" else None,
-        k0=lambda wc: plan.k0 if wc.method == "zoomout" else None,
-        icp=lambda wc: plan.icp if wc.method != "gt" else None,
+        fmap="results/{dataset}/maps/{source}__{target}/{basis}_{method}_k{k}.h5",
+        metrics="results/{dataset}/metrics/pairs/{source}__{target}/{basis}_{method}_k{k}.h5",
+    wildcard_constraints:
+        dataset=plan.dataset_regex(has_gt=True),
+    params:
+        **PAIR_PARAMS,
+    benchmark:
+        "results/benchmarks/pair/{dataset}/{source}__{target}/{basis}_{method}_k{k}.tsv"
+    threads: 1
+    resources:
+        mem_mb=lambda wc: plan.mem_mb("pair", wc.dataset, wc.source),
+    script:
+        "../scripts/pair.py"
+
+
+rule fmap:  # datasets without ground truth: the map only
+    input:
+        unpack(pair_inputs),
+    output:
+        fmap="results/{dataset}/maps/{source}__{target}/{basis}_{method}_k{k}.h5",
+    wildcard_constraints:
+        dataset=plan.dataset_regex(has_gt=False),
+    params:
+        **PAIR_PARAMS,
     benchmark:
         "results/benchmarks/fmap/{dataset}/{source}__{target}/{basis}_{method}_k{k}.tsv"
     threads: 1
     resources:
         mem_mb=lambda wc: plan.mem_mb("fmap", wc.dataset, wc.source),
     script:
-        "../scripts/fmap.py"
+        "../scripts/pair.py"

@@ -1,0 +1,37 @@
+"""Stages 6 and 7a adapter: functional map C (k, k) and point-wise map (target -> source) of a
+pair, then (when the rule asks for ``metrics``) the geodesic error of the map at every
+corresponded point, on the source at unit area, and its mean (AGE).
+
+gt: pcgau.pipeline.match with the ground truth; no17/zoomout: pcgau.pipeline.match with the
+descriptors stored by the descriptor stage. Metrics: pcgau.pipeline.evaluate.
+"""
+
+from pcgau import pipeline
+from pcgau.artifacts import correspondence, evaluation_geodesics, one_line_errors, provenance, read_basis, read_shape
+from pcgau.store import read_artifact, write_artifact
+from pcgau.workflow_config import parse_basis_slug
+
+with one_line_errors(snakemake.rule):
+    wc, p, inp, out = snakemake.wildcards, snakemake.params, snakemake.input, snakemake.output
+    k = int(wc.k)
+    M, N = read_shape(inp.source), read_shape(inp.target)
+    PM, _, _ = read_basis(inp.basis_source, k)
+    PN, _, _ = read_basis(inp.basis_target, k)
+    corr = correspondence(p.correspondence, inp.corr, M.n, N.n)
+    if wc.method == "gt":
+        C, p2p = pipeline.match(M, N, PM, PN, "gt", corr, k=k)
+    else:
+        d = read_artifact(inp.descriptors, required=("desc_M", "desc_N"))[0]
+        k0 = p.k0 if wc.method == "zoomout" else k
+        C, p2p = pipeline.match(M, N, PM, PN, wc.method, k=k, k0=k0, icp=p.icp, descriptors=(d["desc_M"], d["desc_N"]))
+    kind, bparams = parse_basis_slug(wc.basis)
+    params = provenance(wc, stage="fmap", basis=kind, slug=wc.basis, **bparams)
+    if wc.method != "gt":
+        params.update(icp=p.icp, **({"k0": k0} if wc.method == "zoomout" else {}))
+    map_inputs = [f for f in inp if "evalgeo" not in inp.keys() or f != inp.evalgeo]
+    write_artifact(out.fmap, {"C": C, "p2p": p2p}, params, map_inputs)
+    if "metrics" in out.keys():
+        err, age = pipeline.evaluate(M, p2p, corr, evaluation_geodesics(inp.evalgeo, M))
+        params.update(stage="pair_metrics", age=age, points=len(err))
+        write_artifact(out.metrics, {"error": err, "corr_M": corr.corr_M, "corr_N": corr.corr_N}, params,
+                       [out.fmap, inp.source, inp.target, inp.evalgeo, *inp.corr])
