@@ -141,13 +141,19 @@ def child_scaling(kind, n):
         t = time.perf_counter()  # time the evaluation itself: GT C, p2p and exact AGE
         idx = np.arange(len(V))
         p2p = p2p_from_fmap(fmap_from_p2p(idx, PhiM, PhiN, mesh.massmatrix(P, F)), PhiM, PhiN)
+        t_p2p = time.perf_counter() - t
         age = metrics.age(geodesics.geodesic_pairs(V, F, p2p, idx))
     seconds = time.perf_counter() - t
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # MB (Linux: KiB)
-    print(json.dumps({"kind": kind, "n": len(V), "seconds": seconds, "peak_rss_mb": rss}))
+    out = {"kind": kind, "n": len(V), "seconds": seconds, "peak_rss_mb": rss}
+    if kind == "age":
+        out.update(p2p_seconds=t_p2p, age=age)
+    print(json.dumps(out))
 
 
 def bench_scaling(sizes):
+    from pcgau.workflow_config import resources_mb
+
     rows = []
     for n in sizes:
         for kind, label in (("pcgau", "PC-GAU q=1000 k=60"), ("lb", "LB k=60"), ("age", "AGE of a GT map, exact, no n x n")):
@@ -156,7 +162,10 @@ def bench_scaling(sizes):
                 rows.append(f"| {label}, n~{n} | failed | | | {res.stderr.strip().splitlines()[-1] if res.stderr else ''} |")
                 continue
             r = json.loads(res.stdout.strip().splitlines()[-1])
-            rows.append(f"| {label}, synthetic n={r['n']} | {r['seconds']:.1f} | | | peak RSS {r['peak_rss_mb']:.0f} MB |")
+            est = resources_mb({"pcgau": "pcgau", "lb": "lb", "age": "pair"}[kind], r["n"], 1000, 60)
+            rows.append(f"| {label}, synthetic n={r['n']} | {r['seconds']:.1f} | | | "
+                        f"peak RSS {r['peak_rss_mb']:.0f} MB (the rule's mem_mb: {est} MB)"
+                        + (f"; of which C and p2p {r['p2p_seconds']:.1f} s, AGE {r['age']:.5f}" if kind == "age" else "") + " |")
     return rows
 
 
