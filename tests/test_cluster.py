@@ -61,9 +61,10 @@ def test_every_job_ran_in_a_sandbox_of_its_declared_inputs(runs):
     _, cluster, log = runs
     submitted = re.findall(r"external jobid '([^']+)'", log)
     jobs = sorted((cluster / ".snakemake" / "local-cluster").iterdir())
-    assert len(submitted) == len(jobs) == len(list((cluster / "results" / "benchmarks").rglob("*.tsv"))) > 20
+    benchmarks = list((cluster / "results" / "benchmarks").rglob("*.tsv"))
+    assert len(submitted) == len(jobs) == len(benchmarks) > 20, (len(submitted), [j.name for j in jobs], len(benchmarks))
     for job in jobs:
-        assert (job / "status").read_text() == "success", job.name
+        assert (job / "status").read_text() == "success", f"{job.name}:\n{(job / 'log.txt').read_text()[-3000:]}"
         assert not (job / "sandbox").exists(), job.name  # removed after a successful job
         assert (job / "undeclared.txt").read_text() == "", f"{job.name} touched undeclared files:\n{(job / 'undeclared.txt').read_text()}"
     assert {j.name.split("-")[0] for j in jobs} >= {"synthetic_synthetic", "shape", "fps", "geodesics", "evalgeo",
