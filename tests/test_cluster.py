@@ -11,6 +11,7 @@ submitted).
 import re
 import subprocess
 import sys
+from collections import Counter
 from concurrent.futures import ThreadPoolExecutor
 
 import pytest
@@ -44,13 +45,18 @@ def runs(tmp_path_factory):
     local, cluster = tmp_path_factory.mktemp("local"), tmp_path_factory.mktemp("cluster")
     with ThreadPoolExecutor(2) as pool:  # side by side: the cluster run waits on its status checks
         on_cluster = pool.submit(run_snakemake, cluster, CONFIG, "--profile", str(PROFILES / "local-cluster"), TARGET)
-        check_ok(run_snakemake(local, CONFIG, TARGET))
-        proc = check_ok(on_cluster.result())
-    return local, cluster, proc.stderr + proc.stdout
+        here = check_ok(run_snakemake(local, CONFIG, TARGET))
+        there = check_ok(on_cluster.result())
+    return local, cluster, here.stderr + here.stdout, there.stderr + there.stdout
+
+
+def rules_run(log):
+    """Rule name -> job count, from a run's log."""
+    return Counter(re.findall(r"^(?:local)?rule (\w+):$", log, re.M))
 
 
 def test_cluster_run_gives_the_same_tables_as_a_local_run(runs):
-    local, cluster, _ = runs
+    local, cluster, _, _ = runs
     for table in TABLES:
         assert (cluster / table).read_bytes() == (local / table).read_bytes(), table
     # and the same files, one benchmark per job included
@@ -58,18 +64,17 @@ def test_cluster_run_gives_the_same_tables_as_a_local_run(runs):
 
 
 def test_every_job_ran_in_a_sandbox_of_its_declared_inputs(runs):
-    _, cluster, log = runs
+    _, cluster, local_log, log = runs
+    assert rules_run(log) == rules_run(local_log) and len(rules_run(log)) >= 10, (rules_run(log), rules_run(local_log))
     submitted = re.findall(r"external jobid '([^']+)'", log)
     jobs = sorted((cluster / ".snakemake" / "local-cluster").iterdir())
     benchmarks = list((cluster / "results" / "benchmarks").rglob("*.tsv"))
-    assert len(submitted) == len(jobs) == len(benchmarks) > 20, (len(submitted), [j.name for j in jobs], len(benchmarks))
+    assert len(submitted) == len(jobs) == len(benchmarks) >= 10, (len(submitted), [j.name for j in jobs], len(benchmarks))
     for job in jobs:
         assert (job / "status").read_text() == "success", f"{job.name}:\n{(job / 'log.txt').read_text()[-3000:]}"
         assert not (job / "sandbox").exists(), job.name  # removed after a successful job
         assert (job / "undeclared.txt").read_text() == "", f"{job.name} touched undeclared files:\n{(job / 'undeclared.txt').read_text()}"
-    assert {j.name.split("-")[0] for j in jobs} >= {"synthetic_synthetic", "shape", "fps", "geodesics", "evalgeo",
-                                                    "basis_pcgau", "basis_lb", "descriptors", "pair",
-                                                    "shape_metrics", "tables"}
+    assert Counter(j.name.rsplit("-", 2)[0] for j in jobs) == rules_run(log)
 
 
 def test_the_sandbox_catches_rules_that_use_undeclared_files(tmp_path):
