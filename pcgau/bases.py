@@ -10,7 +10,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from .errors import InputError, check_positive_int
-from .mesh import cotmatrix, massmatrix
+from .mesh import cotmatrix, massmatrix, validate_mesh
 
 
 def mass_vector(mass):
@@ -135,6 +135,8 @@ def pc_gau_basis(V, F, mass=None, q=1000, sigma=0.05, k=60, normalize=True, samp
     from .geodesics import geodesics_from
     from .sampling import sample_vertices
 
+    validate_mesh(V, F)
+    V, F = np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64)
     n = V.shape[0]
     q = check_positive_int("q", q, n, "the number of vertices")
     check_positive_int("k", k, q, "q, the number of Gaussians")
@@ -156,6 +158,8 @@ def lb_basis(V, F, k=60, mass=None, stiffness=None):
     -------
     evals : (k,) float64 ascending, Phi : (n, k) float64 with ``Phi.T @ A @ Phi = I``.
     """
+    validate_mesh(V, F)
+    V, F = np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64)
     n = V.shape[0]
     k = check_positive_int("k", k, n - 1, "the number of vertices minus one")
     A = massmatrix(V, F) if mass is None else sp.csr_matrix(mass)

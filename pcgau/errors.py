@@ -7,6 +7,11 @@ and exit with code 2, without a traceback.
 """
 
 
+import numbers
+
+import numpy as np
+
+
 class InputError(ValueError):
     """Bad input: the message is one line naming the file (or parameter) and the problem."""
 
@@ -17,8 +22,12 @@ class InputError(ValueError):
 
 
 def check_positive_int(name, value, upper=None, upper_name=None):
-    """Validate an integer parameter ``1 <= value (<= upper)``; return it as int."""
-    if isinstance(value, bool) or not float(value).is_integer():
+    """Validate an integer parameter ``1 <= value (<= upper)``; return it as int.
+
+    Integers and integral floats (``60.0``) are accepted; ``None``, strings, booleans and
+    fractional or non-finite numbers are refused."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral, numbers.Real)) \
+            or not float(value).is_integer():
         raise InputError(name, f"must be a positive integer, got {value!r}")
     value = int(value)
     if value < 1:

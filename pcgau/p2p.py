@@ -2,6 +2,8 @@
 
 import numpy as np
 
+from .errors import InputError
+
 
 def nearest_neighbors(X, Y, chunk_bytes=32 << 20):
     """For each row of ``Y``, the index of its nearest row of ``X`` (Euclidean).
@@ -39,5 +41,14 @@ def p2p_from_fmap(C, Phi_M, Phi_N):
 
     Returns (n_N,) int64 indices into M.
     """
+    C, Phi_M, Phi_N = (np.asarray(x, dtype=np.float64) for x in (C, Phi_M, Phi_N))
+    for name, x in (("C", C), ("Phi_M", Phi_M), ("Phi_N", Phi_N)):
+        if x.ndim != 2:
+            raise InputError(name, f"must be a 2-D array, got shape {x.shape}")
+        if not np.isfinite(x).all():
+            raise InputError(name, "holds NaN or infinite values")
     kN, kM = C.shape
+    if kM > Phi_M.shape[1] or kN > Phi_N.shape[1]:
+        raise InputError("C", f"shape {C.shape} (k_N, k_M) needs at least {kM} atoms on M and {kN} on N; "
+                              f"the bases have {Phi_M.shape[1]} and {Phi_N.shape[1]}")
     return nearest_neighbors(Phi_M[:, :kM] @ C.T, Phi_N[:, :kN])

@@ -224,33 +224,10 @@ def test_validate_mesh_refuses_broken_meshes_with_one_line(mesh, breaker, seed):
     assert msg.startswith("fuzzed: ") and problem in msg
 
 
-# Known gaps, one case each (strict: a fixed case fails as XPASS, and its mark must then go).
-# The bases do not validate their mesh, so a broken one gives a numpy/scipy exception, a
-# misleading message or a silent result; validate_mesh (above) refuses every one of them.
-BASES_GAPS = {
-    ("pcgau", "_break_nonfinite"): "InputError 'geodesics: infinite distances: the mesh is disconnected'",
-    ("lb", "_break_nonfinite"): "ValueError: array must not contain infs or NaNs",
-    ("pcgau", "_break_face_index"): "IndexError in face_areas",
-    ("lb", "_break_face_index"): "IndexError in face_areas",
-    ("pcgau", "_break_isolated"): "InputError 'geodesics: infinite distances: the mesh is disconnected'",
-    ("lb", "_break_isolated"): "LinAlgError: B is not positive definite",
-    ("pcgau", "_break_duplicate"): "no error",
-    ("lb", "_break_duplicate"): "no error",
-    ("pcgau", "_break_nonmanifold"): "no error",
-    ("lb", "_break_nonmanifold"): "no error",
-    ("pcgau", "_break_zero_area"): "no error",
-    ("lb", "_break_zero_area"): "no error: an eigenvalue of -4e15",
-    ("pcgau", "_break_shape"): "AxisError, IndexError or ValueError from numpy in face_areas/massmatrix, or a misleading "
-                               "message ('q exceeds the number of vertices', 'the mesh is disconnected')",
-    ("lb", "_break_shape"): "AxisError, IndexError or ValueError from numpy in face_areas/massmatrix, LinAlgError "
-                            "for no faces, or 'k exceeds the number of vertices minus one (-1)'",
-}
-
-
+# Every broken mesh that validate_mesh refuses, the bases refuse too, with the same message
+# (they validate their mesh first).
 @pytest.mark.parametrize("basis, breaker", [
-    pytest.param(basis, b, id=f"{basis}-{b.__name__[7:]}",
-                 marks=pytest.mark.xfail(strict=True, reason=f"{'pc_gau_basis' if basis == 'pcgau' else 'lb_basis'} does not "
-                                                             f"validate the mesh: {BASES_GAPS[basis, b.__name__]}"))
+    pytest.param(basis, b, id=f"{basis}-{b.__name__[7:]}")
     for basis in ("pcgau", "lb") for b in BREAKERS])
 @pytest.mark.parametrize("seed", [0, 1])
 def test_bases_refuse_broken_meshes(basis, breaker, seed):
@@ -282,7 +259,6 @@ def test_bases_refuse_bad_parameters(mesh, name, value):
         expect_input_error(pcgau.lb_basis, V, F, k=value)
 
 
-@pytest.mark.xfail(strict=True, reason="pcgau.errors.check_positive_int raises TypeError on None (float(None))")
 @pytest.mark.parametrize("name", ["q", "k"])
 def test_bases_refuse_a_missing_parameter(name):
     V, F = torus(10, 8)
@@ -291,13 +267,10 @@ def test_bases_refuse_a_missing_parameter(name):
     expect_input_error(pcgau.pc_gau_basis, pcgau.normalize_area(V, F), F, workers=1, **params)
 
 
-P2P_GAPS = {"C too wide": "ValueError from matmul", "C too tall": "ValueError from matmul",
-            "C not 2-D": "ValueError: not enough values to unpack", "1-D Phi_N": "IndexError",
-            "NaN in C": "no error: every vertex mapped to 0", "NaN in Phi_M": "no error"}
+P2P_CASES = ["C too wide", "C too tall", "C not 2-D", "1-D Phi_N", "NaN in C", "NaN in Phi_M"]
 
 
-@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.xfail(
-    strict=True, reason=f"p2p_from_fmap checks neither shapes nor values: {why}")) for c, why in P2P_GAPS.items()])
+@pytest.mark.parametrize("case", P2P_CASES)
 @pytest.mark.parametrize("seed", [0, 1])
 def test_p2p_from_fmap_refuses_inconsistent_shapes_and_nan(case, seed):
     rng = np.random.default_rng(seed)
