@@ -162,6 +162,23 @@ def to_html(rows, columns, title, description="", digits=4):
             f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>{empty}</body></html>\n")
 
 
+def markdown_table(text):
+    """The first pipe table of a Markdown text: (columns, rows as dicts, the other lines joined)."""
+    columns, rows, other = None, [], []
+    for line in text.splitlines():
+        line = line.strip()
+        if not (line.startswith("|") and line.endswith("|")):
+            if line:
+                other.append(line)
+            continue
+        cells = [c.strip() for c in line[1:-1].split("|")]
+        if columns is None:
+            columns = cells
+        elif not all(set(c) <= set("-: ") for c in cells):
+            rows.append(dict(zip(columns, cells)))
+    return columns or [], rows, " ".join(other)
+
+
 def write_table(rows, columns, stem, title=None, description=""):
     """Write ``stem``.csv, ``stem``.md and ``stem``.html."""
     write_csv(rows, columns, stem + ".csv")

@@ -282,7 +282,7 @@ class Plan:
         return [f"results/tables/{t}.{ext}" for t in TABLES for ext in ("csv", "md", "html") if not (t == "notes" and ext == "csv")]
 
     def targets(self):
-        return self.table_files() + self.figure_files()
+        return self.table_files() + self.figure_files() + ["results/tables/benchmarks.html"]
 
     # ----- figures ----------------------------------------------------------------------------
     def reference_shape(self, dataset):

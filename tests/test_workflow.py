@@ -5,6 +5,7 @@ small config, so the repository itself is never written to. Runs on the real mes
 ``data_dir`` fixture (``PCGAU_DATA``; skipped when missing unless ``PCGAU_REQUIRE_DATA=1``).
 """
 
+import html
 import math
 import os
 import re
@@ -283,6 +284,19 @@ def test_report_is_one_html_file(tiny_run):
     check_ok(run_snakemake(tiny_run, TINY, "--report", "report.html"))
     html = (tiny_run / "report.html").read_text()
     assert len(html) > 100_000 and "fig5_spatial.png" in html and "table2.html" in html
+    assert "benchmarks.html" in html  # the committed side-by-side benchmarks
+
+
+def test_benchmark_table_for_the_report(tiny_run):
+    """benchmarks/results.md (from benchmarks/run.py) reaches the report as an HTML table with
+    every measured row."""
+    columns, rows, text = tables.markdown_table((REPO / "benchmarks" / "results.md").read_text())
+    assert columns == ["task", "ours (s)", "reference (s)", "ratio", "note"] and len(rows) >= 5
+    assert "Measured on" in text
+    for r in rows:
+        float(r["ours (s)"])  # every row holds a measured time
+    page = (tiny_run / "results/tables/benchmarks.html").read_text()
+    assert all(html.escape(r["task"]) in page for r in rows) and page.count("<tr>") == len(rows) + 1
 
 
 def test_user_meshes_without_correspondence(tmp_path, tiny_meshes):

@@ -36,3 +36,15 @@ rule tables:
         mem_mb=1000,
     script:
         "../scripts/tables.py"
+
+
+rule benchmark_table:  # the committed side-by-side benchmarks (benchmarks/results.md), for the report
+    input:
+        os.path.join(workflow.basedir, "benchmarks", "results.md"),
+    output:
+        table_report("benchmarks", "benchmarks"),
+    threads: 1
+    resources:
+        mem_mb=300,
+    script:
+        "../scripts/benchmark_table.py"

@@ -1,0 +1,9 @@
+"""Report adapter: the Markdown table of benchmarks/results.md (written by benchmarks/run.py) as HTML."""
+
+from pcgau import tables
+from pcgau.store import atomic_path
+
+with open(snakemake.input[0]) as fh:
+    columns, rows, text = tables.markdown_table(fh.read())
+with atomic_path(snakemake.output[0]) as tmp, open(tmp, "w") as fh:
+    fh.write(tables.to_html(rows, columns, "Benchmarks: pcgau against pyFM and scipy, side by side", text))
