@@ -24,6 +24,14 @@ default-resources:
 # set-threads:
 #   geodesics: 4
 
+# the per-pair jobs (one map and its metrics) take seconds: submit them 20 to a SLURM job
+# rather than one each, so that the queue's latency is paid once per batch
+groups:
+  - pair=pairs
+  - fmap=pairs
+group-components:
+  - pairs=20
+
 latency-wait: 60              # seconds to wait for outputs to appear on a slow shared filesystem
 retries: 1                    # resubmit a failed job once (e.g. a node failure)
 rerun-incomplete: true        # rebuild outputs left incomplete by a killed job
