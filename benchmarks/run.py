@@ -180,8 +180,16 @@ def bench_orchestration(configfile=None):
 
     work = Path(tempfile.mkdtemp(prefix="pcgau-bench-"))
     cmd = ["snakemake", "-c2", "--snakefile", str(REPO / "Snakefile"), "--directory", str(work), "--quiet"]
-    if configfile:
-        cmd += ["--configfile", str(Path(configfile).resolve())]
+    if configfile:  # its relative mesh and map paths are taken from the current directory
+        import yaml
+
+        cfg = yaml.safe_load(Path(configfile).read_text())
+        for ds in (cfg.get("datasets") or {}).values():
+            for key in ("meshes", "maps"):
+                if isinstance(ds, dict) and isinstance(ds.get(key), str) and not os.path.isabs(ds[key]):
+                    ds[key] = os.path.abspath(ds[key])
+        (work / "config.yaml").write_text(yaml.safe_dump(cfg))
+        cmd += ["--configfile", str(work / "config.yaml")]
     t0 = time.time()
     subprocess.run(cmd, check=True, capture_output=True)
     wall = time.time() - t0
