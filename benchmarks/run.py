@@ -121,7 +121,7 @@ def child_scaling(kind, n):
     from pcgau.fmaps import fmap_from_p2p
     from pcgau.p2p import p2p_from_fmap
 
-    levels = max(0, int(np.ceil(np.log(n / 3000) / np.log(4))))
+    levels = max(0, int(np.floor(np.log(n / 1000) / np.log(4))))  # a template of >= 1000 vertices
     base = int(round(n / 4**levels))
     V0, F0 = synthetic.make_template(resolution=base)
     V, F = synthetic.subdivide(V0, F0, levels)
