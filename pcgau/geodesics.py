@@ -122,23 +122,24 @@ def geodesic_pairs(V, F, a, b, workers=None, graph=None):
     todo = np.flatnonzero(a != b)
     if len(todo) == 0:
         return out
-    h = float(G.data.max())
+    h = float(np.median(G.data))  # the unit of the radii: a typical edge
     extent = float(np.ptp(V, axis=0).max())
     # cells of sources at least as wide as the radius, and large enough that there are only
     # a few hundred of them (each costs one pass over V and one Dijkstra call)
     area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1).sum()
     cell = float(np.sqrt(area / 300.0))
-    # radius of each pair, rounded up to 2h * 2^j so that pairs share searches
-    need = 1.5 * np.linalg.norm(V[a[todo]] - V[b[todo]], axis=1) + 2.0 * h
-    level = np.ceil(np.log2(np.maximum(need / (2.0 * h), 1.0))).astype(int)
+    # radius of each pair: 1.5 times its Euclidean distance, rounded up to h * 2^j so that
+    # pairs share searches (a pair not found within its radius gets the next level)
+    need = 1.5 * np.linalg.norm(V[a[todo]] - V[b[todo]], axis=1)
+    level = np.ceil(np.log2(np.maximum(need / h, 1.0))).astype(int)
     while len(todo):
-        radius = 2.0 * h * 2.0 ** level
+        radius = h * 2.0 ** level
         if radius.min() >= extent / 3:
             break
         found = np.full(len(todo), np.inf)
         for j in np.unique(level[radius < extent / 3]):
             sel = np.flatnonzero(level == j)
-            r = 2.0 * h * 2.0 ** j
+            r = h * 2.0 ** j
             found[sel] = _bounded_local(V, G, a[todo[sel]], b[todo[sel]], r, max(r, cell))
         out[todo] = found
         left = ~np.isfinite(found)
