@@ -13,6 +13,7 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import dijkstra
 
 from .errors import InputError
+from .mesh import face_areas
 
 
 def edge_graph(V, F):
@@ -126,7 +127,7 @@ def geodesic_pairs(V, F, a, b, workers=None, graph=None):
     extent = float(np.ptp(V, axis=0).max())
     # cells of sources at least as wide as the radius, and large enough that there are only
     # a few hundred of them (each costs one pass over V and one Dijkstra call)
-    area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1).sum()
+    area = face_areas(V, F).sum()
     cell = float(np.sqrt(area / 300.0))
     # radius of each pair: 1.5 times its Euclidean distance, rounded up to h * 2^j so that
     # pairs share searches (a pair not found within its radius gets the next level)
