@@ -8,7 +8,8 @@
 A thin layer over :mod:`pcgau.pipeline`, :mod:`pcgau.store` and
 :mod:`pcgau.correspondence`: progress goes to stderr, results to stdout. Bad input ends with
 exit code 2 and one line ``pcgau: error: <file or parameter>: <problem>`` on stderr, and
-leaves no output file behind.
+leaves no output file behind. A mesh accepted although it is unusual (a self-contact,
+non-manifold edges) gives one line ``pcgau: warning: <file>: <what>`` on stderr.
 """
 
 import argparse
@@ -17,13 +18,14 @@ import json
 import os
 import sys
 import time
+import warnings
 
 import numpy as np
 
 from . import __version__, metrics, pipeline, store
 from .bases import check_sigma
 from .correspondence import Correspondence
-from .errors import InputError, check_positive_int
+from .errors import InputError, MeshWarning, check_positive_int
 from .sampling import METHODS as SAMPLINGS
 
 EXIT_BAD_INPUT = 2
@@ -294,11 +296,33 @@ def build_parser():
     return parser
 
 
+@contextlib.contextmanager
+def one_line_warnings():
+    """Print each :class:`MeshWarning` once as ``pcgau: warning: <file>: <what>`` on stderr
+    (not as Python's two-line warning); other warnings as usual."""
+    seen = set()
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", MeshWarning)
+        show = warnings.showwarning
+
+        def show_one_line(message, category, filename, lineno, file=None, line=None):
+            if not issubclass(category, MeshWarning):
+                return show(message, category, filename, lineno, file, line)
+            text = " ".join(str(message).split())
+            if text not in seen:
+                seen.add(text)
+                print(f"pcgau: warning: {text}", file=sys.stderr, flush=True)
+
+        warnings.showwarning = show_one_line
+        yield
+
+
 def main(argv=None):
     """Run ``pcgau``; return the exit code (0, or 2 for bad input, 130 when interrupted)."""
     try:
         args = build_parser().parse_args(argv)
-        return args.run(args)
+        with one_line_warnings():
+            return args.run(args)
     except (InputError, UsageError) as exc:
         print(f"pcgau: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return EXIT_BAD_INPUT

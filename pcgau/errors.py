@@ -1,9 +1,13 @@
-"""The one exception the library raises for bad input.
+"""The one exception the library raises for bad input, and the one warning for odd meshes.
 
 Every check at a boundary (a file, a parameter, a correspondence) raises
 :class:`InputError` with a one-line message that names the offending file or
 parameter and the problem. The command line and the workflow print that line
 and exit with code 2, without a traceback.
+
+A mesh the method can use although it is unusual (vertices of a self-contact at one
+position, non-manifold edges) is accepted with one :class:`MeshWarning`, a one-line
+message of the same form; the command line prints it as ``pcgau: warning: <file>: ...``.
 """
 
 
@@ -19,6 +23,17 @@ class InputError(ValueError):
         self.what = str(what)
         self.problem = str(problem)
         super().__init__(f"{self.what}: {self.problem}")
+
+
+class MeshWarning(UserWarning):
+    """A mesh accepted as is with something unusual: one line naming the file (or the
+    mesh's label) and what was accepted. Filter it like any warning
+    (``warnings.simplefilter("ignore", MeshWarning)``)."""
+
+    def __init__(self, what, problem=None):
+        self.what = str(what) if problem is not None else ""
+        self.problem = str(problem if problem is not None else what)
+        super().__init__(f"{self.what}: {self.problem}" if self.what else self.problem)
 
 
 def check_positive_int(name, value, upper=None, upper_name=None):

@@ -6,16 +6,18 @@ order are those of the file, exactly: ground truth is given by vertex index.
 
 import os
 import re
+import sys
+import warnings
 
 import numpy as np
 import scipy.sparse as sp
 
-from .errors import InputError
+from .errors import InputError, MeshWarning
 
 MESH_EXTENSIONS = (".off", ".ply", ".obj", ".stl", ".mat")
 
 
-def load_mesh(path, normalize=False, check=True):
+def load_mesh(path, normalize=False, check=True, warn=True):
     """Read a triangle mesh.
 
     ``.off .ply .obj .stl`` files (read by pymeshlab; polygons are triangulated) and MATLAB
@@ -29,7 +31,9 @@ def load_mesh(path, normalize=False, check=True):
     vertices or repeating one, STL facets with non-finite corners). Vertex count and order
     are those of the file, so that ground truth given by vertex index stays valid; nothing
     is repaired, merged or dropped. With ``check`` the mesh must also pass
-    :func:`validate_mesh`.
+    :func:`validate_mesh`, which refuses what the method cannot use and warns once
+    (:class:`~pcgau.errors.MeshWarning` naming the file) about what it can although it is
+    unusual: a self-contact (two vertices at one position) or non-manifold edges.
 
     Parameters
     ----------
@@ -37,8 +41,10 @@ def load_mesh(path, normalize=False, check=True):
     normalize : bool
         Scale (no translation) to unit total area.
     check : bool
-        Run :func:`validate_mesh` (finite coordinates, valid faces, no isolated or
-        duplicated vertex, no degenerate triangle, manifold edges).
+        Run :func:`validate_mesh` (finite coordinates, valid faces, no isolated vertex, no
+        zero-area triangle, no cut seam).
+    warn : bool
+        Let :func:`validate_mesh` issue its :class:`~pcgau.errors.MeshWarning`.
 
     Returns
     -------
@@ -68,7 +74,7 @@ def load_mesh(path, normalize=False, check=True):
         V, F = _load_pymeshlab(path, ext)
         _check_nothing_dropped(path, V, F, _declared_counts(path, ext))
     if check:
-        validate_mesh(V, F, path)
+        validate_mesh(V, F, path, warn=warn)
     if normalize:
         V = normalize_area(V, F)
     return V, F
@@ -219,57 +225,135 @@ def face_areas(V, F):
     return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
 
 
-def validate_mesh(V, F, name="mesh"):
-    """Raise :class:`InputError` naming ``name`` if the mesh cannot be used by the method.
+def validate_mesh(V, F, name=None, warn=None):
+    """Raise :class:`InputError` naming ``name`` if the mesh cannot be used by the method;
+    warn once (:class:`MeshWarning`) about what it can use although it is unusual.
 
-    What is refused, and why nothing is repaired: correspondences index the file's vertices,
-    so dropping or merging vertices would silently shift every ground-truth index.
+    Nothing is repaired: correspondences index the file's vertices, so dropping or merging
+    vertices would silently shift every ground-truth index.
+
+    Refused, because the method's numbers are not defined (or wrong) there:
 
     - fewer than one triangle, or arrays of the wrong shape;
     - NaN or infinite coordinates;
     - faces indexing vertices outside ``0..n-1``;
-    - isolated vertices (used by no triangle): they have no area (zero lumped mass), no
-      Laplacian row and no geodesic distance to the rest, so neither basis is defined there;
-    - zero-area triangles: their cotangent weights are infinite;
-    - duplicated vertices (two used vertices at exactly the same position, as in an OBJ
-      export with UV seams or a triangle soup): the surface is cut along them, so geodesics
-      and the Laplacian see a boundary (or separate pieces) that is not there;
-    - non-manifold edges (shared by more than two triangles).
+    - isolated vertices (used by no triangle): they have no area (zero lumped mass, so the
+      mass matrix is singular), no Laplacian row and no geodesic distance to the rest;
+    - zero-area triangles: their cotangent weights are infinite or NaN (0/0);
+    - a cut seam: boundary edges that coincide pairwise with other boundary edges (both
+      copies of a vertex on the boundary, as in a UV-seam export or a triangle soup). The
+      surface is cut there: geodesics cannot cross the seam, the Laplacian sees a boundary,
+      and the geodesic errors measured across it are wrong (on a FAUST shape, a 53-edge
+      seam changes the first 60 LB eigenvalues by 10% on average and makes distances
+      across it up to 30 times too long).
 
-    Accepted: open boundaries (holes). The cotangent Laplacian then has natural (Neumann)
-    boundary conditions, the lumped mass is unchanged, and both bases stay orthonormal.
-    Connectivity is checked separately (:func:`check_connected`).
+    Accepted with one :class:`MeshWarning` (a line naming the mesh and the counts):
+
+    - vertices at the position of another vertex that do not make a seam: a self-contact
+      (the surface touches itself, as in the remeshed FAUST ``tr_reg_007``); every
+      copy keeps its triangles, and the mesh is the surface as it is;
+    - non-manifold edges (shared by more than two triangles): the cotangent Laplacian sums
+      the cotangents of all the triangles on the edge, and the edge graph of the geodesics
+      is unchanged.
+
+    Accepted silently: open boundaries (holes; the cotangent Laplacian then has natural,
+    Neumann, boundary conditions), non-manifold vertices (bow-ties), near-degenerate but
+    non-zero triangles. Connectivity is checked separately (:func:`check_connected`).
+
+    Parameters
+    ----------
+    V : (n, 3) float, F : (m, 3) int
+    name : str, the file (or label) the messages name; ``"mesh"`` when None
+    warn : bool or None
+        Issue the :class:`MeshWarning`. None (the default) warns when ``name`` is given:
+        the bases validate their arrays without a name and stay silent, so that a mesh
+        loaded by :func:`load_mesh` is warned about once.
+
+    Returns
+    -------
+    The warning's text without the name (``"2 vertices share a position ...; accepted,
+    nothing merged"``), or None when the mesh is unremarkable.
     """
+    label = "mesh" if name is None else name
     V = np.asarray(V)
     F = np.asarray(F)
     if V.ndim != 2 or V.shape[1] != 3 or V.shape[0] == 0:
-        raise InputError(name, f"vertices must be an (n, 3) array, got shape {V.shape}")
+        raise InputError(label, f"vertices must be an (n, 3) array, got shape {V.shape}")
     if F.ndim != 2 or F.shape[1] != 3 or F.shape[0] == 0:
-        raise InputError(name, f"faces must be an (m, 3) array of triangles, got shape {F.shape}")
+        raise InputError(label, f"faces must be an (m, 3) array of triangles, got shape {F.shape}")
     bad = ~np.isfinite(V).all(axis=1)
     if bad.any():
-        raise InputError(name, f"{int(bad.sum())} vertices have NaN or infinite coordinates (first: {int(np.argmax(bad))})")
+        raise InputError(label, f"{int(bad.sum())} vertices have NaN or infinite coordinates (first: {int(np.argmax(bad))})")
     if F.min() < 0 or F.max() >= V.shape[0]:
-        raise InputError(name, f"faces index vertices outside 0..{V.shape[0] - 1} (min {int(F.min())}, max {int(F.max())})")
+        raise InputError(label, f"faces index vertices outside 0..{V.shape[0] - 1} (min {int(F.min())}, max {int(F.max())})")
     used = np.zeros(V.shape[0], bool)
     used[F.ravel()] = True
     if not used.all():
-        raise InputError(name, f"{int((~used).sum())} vertices belong to no triangle (first: {int(np.argmax(~used))}); "
-                               "remove the unreferenced vertices (e.g. MeshLab's Remove Unreferenced Vertices)")
+        raise InputError(label, f"{int((~used).sum())} vertices belong to no triangle (first: {int(np.argmax(~used))}); "
+                                "they have no area (zero lumped mass: the mass matrix is singular) and no distance to "
+                                "the rest, so neither basis is defined there (pcgau removes nothing: ground truth indexes "
+                                "the file's vertices)")
     areas = face_areas(V, F)
     tol = 1e-14 * max(float(np.median(areas)), np.finfo(float).tiny)
     if (areas <= tol).any():
-        raise InputError(name, f"{int((areas <= tol).sum())} degenerate (zero-area) triangles (first: {int(np.argmax(areas <= tol))})")
-    _, first, inverse = np.unique(V, axis=0, return_index=True, return_inverse=True)
-    original = first[inverse.ravel()]  # the lowest-numbered vertex at each vertex's position
-    dup = np.flatnonzero(original != np.arange(V.shape[0]))
-    if dup.size:
-        raise InputError(name, f"{dup.size} duplicated vertices (first: {int(dup[0])}, at the position of {int(original[dup[0]])}): "
-                               "the surface is cut there; merge them first (e.g. MeshLab's Merge Close Vertices)")
+        raise InputError(label, f"{int((areas <= tol).sum())} degenerate (zero-area) triangles (first: {int(np.argmax(areas <= tol))}): "
+                                "their cotangent weights are infinite")
+    notes = []
+    n = V.shape[0]
     E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
-    _, counts = np.unique(E[:, 0] * V.shape[0] + E[:, 1], return_counts=True)
-    if (counts > 2).any():
-        raise InputError(name, f"{int((counts > 2).sum())} non-manifold edges (shared by more than two triangles)")
+    keys, counts = np.unique(E[:, 0] * n + E[:, 1], return_counts=True)  # 1-D: faster than rows
+    edges = np.column_stack([keys // n, keys % n])
+    _, position, shared = np.unique(V, axis=0, return_inverse=True, return_counts=True)
+    position = position.ravel()  # vertex -> id of its position
+    coincident = np.flatnonzero(shared[position] > 1)
+    if coincident.size:
+        _check_no_seam(label, edges[counts == 1], position)
+        i = int(coincident[0])
+        j = int(coincident[(position[coincident] == position[i]) & (coincident != i)][0])
+        notes.append(f"{coincident.size} vertices share a position with another vertex (self-contact, e.g. {i} and {j})")
+    many = counts > 2
+    if many.any():
+        a, b = edges[np.argmax(many)]
+        notes.append(f"{int(many.sum())} non-manifold edges (shared by more than two triangles, e.g. {a}-{b})")
+    if not notes:
+        return None
+    done = " or ".join(w for w, found in (("merged", coincident.size), ("removed", many.any())) if found)
+    problem = f"{'; '.join(notes)}; accepted, nothing {done}"
+    if warn or (warn is None and name is not None):
+        warnings.warn(MeshWarning(label, problem), stacklevel=_outside_pcgau())
+    return problem
+
+
+def _check_no_seam(name, boundary, position):
+    """Refuse boundary edges that lie on other boundary edges (a cut seam).
+
+    ``boundary``: (b, 2) vertex pairs; ``position``: (n,) position id of each vertex.
+    """
+    if not len(boundary):
+        return
+    ends = np.sort(position[boundary], axis=1)
+    _, group, size = np.unique(ends, axis=0, return_inverse=True, return_counts=True)
+    group = group.ravel()
+    on_seam = np.flatnonzero(size[group] > 1)
+    if not on_seam.size:
+        return
+    e = on_seam[0]
+    other = on_seam[(group[on_seam] == group[e]) & (on_seam != e)][0]
+    (a, b), (c, d) = boundary[e], boundary[other]
+    if position[c] != position[a]:
+        c, d = d, c
+    raise InputError(name, f"the surface is cut along a seam: {on_seam.size} boundary edges lie on other boundary edges "
+                           f"(e.g. edge {a}-{b} on edge {c}-{d}), as in a UV-seam export or a triangle soup; geodesics "
+                           "cannot cross the seam and the Laplacian sees a boundary there, so distances, bases and "
+                           "errors near it are wrong (pcgau merges nothing: ground truth indexes the file's vertices)")
+
+
+def _outside_pcgau():
+    """The ``stacklevel`` that attributes a warning to the first caller outside pcgau."""
+    frame, level = sys._getframe(1), 1  # the function that calls warnings.warn
+    while frame is not None and frame.f_globals.get("__name__", "").startswith("pcgau."):
+        frame, level = frame.f_back, level + 1
+    return level
 
 
 def boundary_edges(F):

@@ -52,13 +52,15 @@ class Shape:
         return pair
 
 
-def load_shape(path, largest=False):
+def load_shape(path, largest=False, warn=True):
     """Load, validate and scale a mesh to unit area; build its mass and stiffness.
 
     A disconnected mesh is an :class:`InputError` unless ``largest`` keeps only its largest
-    component (then ``Shape.kept`` maps new vertex ids to the file's).
+    component (then ``Shape.kept`` maps new vertex ids to the file's). A mesh accepted with
+    a :class:`~pcgau.errors.MeshWarning` (self-contact, non-manifold edges; see
+    :func:`~pcgau.mesh.validate_mesh`) warns once, unless ``warn`` is false.
     """
-    V, F = load_mesh(path)
+    V, F = load_mesh(path, warn=warn)
     kept = None
     if largest:
         V, F, kept = largest_component(V, F)

@@ -16,6 +16,7 @@ import json
 import math
 import os
 import re
+import sys
 from dataclasses import dataclass, field
 
 from .errors import InputError
@@ -176,6 +177,8 @@ class Plan:
     # (``make_plan(bad_meshes="collect")``), see :meth:`unusable_mesh_report`
     bad_meshes: dict = field(default_factory=dict)
     left_out: list = field(default_factory=list)  # notes on datasets left out entirely
+    # one line "<file>: <what>" per mesh accepted with a MeshWarning (see make_plan)
+    mesh_warnings: list = field(default_factory=list)
 
     @property
     def kmax(self):
@@ -359,7 +362,7 @@ class Plan:
 
 # ----- building the plan ----------------------------------------------------------------------
 
-def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise"):
+def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise", warn=True):
     """Check ``config`` (already validated against the schema) and expand it into a :class:`Plan`.
 
     Parameters
@@ -373,6 +376,10 @@ def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise"):
         is left out of its dataset (with its pairs, and the dataset itself when fewer than
         two shapes or no pair remain) and recorded in ``Plan.bad_meshes``; the Snakefile
         then stops or goes on, as :meth:`Plan.unusable_mesh_report` says.
+    warn : print one line ``pcgau warning: <file>: <what>`` on stderr per mesh accepted
+        with a :class:`~pcgau.errors.MeshWarning` (a self-contact, non-manifold edges), also
+        when its verdict comes from the cache; the lines are in ``Plan.mesh_warnings`` either
+        way. The workflow's jobs load such a mesh without repeating the warning.
 
     Raises :class:`ConfigError` (one line) on the first problem found; bad correspondences
     and parameters always raise.
@@ -415,6 +422,9 @@ def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise"):
         plan.datasets[name] = _dataset(name, entry, methods, cache, collect)
     if cache is not None:
         cache.save()
+        plan.mesh_warnings = [f"{mesh}: {text}" for mesh, text in cache.warnings.items()]
+        for line in plan.mesh_warnings if warn else ():
+            print(f"pcgau warning: {line}", file=sys.stderr, flush=True)
     if not plan.datasets:
         raise ConfigError("datasets", "no dataset enabled")
     if any("zoomout" in ds.methods for ds in plan.datasets.values()) and k0 > min(ks):
@@ -701,17 +711,20 @@ def _landmark_list(key, value):
     return out
 
 
-MESH_CHECKS = 2  # version of the mesh checks: a cached verdict from other checks is not reused
+MESH_CHECKS = 3  # version of the mesh checks: a cached verdict from other checks is not reused
 
 
 class _MeshCache:
-    """What loading each mesh gave (its vertex count, or the one-line message of its error),
-    keyed by path, size, modification time and :data:`MESH_CHECKS`."""
+    """What loading each mesh gave (its vertex count and the text of its
+    :class:`~pcgau.errors.MeshWarning`, or the one-line message of its error), keyed by
+    path, size, modification time and :data:`MESH_CHECKS`. ``warnings`` maps each mesh
+    accepted with a warning, from the file or the cache, to that warning's text."""
 
     def __init__(self, path):
         self.path = os.fspath(path) if path else None
         self.data = {}
         self.dirty = False
+        self.warnings = {}
         if path and os.path.isfile(path):
             try:
                 with open(path) as fh:
@@ -726,19 +739,24 @@ class _MeshCache:
         if rec and (rec.get("size"), rec.get("mtime_ns"), rec.get("checks")) == (st.st_size, st.st_mtime_ns, MESH_CHECKS):
             if "error" in rec:
                 raise InputError(mesh, rec["error"])
+            if rec.get("warning"):
+                self.warnings[mesh] = rec["warning"]
             return rec["n"]
-        from .mesh import check_connected, load_mesh
+        from .mesh import check_connected, load_mesh, validate_mesh
 
         rec = {"size": st.st_size, "mtime_ns": st.st_mtime_ns, "checks": MESH_CHECKS}
         try:
-            V, F = load_mesh(mesh)  # InputError names the file and the problem
+            V, F = load_mesh(mesh, check=False)  # InputError names the file and the problem
+            warning = validate_mesh(V, F, mesh, warn=False)  # the plan prints it (make_plan)
             check_connected(V, F, mesh)
         except InputError as exc:
             self.data[key] = dict(rec, error=exc.problem)
             self.dirty = True
             raise InputError(mesh, exc.problem) from None
-        self.data[key] = dict(rec, n=int(V.shape[0]))
+        self.data[key] = dict(rec, n=int(V.shape[0]), **({"warning": warning} if warning else {}))
         self.dirty = True
+        if warning:
+            self.warnings[mesh] = warning
         return int(V.shape[0])
 
     def save(self):

@@ -114,17 +114,38 @@ def _two_tori(V, F):
     return np.vstack([V, V2 + [5.0, 0, 0]]), np.vstack([F, F2 + len(V)])
 
 
-def _duplicate_vertex_0(V, F):
-    """A copy of vertex 0 used by the faces of one side of it: the surface is cut there."""
-    F = F.copy()
-    for r, c in np.argwhere(F == 0)[:3]:
-        F[r, c] = len(V)
-    return np.vstack([V, V[0]]), F
+def cut_along(V, F, path):
+    """Cut the surface along an edge path (vertex ids): each interior vertex of the path gets a
+    copy (appended, at the same position) used by the faces on the path's left, so that the
+    path's two sides become boundary edges lying on each other (a seam, as a UV-seam export
+    makes); the path's two ends stay whole. Returns V (n + len(path) - 2, 3), F."""
+    V, F = V.copy(), F.copy()
+    copy_of = {}
+    for prev, v, nxt in zip(path[:-2], path[1:-1], path[2:]):
+        fan = set(np.flatnonzero((F == v).any(1)).tolist())
+        p = copy_of.get(prev, prev)  # the left side of the path already uses prev's copy
+        todo = [f for f in fan if (list(F[f]) * 2)[list(F[f]).index(v) + 2] == p]  # the face with edge p -> v
+        left = set()
+        while todo:  # the faces reached from it around v without crossing the path
+            f = todo.pop()
+            left.add(f)
+            for w in set(F[f].tolist()) - {v, p, nxt}:
+                todo += [g for g in fan - left if w in F[g]]
+        copy_of[v] = len(V)
+        V = np.vstack([V, V[v]])
+        for f in left:
+            F[f][F[f] == v] = copy_of[v]
+    return V, F
 
 
-def _fin(V, F):
-    """A third triangle on the first edge of face 0."""
-    return np.vstack([V, V[F[0, :2]].mean(0) + [0, 0, 1.0]]), np.vstack([F, [F[0, 0], F[0, 1], len(V)]])
+def _seam(V, F, length=6):
+    """The torus cut along ``length`` edges of the ring j = 0 (vertices (i, 0), i <= length)."""
+    return cut_along(V, F, [i * 20 for i in range(length + 1)])
+
+
+def _two_tori(V, F):
+    V2, F2 = torus(10, 8)
+    return np.vstack([V, V2 + [5.0, 0, 0]]), np.vstack([F, F2 + len(V)])
 
 
 BAD_MESHES = {
@@ -136,8 +157,7 @@ BAD_MESHES = {
     "inf": _torus_with(lambda V, F: (_set(V, (7, 1), np.inf), F), write_ply, "ply"),
     "missingvertex": _torus_with(lambda V, F: (V, _set(F, (3, 2), 507))),
     "zeroarea": _torus_with(lambda V, F: (_set(V, 1, V[0]), F)),
-    "duplicated": _torus_with(_duplicate_vertex_0),
-    "nonmanifold": _torus_with(_fin),
+    "seam": _torus_with(_seam),
     "disconnected": _torus_with(_two_tori),
     "isolated": _torus_with(lambda V, F: (np.vstack([V, [5.0, 5.0, 5.0]]), F)),
 }
@@ -150,11 +170,65 @@ PROBLEMS = {
     "inf": "1 of 500 vertices have NaN or infinite coordinates",
     "missingvertex": "faces index vertices outside 0..499",
     "zeroarea": "2 degenerate (zero-area) triangles (first: ",
-    "duplicated": "1 duplicated vertices (first: 500, at the position of 0): the surface is cut there",
-    "nonmanifold": "1 non-manifold edges (shared by more than two triangles)",
+    "seam": "the surface is cut along a seam: 12 boundary edges lie on other boundary edges (e.g. edge 0-20 on edge 0-500)",
     "disconnected": "mesh is disconnected (2 components of 500, 80 vertices)",
     "isolated": "1 vertices belong to no triangle (first: 500)",
 }
+
+
+# ----- odd meshes the method can use: accepted, with one warning or none ---------------------------
+# Made like the bad ones (from the 500-vertex grid torus); WARNINGS[case] is the whole warning
+# text after "<file>: ", or None when the mesh is accepted silently.
+
+def _self_contact(V, F):
+    """Two interior vertices on opposite sides of the hole, (0, 10) and (12, 10), pulled to the
+    centre: the surface touches itself there (two spikes meeting), with no hole and no seam."""
+    V[[10, 250]] = 0.0
+    return V, F
+
+
+def _fins(V, F, count=3):
+    """``count`` extra triangles on existing edges, each closed by the vertex across the tube:
+    ``count`` non-manifold edges, no new vertex (so the identity correspondence still holds)."""
+    edges = F[[0, 100, 200, 300][:count], :2]
+    return V, np.vstack([F, np.column_stack([edges, (edges[:, 0] + 10) % 20 + edges[:, 0] // 20 * 20])])
+
+
+def _bowtie(V, F):
+    """A second, smaller torus touching the first at its vertex 0, sharing it: a non-manifold
+    (bow-tie) vertex, every edge manifold, one connected component."""
+    V2, F2 = torus(10, 8)
+    V2 = V2 * [-1, 1, 1] + V[0] - V2[0] * [-1, 1, 1]  # mirrored, its vertex 0 on ours
+    F2 = np.where(F2 == 0, -len(V), F2 - 1) + len(V)  # its vertex 0 is ours, the others follow ours
+    return np.vstack([V, V2[1:]]), np.vstack([F, F2])
+
+
+def _slivers(V, F):
+    """Three near-degenerate triangles (area about 1e-9 of the median; the zero-area check is
+    1e-14): vertex c of faces 0, 150, 300 moved to 1e-9 of its height above the edge ab."""
+    for a, b, c in F[[0, 150, 300]]:
+        mid = (V[a] + V[b]) / 2
+        V[c] = mid + 1e-9 * (V[c] - mid)
+    return V, F
+
+
+ODD_MESHES = {
+    "selfcontact": _torus_with(_self_contact),
+    "fins": _torus_with(_fins),
+    "bowtie": _torus_with(_bowtie),
+    "slivers": _torus_with(_slivers),
+}
+WARNINGS = {
+    "selfcontact": "2 vertices share a position with another vertex (self-contact, e.g. 10 and 250); accepted, nothing merged",
+    "fins": "3 non-manifold edges (shared by more than two triangles, e.g. 0-20); accepted, nothing removed",
+    "bowtie": None,
+    "slivers": None,
+}
+
+
+def write_odd_mesh(folder, case):
+    """Write the odd (accepted) mesh of ``case`` into ``folder``; return its path."""
+    return ODD_MESHES[case](folder, case)
 
 
 def write_bad_mesh(folder, case):

@@ -14,7 +14,8 @@ import h5py
 import numpy as np
 import pytest
 
-from meshes import BAD_MESHES, PROBLEMS, grid, torus, torus_with_hole, write_bad_mesh, write_ints, write_obj, write_off, write_ply
+from meshes import (BAD_MESHES, ODD_MESHES, PROBLEMS, WARNINGS, grid, torus, torus_with_hole, write_bad_mesh, write_ints,
+                    write_obj, write_odd_mesh, write_off, write_ply)
 from test_cli import FAST_BASIS, cli, pair, run_subprocess  # noqa: F401 (fixtures)
 
 N_VERTS = 500
@@ -30,6 +31,18 @@ def check_error(result, what, problem):
     assert lines[-1].startswith(f"pcgau: error: {what}: "), lines[-1]
     assert problem in lines[-1], lines[-1]
     assert sum(line.startswith("pcgau: error:") for line in lines) == 1 and "Traceback" not in err
+
+
+def check_one_warning(stderr, mesh, text):
+    """stderr holds exactly one warning, the line ``pcgau: warning: <mesh>: <text>``, and no
+    Python warning (``...py:NN: MeshWarning: ...`` and its source line)."""
+    assert warning_lines(stderr) == [f"pcgau: warning: {mesh}: {text}"], stderr
+    assert "MeshWarning" not in stderr and "Traceback" not in stderr
+
+
+def warning_lines(stderr):
+    """The lines of ``stderr`` that are warnings: pcgau's, or Python's (``...: SomeWarning: ...``)."""
+    return [ln for ln in stderr.splitlines() if ln.startswith("pcgau: warning:") or "Warning: " in ln]
 
 
 def basis_args(mesh, out, *extra):
@@ -102,11 +115,57 @@ def test_zero_area_triangles(cli, tmp_path, out):
     check_error(cli(*basis_args(mesh, out)), mesh, "2 degenerate (zero-area) triangles")
 
 
-def test_non_manifold_edge(cli, tmp_path, out):
+def test_zero_area_triangles_would_break_the_laplacian():
+    """Why they are refused: without the check, their cotangent weights are NaN or infinite and
+    no LB eigenpair can be computed; near-degenerate ones (area 1e-9 of the median) are fine."""
+    import scipy.linalg as la
+
+    from pcgau import cotmatrix, massmatrix
+
     V, F = torus()
-    fin = V[F[0, :2]].mean(0) + [0, 0, 1.0]  # a third triangle on the edge of face 0
-    mesh = write_off(tmp_path / "fin.off", np.vstack([V, fin]), np.vstack([F, [F[0, 0], F[0, 1], N_VERTS]]))
-    check_error(cli(*basis_args(mesh, out)), mesh, "1 non-manifold edges (shared by more than two triangles)")
+    V[1] = V[0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        S, A = cotmatrix(V, F), massmatrix(V, F)
+    assert not np.isfinite(S.data).all()
+    with pytest.raises(ValueError, match="infs or NaNs"):
+        la.eigh(S.toarray(), A.toarray(), subset_by_index=[0, 9])
+
+    V, F = torus()
+    clean = la.eigh(cotmatrix(V, F).toarray(), massmatrix(V, F).toarray(), eigvals_only=True, subset_by_index=[0, 9])
+    V[1] = V[0] + 1e-9 * (V[1] - V[0])  # almost collapsed: needles of area ~1e-9 of the median, accepted
+    from pcgau import validate_mesh
+
+    assert validate_mesh(V, F, "needles", warn=False) is None
+    S = cotmatrix(V, F)
+    assert np.isfinite(S.data).all() and np.abs(S.data).max() > 1e8  # huge, finite weights on the short edge
+    evals = la.eigh(S.toarray(), massmatrix(V, F).toarray(), eigvals_only=True, subset_by_index=[0, 9])
+    assert abs(evals[0]) < 1e-4 and np.allclose(evals[1:], clean[1:], rtol=0.05)  # 0 to rounding of 1e9 weights
+
+
+def test_isolated_vertex_would_make_the_mass_singular():
+    """Why isolated vertices are refused: zero lumped mass, so the generalized eigenproblem of
+    the LB basis (and the A-inner product of both bases) is not defined."""
+    import scipy.linalg as la
+
+    from pcgau import cotmatrix, massmatrix
+
+    V, F = torus()
+    V = np.vstack([V, [5.0, 5.0, 5.0]])
+    A = massmatrix(V, F)
+    assert A.diagonal()[N_VERTS] == 0
+    with pytest.raises(la.LinAlgError):
+        la.eigh(cotmatrix(V, F).toarray(), A.toarray(), subset_by_index=[0, 9])
+
+
+def test_non_manifold_edges_are_accepted_with_one_warning(cli, tmp_path):
+    mesh = write_odd_mesh(tmp_path, "fins")
+    out = tmp_path / "fins.h5"
+    code, stdout, stderr = cli(*basis_args(mesh, out))
+    assert code == 0 and f"n={N_VERTS}" in stdout, stderr
+    check_one_warning(stderr, mesh, WARNINGS["fins"])
+    with h5py.File(out) as f:
+        phi, mass = f["phi"][()], f["mass"][()]
+    assert np.abs(phi.T @ (mass[:, None] * phi) - np.eye(phi.shape[1])).max() < 1e-10
 
 
 def test_disconnected_mesh_fails_unless_largest_component(cli, tmp_path, out):
@@ -339,7 +398,82 @@ def test_cli_refuses_bad_mesh(cli, tmp_path, out, case):
     check_error(cli(*basis_args(mesh, out)), mesh, PROBLEMS[case])
 
 
-@pytest.mark.parametrize("case", ["duplicated", "objnamedoff"])
+@pytest.mark.parametrize("case", sorted(ODD_MESHES))
+def test_library_accepts_odd_mesh_with_at_most_one_warning(tmp_path, case):
+    """Self-contact and non-manifold edges: one MeshWarning naming the file (not repeated by the
+    bases, which validate their arrays again); bow-tie vertices and slivers: none. Both bases
+    are A-orthonormal, LB eigenvalues start at 0 and grow, geodesics are finite."""
+    import warnings
+
+    from pcgau import geodesic_matrix
+    from pcgau.errors import MeshWarning
+    from pcgau.pipeline import basis, load_shape
+
+    mesh = write_odd_mesh(tmp_path, case)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        shape = load_shape(mesh)
+        atoms = {kind: basis(shape, kind, k=20, q=50) for kind in ("pcgau", "lb")}
+    texts = [(w.category, str(w.message)) for w in caught]
+    assert texts == ([(MeshWarning, f"{mesh}: {WARNINGS[case]}")] if WARNINGS[case] else [])
+    if WARNINGS[case]:
+        assert caught[0].message.what == str(mesh) and caught[0].filename == __file__  # points at the caller
+    a = shape.mass.diagonal()
+    for kind, Phi in atoms.items():
+        assert np.isfinite(Phi).all() and np.abs(Phi.T @ (a[:, None] * Phi) - np.eye(20)).max() < 1e-10, kind
+    evals = shape.lb(20)[0]
+    assert abs(evals[0]) < 1e-4 * evals[1] and (np.diff(evals) > -1e-8).all() and evals[1] > 1  # slivers: rounding
+    D = geodesic_matrix(shape.V, shape.F)
+    assert np.isfinite(D).all() and (D[~np.eye(shape.n, dtype=bool)] > 0).all()
+
+
+@pytest.mark.parametrize("case", sorted(ODD_MESHES))
+def test_cli_accepts_odd_mesh_with_at_most_one_warning_line(cli, tmp_path, case):
+    mesh = write_odd_mesh(tmp_path, case)
+    code, stdout, stderr = cli(*basis_args(mesh, tmp_path / "out.h5"))
+    assert code == 0 and "orthonormality error" in stdout, stderr
+    if WARNINGS[case]:
+        check_one_warning(stderr, mesh, WARNINGS[case])
+    else:
+        assert warning_lines(stderr) == [], stderr
+
+
+def test_subprocess_warning_is_one_line(tmp_path):
+    """The real process: exit 0, one ``pcgau: warning:`` line, no Python warning lines; also
+    for ``match``, which loads two meshes (one warning each) and computes both bases."""
+    mesh = write_odd_mesh(tmp_path, "selfcontact")
+    proc = run_subprocess("basis", mesh, *FAST_BASIS, "--kind", "lb", "-o", tmp_path / "out.h5")
+    assert proc.returncode == 0, proc.stderr
+    check_one_warning(proc.stderr, mesh, WARNINGS["selfcontact"])
+    fins = write_odd_mesh(tmp_path, "fins")
+    proc = run_subprocess("match", mesh, fins, *FAST_BASIS, "--method", "gt", "--correspondence", "identity", "identity")
+    assert proc.returncode == 0, proc.stderr
+    assert warning_lines(proc.stderr) == [f"pcgau: warning: {mesh}: {WARNINGS['selfcontact']}", f"pcgau: warning: {fins}: {WARNINGS['fins']}"]
+
+
+def test_seam_is_refused_because_it_cuts_the_surface():
+    """A seam (both copies of each vertex on the boundary) is not a self-contact: geodesics go
+    around it, so two points at the same position are far apart. On the 6-edge seam of the
+    torus, a copy is 0.4 away from its original (its true distance is 0) and the LB spectrum
+    moves; nothing in the message advises merging (ground truth indexes the vertices)."""
+    import scipy.linalg as la
+
+    from pcgau import InputError, cotmatrix, geodesics_from, massmatrix, validate_mesh
+    from meshes import _seam
+
+    V, F = torus()
+    Vc, Fc = _seam(V, F)
+    with pytest.raises(InputError) as exc:
+        validate_mesh(Vc, Fc, "seam")
+    assert PROBLEMS["seam"] in str(exc.value) and "merge" not in exc.value.problem.lower().replace("merges nothing", "")
+    d = geodesics_from(Vc, Fc, np.array([N_VERTS + 2]))[:, 0]  # from the copy of vertex (3, 0), mid-seam
+    assert d[60] > 0.4  # its original, at the same position
+    evals = [la.eigh(cotmatrix(W, G).toarray(), massmatrix(W, G).toarray(), eigvals_only=True, subset_by_index=[1, 20])
+             for W, G in ((V, F), (Vc, Fc))]
+    assert np.abs(evals[1] / evals[0] - 1).max() > 0.02
+
+
+@pytest.mark.parametrize("case", ["seam", "objnamedoff"])
 def test_subprocess_bad_mesh_is_one_line(tmp_path, case):
     mesh = write_bad_mesh(tmp_path, case)
     proc = run_subprocess("basis", mesh, *FAST_BASIS, "-o", tmp_path / "out.h5")
@@ -587,7 +721,7 @@ def test_unknown_keys_and_bad_values_fail_the_schema(change, message):
 def test_plan_leaves_bad_meshes_out_when_collecting(user_meshes, tmp_path):
     from pcgau import workflow_config as wfc
 
-    for case in ("empty", "duplicated"):
+    for case in ("empty", "seam"):
         write_bad_mesh(user_meshes, case)
     write_off(user_meshes / "small.off", *torus(6, 5))
     broken = tmp_path / "broken"
@@ -596,12 +730,12 @@ def test_plan_leaves_bad_meshes_out_when_collecting(user_meshes, tmp_path):
     write_bad_mesh(broken, "nan")
     cfg = plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": "none", "pairs": [["s0", "s1"], ["s1", "empty"]]},
                       broken={"meshes": str(broken / "*.off"), "correspondence": "none"})
-    with pytest.raises(wfc.InputError, match="duplicated.off: 1 duplicated vertices"):  # the first, by name
+    with pytest.raises(wfc.InputError, match="empty.off: empty file"):  # the first, by name
         wfc.make_plan(cfg)
 
     cache = tmp_path / "meshes.json"
     plan = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
-    assert set(plan.bad_meshes) == {("mine", "empty"), ("mine", "duplicated"), ("mine", "small"), ("broken", "nan")}
+    assert set(plan.bad_meshes) == {("mine", "empty"), ("mine", "seam"), ("mine", "small"), ("broken", "nan")}
     assert plan.bad_meshes[("mine", "empty")] == (str(user_meshes / "empty.off"), f"{user_meshes}/empty.off: {PROBLEMS['empty']}")
     assert plan.bad_meshes[("mine", "small")][1] == f"config bases.pcgau.q: q=50 is not below the 30 vertices of {user_meshes}/small.off (dataset mine)"
     ds = plan.datasets["mine"]
@@ -611,7 +745,7 @@ def test_plan_leaves_bad_meshes_out_when_collecting(user_meshes, tmp_path):
     assert sorted(plan.unusable_files()) == sorted(f"results/{d}/unusable/{s}.txt" for d, s in plan.bad_meshes)
     assert plan.unusable_message("mine", "empty") == f"{user_meshes}/empty.off: empty file"
     notes = plan.notes()
-    assert any(n.startswith("mine: shape duplicated left out (") for n in notes)
+    assert any(n.startswith("mine: shape seam left out (") for n in notes)
     assert any(n.startswith("broken: dataset left out: 1 unusable mesh(es) leave 1 shape(s)") for n in notes)
     assert not any("/empty.off" in f or "/nan.off" in f for f in plan.targets() if "unusable" not in f)
     constraints = plan.wildcard_constraints()
@@ -648,3 +782,32 @@ def test_plan_with_no_usable_dataset_stops_even_with_keep_going(tmp_path):
     stop, lines = plan.unusable_mesh_report(keep_going=True)
     assert stop and lines == [f"pcgau config error: {tmp_path}/garbage.off: {PROBLEMS['garbage']} (Invalid file) "
                               "(no dataset has two usable meshes left)"]
+
+
+def test_plan_prints_each_mesh_warning_once_also_from_the_cache(user_meshes, tmp_path, capsys):
+    """The plan loads every mesh once when the workflow starts and prints one line per mesh
+    accepted with a warning; the verdict cached in meshes.json prints it again (next run)
+    without loading the mesh, and a mesh in two datasets is named once."""
+    import pcgau.mesh
+    from pcgau import workflow_config as wfc
+
+    fins, contact = write_odd_mesh(user_meshes, "fins"), write_odd_mesh(user_meshes, "selfcontact")
+    cfg = plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": "identity"},
+                      again={"meshes": str(user_meshes / "*.off"), "correspondence": "identity"})
+    expected = [f"{fins}: {WARNINGS['fins']}", f"{contact}: {WARNINGS['selfcontact']}"]
+    cache = tmp_path / "meshes.json"
+    plan = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
+    assert plan.mesh_warnings == expected and not plan.bad_meshes
+    assert sorted(plan.datasets["mine"].shapes) == ["fins", "s0", "s1", "s2", "selfcontact"]
+    assert capsys.readouterr().err.splitlines() == [f"pcgau warning: {line}" for line in expected]
+
+    original = pcgau.mesh.load_mesh
+    pcgau.mesh.load_mesh = lambda *args, **kwargs: pytest.fail("mesh loaded again")
+    try:
+        again = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
+    finally:
+        pcgau.mesh.load_mesh = original
+    assert again.mesh_warnings == expected
+    assert capsys.readouterr().err.splitlines() == [f"pcgau warning: {line}" for line in expected]
+    wfc.make_plan(cfg, cache_file=cache, warn=False)
+    assert capsys.readouterr().err == ""

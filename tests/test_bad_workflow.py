@@ -1,8 +1,8 @@
 """Bad meshes, correspondences and configs through Snakemake (issue 5, items 1 and 2).
 
-Two user datasets: ``good`` (a closed torus and a torus with a hole, identity correspondence)
-and ``bad`` (one usable torus, every bad mesh of ``meshes.BAD_MESHES`` and one with fewer
-vertices than q). Without ``--keep-going`` the run stops before any job with one line per bad
+Two user datasets: ``good`` (a closed torus, a torus with a hole and a torus with three
+non-manifold edges, accepted with a warning; identity correspondence) and ``bad`` (one usable
+torus, every bad mesh of ``meshes.BAD_MESHES`` and one with fewer vertices than q). Without ``--keep-going`` the run stops before any job with one line per bad
 mesh; with it, each bad mesh's ``unusable_mesh`` job fails with that mesh's one-line message,
 the ``bad`` dataset (one usable mesh left: nothing to match) is left out with a note, and the
 ``good`` dataset goes on to the tables. Bad correspondences and configs stop every run, with
@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 import yaml
 
-from meshes import BAD_MESHES, PROBLEMS, torus, torus_with_hole, write_bad_mesh, write_ints, write_off
+from meshes import BAD_MESHES, PROBLEMS, WARNINGS, torus, torus_with_hole, write_bad_mesh, write_ints, write_odd_mesh, write_off
 
 REPO = Path(__file__).resolve().parent.parent
 SNAKEFILE = REPO / "Snakefile"
@@ -45,6 +45,7 @@ def make_data(root):
         folder.mkdir()
     write_off(good / "ring0.off", *torus())
     write_off(good / "ring1.off", *torus_with_hole(bend=0.15))
+    write_odd_mesh(good, "fins")  # 3 non-manifold edges: accepted, with one warning
     write_off(bad / "okA.off", *torus(bend=0.1))
     for case in BAD_MESHES:
         write_bad_mesh(bad, case)
@@ -59,7 +60,8 @@ def make_data(root):
     write_ints(corr / "outside.vts", np.r_[np.arange(1, 100), 501])
 
     both = {"datasets": {"synthetic": {"enabled": False},
-                         "good": {"meshes": str(good / "*.off"), "correspondence": "identity", "pairs": [["ring0", "ring1"]]},
+                         "good": {"meshes": str(good / "*.off"), "correspondence": "identity",
+                                  "pairs": [["ring0", "ring1"], ["ring0", "fins"]]},
                          "bad": {"meshes": str(bad / "*"), "correspondence": "none"}}, **TINY}
 
     def corr_config(**entry):
@@ -134,6 +136,16 @@ def runs(tmp_path_factory):
     return results
 
 
+def accepted_warnings(text, root):
+    """The warning lines of the mesh accepted as is (good/fins.off); exactly one is expected."""
+    assert "MeshWarning" not in text  # no Python warning from a job
+    return [ln for ln in text.splitlines() if ln.startswith("pcgau warning: ") and "(left out" not in ln]
+
+
+def fins_warning(root):
+    return f"pcgau warning: {root / 'good' / 'fins.off'}: {WARNINGS['fins']}"
+
+
 def test_without_keep_going_a_bad_mesh_stops_the_run_before_any_job(runs):
     proc, work, root = runs["stop"]
     assert proc.returncode == 1
@@ -144,6 +156,7 @@ def test_without_keep_going_a_bad_mesh_stops_the_run_before_any_job(runs):
         assert any(ln.startswith(line) for ln in lines), (case, lines)
     assert lines[-1].endswith("(snakemake --keep-going runs the other meshes and leaves these out)")
     assert "Traceback" not in proc.stderr
+    assert accepted_warnings(proc.stderr, root) == [fins_warning(root)]
     assert not (work / "results").exists()
 
 
@@ -152,10 +165,11 @@ def test_keep_going_plans_the_good_dataset_and_one_failing_job_per_bad_mesh(runs
     assert proc.returncode == 0, proc.stderr[-3000:]
     text = proc.stdout + proc.stderr
     jobs = dict(line.split() for line in text.split("Job stats:", 1)[1].splitlines()[3:] if len(line.split()) == 2)
-    assert jobs["unusable_mesh"] == str(len(CASES)) and jobs["shape"] == "2"  # the good dataset's two meshes
+    assert jobs["unusable_mesh"] == str(len(CASES)) and jobs["shape"] == "3"  # the good dataset's three meshes
     assert jobs["tables"] == "1" and jobs["fig_atoms"] == "1"  # the bad dataset (one usable mesh) is left out
-    warnings = [ln for ln in text.splitlines() if ln.startswith("pcgau warning: ")]
-    assert len(warnings) == len(CASES) and all("(left out of the tables: --keep-going)" in w for w in warnings)
+    left_out = [ln for ln in text.splitlines() if ln.startswith("pcgau warning: ") and "(left out" in ln]
+    assert len(left_out) == len(CASES) and all(w.endswith("(left out of the tables: --keep-going)") for w in left_out)
+    assert accepted_warnings(text, root) == [fins_warning(root)]
 
 
 def test_keep_going_the_bad_meshes_fail_and_the_good_dataset_finishes(runs):
@@ -170,15 +184,17 @@ def test_keep_going_the_bad_meshes_fail_and_the_good_dataset_finishes(runs):
     assert err.count("Error in rule unusable_mesh") == len(CASES)
     assert "Error in rule " not in err.replace("Error in rule unusable_mesh", "")  # no other job failed
     assert "Traceback" not in err
+    # the mesh with non-manifold edges: warned about once, when the workflow started (its jobs say nothing)
+    assert accepted_warnings(err, root) == [fins_warning(root)]
     # nothing of the bad meshes was written; the good dataset's tables were
     assert not list((work / "results").glob("bad/**/*.*"))
     pairs = tables.read_csv(work / "results/tables/pairs.csv")
-    assert {(r["dataset"], r["source"], r["target"]) for r in pairs} == {("good", "ring0", "ring1")}
-    assert len(pairs) == 2 and all(0 < r["age"] < 0.5 for r in pairs)  # PC-GAU and LB, on a mesh with a hole
+    assert {(r["dataset"], r["source"], r["target"]) for r in pairs} == {("good", "ring0", "ring1"), ("good", "ring0", "fins")}
+    assert len(pairs) == 4 and all(0 < r["age"] < 0.5 for r in pairs)  # PC-GAU and LB, on a mesh with a hole, with fins
     shapes = tables.read_csv(work / "results/tables/shapes.csv")
-    assert {r["shape"] for r in shapes} == {"ring0", "ring1"} and all(r["orthonormality"] < 1e-8 for r in shapes)
+    assert {r["shape"] for r in shapes} == {"ring0", "ring1", "fins"} and all(r["orthonormality"] < 1e-8 for r in shapes)
     notes = (work / "results/tables/notes.md").read_text()
-    assert "bad: dataset left out: 13 unusable mesh(es) leave 1 shape(s) and 0 pair(s) to match" in notes
+    assert f"bad: dataset left out: {len(CASES)} unusable mesh(es) leave 1 shape(s) and 0 pair(s) to match" in notes
     for case in CASES:
         assert f"bad: shape {case} left out (" in notes
 

@@ -3,10 +3,11 @@ point-wise conversion.
 
 Valid meshes (jittered, rescaled, subdivided grid tori, open patches and tori with a hole, of
 random sizes) must give bases orthonormal in the lumped mass (``Phi.T A Phi = I`` to 1e-8)
-and maps of the right shape and index range. Invalid ones (NaN or infinite coordinates, faces
-out of range, wrong shapes, isolated or duplicated vertices, non-manifold edges; files of
-random bytes, truncated or corrupted files) must raise :class:`pcgau.InputError` with a
-message. Nothing may raise anything else.
+and maps of the right shape and index range; so must valid meshes with non-manifold edges
+added, which are accepted with one :class:`pcgau.errors.MeshWarning`. Invalid ones (NaN or
+infinite coordinates, faces out of range, wrong shapes, isolated vertices, zero-area triangles,
+a vertex copy that cuts the surface; files of random bytes, truncated or corrupted files) must
+raise :class:`pcgau.InputError` with a message. Nothing may raise anything else.
 
 Every test is derandomized (the same examples on every run, no example database), so CI is
 reproducible; the sizes are small so that the file runs in well under a minute on 2 cores.
@@ -184,18 +185,27 @@ def _break_isolated(V, F, rng):
     return np.vstack([V, V.max(0) + rng.uniform(1, 2, 3)]), F, "belong to no triangle"
 
 
-def _break_duplicate(V, F, rng):
+def _break_seam(V, F, rng):
     i = int(rng.integers(len(V)))
     F = F.copy()
-    r = np.argwhere(F == i)[0]
-    F[r[0], r[1]] = len(V)  # one face of vertex i now uses a copy of it
-    return np.vstack([V, V[i]]), F, ""  # duplicated vertex, or a cut making i or its copy isolated
+    faces = np.argwhere(F == i)
+    F[faces[0, 0], faces[0, 1]] = len(V)  # one face of vertex i now uses a copy of it: the surface is cut
+    # around the copy (its edges lie on boundary edges of i), or i is left isolated (its only face)
+    return np.vstack([V, V[i]]), F, "belong to no triangle" if len(faces) == 1 else "cut along a seam"
 
 
-def _break_nonmanifold(V, F, rng):
-    f = F[rng.integers(len(F))]
-    apex = V[f[:2]].mean(0) + rng.uniform(0.5, 1.0, 3)
-    return np.vstack([V, apex]), np.vstack([F, [f[0], f[1], len(V)]]), "non-manifold"
+def _add_fins(V, F, rng, count):
+    """``count`` extra triangles on distinct interior edges (shared by two triangles), each
+    closed by a new vertex above the edge: ``count`` non-manifold edges (None if the mesh has
+    fewer interior edges)."""
+    E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    edges, counts = np.unique(E, axis=0, return_counts=True)
+    interior = edges[counts == 2]
+    if len(interior) < count:
+        return None
+    fins = interior[rng.choice(len(interior), count, replace=False)]
+    apex = V[fins].mean(1) + rng.uniform(0.5, 1.0, (count, 3)) * np.ptp(V, axis=0).max()
+    return np.vstack([V, apex]), np.vstack([F, np.column_stack([fins, len(V) + np.arange(count)])])
 
 
 def _break_zero_area(V, F, rng):
@@ -211,8 +221,7 @@ def _break_shape(V, F, rng):
     return cases[rng.integers(len(cases))]
 
 
-BREAKERS = [_break_nonfinite, _break_face_index, _break_isolated, _break_duplicate, _break_nonmanifold,
-            _break_zero_area, _break_shape]
+BREAKERS = [_break_nonfinite, _break_face_index, _break_isolated, _break_seam, _break_zero_area, _break_shape]
 
 
 @fuzz(60)
@@ -222,6 +231,28 @@ def test_validate_mesh_refuses_broken_meshes_with_one_line(mesh, breaker, seed):
     V, F, problem = breaker(V, F, np.random.default_rng(seed))
     msg = expect_input_error(pcgau.validate_mesh, V, F, "fuzzed")
     assert msg.startswith("fuzzed: ") and problem in msg
+
+
+@fuzz(25)
+@given(valid_meshes(max_n=400), st.integers(1, 5), st.integers(0, 2**32 - 1))
+def test_non_manifold_edges_are_accepted_with_one_warning_and_orthonormal_bases(mesh, count, seed):
+    import warnings
+
+    from pcgau.errors import MeshWarning
+
+    _, V, F = mesh
+    finned = _add_fins(V, F, np.random.default_rng(seed), count)
+    assume(finned is not None)
+    V, F = finned
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        text = pcgau.validate_mesh(V, F, "fins")
+        V = pcgau.normalize_area(V, F)
+        Phi = pcgau.pc_gau_basis(V, F, q=min(len(V), 40), sigma=0.05, k=10, workers=1)
+        _, L = pcgau.lb_basis(V, F, k=min(10, len(V) - 1))
+    assert [(w.category, str(w.message)) for w in caught] == [(MeshWarning, f"fins: {text}")]
+    assert text.startswith(f"{count} non-manifold edges (shared by more than two triangles")
+    assert mass_orthonormality(Phi, V, F) < TOL and mass_orthonormality(L, V, F) < TOL
 
 
 # Every broken mesh that validate_mesh refuses, the bases refuse too, with the same message
