@@ -169,7 +169,7 @@ def cmd_match(args):
     Phi_N = compute_basis(N, args.target, args.basis, args.k, args.q, args.sigma)
     progress(f"matching {args.target} to {args.source} with {args.method} (k={args.k})...")
     _, p2p = pipeline.match(M, N, Phi_M, Phi_N, args.method, corr, landmarks, k=args.k, k0=args.k0,
-                            n_lb_descr=args.lb_descriptors)
+                            n_lb_descr=args.lb_descriptors, upsample=args.upsample)
     seconds = time.perf_counter() - t0
     age = None
     if corr is not None:
@@ -185,7 +185,7 @@ def cmd_match(args):
     if args.method != "gt":
         result["lb_descriptors"] = args.lb_descriptors
     if args.method == "zoomout":
-        result["k0"] = args.k0
+        result.update(k0=args.k0, upsample=args.upsample)
     print(json.dumps(result))
     return 0
 
@@ -284,6 +284,9 @@ def build_parser():
                    help="NO17/ZoomOut landmarks, indices into the correspondence (default: none, WKS only)")
     p.add_argument("--k0", type=int, default=DEFAULTS["k0"],
                    help="zoomout: size of the initial NO17 map (default: %(default)s)")
+    p.add_argument("--upsample", choices=("own", "lb"), default="own",
+                   help="zoomout: run NO17 and the upsampling from k0 to k in the basis itself (own, the paper) or in "
+                        "LB, then 10 fixed-size iterations in the basis (lb; see docs/remeshed.md) (default: %(default)s)")
     p.add_argument("--lb-descriptors", type=int, default=DEFAULTS["n_lb_descr"], metavar="N",
                    help="no17/zoomout: LB eigenpairs behind the WKS and heat-kernel descriptors (default: %(default)s)")
     p.add_argument("-o", "--output", default=None, metavar="MAP.txt", help="write the map here")

@@ -65,6 +65,21 @@ def zoomout(C0, Phi_M, Phi_N, mass_N, k=60, step=1):
     return C, p2p_from_fmap(C, Phi_M, Phi_N)
 
 
+def refine_fixed(p2p, Phi_M, Phi_N, mass_N, n_iter=10):
+    """ZoomOut iterations at a fixed size: ``C = Phi_N.T A_N Phi_M[p2p]``, then the point-wise
+    map of C, ``n_iter`` times, with all the atoms given (k_M = Phi_M.shape[1], k_N likewise).
+
+    Used after ZoomOut's upsampling ran in another basis (``upsample="lb"`` in
+    :func:`pcgau.pipeline.match`): the map found along LB's nested eigenspaces is refined at the
+    final size in the compared basis. Returns the final C (k_N, k_M) and its map (n_N,).
+    """
+    APhi_N = np.ascontiguousarray((mass_vector(mass_N)[:, None] * Phi_N).T)
+    C = APhi_N @ Phi_M[np.asarray(p2p)]
+    for _ in range(n_iter - 1):
+        C = APhi_N @ Phi_M[p2p_from_fmap(C, Phi_M, Phi_N)]
+    return C, p2p_from_fmap(C, Phi_M, Phi_N)
+
+
 def no17_descriptors(lb_M, lb_N, mass_M, landmarks_M, landmarks_N, n_wks=200, n_hk=200, subsample=10):
     """The reference code's NO17 descriptors: WKS (200 energies) and heat-kernel maps (200
     times) of each landmark, from LB eigenpairs, every ``subsample``-th column kept, all

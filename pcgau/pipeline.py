@@ -84,7 +84,7 @@ def basis(shape, kind="pcgau", k=60, q=1000, sigma=0.05, normalize=True, samplin
 
 
 def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=5, n_lb_descr=200,
-          descriptors=None):
+          descriptors=None, upsample="own", final_iters=10):
     """Estimate C (k, k) and the point-wise map N -> M with ``method``.
 
     Parameters
@@ -97,6 +97,11 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=
     landmarks : (lm_M, lm_N) vertex-id pairs used by NO17's heat-kernel descriptors
     descriptors : (desc_M, desc_N) precomputed :func:`~pcgau.fmaps.no17_descriptors`, or None
         to compute them from ``n_lb_descr`` LB eigenpairs and ``landmarks``
+    upsample : ZoomOut only. ``own`` (the paper): NO17 at k0 and ZoomOut's upsampling in the
+        given bases. ``lb``: NO17 at k0 and the upsampling to k in the LB eigenfunctions of both
+        shapes, then ``final_iters`` fixed-size iterations (:func:`~pcgau.fmaps.refine_fixed`) in
+        the given bases; for LB itself this is ZoomOut followed by ``final_iters`` more LB
+        iterations, so both bases get the same pipeline (see docs/remeshed.md for why)
 
     Returns C (k, k), p2p (n_N,) int64.
     """
@@ -119,11 +124,19 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=
         lm_M, lm_N = (np.asarray(landmarks[0]), np.asarray(landmarks[1])) if len(landmarks) else (np.zeros(0, int),) * 2
         descriptors = fmaps.no17_descriptors(M.lb(n_lb_descr), N.lb(n_lb_descr), M.mass, lm_M, lm_N)
     dM, dN = descriptors
-    PM0, PN0 = PM[:, :kk], PN[:, :kk]
+    if method == "zoomout" and upsample not in ("own", "lb"):
+        raise InputError("upsample", f"unknown ZoomOut upsampling basis {upsample!r}; choose own or lb")
+    via_lb = method == "zoomout" and upsample == "lb"
+    UM, UN = (M.lb(k)[1], N.lb(k)[1]) if via_lb else (PM, PN)
+    PM0, PN0 = UM[:, :kk], UN[:, :kk]
     C = fmaps.no17(PM0, PN0, M.mass, N.mass, dM, dN, PM0.T @ (M.stiffness @ PM0), PN0.T @ (N.stiffness @ PN0), icp=icp)
-    if method == "zoomout":
-        return fmaps.zoomout(C, PM, PN, N.mass, k)
-    return C, p2p_from_fmap(C, PM, PN)
+    if method == "no17":
+        return C, p2p_from_fmap(C, PM, PN)
+    C, p2p = fmaps.zoomout(C, UM, UN, N.mass, k)
+    if via_lb:
+        check_positive_int("final_iters", final_iters, 1000, "1000")
+        return fmaps.refine_fixed(p2p, PM, PN, N.mass, final_iters)
+    return C, p2p
 
 
 def evaluate(M, p2p, corr, D_M=None):

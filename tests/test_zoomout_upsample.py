@@ -1,0 +1,75 @@
+"""ZoomOut with its upsampling in LB and the final iterations in the compared basis
+(``pipeline.match(..., upsample="lb")``, ``fmaps.refine_fixed``), on a generated mesh and on the
+remeshed FAUST tree-pose pair where PC-GAU's own upsampling drifts (docs/remeshed.md)."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+from pcgau import fmaps, mesh, pipeline
+from pcgau.correspondence import Correspondence
+from pcgau.errors import InputError
+from pcgau.p2p import p2p_from_fmap
+from tests.meshes import lumpy_torus
+
+
+def _shape(V, F, name):
+    V = mesh.normalize_area(V, F)
+    return pipeline.Shape(name, V, F, mesh.massmatrix(V, F), mesh.cotmatrix(V, F))
+
+
+@pytest.fixture(scope="module")
+def pair():
+    M = _shape(*lumpy_torus(30, 18), "M")
+    N = _shape(*lumpy_torus(30, 18, stretch=(1.1, 0.95, 1.0)), "N")  # same connectivity: identity
+    return M, N, Correspondence.identity(M.n, N.n)
+
+
+def test_refine_fixed_is_projection_then_conversion(pair):
+    M, N, _ = pair
+    PM, PN = M.lb(20)[1], N.lb(20)[1]
+    p0 = np.random.default_rng(0).integers(0, M.n, N.n)
+    C1, p1 = fmaps.refine_fixed(p0, PM, PN, N.mass, 1)
+    C = fmaps.fmap_from_p2p(p0, PM, PN, N.mass)
+    assert np.allclose(C1, C)
+    assert np.array_equal(p1, p2p_from_fmap(C, PM, PN))
+    C2, p2 = fmaps.refine_fixed(p0, PM, PN, N.mass, 2)
+    assert np.allclose(C2, fmaps.fmap_from_p2p(p1, PM, PN, N.mass))
+
+
+def test_upsample_lb_on_lb_is_zoomout_then_more_lb_iterations(pair):
+    M, N, corr = pair
+    lm = corr.landmarks([0, 100, 200, 300, 400, 500])
+    PM, PN = M.lb(30)[1], N.lb(30)[1]
+    C, p2p = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb_descr=40)
+    C3, p3 = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb_descr=40, upsample="lb", final_iters=3)
+    assert np.allclose(C3, fmaps.refine_fixed(p2p, PM, PN, N.mass, 3)[0])
+    with pytest.raises(InputError, match="upsampling basis"):
+        pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb_descr=40, upsample="pcgau")
+
+
+@pytest.mark.slow
+def test_remeshed_tree_pose_refinement_lb_upsampling(data_dir):
+    """ZoomOut from the ground-truth C at k0=20 on remeshed FAUST 007 -> 020: with its own
+    upsampling PC-GAU ends far above LB; upsampled in LB and refined in PC-GAU it ends below
+    LB refined the same way."""
+    root = data_dir / "faust_remeshed"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # tr_reg_007's self-contact
+        M, N = (pipeline.load_shape(root / f"tr_reg_{i}.off") for i in ("007", "020"))
+    corr = Correspondence.from_vts(root / "tr_reg_007.vts", root / "tr_reg_020.vts", M.n, N.n)
+    ages = {}
+    for kind in ("pcgau", "lb"):
+        PM, PN = (pipeline.basis(S, kind) for S in (M, N))
+        for upsample in ("own", "lb"):
+            UM, UN = (M.lb(60)[1], N.lb(60)[1]) if upsample == "lb" else (PM, PN)
+            C0, _ = pipeline.match(M, N, UM, UN, "gt", corr, k=20)
+            p2p = fmaps.zoomout(C0, UM, UN, N.mass, 60)[1]
+            if upsample == "lb":
+                p2p = fmaps.refine_fixed(p2p, PM, PN, N.mass, 10)[1]
+            ages[kind, upsample] = pipeline.evaluate(M, p2p, corr)[1]
+    print({k: round(v, 5) for k, v in ages.items()})
+    assert ages["pcgau", "own"] > 1.1 * ages["lb", "own"]      # the drift documented in docs/remeshed.md
+    assert ages["pcgau", "lb"] < ages["lb", "lb"]
+    assert ages["pcgau", "lb"] < ages["lb", "own"]
