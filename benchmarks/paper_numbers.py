@@ -1,13 +1,23 @@
 """The paper's Tables 1 and 2 on the real meshes, computed with the library alone.
 
-    python benchmarks/paper_numbers.py            # FAUST (all), TOSCA (GT), cat/lion
-    python benchmarks/paper_numbers.py --quick    # FAUST only
+    python benchmarks/paper_numbers.py                  # every set below
+    python benchmarks/paper_numbers.py --only remeshed  # one set (faust, remeshed, tosca)
+    python benchmarks/paper_numbers.py --only remeshed --landmark-sets 5   # + landmark robustness
 
-Prints Markdown: GT / NO17 / ZoomOut mean AGE per basis and the mean relative error, EGDC
-(s=80) and MGD (t=10) per basis, the function-approximation error of neutral test functions,
-and the basis construction times. Parameters are the paper's (unit area, k=60, q=1000,
-sigma=0.05, normalized Gaussians, 6 reference landmarks on FAUST). Real meshes come from
-``PCGAU_DATA`` (default ``../shared/data``).
+Sets: the FAUST registrations (one shared connectivity, identity ground truth), the remeshed FAUST
+(every shape its own connectivity, `.vts` ground truth: the paper's FAUST setting) and TOSCA
+wolf/centaur (GT only). Prints Markdown: per set and method the mean AGE per basis, the mean,
+median and worst relative error RE = (AGE_pcgau - AGE_lb) / AGE_lb over the ordered pairs, and
+the pairs where one basis's AGE exceeds 1.5 x the other's (failed maps); then EGDC (s=80), MGD
+(t=10) and the function-approximation error per basis. ``zoomout_gt`` is ZoomOut started from the
+ground-truth C at k0=20 (the refinement alone, without NO17); ``zoomout_lb`` and
+``zoomout_gt_lb`` run ZoomOut's upsampling in LB, then 10 fixed-size iterations in the compared
+basis (``pipeline.match(..., upsample="lb")``, see docs/remeshed.md). With ``--landmark-sets N`` the
+remeshed set is also matched by ZoomOut with N seeded random sets of 6 corresponding landmarks
+and with 6 landmarks by farthest point sampling on the source.
+
+Parameters are the paper's (unit area, k=60, q=1000, sigma=0.05, normalized Gaussians, the
+6 reference landmarks). Real meshes come from ``PCGAU_DATA`` (default ``../shared/data``).
 """
 
 import argparse
@@ -15,16 +25,22 @@ import itertools
 import os
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from pcgau import geodesics, metrics, pipeline
+from pcgau import fmaps, geodesics, metrics, pipeline
+from pcgau.artifacts import landmark_pairs
 from pcgau.correspondence import Correspondence
+from pcgau.p2p import p2p_from_fmap
 
 REPO = Path(__file__).resolve().parent.parent
 FAUST = ["tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023"]
-LANDMARKS = [500, 1500, 2500, 3500, 4500, 5500]
+LANDMARKS = [500, 1500, 2500, 3500, 4500, 5500]          # vertex ids (FAUST registrations)
+LANDMARK_ROWS = [400, 1200, 2000, 2800, 3600, 4400]      # .vts rows (remeshed FAUST)
+FAILED = 1.5  # a map whose AGE exceeds this many times the other basis's on the pair has failed
+KINDS = ("pcgau", "lb")
 
 
 def data_dir():
@@ -35,37 +51,71 @@ def data_dir():
 def load(paths):
     shapes, bases, times = {}, {}, {"pcgau": [], "lb": []}
     for p in paths:
-        S = pipeline.load_shape(p)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # tr_reg_007 (remeshed) has a self-contact: accepted
+            S = pipeline.load_shape(p)
+        S.path = Path(p)
         shapes[S.name] = S
-        t = time.perf_counter()
-        bases[S.name, "pcgau"] = pipeline.basis(S, "pcgau")
-        times["pcgau"].append(time.perf_counter() - t)
-        t = time.perf_counter()
-        bases[S.name, "lb"] = pipeline.basis(S, "lb")
-        times["lb"].append(time.perf_counter() - t)
+        for kind in KINDS:
+            t = time.perf_counter()
+            bases[S.name, kind] = pipeline.basis(S, kind)
+            times[kind].append(time.perf_counter() - t)
     return shapes, bases, times
 
 
-def table2(shapes, bases, methods, landmarks=None):
-    """Mean AGE per (method, basis) and mean RE over all ordered pairs (identity GT)."""
+def correspondence(M, N, kind):
+    if kind == "identity":
+        return Correspondence.identity(M.n, N.n)
+    return Correspondence.from_vts(M.path.with_suffix(".vts"), N.path.with_suffix(".vts"), M.n, N.n)
+
+
+def match(M, N, PM, PN, method, corr, lm, k=60, k0=20):
+    """The map of ``method``: gt, no17, zoomout, zoomout_gt (from the ground truth at k0), and
+    the last two with ``_lb`` (upsampling in LB, then 10 fixed-size iterations in the basis)."""
+    upsample = "lb" if method.endswith("_lb") else "own"
+    method = method.removesuffix("_lb")
+    if method == "zoomout_gt":
+        UM, UN = (M.lb(k)[1], N.lb(k)[1]) if upsample == "lb" else (PM, PN)
+        C0, _ = pipeline.match(M, N, UM[:, :k0], UN[:, :k0], "gt", corr, k=k0)
+        p2p = fmaps.zoomout(C0, UM[:, :k], UN[:, :k], N.mass, k)[1]
+        return fmaps.refine_fixed(p2p, PM[:, :k], PN[:, :k], N.mass, 10)[1] if upsample == "lb" else p2p
+    return pipeline.match(M, N, PM, PN, method, corr, lm, k=k, k0=k0, upsample=upsample)[1]
+
+
+def run_pairs(shapes, bases, methods, corr_kind, landmarks=None):
+    """AGE per (source, target, method, basis) over all ordered pairs."""
     ages = {}
     for a, b in itertools.permutations(shapes, 2):
         M, N = shapes[a], shapes[b]
-        corr = Correspondence.identity(M.n, N.n)
-        lm = corr.landmarks(landmarks) if landmarks is not None else ()
+        corr = correspondence(M, N, corr_kind)
+        lm = landmark_pairs(landmarks, corr, M) if landmarks else ()
         for method in methods:
-            for kind in ("pcgau", "lb"):
-                _, p2p = pipeline.match(M, N, bases[a, kind], bases[b, kind], method, corr, lm)
+            for kind in KINDS:
+                p2p = match(M, N, bases[a, kind], bases[b, kind], method, corr, lm)
                 ages[a, b, method, kind] = pipeline.evaluate(M, p2p, corr)[1]
             print(f"  {a} -> {b} {method}: PC-GAU {ages[a, b, method, 'pcgau']:.5f}, LB {ages[a, b, method, 'lb']:.5f}",
                   file=sys.stderr, flush=True)
+    return ages
+
+
+def summarize(ages, methods):
+    """Rows (method, pairs, mean AGE pcgau, mean AGE lb, mean RE, median RE, worst RE, failed)."""
     rows = []
     for method in methods:
-        pc = [v for (a, b, m, k), v in ages.items() if m == method and k == "pcgau"]
-        lb = [v for (a, b, m, k), v in ages.items() if m == method and k == "lb"]
-        re = [metrics.relative_error(x, y) for x, y in zip(pc, lb)]
-        rows.append((method, len(pc), np.mean(pc), np.mean(lb), np.mean(re)))
+        pairs = sorted({(a, b) for a, b, m, _ in ages if m == method})
+        pc = np.array([ages[a, b, method, "pcgau"] for a, b in pairs])
+        lb = np.array([ages[a, b, method, "lb"] for a, b in pairs])
+        re = (pc - lb) / lb
+        failed = [f"{'PC-GAU' if x > y else 'LB'} {a}->{b} ({max(x, y) / min(x, y):.2f}x)"
+                  for (a, b), x, y in zip(pairs, pc, lb) if max(x, y) > FAILED * min(x, y)]
+        rows.append((method, len(pairs), pc.mean(), lb.mean(), re.mean(), np.median(re), re.max(), failed))
     return rows
+
+
+def print_rows(name, rows):
+    for method, count, pc, lb, mre, med, worst, failed in rows:
+        print(f"| {name} | {method} | {count} | {1e3 * pc:.2f} | {1e3 * lb:.2f} | {100 * mre:+.1f} | {100 * med:+.1f} | "
+              f"{100 * worst:+.1f} | {', '.join(failed) or 'none'} |", flush=True)
 
 
 def table1(shapes, bases):
@@ -74,7 +124,7 @@ def table1(shapes, bases):
     for name, S in shapes.items():
         D = geodesics.geodesic_matrix(S.V, S.F)
         funcs = metrics.test_functions(S.V, S.F, D_rows=None)
-        for kind in ("pcgau", "lb"):
+        for kind in KINDS:
             m = metrics.embedding_metrics(bases[name, kind], D)
             vals[kind].append((m["egdc"].mean(), m["mgd"].mean(), m["dis"].mean()))
             approx[kind].append(metrics.approximation_error(bases[name, kind], S.mass, funcs).mean())
@@ -82,26 +132,60 @@ def table1(shapes, bases):
     return {k: np.mean(v, axis=0) for k, v in vals.items()}, {k: float(np.mean(v)) for k, v in approx.items()}
 
 
+def landmark_robustness(shapes, bases, sets, seed0=0):
+    """ZoomOut on every ordered pair with ``sets`` seeded random sets of 6 .vts rows and {fps: 6}."""
+    rows = len(next(iter(shapes.values())).path.with_suffix(".vts").read_text().split())
+    specs = [(f"random seed {s}", {"indices": sorted(np.random.default_rng(seed0 + s).choice(rows, 6, replace=False).tolist())})
+             for s in range(sets)] + [("fps 6", {"fps": 6})]
+    print("\n| landmarks (remeshed FAUST, ZoomOut) | rows | AGE PC-GAU (1e-3) | AGE LB (1e-3) | mean RE (%) | worst RE (%) | failed maps |\n"
+          "|---|---|---|---|---|---|---|")
+    for label, spec in specs:
+        ages = run_pairs(shapes, bases, ("zoomout", "zoomout_lb"), "vts", spec)
+        for method, _, pc, lb, mre, _, worst, failed in summarize(ages, ("zoomout", "zoomout_lb")):
+            print(f"| {label}, {method} | {spec.get('indices', 'fps')} | {1e3 * pc:.2f} | {1e3 * lb:.2f} | {100 * mre:+.1f} | "
+                  f"{100 * worst:+.1f} | {', '.join(failed) or 'none'} |", flush=True)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--quick", action="store_true", help="FAUST only")
+    ap.add_argument("--only", choices=("faust", "remeshed", "tosca"), action="append",
+                    help="run only this set (repeatable); default: all")
+    ap.add_argument("--quick", action="store_true", help="the FAUST registrations only (as --only faust)")
+    ap.add_argument("--landmark-sets", type=int, default=0, metavar="N",
+                    help="with the remeshed set: ZoomOut with N seeded random landmark sets and {fps: 6}")
+    ap.add_argument("--no-table1", action="store_true", help="skip EGDC/MGD and the approximation error")
+    ap.add_argument("--robustness-only", action="store_true",
+                    help="with --landmark-sets: only the landmark study (no Table 2 rows, no Table 1)")
     args = ap.parse_args(argv)
+    only = set(args.only or (["faust"] if args.quick else ["faust", "remeshed", "tosca"]))
     root = data_dir()
-    print("| dataset | method | pairs | AGE PC-GAU (1e-3) | AGE LB (1e-3) | mean RE (%) |\n|---|---|---|---|---|---|")
+    methods = ("gt", "no17", "zoomout", "zoomout_gt", "zoomout_lb", "zoomout_gt_lb")
+    sets = []
+    if "faust" in only:
+        sets.append(("FAUST", [root / "faust" / f"{n}.off" for n in FAUST], methods, "identity", {"indices": LANDMARKS}))
+    if "remeshed" in only:
+        sets.append(("FAUST remeshed", [root / "faust_remeshed" / f"{n}.off" for n in FAUST], methods, "vts",
+                     {"indices": LANDMARK_ROWS}))
+    if "tosca" in only:
+        sets += [("TOSCA wolf", sorted((root / "tosca").glob("wolf*.off")), ("gt",), "identity", None),
+                 ("TOSCA centaur", sorted((root / "tosca").glob("centaur*.off")), ("gt",), "identity", None)]
+    print("| dataset | method | pairs | AGE PC-GAU (1e-3) | AGE LB (1e-3) | mean RE (%) | median RE (%) | worst RE (%) | failed maps |\n"
+          "|---|---|---|---|---|---|---|---|---|")
     out1 = []
-    sets = [("FAUST", [root / "faust" / f"{n}.off" for n in FAUST], ("gt", "no17", "zoomout"), LANDMARKS)]
-    if not args.quick:
-        sets += [("TOSCA wolf", sorted((root / "tosca").glob("wolf*.off")), ("gt",), None),
-                 ("TOSCA centaur", sorted((root / "tosca").glob("centaur*.off")), ("gt",), None)]
-    for name, paths, methods, lm in sets:
+    for name, paths, meth, corr_kind, lm in sets:
         shapes, bases, times = load(paths)
-        for method, count, pc, lb, re in table2(shapes, bases, methods, lm):
-            print(f"| {name} | {method} | {count} | {1e3 * pc:.2f} | {1e3 * lb:.2f} | {100 * re:+.1f} |", flush=True)
-        if name == "FAUST":
+        if args.robustness_only:
+            if name == "FAUST remeshed":
+                landmark_robustness(shapes, bases, args.landmark_sets)
+            continue
+        print_rows(name, summarize(run_pairs(shapes, bases, meth, corr_kind, lm), meth))
+        if name.startswith("FAUST") and not args.no_table1:
             out1.append((name, *table1(shapes, bases), times))
+        if name == "FAUST remeshed" and args.landmark_sets:
+            landmark_robustness(shapes, bases, args.landmark_sets)
     for name, t1, approx, times in out1:
         print(f"\n| {name} | EGDC (s=80) | MGD (t=10) | mean Dis | approximation error of test functions |\n|---|---|---|---|---|")
-        for kind in ("pcgau", "lb"):
+        for kind in KINDS:
             e, m, d = t1[kind]
             print(f"| {'PC-GAU' if kind == 'pcgau' else 'LB'} | {e:.3f} | {m:.3f} | {d:.1f} | {approx[kind]:.4f} |")
         print(f"\nbasis construction (median over the {name} meshes): PC-GAU {np.median(times['pcgau']):.2f} s, "
