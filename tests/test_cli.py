@@ -144,6 +144,17 @@ def test_match_zoomout_with_landmarks_and_without_correspondence(cli, pair):
     assert code == 0 and result["age"] is None and result["correspondence"] is None
 
 
+def test_match_zoomout_upsampled_in_lb(cli, pair):
+    fast = ["--method", "zoomout", "--k", "20", "--k0", "10", "--lb-descriptors", "40", *FAST_BASIS,
+            "--correspondence", "identity", "identity", "--landmarks", "0,125,250,375"]
+    code, stdout, _ = cli("match", *pair, *fast, "--upsample", "lb")
+    result = last_json(stdout)
+    assert code == 0 and result["upsample"] == "lb"
+    assert np.isfinite(result["age"]) and result["age"] < 0.1
+    code, _, stderr = cli("match", *pair, *fast, "--upsample", "pcgau")
+    assert code == 2 and "invalid choice" in stderr
+
+
 def test_help_of_each_subcommand_explains_defaults_and_gives_an_example(capsys):
     for command, expected in (("basis", "(default: 1000)"), ("match", "(default: 20)"), ("inspect", "artifact")):
         with pytest.raises(SystemExit) as exc:
