@@ -272,6 +272,88 @@ def plot_sweep(rows, param, path):
     _save(fig, path)
 
 
+def plot_relative_errors(comparisons, path, title, fail_ratio):
+    """The per-pair relative error ``RE = (AGE_pcgau - AGE_lb) / AGE_lb``, one column per method
+    (and setting): one point per pair over a box of the quartiles, a diamond at the mean over
+    the pairs with ``AGE_lb > 0`` (Table 2's mre), a line at 0 and dashed lines at the failure
+    thresholds (PC-GAU failed above ``fail_ratio - 1``, LB failed below ``1 / fail_ratio - 1``).
+    Failed maps are drawn in their basis's colour and labelled ``source -> target``; an infinite
+    RE (AGE_lb = 0 < AGE_pcgau) is drawn as a triangle at the top of the axis.
+
+    ``comparisons``: :func:`pcgau.tables.pair_comparisons` rows (of one dataset, typically).
+    """
+    groups = []
+    for r in comparisons:
+        g = (r["method"], r["k"], r["q"], r["sigma"], r["normalize"])
+        if g not in groups:
+            groups.append(g)
+    several = len({g[1:] for g in groups}) > 1
+    label = lambda g: g[0] + (f"\nk={g[1]} q={g[2]} s={g[3]:g} n={int(bool(g[4]))}" if several else "")
+    hi_th, lo_th = fail_ratio - 1.0, 1.0 / fail_ratio - 1.0
+    finite = [r["re"] for r in comparisons if np.isfinite(r["re"])]
+    top = max(finite + [hi_th]) + 0.15 * (max(finite + [hi_th]) - min(finite + [lo_th]))
+    bottom = min(finite + [lo_th]) - 0.08 * (top - min(finite + [lo_th]))
+    fig, ax = plt.subplots(figsize=(max(4.5, 1.6 * len(groups) + 1.5) + 2.6, 4.4))
+    ax.axhline(0.0, color="0.3", lw=1)
+    ax.axhline(hi_th, color=BASIS_COLORS["pcgau"], lw=1, ls="--",
+               label=f"PC-GAU failed above:\nAGE_PC-GAU > {fail_ratio:g} AGE_LB")
+    ax.axhline(lo_th, color=BASIS_COLORS["lb"], lw=1, ls="--",
+               label=f"LB failed below:\nAGE_LB > {fail_ratio:g} AGE_PC-GAU")
+    ticks, labelled = [], set()
+    for i, g in enumerate(groups):
+        sel = [r for r in comparisons if (r["method"], r["k"], r["q"], r["sigma"], r["normalize"]) == g]
+        vals = [r["re"] for r in sel if np.isfinite(r["re"])]
+        if vals:
+            ax.boxplot(vals, positions=[i], widths=0.5, whis=(0, 100), showfliers=False, patch_artist=True, manage_ticks=False,
+                       boxprops={"facecolor": "0.92", "edgecolor": "0.6"}, medianprops={"color": "0.3"},
+                       whiskerprops={"color": "0.6"}, capprops={"color": "0.6"})
+        mean = [r["re"] for r in sel if r["age_lb"] > 0]
+        if mean:
+            ax.plot([i + 0.3], [np.mean(mean)], "D", color="0.2", ms=5, label=None if "mean" in labelled else "mean (Table 2 mre)")
+            labelled.add("mean")
+        offsets = np.linspace(-0.18, 0.18, len(sel)) if len(sel) > 1 else [0.0]
+        n_labels = 0
+        for dx, r in zip(offsets, sel):
+            y = r["re"] if np.isfinite(r["re"]) else top
+            if r["failed"]:
+                ax.plot([i + dx], [y], "^" if not np.isfinite(r["re"]) else "o", ms=8, color=BASIS_COLORS[r["failed"]],
+                        mec="black", mew=0.8, zorder=4)
+                labelled.add(r["failed"])
+                txt = f"{r['source']} \u2192 {r['target']}" + ("" if np.isfinite(r["re"]) else " (RE = inf)")
+                n_labels += 1  # labels beside the point, away from the column's centre, alternately above and below
+                ax.annotate(txt, (i + dx, y), xytext=(6 if dx >= 0 else -6, (-3 if y >= top else 4) if n_labels % 2 else -10),
+                            textcoords="offset points", ha="left" if dx >= 0 else "right", fontsize=7,
+                            color=BASIS_COLORS[r["failed"]])
+            else:
+                ax.plot([i + dx], [y], "o", ms=4.5, color="0.15", alpha=0.8, zorder=3)
+                labelled.add("pair")
+        n_pc = sum(r["failed"] == "pcgau" for r in sel)
+        n_lb = sum(r["failed"] == "lb" for r in sel)
+        ticks.append(f"{label(g)}\n{len(sel)} pairs\nfailed: PC-GAU {n_pc}, LB {n_lb}")
+    ax.set_xticks(range(len(groups)), ticks, fontsize=8)
+    ax.set_xlim(-0.75, len(groups) - 0.25)
+    ax.set_ylim(bottom, top + 0.04 * (top - bottom))
+    ax.yaxis.set_major_formatter(matplotlib.ticker.PercentFormatter(xmax=1.0))
+    ax.set_ylabel("RE = (AGE_PC-GAU \u2212 AGE_LB) / AGE_LB")
+    ax.grid(axis="y", alpha=0.3)
+    if groups:
+        from matplotlib.lines import Line2D
+
+        handles = ax.get_legend_handles_labels()
+        marks = [("pair", Line2D([], [], ls="", marker="o", ms=4.5, color="0.15"), "pair")]
+        marks += [(b, Line2D([], [], ls="", marker="o", ms=8, color=BASIS_COLORS[b], mec="black", mew=0.8),
+                   f"failed map ({BASIS_LABELS[b]})") for b in ("pcgau", "lb")]
+        marks = [(h, t) for key, h, t in marks if key in labelled]
+        ax.legend(handles[0] + [h for h, _ in marks], handles[1] + [t for _, t in marks],
+                  fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    else:
+        ax.set_xticks([])
+        ax.text(0.5, 0.5, "no pair with an AGE for both bases", ha="center", transform=ax.transAxes)
+    ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    _save(fig, path)
+
+
 def _num(v):
     return float(v) if not isinstance(v, bool) else float(int(v))
 
