@@ -1,6 +1,8 @@
 # Stage 9: the figures (PNG), each in the report with its caption (reports/captions/).
 # Per dataset, drawn on its first shape with the first value of every parameter list.
 
+from pcgau.tables import FAIL_RATIO
+
 CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
 
 
@@ -87,6 +89,22 @@ rule fig_locality:
         mem_mb=lambda wc: plan.mem_mb("figure", wc.dataset, plan.reference_shape(wc.dataset)),
     script:
         "../scripts/fig_locality.py"
+
+
+rule fig_relative_error:  # per-pair RE of PC-GAU against LB, failed maps marked; from the pairs table
+    input:
+        pairs="results/tables/pairs.csv",
+    output:
+        figure_rule_output("relative_error"),
+    params:
+        fail_ratio=FAIL_RATIO,  # for the caption (pcgau.tables.FAIL_RATIO, which the script uses)
+    benchmark:
+        "results/benchmarks/fig_relative_error/{dataset}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    script:
+        "../scripts/fig_relative_error.py"
 
 
 rule fig_sweep:

@@ -1,6 +1,8 @@
 # Stage 8: the tables (CSV, Markdown and an HTML copy for the report), from the metrics.
 
 
+from pcgau.tables import FAIL_RATIO
+
 TABLE_CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
 
 
@@ -25,10 +27,14 @@ rule tables:
         table2_csv="results/tables/table2.csv",
         table2_md="results/tables/table2.md",
         table2_html=table_report("table2", "Table 2"),
+        failed_csv="results/tables/failed.csv",
+        failed_md="results/tables/failed.md",
+        failed_html=table_report("failed", "failed maps"),
         notes_md="results/tables/notes.md",
         notes_html=table_report("notes", "notes"),
     params:
         notes=plan.notes(),
+        fail_ratio=FAIL_RATIO,  # for the captions: the threshold lives in pcgau.tables
     benchmark:
         "results/benchmarks/tables/tables.tsv"
     threads: 1
