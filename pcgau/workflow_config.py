@@ -41,7 +41,7 @@ PATHS = {
     "shape_metrics": "results/{dataset}/metrics/shapes/{shape}/{basis}_k{k}_s{s}_t{t}.h5",
     "unusable": "results/{dataset}/unusable/{shape}.txt",  # never made: its job fails with the mesh's message
 }
-TABLES = ("pairs", "shapes", "table1", "table2", "notes")
+TABLES = ("pairs", "shapes", "table1", "table2", "failed", "notes")
 FIGURES = ("fig1_transfer", "fig2_atoms", "fig4_dirichlet", "fig5_spatial", "locality")
 # Each {param} slug also has a fixed syntax, used as a wildcard constraint.
 WILDCARDS = {
@@ -278,6 +278,7 @@ class Plan:
 
     def figure_files(self):
         out = [f"results/figures/{d}/{f}.png" for d in self.datasets for f in FIGURES]
+        out += [f"results/figures/{d}/relative_error.png" for d, ds in self.datasets.items() if ds.has_gt]  # from pairs.csv
         out += [f"results/figures/sweep_{p}.png" for p in self.swept()]
         return out + ["results/figures/times.png"]
 
