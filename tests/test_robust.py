@@ -211,7 +211,7 @@ def test_killed_run_left_only_complete_artifacts(resumed):
 def test_rerun_after_kill_gives_the_clean_tables(resumed, clean):
     work = resumed["work"]
     tables = sorted(p.name for p in (clean / "results" / "tables").glob("*.csv"))
-    assert tables == ["pairs.csv", "shapes.csv", "table1.csv", "table2.csv"]
+    assert tables == ["failed.csv", "pairs.csv", "shapes.csv", "table1.csv", "table2.csv"]
     for name in tables:
         assert (work / "results" / "tables" / name).read_bytes() == (clean / "results" / "tables" / name).read_bytes(), name
     # and everything else too, datasets bit for bit
@@ -230,7 +230,7 @@ def test_two_clean_runs_are_bitwise_identical(clean, tmp_path):
     again.mkdir()
     check_ok(run(again, *TABLES))  # every artifact and table; the figures are compared by the kill test
     files = assert_same_results(clean, again, subset=True)
-    assert sum(f.endswith(".h5") for f in files) == N_ARTIFACTS and sum(f.endswith(".csv") for f in files) == 4
+    assert sum(f.endswith(".h5") for f in files) == N_ARTIFACTS and sum(f.endswith(".csv") for f in files) == 5  # pairs, shapes, table1, table2, failed
     # no attribute holds a time, a date or a host (nothing to leave out of the comparison)
     for path in artifacts(again):
         with h5py.File(path) as f:

@@ -241,6 +241,35 @@ def test_tiny_run_makes_every_table_and_figure(tiny_run):
     assert d["Phi"].shape[1] == 20 and p["sigma"] == 0.05 and p["q"] == 150 and p["normalize"] is True
 
 
+def test_tiny_run_table2_distribution_and_failed_maps_agree_with_pairs(tiny_run):
+    """Table 2's RE distribution and failure counts, and failed.csv, recomputed here from pairs.csv;
+    the relative-error figure is drawn."""
+    pairs = tables.read_csv(tiny_run / "results/tables/pairs.csv")
+    t2 = tables.read_csv(tiny_run / "results/tables/table2.csv")
+    assert list(t2[0]) == list(tables.TABLE2_COLUMNS) and list(t2[0])[-5:] == ["median_re", "min_re", "max_re", "failed_pcgau", "failed_lb"]
+    lb = {(r["method"], r["k"], r["source"], r["target"]): r["age"] for r in pairs if r["basis"] == "lb"}
+    expected_failed = set()
+    for row in t2:
+        both = [(r["age"], lb[(r["method"], r["k"], r["source"], r["target"])], r) for r in pairs
+                if r["basis"] == "pcgau" and r["method"] == row["method"] and r["k"] == row["k"] and r["sigma"] == row["sigma"]]
+        assert len(both) == row["pairs"] == 2 and all(b > 0 for _, b, _ in both)
+        re = sorted((a - b) / b for a, b, _ in both)
+        assert math.isclose(row["mre"], float(np.mean(re)), rel_tol=1e-12)
+        assert math.isclose(row["median_re"], float(np.median(re)), rel_tol=1e-12)
+        assert (row["min_re"], row["max_re"]) == (re[0], re[-1])
+        pc_failed = [(r["source"], r["target"]) for a, b, r in both if a > tables.FAIL_RATIO * b]
+        lb_failed = [(r["source"], r["target"]) for a, b, r in both if b > tables.FAIL_RATIO * a]
+        assert (row["failed_pcgau"], row["failed_lb"]) == (len(pc_failed), len(lb_failed))
+        expected_failed |= {(row["method"], s, t, "pcgau") for s, t in pc_failed} | {(row["method"], s, t, "lb") for s, t in lb_failed}
+    failed = tables.read_csv(tiny_run / "results/tables/failed.csv")
+    assert {(r["method"], r["source"], r["target"], r["failed"]) for r in failed} == expected_failed
+    csv_head = (tiny_run / "results/tables/failed.csv").read_text().splitlines()[0]
+    assert csv_head == ",".join(tables.FAILED_COLUMNS)
+    md = (tiny_run / "results/tables/failed.md").read_text()
+    assert md.startswith(f"{len(failed)} failed map" if failed else "No failed map among the 6 pairs compared")
+    assert (tiny_run / "results/figures/synthetic/relative_error.png").stat().st_size > 10_000
+
+
 @pytest.mark.parametrize("method", ["no17", "zoomout"])
 def test_workflow_maps_equal_pipeline_match(tiny_run, method):
     """The map stage (from the stored descriptors) gives what pcgau.pipeline.match gives."""
@@ -284,6 +313,7 @@ def test_report_is_one_html_file(tiny_run):
     check_ok(run_snakemake(tiny_run, TINY, "--report", "report.html"))
     html = (tiny_run / "report.html").read_text()
     assert len(html) > 100_000 and "fig5_spatial.png" in html and "table2.html" in html
+    assert "failed.html" in html and "relative_error.png" in html  # the failed maps and the RE of every pair
     assert "benchmarks.html" in html  # the committed side-by-side benchmarks
 
 
