@@ -33,13 +33,12 @@ import numpy as np
 from pcgau import fmaps, geodesics, metrics, pipeline
 from pcgau.artifacts import landmark_pairs
 from pcgau.correspondence import Correspondence
-from pcgau.p2p import p2p_from_fmap
+from pcgau.tables import FAIL_RATIO  # a map whose AGE exceeds 1.5 x the other basis's has failed
 
 REPO = Path(__file__).resolve().parent.parent
 FAUST = ["tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023"]
 LANDMARKS = [500, 1500, 2500, 3500, 4500, 5500]          # vertex ids (FAUST registrations)
 LANDMARK_ROWS = [400, 1200, 2000, 2800, 3600, 4400]      # .vts rows (remeshed FAUST)
-FAILED = 1.5  # a map whose AGE exceeds this many times the other basis's on the pair has failed
 KINDS = ("pcgau", "lb")
 
 
@@ -107,7 +106,7 @@ def summarize(ages, methods):
         lb = np.array([ages[a, b, method, "lb"] for a, b in pairs])
         re = (pc - lb) / lb
         failed = [f"{'PC-GAU' if x > y else 'LB'} {a}->{b} ({max(x, y) / min(x, y):.2f}x)"
-                  for (a, b), x, y in zip(pairs, pc, lb) if max(x, y) > FAILED * min(x, y)]
+                  for (a, b), x, y in zip(pairs, pc, lb) if max(x, y) > FAIL_RATIO * min(x, y)]
         rows.append((method, len(pairs), pc.mean(), lb.mean(), re.mean(), np.median(re), re.max(), failed))
     return rows
 
