@@ -131,15 +131,42 @@ def table1(shapes, bases):
     return {k: np.mean(v, axis=0) for k, v in vals.items()}, {k: float(np.mean(v)) for k, v in approx.items()}
 
 
+def zoomout_both(M, N, bases, a, b, corr, lm, k=60, k0=20, final_iters=10):
+    """ZoomOut AGE per basis, upsampled in the basis itself (zoomout) and in LB (zoomout_lb).
+
+    Shares what the two variants have in common: NO17 in LB at k0 and LB's ZoomOut to k are
+    computed once and serve LB's own ZoomOut and both bases' LB-upsampled maps (the same maps
+    as ``pipeline.match(..., upsample="lb")``).
+    """
+    out = {}
+    descr = fmaps.no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
+    for kind in KINDS:
+        PM, PN = bases[a, kind][:, :k], bases[b, kind][:, :k]
+        C0 = pipeline.match(M, N, PM, PN, "no17", corr, k=k0, descriptors=descr)[0]
+        out["zoomout", kind] = fmaps.zoomout(C0, PM, PN, N.mass, k)[1]
+    for kind in KINDS:
+        PM, PN = bases[a, kind][:, :k], bases[b, kind][:, :k]
+        out["zoomout_lb", kind] = fmaps.refine_fixed(out["zoomout", "lb"], PM, PN, N.mass, final_iters)[1]
+    return {key: pipeline.evaluate(M, p2p, corr)[1] for key, p2p in out.items()}
+
+
 def landmark_robustness(shapes, bases, sets, seed0=0):
     """ZoomOut on every ordered pair with ``sets`` seeded random sets of 6 .vts rows and {fps: 6}."""
     rows = len(next(iter(shapes.values())).path.with_suffix(".vts").read_text().split())
-    specs = [(f"random seed {s}", {"indices": sorted(np.random.default_rng(seed0 + s).choice(rows, 6, replace=False).tolist())})
-             for s in range(sets)] + [("fps 6", {"fps": 6})]
+    specs = [("fps 6", {"fps": 6})] + [
+        (f"random seed {s}", {"indices": sorted(np.random.default_rng(seed0 + s).choice(rows, 6, replace=False).tolist())})
+        for s in range(sets)]
     print("\n| landmarks (remeshed FAUST, ZoomOut) | rows | AGE PC-GAU (1e-3) | AGE LB (1e-3) | mean RE (%) | worst RE (%) | failed maps |\n"
           "|---|---|---|---|---|---|---|")
     for label, spec in specs:
-        ages = run_pairs(shapes, bases, ("zoomout", "zoomout_lb"), "vts", spec)
+        ages = {}
+        for a, b in itertools.permutations(shapes, 2):
+            M, N = shapes[a], shapes[b]
+            corr = correspondence(M, N, "vts")
+            for (method, kind), v in zoomout_both(M, N, bases, a, b, corr, landmark_pairs(spec, corr, M)).items():
+                ages[a, b, method, kind] = v
+            print(f"  {label} {a} -> {b}: " + ", ".join(f"{m} {kd} {v:.5f}" for (aa, bb, m, kd), v in ages.items()
+                                                     if (aa, bb) == (a, b)), file=sys.stderr, flush=True)
         for method, _, pc, lb, mre, _, worst, failed in summarize(ages, ("zoomout", "zoomout_lb")):
             print(f"| {label}, {method} | {spec.get('indices', 'fps')} | {1e3 * pc:.2f} | {1e3 * lb:.2f} | {100 * mre:+.1f} | "
                   f"{100 * worst:+.1f} | {', '.join(failed) or 'none'} |", flush=True)
