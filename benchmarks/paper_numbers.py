@@ -76,8 +76,7 @@ def match(M, N, PM, PN, method, corr, lm, k=60, k0=20):
     if method == "zoomout_gt":
         UM, UN = (M.lb(k)[1], N.lb(k)[1]) if upsample == "lb" else (PM, PN)
         C0, _ = pipeline.match(M, N, UM[:, :k0], UN[:, :k0], "gt", corr, k=k0)
-        p2p = fmaps.zoomout(C0, UM[:, :k], UN[:, :k], N.mass, k)[1]
-        return fmaps.refine_fixed(p2p, PM[:, :k], PN[:, :k], N.mass, 10)[1] if upsample == "lb" else p2p
+        return pipeline.zoomout_map(M, N, C0, PM, PN, k, upsample)[1]
     return pipeline.match(M, N, PM, PN, method, corr, lm, k=k, k0=k0, upsample=upsample)[1]
 
 

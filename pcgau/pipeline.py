@@ -120,23 +120,40 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=
     if method not in ("no17", "zoomout"):
         raise InputError("method", f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
     kk = k if method == "no17" else check_positive_int("k0", k0, k, "k")
+    via_lb = method == "zoomout" and _check_upsample(upsample, final_iters) == "lb"
     if descriptors is None:
         lm_M, lm_N = (np.asarray(landmarks[0]), np.asarray(landmarks[1])) if len(landmarks) else (np.zeros(0, int),) * 2
         descriptors = fmaps.no17_descriptors(M.lb(n_lb_descr), N.lb(n_lb_descr), M.mass, lm_M, lm_N)
     dM, dN = descriptors
-    if method == "zoomout" and upsample not in ("own", "lb"):
-        raise InputError("upsample", f"unknown ZoomOut upsampling basis {upsample!r}; choose own or lb")
-    via_lb = method == "zoomout" and upsample == "lb"
-    UM, UN = (M.lb(k)[1], N.lb(k)[1]) if via_lb else (PM, PN)
-    PM0, PN0 = UM[:, :kk], UN[:, :kk]
-    C = fmaps.no17(PM0, PN0, M.mass, N.mass, dM, dN, PM0.T @ (M.stiffness @ PM0), PN0.T @ (N.stiffness @ PN0), icp=icp)
+    # the LB atoms come from the same M.lb(k) solve as zoomout_map's (not a separate k0 solve)
+    UM, UN = (M.lb(k)[1][:, :kk], N.lb(k)[1][:, :kk]) if via_lb else (PM[:, :kk], PN[:, :kk])
+    C = fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN), icp=icp)
     if method == "no17":
         return C, p2p_from_fmap(C, PM, PN)
-    C, p2p = fmaps.zoomout(C, UM, UN, N.mass, k)
-    if via_lb:
-        check_positive_int("final_iters", final_iters, 1000, "1000")
-        return fmaps.refine_fixed(p2p, PM, PN, N.mass, final_iters)
-    return C, p2p
+    return zoomout_map(M, N, C, PM, PN, k, upsample, final_iters)
+
+
+def _check_upsample(upsample, final_iters):
+    if upsample not in ("own", "lb"):
+        raise InputError("upsample", f"unknown ZoomOut upsampling basis {upsample!r}; choose own or lb")
+    check_positive_int("final_iters", final_iters, 1000, "1000")
+    return upsample
+
+
+def zoomout_map(M, N, C0, Phi_M, Phi_N, k=60, upsample="own", final_iters=10):
+    """ZoomOut from C0 (k0, k0) to (k, k), as :func:`match` runs it after NO17.
+
+    ``own``: C0 is in ``Phi_M, Phi_N`` and the upsampling runs there. ``lb``: C0 is in the first
+    k0 LB eigenfunctions of M and N, the upsampling runs in LB, then ``final_iters`` fixed-size
+    iterations (:func:`~pcgau.fmaps.refine_fixed`) in ``Phi_M, Phi_N``.
+
+    Returns C (k, k), p2p (n_N,) int64.
+    """
+    PM, PN = Phi_M[:, :k], Phi_N[:, :k]
+    if _check_upsample(upsample, final_iters) == "own":
+        return fmaps.zoomout(C0, PM, PN, N.mass, k)
+    _, p2p = fmaps.zoomout(C0, M.lb(k)[1], N.lb(k)[1], N.mass, k)
+    return fmaps.refine_fixed(p2p, PM, PN, N.mass, final_iters)
 
 
 def evaluate(M, p2p, corr, D_M=None):
