@@ -3,6 +3,10 @@
 Tests that need the real meshes read ``PCGAU_DATA`` (default ``../shared/data`` beside the
 repository). They skip when it is missing, except when ``PCGAU_REQUIRE_DATA=1`` (CI), where
 a missing folder fails them.
+
+``python -m pytest -m "not slow"`` is the everyday subset (about a minute on 2 cores). A test
+is ``slow`` when it is marked so, or when it uses the real meshes or a fixture that runs the
+whole workflow (``SLOW_FIXTURES``): CI runs them all.
 """
 
 import os
@@ -39,3 +43,13 @@ def real(data_dir):
 
     realdata.set_root(data_dir)
     return realdata
+
+
+# fixtures that read the real meshes or run Snakemake end to end (tens of seconds to minutes)
+SLOW_FIXTURES = {"data_dir", "real", "tiny_run", "clean", "resumed", "runs", "folder"}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if SLOW_FIXTURES & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.slow)

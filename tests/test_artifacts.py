@@ -103,6 +103,7 @@ def test_a_full_disk_is_one_line_and_keeps_the_previous_file(tmp_path, monkeypat
         store.write_artifact(tmp_path, {"x": np.zeros(2)})  # a folder is in the way
 
 
+@pytest.mark.slow
 def test_sigkill_while_writing_leaves_the_previous_file_whole(tmp_path):
     """A writer killed in the middle of an artifact: the final name still holds the previous,
     complete version; the temporary file it left is removed by the next write of that path."""

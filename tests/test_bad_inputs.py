@@ -360,6 +360,7 @@ def test_missing_required_arguments(cli):
     assert err.strip() == "pcgau: error: the following arguments are required: -o/--output (see pcgau basis --help)"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", ["missing", "nan", "usage"])
 def test_subprocess_prints_one_line_and_no_traceback(tmp_path, case):
     V, F = torus()
@@ -398,6 +399,7 @@ def test_cli_refuses_bad_mesh(cli, tmp_path, out, case):
     check_error(cli(*basis_args(mesh, out)), mesh, PROBLEMS[case])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", sorted(ODD_MESHES))
 def test_library_accepts_odd_mesh_with_at_most_one_warning(tmp_path, case):
     """Self-contact and non-manifold edges: one MeshWarning naming the file (not repeated by the
@@ -438,6 +440,7 @@ def test_cli_accepts_odd_mesh_with_at_most_one_warning_line(cli, tmp_path, case)
         assert warning_lines(stderr) == [], stderr
 
 
+@pytest.mark.slow
 def test_subprocess_warning_is_one_line(tmp_path):
     """The real process: exit 0, one ``pcgau: warning:`` line, no Python warning lines; also
     for ``match``, which loads two meshes (one warning each) and computes both bases."""
@@ -451,6 +454,7 @@ def test_subprocess_warning_is_one_line(tmp_path):
     assert warning_lines(proc.stderr) == [f"pcgau: warning: {mesh}: {WARNINGS['selfcontact']}", f"pcgau: warning: {fins}: {WARNINGS['fins']}"]
 
 
+@pytest.mark.slow
 def test_seam_is_refused_because_it_cuts_the_surface():
     """A seam (both copies of each vertex on the boundary) is not a self-contact: geodesics go
     around it, so two points at the same position are far apart. On the 6-edge seam of the

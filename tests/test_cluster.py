@@ -77,6 +77,7 @@ def test_every_job_ran_in_a_sandbox_of_its_declared_inputs(runs):
     assert Counter(j.name.rsplit("-", 2)[0] for j in jobs) == rules_run(log)
 
 
+@pytest.mark.slow
 def test_the_sandbox_catches_rules_that_use_undeclared_files(tmp_path):
     """The check itself: a rule reading a file that it does not declare fails in its sandbox,
     and a script that looks into an undeclared folder (and copes with not finding it) is reported."""
@@ -98,6 +99,7 @@ def test_the_sandbox_catches_rules_that_use_undeclared_files(tmp_path):
     assert "list data/*.txt" in (jobs["c"] / "undeclared.txt").read_text().splitlines()
 
 
+@pytest.mark.slow
 def test_slurm_profile_dry_run(tmp_path):
     """``snakemake --profile profiles/slurm -n`` plans every job with the profile's partition,
     account and runtime, and each rule's own mem_mb (nothing is submitted)."""

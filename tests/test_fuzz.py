@@ -81,6 +81,7 @@ def valid_meshes(draw, max_n=700):
     return kind, V, F
 
 
+@pytest.mark.slow
 @fuzz(40)
 @given(valid_meshes())
 def test_valid_meshes_pass_validation_and_survive_a_file_round_trip(mesh):
@@ -112,6 +113,7 @@ def test_pc_gau_basis_is_mass_orthonormal(mesh, data):
     assert mass_orthonormality(Phi, V, F) < TOL
 
 
+@pytest.mark.slow
 @fuzz(25)
 @given(valid_meshes(max_n=500), st.data())
 def test_lb_basis_is_mass_orthonormal(mesh, data):
@@ -233,6 +235,7 @@ def test_validate_mesh_refuses_broken_meshes_with_one_line(mesh, breaker, seed):
     assert msg.startswith("fuzzed: ") and problem in msg
 
 
+@pytest.mark.slow
 @fuzz(25)
 @given(valid_meshes(max_n=400), st.integers(1, 5), st.integers(0, 2**32 - 1))
 def test_non_manifold_edges_are_accepted_with_one_warning_and_orthonormal_bases(mesh, count, seed):

@@ -86,6 +86,7 @@ def test_geodesics_parallel_equals_scipy(mesh):
     assert np.allclose(geodesics.geodesic_pairs(V, F, a, b), full[a, b], atol=1e-6)
 
 
+@pytest.mark.slow
 def test_geodesic_pairs_exact_for_near_and_far_pairs():
     """The bounded local searches and the unbounded fallback together give exact distances,
     for a map that is mostly a few edges off with some pairs across the shape, and ``inf``
@@ -185,6 +186,7 @@ def test_identity_map_gives_identity_fmap_and_zoomout_keeps_it(mesh):
     assert np.allclose(Cs, np.eye(40), atol=1e-8)
 
 
+@pytest.mark.slow
 def test_no17_and_zoomout_on_a_deformed_pair():
     """NO17 with landmarks finds a good map between an asymmetric torus and a stretched copy
     (non-isometric, same connectivity, ground truth = identity), for both bases."""

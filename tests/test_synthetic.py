@@ -176,6 +176,7 @@ def test_pcgau_beats_lb_with_the_ground_truth_map(gt_errors, template):
     assert age_pc < 0.9 * age_lb, (age_pc, age_lb)
 
 
+@pytest.mark.slow
 def test_subdivide_keeps_ids_area_and_shared_connectivity():
     from pcgau.mesh import face_areas, validate_mesh
 

@@ -121,6 +121,7 @@ def test_sigma_only_config_changes_sigma_only():
     assert a.basis_file("synthetic", "pose0", a.pcgau[0].slug) != b.basis_file("synthetic", "pose0", b.pcgau[0].slug)
 
 
+@pytest.mark.slow
 def test_grid_and_pairs(tiny_meshes):
     cfg = with_datasets({"bases": {"pcgau": {"q": [100, 200], "sigma": [0.03, 0.05], "normalize": True}}, "k": [10, 20]},
                         mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts", "pairs": {"random": 3, "seed": 1}})
@@ -329,6 +330,7 @@ def test_benchmark_table_for_the_report(tiny_run):
     assert all(html.escape(r["task"]) in page for r in rows) and page.count("<tr>") == len(rows) + 1
 
 
+@pytest.mark.slow
 def test_user_meshes_without_correspondence(tmp_path, tiny_meshes):
     cfg = with_datasets({"bases": {"pcgau": {"q": 120}}, "k": 16, "methods": ["gt", "no17"], "no17": {"n_lb": 30, "icp": 1}},
                         mine={"meshes": str(tiny_meshes / "pose*.off"), "correspondence": "none",
@@ -349,6 +351,7 @@ def test_user_meshes_without_correspondence(tmp_path, tiny_meshes):
     ("glob", {"datasets": {"mine": {"meshes": "/nonexistent/*.ply", "correspondence": "identity"}}}, "matches no file"),
     ("bad_mesh", {"datasets": {"mine": {"meshes": "BAD/*.off", "correspondence": "none"}}}, "bad.off"),
 ])
+@pytest.mark.slow
 def test_bad_config_stops_before_any_job(tmp_path, tiny_meshes, name, change, message):
     bad = tmp_path / "bad"
     bad.mkdir()
