@@ -12,7 +12,9 @@ the pairs where one basis's AGE exceeds 1.5 x the other's (failed maps); then EG
 (t=10) and the function-approximation error per basis. ``zoomout_gt`` is ZoomOut started from the
 ground-truth C at k0=20 (the refinement alone, without NO17); ``zoomout_lb`` and
 ``zoomout_gt_lb`` run ZoomOut's upsampling in LB, then 10 fixed-size iterations in the compared
-basis (``pipeline.match(..., upsample="lb")``, see docs/remeshed.md). With ``--landmark-sets N`` the
+basis (``pipeline.match(..., upsample="lb")``, see docs/remeshed.md); ``zoomout_auto`` runs both
+paths and keeps the map with the lower distance distortion to the landmarks (``upsample="auto"``;
+LB's second path is PC-GAU's, so both bases get the same two starts). With ``--landmark-sets N`` the
 remeshed set is also matched by ZoomOut with N seeded random sets of 6 corresponding landmarks
 and with 6 landmarks by farthest point sampling on the source.
 
@@ -68,9 +70,13 @@ def correspondence(M, N, kind):
     return Correspondence.from_vts(M.path.with_suffix(".vts"), N.path.with_suffix(".vts"), M.n, N.n)
 
 
-def match(M, N, PM, PN, method, corr, lm, k=60, k0=20):
+def match(M, N, PM, PN, method, corr, lm, k=60, k0=20, other=None):
     """The map of ``method``: gt, no17, zoomout, zoomout_gt (from the ground truth at k0), and
-    the last two with ``_lb`` (upsampling in LB, then 10 fixed-size iterations in the basis)."""
+    the last two with ``_lb`` (upsampling in LB, then 10 fixed-size iterations in the basis);
+    ``zoomout_auto``: both paths, the basis's own and ``other``'s (LB's for PC-GAU, PC-GAU's for
+    LB), kept by their distance distortion to the landmarks (``upsample="auto"``)."""
+    if method == "zoomout_auto":
+        return pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=k, k0=k0, upsample="auto", alt=other)[1]
     upsample = "lb" if method.endswith("_lb") else "own"
     method = method.removesuffix("_lb")
     if method == "zoomout_gt":
@@ -88,8 +94,9 @@ def run_pairs(shapes, bases, methods, corr_kind, landmarks=None):
         corr = correspondence(M, N, corr_kind)
         lm = landmark_pairs(landmarks, corr, M) if landmarks else ()
         for method in methods:
-            for kind in KINDS:
-                p2p = match(M, N, bases[a, kind], bases[b, kind], method, corr, lm)
+            for kind, other in zip(KINDS, KINDS[::-1]):
+                p2p = match(M, N, bases[a, kind], bases[b, kind], method, corr, lm,
+                            other=(bases[a, other], bases[b, other]))
                 ages[a, b, method, kind] = pipeline.evaluate(M, p2p, corr)[1]
             print(f"  {a} -> {b} {method}: PC-GAU {ages[a, b, method, 'pcgau']:.5f}, LB {ages[a, b, method, 'lb']:.5f}",
                   file=sys.stderr, flush=True)
@@ -143,9 +150,13 @@ def zoomout_both(M, N, bases, a, b, corr, lm, k=60, k0=20, final_iters=10):
         PM, PN = bases[a, kind][:, :k], bases[b, kind][:, :k]
         C0 = pipeline.match(M, N, PM, PN, "no17", corr, k=k0, descriptors=descr)[0]
         out["zoomout", kind] = fmaps.zoomout(C0, PM, PN, N.mass, k)[1]
-    for kind in KINDS:
+    for kind, other in zip(KINDS, KINDS[::-1]):
         PM, PN = bases[a, kind][:, :k], bases[b, kind][:, :k]
         out["zoomout_lb", kind] = fmaps.refine_fixed(out["zoomout", "lb"], PM, PN, N.mass, final_iters)[1]
+        # upsample="auto" (alt = the other basis): the own path or the other's, refined here
+        candidates = (out["zoomout", kind], fmaps.refine_fixed(out["zoomout", other], PM, PN, N.mass, final_iters)[1])
+        cost = [metrics.distance_distortion(p2p, *lm, M.V, M.F, N.V, N.F) for p2p in candidates]
+        out["zoomout_auto", kind] = candidates[int(np.argmin(cost))]
     return {key: pipeline.evaluate(M, p2p, corr)[1] for key, p2p in out.items()}
 
 
@@ -166,7 +177,7 @@ def landmark_robustness(shapes, bases, sets, seed0=0):
                 ages[a, b, method, kind] = v
             print(f"  {label} {a} -> {b}: " + ", ".join(f"{m} {kd} {v:.5f}" for (aa, bb, m, kd), v in ages.items()
                                                      if (aa, bb) == (a, b)), file=sys.stderr, flush=True)
-        for method, _, pc, lb, mre, _, worst, failed in summarize(ages, ("zoomout", "zoomout_lb")):
+        for method, _, pc, lb, mre, _, worst, failed in summarize(ages, ("zoomout", "zoomout_lb", "zoomout_auto")):
             print(f"| {label}, {method} | {spec.get('indices', 'fps')} | {1e3 * pc:.2f} | {1e3 * lb:.2f} | {100 * mre:+.1f} | "
                   f"{100 * worst:+.1f} | {', '.join(failed) or 'none'} |", flush=True)
 
@@ -184,7 +195,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     only = set(args.only or (["faust"] if args.quick else ["faust", "remeshed", "tosca"]))
     root = data_dir()
-    methods = ("gt", "no17", "zoomout", "zoomout_gt", "zoomout_lb", "zoomout_gt_lb")
+    methods = ("gt", "no17", "zoomout", "zoomout_gt", "zoomout_lb", "zoomout_gt_lb", "zoomout_auto")
     sets = []
     if "faust" in only:
         sets.append(("FAUST", [root / "faust" / f"{n}.off" for n in FAUST], methods, "identity", {"indices": LANDMARKS}))

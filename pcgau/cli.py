@@ -167,9 +167,14 @@ def cmd_match(args):
     t0 = time.perf_counter()
     Phi_M = compute_basis(M, args.source, args.basis, args.k, args.q, args.sigma)
     Phi_N = compute_basis(N, args.target, args.basis, args.k, args.q, args.sigma)
+    alt = None  # auto: the second path is LB's; for LB it is PC-GAU's, so both get the same two starts
+    if args.method == "zoomout" and args.upsample == "auto" and args.basis == "lb":
+        check_basis_params("pcgau", args.k, args.q, args.sigma, [M, N], [args.source, args.target])
+        alt = tuple(compute_basis(S, path, "pcgau", args.k, args.q, args.sigma)
+                    for S, path in ((M, args.source), (N, args.target)))
     progress(f"matching {args.target} to {args.source} with {args.method} (k={args.k})...")
     _, p2p = pipeline.match(M, N, Phi_M, Phi_N, args.method, corr, landmarks, k=args.k, k0=args.k0,
-                            n_lb_descr=args.lb_descriptors, upsample=args.upsample)
+                            n_lb_descr=args.lb_descriptors, upsample=args.upsample, alt=alt)
     seconds = time.perf_counter() - t0
     age = None
     if corr is not None:
@@ -284,9 +289,11 @@ def build_parser():
                    help="NO17/ZoomOut landmarks, indices into the correspondence (default: none, WKS only)")
     p.add_argument("--k0", type=int, default=DEFAULTS["k0"],
                    help="zoomout: size of the initial NO17 map (default: %(default)s)")
-    p.add_argument("--upsample", choices=("own", "lb"), default="own",
+    p.add_argument("--upsample", choices=pipeline.UPSAMPLE, default="own",
                    help="zoomout: run NO17 and the upsampling from k0 to k in the basis itself (own, the paper) or in "
-                        "LB, then 10 fixed-size iterations in the basis (lb; see docs/remeshed.md) (default: %(default)s)")
+                        "LB, then 10 fixed-size iterations in the basis (lb); auto runs both (for --basis lb the "
+                        "second path is PC-GAU's) and keeps the map that best preserves the distances to the "
+                        "landmarks (see docs/remeshed.md) (default: %(default)s)")
     p.add_argument("--lb-descriptors", type=int, default=DEFAULTS["n_lb_descr"], metavar="N",
                    help="no17/zoomout: LB eigenpairs behind the WKS and heat-kernel descriptors (default: %(default)s)")
     p.add_argument("-o", "--output", default=None, metavar="MAP.txt", help="write the map here")

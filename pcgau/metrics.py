@@ -39,6 +39,21 @@ def age(errors):
     return float(np.mean(errors))
 
 
+def distance_distortion(p2p, sources_M, sources_N, V_M, F_M, V_N, F_N):
+    """Mean ``|d_N(t_i, v) - d_M(s_i, p2p[v])|`` over the source pairs ``(s_i, t_i)`` and every
+    vertex v of N: how far the map N -> M is from preserving the distances to corresponding
+    points. Needs no ground truth: with the user's landmarks as ``(s_i, t_i)`` it is what
+    ``upsample="auto"`` of :func:`pcgau.pipeline.match` ranks its candidate maps by (a flipped
+    or part-wise swapped map moves the distances to the landmarks; see docs/remeshed.md).
+    """
+    from .geodesics import geodesics_from
+
+    p2p = np.asarray(p2p)
+    d_M = geodesics_from(V_M, F_M, np.asarray(sources_M), workers=1)  # (n_M, p)
+    d_N = geodesics_from(V_N, F_N, np.asarray(sources_N), workers=1)  # (n_N, p)
+    return float(np.mean(np.abs(d_N - d_M[p2p])))
+
+
 def relative_error(age_ours, age_lb):
     """RE = (AGE_ours - AGE_LB) / AGE_LB; negative means PC-GAU is better."""
     return (age_ours - age_lb) / age_lb

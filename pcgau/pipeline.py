@@ -23,6 +23,7 @@ from .p2p import p2p_from_fmap
 
 BASES = ("pcgau", "lb")
 METHODS = ("gt", "no17", "zoomout")
+UPSAMPLE = ("own", "lb", "auto")  # ZoomOut's upsampling path: see match
 DEFAULTS = {"k": 60, "q": 1000, "sigma": 0.05, "normalize": True, "k0": 20, "icp": 5, "n_lb_descr": 200}
 
 
@@ -84,7 +85,7 @@ def basis(shape, kind="pcgau", k=60, q=1000, sigma=0.05, normalize=True, samplin
 
 
 def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=5, n_lb_descr=200,
-          descriptors=None, upsample="own", final_iters=10):
+          descriptors=None, upsample="own", final_iters=10, alt=None):
     """Estimate C (k, k) and the point-wise map N -> M with ``method``.
 
     Parameters
@@ -101,7 +102,14 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=
         given bases. ``lb``: NO17 at k0 and the upsampling to k in the LB eigenfunctions of both
         shapes, then ``final_iters`` fixed-size iterations (:func:`~pcgau.fmaps.refine_fixed`) in
         the given bases; for LB itself this is ZoomOut followed by ``final_iters`` more LB
-        iterations, so both bases get the same pipeline (see docs/remeshed.md for why)
+        iterations, so both bases get the same pipeline (see docs/remeshed.md for why).
+        ``auto``: both paths, the given bases' own and the one in ``alt``, the second followed
+        by ``final_iters`` fixed-size iterations in the given bases; the map kept is the one with
+        the lower :func:`~pcgau.metrics.distance_distortion` to the landmarks (to 20 points
+        spread on N by farthest point sampling when there are none). No ground truth is used.
+    alt : ``lb`` and ``auto``: the (Psi_M, Psi_N) bases of the second path instead of the LB
+        eigenfunctions of both shapes. To give LB itself the same two starts as PC-GAU under
+        ``auto``, pass the PC-GAU atoms here.
 
     Returns C (k, k), p2p (n_N,) int64.
     """
@@ -120,22 +128,40 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=
     if method not in ("no17", "zoomout"):
         raise InputError("method", f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
     kk = k if method == "no17" else check_positive_int("k0", k0, k, "k")
-    via_lb = method == "zoomout" and _check_upsample(upsample, final_iters) == "lb"
+    upsample = _check_upsample(upsample, final_iters) if method == "zoomout" else "own"
+    lm_M, lm_N = (np.asarray(landmarks[0]), np.asarray(landmarks[1])) if len(landmarks) else (np.zeros(0, int),) * 2
     if descriptors is None:
-        lm_M, lm_N = (np.asarray(landmarks[0]), np.asarray(landmarks[1])) if len(landmarks) else (np.zeros(0, int),) * 2
         descriptors = fmaps.no17_descriptors(M.lb(n_lb_descr), N.lb(n_lb_descr), M.mass, lm_M, lm_N)
     dM, dN = descriptors
-    # the LB atoms come from the same M.lb(k) solve as zoomout_map's (not a separate k0 solve)
-    UM, UN = (M.lb(k)[1][:, :kk], N.lb(k)[1][:, :kk]) if via_lb else (PM[:, :kk], PN[:, :kk])
-    C = fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN), icp=icp)
+
+    def no17_at(UM, UN):
+        UM, UN = UM[:, :kk], UN[:, :kk]
+        return fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN), icp=icp)
+
     if method == "no17":
+        C = no17_at(PM, PN)
         return C, p2p_from_fmap(C, PM, PN)
-    return zoomout_map(M, N, C, PM, PN, k, upsample, final_iters)
+    if upsample == "own":
+        return zoomout_map(M, N, no17_at(PM, PN), PM, PN, k, "own")
+    # the LB atoms come from the same M.lb(k) solve as zoomout_map's (not a separate k0 solve)
+    AM, AN = (M.lb(k)[1], N.lb(k)[1]) if alt is None else (alt[0][:, :k], alt[1][:, :k])
+    _, p2p_alt = fmaps.zoomout(no17_at(AM, AN), AM, AN, N.mass, k)
+    polished = fmaps.refine_fixed(p2p_alt, PM, PN, N.mass, final_iters)
+    if upsample == "lb":
+        return polished
+    candidates = [fmaps.zoomout(no17_at(PM, PN), PM, PN, N.mass, k), polished]
+    if not len(lm_N):
+        from .sampling import fps_euclidean
+
+        lm_N = fps_euclidean(N.V, 20)
+    cost = [metrics.distance_distortion(p2p, lm_M if len(lm_M) else p2p[lm_N], lm_N, M.V, M.F, N.V, N.F)
+            for _, p2p in candidates]
+    return candidates[int(np.argmin(cost))]
 
 
 def _check_upsample(upsample, final_iters):
-    if upsample not in ("own", "lb"):
-        raise InputError("upsample", f"unknown ZoomOut upsampling basis {upsample!r}; choose own or lb")
+    if upsample not in UPSAMPLE:
+        raise InputError("upsample", f"unknown ZoomOut upsampling {upsample!r}; choose one of {', '.join(UPSAMPLE)}")
     check_positive_int("final_iters", final_iters, 1000, "1000")
     return upsample
 
@@ -150,7 +176,10 @@ def zoomout_map(M, N, C0, Phi_M, Phi_N, k=60, upsample="own", final_iters=10):
     Returns C (k, k), p2p (n_N,) int64.
     """
     PM, PN = Phi_M[:, :k], Phi_N[:, :k]
-    if _check_upsample(upsample, final_iters) == "own":
+    if upsample not in ("own", "lb"):
+        raise InputError("upsample", f"zoomout_map upsamples in the bases themselves (own) or in LB (lb), not {upsample!r}")
+    check_positive_int("final_iters", final_iters, 1000, "1000")
+    if upsample == "own":
         return fmaps.zoomout(C0, PM, PN, N.mass, k)
     _, p2p = fmaps.zoomout(C0, M.lb(k)[1], N.lb(k)[1], N.mass, k)
     return fmaps.refine_fixed(p2p, PM, PN, N.mass, final_iters)

@@ -151,6 +151,9 @@ def test_match_zoomout_upsampled_in_lb(cli, pair):
     result = last_json(stdout)
     assert code == 0 and result["upsample"] == "lb"
     assert np.isfinite(result["age"]) and result["age"] < 0.1
+    code, stdout, _ = cli("match", *pair, *fast, "--upsample", "auto")
+    result = last_json(stdout)
+    assert code == 0 and result["upsample"] == "auto" and np.isfinite(result["age"]) and result["age"] < 0.1
     code, _, stderr = cli("match", *pair, *fast, "--upsample", "pcgau")
     assert code == 2 and "invalid choice" in stderr
 

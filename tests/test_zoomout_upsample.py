@@ -1,5 +1,6 @@
 """ZoomOut with its upsampling in LB and the final iterations in the compared basis
-(``pipeline.match(..., upsample="lb")``, ``fmaps.refine_fixed``), on a generated mesh and on the
+(``pipeline.match(..., upsample="lb")``, ``fmaps.refine_fixed``), both paths kept by their
+distance distortion to the landmarks (``upsample="auto"``), on a generated mesh and on the
 remeshed FAUST tree-pose pair where PC-GAU's own upsampling drifts (docs/remeshed.md)."""
 
 import warnings
@@ -7,7 +8,9 @@ import warnings
 import numpy as np
 import pytest
 
-from pcgau import fmaps, mesh, pipeline
+from pcgau import fmaps, mesh, metrics, pipeline
+from pcgau.bases import pc_gau_basis
+from pcgau.sampling import fps_euclidean
 from pcgau.correspondence import Correspondence
 from pcgau.errors import InputError
 from pcgau.p2p import p2p_from_fmap
@@ -45,8 +48,40 @@ def test_upsample_lb_on_lb_is_zoomout_then_more_lb_iterations(pair):
     C, p2p = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb_descr=40)
     C3, p3 = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb_descr=40, upsample="lb", final_iters=3)
     assert np.allclose(C3, fmaps.refine_fixed(p2p, PM, PN, N.mass, 3)[0])
-    with pytest.raises(InputError, match="upsampling basis"):
+    with pytest.raises(InputError, match="unknown ZoomOut upsampling 'pcgau'"):
         pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb_descr=40, upsample="pcgau")
+
+
+def test_distance_distortion_is_zero_for_the_truth_and_grows_with_a_wrong_map(pair):
+    M, N, _ = pair
+    lm = np.array([0, 100, 200, 300, 400, 500])
+    args = (lm, lm, M.V, M.F, N.V, N.F)
+    truth = metrics.distance_distortion(np.arange(N.n), *args)
+    shifted = metrics.distance_distortion((np.arange(N.n) + 18 * 7) % N.n, *args)  # the torus turned by 7 rings
+    assert truth < 0.1 * shifted
+    same = (M.V, M.F, M.V, M.F)
+    assert metrics.distance_distortion(np.arange(M.n), lm, lm, *same) == 0.0
+
+
+def test_upsample_auto_keeps_the_path_with_the_lower_distortion(pair):
+    M, N, corr = pair
+    kw = dict(k=30, k0=10, n_lb_descr=40)
+    PM, PN = pc_gau_basis(M.V, M.F, M.mass, q=150, sigma=0.1, k=30), pc_gau_basis(N.V, N.F, N.mass, q=150, sigma=0.1, k=30)
+    for rows, sources in (([0, 100, 200, 300, 400, 500], None), ([], fps_euclidean(N.V, 20))):
+        lm = corr.landmarks(rows) if rows else ()
+        own = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, **kw)
+        via_lb = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, upsample="lb", **kw)
+        auto = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, upsample="auto", **kw)
+        cost = [metrics.distance_distortion(p, lm[0] if rows else p[sources], lm[1] if rows else sources,
+                                            M.V, M.F, N.V, N.F) for _, p in (own, via_lb)]
+        assert cost[0] != cost[1]
+        assert np.array_equal(auto[1], (own, via_lb)[int(np.argmin(cost))][1])
+    # with alt, the second path runs in the given atoms (here: PC-GAU's path, refined in LB)
+    LM, LN = M.lb(30)[1], N.lb(30)[1]
+    lm = corr.landmarks([0, 100, 200, 300, 400, 500])
+    alt = pipeline.match(M, N, LM, LN, "zoomout", corr, lm, upsample="lb", alt=(PM, PN), **kw)
+    _, p_pc = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, **kw)
+    assert np.array_equal(alt[1], fmaps.refine_fixed(p_pc, LM, LN, N.mass, 10)[1])
 
 
 @pytest.mark.slow
