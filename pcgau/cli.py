@@ -22,15 +22,13 @@ import warnings
 
 import numpy as np
 
-from . import __version__, metrics, pipeline, store
-from .bases import check_sigma
+from . import __version__, metrics, pipeline, registry, store
 from .correspondence import Correspondence
 from .errors import InputError, MeshWarning, check_positive_int
 from .sampling import METHODS as SAMPLINGS
 
 EXIT_BAD_INPUT = 2
-LABELS = {"pcgau": "PC-GAU", "lb": "LB"}
-DEFAULTS = pipeline.DEFAULTS
+DEFAULTS = registry.DEFAULTS
 
 
 class UsageError(Exception):
@@ -92,22 +90,26 @@ def load(path, largest=False):
 def check_basis_params(kind, k, q, sigma, shapes, paths):
     """Validate k, q and sigma against every mesh before any long computation.
 
-    The checks are the library's, with the offending file named in the limit.
+    The checks are the basis's own (:attr:`pcgau.registry.Basis.check`), with the offending
+    file named in the limit.
     """
+    spec = registry.basis(kind)
     for shape, path in zip(shapes, paths):
-        if kind == "pcgau":
-            check_positive_int("q", q, shape.n, f"the number of vertices of {path}")
-            check_positive_int("k", k, q, "q, the number of Gaussians")
-            check_sigma(sigma, shape.n, q)
-        else:
-            check_positive_int("k", k, shape.n - 1, f"the number of vertices of {path} minus one")
+        spec.validate(shape, k, path, **basis_params(kind, q=q, sigma=sigma))
+
+
+def basis_params(kind, **values):
+    """The command-line values among ``values`` that the basis ``kind`` takes."""
+    return {p.name: values[p.name] for p in registry.basis(kind).params if p.name in values}
 
 
 def compute_basis(shape, path, kind, k, q, sigma, normalize=True, sampling="euclidean"):
     """Atoms (n, k) of ``kind`` on ``shape``, with a progress message."""
-    detail = f"q={q}, sigma={sigma}, k={k}" if kind == "pcgau" else f"k={k}"
-    progress(f"computing {LABELS[kind]} basis of {path} ({detail})...")
-    return pipeline.basis(shape, kind, k=k, q=q, sigma=sigma, normalize=normalize, sampling=sampling)
+    spec, values = registry.basis(kind), dict(q=q, sigma=sigma)
+    detail = ", ".join([f"{name}={values[name]}" for name in spec.summary] + [f"k={k}"])
+    progress(f"computing {spec.label} basis of {path} ({detail})...")
+    params = basis_params(kind, q=q, sigma=sigma, normalize=normalize, sampling=sampling)
+    return pipeline.basis(shape, kind, k=k, **params)
 
 
 def cmd_basis(args):
@@ -118,18 +120,18 @@ def cmd_basis(args):
     t0 = time.perf_counter()
     Phi = compute_basis(shape, args.mesh, args.kind, args.k, args.q, args.sigma, normalize, args.sampling)
     seconds = time.perf_counter() - t0
+    spec = registry.basis(args.kind)
     datasets = {"phi": Phi, "mass": shape.mass.diagonal()}
     params = {"kind": args.kind, "k": args.k, "largest_component": args.largest_component}
-    if args.kind == "lb":
-        datasets["evals"] = shape.lb(args.k)[0]
-    else:
-        params.update(q=args.q, sigma=args.sigma, normalize=normalize, sampling=args.sampling)
+    if spec.extras:
+        datasets.update(spec.extras(shape, args.k))
+    params.update(basis_params(args.kind, q=args.q, sigma=args.sigma, normalize=normalize, sampling=args.sampling))
     if shape.kept is not None:
         datasets["kept"] = shape.kept
     with writing(args.output):
         store.write_artifact(args.output, datasets, params, inputs=[args.mesh])
     err = metrics.orthonormality_error(Phi, shape.mass)
-    print(f"{args.output}: {LABELS[args.kind]} basis of {args.mesh}, n={shape.n}, k={Phi.shape[1]}, "
+    print(f"{args.output}: {spec.label} basis of {args.mesh}, n={shape.n}, k={Phi.shape[1]}, "
           f"orthonormality error {err:.1e}, {seconds:.1f} s")
     return 0
 
@@ -154,14 +156,15 @@ def cmd_match(args):
     """``pcgau match``: match two shapes, write the map, print a JSON summary."""
     M, N = load(args.source), load(args.target)
     corr = correspondence(args.correspondence, M, N)
-    if args.method == "gt" and corr is None:
-        raise InputError("method", "gt needs a ground-truth correspondence (--correspondence identity identity, "
+    method = registry.method(args.method)
+    if method.needs_gt and corr is None:
+        raise InputError("method", f"{args.method} needs a ground-truth correspondence (--correspondence identity identity, "
                                    "two .vts files, or map MAPFILE)")
     landmarks = landmark_pairs(args.landmarks, corr)
     check_basis_params(args.basis, args.k, args.q, args.sigma, [M, N], [args.source, args.target])
-    if args.method == "zoomout":
+    if "k0" in method.defaults:
         check_positive_int("k0", args.k0, args.k, "k")
-    for shape, path in ((M, args.source), (N, args.target)) if args.method != "gt" else ():
+    for shape, path in ((M, args.source), (N, args.target)) if method.needs_descriptors else ():
         check_positive_int("lb-descriptors", args.lb_descriptors, shape.n - 1,
                            f"the number of vertices of {path} minus one")
     t0 = time.perf_counter()
@@ -185,11 +188,10 @@ def cmd_match(args):
     result = {"age": age, "seconds": round(seconds, 3), "basis": args.basis, "method": args.method, "k": args.k,
               "n_source": M.n, "n_target": N.n, "correspondence": corr.kind if corr else None,
               "n_landmarks": len(args.landmarks or ()), "map": args.output}
-    if args.basis == "pcgau":
-        result.update(q=args.q, sigma=args.sigma)
-    if args.method != "gt":
+    result.update({name: getattr(args, name) for name in registry.basis(args.basis).summary})
+    if method.needs_descriptors:
         result["lb_descriptors"] = args.lb_descriptors
-    if args.method == "zoomout":
+    if "k0" in method.defaults:
         result.update(k0=args.k0, upsample=args.upsample)
     print(json.dumps(result))
     return 0
@@ -266,10 +268,10 @@ def build_parser():
     p = sub.add_parser("basis", help="compute a basis of a mesh into an HDF5 artifact", description=BASIS_HELP,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("mesh", metavar="MESH", help="mesh file (.off .ply .obj .stl .mat)")
-    p.add_argument("--kind", choices=pipeline.BASES, default="pcgau", help="which basis (default: %(default)s)")
+    p.add_argument("--kind", choices=registry.basis_names(), default="pcgau", help="which basis (default: %(default)s)")
     add_basis_parameters(p)
     p.add_argument("--no-normalize", action="store_true", help="PC-GAU: do not normalize the Gaussians")
-    p.add_argument("--sampling", choices=SAMPLINGS, default="euclidean",
+    p.add_argument("--sampling", choices=SAMPLINGS, default=DEFAULTS["sampling"],
                    help="PC-GAU: how the q centres are chosen (default: %(default)s)")
     p.add_argument("--largest-component", action="store_true",
                    help="keep only the largest connected component (otherwise a disconnected mesh is an error)")
@@ -280,16 +282,16 @@ def build_parser():
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("source", metavar="SOURCE", help="source mesh M (the map's values are its vertex ids)")
     p.add_argument("target", metavar="TARGET", help="target mesh N (the map has one entry per vertex)")
-    p.add_argument("--basis", choices=pipeline.BASES, default="pcgau", help="which basis (default: %(default)s)")
+    p.add_argument("--basis", choices=registry.basis_names(), default="pcgau", help="which basis (default: %(default)s)")
     add_basis_parameters(p)
-    p.add_argument("--method", choices=pipeline.METHODS, required=True, help="how C is estimated")
+    p.add_argument("--method", choices=registry.method_names(), required=True, help="how C is estimated")
     p.add_argument("--correspondence", nargs=2, metavar=("SPEC_SOURCE", "SPEC_TARGET"), default=None,
                    help="ground truth: 'identity identity', SOURCE.vts TARGET.vts, or 'map MAPFILE' (default: none)")
     p.add_argument("--landmarks", type=landmark_list, default=None, metavar="I,J,...",
                    help="NO17/ZoomOut landmarks, indices into the correspondence (default: none, WKS only)")
     p.add_argument("--k0", type=int, default=DEFAULTS["k0"],
                    help="zoomout: size of the initial NO17 map (default: %(default)s)")
-    p.add_argument("--upsample", choices=pipeline.UPSAMPLE, default="own",
+    p.add_argument("--upsample", choices=pipeline.UPSAMPLE, default=DEFAULTS["upsample"],
                    help="zoomout: run NO17 and the upsampling from k0 to k in the basis itself (own, the paper) or in "
                         "LB, then 10 fixed-size iterations in the basis (lb); auto runs both (for --basis lb the "
                         "second path is PC-GAU's) and keeps the map that best preserves the distances to the "

@@ -10,21 +10,32 @@ WKS and landmark heat-kernel maps from 200 LB eigenpairs, weights 0.1/1/1e-3, 5 
 ZoomOut from NO17 at k0=20.
 """
 
+import inspect
 import os
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import fmaps, metrics
-from .bases import lb_basis, pc_gau_basis
+from . import fmaps, metrics, registry
+from .bases import lb_basis
 from .errors import InputError, check_positive_int
 from .mesh import check_connected, cotmatrix, largest_component, load_mesh, massmatrix
 from .p2p import p2p_from_fmap
 
-BASES = ("pcgau", "lb")
-METHODS = ("gt", "no17", "zoomout")
-UPSAMPLE = ("own", "lb", "auto")  # ZoomOut's upsampling path: see match
-DEFAULTS = {"k": 60, "q": 1000, "sigma": 0.05, "normalize": True, "k0": 20, "icp": 5, "n_lb_descr": 200}
+# Read from pcgau.registry: the names (BASES, METHODS, live, see __getattr__ below), the defaults
+# and ZoomOut's upsampling paths (see match).
+DEFAULTS = {name: registry.DEFAULTS[name] for name in ("k", "q", "sigma", "normalize", "k0", "icp", "n_lb_descr")}
+UPSAMPLE = registry.method("zoomout").param("upsample").choices
+_D = registry.DEFAULTS
+
+
+def __getattr__(name):
+    """``BASES`` and ``METHODS``: the names registered in :mod:`pcgau.registry` now."""
+    if name == "BASES":
+        return registry.basis_names()
+    if name == "METHODS":
+        return registry.method_names()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 @dataclass
@@ -74,26 +85,33 @@ def load_shape(path, largest=False, warn=True):
     return Shape(name, V, F, massmatrix(V, F), cotmatrix(V, F), kept)
 
 
-def basis(shape, kind="pcgau", k=60, q=1000, sigma=0.05, normalize=True, sampling="euclidean", workers=None):
-    """Atoms (n, k) of ``kind`` (``pcgau`` or ``lb``) on a :class:`Shape`."""
-    if kind == "pcgau":
-        return pc_gau_basis(shape.V, shape.F, shape.mass, q=q, sigma=sigma, k=k, normalize=normalize,
-                            sampling=sampling, workers=workers)
-    if kind == "lb":
-        return shape.lb(k)[1]
-    raise InputError("basis", f"unknown basis {kind!r}; choose one of {', '.join(BASES)}")
+def basis(shape, kind="pcgau", k=_D["k"], workers=None, **params):
+    """Atoms (n, k) of the registered basis ``kind`` (``pcgau``, ``lb``, ...) on a :class:`Shape`.
+
+    ``params`` are the basis's parameters (PC-GAU: ``q``, ``sigma``, ``normalize``, ``sampling``);
+    those of other registered bases are ignored, so one set of keywords serves every kind.
+    """
+    spec = registry.basis(kind)
+    unknown = set(params) - registry.param_names()
+    if unknown:
+        raise InputError("basis", f"unknown parameter {sorted(unknown)[0]!r} for basis {kind!r}")
+    own = {p.name: params[p.name] for p in spec.params if p.name in params}
+    if workers is not None and "workers" in inspect.signature(spec.compute).parameters:
+        own["workers"] = workers
+    return spec.compute(shape, k, **own)
 
 
-def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=5, n_lb_descr=200,
-          descriptors=None, upsample="own", final_iters=10, alt=None):
+def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=_D["k"], k0=_D["k0"], icp=_D["icp"],
+          n_lb_descr=_D["n_lb_descr"], descriptors=None, upsample=_D["upsample"], final_iters=_D["final_iters"],
+          alt=None):
     """Estimate C (k, k) and the point-wise map N -> M with ``method``.
 
     Parameters
     ----------
     M, N : :class:`Shape` source and target
     Phi_M, Phi_N : (n, >= k) bases (any A-orthonormal basis)
-    method : ``gt`` (C from the ground truth ``corr``), ``no17`` or ``zoomout`` (NO17 at k0,
-        then ZoomOut to k)
+    method : a registered method (:mod:`pcgau.registry`): ``gt`` (C from the ground truth ``corr``),
+        ``no17`` or ``zoomout`` (NO17 at k0, then ZoomOut to k); it takes the keywords it declares
     corr : :class:`~pcgau.correspondence.Correspondence`, needed by ``gt``
     landmarks : (lm_M, lm_N) vertex-id pairs used by NO17's heat-kernel descriptors
     descriptors : (desc_M, desc_N) precomputed :func:`~pcgau.fmaps.no17_descriptors`, or None
@@ -114,33 +132,58 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=60, k0=20, icp=
     Returns C (k, k), p2p (n_N,) int64.
     """
     k = check_positive_int("k", k, min(Phi_M.shape[1], Phi_N.shape[1]), "the basis size")
-    PM, PN = Phi_M[:, :k], Phi_N[:, :k]
-    if method == "gt":
-        if corr is None:
-            raise InputError("gt", "the ground-truth method needs a correspondence")
-        if corr.full:
-            C = fmaps.fmap_from_p2p(corr.corr_M, PM, PN, N.mass)
-        else:
-            if len(corr.corr_N) < k:
-                raise InputError("correspondence", f"{len(corr.corr_N)} corresponding points are fewer than k={k}")
-            C = fmaps.fmap_from_pairs(corr.corr_M, corr.corr_N, PM, PN)
-        return C, p2p_from_fmap(C, PM, PN)
-    if method not in ("no17", "zoomout"):
-        raise InputError("method", f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
-    kk = k if method == "no17" else check_positive_int("k0", k0, k, "k")
-    upsample = _check_upsample(upsample, final_iters) if method == "zoomout" else "own"
+    spec = registry.method(method)
+    given = {"k0": k0, "icp": icp, "n_lb_descr": n_lb_descr, "upsample": upsample, "final_iters": final_iters}
+    params = {p.name: given.get(p.name, p.default) for p in spec.params}
+    return spec.run(M, N, Phi_M[:, :k], Phi_N[:, :k], k, corr, landmarks, descriptors, alt, **params)
+
+
+def run_gt(M, N, PM, PN, k, corr, landmarks=(), descriptors=None, alt=None):
+    """Method ``gt``: C from the ground-truth correspondence, then its point-wise map."""
+    if corr is None:
+        raise InputError("gt", "the ground-truth method needs a correspondence")
+    if corr.full:
+        C = fmaps.fmap_from_p2p(corr.corr_M, PM, PN, N.mass)
+    else:
+        if len(corr.corr_N) < k:
+            raise InputError("correspondence", f"{len(corr.corr_N)} corresponding points are fewer than k={k}")
+        C = fmaps.fmap_from_pairs(corr.corr_M, corr.corr_N, PM, PN)
+    return C, p2p_from_fmap(C, PM, PN)
+
+
+def _no17_setup(M, N, landmarks, descriptors, n_lb_descr):
+    """Landmark vertex ids (lm_M, lm_N) and NO17's descriptors (given, or from the LB eigenpairs)."""
     lm_M, lm_N = (np.asarray(landmarks[0]), np.asarray(landmarks[1])) if len(landmarks) else (np.zeros(0, int),) * 2
     if descriptors is None:
         descriptors = fmaps.no17_descriptors(M.lb(n_lb_descr), N.lb(n_lb_descr), M.mass, lm_M, lm_N)
+    return lm_M, lm_N, descriptors
+
+
+def _no17_at(M, N, UM, UN, kk, descriptors, icp):
+    """NO17's C (kk, kk) in the first kk columns of the bases UM, UN."""
+    UM, UN = UM[:, :kk], UN[:, :kk]
     dM, dN = descriptors
+    return fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN), icp=icp)
+
+
+def run_no17(M, N, PM, PN, k, corr=None, landmarks=(), descriptors=None, alt=None, icp=_D["icp"],
+             n_lb_descr=_D["n_lb_descr"]):
+    """Method ``no17``: Nogneng & Ovsjanikov 2017 at k (see :func:`match`)."""
+    _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb_descr)
+    C = _no17_at(M, N, PM, PN, k, descriptors, icp)
+    return C, p2p_from_fmap(C, PM, PN)
+
+
+def run_zoomout(M, N, PM, PN, k, corr=None, landmarks=(), descriptors=None, alt=None, k0=_D["k0"], icp=_D["icp"],
+                n_lb_descr=_D["n_lb_descr"], upsample=_D["upsample"], final_iters=_D["final_iters"]):
+    """Method ``zoomout``: NO17 at k0, then ZoomOut to k, upsampled as ``upsample`` says (see :func:`match`)."""
+    kk = check_positive_int("k0", k0, k, "k")
+    upsample = _check_upsample(upsample, final_iters)
+    lm_M, lm_N, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb_descr)
 
     def no17_at(UM, UN):
-        UM, UN = UM[:, :kk], UN[:, :kk]
-        return fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN), icp=icp)
+        return _no17_at(M, N, UM, UN, kk, descriptors, icp)
 
-    if method == "no17":
-        C = no17_at(PM, PN)
-        return C, p2p_from_fmap(C, PM, PN)
     if upsample == "own":
         return zoomout_map(M, N, no17_at(PM, PN), PM, PN, k, "own")
     # the LB atoms come from the same M.lb(k) solve as zoomout_map's (not a separate k0 solve)
@@ -166,7 +209,7 @@ def _check_upsample(upsample, final_iters):
     return upsample
 
 
-def zoomout_map(M, N, C0, Phi_M, Phi_N, k=60, upsample="own", final_iters=10):
+def zoomout_map(M, N, C0, Phi_M, Phi_N, k=_D["k"], upsample="own", final_iters=_D["final_iters"]):
     """ZoomOut from C0 (k0, k0) to (k, k), as :func:`match` runs it after NO17.
 
     ``own``: C0 is in ``Phi_M, Phi_N`` and the upsampling runs there. ``lb``: C0 is in the first

@@ -19,8 +19,10 @@ import numpy as np  # noqa: E402
 from matplotlib import colors as mcolors  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
-BASIS_LABELS = {"pcgau": "PC-GAU", "lb": "LB"}
-BASIS_COLORS = {"pcgau": "tab:red", "lb": "tab:blue"}
+from . import registry  # noqa: E402
+
+BASIS_LABELS = {b.name: b.label for b in registry.bases()}  # the bases registered at import
+BASIS_COLORS = {b.name: b.color for b in registry.bases()}
 AXES = {"x": 0, "y": 1, "z": 2}
 
 
