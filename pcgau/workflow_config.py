@@ -19,9 +19,11 @@ import re
 import sys
 from dataclasses import dataclass, field
 
+from . import registry
 from .errors import InputError
+from .registry import fmt_number  # noqa: F401 (the number format of the paths)
 
-METHODS = ("gt", "no17", "zoomout")
+METHODS = registry.method_names()  # as registered when this module is imported; see pcgau.registry
 CORRESPONDENCES = ("identity", "vts", "map", "none")
 RESERVED = ("tables", "figures", "benchmarks")
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
@@ -54,7 +56,7 @@ WILDCARDS = {
     "sigma": r"[0-9][0-9.e+-]*",
     "normalize": r"[01]",
     "method": "|".join(METHODS),
-    "basis": r"lb|pcgau_q\d+_s[0-9][0-9.e+-]*_n[01]",
+    "basis": "|".join(b.wildcard() for b in registry.bases()),  # read again by Plan.wildcard_constraints
     "param": "q|sigma|normalize|k",
 }
 
@@ -71,11 +73,6 @@ def as_list(value):
     return list(value) if isinstance(value, (list, tuple)) else [value]
 
 
-def fmt_number(x):
-    """A number as it appears in paths: ``0.05``, ``1e-05``, ``1000`` (6 significant digits)."""
-    return format(float(x), ".6g")
-
-
 @dataclass(frozen=True)
 class PcgauParams:
     """One point of the PC-GAU grid."""
@@ -86,20 +83,20 @@ class PcgauParams:
 
     @property
     def slug(self):
-        return f"pcgau_q{self.q}_s{fmt_number(self.sigma)}_n{int(self.normalize)}"
+        return registry.basis("pcgau").file_slug({"q": self.q, "sigma": self.sigma, "normalize": self.normalize})
 
     def as_dict(self):
         return {"q": self.q, "sigma": float(fmt_number(self.sigma)), "normalize": self.normalize}
 
 
 def parse_basis_slug(slug):
-    """``lb`` or ``pcgau_q{q}_s{sigma}_n{0|1}`` -> (kind, params dict)."""
-    if slug == "lb":
-        return "lb", {}
-    m = re.fullmatch(r"pcgau_q(\d+)_s([0-9][0-9.e+-]*)_n([01])", slug)
-    if not m:
-        raise InputError("basis", f"unknown basis slug {slug!r}")
-    return "pcgau", {"q": int(m.group(1)), "sigma": float(m.group(2)), "normalize": m.group(3) == "1"}
+    """A file-name slug (``lb``, ``pcgau_q{q}_s{sigma}_n{0|1}``, see :mod:`pcgau.registry`) ->
+    (basis name, params dict)."""
+    for b in registry.bases():
+        params = b.from_slug(slug)
+        if params is not None:
+            return b.name, params
+    raise InputError("basis", f"unknown basis slug {slug!r}")
 
 
 @dataclass
@@ -196,7 +193,7 @@ class Plan:
     def lb_k(self, dataset):
         """LB eigenpairs to compute: k atoms, or the NO17 descriptors' count if more."""
         ds = self.datasets[dataset]
-        needs_descr = any(m in ("no17", "zoomout") for m in ds.methods)
+        needs_descr = any(registry.method(m).needs_descriptors for m in ds.methods)
         return max(self.kmax, self.n_lb) if needs_descr else self.kmax
 
     def basis_slugs(self):
@@ -356,6 +353,7 @@ class Plan:
         shape_re = "|".join(re.escape(s) for s in shapes) or "(?!)"
         datasets = list(self.datasets) + sorted({d for d, _ in self.bad_meshes} - set(self.datasets))
         out = dict(WILDCARDS)
+        out.update(basis="|".join(b.wildcard() for b in registry.bases()), method="|".join(registry.method_names()))
         out.update(dataset="|".join(re.escape(d) for d in datasets) or "(?!)",
                    shape=shape_re, source=shape_re, target=shape_re)
         return out
@@ -390,29 +388,31 @@ def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise", wa
     collect = bad_meshes == "collect"
     bases = config.get("bases") or {}
     pc = bases.get("pcgau") or {}
-    qs = _ints("bases.pcgau.q", pc.get("q", 1000))
-    sigmas = [float(s) for s in as_list(pc.get("sigma", 0.05))]
+    D = registry.DEFAULTS
+    qs = _ints("bases.pcgau.q", pc.get("q", D["q"]))
+    sigmas = [float(s) for s in as_list(pc.get("sigma", D["sigma"]))]
     for s in sigmas:
         if not (s > 0 and math.isfinite(s)):
             raise ConfigError("bases.pcgau.sigma", f"must be > 0 and finite, got {s}")
-    norms = [bool(v) for v in as_list(pc.get("normalize", True))]
-    ks = _ints("k", config.get("k", 60))
+    norms = [bool(v) for v in as_list(pc.get("normalize", D["normalize"]))]
+    ks = _ints("k", config.get("k", D["k"]))
     grid = [PcgauParams(q, s, nz) for q in _unique(qs) for s in _unique(sigmas) for nz in _unique(norms)]
     if len({p.slug for p in grid}) < len(grid):
         raise ConfigError("bases.pcgau.sigma", "two sigma values round to the same 6 significant digits")
     if max(ks) > min(qs):
         raise ConfigError("k", f"k={max(ks)} exceeds q={min(qs)}: a PC-GAU basis has at most q atoms")
-    methods = list(config.get("methods", list(METHODS)))
+    known = registry.method_names()
+    methods = list(config.get("methods", list(known)))
     for m in methods:
-        if m not in METHODS:
-            raise ConfigError("methods", f"unknown method {m!r}; choose from {', '.join(METHODS)}")
+        if m not in known:
+            raise ConfigError("methods", f"unknown method {m!r}; choose from {', '.join(known)}")
     no17 = config.get("no17") or {}
     zo = config.get("zoomout") or {}
     mt = config.get("metrics") or {}
     ev = config.get("evaluation") or {}
-    k0 = int(zo.get("k0", 20))
-    plan = Plan(datasets={}, pcgau=grid, ks=_unique(ks), n_lb=int(no17.get("n_lb", 200)), k0=k0,
-                icp=int(no17.get("icp", 5)), s=int(mt.get("s", 80)), t=int(mt.get("t", 10)),
+    k0 = int(zo.get("k0", D["k0"]))
+    plan = Plan(datasets={}, pcgau=grid, ks=_unique(ks), n_lb=int(no17.get("n_lb", D["n_lb_descr"])), k0=k0,
+                icp=int(no17.get("icp", D["icp"])), s=int(mt.get("s", 80)), t=int(mt.get("t", 10)),
                 full_geodesics_max_n=int(ev.get("full_geodesics_max_n", 12000)),
                 figures=dict(config.get("figures") or {}))
     cache = _MeshCache(cache_file) if check_meshes else None
@@ -428,7 +428,8 @@ def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise", wa
             print(f"pcgau warning: {line}", file=sys.stderr, flush=True)
     if not plan.datasets:
         raise ConfigError("datasets", "no dataset enabled")
-    if any("zoomout" in ds.methods for ds in plan.datasets.values()) and k0 > min(ks):
+    grows = [m for ds in plan.datasets.values() for m in ds.methods if "k0" in registry.method(m).defaults]
+    if grows and k0 > min(ks):
         raise ConfigError("zoomout.k0", f"k0={k0} exceeds k={min(ks)}: ZoomOut grows the map from k0 to k")
     for ds in list(plan.datasets.values()):
         for shape, n in ds.n.items():
@@ -565,18 +566,23 @@ def _dataset(name, entry, methods, cache, collect=False):
     _check_landmarks(f"{key}.landmarks", ds, rows)
     ds.methods = list(entry.get("methods", methods))
     for m in ds.methods:
-        if m not in METHODS:
-            raise ConfigError(f"{key}.methods", f"unknown method {m!r}; choose from {', '.join(METHODS)}")
-    if corr == "none" and "gt" in ds.methods:
-        ds.methods.remove("gt")
-        ds.notes.append("GT skipped: no ground-truth correspondence (correspondence: none); no errors are computed")
-    if ds.landmarks is None and any(m in ds.methods for m in ("no17", "zoomout")):
-        skipped = [m for m in ds.methods if m in ("no17", "zoomout")]
+        if m not in registry.method_names():
+            raise ConfigError(f"{key}.methods", f"unknown method {m!r}; choose from {', '.join(registry.method_names())}")
+    skipped = [m for m in ds.methods if registry.method(m).needs_gt] if corr == "none" else []
+    if skipped:
         ds.methods = [m for m in ds.methods if m not in skipped]
-        ds.notes.append(f"{' and '.join(m.upper() if m == 'gt' else {'no17': 'NO17', 'zoomout': 'ZoomOut'}[m] for m in skipped)} skipped: no landmarks given")
+        ds.notes.append(f"{_labels(skipped)} skipped: no ground-truth correspondence (correspondence: none); no errors are computed")
+    skipped = [m for m in ds.methods if registry.method(m).needs_descriptors] if ds.landmarks is None else []
+    if skipped:  # the workflow's NO17 descriptors need landmarks
+        ds.methods = [m for m in ds.methods if m not in skipped]
+        ds.notes.append(f"{_labels(skipped)} skipped: no landmarks given")
     if not ds.methods:
         ds.notes.append("no matching method left: only bases and their metrics are computed")
     return ds
+
+
+def _labels(methods):
+    return " and ".join(registry.method(m).label for m in methods)
 
 
 def _pairs(key, spec, shapes):
@@ -773,7 +779,7 @@ class _MeshCache:
             pass
 
 
-def resources_mb(stage, n=None, q=1000, k=200, max_full=12000):
+def resources_mb(stage, n=None, q=registry.DEFAULTS["q"], k=200, max_full=12000):
     """A memory estimate (MB) for one job of ``stage`` on a mesh of ``n`` vertices.
 
     ``q`` Gaussians, ``k`` atoms (or LB eigenpairs), evaluation matrices kept in full up to
@@ -789,8 +795,6 @@ def resources_mb(stage, n=None, q=1000, k=200, max_full=12000):
         "shape": 60 * n * MB,
         "fps": 10 * n * MB,
         "geodesics": 1.5 * n * q * MB,  # the (n, q) float32 matrix, its shared-memory copy
-        "pcgau": 2 * n * q * MB + 3 * q * q * MB,  # float32 D, the float64 Gaussians; the Gram matrix
-        "lb": 30 * n * k * MB,  # shift-invert factorization and Lanczos vectors
         "descriptors": 8 * n * k * MB + 6 * n * 20 * k * MB,
         # the bases and ZoomOut's products; NO17's (k^2, k^2) operator (formed up to k = 80)
         "fmap": 6 * n * k * MB + (k * k) ** 2 * MB * (k <= 80),
@@ -800,7 +804,8 @@ def resources_mb(stage, n=None, q=1000, k=200, max_full=12000):
     }
     # map, then AGE: the full matrix, or exact bounded searches in ~200 MB blocks
     est["pair"] = est["fmap"] + ((n * n * 4e-6) if full else 200 + 10 * n * MB)
-    est = est[stage]
+    # a basis job: the basis's own memory model (pcgau.registry.Basis.memory)
+    est = registry.basis(stage).memory_mb(n, k, q=q) if stage in registry.basis_names() else est[stage]
     return int(min(300 + est, 512000))
 
 
