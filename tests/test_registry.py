@@ -1,0 +1,159 @@
+"""The registry of bases and methods: complete entries, one table of defaults that the YAML
+config and schema agree with, and a basis (or method) added from a test without editing any
+module."""
+
+import copy
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from meshes import torus, write_off
+from pcgau import cli, metrics, pipeline, registry
+from pcgau import workflow_config as wfc
+from pcgau.errors import InputError
+
+REPO = Path(__file__).resolve().parent.parent
+CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+SCHEMA = yaml.safe_load((REPO / "config" / "schema.yaml").read_text())
+
+
+def toy_compute(shape, k, seed=0):
+    """k random functions, orthonormalized in the mass inner product."""
+    a = shape.mass.diagonal()
+    X = np.random.default_rng(seed).standard_normal((shape.n, k))
+    Q, _ = np.linalg.qr(np.sqrt(a)[:, None] * X)
+    return Q / np.sqrt(a)[:, None]
+
+
+def toy_basis():
+    def parse(slug):
+        m = re.fullmatch(r"toy_seed(\d+)", slug)
+        return {"seed": int(m.group(1))} if m else None
+
+    return registry.Basis("toy", "Toy", "tab:green", toy_compute, params=(registry.Param("seed", 0, "random seed"),),
+                          slug=lambda p: f"toy_seed{p['seed']}", parse_slug=parse, slug_re=r"toy_seed\d+")
+
+
+@pytest.fixture
+def toy():
+    with registry.registered(toy_basis()) as spec:
+        yield spec
+    assert "toy" not in registry.basis_names()
+
+
+def test_every_entry_is_complete():
+    assert registry.basis_names() == ("pcgau", "lb") and registry.method_names() == ("gt", "no17", "zoomout")
+    for b in registry.bases():
+        assert b.label and b.color.startswith("tab:") and callable(b.compute)
+        slug = b.file_slug()
+        assert b.from_slug(slug) == {p.name: p.default for p in b.params if p.config}
+        assert re.fullmatch(b.wildcard(), slug) and b.memory_mb(10000, 60, q=1000) > 0
+        assert all(p.default == registry.DEFAULTS[p.name] for p in b.params)
+    for m in registry.methods():
+        assert m.label and callable(m.run)
+        assert all(p.default == registry.DEFAULTS[p.name] for p in m.params)
+    assert registry.basis("pcgau").needs_geodesics and not registry.basis("lb").needs_geodesics
+    assert registry.method("gt").needs_gt and not registry.method("gt").needs_descriptors
+    assert all(registry.method(m).needs_descriptors and not registry.method(m).needs_gt for m in ("no17", "zoomout"))
+
+
+def test_unknown_names_are_one_line_input_errors():
+    with pytest.raises(InputError, match=r"^basis: unknown basis 'x'; choose one of pcgau, lb$"):
+        registry.basis("x")
+    with pytest.raises(InputError, match=r"^method: unknown method 'x'; choose one of gt, no17, zoomout$"):
+        registry.method("x")
+    with pytest.raises(ValueError, match="must be new"):
+        registry.register_basis(toy_basis().__class__("lb", "LB", "tab:blue", toy_compute))
+
+
+def test_the_python_defaults_are_the_registry():
+    assert pipeline.DEFAULTS == {k: registry.DEFAULTS[k] for k in pipeline.DEFAULTS}
+    assert pipeline.UPSAMPLE == ("own", "lb", "auto")
+    args = cli.build_parser().parse_args(["match", "a.off", "b.off", "--method", "gt"])
+    assert (args.k, args.q, args.sigma, args.k0, args.lb_descriptors, args.upsample) == tuple(
+        registry.DEFAULTS[k] for k in ("k", "q", "sigma", "k0", "n_lb_descr", "upsample"))
+    assert cli.build_parser().parse_args(["basis", "a.off", "-o", "x.h5"]).sampling == registry.DEFAULTS["sampling"]
+
+
+def config_params():
+    """Every (entry, param) of the registry that the workflow config exposes."""
+    return [(e, p) for e in (*registry.bases(), *registry.methods()) for p in e.params if p.config]
+
+
+def test_config_yaml_holds_the_registry_defaults():
+    assert CONFIG["k"] == registry.DEFAULTS["k"]
+    assert list(CONFIG["bases"]) == list(registry.basis_names())
+    assert CONFIG["methods"] == list(registry.method_names())
+    for entry, p in config_params():
+        value = CONFIG
+        for key in p.config:
+            value = value[key]
+        assert value == p.default, f"config.yaml {'.'.join(p.config)}={value!r}, registry {entry.name}.{p.name}={p.default!r}"
+
+
+def test_schema_enums_and_keys_are_the_registry():
+    props = SCHEMA["properties"]
+    assert props["methods"]["items"]["enum"] == list(registry.method_names())
+    assert list(props["bases"]["properties"]) == list(registry.basis_names())
+    for b in registry.bases():
+        exposed = [p.config[-1] for p in b.params if p.config]
+        assert list(props["bases"]["properties"][b.name]["properties"]) == exposed
+    for _, p in config_params():
+        node = props
+        for key in p.config[:-1]:
+            node = node[key]["properties"]
+        assert p.config[-1] in node
+
+
+def test_a_toy_basis_runs_through_the_pipeline_and_the_cli(toy, tmp_path, capsys):
+    V, F = torus()
+    src = write_off(tmp_path / "src.off", V, F)
+    tgt = write_off(tmp_path / "tgt.off", torus(bend=0.15)[0], F)
+    M = pipeline.load_shape(src)
+    Phi = pipeline.basis(M, "toy", k=12, seed=3, q=50)  # another basis's parameter is ignored
+    assert Phi.shape == (500, 12) and metrics.orthonormality_error(Phi, M.mass) < 1e-10
+    assert "toy" in pipeline.BASES
+    with pytest.raises(InputError, match="unknown parameter 'sed'"):
+        pipeline.basis(M, "toy", k=12, sed=3)
+
+    assert cli.main(["basis", str(src), "--kind", "toy", "--k", "12", "-o", str(tmp_path / "toy.h5")]) == 0
+    out, err = capsys.readouterr()
+    assert "computing Toy basis" in err and "(k=12)" in err and "Toy basis of" in out
+    assert cli.main(["match", str(src), str(tgt), "--basis", "toy", "--method", "gt", "--k", "12",
+                     "--correspondence", "identity", "identity"]) == 0
+    out, _ = capsys.readouterr()
+    assert '"basis": "toy"' in out and '"q"' not in out
+    assert cli.main(["basis", str(src), "--kind", "toy", "--k", "600", "-o", str(tmp_path / "big.h5")]) == 2
+    assert "k=600 exceeds the number of vertices" in capsys.readouterr().err
+
+    assert wfc.parse_basis_slug("toy_seed7") == ("toy", {"seed": 7})
+    plan = wfc.make_plan(CONFIG)
+    assert re.fullmatch(plan.wildcard_constraints()["basis"], "toy_seed7")
+    assert wfc.resources_mb("toy", 1000, k=10) == int(300 + 30 * 1000 * 10 * 8e-6)
+
+
+def test_the_cli_refuses_a_basis_once_unregistered(toy, capsys):
+    registry.unregister("toy")
+    try:
+        assert cli.main(["basis", "a.off", "--kind", "toy", "-o", "x.h5"]) == 2
+        assert "invalid choice: 'toy'" in capsys.readouterr().err
+    finally:
+        registry.register_basis(toy)
+
+
+def test_a_method_that_needs_descriptors_gets_lb_eigenpairs_and_landmarks():
+    method = registry.Method("toydescr", "ToyD", lambda *a, **k: None, needs_descriptors=True)
+    with registry.registered(method):
+        assert "toydescr" in pipeline.METHODS
+        plan = wfc.make_plan(dict(CONFIG, methods=["gt"]))
+        assert plan.lb_k("synthetic") == plan.kmax
+        plan = wfc.make_plan(dict(CONFIG, methods=["gt", "toydescr"]))
+        assert plan.lb_k("synthetic") == max(plan.kmax, plan.n_lb)
+        config = copy.deepcopy(CONFIG)
+        del config["datasets"]["synthetic"]["landmarks"]
+        ds = wfc.make_plan(dict(config, methods=["gt", "toydescr"])).datasets["synthetic"]
+        assert ds.methods == ["gt"] and "ToyD skipped: no landmarks given" in ds.notes
+    assert "toydescr" not in registry.method_names()
