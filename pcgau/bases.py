@@ -11,6 +11,7 @@ import scipy.sparse.linalg as sla
 
 from .errors import InputError, check_positive_int
 from .mesh import cotmatrix, massmatrix, validate_mesh
+from .registry import DEFAULTS as _D
 
 
 def mass_vector(mass):
@@ -48,7 +49,7 @@ def check_sigma(sigma, n, q):
     return s
 
 
-def pc_gau_from_geodesics(D, mass, sigma=0.05, k=60, normalize=True, centers=None):
+def pc_gau_from_geodesics(D, mass, sigma=_D["sigma"], k=_D["k"], normalize=_D["normalize"], centers=None):
     """PC-GAU atoms from the geodesic distances to the q centres.
 
     Gaussians ``G[i, j] = exp(-D[i, j]**2 / sigma)``, optionally normalized in the mesh
@@ -109,8 +110,8 @@ def reorthonormalize(Phi, mass):
     return la.solve_triangular(L, Phi.T, lower=True).T
 
 
-def pc_gau_basis(V, F, mass=None, q=1000, sigma=0.05, k=60, normalize=True, sampling="euclidean",
-                 seed=0, workers=None, return_centers=False):
+def pc_gau_basis(V, F, mass=None, q=_D["q"], sigma=_D["sigma"], k=_D["k"], normalize=_D["normalize"],
+                 sampling=_D["sampling"], seed=0, workers=None, return_centers=False):
     """The PC-GAU basis of a mesh (the paper's defaults: q=1000, sigma=0.05, normalized, k=60).
 
     ``sigma`` is in squared length units: 0.05 is meant for a mesh of unit total area
@@ -148,7 +149,7 @@ def pc_gau_basis(V, F, mass=None, q=1000, sigma=0.05, k=60, normalize=True, samp
     return (Phi, centers) if return_centers else Phi
 
 
-def lb_basis(V, F, k=60, mass=None, stiffness=None):
+def lb_basis(V, F, k=_D["k"], mass=None, stiffness=None):
     """Laplace-Beltrami eigenpairs: the k smallest of ``S phi = lambda A phi``.
 
     Shift-invert Lanczos (``eigsh``) near 0, or a dense solver for meshes of at most 1500
