@@ -158,8 +158,8 @@ def cmd_match(args):
     corr = correspondence(args.correspondence, M, N)
     method = registry.method(args.method)
     if method.needs_gt and corr is None:
-        raise InputError("method", f"{args.method} needs a ground-truth correspondence (--correspondence identity identity, "
-                                   "two .vts files, or map MAPFILE)")
+        raise InputError("method", f"{args.method} needs a ground-truth correspondence "
+                                   "(--correspondence identity identity, two .vts files, or map MAPFILE)")
     landmarks = landmark_pairs(args.landmarks, corr)
     check_basis_params(args.basis, args.k, args.q, args.sigma, [M, N], [args.source, args.target])
     if "k0" in method.defaults:
@@ -282,7 +282,8 @@ def build_parser():
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("source", metavar="SOURCE", help="source mesh M (the map's values are its vertex ids)")
     p.add_argument("target", metavar="TARGET", help="target mesh N (the map has one entry per vertex)")
-    p.add_argument("--basis", choices=registry.basis_names(), default="pcgau", help="which basis (default: %(default)s)")
+    p.add_argument("--basis", choices=registry.basis_names(), default="pcgau",
+                   help="which basis (default: %(default)s)")
     add_basis_parameters(p)
     p.add_argument("--method", choices=registry.method_names(), required=True, help="how C is estimated")
     p.add_argument("--correspondence", nargs=2, metavar=("SPEC_SOURCE", "SPEC_TARGET"), default=None,

@@ -91,7 +91,7 @@ def test_config_yaml_holds_the_registry_defaults():
         value = CONFIG
         for key in p.config:
             value = value[key]
-        assert value == p.default, f"config.yaml {'.'.join(p.config)}={value!r}, registry {entry.name}.{p.name}={p.default!r}"
+        assert value == p.default, f"config.yaml {'.'.join(p.config)}={value!r}, {entry.name}.{p.name}={p.default!r}"
 
 
 def test_schema_enums_and_keys_are_the_registry():
