@@ -295,8 +295,8 @@ def build_parser():
     p.add_argument("--upsample", choices=pipeline.UPSAMPLE, default=DEFAULTS["upsample"],
                    help="zoomout: run NO17 and the upsampling from k0 to k in the basis itself (own, the paper) or in "
                         "LB, then 10 fixed-size iterations in the basis (lb); auto runs both (for --basis lb the "
-                        "second path is PC-GAU's) and keeps the map that best preserves the distances to the "
-                        "landmarks (see docs/remeshed.md) (default: %(default)s)")
+                        "second path is PC-GAU's) and keeps the map that sends low LB frequencies to low "
+                        "frequencies best (see docs/remeshed.md) (default: %(default)s)")
     p.add_argument("--lb-descriptors", type=int, default=DEFAULTS["n_lb_descr"], metavar="N",
                    help="no17/zoomout: LB eigenpairs behind the WKS and heat-kernel descriptors (default: %(default)s)")
     p.add_argument("-o", "--output", default=None, metavar="MAP.txt", help="write the map here")

@@ -42,9 +42,9 @@ def age(errors):
 def distance_distortion(p2p, sources_M, sources_N, V_M, F_M, V_N, F_N):
     """Mean ``|d_N(t_i, v) - d_M(s_i, p2p[v])|`` over the source pairs ``(s_i, t_i)`` and every
     vertex v of N: how far the map N -> M is from preserving the distances to corresponding
-    points. Needs no ground truth: with the user's landmarks as ``(s_i, t_i)`` it is what
-    ``upsample="auto"`` of :func:`pcgau.pipeline.match` ranks its candidate maps by (a flipped
-    or part-wise swapped map moves the distances to the landmarks; see docs/remeshed.md).
+    points. Needs no ground truth: with the user's landmarks as ``(s_i, t_i)`` a flipped or
+    part-wise swapped map moves the distances to them. ``benchmarks/zoomout_paths.py`` compares
+    it with :func:`spectral_leak` as a criterion for choosing between ZoomOut paths.
     """
     from .geodesics import geodesics_from
 
@@ -52,6 +52,21 @@ def distance_distortion(p2p, sources_M, sources_N, V_M, F_M, V_N, F_N):
     d_M = geodesics_from(V_M, F_M, np.asarray(sources_M), workers=1)  # (n_M, p)
     d_N = geodesics_from(V_N, F_N, np.asarray(sources_N), workers=1)  # (n_N, p)
     return float(np.mean(np.abs(d_N - d_M[p2p])))
+
+
+def spectral_leak(p2p, Psi_M, Psi_N, mass_N):
+    """Share of the functions ``Psi_M`` (n_M, k_M), pulled back through the map N -> M, that lies
+    outside the span of ``Psi_N`` (n_N, k_N), in the mass norm of N: ``1 - |Psi_N^T A_N F|^2 /
+    |F|^2_A`` with ``F = Psi_M[p2p]``. With the first LB eigenfunctions on both sides (k_N > k_M)
+    it measures how far the map is from sending low frequencies to low frequencies: a map that
+    tears the surface or swaps parts puts the pulled-back functions' energy into high
+    frequencies. Needs no ground truth; ``upsample="auto"`` of :func:`pcgau.pipeline.match`
+    ranks its candidate maps by it (docs/remeshed.md). In [0, 1].
+    """
+    a = mass_vector(mass_N)
+    F = np.asarray(Psi_M)[np.asarray(p2p)]
+    coef = np.asarray(Psi_N).T @ (a[:, None] * F)
+    return float(1.0 - np.sum(coef ** 2) / np.sum(a[:, None] * F ** 2))
 
 
 def relative_error(age_ours, age_lb):

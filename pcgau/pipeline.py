@@ -123,8 +123,9 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=_D["k"], k0=_D[
         iterations, so both bases get the same pipeline (see docs/remeshed.md for why).
         ``auto``: both paths, the given bases' own and the one in ``alt``, the second followed
         by ``final_iters`` fixed-size iterations in the given bases; the map kept is the one with
-        the lower :func:`~pcgau.metrics.distance_distortion` to the landmarks (to 20 points
-        spread on N by farthest point sampling when there are none). No ground truth is used.
+        the lower :func:`~pcgau.metrics.spectral_leak` of M's first k/2 LB eigenfunctions out of
+        N's first k (a map that tears or swaps parts creates high frequencies). No ground truth
+        and no landmark is used (docs/remeshed.md).
     alt : ``lb`` and ``auto``: the (Psi_M, Psi_N) bases of the second path instead of the LB
         eigenfunctions of both shapes. To give LB itself the same two starts as PC-GAU under
         ``auto``, pass the PC-GAU atoms here.
@@ -179,7 +180,7 @@ def run_zoomout(M, N, PM, PN, k, corr=None, landmarks=(), descriptors=None, alt=
     """Method ``zoomout``: NO17 at k0, then ZoomOut to k, upsampled as ``upsample`` says (see :func:`match`)."""
     kk = check_positive_int("k0", k0, k, "k")
     upsample = _check_upsample(upsample, final_iters)
-    lm_M, lm_N, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb_descr)
+    _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb_descr)
 
     def no17_at(UM, UN):
         return _no17_at(M, N, UM, UN, kk, descriptors, icp)
@@ -193,12 +194,9 @@ def run_zoomout(M, N, PM, PN, k, corr=None, landmarks=(), descriptors=None, alt=
     if upsample == "lb":
         return polished
     candidates = [fmaps.zoomout(no17_at(PM, PN), PM, PN, N.mass, k), polished]
-    if not len(lm_N):
-        from .sampling import fps_euclidean
-
-        lm_N = fps_euclidean(N.V, 20)
-    cost = [metrics.distance_distortion(p2p, lm_M if len(lm_M) else p2p[lm_N], lm_N, M.V, M.F, N.V, N.F)
-            for _, p2p in candidates]
+    # judged in LB for every basis: M's first k/2 eigenfunctions pulled back, against N's first k
+    LM, LN = M.lb(k)[1], N.lb(k)[1]
+    cost = [metrics.spectral_leak(p2p, LM[:, :max(1, k // 2)], LN, N.mass) for _, p2p in candidates]
     return candidates[int(np.argmin(cost))]
 
 

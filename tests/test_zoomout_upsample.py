@@ -1,6 +1,6 @@
 """ZoomOut with its upsampling in LB and the final iterations in the compared basis
 (``pipeline.match(..., upsample="lb")``, ``fmaps.refine_fixed``), both paths kept by their
-distance distortion to the landmarks (``upsample="auto"``), on a generated mesh and on the
+spectral leak (``upsample="auto"``), on a generated mesh and on the
 remeshed FAUST tree-pose pair where PC-GAU's own upsampling drifts (docs/remeshed.md)."""
 
 import warnings
@@ -10,7 +10,6 @@ import pytest
 
 from pcgau import fmaps, mesh, metrics, pipeline
 from pcgau.bases import pc_gau_basis
-from pcgau.sampling import fps_euclidean
 from pcgau.correspondence import Correspondence
 from pcgau.errors import InputError
 from pcgau.p2p import p2p_from_fmap
@@ -63,17 +62,26 @@ def test_distance_distortion_is_zero_for_the_truth_and_grows_with_a_wrong_map(pa
     assert metrics.distance_distortion(np.arange(M.n), lm, lm, *same) == 0.0
 
 
-def test_upsample_auto_keeps_the_path_with_the_lower_distortion(pair):
+def test_spectral_leak_is_zero_for_the_truth_and_grows_with_a_torn_map(pair):
+    M, _, _ = pair
+    L = M.lb(40)[1]
+    assert abs(metrics.spectral_leak(np.arange(M.n), L[:, :20], L, M.mass)) < 1e-12
+    torn = np.arange(M.n)
+    half = M.V[:, 0] > 0
+    torn[half] = np.random.default_rng(0).permutation(np.flatnonzero(half))  # half the surface scrambled
+    assert metrics.spectral_leak(torn, L[:, :20], L, M.mass) > 0.3
+
+
+def test_upsample_auto_keeps_the_path_with_the_lower_spectral_leak(pair):
     M, N, corr = pair
     kw = dict(k=30, k0=10, n_lb_descr=40)
     PM, PN = pc_gau_basis(M.V, M.F, M.mass, q=150, sigma=0.1, k=30), pc_gau_basis(N.V, N.F, N.mass, q=150, sigma=0.1, k=30)
-    for rows, sources in (([0, 100, 200, 300, 400, 500], None), ([], fps_euclidean(N.V, 20))):
+    for rows in ([0, 100, 200, 300, 400, 500], []):
         lm = corr.landmarks(rows) if rows else ()
         own = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, **kw)
         via_lb = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, upsample="lb", **kw)
         auto = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, upsample="auto", **kw)
-        cost = [metrics.distance_distortion(p, lm[0] if rows else p[sources], lm[1] if rows else sources,
-                                            M.V, M.F, N.V, N.F) for _, p in (own, via_lb)]
+        cost = [metrics.spectral_leak(p, M.lb(30)[1][:, :15], N.lb(30)[1], N.mass) for _, p in (own, via_lb)]
         assert cost[0] != cost[1]
         assert np.array_equal(auto[1], (own, via_lb)[int(np.argmin(cost))][1])
     # with alt, the second path runs in the given atoms (here: PC-GAU's path, refined in LB)
@@ -84,19 +92,28 @@ def test_upsample_auto_keeps_the_path_with_the_lower_distortion(pair):
     assert np.array_equal(alt[1], fmaps.refine_fixed(p_pc, LM, LN, N.mass, 10)[1])
 
 
-@pytest.mark.slow
-def test_remeshed_tree_pose_refinement_lb_upsampling(data_dir):
-    """ZoomOut from the ground-truth C at k0=20 on remeshed FAUST 007 -> 020: with its own
-    upsampling PC-GAU ends far above LB; upsampled in LB and refined in PC-GAU it ends below
-    LB refined the same way."""
+@pytest.fixture(scope="module")
+def tree_pair(data_dir):
+    """Remeshed FAUST 007 -> 020 (the tree pose, docs/remeshed.md): shapes, .vts ground truth and
+    both bases at k=60, shared by the two tests below."""
     root = data_dir / "faust_remeshed"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # tr_reg_007's self-contact
         M, N = (pipeline.load_shape(root / f"tr_reg_{i}.off") for i in ("007", "020"))
     corr = Correspondence.from_vts(root / "tr_reg_007.vts", root / "tr_reg_020.vts", M.n, N.n)
+    bases = {kind: tuple(pipeline.basis(S, kind) for S in (M, N)) for kind in ("pcgau", "lb")}
+    return M, N, corr, bases
+
+
+@pytest.mark.slow
+def test_remeshed_tree_pose_refinement_lb_upsampling(tree_pair):
+    """ZoomOut from the ground-truth C at k0=20 on remeshed FAUST 007 -> 020: with its own
+    upsampling PC-GAU ends far above LB; upsampled in LB and refined in PC-GAU it ends below
+    LB refined the same way."""
+    M, N, corr, bases = tree_pair
     ages = {}
     for kind in ("pcgau", "lb"):
-        PM, PN = (pipeline.basis(S, kind) for S in (M, N))
+        PM, PN = bases[kind]
         for upsample in ("own", "lb"):
             UM, UN = (M.lb(60)[1], N.lb(60)[1]) if upsample == "lb" else (PM, PN)
             C0, _ = pipeline.match(M, N, UM, UN, "gt", corr, k=20)
@@ -108,3 +125,27 @@ def test_remeshed_tree_pose_refinement_lb_upsampling(data_dir):
     assert ages["pcgau", "own"] > 1.1 * ages["lb", "own"]      # the drift documented in docs/remeshed.md
     assert ages["pcgau", "lb"] < ages["lb", "lb"]
     assert ages["pcgau", "lb"] < ages["lb", "own"]
+
+
+@pytest.mark.slow
+def test_remeshed_auto_keeps_the_better_path_where_one_fails(tree_pair):
+    """NO17 at k0=20 then ZoomOut on remeshed FAUST 007 -> 020 with 6 landmarks by farthest point
+    sampling (docs/remeshed.md, "Landmark robustness"): PC-GAU's own path fails there (above
+    1.5 x LB). ``upsample="auto"`` ranks it against the LB path refined in PC-GAU by their spectral
+    leak (no ground truth), keeps the LB path, and ends within 1.1 x LB.
+    The candidates are built here as match builds them (checked on a small mesh above), so that
+    each ZoomOut runs once."""
+    from pcgau.artifacts import landmark_pairs
+
+    M, N, corr, bases = tree_pair
+    lm = landmark_pairs({"fps": 6}, corr, M)
+    descr = fmaps.no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
+    own = {kind: pipeline.match(M, N, *bases[kind], "zoomout", corr, lm, descriptors=descr)[1] for kind in ("pcgau", "lb")}
+    candidates = [own["pcgau"], fmaps.refine_fixed(own["lb"], *bases["pcgau"], N.mass, 10)[1]]
+    LM, LN = bases["lb"]
+    cost = [metrics.spectral_leak(p2p, LM[:, :30], LN, N.mass) for p2p in candidates]
+    age = {name: pipeline.evaluate(M, p2p, corr)[1] for name, p2p in
+           (("pcgau own", own["pcgau"]), ("lb own", own["lb"]), ("pcgau auto", candidates[int(np.argmin(cost))]))}
+    print({k: round(v, 5) for k, v in age.items()}, cost)
+    assert age["pcgau own"] > 1.5 * age["lb own"]
+    assert age["pcgau auto"] < 1.1 * age["lb own"]
