@@ -2,7 +2,6 @@
 
     python benchmarks/paper_numbers.py                  # every set below
     python benchmarks/paper_numbers.py --only remeshed  # one set (faust, remeshed, tosca)
-    python benchmarks/paper_numbers.py --only remeshed --landmark-sets 5   # + landmark robustness
 
 Sets: the FAUST registrations (one shared connectivity, identity ground truth), the remeshed FAUST
 (every shape its own connectivity, `.vts` ground truth: the paper's FAUST setting) and TOSCA
@@ -13,10 +12,9 @@ the pairs where one basis's AGE exceeds 1.5 x the other's (failed maps); then EG
 ground-truth C at k0=20 (the refinement alone, without NO17); ``zoomout_lb`` and
 ``zoomout_gt_lb`` run ZoomOut's upsampling in LB, then 10 fixed-size iterations in the compared
 basis (``pipeline.match(..., upsample="lb")``, see docs/remeshed.md); ``zoomout_auto`` runs both
-paths and keeps the map with the lower distance distortion to the landmarks (``upsample="auto"``;
-LB's second path is PC-GAU's, so both bases get the same two starts). With ``--landmark-sets N`` the
-remeshed set is also matched by ZoomOut with N seeded random sets of 6 corresponding landmarks
-and with 6 landmarks by farthest point sampling on the source.
+paths and keeps the map with the lower spectral leak (``upsample="auto"``;
+LB's second path is PC-GAU's, so both bases get the same two starts). ZoomOut with other landmark
+sets, and the criteria for choosing a path: ``benchmarks/zoomout_paths.py``.
 
 Parameters are the paper's (unit area, k=60, q=1000, sigma=0.05, normalized Gaussians, the
 6 reference landmarks). Real meshes come from ``PCGAU_DATA`` (default ``../shared/data``).
@@ -32,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pcgau import fmaps, geodesics, metrics, pipeline
+from pcgau import geodesics, metrics, pipeline
 from pcgau.artifacts import landmark_pairs
 from pcgau.correspondence import Correspondence
 from pcgau.tables import FAIL_RATIO  # a map whose AGE exceeds 1.5 x the other basis's has failed
@@ -74,7 +72,7 @@ def match(M, N, PM, PN, method, corr, lm, k=60, k0=20, other=None):
     """The map of ``method``: gt, no17, zoomout, zoomout_gt (from the ground truth at k0), and
     the last two with ``_lb`` (upsampling in LB, then 10 fixed-size iterations in the basis);
     ``zoomout_auto``: both paths, the basis's own and ``other``'s (LB's for PC-GAU, PC-GAU's for
-    LB), kept by their distance distortion to the landmarks (``upsample="auto"``)."""
+    LB), kept by their spectral leak (``upsample="auto"``)."""
     if method == "zoomout_auto":
         return pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=k, k0=k0, upsample="auto", alt=other)[1]
     upsample = "lb" if method.endswith("_lb") else "own"
@@ -137,61 +135,12 @@ def table1(shapes, bases):
     return {k: np.mean(v, axis=0) for k, v in vals.items()}, {k: float(np.mean(v)) for k, v in approx.items()}
 
 
-def zoomout_both(M, N, bases, a, b, corr, lm, k=60, k0=20, final_iters=10):
-    """ZoomOut AGE per basis, upsampled in the basis itself (zoomout) and in LB (zoomout_lb).
-
-    Shares what the two variants have in common: NO17 in LB at k0 and LB's ZoomOut to k are
-    computed once and serve LB's own ZoomOut and both bases' LB-upsampled maps (the same maps
-    as ``pipeline.match(..., upsample="lb")``).
-    """
-    out = {}
-    descr = fmaps.no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
-    for kind in KINDS:
-        PM, PN = bases[a, kind][:, :k], bases[b, kind][:, :k]
-        C0 = pipeline.match(M, N, PM, PN, "no17", corr, k=k0, descriptors=descr)[0]
-        out["zoomout", kind] = fmaps.zoomout(C0, PM, PN, N.mass, k)[1]
-    for kind, other in zip(KINDS, KINDS[::-1]):
-        PM, PN = bases[a, kind][:, :k], bases[b, kind][:, :k]
-        out["zoomout_lb", kind] = fmaps.refine_fixed(out["zoomout", "lb"], PM, PN, N.mass, final_iters)[1]
-        # upsample="auto" (alt = the other basis): the own path or the other's, refined here
-        candidates = (out["zoomout", kind], fmaps.refine_fixed(out["zoomout", other], PM, PN, N.mass, final_iters)[1])
-        cost = [metrics.distance_distortion(p2p, *lm, M.V, M.F, N.V, N.F) for p2p in candidates]
-        out["zoomout_auto", kind] = candidates[int(np.argmin(cost))]
-    return {key: pipeline.evaluate(M, p2p, corr)[1] for key, p2p in out.items()}
-
-
-def landmark_robustness(shapes, bases, sets, seed0=0):
-    """ZoomOut on every ordered pair with ``sets`` seeded random sets of 6 .vts rows and {fps: 6}."""
-    rows = len(next(iter(shapes.values())).path.with_suffix(".vts").read_text().split())
-    specs = [("fps 6", {"fps": 6})] + [
-        (f"random seed {s}", {"indices": sorted(np.random.default_rng(seed0 + s).choice(rows, 6, replace=False).tolist())})
-        for s in range(sets)]
-    print("\n| landmarks (remeshed FAUST, ZoomOut) | rows | AGE PC-GAU (1e-3) | AGE LB (1e-3) | mean RE (%) | worst RE (%) | failed maps |\n"
-          "|---|---|---|---|---|---|---|")
-    for label, spec in specs:
-        ages = {}
-        for a, b in itertools.permutations(shapes, 2):
-            M, N = shapes[a], shapes[b]
-            corr = correspondence(M, N, "vts")
-            for (method, kind), v in zoomout_both(M, N, bases, a, b, corr, landmark_pairs(spec, corr, M)).items():
-                ages[a, b, method, kind] = v
-            print(f"  {label} {a} -> {b}: " + ", ".join(f"{m} {kd} {v:.5f}" for (aa, bb, m, kd), v in ages.items()
-                                                     if (aa, bb) == (a, b)), file=sys.stderr, flush=True)
-        for method, _, pc, lb, mre, _, worst, failed in summarize(ages, ("zoomout", "zoomout_lb", "zoomout_auto")):
-            print(f"| {label}, {method} | {spec.get('indices', 'fps')} | {1e3 * pc:.2f} | {1e3 * lb:.2f} | {100 * mre:+.1f} | "
-                  f"{100 * worst:+.1f} | {', '.join(failed) or 'none'} |", flush=True)
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--only", choices=("faust", "remeshed", "tosca"), action="append",
                     help="run only this set (repeatable); default: all")
     ap.add_argument("--quick", action="store_true", help="the FAUST registrations only (as --only faust)")
-    ap.add_argument("--landmark-sets", type=int, default=0, metavar="N",
-                    help="with the remeshed set: ZoomOut with N seeded random landmark sets and {fps: 6}")
     ap.add_argument("--no-table1", action="store_true", help="skip EGDC/MGD and the approximation error")
-    ap.add_argument("--robustness-only", action="store_true",
-                    help="with --landmark-sets: only the landmark study (no Table 2 rows, no Table 1)")
     args = ap.parse_args(argv)
     only = set(args.only or (["faust"] if args.quick else ["faust", "remeshed", "tosca"]))
     root = data_dir()
@@ -210,15 +159,9 @@ def main(argv=None):
     out1 = []
     for name, paths, meth, corr_kind, lm in sets:
         shapes, bases, times = load(paths)
-        if args.robustness_only:
-            if name == "FAUST remeshed":
-                landmark_robustness(shapes, bases, args.landmark_sets)
-            continue
         print_rows(name, summarize(run_pairs(shapes, bases, meth, corr_kind, lm), meth))
         if name.startswith("FAUST") and not args.no_table1:
             out1.append((name, *table1(shapes, bases), times))
-        if name == "FAUST remeshed" and args.landmark_sets:
-            landmark_robustness(shapes, bases, args.landmark_sets)
     for name, t1, approx, times in out1:
         print(f"\n| {name} | EGDC (s=80) | MGD (t=10) | mean Dis | approximation error of test functions |\n|---|---|---|---|---|")
         for kind in KINDS:
