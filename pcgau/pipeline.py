@@ -2,12 +2,13 @@
 
     M = load_shape("source.off"); N = load_shape("target.off")
     corr = Correspondence.identity(M.n, N.n)
-    C, p2p = match(M, N, "pcgau", "zoomout", corr, landmarks=[500, 1500, 2500])
+    PM, PN = basis(M, "pcgau"), basis(N, "pcgau")
+    C, p2p = match(M, N, PM, PN, "zoomout", corr, corr.landmarks([500, 1500, 2500]))
     print(evaluate(M, p2p, corr))
 
 Defaults are the paper's: k=60, PC-GAU with q=1000, sigma=0.05 and normalization; NO17 with
 WKS and landmark heat-kernel maps from 200 LB eigenpairs, weights 0.1/1/1e-3, 5 ICP passes;
-ZoomOut from NO17 at k0=20.
+ZoomOut from NO17 at k0=20, upsampled in the basis itself (``upsample`` in :func:`match`).
 """
 
 import inspect
