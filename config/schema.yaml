@@ -91,6 +91,7 @@ properties:
     additionalProperties: false
     properties:
       k0: {$ref: "#/$defs/posint"}
+      upsample: {enum: [own, lb, auto]}
   metrics:
     type: object
     additionalProperties: false

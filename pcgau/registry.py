@@ -278,5 +278,5 @@ register_method(Method("no17", "NO17", _in_pipeline("run_no17"), params=(_ICP, _
 register_method(Method(
     "zoomout", "ZoomOut", _in_pipeline("run_zoomout"), needs_descriptors=True,
     params=(_param("k0", "size of the initial NO17 map", ("zoomout", "k0")), _ICP, _NLB,
-            _param("upsample", "where NO17 and the upsampling from k0 to k run", None, ("own", "lb", "auto")),
+            _param("upsample", "where NO17 and the upsampling from k0 to k run", ("zoomout", "upsample"), ("own", "lb", "auto")),
             _param("final_iters", "fixed-size iterations in the basis after the LB upsampling"))))

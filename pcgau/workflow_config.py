@@ -176,6 +176,18 @@ class Plan:
     left_out: list = field(default_factory=list)  # notes on datasets left out entirely
     # one line "<file>: <what>" per mesh accepted with a MeshWarning (see make_plan)
     mesh_warnings: list = field(default_factory=list)
+    upsample: str = "own"  # ZoomOut's path (pipeline.match): own, lb or auto
+
+    def zoomout_extra_inputs(self, dataset, shape, basis):
+        """Basis files a ZoomOut job needs beyond its own basis: the LB basis under ``lb`` and
+        ``auto`` (the second path and the judge of ``auto``); under ``auto`` the LB job's second
+        path is PC-GAU's, with the first PC-GAU setting of the grid."""
+        if self.upsample == "own":
+            return {}
+        out = {"lb": self.basis_file(dataset, shape, "lb")}
+        if self.upsample == "auto" and basis == "lb":
+            out["alt"] = self.basis_file(dataset, shape, self.pcgau[0].slug)
+        return out
 
     @property
     def kmax(self):
@@ -411,10 +423,11 @@ def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise", wa
     mt = config.get("metrics") or {}
     ev = config.get("evaluation") or {}
     k0 = int(zo.get("k0", D["k0"]))
+    upsample = zo.get("upsample", D["upsample"])
     plan = Plan(datasets={}, pcgau=grid, ks=_unique(ks), n_lb=int(no17.get("n_lb", D["n_lb_descr"])), k0=k0,
                 icp=int(no17.get("icp", D["icp"])), s=int(mt.get("s", 80)), t=int(mt.get("t", 10)),
                 full_geodesics_max_n=int(ev.get("full_geodesics_max_n", 12000)),
-                figures=dict(config.get("figures") or {}))
+                figures=dict(config.get("figures") or {}), upsample=upsample)
     cache = _MeshCache(cache_file) if check_meshes else None
     for name, entry in (config.get("datasets") or {}).items():
         entry = entry or {}

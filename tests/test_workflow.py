@@ -9,6 +9,7 @@ import html
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -308,6 +309,33 @@ def test_k0_change_reruns_only_zoomout_maps(tiny_run):
     jobs = planned_jobs(tiny_run, dict(TINY, zoomout={"k0": 12}))
     assert jobs["pair"] == 2 * 2  # 2 pairs x 2 bases, ZoomOut only (map and metrics, one job each)
     assert not {"basis_pcgau", "basis_lb", "descriptors", "shape_metrics"} & set(jobs), jobs
+
+
+def test_zoomout_upsample_auto_reruns_only_zoomout_maps_and_equals_pipeline_match(tiny_run, tmp_path):
+    """``zoomout: {upsample: auto}`` reruns the ZoomOut maps only; the stored maps are
+    pcgau.pipeline.match's, with LB's second path in the PC-GAU basis of the grid."""
+    from pcgau import pipeline
+    from pcgau.artifacts import read_basis, read_shape, with_lb
+    from pcgau.store import read_artifact
+
+    auto = dict(TINY, zoomout={"k0": 10, "upsample": "auto"})
+    jobs = planned_jobs(tiny_run, auto)
+    assert jobs["pair"] == 2 * 2 and not {"basis_pcgau", "basis_lb", "descriptors", "shape_metrics"} & set(jobs), jobs
+    work = tmp_path / "run"
+    shutil.copytree(tiny_run, work, symlinks=True)
+    check_ok(run_snakemake(work, auto, "-c2"))
+    r = work / "results/synthetic"
+    M, N = read_shape(r / "shapes/pose1.h5"), read_shape(r / "shapes/remesh0.h5")
+    with_lb(M, r / "bases/pose1/lb_k40.h5")
+    with_lb(N, r / "bases/remesh0/lb_k40.h5")
+    lm = read_artifact(r / "descriptors/pose1__remesh0_lb40.h5")[0]
+    bases = {b: tuple(read_basis(r / f"bases/{s}/{b}_k{40 if b == 'lb' else 20}.h5")[0] for s in ("pose1", "remesh0"))
+             for b in ("lb", "pcgau_q150_s0.05_n1")}
+    for basis, other in (("lb", "pcgau_q150_s0.05_n1"), ("pcgau_q150_s0.05_n1", "lb")):
+        C, p2p = pipeline.match(M, N, *bases[basis], "zoomout", landmarks=(lm["landmarks_M"], lm["landmarks_N"]), k=20,
+                                k0=10, icp=2, n_lb_descr=40, upsample="auto", alt=bases[other] if basis == "lb" else None)
+        stored, params = read_artifact(r / f"maps/pose1__remesh0/{basis}_zoomout_k20.h5")
+        assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p) and params["upsample"] == "auto"
 
 
 def test_report_is_one_html_file(tiny_run):

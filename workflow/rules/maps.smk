@@ -16,6 +16,10 @@ def pair_inputs(wc):
     }
     if wc.method != "gt":
         out["descriptors"] = plan.descriptors_file(wc.dataset, wc.source, wc.target)
+    if wc.method == "zoomout":  # zoomout.upsample lb/auto: LB (and for LB under auto, PC-GAU) bases
+        for side, shape in (("source", wc.source), ("target", wc.target)):
+            for key, path in plan.zoomout_extra_inputs(wc.dataset, shape, wc.basis).items():
+                out[f"{key}_{side}"] = path
     if ds.has_gt:
         out["evalgeo"] = plan.path("evalgeo", dataset=wc.dataset, shape=wc.source)
     return out
@@ -24,6 +28,7 @@ def pair_inputs(wc):
 PAIR_PARAMS = dict(  # only what the method uses, so that e.g. a new k0 reruns ZoomOut maps only
     correspondence=lambda wc: plan.datasets[wc.dataset].correspondence,
     k0=lambda wc: plan.k0 if wc.method == "zoomout" else None,
+    upsample=lambda wc: plan.upsample if wc.method == "zoomout" else None,
     icp=lambda wc: plan.icp if wc.method != "gt" else None,
 )
 

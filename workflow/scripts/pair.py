@@ -3,11 +3,13 @@ pair, then (when the rule asks for ``metrics``) the geodesic error of the map at
 corresponded point, on the source at unit area, and its mean (AGE).
 
 gt: pcgau.pipeline.match with the ground truth; no17/zoomout: pcgau.pipeline.match with the
-descriptors stored by the descriptor stage. Metrics: pcgau.pipeline.evaluate.
+descriptors stored by the descriptor stage (zoomout with ``zoomout.upsample``; under lb/auto the
+LB eigenpairs come from the LB stage's files). Metrics: pcgau.pipeline.evaluate.
 """
 
 from pcgau import pipeline
-from pcgau.artifacts import correspondence, evaluation_geodesics, one_line_errors, provenance, read_basis, read_shape
+from pcgau.artifacts import (correspondence, evaluation_geodesics, one_line_errors, provenance, read_basis, read_shape,
+                             with_lb)
 from pcgau.store import read_artifact, write_artifact
 from pcgau.workflow_config import parse_basis_slug
 
@@ -23,11 +25,17 @@ with one_line_errors(snakemake.rule):
     else:
         d = read_artifact(inp.descriptors, required=("desc_M", "desc_N"))[0]
         k0 = p.k0 if wc.method == "zoomout" else k
-        C, p2p = pipeline.match(M, N, PM, PN, wc.method, k=k, k0=k0, icp=p.icp, descriptors=(d["desc_M"], d["desc_N"]))
+        upsample = p.upsample if wc.method == "zoomout" else "own"
+        if "lb_source" in inp.keys():  # LB eigenpairs from the LB stage instead of a new solve
+            with_lb(M, inp.lb_source)
+            with_lb(N, inp.lb_target)
+        alt = (read_basis(inp.alt_source, k)[0], read_basis(inp.alt_target, k)[0]) if "alt_source" in inp.keys() else None
+        C, p2p = pipeline.match(M, N, PM, PN, wc.method, k=k, k0=k0, icp=p.icp, descriptors=(d["desc_M"], d["desc_N"]),
+                                upsample=upsample, alt=alt)
     kind, bparams = parse_basis_slug(wc.basis)
     params = provenance(wc, stage="fmap", basis=kind, slug=wc.basis, **bparams)
     if wc.method != "gt":
-        params.update(icp=p.icp, **({"k0": k0} if wc.method == "zoomout" else {}))
+        params.update(icp=p.icp, **({"k0": k0, "upsample": upsample} if wc.method == "zoomout" else {}))
     map_inputs = [f for f in inp if "evalgeo" not in inp.keys() or f != inp.evalgeo]
     write_artifact(out.fmap, {"C": C, "p2p": p2p}, params, map_inputs)
     if "metrics" in out.keys():
