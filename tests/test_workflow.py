@@ -323,7 +323,8 @@ def test_zoomout_upsample_auto_reruns_only_zoomout_maps_and_equals_pipeline_matc
     assert jobs["pair"] == 2 * 2 and not {"basis_pcgau", "basis_lb", "descriptors", "shape_metrics"} & set(jobs), jobs
     work = tmp_path / "run"
     shutil.copytree(tiny_run, work, symlinks=True)
-    check_ok(run_snakemake(work, auto, "-c2"))
+    maps = [f"results/synthetic/maps/pose1__remesh0/{b}_zoomout_k20.h5" for b in ("lb", "pcgau_q150_s0.05_n1")]
+    check_ok(run_snakemake(work, auto, "-c2", *maps))  # the two maps checked below, not the whole run
     r = work / "results/synthetic"
     M, N = read_shape(r / "shapes/pose1.h5"), read_shape(r / "shapes/remesh0.h5")
     with_lb(M, r / "bases/pose1/lb_k40.h5")
