@@ -4,15 +4,56 @@ import numpy as np
 
 from .errors import InputError
 
+#: up to this many (query, point) pairs the blocked product is used; above it, the pruned
+#: search (on FAUST, 6890^2 pairs, the two take about the same time)
+BRUTE_PAIRS = 100_000_000
 
-def nearest_neighbors(X, Y, chunk_bytes=32 << 20):
+
+def _brute(X, Y, chunk_bytes=32 << 20):
+    """Exact nearest neighbours by blocked matrix products, in float32 with a float64 re-check.
+
+    The squared distance minus the per-query constant ``|y|^2``, ``|x|^2 - 2 x.y``, is one
+    float32 BLAS product of ``[y, 1]`` and ``[-2x, |x|^2]`` per block of about 32 MB of
+    distances (large enough for BLAS threads to pay off, small enough to bound memory).
+    Its error is at most ``t = 1.1 (d + 5) u (2 max|x| |y| + max|x|^2)`` with ``u = 2^-24``
+    (the rounding of the inputs and the float32 dot product of length d + 1), so a row whose
+    second smallest value is above ``min + 2t`` has found the exact nearest point; the other rows
+    (a few percent) are computed again in float64.
+    """
+    d = X.shape[1]
+    xx = np.einsum("ij,ij->i", X, X)
+    Xa = np.ascontiguousarray(np.hstack([-2.0 * X, xx[:, None]]).T)
+    Ya = np.hstack([Y, np.ones((Y.shape[0], 1))])
+    Xa32, Ya32 = Xa.astype(np.float32), Ya.astype(np.float32)
+    tol = 2.2 * (d + 5) * 2.0 ** -24 * (2.0 * np.sqrt(xx.max(initial=0.0)) * np.linalg.norm(Y, axis=1)
+                                        + xx.max(initial=0.0))
+    out = np.empty(Y.shape[0], np.int64)
+    rows = int(np.clip(chunk_bytes // (4 * max(1, X.shape[0])), 16, 8192))
+    for s in range(0, Y.shape[0], rows):
+        D = Ya32[s:s + rows] @ Xa32
+        j = np.argmin(D, axis=1)
+        r = np.arange(len(D))
+        lim = D[r, j] + tol[s:s + rows].astype(np.float32)
+        D[r, j] = np.inf
+        tie = np.flatnonzero(D.min(axis=1) <= lim)  # near-ties: those rows in float64
+        if len(tie):
+            j[tie] = np.argmin(Ya[s + tie] @ Xa, axis=1)
+        out[s:s + rows] = j
+    return out
+
+
+def nearest_neighbors(X, Y):
     """For each row of ``Y``, the index of its nearest row of ``X`` (Euclidean).
 
-    Exact up to float64 rounding: the squared distance minus the per-query constant
-    ``|y|^2``, ``|x|^2 - 2 x.y``, is one matrix product of the augmented arrays
-    ``[y, 1]`` and ``[-2x, |x|^2]`` (BLAS), over blocks of about 32 MB of distances (large
-    enough for BLAS threads to pay off, small enough to bound memory); in the 20-200 dimensions of spectral
-    embeddings this beats a KD-tree by far. Ties go to the lowest index.
+    Exact (ties to the lowest index): every answer is decided by a distance computed in
+    float64, as by a brute-force search. Up to ``BRUTE_PAIRS`` pairs it is one blocked
+    matrix product (:func:`_brute`). Above, the search is pruned without approximation
+    (:func:`_pruned`): ``X`` is cut into about ``2 sqrt(m)`` clusters around sampled rows of
+    ``X``; a query is compared first with the members of its nearest centre's cluster,
+    which bounds its nearest distance ``u``, then only with the clusters whose ball (centre
+    ``c``, radius ``r``) may hold a closer point, ``|y - c| - r <= u`` (with a margin for
+    rounding). A spectral embedding of a surface is a two-dimensional sheet, so few clusters
+    pass; if too many would (over 30% of the pairs), the blocked product is used instead.
 
     Parameters
     ----------
@@ -22,15 +63,74 @@ def nearest_neighbors(X, Y, chunk_bytes=32 << 20):
     -------
     (n,) int64
     """
-    X = np.asarray(X, dtype=np.float64)
-    Y = np.asarray(Y, dtype=np.float64)
-    Xa = np.ascontiguousarray(np.hstack([-2.0 * X, np.einsum("ij,ij->i", X, X)[:, None]]).T)
-    Ya = np.hstack([Y, np.ones((Y.shape[0], 1))])
-    out = np.empty(Y.shape[0], np.int64)
-    rows = int(np.clip(chunk_bytes // (8 * max(1, X.shape[0])), 16, 4096))
-    for s in range(0, Y.shape[0], rows):
-        out[s:s + rows] = np.argmin(Ya[s:s + rows] @ Xa, axis=1)
-    return out
+    X = np.ascontiguousarray(X, dtype=np.float64)
+    Y = np.ascontiguousarray(Y, dtype=np.float64)
+    m, n = X.shape[0], Y.shape[0]
+    if m * n <= BRUTE_PAIRS or m < 64:
+        return _brute(X, Y)
+    return _pruned(X, Y)
+
+
+def _pruned(X, Y, max_work=0.3):
+    """Exact nearest neighbours by cluster pruning (see :func:`nearest_neighbors`)."""
+    m, n = X.shape[0], Y.shape[0]
+    nc = int(np.clip(2 * np.sqrt(m), 32, 4096))
+    centres = np.sort(np.random.default_rng(0).choice(m, nc, replace=False))
+    C = X[centres]
+    label = _brute(C, X)
+    label[centres] = np.arange(nc)  # a centre is in its own cluster (ties among duplicates)
+    order = np.argsort(label, kind="stable")  # members by cluster, each in index order
+    start = np.searchsorted(label[order], np.arange(nc + 1))
+    Xs = X[order]
+    r2 = np.zeros(nc)
+    np.maximum.at(r2, label, np.einsum("ij,ij->i", X - C[label], X - C[label]))
+    radius = np.sqrt(r2)
+    xx = np.einsum("ij,ij->i", Xs, Xs)
+    yy = np.einsum("ij,ij->i", Y, Y)
+    best = np.full(n, np.inf)  # squared distance minus |y|^2
+    arg = np.full(n, m, np.int64)
+
+    def scan(P, q):
+        """Compare the queries ``q`` with the members of cluster ``P``; keep the nearest."""
+        a, b = start[P], start[P + 1]
+        D = xx[a:b][None, :] - 2.0 * (Y[q] @ Xs[a:b].T)
+        j = np.argmin(D, axis=1)
+        v = D[np.arange(len(q)), j]
+        g = order[a + j]
+        better = (v < best[q]) | ((v == best[q]) & (g < arg[q]))
+        best[q[better]], arg[q[better]] = v[better], g[better]
+
+    own = _brute(C, Y)
+    by_own = np.argsort(own, kind="stable")
+    own_start = np.searchsorted(own[by_own], np.arange(nc + 1))
+    for P in np.flatnonzero(np.diff(own_start)):
+        scan(P, by_own[own_start[P]:own_start[P + 1]])
+
+    # candidate clusters: |y - c|^2 <= (u + r)^2, u^2 = best + |y|^2; a margin covers rounding
+    u = np.sqrt(np.maximum(best + yy, 0.0))
+    cc = np.einsum("ij,ij->i", C, C)
+    pairs_q, pairs_P, work = [], [], 0
+    rows = int(np.clip((32 << 20) // (8 * nc), 16, 4096))
+    for s in range(0, n, rows):
+        Yb = Y[s:s + rows]
+        d2 = yy[s:s + rows, None] - 2.0 * (Yb @ C.T) + cc[None, :]
+        lim = (u[s:s + rows, None] + radius[None, :]) ** 2
+        lim += 1e-9 * (yy[s:s + rows, None] + cc[None, :]) + 1e-12
+        keep = d2 <= lim
+        keep[np.arange(len(Yb)), own[s:s + rows]] = False
+        qi, Pi = np.nonzero(keep)
+        work += int(np.diff(start)[Pi].sum())
+        if work > max_work * m * n:
+            return _brute(X, Y)
+        pairs_q.append((qi + s).astype(np.int32))
+        pairs_P.append(Pi.astype(np.int32))
+    qi, Pi = np.concatenate(pairs_q), np.concatenate(pairs_P)
+    by_P = np.argsort(Pi, kind="stable")
+    qi, Pi = qi[by_P], Pi[by_P]
+    bounds = np.searchsorted(Pi, np.arange(nc + 1))
+    for P in np.flatnonzero(np.diff(bounds)):
+        scan(P, qi[bounds[P]:bounds[P + 1]].astype(np.int64))
+    return arg
 
 
 def p2p_from_fmap(C, Phi_M, Phi_N):
