@@ -4,15 +4,25 @@ Tests that need the real meshes read ``PCGAU_DATA`` (default ``../shared/data`` 
 repository). They skip when it is missing, except when ``PCGAU_REQUIRE_DATA=1`` (CI), where
 a missing folder fails them.
 
-``python -m pytest -m "not slow"`` is the everyday subset (about a minute on 2 cores). A test
+``python -m pytest -n auto --dist loadfile -m "not slow"`` is the everyday subset (about 40 s on 2 cores). A test
 is ``slow`` when it is marked so, or when it uses the real meshes or a fixture that runs the
 whole workflow (``SLOW_FIXTURES``): CI runs them all.
 """
 
 import os
+import sys
 from pathlib import Path
 
-import pytest
+# Under pytest-xdist (``-n 2``) two workers share the cores: one BLAS thread each, or
+# OpenBLAS's spinning threads fight over the cores and everything slows down many times.
+# Set before numpy is imported; workflow jobs get their threads from Snakemake as always.
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    if "numpy" in sys.modules:
+        raise RuntimeError("numpy was imported before tests/conftest.py could limit the BLAS threads")
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[var] = "1"
+
+import pytest  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent
 

@@ -8,7 +8,7 @@ import functools
 import numpy as np
 import pytest
 
-from pcgau import metrics, pipeline
+from pcgau import fmaps, metrics, pipeline
 from pcgau.correspondence import Correspondence
 
 # same person (000/007, 020/023) and across persons; all 12 ordered pairs are in
@@ -18,13 +18,21 @@ PAIRS = [("tr_reg_000", "tr_reg_007"), ("tr_reg_000", "tr_reg_020"), ("tr_reg_00
 
 
 @functools.lru_cache(maxsize=None)
+def landmarks_and_descriptors(real, a, b):
+    """The pair's landmarks and NO17 descriptors (from LB, so shared by both bases and methods)."""
+    M, N = real.shape(f"faust/{a}.off"), real.shape(f"faust/{b}.off")
+    lm = Correspondence.identity(M.n, N.n).landmarks(real.FAUST_LANDMARKS)
+    return lm, fmaps.no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
+
+
+@functools.lru_cache(maxsize=None)
 def our_age(real, a, b, kind, method):
     ra, rb = f"faust/{a}.off", f"faust/{b}.off"
     M, N = real.shape(ra), real.shape(rb)
     basis = real.pcgau_basis if kind == "pcgau" else real.lb_basis
-    corr = Correspondence.identity(M.n, N.n)
-    lm = corr.landmarks(real.FAUST_LANDMARKS)
-    _, p2p = pipeline.match(M, N, basis(ra), basis(rb), method, corr, lm, k=60, k0=20)
+    lm, descriptors = landmarks_and_descriptors(real, a, b)
+    _, p2p = pipeline.match(M, N, basis(ra), basis(rb), method, Correspondence.identity(M.n, N.n), lm,
+                            descriptors=descriptors, k=60, k0=20)
     return real.age_identity(ra, p2p)
 
 
