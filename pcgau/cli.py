@@ -121,7 +121,7 @@ def cmd_basis(args):
     Phi = compute_basis(shape, args.mesh, args.kind, args.k, args.q, args.sigma, normalize, args.sampling)
     seconds = time.perf_counter() - t0
     spec = registry.basis(args.kind)
-    datasets = {"phi": Phi, "mass": shape.mass.diagonal()}
+    datasets = {"Phi": Phi, "mass": shape.mass.diagonal()}
     params = {"kind": args.kind, "k": args.k, "largest_component": args.largest_component}
     if spec.extras:
         datasets.update(spec.extras(shape, args.k))
@@ -209,8 +209,8 @@ def cmd_inspect(args):
 BASIS_HELP = f"""\
 Compute the PC-GAU or the LB basis of a mesh and store it in an HDF5 artifact.
 
-The mesh is scaled to unit total area first. The artifact holds the atoms `phi` (n, k),
-orthonormal in the lumped mass, the mass diagonal `mass` (n,), the eigenvalues `evals` (k,)
+The mesh is scaled to unit total area first. The artifact holds the atoms `Phi` (n, k),
+orthonormal in the lumped mass (the same key as the workflow's bases), the mass diagonal `mass` (n,), the eigenvalues `evals` (k,)
 for LB, `kept` (original vertex ids) with --largest-component, and as attributes the
 parameters, the pcgau version and the SHA-256 of the mesh. PC-GAU defaults are the paper's:
 q={DEFAULTS['q']} Gaussians of sigma={DEFAULTS['sigma']} centred by Euclidean farthest point sampling,

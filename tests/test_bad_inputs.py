@@ -164,7 +164,7 @@ def test_non_manifold_edges_are_accepted_with_one_warning(cli, tmp_path):
     assert code == 0 and f"n={N_VERTS}" in stdout, stderr
     check_one_warning(stderr, mesh, WARNINGS["fins"])
     with h5py.File(out) as f:
-        phi, mass = f["phi"][()], f["mass"][()]
+        phi, mass = f["Phi"][()], f["mass"][()]
     assert np.abs(phi.T @ (mass[:, None] * phi) - np.eye(phi.shape[1])).max() < 1e-10
 
 
@@ -178,7 +178,7 @@ def test_disconnected_mesh_fails_unless_largest_component(cli, tmp_path, out):
     code, stdout, _ = cli(*basis_args(mesh, good, "--largest-component"))
     assert code == 0 and f"n={N_VERTS}" in stdout
     with h5py.File(good) as f:
-        assert f["phi"].shape == (N_VERTS, 20)
+        assert f["Phi"].shape == (N_VERTS, 20)
         assert np.array_equal(f["kept"][()], np.arange(N_VERTS))
     good.unlink()
 
@@ -597,7 +597,7 @@ def test_mesh_with_holes_gives_an_orthonormal_basis(cli, tmp_path, kind):
     code, stdout, _ = cli("basis", mesh, "--kind", kind, *FAST_BASIS, "-o", out)
     assert code == 0 and f"n={N_VERTS}, k=20" in stdout
     with h5py.File(out) as f:
-        phi, mass = f["phi"][()], f["mass"][()]
+        phi, mass = f["Phi"][()], f["mass"][()]
     assert np.abs(phi.T @ (mass[:, None] * phi) - np.eye(20)).max() < 1e-8
     assert np.isfinite(phi).all()
 

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from meshes import torus, write_ints, write_off
+from pcgau.artifacts import read_basis
 from pcgau.cli import main
 
 FAST_BASIS = ["--q", "50", "--k", "20"]
@@ -57,19 +58,20 @@ def test_basis_pcgau_writes_an_orthonormal_artifact_that_inspect_describes(cli, 
     assert "computing PC-GAU basis" in stderr and "q=50" in stderr
     assert "n=500, k=20" in stdout
     with h5py.File(out) as f:
-        phi, mass = f["phi"][()], f["mass"][()]
+        phi, mass = f["Phi"][()], f["mass"][()]
         assert "evals" not in f
         params = json.loads(f.attrs["params"])
     assert phi.shape == (500, 20) and mass.shape == (500,)
     assert np.abs(phi.T @ (mass[:, None] * phi) - np.eye(20)).max() <= 1e-8
     assert mass.sum() == pytest.approx(1.0)  # unit total area
+    assert np.array_equal(read_basis(out)[0], phi)  # the workflow's reader takes the CLI's file
     assert params == {"kind": "pcgau", "k": 20, "q": 50, "sigma": 0.04, "normalize": True,
                       "sampling": "euclidean", "largest_component": False}
 
     code, stdout, _ = cli("inspect", out)
     assert code == 0
     lines = stdout.splitlines()
-    assert "  phi  (500, 20)  float64" in lines
+    assert "  Phi  (500, 20)  float64" in lines
     assert "  param.q = 50" in lines and "  param.sigma = 0.04" in lines and "  param.kind = pcgau" in lines
     assert any(line.startswith("  inputs = ") and "src.off" in line for line in lines)
 
@@ -79,7 +81,7 @@ def test_basis_lb_stores_ascending_eigenvalues(cli, pair, tmp_path):
     code, stdout, _ = cli("basis", pair[0], "--kind", "lb", "--k", "12", "-o", out)
     assert code == 0
     with h5py.File(out) as f:
-        phi, mass, evals = f["phi"][()], f["mass"][()], f["evals"][()]
+        phi, mass, evals = f["Phi"][()], f["mass"][()], f["evals"][()]
         params = json.loads(f.attrs["params"])
     assert phi.shape == (500, 12) and evals.shape == (12,)
     assert np.abs(phi.T @ (mass[:, None] * phi) - np.eye(12)).max() <= 1e-8
@@ -92,7 +94,7 @@ def test_basis_options_change_the_basis(cli, pair, tmp_path):
     assert cli("basis", pair[0], *FAST_BASIS, "-o", a)[0] == 0
     assert cli("basis", pair[0], *FAST_BASIS, "--no-normalize", "--sampling", "random", "-o", b)[0] == 0
     with h5py.File(a) as fa, h5py.File(b) as fb:
-        assert not np.allclose(fa["phi"][()], fb["phi"][()])
+        assert not np.allclose(fa["Phi"][()], fb["Phi"][()])
         assert json.loads(fb.attrs["params"])["normalize"] is False
         assert fb.attrs["param.sampling"] == "random"
 

@@ -66,7 +66,7 @@ def test_cli_basis_of_tr_reg_007_warns_once(data_dir, tmp_path):
     assert "MeshWarning" not in proc.stderr and "Traceback" not in proc.stderr
     assert "n=5001, k=30" in proc.stdout
     with h5py.File(out) as f:
-        phi, mass = f["phi"][()], f["mass"][()]
+        phi, mass = f["Phi"][()], f["mass"][()]
     assert np.abs(phi.T @ (mass[:, None] * phi) - np.eye(30)).max() < 1e-10
 
 
