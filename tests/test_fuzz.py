@@ -14,6 +14,7 @@ reproducible; the sizes are small so that the file runs in well under a minute o
 """
 
 import os
+import re
 import string
 import tempfile
 from datetime import timedelta
@@ -340,6 +341,25 @@ def load_or_input_error(path):
     pcgau.validate_mesh(V, F, path)
     assert V.dtype == np.float64 and F.dtype == np.int64
     return V, F
+
+
+def test_an_obj_face_beyond_the_vertices_is_an_input_error_not_a_crash(tmp_path):
+    """The example hypothesis 6.173 found: an OBJ whose first ``v`` line lost its ``v`` has
+    faces that name one vertex too many; pymeshlab's reader corrupts memory on it and the
+    process died (SIGSEGV or abort). Also index 0 and a relative index before the first vertex."""
+    V, F = torus(12, 8)
+    path = write_obj(str(tmp_path / "m.obj"), V, F)
+    lines = open(path).read().splitlines()
+    first = next(i for i, ln in enumerate(lines) if ln.startswith("v "))
+    broken = lines[:first] + ["GC.0JA3" + lines[first]] + lines[first + 1:]
+    open(path, "w").write("\n".join(broken) + "\n")
+    with pytest.raises(pcgau.InputError, match=rf"^{re.escape(path)}: line \d+: a face refers to vertex {len(V)}, "
+                                               rf"but the file has {len(V) - 1} vertices"):
+        pcgau.load_mesh(path)
+    for face in ("f 0 1 2", "f -1 -2 -3"):
+        open(path, "w").write(face + "\n" + "\n".join(lines) + "\n")
+        with pytest.raises(pcgau.InputError, match="a face refers to vertex"):
+            pcgau.load_mesh(path)
 
 
 @fuzz(80)
