@@ -121,12 +121,7 @@ def _check_obj_face_indices(path):
     its OBJ reader corrupts memory on such a face and the process dies (seen on a truncated file
     whose first ``v`` line lost its ``v``). Indices are 1-based, or negative (relative to the
     vertices read so far); tokens that are not integers are left to pymeshlab."""
-    n_total = 0
-    with open(path, "rb") as fh:
-        for line in fh:
-            if line.lstrip()[:2] in (b"v ", b"v\t"):
-                n_total += 1
-    n_seen = 0
+    n_total, n_seen = _declared_counts(path, ".obj")[0], 0
     with open(path, "rb") as fh:
         for number, line in enumerate(fh, 1):
             head = line.lstrip()[:2]

@@ -45,8 +45,8 @@ def _brute(X, Y, chunk_bytes=32 << 20):
 def nearest_neighbors(X, Y):
     """For each row of ``Y``, the index of its nearest row of ``X`` (Euclidean).
 
-    Exact (ties to the lowest index): every answer is decided by a distance computed in
-    float64, as by a brute-force search. Up to ``BRUTE_PAIRS`` pairs it is one blocked
+    Exact (ties to the lowest index): the same answer as a float64 brute-force search (a
+    float32 value decides only where its proven error bound separates the best point). Up to ``BRUTE_PAIRS`` pairs it is one blocked
     matrix product (:func:`_brute`). Above, the search is pruned without approximation
     (:func:`_pruned`): ``X`` is cut into about ``2 sqrt(m)`` clusters around sampled rows of
     ``X``; a query is compared first with the members of its nearest centre's cluster,
@@ -83,7 +83,8 @@ def _pruned(X, Y, max_work=0.3):
     start = np.searchsorted(label[order], np.arange(nc + 1))
     Xs = X[order]
     r2 = np.zeros(nc)
-    np.maximum.at(r2, label, np.einsum("ij,ij->i", X - C[label], X - C[label]))
+    off = X - C[label]
+    np.maximum.at(r2, label, np.einsum("ij,ij->i", off, off))
     radius = np.sqrt(r2)
     xx = np.einsum("ij,ij->i", Xs, Xs)
     yy = np.einsum("ij,ij->i", Y, Y)
