@@ -1,11 +1,12 @@
-"""Figure 2 adapter: the first atoms of PC-GAU and LB on the reference shape."""
+"""Figure 2 adapter: the first atoms of every basis of the run on the reference shape, one row
+per basis in the figure parameters' order."""
 
 from pcgau import plots
 from pcgau.artifacts import one_line_errors, read_basis, read_shape
 from pcgau.store import atomic_path
 
 with one_line_errors("fig_atoms"), atomic_path(snakemake.output[0]) as out:
-    f = snakemake.params.fig
-    shape = read_shape(snakemake.input.shape)
-    bases = {"PC-GAU": read_basis(snakemake.input.pcgau)[0], "LB": read_basis(snakemake.input.lb)[0]}
+    f, inp = snakemake.params.fig, snakemake.input
+    shape = read_shape(inp.shape)
+    bases = {b["label"]: read_basis(inp[f"basis_{b['name']}"])[0] for b in f["bases"]}
     plots.plot_atoms(shape.V, shape.F, bases, f["atoms"], out, up=f["up"])

@@ -1,13 +1,13 @@
-"""EGDC and MGD maps of PC-GAU and LB on the reference shape."""
+"""EGDC and MGD maps of every basis of the run on the reference shape, one column per basis."""
 
 from pcgau import plots
 from pcgau.artifacts import one_line_errors, read_shape
 from pcgau.store import atomic_path, read_artifact
 
 with one_line_errors("fig_locality"), atomic_path(snakemake.output[0]) as out:
-    f = snakemake.params.fig
-    shape = read_shape(snakemake.input.shape)
-    m = {label: read_artifact(path, required=("egdc", "mgd"))[0] for label, path in (("PC-GAU", snakemake.input.pcgau), ("LB", snakemake.input.lb))}
+    f, inp = snakemake.params.fig, snakemake.input
+    shape = read_shape(inp.shape)
+    m = {b["label"]: read_artifact(inp[f"metrics_{b['name']}"], required=("egdc", "mgd"))[0] for b in f["bases"]}
     rows = [("EGDC", {b: d["egdc"] for b, d in m.items()}, "magma"),  # low (dark) is worse
             ("MGD", {b: d["mgd"] for b, d in m.items()}, "magma_r")]  # high (dark) is worse
     plots.plot_metric_maps((shape.V, shape.F, f["up"]), rows, out,

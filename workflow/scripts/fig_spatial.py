@@ -1,5 +1,6 @@
 """Figure 5 adapter: Dis averaged over the shapes and geodesic error averaged over the pairs,
-on the reference shape (for shapes that share a template: identity or vts)."""
+on the reference shape (for shapes that share a template: identity or vts), one column per
+basis of the run."""
 
 import numpy as np
 
@@ -8,19 +9,25 @@ from pcgau.artifacts import one_line_errors, read_shape
 from pcgau.correspondence import read_vts
 from pcgau.store import atomic_path, read_artifact
 
+
+def files(value):
+    """A named input as a list of paths (Snakemake gives a str for a single file)."""
+    return [value] if isinstance(value, str) else list(value)
+
+
 with one_line_errors("fig_spatial"), atomic_path(snakemake.output[0]) as out:
     f, inp = snakemake.params.fig, snakemake.input
     ref = read_shape(inp.shape)
-    dis = {"PC-GAU": [read_artifact(p, required=("dis",))[0]["dis"] for p in inp.pcgau],
-           "LB": [read_artifact(p, required=("dis",))[0]["dis"] for p in inp.lb]}
-    errs = {}
-    if "err_pcgau" in inp.keys():
-        errs = {label: [read_artifact(p, required=("error", "corr_N"))[0] for p in files]
-                for label, files in (("PC-GAU", inp.err_pcgau), ("LB", inp.err_lb))}
+    bases = f["bases"]
+    dis = {b["label"]: [read_artifact(p, required=("dis",))[0]["dis"] for p in files(inp[f"metrics_{b['name']}"])]
+           for b in bases}
+    errs = {b["label"]: [read_artifact(p, required=("error", "corr_N"))[0] for p in files(inp[f"err_{b['name']}"])]
+            for b in bases if f"err_{b['name']}" in inp.keys()}
     kind = f["correspondence"]
     shared = kind in ("identity", "vts")
     if shared:  # rows[i][r]: the vertex of template point r on shape i
-        rows = [read_vts(p) for p in inp.templates] if kind == "vts" else [np.arange(len(d)) for d in dis["LB"]]
+        first = next(iter(dis.values()))
+        rows = [read_vts(p) for p in files(inp.templates)] if kind == "vts" else [np.arange(len(d)) for d in first]
         dis_maps = {b: plots.template_to_vertices(plots.template_mean(v, rows), rows[0], ref.V) for b, v in dis.items()}
         err_maps = {b: plots.template_to_vertices(np.mean([d["error"] for d in v], axis=0), rows[0], ref.V) for b, v in errs.items()}
         where = f"averaged over {len(f['shapes'])} shapes and {len(f['pairs'])} pairs ({f['method']})"
@@ -37,6 +44,6 @@ with one_line_errors("fig_spatial"), atomic_path(snakemake.output[0]) as out:
                  else f"on {f['reference']} (no ground truth, no error)")
     if not shared:
         meshes.setdefault("geodesic error", meshes["Dis"])
-    none = {"PC-GAU": None, "LB": None}  # drawn as "not available" (no ground truth or no method)
-    plots.plot_metric_maps(meshes, [("Dis", dis_maps, "magma"), ("geodesic error", err_maps or none, "magma_r")],
+    err_maps = {b["label"]: err_maps.get(b["label"]) for b in bases}  # None: "not available" (no ground truth or no method)
+    plots.plot_metric_maps(meshes, [("Dis", dis_maps, "magma"), ("geodesic error", err_maps, "magma_r")],
                            out, f"Dis and geodesic error, {where}; darker is worse")

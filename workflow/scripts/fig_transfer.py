@@ -1,4 +1,5 @@
-"""Figure 1 adapter: the first pair's maps shown by colour transfer, with their error maps."""
+"""Figure 1 adapter: the first pair's maps shown by colour transfer, one column per basis of the
+run, with their error maps."""
 
 from pcgau import plots
 from pcgau.artifacts import one_line_errors, read_shape
@@ -12,12 +13,16 @@ with one_line_errors("fig_transfer"), atomic_path(snakemake.output[0]) as out:
         plots.mesh_figure([{"V": M.V, "F": M.F, "rgb": plots.coordinate_colors(M.V), "title": a, "up": f["up"]},
                            {"text": "no matching method ran\n(see the notes)"}], out, title=f"{a} -> {t}")
     else:
-        p2p = {label: read_artifact(path, required=("p2p",))[0]["p2p"] for label, path in (("PC-GAU", inp.map_pcgau), ("LB", inp.map_lb))}
+        p2p = {b["label"]: read_artifact(inp[f"map_{b['name']}"], required=("p2p",))[0]["p2p"] for b in f["bases"]}
         errors = None
-        if "err_pcgau" in inp.keys():
+        if any(f"err_{b['name']}" in inp.keys() for b in f["bases"]):
             errors = {}
-            for label, path in (("PC-GAU", inp.err_pcgau), ("LB", inp.err_lb)):
+            for b in f["bases"]:
+                path = inp.get(f"err_{b['name']}")
+                if path is None:
+                    errors[b["label"]] = None
+                    continue
                 d = read_artifact(path, required=("error", "corr_N"))[0]
-                errors[label] = plots.on_vertices(d["error"], d["corr_N"], N.n)
+                errors[b["label"]] = plots.on_vertices(d["error"], d["corr_N"], N.n)
         plots.plot_transfer((M.V, M.F), (N.V, N.F), p2p, errors, out,
                             f"{f['dataset']}: source {a}, target {t}, {method}, k={f['k']} (target vertices take the colour of their matched source vertex)", up=f["up"])

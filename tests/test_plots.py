@@ -1,0 +1,327 @@
+"""The figure layer with three bases: every figure draws every basis it is given, in order, with
+the registry's labels and colours looked up when it is drawn (fast: no workflow run)."""
+
+import csv
+import runpy
+import types
+from pathlib import Path
+
+import numpy as np
+import pytest
+from matplotlib import colors as mcolors
+from meshes import torus
+
+from pcgau import plots, registry, tables
+
+REPO = Path(__file__).resolve().parent.parent
+TOY = registry.Basis("toy", "Toy", "tab:green", compute=lambda s, k: None)
+
+
+@pytest.fixture
+def toy():
+    """A basis registered after :mod:`pcgau.plots` was imported."""
+    with registry.registered(TOY) as b:
+        yield b
+
+
+def rgba(c):
+    return mcolors.to_rgba(c)
+
+
+def check_png(path):
+    """The file is a PNG that matplotlib reads back as an image."""
+    with open(path, "rb") as fh:
+        assert fh.read(8) == b"\x89PNG\r\n\x1a\n"
+    img = plots.plt.imread(path)
+    assert img.ndim == 3 and img.shape[0] > 50 and img.shape[1] > 50
+
+
+def titles(fig):
+    return [ax.get_title() for ax in fig.axes]
+
+
+def texts(fig):
+    return [t.get_text() for ax in fig.axes for t in ax.texts]
+
+
+def legend_texts(ax):
+    return [t.get_text() for t in ax.get_legend().get_texts()]
+
+
+def test_labels_and_colours_are_looked_up_when_drawn(toy):
+    assert plots.basis_label("toy") == "Toy" and plots.basis_label("pcgau") == "PC-GAU"
+    assert plots.basis_label("mystery") == "mystery"  # not registered: the name itself
+    col = plots.basis_colors(["pcgau", "mystery", "toy", "other", "lb"])
+    assert list(col) == ["pcgau", "mystery", "toy", "other", "lb"]
+    assert (col["pcgau"], col["toy"], col["lb"]) == ("tab:red", "tab:green", "tab:blue")
+    cycle = plots.plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    hexes = {mcolors.to_hex(c) for c in col.values()}
+    assert len(hexes) == 5 and col["mystery"] in cycle and col["other"] in cycle  # from the cycle, none taken twice
+    assert plots.label_colors(["Toy", "LB", "?"], {"LB": "black"}) == {"Toy": "tab:green", "LB": "black", "?": cycle[0]}
+
+
+def test_mesh_figures_draw_every_basis(tmp_path, toy):
+    V, F = torus(14, 10)
+    n = len(V)
+    rng = np.random.default_rng(0)
+    labels = ["PC-GAU", "Toy", "LB"]
+    Phi = {lb: rng.standard_normal((n, 6)) for lb in labels}
+
+    fig = plots.plot_atoms(V, F, Phi, [1, 2, 7], tmp_path / "atoms.png")
+    check_png(tmp_path / "atoms.png")
+    assert [t for t in titles(fig) if t] == [f"{lb} atom {j}" for lb in labels for j in (1, 2)]
+    assert [f"{lb}: atom 7 > k" for lb in labels] == [t for t in texts(fig) if "> k" in t]
+    assert fig.get_suptitle() == "First atoms of PC-GAU, Toy and LB"
+    assert fig.axes[0].get_subplotspec().get_gridspec().get_geometry() == (3, 3)  # one row per basis
+
+    energies = {lb: np.sort(rng.random(6)) * 10 for lb in labels + ["mystery"]}
+    fig = plots.plot_dirichlet(energies, tmp_path / "dirichlet.png", colors={"mystery": "black"})
+    check_png(tmp_path / "dirichlet.png")
+    ax = fig.axes[0]
+    assert legend_texts(ax) == labels + ["mystery"]
+    assert [rgba(line.get_color()) for line in ax.lines] == [rgba(c) for c in ("tab:red", "tab:green", "tab:blue", "black")]
+
+    values = {lb: rng.random(n) for lb in labels}
+    fig = plots.plot_metric_maps((V, F, "auto"), [("EGDC", values, "magma"), ("MGD", dict(values, Toy=None), "magma_r")],
+                                 tmp_path / "maps.png", "maps")
+    check_png(tmp_path / "maps.png")
+    assert [t.split(" (mean")[0] for t in titles(fig) if t] == [f"EGDC: {lb}" for lb in labels] + ["MGD: PC-GAU", "MGD: LB"]
+    assert "MGD\nToy: not available" in texts(fig)
+
+    p2p = {lb: rng.integers(0, n, n) for lb in labels}
+    errors = {"PC-GAU": rng.random(n), "Toy": None, "LB": rng.random(n)}
+    fig = plots.plot_transfer((V, F), (V, F), p2p, errors, tmp_path / "transfer.png", "transfer")
+    check_png(tmp_path / "transfer.png")
+    shown = [t for t in titles(fig) if t]
+    assert shown[:4] == ["source"] + [f"target, {lb}" for lb in labels]
+    assert [t.split(" (AGE")[0] for t in shown[4:]] == ["error, PC-GAU", "error, LB"] and "Toy: no ground truth" in texts(fig)
+    assert fig.axes[0].get_subplotspec().get_gridspec().get_geometry() == (2, 4)  # one column per basis + the source
+
+
+def comparison(basis, setting, source, age, age_ref, failed=None, method="zoomout", k=60, **params):
+    """A :func:`pcgau.tables.pair_comparisons` row against LB."""
+    re = (age - age_ref) / age_ref if age_ref > 0 else (np.inf if age > 0 else 0.0)
+    return dict(dataset="d", method=method, k=k, basis=basis, setting=setting, source=source, target="t", reference="lb",
+                age=age, age_reference=age_ref, re=re, ratio=age / age_ref if age_ref else np.inf, failed=failed, **params)
+
+
+def test_relative_errors_of_three_bases(tmp_path, toy):
+    pc1 = dict(q=1000, sigma=0.05, normalize=True)
+    pc2 = dict(q=1000, sigma=0.08, normalize=True)
+    rows = [comparison("pcgau", "pcgau_q1000_s0.05_n1", "a", 0.10, 0.12, **pc1),
+            comparison("pcgau", "pcgau_q1000_s0.05_n1", "b", 0.40, 0.10, "pcgau", **pc1),  # PC-GAU failed
+            comparison("pcgau", "pcgau_q1000_s0.08_n1", "a", 0.05, 0.12, "lb", **pc2),     # LB failed
+            comparison("toy", "toy", "a", 0.30, 0.0, "toy"),                                   # RE = inf
+            comparison("toy", "toy", "b", 0.11, 0.10),
+            comparison("mystery", "mystery", "a", 0.5, 0.1, "mystery")]                      # not registered
+    fig = plots.plot_relative_errors(rows, tmp_path / "re.png", "RE", 1.5)
+    check_png(tmp_path / "re.png")
+    ax = fig.axes[0]
+    ticks = [t.get_text() for t in ax.get_xticklabels()]
+    assert len(ticks) == 4  # one column per (method, k, basis, setting), in the rows' order
+    assert ticks[0].startswith("zoomout\nPC-GAU\nq=1000 sigma=0.05\nnormalize=true\n2 pairs\nfailed: PC-GAU 1, LB 0")
+    assert ticks[1].startswith("zoomout\nPC-GAU\nq=1000 sigma=0.08\nnormalize=true\n1 pairs\nfailed: PC-GAU 0, LB 1")
+    assert ticks[2] == "zoomout\nToy\n2 pairs\nfailed: Toy 1, LB 0"  # one setting: no setting shown; one k: no k
+    assert ticks[3] == "zoomout\nmystery\n1 pairs\nfailed: mystery 1, LB 0"
+    assert "AGE_ref" in ax.get_ylabel() and "LB" in ax.get_ylabel() and "PC-GAU" not in ax.get_ylabel()
+    legend = legend_texts(ax)
+    assert "basis failed above:\nAGE > 1.5 AGE_ref" in legend and "reference (LB) failed below:\nAGE_ref > 1.5 AGE" in legend
+    assert [t for t in legend if t.startswith("failed map")] == [
+        "failed map (PC-GAU)", "failed map (Toy)", "failed map (mystery)", "failed map (LB)"]
+    # the threshold lines are neutral; every failed point has the failed basis's colour
+    dashed = [line for line in ax.lines if line.get_label().startswith(("basis failed", "reference"))]
+    assert len(dashed) == 2 and all(rgba(line.get_color()) == rgba("0.45") for line in dashed)
+    failed = [(line.get_marker(), rgba(line.get_color())) for line in ax.lines if line.get_markersize() == 8]
+    mystery = plots.basis_colors(["pcgau", "toy", "mystery", "lb"])["mystery"]
+    assert failed == [("o", rgba("tab:red")), ("o", rgba("tab:blue")), ("^", rgba("tab:green")), ("o", rgba(mystery))]
+    assert rgba(mystery) not in {rgba(c) for c in ("tab:red", "tab:blue", "tab:green")}  # an unused colour of the cycle
+    arrows = {rgba(a.get_color()) for a in ax.texts if "\u2192" in a.get_text()}  # the failed pairs' labels
+    assert arrows == {rgba(c) for c in ("tab:red", "tab:blue", "tab:green", mystery)}
+
+    # several k: k is shown; no rows: a figure that says so
+    fig = plots.plot_relative_errors(rows[:1] + [dict(rows[0], k=30)], tmp_path / "re_k.png", "RE", 1.5)
+    assert [t.get_text().split("\n")[:3] for t in fig.axes[0].get_xticklabels()] == [
+        ["zoomout", "PC-GAU", "k=60"], ["zoomout", "PC-GAU", "k=30"]]
+    fig = plots.plot_relative_errors([], tmp_path / "empty.png", "RE", 1.5, reference="lb")
+    check_png(tmp_path / "empty.png")
+    assert texts(fig) == ["no pair with an AGE for a basis and the reference (LB)"]
+
+
+SWEEP_COLUMNS = ("dataset", "source", "target", "basis", "setting", "method", "age", "k", "q", "sigma", "normalize", "seed")
+
+
+def write_pairs(path, rows):
+    """``rows`` written as pairs.csv cells (bools as true/false, empty cells for None); returns the path."""
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(SWEEP_COLUMNS)
+        for r in rows:
+            cells = [r.get(c) for c in SWEEP_COLUMNS]
+            w.writerow(["" if v is None else ("true" if v is True else "false" if v is False else repr(v) if isinstance(v, float) else v)
+                        for v in cells])
+    return path
+
+
+def pair_rows(tmp_path, rows):
+    """``rows`` written as pairs.csv and read back by tables.read_csv."""
+    return tables.read_csv(write_pairs(tmp_path / "pairs.csv", rows))
+
+
+def row(basis, age, k=60, method="gt", dataset="d", **params):
+    """A pairs.csv row (``params``: the parameter columns, or a ``setting`` other than the name)."""
+    return dict(dataset=dataset, source="a", target="b", basis=basis, setting=basis, method=method, age=age, k=k) | params
+
+
+def test_sweep_selection(tmp_path, toy):
+    pc = dict(q=1000, normalize=True)
+    rows = pair_rows(tmp_path, [
+        row("pcgau", 1.0, sigma=0.05, **pc),                     # 0: the reference setting
+        row("pcgau", 2.0, sigma=0.08, **pc),                     # 1
+        row("pcgau", 3.0, sigma=0.05, q=500, normalize=True),     # 2: other q
+        row("pcgau", 4.0, sigma=0.08, q=1000, normalize=False),   # 3: other normalize
+        row("pcgau", 5.0, k=30, sigma=0.05, **pc),               # 4: other k
+        row("pcgau", 6.0, sigma=0.05 + 1e-13, **pc),             # 5: sigma within the tolerance of 0.05
+        row("pcgau", 7.0, sigma=0.0500001, **pc),                # 6: sigma off the reference
+        row("lb", 8.0),                                          # 7
+        row("lb", 9.0, k=30),                                    # 8
+        row("toy", 10.0, seed=0),                                # 9: toy's reference
+        row("toy", 11.0, seed=1),                                # 10
+        row("toy", 12.0, k=30, seed=0),                          # 11
+        row("gone", 13.0),                                       # 12: a basis the sweep does not name
+    ])
+    assert rows[0]["normalize"] is True and rows[3]["normalize"] is False  # CSV true/false read as bools
+    reference = {"pcgau": {"q": 1000, "sigma": 0.05, "normalize": True}, "toy": {"seed": 0}, "lb": {}}
+    picked = lambda sweep: [r["age"] for r in plots.sweep_rows(rows, sweep)]
+    assert picked({"basis": "pcgau", "param": "sigma", "reference": reference, "k": 60}) == [1.0, 2.0, 6.0, 7.0, 8.0, 10.0]
+    assert picked({"basis": "pcgau", "param": "q", "reference": reference, "k": 60}) == [1.0, 3.0, 6.0, 8.0, 10.0]
+    assert picked({"basis": "pcgau", "param": "normalize", "reference": reference, "k": 60}) == [1.0, 6.0, 8.0, 10.0]
+    assert picked({"basis": "toy", "param": "seed", "reference": reference, "k": 60}) == [1.0, 6.0, 8.0, 10.0, 11.0]
+    assert picked({"basis": None, "param": "k", "reference": reference, "k": 60}) == [1.0, 5.0, 6.0, 8.0, 9.0, 10.0, 12.0]
+
+    assert plots.same_value(True, True) and plots.same_value(1, True) and not plots.same_value(False, True)
+    assert not plots.same_value(None, True) and not plots.same_value(None, 0.05) and plots.same_value(None, None)
+    assert plots.same_value(1000, 1000.0) and not plots.same_value(0.05, 0.05 * (1 + 1e-6)) and plots.same_value("fps", "fps")
+
+
+def test_sweep_figures(tmp_path, toy):
+    pc = dict(q=1000, normalize=True)
+    rows = [row("pcgau", a, sigma=s, method=m, **pc) for m in ("gt", "zoomout") for s, a in ((0.05, 1.0), (0.08, 2.0))]
+    rows += [row("lb", 1.5, method=m) for m in ("gt", "zoomout")] + [row("toy", 1.2, seed=0), row("lb", None, method="no17")]
+    reference = {"pcgau": {"q": 1000, "sigma": 0.05, "normalize": True}, "toy": {"seed": 0}, "lb": {}}
+    sweep = {"basis": "pcgau", "param": "sigma", "reference": reference, "k": 60}
+    fig = plots.plot_sweep(plots.sweep_rows(rows, sweep), sweep, tmp_path / "sweep.png")
+    check_png(tmp_path / "sweep.png")
+    ax = fig.axes[0]
+    assert legend_texts(ax) == ["d gt PC-GAU", "d zoomout PC-GAU", "d gt Toy (does not depend on sigma)",
+                                "d gt LB (does not depend on sigma)", "d zoomout LB (does not depend on sigma)"]
+    lines = {line.get_label(): line for line in ax.lines}
+    assert list(lines["d gt PC-GAU"].get_xdata()) == [0.05, 0.08] and list(lines["d gt PC-GAU"].get_ydata()) == [1.0, 2.0]
+    assert rgba(lines["d gt PC-GAU"].get_color()) == rgba("tab:red")
+    flat = lines["d gt LB (does not depend on sigma)"]
+    assert list(flat.get_ydata()) == [1.5, 1.5] and rgba(flat.get_color()) == rgba("tab:blue") and flat.get_linestyle() == "--"
+    assert rgba(lines["d gt Toy (does not depend on sigma)"].get_color()) == rgba("tab:green")
+    assert ax.get_xlabel() == "PC-GAU sigma"
+
+    rows = [row(b, a, k=k, **p) for b, p in (("pcgau", dict(sigma=0.05, **pc)), ("toy", {"seed": 0}), ("lb", {}))
+            for k, a in ((30, 2.0), (60, 1.0))]
+    sweep = {"basis": None, "param": "k", "reference": reference, "k": 30}
+    fig = plots.plot_sweep(plots.sweep_rows(rows, sweep), sweep, tmp_path / "sweep_k.png")
+    check_png(tmp_path / "sweep_k.png")
+    ax = fig.axes[0]
+    assert legend_texts(ax) == ["d gt PC-GAU", "d gt Toy", "d gt LB"]  # the order of the sweep's reference
+    assert all(list(line.get_xdata()) == [30, 60] for line in ax.lines)
+    assert [rgba(line.get_color()) for line in ax.lines] == [rgba(c) for c in ("tab:red", "tab:green", "tab:blue")]
+
+    fig = plots.plot_sweep([], sweep, tmp_path / "none.png")
+    check_png(tmp_path / "none.png")
+    assert texts(fig) == ["no pair with ground truth"]
+
+
+# ----- the workflow's adapters (workflow/scripts/fig_*.py) with a stand-in for ``snakemake`` ------
+
+SCRIPTS = REPO / "workflow" / "scripts"
+
+
+def run_adapter(name, output, inputs, params, wildcards=None):
+    """Run ``workflow/scripts/<name>.py`` as Snakemake would, with these named inputs and params."""
+    from snakemake.iocontainers import Namedlist
+
+    smk = types.SimpleNamespace(input=Namedlist(fromdict=inputs), output=Namedlist([str(output)]),
+                                params=Namedlist(fromdict=params), wildcards=Namedlist(fromdict=wildcards or {}))
+    runpy.run_path(str(SCRIPTS / f"{name}.py"), init_globals={"snakemake": smk}, run_name="__main__")
+    check_png(output)
+
+
+@pytest.fixture
+def artifacts(tmp_path, toy):
+    """Shape, basis, metrics, map and pair-metrics files of three bases on two small tori, and
+    the figure parameters of the workflow's plan."""
+    from pcgau.artifacts import write_shape
+    from pcgau.pipeline import load_shape
+    from pcgau.store import write_artifact
+    from meshes import write_off
+
+    rng = np.random.default_rng(1)
+    shapes = {}
+    for s, bend in (("a", 0.0), ("b", 0.2)):
+        V, F = torus(14, 10, bend)
+        shapes[s] = str(tmp_path / f"{s}.h5")
+        write_shape(shapes[s], load_shape(write_off(tmp_path / f"{s}.off", V, F)))
+    n = 140
+    bases = [{"name": "pcgau", "label": "PC-GAU", "color": "tab:red", "slug": "pcgau_q100_s0.05_n1",
+              "params": {"q": 100, "sigma": 0.05, "normalize": True}},
+             {"name": "toy", "label": "Toy", "color": "tab:green", "slug": "toy", "params": {}},
+             {"name": "lb", "label": "LB", "color": "tab:blue", "slug": "lb", "params": {}}]
+    files = {}
+    for b in bases:
+        name = b["name"]
+        files[f"basis_{name}"] = str(tmp_path / f"basis_{name}.h5")
+        write_artifact(files[f"basis_{name}"], {"Phi": rng.standard_normal((n, 8))})
+        for s in shapes:
+            write_artifact(tmp_path / f"metrics_{name}_{s}.h5", {"dirichlet": np.sort(rng.random(8)), "egdc": rng.random(n),
+                                                                 "mgd": rng.random(n), "dis": rng.random(n)})
+        files[f"metrics_{name}"] = [str(tmp_path / f"metrics_{name}_{s}.h5") for s in shapes]
+        files[f"map_{name}"] = str(tmp_path / f"map_{name}.h5")
+        write_artifact(files[f"map_{name}"], {"p2p": rng.integers(0, n, n)})
+        files[f"err_{name}"] = [str(tmp_path / f"err_{name}_{p}.h5") for p in ("ab", "ba")]
+        for path in files[f"err_{name}"]:
+            write_artifact(path, {"error": rng.random(n), "corr_N": np.arange(n)})
+    fig = {"dataset": "d", "up": "auto", "atoms": [1, 2, 3], "correspondence": "identity", "method": "zoomout", "k": 8,
+           "bases": bases, "reference_basis": "lb", "shapes": ["a", "b"], "pairs": [["a", "b"], ["b", "a"]], "reference": "a"}
+    return types.SimpleNamespace(shapes=shapes, files=files, fig=fig, names=[b["name"] for b in bases])
+
+
+def per_basis(artifacts, prefix, first=False):
+    return {f"{prefix}_{b}": artifacts.files[f"{prefix}_{b}"][0] if first else artifacts.files[f"{prefix}_{b}"]
+            for b in artifacts.names}
+
+
+def test_mesh_figure_adapters(tmp_path, artifacts):
+    a, fig = artifacts, {"fig": artifacts.fig}
+    run_adapter("fig_atoms", tmp_path / "fig2.png", dict(shape=a.shapes["a"], **per_basis(a, "basis")), fig)
+    run_adapter("fig_dirichlet", tmp_path / "fig4.png", dict(shape=a.shapes["a"], **per_basis(a, "metrics", first=True)), fig)
+    run_adapter("fig_locality", tmp_path / "locality.png", dict(shape=a.shapes["a"], **per_basis(a, "metrics", first=True)), fig)
+    transfer = dict(source=a.shapes["a"], target=a.shapes["b"], **per_basis(a, "map"))
+    run_adapter("fig_transfer", tmp_path / "fig1.png", dict(transfer, **per_basis(a, "err", first=True)), fig)
+    run_adapter("fig_transfer", tmp_path / "fig1_no_gt.png", transfer, fig)
+    run_adapter("fig_transfer", tmp_path / "fig1_no_method.png", {"source": a.shapes["a"], "target": a.shapes["b"]},
+                {"fig": dict(a.fig, method=None)})
+    spatial = dict(shape=a.shapes["a"], templates=[], **per_basis(a, "metrics"))
+    run_adapter("fig_spatial", tmp_path / "fig5.png", dict(spatial, target=a.shapes["b"], **per_basis(a, "err")), fig)
+    run_adapter("fig_spatial", tmp_path / "fig5_no_gt.png", spatial, fig)
+    run_adapter("fig_spatial", tmp_path / "fig5_other.png", dict(spatial, target=a.shapes["b"], **per_basis(a, "err")),
+                {"fig": dict(a.fig, correspondence="none")})
+
+
+def test_table_figure_adapters(tmp_path, toy):
+    pc = dict(q=1000, normalize=True)
+    rows = [row("pcgau", age, sigma=s, setting=f"pcgau_q1000_s{s}_n1", method="zoomout", **pc) | {"source": src}
+            for src, s, age in (("a", 0.05, 0.1), ("b", 0.05, 0.5), ("a", 0.08, 0.2), ("b", 0.08, 0.3))]
+    rows += [row("toy", 0.3, method="zoomout") | {"source": src} for src in ("a", "b")]
+    rows += [row("lb", 0.2, method="zoomout") | {"source": src} for src in ("a", "b")]
+    pairs = write_pairs(tmp_path / "pairs.csv", rows)
+    run_adapter("fig_relative_error", tmp_path / "re.png", {"pairs": str(pairs)},
+                {"fail_ratio": tables.FAIL_RATIO, "reference_basis": "lb"}, {"dataset": "d"})
+    sweep = {"basis": "pcgau", "param": "sigma", "k": 60,
+             "reference": {"pcgau": {"q": 1000, "sigma": 0.05, "normalize": True}, "toy": {}, "lb": {}}}
+    run_adapter("fig_sweep", tmp_path / "sweep.png", {"pairs": str(pairs)}, {"sweep": sweep}, {"param": "sigma"})
