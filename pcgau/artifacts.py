@@ -15,6 +15,7 @@ import scipy.sparse as sp
 from .correspondence import Correspondence
 from .errors import InputError
 from .pipeline import Shape
+from .registry import LB
 from .store import read_artifact, write_artifact
 
 
@@ -49,7 +50,7 @@ def read_basis(path, k=None):
 def with_lb(shape, lb_path):
     """Fill ``shape``'s LB cache from an LB artifact so that :meth:`Shape.lb` does not recompute."""
     Phi, evals, _ = read_basis(lb_path)
-    shape.cache[("lb", Phi.shape[1])] = (evals, Phi)
+    shape.cache[(LB, Phi.shape[1])] = (evals, Phi)
     return shape
 
 

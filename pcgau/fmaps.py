@@ -69,7 +69,7 @@ def refine_fixed(p2p, Phi_M, Phi_N, mass_N, n_iter=10):
     """ZoomOut iterations at a fixed size: ``C = Phi_N.T A_N Phi_M[p2p]``, then the point-wise
     map of C, ``n_iter`` times, with all the atoms given (k_M = Phi_M.shape[1], k_N likewise).
 
-    Used after ZoomOut's upsampling ran in another basis (``upsample="lb"`` in
+    Used after ZoomOut's upsampling ran in another basis (``upsample=lb`` in
     :func:`pcgau.pipeline.match`): the map found along LB's nested eigenspaces is refined at the
     final size in the compared basis. Returns the final C (k_N, k_M) and its map (n_N,).
     """

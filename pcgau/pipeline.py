@@ -2,7 +2,7 @@
 
     M = load_shape("source.off"); N = load_shape("target.off")
     corr = Correspondence.identity(M.n, N.n)
-    PM, PN = basis(M, "pcgau"), basis(N, "pcgau")
+    PM, PN = basis(M), basis(N)                      # PC-GAU, the default basis
     C, p2p = match(M, N, PM, PN, "zoomout", corr, corr.landmarks([500, 1500, 2500]))
     print(evaluate(M, p2p, corr))
 
@@ -26,7 +26,7 @@ from .p2p import p2p_from_fmap
 # Read from pcgau.registry: the names (BASES, METHODS, live, see __getattr__ below), the defaults
 # and ZoomOut's upsampling paths (see match).
 DEFAULTS = {name: registry.DEFAULTS[name] for name in ("k", "q", "sigma", "normalize", "k0", "icp", "n_lb_descr")}
-UPSAMPLE = registry.method("zoomout").param("upsample").choices
+UPSAMPLE = registry.UPSAMPLE
 _D = registry.DEFAULTS
 
 
@@ -58,10 +58,10 @@ class Shape:
     def lb(self, k):
         """LB eigenpairs (evals (k,), Phi (n, k)), computed once per k."""
         for kk, pair in self.cache.items():
-            if isinstance(kk, tuple) and kk[0] == "lb" and kk[1] >= k:
+            if isinstance(kk, tuple) and kk[0] == registry.LB and kk[1] >= k:
                 return pair[0][:k], pair[1][:, :k]
         pair = lb_basis(self.V, self.F, k, self.mass, self.stiffness)
-        self.cache[("lb", k)] = pair
+        self.cache[(registry.LB, k)] = pair
         return pair
 
 
@@ -86,7 +86,7 @@ def load_shape(path, largest=False, warn=True):
     return Shape(name, V, F, massmatrix(V, F), cotmatrix(V, F), kept)
 
 
-def basis(shape, kind="pcgau", k=_D["k"], workers=None, **params):
+def basis(shape, kind=_D["basis"], k=_D["k"], workers=None, **params):
     """Atoms (n, k) of the registered basis ``kind`` (``pcgau``, ``lb``, ...) on a :class:`Shape`.
 
     ``params`` are the basis's parameters (PC-GAU: ``q``, ``sigma``, ``normalize``, ``sampling``);
@@ -192,7 +192,7 @@ def run_zoomout(M, N, PM, PN, k, corr=None, landmarks=(), descriptors=None, alt=
     AM, AN = (M.lb(k)[1], N.lb(k)[1]) if alt is None else (alt[0][:, :k], alt[1][:, :k])
     _, p2p_alt = fmaps.zoomout(no17_at(AM, AN), AM, AN, N.mass, k)
     polished = fmaps.refine_fixed(p2p_alt, PM, PN, N.mass, final_iters)
-    if upsample == "lb":
+    if upsample == registry.LB:
         return polished
     candidates = [fmaps.zoomout(no17_at(PM, PN), PM, PN, N.mass, k), polished]
     # judged in LB for every basis: M's first k/2 eigenfunctions pulled back, against N's first k
@@ -218,7 +218,7 @@ def zoomout_map(M, N, C0, Phi_M, Phi_N, k=_D["k"], upsample="own", final_iters=_
     Returns C (k, k), p2p (n_N,) int64.
     """
     PM, PN = Phi_M[:, :k], Phi_N[:, :k]
-    if upsample not in ("own", "lb"):
+    if upsample not in ("own", registry.LB):
         raise InputError("upsample", f"zoomout_map upsamples in the bases themselves (own) or in LB (lb), not {upsample!r}")
     check_positive_int("final_iters", final_iters, 1000, "1000")
     if upsample == "own":

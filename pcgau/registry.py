@@ -13,9 +13,20 @@ function and one :func:`register_basis` call::
 The parameter defaults of the paper are in :data:`DEFAULTS` and nowhere else in the Python
 code (``config/config.yaml`` and ``config/schema.yaml`` repeat them; a test checks that they
 agree with this module).
+
+Plug-ins: the modules (or ``.py`` files) named in the environment variable ``PCGAU_PLUGINS``
+(separated by ``,``) are imported the first time the registry is read, so that a basis or
+method they register is known to every process of a run: the command line, the Snakefile
+and each workflow job (which inherit the environment)::
+
+    PCGAU_PLUGINS=my_bases.py snakemake -c2 --config 'bases={my_basis: {}}'
 """
 
 import contextlib
+import importlib
+import importlib.util
+import math
+import os
 import re
 from dataclasses import dataclass
 from typing import Callable
@@ -27,7 +38,20 @@ from .sampling import METHODS as SAMPLINGS
 # normalized, centred by Euclidean farthest point sampling; NO17 from 200 LB eigenpairs with 5
 # ICP passes; ZoomOut from NO17 at k0=20, upsampled in the basis itself.
 DEFAULTS = {"k": 60, "q": 1000, "sigma": 0.05, "normalize": True, "sampling": "euclidean",
-            "k0": 20, "icp": 5, "n_lb_descr": 200, "upsample": "own", "final_iters": 10}
+            "k0": 20, "icp": 5, "n_lb_descr": 200, "upsample": "own", "final_iters": 10,
+            "basis": "pcgau", "reference": "lb"}
+"""Besides the parameters: ``basis``, the basis of the command line and the library when none is
+named, and ``reference``, the basis that the workflow's relative errors are computed against."""
+
+LB = "lb"
+"""The Laplace-Beltrami basis: NO17's descriptors are built from its eigenpairs, and ZoomOut's
+``upsample: lb`` path runs in it, whatever bases are compared."""
+
+UPSAMPLE = ("own", LB, "auto")
+"""ZoomOut's paths from k0 to k: in the basis itself (the paper), in LB, or both (see
+:func:`pcgau.pipeline.match`)."""
+
+PLUGINS_ENV = "PCGAU_PLUGINS"
 
 
 @dataclass(frozen=True)
@@ -35,7 +59,9 @@ class Param:
     """A parameter of a basis or method: its name, default and meaning.
 
     ``config`` is its key path in the workflow config (``("bases", "pcgau", "q")``), or None
-    when the workflow does not expose it; ``choices`` lists the allowed values of a categorical one.
+    when the workflow does not expose it; ``choices`` lists the allowed values of a categorical one;
+    ``check`` is ``value -> problem or None``, beyond the checks of the default's type (see
+    :meth:`parse`).
     """
 
     name: str
@@ -43,6 +69,39 @@ class Param:
     help: str = ""
     config: tuple = None
     choices: tuple = None
+    check: Callable = None
+
+    def parse(self, value, key=None):
+        """``value`` checked against this parameter and converted to its type.
+
+        The type is the default's: a bool must be a bool, an int a positive integer (``2.0``
+        is 2), a float a number (finite, unless ``check`` says otherwise); with ``choices`` the
+        value must be one of them. Raises
+        :class:`InputError` (``key``, default the name) naming the value.
+        """
+        key = key or self.name
+        problem = None
+        if self.choices is not None:
+            if value not in self.choices:
+                problem = f"must be one of {', '.join(map(str, self.choices))}, got {value!r}"
+        elif isinstance(self.default, bool):
+            if not isinstance(value, bool):
+                problem = f"must be true or false, got {value!r}"
+        elif isinstance(self.default, int):
+            ok = not isinstance(value, bool) and isinstance(value, (int, float)) and float(value).is_integer() and value >= 1
+            problem = None if ok else f"must be a positive integer, got {value!r}"
+            value = int(value) if ok else value
+        elif isinstance(self.default, float):
+            ok = not isinstance(value, bool) and isinstance(value, (int, float))
+            problem = None if ok else f"must be a number, got {value!r}"
+            value = float(value) if ok else value
+            if ok and self.check is None and not math.isfinite(value):
+                problem = f"must be a finite number, got {value}"
+        if problem is None and self.check is not None:
+            problem = self.check(value)
+        if problem:
+            raise InputError(key, problem)
+        return value
 
 
 def _param(name, help, config=None, choices=None):
@@ -68,8 +127,19 @@ class Basis:
         when the parameters do not fit the mesh ``path`` (default: k below the vertex count)
     memory : ``(n, k, **params) -> MB`` a job needs beyond the Python process, for an n-vertex
         mesh (the workflow passes ``q``); default 30 n k float64
-    extras : ``(shape, k) -> dict`` of datasets stored beside the atoms by ``pcgau basis``
+    needs_geodesics : its atoms come from the geodesic distances of every vertex to ``q``
+        farthest-point centres (a parameter ``q``); the workflow computes those once per mesh
+        and q and calls ``from_geodesics``
+    from_geodesics : ``(shape, D (n, q), centers (q,), k, **params) -> Phi`` (with
+        ``needs_geodesics``)
+    extras : ``(shape, k) -> dict`` of datasets stored beside the atoms by ``pcgau basis`` and
+        the workflow
     summary : the parameters shown in the command line's progress and JSON output
+    k_limit : ``params -> (largest k, why)`` when the parameters bound the number of atoms
+        (PC-GAU: ``(q, "q=1000: a PC-GAU basis has at most q atoms")``), else None
+    n_limit : ``(k, params) -> (name, value)``: a mesh needs more than ``value`` vertices, a
+        bound set by the parameter ``name`` (default ``("k", k)``)
+    threads : the threads a workflow job of this basis uses
     """
 
     name: str
@@ -83,8 +153,12 @@ class Basis:
     check: Callable = None
     memory: Callable = None
     needs_geodesics: bool = False
+    from_geodesics: Callable = None
     extras: Callable = None
     summary: tuple = ()
+    k_limit: Callable = None
+    n_limit: Callable = None
+    threads: int = 1
 
     @property
     def defaults(self):
@@ -110,6 +184,15 @@ class Basis:
 
     def memory_mb(self, n, k, **params):
         return self.memory(n, k, **params) if self.memory else 30 * n * k * 8e-6
+
+    @property
+    def grid_params(self):
+        """The parameters the workflow config sets (``bases.<name>.<param>``), in order."""
+        return tuple(p for p in self.params if p.config)
+
+    def vertex_bound(self, k, params):
+        """``(name, value)``: a mesh needs more than ``value`` vertices (see ``n_limit``)."""
+        return self.n_limit(k, params) if self.n_limit else ("k", k)
 
 
 @dataclass(frozen=True)
@@ -140,6 +223,28 @@ class Method:
 
 _BASES = {}
 _METHODS = {}
+_PLUGINS = {"loaded": False}
+
+
+def load_plugins():
+    """Import the modules and files named in ``PCGAU_PLUGINS`` (once per process); an entry that
+    fails to import is an :class:`InputError` naming it."""
+    if _PLUGINS["loaded"]:
+        return
+    _PLUGINS["loaded"] = True  # before importing: a plug-in may read the registry
+    for entry in filter(None, (e.strip() for e in os.environ.get(PLUGINS_ENV, "").split(","))):
+        try:
+            if entry.endswith(".py"):
+                name = "pcgau_plugin_" + re.sub(r"\W", "_", os.path.splitext(os.path.basename(entry))[0])
+                spec = importlib.util.spec_from_file_location(name, entry)
+                if spec is None or not os.path.isfile(entry):
+                    raise ImportError("no such file")
+                module = importlib.util.module_from_spec(spec)
+                spec.loader.exec_module(module)
+            else:
+                importlib.import_module(entry)
+        except Exception as exc:  # any failure of the plug-in's own code, said on one line
+            raise InputError(PLUGINS_ENV, f"cannot import {entry}: {type(exc).__name__}: {exc}") from None
 
 
 def register_basis(basis):
@@ -175,15 +280,18 @@ def registered(entry):
 
 
 def basis_names():
+    load_plugins()
     return tuple(_BASES)
 
 
 def method_names():
+    load_plugins()
     return tuple(_METHODS)
 
 
 def basis(name):
     """The :class:`Basis` ``name``; an unknown name is an :class:`InputError`."""
+    load_plugins()
     if name not in _BASES:
         raise InputError("basis", f"unknown basis {name!r}; choose one of {', '.join(_BASES)}")
     return _BASES[name]
@@ -191,21 +299,25 @@ def basis(name):
 
 def method(name):
     """The :class:`Method` ``name``; an unknown name is an :class:`InputError`."""
+    load_plugins()
     if name not in _METHODS:
         raise InputError("method", f"unknown method {name!r}; choose one of {', '.join(_METHODS)}")
     return _METHODS[name]
 
 
 def bases():
+    load_plugins()
     return tuple(_BASES.values())
 
 
 def methods():
+    load_plugins()
     return tuple(_METHODS.values())
 
 
 def param_names():
     """Every parameter name declared by a registered basis."""
+    load_plugins()
     return {p.name for b in _BASES.values() for p in b.params}
 
 
@@ -220,6 +332,17 @@ def _pcgau(shape, k, q=DEFAULTS["q"], sigma=DEFAULTS["sigma"], normalize=DEFAULT
 
     return pc_gau_basis(shape.V, shape.F, shape.mass, q=q, sigma=sigma, k=k, normalize=normalize,
                         sampling=sampling, workers=workers)
+
+
+def _pcgau_from_geodesics(shape, D, centers, k, q=DEFAULTS["q"], sigma=DEFAULTS["sigma"],
+                          normalize=DEFAULTS["normalize"], **_):
+    from .bases import pc_gau_from_geodesics
+
+    return pc_gau_from_geodesics(D, shape.mass, sigma, k, normalize, centers)
+
+
+def _positive_finite(value):
+    return None if value > 0 and math.isfinite(value) else f"must be > 0 and finite, got {value}"
 
 
 def _pcgau_check(shape, k, path, q=DEFAULTS["q"], sigma=DEFAULTS["sigma"], **_):
@@ -242,16 +365,19 @@ def _pcgau_parse(slug):
 register_basis(Basis(
     "pcgau", "PC-GAU", "tab:red", _pcgau,
     params=(_param("q", "number of Gaussians, 1 <= k <= q <= n", ("bases", "pcgau", "q")),
-            _param("sigma", "Gaussian amplitude, > 0, for unit area", ("bases", "pcgau", "sigma")),
+            Param("sigma", DEFAULTS["sigma"], "Gaussian amplitude, > 0, for unit area", ("bases", "pcgau", "sigma"),
+                  check=_positive_finite),
             _param("normalize", "normalize the Gaussians in the mesh inner product", ("bases", "pcgau", "normalize")),
             _param("sampling", "how the q centres are chosen", None, SAMPLINGS)),
     slug=_pcgau_slug, parse_slug=_pcgau_parse, slug_re=r"pcgau_q\d+_s[0-9][0-9.e+-]*_n[01]",
-    check=_pcgau_check, needs_geodesics=True, summary=("q", "sigma"),
+    check=_pcgau_check, needs_geodesics=True, from_geodesics=_pcgau_from_geodesics, summary=("q", "sigma"),
+    k_limit=lambda p: (p["q"], f"q={p['q']}: a PC-GAU basis has at most q atoms"),
+    n_limit=lambda k, p: ("q", p["q"]), threads=2,
     # float32 D, the float64 Gaussians; the Gram matrix
     memory=lambda n, k, q=DEFAULTS["q"], **_: 2 * n * q * MB + 3 * q * q * MB))
 
 register_basis(Basis(
-    "lb", "LB", "tab:blue", lambda shape, k: shape.lb(k)[1],
+    LB, "LB", "tab:blue", lambda shape, k: shape.lb(k)[1],
     extras=lambda shape, k: {"evals": shape.lb(k)[0]},
     memory=lambda n, k, **_: 30 * n * k * MB))  # shift-invert factorization and Lanczos vectors
 
@@ -278,5 +404,5 @@ register_method(Method("no17", "NO17", _in_pipeline("run_no17"), params=(_ICP, _
 register_method(Method(
     "zoomout", "ZoomOut", _in_pipeline("run_zoomout"), needs_descriptors=True,
     params=(_param("k0", "size of the initial NO17 map", ("zoomout", "k0")), _ICP, _NLB,
-            _param("upsample", "where NO17 and the upsampling from k0 to k run", ("zoomout", "upsample"), ("own", "lb", "auto")),
+            _param("upsample", "where NO17 and the upsampling from k0 to k run", ("zoomout", "upsample"), UPSAMPLE),
             _param("final_iters", "fixed-size iterations in the basis after the LB upsampling"))))
