@@ -25,10 +25,11 @@ import numpy as np
 from . import __version__, metrics, pipeline, registry, store
 from .correspondence import Correspondence
 from .errors import InputError, MeshWarning, check_positive_int
-from .sampling import METHODS as SAMPLINGS
 
 EXIT_BAD_INPUT = 2
 DEFAULTS = registry.DEFAULTS
+DEFAULT_BASIS = "pcgau"  # --kind and --basis when not given
+LB = "lb"  # the basis of ZoomOut's LB path (pcgau.pipeline.run_zoomout); will move to the registry
 
 
 class UsageError(Exception):
@@ -87,45 +88,61 @@ def load(path, largest=False):
     return pipeline.load_shape(path, largest=largest)
 
 
-def check_basis_params(kind, k, q, sigma, shapes, paths):
-    """Validate k, q and sigma against every mesh before any long computation.
+def params_of(kind, args):
+    """The parsed values of the parameters the basis ``kind`` declares, by name.
+
+    A parameter without a value on the command line (``None``: its bases disagree on the
+    default, or ``kind`` was registered after the parser was built) takes ``kind``'s default.
+    """
+    spec = registry.basis(kind)
+    values = {p.name: getattr(args, p.name, None) for p in spec.params}
+    return {name: spec.defaults[name] if value is None else value for name, value in values.items()}
+
+
+def check_basis_params(kind, k, params, shapes, paths):
+    """Validate k and the basis's ``params`` against every mesh before any long computation.
 
     The checks are the basis's own (:attr:`pcgau.registry.Basis.check`), with the offending
     file named in the limit.
     """
     spec = registry.basis(kind)
     for shape, path in zip(shapes, paths):
-        spec.validate(shape, k, path, **basis_params(kind, q=q, sigma=sigma))
+        spec.validate(shape, k, path, **params)
 
 
-def basis_params(kind, **values):
-    """The command-line values among ``values`` that the basis ``kind`` takes."""
-    return {p.name: values[p.name] for p in registry.basis(kind).params if p.name in values}
-
-
-def compute_basis(shape, path, kind, k, q, sigma, normalize=True, sampling="euclidean"):
-    """Atoms (n, k) of ``kind`` on ``shape``, with a progress message."""
-    spec, values = registry.basis(kind), dict(q=q, sigma=sigma)
-    detail = ", ".join([f"{name}={values[name]}" for name in spec.summary] + [f"k={k}"])
+def compute_basis(shape, path, kind, k, params):
+    """Atoms (n, k) of ``kind`` with ``params`` on ``shape``, with a progress message."""
+    spec = registry.basis(kind)
+    detail = ", ".join([f"{name}={params[name]}" for name in spec.summary] + [f"k={k}"])
     progress(f"computing {spec.label} basis of {path} ({detail})...")
-    params = basis_params(kind, q=q, sigma=sigma, normalize=normalize, sampling=sampling)
     return pipeline.basis(shape, kind, k=k, **params)
+
+
+def _alt_basis(name):
+    """The basis of the second path of ``--upsample auto`` for the basis ``name``, or None.
+
+    That second path runs NO17 and the upsampling in LB (:data:`LB`), so a basis other than LB
+    needs nothing more (None: LB's eigenvectors). For LB itself the LB path is its own path, so
+    its second path runs in the default basis instead (:data:`DEFAULT_BASIS`): every basis
+    gets two different starts.
+    """
+    return DEFAULT_BASIS if name == LB else None
 
 
 def cmd_basis(args):
     """``pcgau basis``: compute a basis and store it as an HDF5 artifact."""
     shape = load(args.mesh, args.largest_component)
-    check_basis_params(args.kind, args.k, args.q, args.sigma, [shape], [args.mesh])
-    normalize = not args.no_normalize
+    basis_params = params_of(args.kind, args)
+    check_basis_params(args.kind, args.k, basis_params, [shape], [args.mesh])
     t0 = time.perf_counter()
-    Phi = compute_basis(shape, args.mesh, args.kind, args.k, args.q, args.sigma, normalize, args.sampling)
+    Phi = compute_basis(shape, args.mesh, args.kind, args.k, basis_params)
     seconds = time.perf_counter() - t0
     spec = registry.basis(args.kind)
     datasets = {"Phi": Phi, "mass": shape.mass.diagonal()}
     params = {"kind": args.kind, "k": args.k, "largest_component": args.largest_component}
     if spec.extras:
         datasets.update(spec.extras(shape, args.k))
-    params.update(basis_params(args.kind, q=args.q, sigma=args.sigma, normalize=normalize, sampling=args.sampling))
+    params.update(basis_params)
     if shape.kept is not None:
         datasets["kept"] = shape.kept
     with writing(args.output):
@@ -161,20 +178,22 @@ def cmd_match(args):
         raise InputError("method", f"{args.method} needs a ground-truth correspondence "
                                    "(--correspondence identity identity, two .vts files, or map MAPFILE)")
     landmarks = landmark_pairs(args.landmarks, corr)
-    check_basis_params(args.basis, args.k, args.q, args.sigma, [M, N], [args.source, args.target])
+    basis_params = params_of(args.basis, args)
+    check_basis_params(args.basis, args.k, basis_params, [M, N], [args.source, args.target])
+    alt_kind = _alt_basis(args.basis) if "upsample" in method.defaults and args.upsample == "auto" else None
+    alt_params = params_of(alt_kind, args) if alt_kind else None
+    if alt_kind:
+        check_basis_params(alt_kind, args.k, alt_params, [M, N], [args.source, args.target])
     if "k0" in method.defaults:
         check_positive_int("k0", args.k0, args.k, "k")
     for shape, path in ((M, args.source), (N, args.target)) if method.needs_descriptors else ():
         check_positive_int("lb-descriptors", args.lb_descriptors, shape.n - 1,
                            f"the number of vertices of {path} minus one")
     t0 = time.perf_counter()
-    Phi_M = compute_basis(M, args.source, args.basis, args.k, args.q, args.sigma)
-    Phi_N = compute_basis(N, args.target, args.basis, args.k, args.q, args.sigma)
-    alt = None  # auto: the second path is LB's; for LB it is PC-GAU's, so both get the same two starts
-    if args.method == "zoomout" and args.upsample == "auto" and args.basis == "lb":
-        check_basis_params("pcgau", args.k, args.q, args.sigma, [M, N], [args.source, args.target])
-        alt = tuple(compute_basis(S, path, "pcgau", args.k, args.q, args.sigma)
-                    for S, path in ((M, args.source), (N, args.target)))
+    Phi_M = compute_basis(M, args.source, args.basis, args.k, basis_params)
+    Phi_N = compute_basis(N, args.target, args.basis, args.k, basis_params)
+    alt = None if alt_kind is None else tuple(compute_basis(S, path, alt_kind, args.k, alt_params)
+                                              for S, path in ((M, args.source), (N, args.target)))
     progress(f"matching {args.target} to {args.source} with {args.method} (k={args.k})...")
     _, p2p = pipeline.match(M, N, Phi_M, Phi_N, args.method, corr, landmarks, k=args.k, k0=args.k0,
                             n_lb_descr=args.lb_descriptors, upsample=args.upsample, alt=alt)
@@ -188,7 +207,7 @@ def cmd_match(args):
     result = {"age": age, "seconds": round(seconds, 3), "basis": args.basis, "method": args.method, "k": args.k,
               "n_source": M.n, "n_target": N.n, "correspondence": corr.kind if corr else None,
               "n_landmarks": len(args.landmarks or ()), "map": args.output}
-    result.update({name: getattr(args, name) for name in registry.basis(args.basis).summary})
+    result.update({name: basis_params[name] for name in registry.basis(args.basis).summary})
     if method.needs_descriptors:
         result["lb_descriptors"] = args.lb_descriptors
     if "k0" in method.defaults:
@@ -206,19 +225,48 @@ def cmd_inspect(args):
     return 0
 
 
-BASIS_HELP = f"""\
-Compute the PC-GAU or the LB basis of a mesh and store it in an HDF5 artifact.
+def basis_options():
+    """Each parameter of the registered bases once, by name: ``{name: [(Basis, Param), ...]}``."""
+    options = {}
+    for spec in registry.bases():
+        for param in spec.params:
+            options.setdefault(param.name, []).append((spec, param))
+    return options
+
+
+def _flag(name, default):
+    """The option of a basis parameter: ``--name``, or ``--no-name`` for a bool that is on by default."""
+    return f"--no-{name.replace('_', '-')}" if default is True else f"--{name.replace('_', '-')}"
+
+
+def _shown(value):
+    return ("on" if value else "off") if isinstance(value, bool) else value
+
+
+def basis_help():
+    """The description of ``pcgau basis``, listing the registered bases and their options."""
+    first = {name: declared[0][1].default for name, declared in basis_options().items()}
+    lines = []
+    for spec in registry.bases():
+        flags = ", ".join(_flag(p.name, first[p.name]) for p in spec.params)
+        lines.append(f"  {spec.name:<10} {spec.label}" + (f": {flags}" if flags else ""))
+    bases = "\n".join(lines)
+    return f"""\
+Compute a basis of a mesh (--kind, see below) and store it in an HDF5 artifact.
 
 The mesh is scaled to unit total area first. The artifact holds the atoms `Phi` (n, k),
-orthonormal in the lumped mass (the same key as the workflow's bases), the mass diagonal `mass` (n,), the eigenvalues `evals` (k,)
-for LB, `kept` (original vertex ids) with --largest-component, and as attributes the
-parameters, the pcgau version and the SHA-256 of the mesh. PC-GAU defaults are the paper's:
-q={DEFAULTS['q']} Gaussians of sigma={DEFAULTS['sigma']} centred by Euclidean farthest point sampling,
-normalized, k={DEFAULTS['k']} atoms.
+orthonormal in the lumped mass (the same key as the workflow's bases), the mass diagonal `mass` (n,),
+the basis's own extra datasets (the eigenvalues `evals` (k,) for LB), `kept` (original vertex ids)
+with --largest-component, and as attributes the parameters, the pcgau version and the SHA-256 of
+the mesh. The defaults are the paper's: k={DEFAULTS['k']} atoms, and for each basis the options below.
+
+bases (--kind) and their options:
+{bases}
 
 example:
-  pcgau basis tr_reg_000.off --kind pcgau --q 1000 --sigma 0.05 --k 60 -o tr_reg_000_pcgau.h5
+  pcgau basis tr_reg_000.off --kind {DEFAULT_BASIS} --q 1000 --sigma 0.05 --k 60 -o tr_reg_000_pcgau.h5
 """
+
 
 MATCH_HELP = f"""\
 Match TARGET to SOURCE: point-wise map from TARGET vertices to SOURCE vertices.
@@ -250,29 +298,47 @@ example:
 
 
 def add_basis_parameters(p):
-    """The basis parameters shared by ``basis`` and ``match``."""
+    """The basis parameters shared by ``basis`` and ``match``: ``--k``, then one option per
+    parameter name of the registered bases (:func:`basis_options`).
+
+    The first basis that declares a name decides its option's form and type: a bool is a flag
+    (``--no-name`` when on by default), an int or float is typed, ``choices`` are kept. When
+    the bases disagree on the default, the option's default is None and each basis takes its
+    own (:func:`params_of`).
+    """
     p.add_argument("--k", type=int, default=DEFAULTS["k"], help="number of atoms (default: %(default)s)")
-    p.add_argument("--q", type=int, default=DEFAULTS["q"],
-                   help="PC-GAU: number of Gaussians, 1 <= k <= q <= n (default: %(default)s)")
-    p.add_argument("--sigma", type=float, default=DEFAULTS["sigma"],
-                   help="PC-GAU: Gaussian amplitude, > 0, for unit area (default: %(default)s)")
+    for name, declared in basis_options().items():
+        first = declared[0][1]
+        defaults = [(spec.label, param.default) for spec, param in declared]
+        agree = all(type(d) is type(first.default) and d == first.default for _, d in defaults)
+        shown = _shown(first.default) if agree else ", ".join(f"{label} {_shown(d)}" for label, d in defaults)
+        labels = ", ".join(spec.label for spec, _ in declared)
+        if isinstance(first.default, bool):  # the help says what the parameter does when on
+            kind = dict(action="store_false" if first.default else "store_true")
+            text = f"{labels}: do not {first.help}" if first.default else f"{labels}: {first.help}"
+            shown = f"{name} {shown}"
+        else:
+            typed = type(first.default) if isinstance(first.default, (int, float)) else str
+            kind = dict(type=typed, choices=first.choices)
+            text = f"{labels}: {first.help}"
+        p.add_argument(_flag(name, first.default), dest=name, default=first.default if agree else None,
+                       help=f"{text} (default: {shown})".replace("%", "%%"), **kind)
 
 
 def build_parser():
     """The argument parser of ``pcgau`` and its subcommands."""
-    parser = _Parser(prog="pcgau", description="PC-GAU: functional bases and shape matching with functional maps.",
+    parser = _Parser(prog=__package__,  # the command is named after the package: pcgau
+                     description="PC-GAU: functional bases and shape matching with functional maps.",
                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"pcgau {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
 
-    p = sub.add_parser("basis", help="compute a basis of a mesh into an HDF5 artifact", description=BASIS_HELP,
+    p = sub.add_parser("basis", help="compute a basis of a mesh into an HDF5 artifact", description=basis_help(),
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("mesh", metavar="MESH", help="mesh file (.off .ply .obj .stl .mat)")
-    p.add_argument("--kind", choices=registry.basis_names(), default="pcgau", help="which basis (default: %(default)s)")
+    p.add_argument("--kind", choices=registry.basis_names(), default=DEFAULT_BASIS,
+                   help="which basis (default: %(default)s)")
     add_basis_parameters(p)
-    p.add_argument("--no-normalize", action="store_true", help="PC-GAU: do not normalize the Gaussians")
-    p.add_argument("--sampling", choices=SAMPLINGS, default=DEFAULTS["sampling"],
-                   help="PC-GAU: how the q centres are chosen (default: %(default)s)")
     p.add_argument("--largest-component", action="store_true",
                    help="keep only the largest connected component (otherwise a disconnected mesh is an error)")
     p.add_argument("-o", "--output", required=True, metavar="OUT.h5", help="artifact to write")
@@ -282,7 +348,7 @@ def build_parser():
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("source", metavar="SOURCE", help="source mesh M (the map's values are its vertex ids)")
     p.add_argument("target", metavar="TARGET", help="target mesh N (the map has one entry per vertex)")
-    p.add_argument("--basis", choices=registry.basis_names(), default="pcgau",
+    p.add_argument("--basis", choices=registry.basis_names(), default=DEFAULT_BASIS,
                    help="which basis (default: %(default)s)")
     add_basis_parameters(p)
     p.add_argument("--method", choices=registry.method_names(), required=True, help="how C is estimated")
@@ -294,9 +360,10 @@ def build_parser():
                    help="zoomout: size of the initial NO17 map (default: %(default)s)")
     p.add_argument("--upsample", choices=pipeline.UPSAMPLE, default=DEFAULTS["upsample"],
                    help="zoomout: run NO17 and the upsampling from k0 to k in the basis itself (own, the paper) or in "
-                        "LB, then 10 fixed-size iterations in the basis (lb); auto runs both (for --basis lb the "
-                        "second path is PC-GAU's) and keeps the map that sends low LB frequencies to low "
-                        "frequencies best (see docs/remeshed.md) (default: %(default)s)")
+                        "LB, then 10 fixed-size iterations in the basis (lb); auto runs both (for --basis "
+                        f"{LB} the second path is {registry.basis(_alt_basis(LB)).label}'s) and keeps the map "
+                        "that sends low LB frequencies to low frequencies best (see docs/remeshed.md) "
+                        "(default: %(default)s)")
     p.add_argument("--lb-descriptors", type=int, default=DEFAULTS["n_lb_descr"], metavar="N",
                    help="no17/zoomout: LB eigenpairs behind the WKS and heat-kernel descriptors (default: %(default)s)")
     p.add_argument("-o", "--output", default=None, metavar="MAP.txt", help="write the map here")

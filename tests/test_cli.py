@@ -15,8 +15,12 @@ import numpy as np
 import pytest
 
 from meshes import torus, write_ints, write_off
+from pcgau import cli as pcgau_cli
+from pcgau import registry
 from pcgau.artifacts import read_basis
 from pcgau.cli import main
+from pcgau.pipeline import load_shape
+from pcgau.registry import Basis, Param
 
 FAST_BASIS = ["--q", "50", "--k", "20"]
 
@@ -158,6 +162,107 @@ def test_match_zoomout_upsampled_in_lb(cli, pair):
     assert code == 0 and result["upsample"] == "auto" and np.isfinite(result["age"]) and result["age"] < 0.1
     code, _, stderr = cli("match", *pair, *fast, "--upsample", "pcgau")
     assert code == 2 and "invalid choice" in stderr
+
+
+def toyrand(shape, k, seed=0, scale=1.0):
+    """k random atoms (``scale`` times Gaussian noise), orthonormalized in the mass inner product."""
+    a = shape.mass.diagonal()
+    R = scale * np.random.default_rng(seed).standard_normal((shape.n, k))
+    Q, _ = np.linalg.qr(np.sqrt(a)[:, None] * R)
+    return Q / np.sqrt(a)[:, None]
+
+
+TOYRAND = Basis("toyrand", "ToyRand", "tab:green", toyrand, summary=("seed",),
+                params=(Param("seed", 0, "random seed"), Param("scale", 1.0, "scale")))
+
+
+def test_a_basis_registered_before_main_gets_its_options_from_the_registry(cli, capsys, pair, tmp_path):
+    out = tmp_path / "toy.h5"
+    with registry.registered(TOYRAND):
+        code, stdout, stderr = cli("basis", pair[0], "--kind", "toyrand", "--seed", "3", "--scale", "2", "--k", "12",
+                                   "-o", out)
+        assert code == 0, stderr
+        assert "computing ToyRand basis" in stderr and "(seed=3, k=12)" in stderr
+        assert "n=500, k=12" in stdout
+        with h5py.File(out) as f:
+            phi, mass = f["Phi"][()], f["mass"][()]
+            params = json.loads(f.attrs["params"])
+        assert params == {"kind": "toyrand", "k": 12, "seed": 3, "scale": 2.0, "largest_component": False}
+        assert phi.shape == (500, 12) and np.abs(phi.T @ (mass[:, None] * phi) - np.eye(12)).max() <= 1e-10
+        assert np.allclose(phi, toyrand(load_shape(pair[0]), 12, seed=3))  # the seed reached the basis
+
+        with pytest.raises(SystemExit) as exc:
+            main(["basis", "--help"])
+        text = capsys.readouterr().out
+        assert exc.value.code == 0
+        assert "--seed SEED" in text and "ToyRand: random seed (default: 0)" in text
+        assert "--scale SCALE" in text and "ToyRand: scale (default: 1.0)" in text
+        assert "  toyrand    ToyRand: --seed, --scale" in text  # the list of bases
+
+        copy = write_off(tmp_path / "copy.off", *torus())
+        code, stdout, stderr = cli("match", pair[0], copy, "--basis", "toyrand", "--method", "gt", "--k", "12",
+                                   "--seed", "3", "--correspondence", "identity", "identity")
+        assert code == 0, stderr
+        result = last_json(stdout)
+        assert result["basis"] == "toyrand" and result["seed"] == 3 and "q" not in result
+        assert result["age"] == pytest.approx(0.0, abs=1e-9)  # same mesh, same atoms: C = I, the identity map
+
+    code, _, stderr = cli("basis", pair[0], "--kind", "toyrand", "--seed", "3", "-o", tmp_path / "gone.h5")
+    assert code == 2 and "invalid choice: 'toyrand'" in stderr  # read from the registry when the parser is built
+
+
+@pytest.mark.parametrize("command", [["basis", "a.off", "-o", "x.h5"], ["match", "a.off", "b.off", "--method", "gt"]])
+def test_the_pcgau_options_parse_as_before(command):
+    parse = pcgau_cli.build_parser().parse_args
+    args = parse(command)
+    assert args.k == 60 and pcgau_cli.params_of("pcgau", args) == registry.basis("pcgau").defaults == \
+        {"q": 1000, "sigma": 0.05, "normalize": True, "sampling": "euclidean"}
+    assert pcgau_cli.params_of("lb", args) == {}
+    args = parse([*command, "--q", "50", "--sigma", "0.04", "--no-normalize", "--sampling", "random", "--k", "20"])
+    assert args.k == 20 and pcgau_cli.params_of("pcgau", args) == \
+        {"q": 50, "sigma": 0.04, "normalize": False, "sampling": "random"}
+    assert type(args.q) is int and type(args.sigma) is float
+    with pytest.raises(pcgau_cli.UsageError, match="invalid choice: 'nearest'"):
+        parse([*command, "--sampling", "nearest"])
+
+
+def test_bases_that_share_a_parameter_get_one_option_and_their_own_defaults(capsys):
+    other = Basis("toyrand2", "ToyRand2", "tab:olive", toyrand,  # only parsed here, never computed
+                  params=(Param("seed", 5, "random seed"), Param("n_iter", 2, "iterations"),
+                          Param("center", False, "center the atoms"), Param("mode", "a", "mode", choices=("a", "b"))))
+    with registry.registered(TOYRAND), registry.registered(other):
+        parse = pcgau_cli.build_parser().parse_args
+        args = parse(["basis", "a.off", "-o", "x.h5"])
+        assert pcgau_cli.params_of("toyrand", args) == {"seed": 0, "scale": 1.0}
+        assert pcgau_cli.params_of("toyrand2", args) == {"seed": 5, "n_iter": 2, "center": False, "mode": "a"}
+        args = parse(["basis", "a.off", "-o", "x.h5", "--seed", "7", "--n-iter", "4", "--center", "--mode", "b"])
+        assert pcgau_cli.params_of("toyrand", args) == {"seed": 7, "scale": 1.0}
+        assert pcgau_cli.params_of("toyrand2", args) == {"seed": 7, "n_iter": 4, "center": True, "mode": "b"}
+        with pytest.raises(SystemExit):
+            main(["match", "--help"])
+        text = " ".join(capsys.readouterr().out.split())  # argparse wraps the help
+        assert "--seed SEED ToyRand, ToyRand2: random seed (default: ToyRand 0, ToyRand2 5)" in text
+        assert "--n-iter N_ITER ToyRand2: iterations (default: 2)" in text
+        assert "--center ToyRand2: center the atoms (default: center off)" in text
+        assert "--mode {a,b} ToyRand2: mode (default: a)" in text
+        assert "--no-normalize PC-GAU: do not normalize the Gaussians" in text
+
+
+def test_match_lb_upsampled_auto_takes_its_second_path_in_the_default_basis(cli, pair):
+    assert pcgau_cli._alt_basis(pcgau_cli.LB) == pcgau_cli.DEFAULT_BASIS == "pcgau"
+    assert pcgau_cli._alt_basis(pcgau_cli.DEFAULT_BASIS) is None  # its second path is LB's eigenvectors
+    code, stdout, stderr = cli("match", *pair, "--basis", "lb", "--method", "zoomout", "--upsample", "auto",
+                               "--k", "20", "--k0", "10", "--lb-descriptors", "40", "--q", "50",
+                               "--correspondence", "identity", "identity", "--landmarks", "0,125,250,375")
+    assert code == 0, stderr
+    assert stderr.count("computing LB basis") == 2 and stderr.count("computing PC-GAU basis") == 2
+    assert "(q=50, sigma=0.05, k=20)" in stderr
+    result = last_json(stdout)
+    assert result["upsample"] == "auto" and np.isfinite(result["age"]) and result["age"] < 0.1
+    code, _, stderr = cli("match", *pair, "--basis", "lb", "--method", "zoomout", "--upsample", "auto",
+                          "--k", "20", "--q", "10")  # the second path's parameters are checked up front
+    assert code == 2 and "computing" not in stderr
+    assert stderr.splitlines()[-1] == "pcgau: error: k: k=20 exceeds q, the number of Gaussians (10)"
 
 
 def test_help_of_each_subcommand_explains_defaults_and_gives_an_example(capsys):
