@@ -23,9 +23,13 @@ datasets:
   #   landmarks: [500, 1500, 2500, 3500, 4500, 5500]
   #   pairs: all                         # all | [[source, target], ...] | {random: 20, seed: 0}
 
+# The bases compared, each with its parameters (each may be a list: the grid is run); any
+# basis of pcgau.registry may be added (a basis of your own too: PCGAU_PLUGINS, README.md),
+# and `name: false` leaves one out.
 bases:
-  pcgau: {q: 1000, sigma: 0.05, normalize: true}   # each may be a list: the grid is run
+  pcgau: {q: 1000, sigma: 0.05, normalize: true}
   lb: {}
+reference: lb                           # the basis that RE and MRE are computed against
 
 k: 60                                   # basis size; may be a list
 methods: [gt, no17, zoomout]

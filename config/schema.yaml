@@ -55,10 +55,11 @@ properties:
     additionalProperties: {$ref: "#/$defs/dataset"}
   bases:
     type: object
-    additionalProperties: false
+    description: "the bases to compare: registered names (pcgau.registry, plug-ins too), each a mapping of parameters (a value or a list: a grid), or false to leave it out"
+    additionalProperties: {type: [object, boolean, "null"]}
     properties:
       pcgau:
-        type: object
+        type: [object, boolean, "null"]
         additionalProperties: false
         properties:
           q: {$ref: "#/$defs/posints"}
@@ -73,7 +74,8 @@ properties:
             items: {type: boolean}
             minItems: 1
             uniqueItems: true
-      lb: {type: object, additionalProperties: false, properties: {}}
+      lb: {type: [object, boolean, "null"], additionalProperties: false, properties: {}}
+  reference: {type: string, description: "the basis that RE and MRE are computed against (default lb)"}
   k: {$ref: "#/$defs/posints"}
   methods:
     type: array

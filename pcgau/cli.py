@@ -28,8 +28,8 @@ from .errors import InputError, MeshWarning, check_positive_int
 
 EXIT_BAD_INPUT = 2
 DEFAULTS = registry.DEFAULTS
-DEFAULT_BASIS = "pcgau"  # --kind and --basis when not given
-LB = "lb"  # the basis of ZoomOut's LB path (pcgau.pipeline.run_zoomout); will move to the registry
+DEFAULT_BASIS = DEFAULTS["basis"]  # --kind and --basis when not given
+LB = registry.LB  # the basis of ZoomOut's LB path (pcgau.pipeline.run_zoomout)
 
 
 class UsageError(Exception):

@@ -74,8 +74,8 @@ class Param:
     def parse(self, value, key=None):
         """``value`` checked against this parameter and converted to its type.
 
-        The type is the default's: a bool must be a bool, an int a positive integer (``2.0``
-        is 2), a float a number (finite, unless ``check`` says otherwise); with ``choices`` the
+        The type is the default's: a bool must be a bool, an int an integer (``2.0`` is 2), a
+        float a number (finite, unless ``check`` says otherwise); with ``choices`` the
         value must be one of them. Raises
         :class:`InputError` (``key``, default the name) naming the value.
         """
@@ -88,8 +88,8 @@ class Param:
             if not isinstance(value, bool):
                 problem = f"must be true or false, got {value!r}"
         elif isinstance(self.default, int):
-            ok = not isinstance(value, bool) and isinstance(value, (int, float)) and float(value).is_integer() and value >= 1
-            problem = None if ok else f"must be a positive integer, got {value!r}"
+            ok = not isinstance(value, bool) and isinstance(value, (int, float)) and math.isfinite(value) and float(value).is_integer()
+            problem = None if ok else f"must be an integer, got {value!r}"
             value = int(value) if ok else value
         elif isinstance(self.default, float):
             ok = not isinstance(value, bool) and isinstance(value, (int, float))
@@ -364,7 +364,8 @@ def _pcgau_parse(slug):
 
 register_basis(Basis(
     "pcgau", "PC-GAU", "tab:red", _pcgau,
-    params=(_param("q", "number of Gaussians, 1 <= k <= q <= n", ("bases", "pcgau", "q")),
+    params=(Param("q", DEFAULTS["q"], "number of Gaussians, 1 <= k <= q <= n", ("bases", "pcgau", "q"),
+                  check=lambda q: None if q >= 1 else f"must be a positive integer, got {q}"),
             Param("sigma", DEFAULTS["sigma"], "Gaussian amplitude, > 0, for unit area", ("bases", "pcgau", "sigma"),
                   check=_positive_finite),
             _param("normalize", "normalize the Gaussians in the mesh inner product", ("bases", "pcgau", "normalize")),

@@ -1,45 +1,46 @@
 """The paper's tables from per-pair and per-shape records: plain functions on lists of dicts.
 
 A record is the ``params`` of a metrics artifact: identifying keys (dataset, source/target or
-shape, basis, method, k and the PC-GAU parameters q, sigma, normalize) plus the values
-(``age``; ``egdc``, ``mgd``, ``dis``, ...). LB rows have no q/sigma/normalize; in Table 1 and
-Table 2 each PC-GAU parameter setting is compared with LB at the same k.
+shape, ``basis`` (a name of :mod:`pcgau.registry`), method, k and the basis's parameters, e.g.
+PC-GAU's q, sigma, normalize) plus the values (``age``; ``egdc``, ``mgd``, ``dis``, ...). Every
+table takes ``bases``, the basis names in column order with the *reference* basis last (the
+basis that relative errors are computed against; by default the bases found in the records,
+:data:`~pcgau.registry.DEFAULTS` ``reference`` last).
 
     rows = pair_rows(records)
-    write_table(rows, PAIR_COLUMNS, "results/tables/pairs")   # .csv, .md, .html
+    write_table(rows, pair_columns(rows), "results/tables/pairs")   # .csv, .md, .html
+
+Table 1 and Table 2 have one row per dataset, (method,) k and combination of the bases'
+settings, and one column group per basis: ``egdc_<basis>``, ``age_<basis>``, ... The parameter
+columns are named by the parameter (``q``, ``sigma``), or ``<basis>_<param>`` when two bases of
+the table have a parameter of that name.
 
 Relative error and failed maps (see :func:`relative_error` and :func:`failed_basis`): each pair
-matched by both bases with the same method, k and PC-GAU setting is compared by
-``RE = (AGE_pcgau - AGE_lb) / AGE_lb``; a map is *failed* when its AGE exceeds
-:data:`FAIL_RATIO` times the other basis's AGE on that pair. Table 2 gives the distribution of
-RE (median, min, max) and the failure counts beside the means; :func:`failed_rows` names the
-failed pairs.
+matched by a basis and by the reference with the same method and k is compared by
+``RE = (AGE_basis - AGE_reference) / AGE_reference``; a map is *failed* when its AGE exceeds
+:data:`FAIL_RATIO` times the other's on that pair. Table 2 gives the mean RE (``mre``, the
+paper's MRE), its distribution (median, min, max) and the failure counts beside the means;
+:func:`failed_rows` names the failed pairs.
 """
 
 import csv
 import html
+import itertools
 import math
 import os
 import statistics
 from collections import defaultdict
 
-PARAMS = ("k", "q", "sigma", "normalize")
-PAIR_COLUMNS = ("dataset", "source", "target", "basis", "method", "age") + PARAMS
-SHAPE_COLUMNS = ("dataset", "shape", "basis") + PARAMS + (
-    "egdc", "mgd", "dis", "orthonormality", "approximation_error", "dirichlet_mean")
-TABLE1_COLUMNS = ("dataset",) + PARAMS + ("shapes", "egdc_pcgau", "egdc_lb", "mgd_pcgau", "mgd_lb", "dis_pcgau", "dis_lb")
-TABLE2_COLUMNS = ("dataset", "method") + PARAMS + ("pairs", "age_pcgau", "age_lb", "mre",
-                                                   "median_re", "min_re", "max_re", "failed_pcgau", "failed_lb")
-# One row per pair compared (both bases, same dataset, method, k and PC-GAU setting).
-COMPARISON_COLUMNS = ("dataset", "method") + PARAMS + ("source", "target", "age_pcgau", "age_lb", "re", "ratio", "failed")
-FAILED_COLUMNS = COMPARISON_COLUMNS
+from . import registry
 
 FAIL_RATIO = 1.5
 """A map is failed when its AGE exceeds ``FAIL_RATIO`` times the AGE of the other basis's map of
-the same pair (same dataset, method, k and PC-GAU setting): the only threshold of the failure
-flag, used by :func:`failed_basis`, Table 2's ``failed_*`` columns, the failed-maps table, the
-relative-error figure and their captions. In terms of RE: PC-GAU failed when
-``RE > FAIL_RATIO - 1``, LB failed when ``RE < 1 / FAIL_RATIO - 1``."""
+the same pair (same dataset, method and k): the only threshold of the failure flag, used by
+:func:`failed_basis`, Table 2's ``failed_*`` columns, the failed-maps table, the relative-error
+figure and their captions. In terms of RE: the compared basis failed when
+``RE > FAIL_RATIO - 1``, the reference failed when ``RE < 1 / FAIL_RATIO - 1``."""
+
+SHAPE_METRICS = ("egdc", "mgd", "dis", "orthonormality", "approximation_error", "dirichlet_mean")
 
 
 def _pick(record, columns):
@@ -55,163 +56,289 @@ def _sort_key(row, columns):
     return tuple((v is None, str(type(v)), v if v is not None else 0) for v in (row.get(c) for c in columns))
 
 
-def pair_rows(records):
-    """One row per dataset, source, target, basis, parameters and method (``age`` may be None
-    when the dataset has no ground truth)."""
-    rows = [_pick(r, PAIR_COLUMNS) for r in records]
-    return sorted(rows, key=lambda r: _sort_key(r, ("dataset", "source", "target", "basis", "method") + PARAMS))
+def _spec(name):
+    return registry.basis(name) if name in registry.basis_names() else None
 
 
-def shape_rows(records):
-    """One row per dataset, shape, basis and parameters."""
-    rows = [_pick(r, SHAPE_COLUMNS) for r in records]
-    return sorted(rows, key=lambda r: _sort_key(r, ("dataset", "shape", "basis") + PARAMS))
+def param_names(bases):
+    """The parameter names of ``bases`` (the workflow's grid parameters), each once, in order."""
+    out = []
+    for b in bases:
+        spec = _spec(b)
+        out += [p.name for p in (spec.grid_params if spec else ()) if p.name not in out]
+    return out
 
 
-def _pcgau_groups(rows, keys):
-    """PC-GAU rows grouped by ``keys`` + q, sigma, normalize; LB rows by ``keys`` alone."""
-    pc, lb = defaultdict(list), defaultdict(list)
+def param_columns(bases):
+    """``[(column, basis, param), ...]``: the parameter columns of Tables 1 and 2, named by the
+    parameter, or ``<basis>_<param>`` when two of ``bases`` have a parameter of that name."""
+    owned = [(b, p.name) for b in bases for p in (_spec(b).grid_params if _spec(b) else ())]
+    count = defaultdict(int)
+    for _, p in owned:
+        count[p] += 1
+    return [(p if count[p] == 1 else f"{b}_{p}", b, p) for b, p in owned]
+
+
+def bases_of(rows, reference=None):
+    """The basis names of ``rows`` in registry order (unknown names after them), the
+    reference (default :data:`~pcgau.registry.DEFAULTS` ``reference``) last when present."""
+    reference = reference or registry.DEFAULTS["reference"]
+    found = {r["basis"] for r in rows}
+    order = [b for b in registry.basis_names() if b in found] + sorted(found - set(registry.basis_names()))
+    return [b for b in order if b != reference] + ([reference] if reference in found else [])
+
+
+def setting_of(row):
+    """The file slug of a row's basis setting (``pcgau_q1000_s0.05_n1``, ``lb``): the ``slug`` of
+    the artifact, or rebuilt from the basis's parameters."""
+    if row.get("slug") or row.get("setting"):
+        return row.get("setting") or row["slug"]
+    spec = _spec(row["basis"])
+    if spec is None:
+        return row["basis"]
+    return spec.file_slug({p.name: row[p.name] for p in spec.grid_params if row.get(p.name) is not None})
+
+
+def _params_of(row):
+    spec = _spec(row["basis"])
+    return {p.name: row.get(p.name) for p in (spec.grid_params if spec else ())}
+
+
+def pair_columns(bases):
+    """Columns of the pairs table for ``bases``."""
+    return ("dataset", "source", "target", "basis", "setting", "method", "age", "k") + tuple(param_names(bases))
+
+
+def shape_columns(bases):
+    """Columns of the shapes table for ``bases``."""
+    return ("dataset", "shape", "basis", "setting", "k") + tuple(param_names(bases)) + SHAPE_METRICS
+
+
+def _rows(records, columns, keys):
+    rows = [_pick(dict(r, setting=setting_of(r)), columns) for r in records]
+    return sorted(rows, key=lambda r: _sort_key(r, keys))
+
+
+def pair_rows(records, bases=None):
+    """One row per dataset, source, target, basis setting, method and k (``age`` may be None
+    when the dataset has no ground truth); columns :func:`pair_columns`."""
+    bases = bases or bases_of(records)
+    return _rows(records, pair_columns(bases), ("dataset", "source", "target", "basis", "method", "k") + tuple(param_names(bases)))
+
+
+def shape_rows(records, bases=None):
+    """One row per dataset, shape, basis setting and k; columns :func:`shape_columns`."""
+    bases = bases or bases_of(records)
+    return _rows(records, shape_columns(bases), ("dataset", "shape", "basis", "k") + tuple(param_names(bases)))
+
+
+def _combinations(rows, keys, bases):
+    """``[(key values, {basis: setting}, {basis: params})]``: per value of ``keys``, every
+    combination of one setting of each of ``bases`` found there (in sorted order); a basis with
+    no row there has the setting None (so its columns are empty and no pair or shape counts)."""
+    found = defaultdict(lambda: defaultdict(dict))  # key -> basis -> setting -> params
     for r in rows:
-        if r["basis"] == "lb":
-            lb[tuple(r[c] for c in keys)].append(r)
-        else:
-            pc[tuple(r[c] for c in keys) + (r["q"], r["sigma"], r["normalize"])].append(r)
-    return pc, lb
+        if r["basis"] in bases:
+            found[tuple(r[c] for c in keys)][r["basis"]][r["setting"]] = _params_of(r)
+    out = []
+    for key in sorted(found, key=lambda k: _sort_key(dict(zip(keys, k)), keys)):
+        per = found[key]
+        choices = [sorted(per[b], key=lambda st: _sort_key(per[b][st], list(per[b][st]))) if b in per else [None] for b in bases]
+        for combo in itertools.product(*choices):
+            out.append((key, dict(zip(bases, combo)), {b: per.get(b, {}).get(st, {}) for b, st in zip(bases, combo)}))
+    return out
 
 
-def table1(rows):
+def _with_params(row, params, bases):
+    for column, b, p in param_columns(bases):
+        row[column] = params[b].get(p)
+    return row
+
+
+def table1_columns(bases):
+    """Columns of Table 1 for ``bases``."""
+    return (("dataset", "k") + tuple(c for c, _, _ in param_columns(bases)) + ("shapes",)
+            + tuple(f"{m}_{b}" for m in ("egdc", "mgd", "dis") for b in bases))
+
+
+def table1(rows, bases=None):
     """The paper's Table 1: mean EGDC and MGD (and Dis) over the shapes of each dataset.
 
-    ``rows``: :func:`shape_rows`. One row per dataset, k and PC-GAU setting, over the shapes
-    that have both bases.
+    ``rows``: :func:`shape_rows`. One row per dataset, k and combination of settings of
+    ``bases`` (default :func:`bases_of`), over the shapes that have every basis.
     """
-    keys = ("dataset", "k")
-    pc, lb = _pcgau_groups(rows, keys)
+    bases = bases or bases_of(rows)
+    by = defaultdict(dict)
+    for r in rows:
+        by[(r["dataset"], r["k"], r["setting"])][r["shape"]] = r
     out = []
-    for key, group in pc.items():
-        lb_by_shape = {r["shape"]: r for r in lb.get(key[:2], [])}
-        both = [(r, lb_by_shape[r["shape"]]) for r in group if r["shape"] in lb_by_shape]
-        row = dict(zip(keys + ("q", "sigma", "normalize"), key), shapes=len(both))
+    for (dataset, k), settings, params in _combinations(rows, ("dataset", "k"), bases):
+        per = {b: by[(dataset, k, st)] for b, st in settings.items()}
+        shapes = sorted(set.intersection(*(set(v) for v in per.values())))
+        row = _with_params({"dataset": dataset, "k": k}, params, bases)
+        row["shapes"] = len(shapes)
         for m in ("egdc", "mgd", "dis"):
-            row[f"{m}_pcgau"] = _mean([a[m] for a, _ in both])
-            row[f"{m}_lb"] = _mean([b[m] for _, b in both])
-        out.append(_pick(row, TABLE1_COLUMNS))
-    return sorted(out, key=lambda r: _sort_key(r, ("dataset",) + PARAMS))
+            for b in bases:
+                row[f"{m}_{b}"] = _mean([per[b][s][m] for s in shapes])
+        out.append(_pick(row, table1_columns(bases)))
+    return out
 
 
-def relative_error(age_pcgau, age_lb):
-    """``RE = (AGE_pcgau - AGE_lb) / AGE_lb`` of one pair: negative when PC-GAU is better.
+def relative_error(age, age_reference):
+    """``RE = (AGE - AGE_reference) / AGE_reference`` of one pair: negative when the basis is better.
 
-    Never divides by zero: when ``AGE_lb == 0``, RE is ``0.0`` if ``AGE_pcgau == 0`` too (two
-    exact maps: no difference) and ``+inf`` otherwise (PC-GAU infinitely worse; that map is
-    failed by :func:`failed_basis`). Table 2's ``mre`` keeps the paper's definition, the mean
-    over the pairs with ``AGE_lb > 0`` only.
+    Never divides by zero: when ``AGE_reference == 0``, RE is ``0.0`` if ``AGE == 0`` too (two
+    exact maps: no difference) and ``+inf`` otherwise (infinitely worse; that map is failed by
+    :func:`failed_basis`). Table 2's ``mre`` keeps the paper's definition, the mean over the
+    pairs with ``AGE_reference > 0`` only.
     """
-    if age_lb > 0:
-        return (age_pcgau - age_lb) / age_lb
-    return 0.0 if age_pcgau == 0 else math.inf
+    if age_reference > 0:
+        return (age - age_reference) / age_reference
+    return 0.0 if age == 0 else math.inf
 
 
-def error_ratio(age_pcgau, age_lb):
+def error_ratio(age, age_reference):
     """The worse map's AGE over the better one's, ``>= 1`` (1.0 when both are 0, inf when only
     the better one is 0)."""
-    lo, hi = sorted((age_pcgau, age_lb))
+    lo, hi = sorted((age, age_reference))
     if lo > 0:
         return hi / lo
     return 1.0 if hi == 0 else math.inf
 
 
-def failed_basis(age_pcgau, age_lb, ratio=FAIL_RATIO):
-    """Which basis's map of a pair failed: ``"pcgau"`` when ``AGE_pcgau > ratio * AGE_lb``,
-    ``"lb"`` when ``AGE_lb > ratio * AGE_pcgau``, else None (with ``ratio >= 1`` at most one
-    holds; two exact maps, both AGE 0, never fail; one exact map and one not: the other failed).
+def failed_basis(age, age_reference, ratio=FAIL_RATIO, names=(registry.DEFAULTS["basis"], registry.DEFAULTS["reference"])):
+    """Which map of a pair failed: ``names[0]`` (the compared basis) when ``AGE > ratio *
+    AGE_reference``, ``names[1]`` (the reference) when ``AGE_reference > ratio * AGE``, else None
+    (with ``ratio >= 1`` at most one holds; two exact maps, both AGE 0, never fail; one exact
+    map and one not: the other failed).
     """
-    if age_pcgau > ratio * age_lb:
-        return "pcgau"
-    if age_lb > ratio * age_pcgau:
-        return "lb"
+    if age > ratio * age_reference:
+        return names[0]
+    if age_reference > ratio * age:
+        return names[1]
     return None
 
 
-def _matched_pairs(rows):
-    """``(key, [(pcgau row, AGE_lb), ...])`` per dataset, method, k and PC-GAU setting (key:
-    dataset, method, k, q, sigma, normalize), over the pairs that both bases matched with an AGE."""
-    rows = [r for r in rows if r.get("age") is not None and not math.isnan(r["age"])]
-    keys = ("dataset", "method", "k")
-    pc, lb = _pcgau_groups(rows, keys)
-    out = []
-    for key, group in pc.items():
-        lb_by_pair = {(r["source"], r["target"]): r["age"] for r in lb.get(key[:3], [])}
-        out.append((key, [(r, lb_by_pair[(r["source"], r["target"])]) for r in group if (r["source"], r["target"]) in lb_by_pair]))
-    return out
+def _aged(rows):
+    return [r for r in rows if r.get("age") is not None and not math.isnan(r["age"])]
 
 
-def pair_comparisons(rows):
-    """One row per pair matched by both bases (:data:`COMPARISON_COLUMNS`): both AGEs, ``re``
+def comparison_columns(bases):
+    """Columns of :func:`pair_comparisons` (and the failed-maps table) for ``bases``."""
+    return (("dataset", "method", "k", "basis", "setting") + tuple(param_names(bases[:-1]))
+            + ("source", "target", "reference", "reference_setting", "age", "age_reference", "re", "ratio", "failed"))
+
+
+def pair_comparisons(rows, bases=None):
+    """One row per pair matched by a basis and by the reference (the last of ``bases``) with
+    the same dataset, method and k, per setting of each: both AGEs, ``re``
     (:func:`relative_error`), ``ratio`` (:func:`error_ratio`) and ``failed`` (:func:`failed_basis`:
-    ``"pcgau"``, ``"lb"`` or None).
+    the name of the basis whose map failed, or None); columns :func:`comparison_columns`.
 
     ``rows``: :func:`pair_rows`; rows without an AGE (no ground truth) are left out.
     """
+    rows = _aged(rows)
+    bases = bases or bases_of(rows)
+    if not bases:
+        return []
+    reference = bases[-1]
+    ref = defaultdict(dict)  # (dataset, method, k, source, target) -> reference setting -> age
+    for r in rows:
+        if r["basis"] == reference:
+            ref[(r["dataset"], r["method"], r["k"], r["source"], r["target"])][r["setting"]] = r["age"]
     out = []
-    for key, both in _matched_pairs(rows):
-        setting = dict(zip(("dataset", "method", "k", "q", "sigma", "normalize"), key))
-        for r, b in both:
+    for r in rows:
+        if r["basis"] == reference or r["basis"] not in bases:
+            continue
+        for st, b in sorted(ref.get((r["dataset"], r["method"], r["k"], r["source"], r["target"]), {}).items()):
             a = r["age"]
-            out.append(_pick(dict(setting, source=r["source"], target=r["target"], age_pcgau=a, age_lb=b,
-                                  re=relative_error(a, b), ratio=error_ratio(a, b), failed=failed_basis(a, b)),
-                             COMPARISON_COLUMNS))
-    return sorted(out, key=lambda r: _sort_key(r, ("dataset", "method") + PARAMS + ("source", "target")))
+            row = dict(r, reference=reference, reference_setting=st, age=a, age_reference=b, re=relative_error(a, b),
+                       ratio=error_ratio(a, b), failed=failed_basis(a, b, names=(r["basis"], reference)))
+            out.append(_pick(row, comparison_columns(bases)))
+    return sorted(out, key=lambda r: _sort_key(r, ("dataset", "method", "k", "basis", "setting", "reference_setting", "source", "target")))
 
 
-def failed_rows(rows):
+def failed_rows(rows, bases=None):
     """The failed maps: the :func:`pair_comparisons` rows whose ``failed`` is set."""
-    return [r for r in pair_comparisons(rows) if r["failed"]]
+    return [r for r in pair_comparisons(rows, bases) if r["failed"]]
 
 
-def failed_summary(rows):
+def _label(name):
+    spec = _spec(name)
+    return spec.label if spec else name
+
+
+def failed_summary(rows, bases=None):
     """One sentence on the failed maps of :func:`pair_rows` ``rows``, saying so when there are
     none (for the failed-maps table's Markdown and HTML, which have no rows then)."""
-    comparisons = pair_comparisons(rows)
+    bases = bases or bases_of(_aged(rows))
+    comparisons = pair_comparisons(rows, bases)
     failed = [r for r in comparisons if r["failed"]]
     rule = (f"a map is failed when its AGE exceeds {FAIL_RATIO:g} x the other basis's AGE on the same pair "
-            "(same dataset, method, k and PC-GAU setting)")
+            "(same dataset, method and k)")
     if not comparisons:
-        return f"No pair has an AGE for both bases (no ground truth): nothing to compare; {rule}."
+        return f"No pair has an AGE for a basis and the reference (no ground truth, or one basis): nothing to compare; {rule}."
     if not failed:
         return f"No failed map among the {len(comparisons)} pairs compared; {rule}."
-    n_pc = sum(r["failed"] == "pcgau" for r in failed)
+    counts = ", ".join(f"{_label(b)} {sum(r['failed'] == b for r in failed)}" for b in bases)
     return (f"{len(failed)} failed map{'s' if len(failed) != 1 else ''} among the {len(comparisons)} pairs compared "
-            f"(PC-GAU {n_pc}, LB {len(failed) - n_pc}); {rule}.")
+            f"({counts}); {rule}.")
 
 
-def table2(rows):
-    """The paper's Table 2: per dataset and method, mean AGE of PC-GAU and LB over the pairs
-    matched with both, and the mean relative error ``mre = mean((AGE_pcgau - AGE_lb) / AGE_lb)``
-    (over the pairs with ``AGE_lb > 0``); then the distribution of the per-pair RE
-    (:func:`relative_error`): ``median_re``, ``min_re``, ``max_re`` (the worst pair for PC-GAU),
-    and the number of failed maps of each basis, ``failed_pcgau`` and ``failed_lb``
+def _re_columns(bases):
+    """Table 2's RE columns per compared basis: unsuffixed when one basis is compared."""
+    stats = ("mre", "median_re", "min_re", "max_re")
+    compared = bases[:-1]
+    return [(b, s, s if len(compared) == 1 else f"{s}_{b}") for b in compared for s in stats]
+
+
+def table2_columns(bases):
+    """Columns of Table 2 for ``bases`` (the reference last)."""
+    return (("dataset", "method", "k") + tuple(c for c, _, _ in param_columns(bases)) + ("pairs",)
+            + tuple(f"age_{b}" for b in bases) + tuple(c for _, _, c in _re_columns(bases))
+            + tuple(f"failed_{b}" for b in bases))
+
+
+def table2(rows, bases=None):
+    """The paper's Table 2: per dataset, method, k and combination of the bases' settings, the
+    mean AGE of every basis over the pairs matched with all of them (``age_<basis>``); for each
+    basis compared with the reference (the last of ``bases``), the mean relative error
+    ``mre = mean((AGE - AGE_reference) / AGE_reference)`` over the pairs with
+    ``AGE_reference > 0`` and the distribution of the per-pair RE (:func:`relative_error`):
+    ``median_re``, ``min_re``, ``max_re`` (the basis's worst pair), suffixed ``_<basis>`` when
+    more than one basis is compared; ``failed_<basis>``: the pairs where that basis's map
+    failed against the reference, and for the reference, against the best of the others
     (:func:`failed_basis`, threshold :data:`FAIL_RATIO`).
 
     ``rows``: :func:`pair_rows`; rows without an AGE (no ground truth) are left out.
     """
-    keys = ("dataset", "method", "k")
+    rows = _aged(rows)
+    bases = bases or bases_of(rows)
+    reference = bases[-1] if bases else None
+    ages = defaultdict(dict)  # (dataset, method, k, setting) -> (source, target) -> age
+    for r in rows:
+        ages[(r["dataset"], r["method"], r["k"], r["setting"])][(r["source"], r["target"])] = r["age"]
     out = []
-    for key, both in _matched_pairs(rows):
-        both = [(r["age"], b) for r, b in both]
-        row = dict(zip(keys + ("q", "sigma", "normalize"), key), pairs=len(both))
-        row["age_pcgau"] = _mean([a for a, _ in both])
-        row["age_lb"] = _mean([b for _, b in both])
-        row["mre"] = _mean([(a - b) / b for a, b in both if b > 0])
-        re = [relative_error(a, b) for a, b in both]
-        row["median_re"] = statistics.median(re) if re else None
-        row["min_re"] = min(re) if re else None
-        row["max_re"] = max(re) if re else None
-        failed = [failed_basis(a, b) for a, b in both]
-        row["failed_pcgau"] = failed.count("pcgau")
-        row["failed_lb"] = failed.count("lb")
-        out.append(_pick(row, TABLE2_COLUMNS))
-    return sorted(out, key=lambda r: _sort_key(r, ("dataset", "method") + PARAMS))
+    for key, settings, params in _combinations(rows, ("dataset", "method", "k"), bases):
+        per = {b: ages[key + (st,)] for b, st in settings.items()}
+        pairs = sorted(set.intersection(*(set(v) for v in per.values())))
+        row = _with_params(dict(zip(("dataset", "method", "k"), key)), params, bases)
+        row["pairs"] = len(pairs)
+        for b in bases:
+            row[f"age_{b}"] = _mean([per[b][p] for p in pairs])
+        for b, stat, column in _re_columns(bases):
+            both = [(per[b][p], per[reference][p]) for p in pairs]
+            re = [relative_error(a, r) for a, r in both]
+            row[column] = {"mre": lambda: _mean([(a - r) / r for a, r in both if r > 0]),
+                           "median_re": lambda: statistics.median(re) if re else None,
+                           "min_re": lambda: min(re) if re else None,
+                           "max_re": lambda: max(re) if re else None}[stat]()
+        for b in bases[:-1]:
+            row[f"failed_{b}"] = sum(per[b][p] > FAIL_RATIO * per[reference][p] for p in pairs)
+        if len(bases) > 1:
+            row[f"failed_{reference}"] = sum(per[reference][p] > FAIL_RATIO * min(per[b][p] for b in bases[:-1]) for p in pairs)
+        out.append(_pick(row, table2_columns(bases)))
+    return out
 
 
 # ----- output ---------------------------------------------------------------------------------
@@ -313,22 +440,6 @@ def write_notes(notes, stem):
         fh.write("<!doctype html><html><head><meta charset='utf-8'><title>Notes</title></head>"
                  "<body style='font-family:sans-serif'><h3>Notes</h3><ul>"
                  + "".join(f"<li>{html.escape(n)}</li>" for n in items) + "</ul></body></html>\n")
-
-
-def sweep_rows(rows, param, reference):
-    """Pair rows for a sweep of ``param``: PC-GAU rows with every other parameter at its
-    ``reference`` value (dict q, sigma, normalize, k), and LB rows at the reference k (all k
-    when ``param`` is k)."""
-    def same(r, key):
-        v, ref = r.get(key), reference[key]
-        return v == ref if not isinstance(ref, float) else v is not None and abs(float(v) - ref) <= 1e-9 * max(1.0, abs(ref))
-
-    out = []
-    for r in rows:
-        others = [p for p in PARAMS if p != param and (r["basis"] != "lb" or p == "k")]
-        if all(same(r, p) for p in others):
-            out.append(r)
-    return out
 
 
 def benchmark_records(folder):

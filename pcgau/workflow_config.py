@@ -8,12 +8,15 @@ in ``pairs``) and raises :class:`ConfigError` with one line naming the key and t
 
 Paths of the artifacts are in :data:`PATHS`; each encodes exactly the parameters its stage
 depends on, so that a parameter change creates new files for the affected stages only.
+
+The bases are those of :mod:`pcgau.registry` that ``config["bases"]`` names, each with its
+grid of :class:`Setting` (one file slug per setting); ``reference`` is the basis that relative
+errors compare the others with (:attr:`Plan.reference_basis`).
 """
 
 import glob
 import itertools
 import json
-import math
 import os
 import re
 import sys
@@ -35,8 +38,7 @@ PATHS = {
     "fps": "results/{dataset}/fps/{shape}_q{q}.h5",
     "geodesics": "results/{dataset}/geodesics/{shape}_q{q}.h5",
     "evalgeo": "results/{dataset}/evalgeo/{shape}.h5",
-    "pcgau": "results/{dataset}/bases/{shape}/pcgau_q{q}_s{sigma}_n{normalize}_k{kmax}.h5",
-    "lb": "results/{dataset}/bases/{shape}/lb_k{kmax}.h5",
+    "basis": "results/{dataset}/bases/{shape}/{slug}_k{kmax}.h5",  # slug: the basis and its parameters
     "descriptors": "results/{dataset}/descriptors/{source}__{target}_lb{nlb}.h5",
     "fmap": "results/{dataset}/maps/{source}__{target}/{basis}_{method}_k{k}.h5",
     "pair_metrics": "results/{dataset}/metrics/pairs/{source}__{target}/{basis}_{method}_k{k}.h5",
@@ -57,7 +59,6 @@ WILDCARDS = {
     "normalize": r"[01]",
     "method": "|".join(METHODS),
     "basis": "|".join(b.wildcard() for b in registry.bases()),  # read again by Plan.wildcard_constraints
-    "param": "q|sigma|normalize|k",
 }
 
 
@@ -74,19 +75,32 @@ def as_list(value):
 
 
 @dataclass(frozen=True)
-class PcgauParams:
-    """One point of the PC-GAU grid."""
+class Setting:
+    """One point of a basis's parameter grid: the basis's name and its ``(param, value)`` pairs."""
 
-    q: int
-    sigma: float
-    normalize: bool
+    basis: str
+    values: tuple = ()
+
+    @property
+    def params(self):
+        return dict(self.values)
+
+    @property
+    def spec(self):
+        return registry.basis(self.basis)
 
     @property
     def slug(self):
-        return registry.basis("pcgau").file_slug({"q": self.q, "sigma": self.sigma, "normalize": self.normalize})
+        return self.spec.file_slug(self.params)
 
     def as_dict(self):
-        return {"q": self.q, "sigma": float(fmt_number(self.sigma)), "normalize": self.normalize}
+        """The parameters as the figures and tables show them (floats at 6 significant digits)."""
+        return {k: float(fmt_number(v)) if isinstance(v, float) else v for k, v in self.values}
+
+    def describe(self):
+        """``name`` and, when it has parameters, ``name`` and them: for figure parameters."""
+        spec = self.spec
+        return {"name": self.basis, "label": spec.label, "color": spec.color, "slug": self.slug, "params": self.as_dict()}
 
 
 def parse_basis_slug(slug):
@@ -158,10 +172,15 @@ class Dataset:
 
 @dataclass
 class Plan:
-    """Everything the rules need, derived from the config once at parse time."""
+    """Everything the rules need, derived from the config once at parse time.
+
+    ``bases`` maps each basis of the run (config order) to its grid of :class:`Setting`; the
+    first setting of each and the first k are the *reference parameters* of the figures;
+    ``reference_basis`` is the basis that relative errors are computed against.
+    """
 
     datasets: dict
-    pcgau: list
+    bases: dict
     ks: list
     n_lb: int
     k0: int
@@ -177,30 +196,42 @@ class Plan:
     # one line "<file>: <what>" per mesh accepted with a MeshWarning (see make_plan)
     mesh_warnings: list = field(default_factory=list)
     upsample: str = "own"  # ZoomOut's path (pipeline.match): own, lb or auto
+    reference_basis: str = registry.DEFAULTS["reference"]
 
-    def zoomout_extra_inputs(self, dataset, shape, basis):
+    def zoomout_extra_inputs(self, dataset, shape, slug):
         """Basis files a ZoomOut job needs beyond its own basis: the LB basis under ``lb`` and
         ``auto`` (the second path and the judge of ``auto``); under ``auto`` the LB job's second
-        path is PC-GAU's, with the first PC-GAU setting of the grid."""
+        path is the first other basis of the run (its first setting), if there is one."""
         if self.upsample == "own":
             return {}
-        out = {"lb": self.basis_file(dataset, shape, "lb")}
-        if self.upsample == "auto" and basis == "lb":
-            out["alt"] = self.basis_file(dataset, shape, self.pcgau[0].slug)
+        lb = registry.basis(registry.LB).file_slug()
+        out = {"eigen": self.lb_file(dataset, shape)}  # LB eigenpairs (pair inputs eigen_source, eigen_target)
+        others = [grid[0].slug for name, grid in self.bases.items() if name != registry.LB]
+        if self.upsample == "auto" and slug == lb and others:
+            out["alt"] = self.basis_file(dataset, shape, others[0])
         return out
 
     @property
     def kmax(self):
         return max(self.ks)
 
-    @property
-    def qs(self):
-        return sorted({p.q for p in self.pcgau})
+    def settings(self):
+        """Every :class:`Setting` of the run, basis by basis."""
+        return [st for grid in self.bases.values() for st in grid]
 
     @property
-    def reference(self):
-        """The parameters the per-dataset figures use: the first value of every list."""
-        return self.pcgau[0], self.ks[0]
+    def qs(self):
+        """The q of the bases built from geodesics (the FPS and geodesics jobs)."""
+        return sorted({st.params["q"] for st in self.settings() if st.spec.needs_geodesics})
+
+    @property
+    def display_order(self):
+        """The bases in the order of the tables and figures: the config's, the reference last."""
+        return [b for b in self.bases if b != self.reference_basis] + [self.reference_basis]
+
+    def first_settings(self):
+        """The reference parameters of the figures: each basis's first setting, by name."""
+        return {b: self.bases[b][0] for b in self.display_order}
 
     def lb_k(self, dataset):
         """LB eigenpairs to compute: k atoms, or the NO17 descriptors' count if more."""
@@ -209,16 +240,32 @@ class Plan:
         return max(self.kmax, self.n_lb) if needs_descr else self.kmax
 
     def basis_slugs(self):
-        return [p.slug for p in self.pcgau] + ["lb"]
+        return [st.slug for st in self.settings()]
+
+    def sweeps(self):
+        """``{id: (basis or None, param)}`` of the parameters with more than one value: ``k``
+        (basis None), and each basis parameter, named by itself when no other basis of the run
+        has a parameter of that name, else ``<basis>_<param>``."""
+        names = [p.name for b in self.bases for p in registry.basis(b).grid_params]
+        out = {}
+        for b, grid in self.bases.items():
+            for p in registry.basis(b).grid_params:
+                if len({st.params[p.name] for st in grid}) > 1:
+                    out[p.name if names.count(p.name) == 1 else f"{b}_{p.name}"] = (b, p.name)
+        if len(self.ks) > 1:
+            out["k"] = (None, "k")
+        return out
 
     def swept(self):
-        """Parameters with more than one value."""
-        out = []
-        for name, values in (("q", {p.q for p in self.pcgau}), ("sigma", {p.sigma for p in self.pcgau}),
-                             ("normalize", {p.normalize for p in self.pcgau}), ("k", set(self.ks))):
-            if len(values) > 1:
-                out.append(name)
-        return out
+        """The ids of :meth:`sweeps`."""
+        return list(self.sweeps())
+
+    def sweep_params(self, sweep_id):
+        """What the sweep figure of ``sweep_id`` needs: the swept basis (None for k) and
+        parameter, every basis's first setting and the first k."""
+        basis, param = self.sweeps()[sweep_id]
+        return {"basis": basis, "param": param, "k": self.ks[0],
+                "reference": {b: st.as_dict() for b, st in self.first_settings().items()}}
 
     # ----- artifact paths -----------------------------------------------------------------
     def path(self, stage, **wc):
@@ -256,10 +303,31 @@ class Plan:
             return True, lines
         return False, [f"pcgau warning: {m} (left out of the tables: --keep-going)" for m in messages]
 
-    def basis_file(self, dataset, shape, basis):
-        if basis == "lb":
-            return self.path("lb", dataset=dataset, shape=shape, kmax=self.lb_k(dataset))
-        return f"results/{dataset}/bases/{shape}/{basis}_k{self.kmax}.h5"
+    def basis_file(self, dataset, shape, slug):
+        """The basis artifact of ``slug`` on a shape: ``kmax`` atoms (the LB file: as many
+        eigenpairs as the descriptors need, :meth:`lb_k`)."""
+        kmax = self.lb_k(dataset) if parse_basis_slug(slug)[0] == registry.LB else self.kmax
+        return self.path("basis", dataset=dataset, shape=shape, slug=slug, kmax=kmax)
+
+    def lb_file(self, dataset, shape):
+        """The LB eigenpairs of a shape (NO17's descriptors, ZoomOut's LB path), whether or not
+        LB is among the compared bases."""
+        return self.basis_file(dataset, shape, registry.basis(registry.LB).file_slug())
+
+    def basis_inputs(self, dataset, shape, slug):
+        """Named inputs of a basis job: the shape, and the FPS centres and geodesics for a
+        basis built from them (``Basis.needs_geodesics``, at its q)."""
+        name, params = parse_basis_slug(slug)
+        out = {"shape": self.path("shape", dataset=dataset, shape=shape)}
+        if registry.basis(name).needs_geodesics:
+            out["fps"] = self.path("fps", dataset=dataset, shape=shape, q=params["q"])
+            out["geodesics"] = self.path("geodesics", dataset=dataset, shape=shape, q=params["q"])
+        return out
+
+    def basis_mem_mb(self, dataset, shape, slug):
+        """``mem_mb`` of a basis job (the basis's own memory model)."""
+        name, params = parse_basis_slug(slug)
+        return self.mem_mb(name, dataset, shape, params.get("q"))
 
     def descriptors_file(self, dataset, source, target):
         return self.path("descriptors", dataset=dataset, source=source, target=target, nlb=self.n_lb)
@@ -308,40 +376,43 @@ class Plan:
         return methods[0] if methods else None
 
     def figure_inputs(self, figure, dataset):
-        """Named inputs of a per-dataset figure (the reference parameters: first of each list)."""
+        """Named inputs of a per-dataset figure, every basis at its first setting and the first
+        k: ``basis_<b>`` (Figure 2), ``metrics_<b>`` (Figures 4, 5 and locality; a list per
+        shape in Figure 5), ``map_<b>`` and ``err_<b>`` (Figure 1; ``err_<b>`` a list per pair
+        in Figure 5) for each basis name ``<b>``."""
         ds = self.datasets[dataset]
-        ref, (pc, k) = self.reference_shape(dataset), self.reference
+        ref, k = self.reference_shape(dataset), self.ks[0]
+        first = self.first_settings()
         shape = lambda s: self.path("shape", dataset=dataset, shape=s)
-        metrics = lambda b, shapes: self.shape_metric_files(dataset, shapes, [b], [k])
+        metrics = lambda st, shapes: self.shape_metric_files(dataset, shapes, [st.slug], [k])
         method = self.figure_method(dataset)
-        pairs_of = lambda b, pairs: [self.path("pair_metrics" if ds.has_gt else "fmap", dataset=dataset, source=a, target=t, basis=b, method=method, k=k)
-                                     for a, t in pairs] if method else []
+        pairs_of = lambda st, pairs: [self.path("pair_metrics" if ds.has_gt else "fmap", dataset=dataset, source=a, target=t, basis=st.slug,
+                                                method=method, k=k) for a, t in pairs] if method else []
+        per_basis = lambda prefix, files: {f"{prefix}_{b}": files(st) for b, st in first.items()}
         if figure == "fig2_atoms":
-            return {"shape": shape(ref), "pcgau": self.basis_file(dataset, ref, pc.slug), "lb": self.basis_file(dataset, ref, "lb")}
+            return dict(shape=shape(ref), **per_basis("basis", lambda st: self.basis_file(dataset, ref, st.slug)))
         if figure in ("fig4_dirichlet", "locality"):
-            return {"shape": shape(ref), "pcgau": metrics(pc.slug, [ref])[0], "lb": metrics("lb", [ref])[0]}
+            return dict(shape=shape(ref), **per_basis("metrics", lambda st: metrics(st, [ref])[0]))
         if figure == "fig5_spatial":
-            out = {"shape": shape(ref), "pcgau": metrics(pc.slug, ds.shapes), "lb": metrics("lb", ds.shapes),
-                   "templates": ds.template_files()}
+            out = dict(shape=shape(ref), templates=ds.template_files(), **per_basis("metrics", lambda st: metrics(st, ds.shapes)))
             if ds.has_gt and method:
-                out.update(err_pcgau=pairs_of(pc.slug, ds.pairs), err_lb=pairs_of("lb", ds.pairs), target=shape(ds.pairs[0][1]))
+                out.update(per_basis("err", lambda st: pairs_of(st, ds.pairs)), target=shape(ds.pairs[0][1]))
             return out
         if figure == "fig1_transfer":
             a, t = ds.pairs[0]
             out = {"source": shape(a), "target": shape(t)}
             if method:
-                out.update(map_pcgau=self.path("fmap", dataset=dataset, source=a, target=t, basis=pc.slug, method=method, k=k),
-                           map_lb=self.path("fmap", dataset=dataset, source=a, target=t, basis="lb", method=method, k=k))
+                out.update(per_basis("map", lambda st: self.path("fmap", dataset=dataset, source=a, target=t, basis=st.slug, method=method, k=k)))
                 if ds.has_gt:
-                    out.update(err_pcgau=pairs_of(pc.slug, [(a, t)])[0], err_lb=pairs_of("lb", [(a, t)])[0])
+                    out.update(per_basis("err", lambda st: pairs_of(st, [(a, t)])[0]))
             return out
         raise KeyError(figure)
 
     def figure_params(self, dataset):
         ds = self.datasets[dataset]
-        pc, k = self.reference
         return {"dataset": dataset, "up": ds.up, "atoms": [a for a in self.figures.get("atoms", [1, 2, 3, 5, 10, 20]) if a < self.kmax][:8],
-                "correspondence": ds.correspondence, "method": self.figure_method(dataset), "k": k, "pcgau": pc.as_dict(),
+                "correspondence": ds.correspondence, "method": self.figure_method(dataset), "k": self.ks[0],
+                "bases": [st.describe() for st in self.first_settings().values()], "reference_basis": self.reference_basis,
                 "shapes": ds.shapes, "pairs": [list(p) for p in ds.pairs], "reference": self.reference_shape(dataset)}
 
     def notes(self):
@@ -352,7 +423,7 @@ class Plan:
         ds = self.datasets[dataset]
         n = ds.n.get(shape) or (int(1.6 * ds.generate.get("resolution", 3000)) if ds.kind == "synthetic" else None)
         k = self.kmax if stage in ("fmap", "pair") else max(self.kmax, self.lb_k(dataset))
-        return resources_mb(stage, n, q or max(self.qs), k, self.full_geodesics_max_n)
+        return resources_mb(stage, n, q or max(self.qs, default=registry.DEFAULTS["q"]), k, self.full_geodesics_max_n)
 
     def dataset_regex(self, has_gt):
         """Regex of the datasets with (or without) ground truth; one that matches nothing if none."""
@@ -365,7 +436,8 @@ class Plan:
         shape_re = "|".join(re.escape(s) for s in shapes) or "(?!)"
         datasets = list(self.datasets) + sorted({d for d, _ in self.bad_meshes} - set(self.datasets))
         out = dict(WILDCARDS)
-        out.update(basis="|".join(b.wildcard() for b in registry.bases()), method="|".join(registry.method_names()))
+        out.update(basis="|".join(b.wildcard() for b in registry.bases()), method="|".join(registry.method_names()),
+                   param="|".join(re.escape(p) for p in self.swept()) or "(?!)")
         out.update(dataset="|".join(re.escape(d) for d in datasets) or "(?!)",
                    shape=shape_re, source=shape_re, target=shape_re)
         return out
@@ -398,21 +470,18 @@ def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise", wa
     if bad_meshes not in ("raise", "collect"):
         raise ValueError(f"bad_meshes must be 'raise' or 'collect', got {bad_meshes!r}")
     collect = bad_meshes == "collect"
-    bases = config.get("bases") or {}
-    pc = bases.get("pcgau") or {}
     D = registry.DEFAULTS
-    qs = _ints("bases.pcgau.q", pc.get("q", D["q"]))
-    sigmas = [float(s) for s in as_list(pc.get("sigma", D["sigma"]))]
-    for s in sigmas:
-        if not (s > 0 and math.isfinite(s)):
-            raise ConfigError("bases.pcgau.sigma", f"must be > 0 and finite, got {s}")
-    norms = [bool(v) for v in as_list(pc.get("normalize", D["normalize"]))]
     ks = _ints("k", config.get("k", D["k"]))
-    grid = [PcgauParams(q, s, nz) for q in _unique(qs) for s in _unique(sigmas) for nz in _unique(norms)]
-    if len({p.slug for p in grid}) < len(grid):
-        raise ConfigError("bases.pcgau.sigma", "two sigma values round to the same 6 significant digits")
-    if max(ks) > min(qs):
-        raise ConfigError("k", f"k={max(ks)} exceeds q={min(qs)}: a PC-GAU basis has at most q atoms")
+    reference = config.get("reference", D["reference"])
+    bases = dict(config.get("bases") or {D["basis"]: {}})
+    if bases.get(reference) is False:
+        raise ConfigError("reference", f"the reference basis {reference!r} is left out (bases.{reference}: false)")
+    bases.setdefault(reference, {})  # relative errors need the reference: run with its defaults when not listed
+    grids = _basis_grids(bases)
+    for st in (st for grid in grids.values() for st in grid):
+        limit = st.spec.k_limit(st.params) if st.spec.k_limit else None
+        if limit is not None and max(ks) > limit[0]:
+            raise ConfigError("k", f"k={max(ks)} exceeds {limit[1]}")
     known = registry.method_names()
     methods = list(config.get("methods", list(known)))
     for m in methods:
@@ -424,7 +493,7 @@ def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise", wa
     ev = config.get("evaluation") or {}
     k0 = int(zo.get("k0", D["k0"]))
     upsample = zo.get("upsample", D["upsample"])
-    plan = Plan(datasets={}, pcgau=grid, ks=_unique(ks), n_lb=int(no17.get("n_lb", D["n_lb_descr"])), k0=k0,
+    plan = Plan(datasets={}, bases=grids, reference_basis=reference, ks=_unique(ks), n_lb=int(no17.get("n_lb", D["n_lb_descr"])), k0=k0,
                 icp=int(no17.get("icp", D["icp"])), s=int(mt.get("s", 80)), t=int(mt.get("t", 10)),
                 full_geodesics_max_n=int(ev.get("full_geodesics_max_n", 12000)),
                 figures=dict(config.get("figures") or {}), upsample=upsample)
@@ -444,11 +513,17 @@ def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise", wa
     grows = [m for ds in plan.datasets.values() for m in ds.methods if "k0" in registry.method(m).defaults]
     if grows and k0 > min(ks):
         raise ConfigError("zoomout.k0", f"k0={k0} exceeds k={min(ks)}: ZoomOut grows the map from k0 to k")
+    bounds = []  # (vertices needed, config key, "name=value") of each setting, the largest first
+    for st in plan.settings():
+        name, value = st.spec.vertex_bound(plan.kmax, st.params)
+        bounds.append((value, "k" if name == "k" else f"bases.{st.basis}.{name}", f"{name}={value}"))
+    bounds.sort(key=lambda b: -b[0])
     for ds in list(plan.datasets.values()):
         for shape, n in ds.n.items():
             error = None
-            if n is not None and n <= max(qs):
-                error = ConfigError("bases.pcgau.q", f"q={max(qs)} is not below the {n} vertices of {ds.meshes[shape]} (dataset {ds.name})")
+            over = [b for b in bounds if n is not None and n <= b[0]]
+            if over:
+                error = ConfigError(over[0][1], f"{over[0][2]} is not below the {n} vertices of {ds.meshes[shape]} (dataset {ds.name})")
             elif n is not None and n <= plan.lb_k(ds.name):
                 error = ConfigError("k", f"{plan.lb_k(ds.name)} LB eigenpairs need more than the {n} vertices of {ds.meshes[shape]}")
             if error is not None and not collect:
@@ -474,6 +549,43 @@ def _leave_out_bad_meshes(plan, ds):
         plan.left_out += [f"{ds.name}: {note}" for note in ds.notes]
         plan.left_out.append(f"{ds.name}: dataset left out: {len(ds.bad)} unusable mesh(es) leave "
                              f"{len(ds.meshes)} shape(s) and {len(ds.pairs)} pair(s) to match")
+
+
+def _basis_grids(config):
+    """``config["bases"]`` -> {basis name: [Setting, ...]}: each basis of the run (a name of
+    :mod:`pcgau.registry`; ``false`` leaves a basis of the default config out) with the grid of
+    its parameters (each a value or a list), the first value of each first."""
+    grids = {}
+    for name, spec in config.items():
+        if spec is False:
+            continue
+        if name not in registry.basis_names():
+            raise ConfigError("bases", f"unknown basis {name!r}; the registered bases are {', '.join(registry.basis_names())}"
+                              f" (a basis of your own: see {registry.PLUGINS_ENV} in README.md)")
+        if spec is not None and not isinstance(spec, dict):
+            raise ConfigError(f"bases.{name}", f"must be a mapping of parameters (or false to leave it out), got {spec!r}")
+        spec, b = spec or {}, registry.basis(name)
+        params = b.grid_params
+        unknown = sorted(set(spec) - {p.name for p in params})
+        if unknown:
+            takes = ", ".join(p.name for p in params) or "no parameter"
+            raise ConfigError(f"bases.{name}", f"unknown parameter {unknown[0]!r}; {b.label} takes {takes}")
+        values = []
+        for p in params:
+            raw = as_list(spec.get(p.name, p.default))
+            if not raw:
+                raise ConfigError(f"bases.{name}.{p.name}", "empty list")
+            try:
+                values.append(_unique([p.parse(v, f"config bases.{name}.{p.name}") for v in raw]))
+            except InputError as exc:
+                raise ConfigError(f"bases.{name}.{p.name}", exc.problem) from None
+        grid = [Setting(name, tuple(zip([p.name for p in params], combo))) for combo in itertools.product(*values)]
+        if len({st.slug for st in grid}) < len(grid):
+            raise ConfigError(f"bases.{name}", "two settings have the same file name (values equal to 6 significant digits)")
+        grids[name] = grid
+    if not grids:
+        raise ConfigError("bases", "no basis left to run")
+    return grids
 
 
 def _ints(key, value):

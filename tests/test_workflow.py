@@ -37,8 +37,9 @@ TINY = {
 }
 
 
-def run_snakemake(workdir, config=None, *args, timeout=1800):
-    """Run the workflow in ``workdir`` with ``config`` (written to cfg.yaml) merged over the default."""
+def run_snakemake(workdir, config=None, *args, timeout=1800, env=None):
+    """Run the workflow in ``workdir`` with ``config`` (written to cfg.yaml) merged over the
+    default (and the environment ``env``, default this process's)."""
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(SNAKEFILE), "--directory", str(workdir), "--cores", "2"]
@@ -46,7 +47,7 @@ def run_snakemake(workdir, config=None, *args, timeout=1800):
     if config is not None:
         (workdir / "cfg.yaml").write_text(yaml.safe_dump(config))
         cmd += ["--configfile", str(workdir / "cfg.yaml")]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=workdir)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=workdir, env=env)
 
 
 def check_ok(proc):
@@ -109,17 +110,19 @@ def test_default_plan_is_the_synthetic_experiment():
     assert ds.kind == "synthetic" and ds.correspondence == "vts"
     assert ds.methods == ["gt", "no17", "zoomout"]
     assert any(t.startswith("remesh") for _, t in ds.pairs) and any(s.startswith("remesh") for s, _ in ds.pairs)
-    assert plan.pcgau[0].slug == "pcgau_q1000_s0.05_n1" and plan.ks == [60] and plan.lb_k("synthetic") == 200
+    assert [st.slug for st in plan.bases["pcgau"]] == ["pcgau_q1000_s0.05_n1"] and plan.ks == [60] and plan.lb_k("synthetic") == 200
+    assert plan.basis_slugs() == ["pcgau_q1000_s0.05_n1", "lb"] and plan.display_order == ["pcgau", "lb"]
+    assert plan.reference_basis == "lb" and plan.basis_file("synthetic", "pose0", "lb") == "results/synthetic/bases/pose0/lb_k200.h5"
     assert "results/tables/table2.csv" in plan.targets()
 
 
 def test_sigma_only_config_changes_sigma_only():
     a, b = wfc.make_plan(DEFAULT_CONFIG), wfc.make_plan(merged({"bases": {"pcgau": {"sigma": 0.07}}}))
-    assert [p.sigma for p in b.pcgau] == [0.07] and [p.q for p in b.pcgau] == [1000]
+    assert [p.params["sigma"] for p in b.bases["pcgau"]] == [0.07] and [p.params["q"] for p in b.bases["pcgau"]] == [1000]
     assert a.ks == b.ks and a.datasets["synthetic"].pairs == b.datasets["synthetic"].pairs
     # the files of every stage upstream of PC-GAU keep their paths
     assert a.basis_file("synthetic", "pose0", "lb") == b.basis_file("synthetic", "pose0", "lb")
-    assert a.basis_file("synthetic", "pose0", a.pcgau[0].slug) != b.basis_file("synthetic", "pose0", b.pcgau[0].slug)
+    assert a.basis_file("synthetic", "pose0", a.bases["pcgau"][0].slug) != b.basis_file("synthetic", "pose0", b.bases["pcgau"][0].slug)
 
 
 @pytest.mark.slow
@@ -127,7 +130,9 @@ def test_grid_and_pairs(tiny_meshes):
     cfg = with_datasets({"bases": {"pcgau": {"q": [100, 200], "sigma": [0.03, 0.05], "normalize": True}}, "k": [10, 20]},
                         mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts", "pairs": {"random": 3, "seed": 1}})
     plan = wfc.make_plan(cfg)
-    assert len(plan.pcgau) == 4 and plan.kmax == 20 and set(plan.swept()) == {"q", "sigma", "k"}
+    assert len(plan.bases["pcgau"]) == 4 and plan.kmax == 20 and set(plan.swept()) == {"q", "sigma", "k"}
+    assert plan.sweep_params("sigma") == {"basis": "pcgau", "param": "sigma", "k": 10,
+                                          "reference": {"pcgau": {"q": 100, "sigma": 0.03, "normalize": True}, "lb": {}}}
     ds = plan.datasets["mine"]
     assert len(ds.pairs) == 3 and len(set(ds.pairs)) == 3 and all(a != b for a, b in ds.pairs)
     assert ds.n["pose0"] > 200 and ds.methods == ["gt"]  # no landmarks: NO17 and ZoomOut skipped, with a note
@@ -207,9 +212,9 @@ def test_tables_compare_each_pcgau_setting_with_lb():
 
 
 def test_csv_round_trip(tmp_path):
-    rows = [{"dataset": "d", "source": "a", "target": "b", "basis": "lb", "method": "gt", "age": 0.25, "k": 20,
+    rows = [{"dataset": "d", "source": "a", "target": "b", "basis": "lb", "setting": "lb", "method": "gt", "age": 0.25, "k": 20,
              "q": None, "sigma": None, "normalize": None}]
-    tables.write_table(rows, tables.PAIR_COLUMNS, str(tmp_path / "pairs"))
+    tables.write_table(rows, tables.pair_columns(["pcgau", "lb"]), str(tmp_path / "pairs"))
     assert tables.read_csv(tmp_path / "pairs.csv") == rows
     assert (tmp_path / "pairs.md").read_text().startswith("| dataset | source |")
     assert "<table>" in (tmp_path / "pairs.html").read_text()
@@ -230,7 +235,7 @@ def test_tiny_run_makes_every_table_and_figure(tiny_run):
     for f in plan.targets():
         assert (tiny_run / f).is_file() and (tiny_run / f).stat().st_size > 0, f
     pairs = tables.read_csv(tiny_run / "results/tables/pairs.csv")
-    assert list(pairs[0]) == list(tables.PAIR_COLUMNS)
+    assert list(pairs[0]) == list(tables.pair_columns(["pcgau", "lb"]))
     assert len(pairs) == 2 * 2 * 3 and all(r["age"] is not None and r["age"] >= 0 for r in pairs)
     assert {r["method"] for r in pairs} == {"gt", "no17", "zoomout"} and {r["basis"] for r in pairs} == {"pcgau", "lb"}
     t2 = tables.read_csv(tiny_run / "results/tables/table2.csv")
@@ -248,7 +253,8 @@ def test_tiny_run_table2_distribution_and_failed_maps_agree_with_pairs(tiny_run)
     the relative-error figure is drawn."""
     pairs = tables.read_csv(tiny_run / "results/tables/pairs.csv")
     t2 = tables.read_csv(tiny_run / "results/tables/table2.csv")
-    assert list(t2[0]) == list(tables.TABLE2_COLUMNS) and list(t2[0])[-5:] == ["median_re", "min_re", "max_re", "failed_pcgau", "failed_lb"]
+    assert list(t2[0]) == list(tables.table2_columns(["pcgau", "lb"]))
+    assert list(t2[0])[-5:] == ["median_re", "min_re", "max_re", "failed_pcgau", "failed_lb"]
     lb = {(r["method"], r["k"], r["source"], r["target"]): r["age"] for r in pairs if r["basis"] == "lb"}
     expected_failed = set()
     for row in t2:
@@ -266,7 +272,7 @@ def test_tiny_run_table2_distribution_and_failed_maps_agree_with_pairs(tiny_run)
     failed = tables.read_csv(tiny_run / "results/tables/failed.csv")
     assert {(r["method"], r["source"], r["target"], r["failed"]) for r in failed} == expected_failed
     csv_head = (tiny_run / "results/tables/failed.csv").read_text().splitlines()[0]
-    assert csv_head == ",".join(tables.FAILED_COLUMNS)
+    assert csv_head == ",".join(tables.comparison_columns(["pcgau", "lb"]))
     md = (tiny_run / "results/tables/failed.md").read_text()
     assert md.startswith(f"{len(failed)} failed map" if failed else "No failed map among the 6 pairs compared")
     assert (tiny_run / "results/figures/synthetic/relative_error.png").stat().st_size > 10_000
@@ -432,16 +438,18 @@ def test_cat_lion_with_a_map_file(tmp_path, data_dir):
 def test_sweep_rows_and_plots(tmp_path):
     from pcgau import plots
 
-    ref = {"q": 100, "sigma": 0.05, "normalize": True, "k": 20}
+    plan = wfc.make_plan(merged({"bases": {"pcgau": {"q": 100, "sigma": [0.05, 0.08]}}, "k": [20, 10], "zoomout": {"k0": 5}}),
+                         check_meshes=False)
+    assert plan.swept() == ["sigma", "k"]
     rows = [{"dataset": "d", "method": "gt", "basis": "pcgau", "age": a, "k": 20, "q": 100, "sigma": s, "normalize": True}
             for s, a in ((0.05, 1.0), (0.08, 2.0))]
     rows += [{"dataset": "d", "method": "gt", "basis": "pcgau", "age": 9.0, "k": 20, "q": 200, "sigma": 0.08, "normalize": True},
              {"dataset": "d", "method": "gt", "basis": "lb", "age": 1.5, "k": 20, "q": None, "sigma": None, "normalize": None},
              {"dataset": "d", "method": "gt", "basis": "lb", "age": 7.0, "k": 10, "q": None, "sigma": None, "normalize": None}]
-    sel = tables.sweep_rows(rows, "sigma", ref)
+    sel = plots.sweep_rows(rows, plan.sweep_params("sigma"))
     assert sorted(r["age"] for r in sel) == [1.0, 1.5, 2.0]
-    assert sorted(r["age"] for r in tables.sweep_rows(rows, "k", ref)) == [1.0, 1.5, 7.0]
-    plots.plot_sweep(sel, "sigma", tmp_path / "sweep.png")
+    assert sorted(r["age"] for r in plots.sweep_rows(rows, plan.sweep_params("k"))) == [1.0, 1.5, 7.0]
+    plots.plot_sweep(sel, plan.sweep_params("sigma"), tmp_path / "sweep.png")
     plots.plot_times([("fmap", 1.0), ("fmap", 2.0), ("shape", 0.5)], tmp_path / "times.png")
     assert (tmp_path / "sweep.png").stat().st_size > 1000 and (tmp_path / "times.png").stat().st_size > 1000
 

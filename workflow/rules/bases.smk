@@ -1,33 +1,25 @@
-# Stage 4: the bases. PC-GAU from the stored n x q geodesics (one file per q, sigma,
-# normalization, with the largest k of the config); LB eigenpairs (as many as the maps or
-# the NO17 descriptors need).
+# Stage 4: the bases, one rule per registered basis (pcgau.registry; plug-ins too), each file
+# named by the basis's slug (its parameters) and the largest k of the config. A basis built from
+# geodesics (PC-GAU) reads the stored n x q geodesics of its q; the LB file holds as many
+# eigenpairs as the maps or the NO17 descriptors need.
 
+from pcgau import registry
 
-rule basis_pcgau:
-    input:
-        shape="results/{dataset}/shapes/{shape}.h5",
-        fps="results/{dataset}/fps/{shape}_q{q}.h5",
-        geodesics="results/{dataset}/geodesics/{shape}_q{q}.h5",
-    output:
-        "results/{dataset}/bases/{shape}/pcgau_q{q}_s{sigma}_n{normalize}_k{kmax}.h5",
-    benchmark:
-        "results/benchmarks/basis_pcgau/{dataset}/{shape}_q{q}_s{sigma}_n{normalize}_k{kmax}.tsv"
-    threads: 2
-    resources:
-        mem_mb=lambda wc: plan.mem_mb("pcgau", wc.dataset, wc.shape, int(wc.q)),
-    script:
-        "../scripts/basis_pcgau.py"
+for _basis in registry.bases():
 
-
-rule basis_lb:
-    input:
-        shape="results/{dataset}/shapes/{shape}.h5",
-    output:
-        "results/{dataset}/bases/{shape}/lb_k{kmax}.h5",
-    benchmark:
-        "results/benchmarks/basis_lb/{dataset}/{shape}_k{kmax}.tsv"
-    threads: 1
-    resources:
-        mem_mb=lambda wc: plan.mem_mb("lb", wc.dataset, wc.shape),
-    script:
-        "../scripts/basis_lb.py"
+    rule:
+        name:
+            f"basis_{_basis.name}"
+        input:
+            unpack(lambda wc: plan.basis_inputs(wc.dataset, wc.shape, wc.slug)),
+        output:
+            "results/{dataset}/bases/{shape}/{slug}_k{kmax}.h5",
+        wildcard_constraints:
+            slug=_basis.wildcard(),
+        benchmark:
+            f"results/benchmarks/basis_{_basis.name}/{{dataset}}/{{shape}}_{{slug}}_k{{kmax}}.tsv"
+        threads: _basis.threads
+        resources:
+            mem_mb=lambda wc: plan.basis_mem_mb(wc.dataset, wc.shape, wc.slug),
+        script:
+            "../scripts/basis.py"

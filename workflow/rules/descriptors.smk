@@ -6,8 +6,8 @@ rule descriptors:
     input:
         source="results/{dataset}/shapes/{source}.h5",
         target="results/{dataset}/shapes/{target}.h5",
-        lb_source=lambda wc: plan.basis_file(wc.dataset, wc.source, "lb"),
-        lb_target=lambda wc: plan.basis_file(wc.dataset, wc.target, "lb"),
+        lb_source=lambda wc: plan.lb_file(wc.dataset, wc.source),
+        lb_target=lambda wc: plan.lb_file(wc.dataset, wc.target),
         corr=lambda wc: plan.datasets[wc.dataset].corr_files(wc.source, wc.target),
     output:
         "results/{dataset}/descriptors/{source}__{target}_lb{nlb}.h5",

@@ -91,13 +91,15 @@ rule fig_locality:
         "../scripts/fig_locality.py"
 
 
-rule fig_relative_error:  # per-pair RE of PC-GAU against LB, failed maps marked; from the pairs table
+rule fig_relative_error:  # per-pair RE of each basis against the reference, failed maps marked; from the pairs table
     input:
         pairs="results/tables/pairs.csv",
     output:
         figure_rule_output("relative_error"),
     params:
         fail_ratio=FAIL_RATIO,  # for the caption (pcgau.tables.FAIL_RATIO, which the script uses)
+        reference_basis=plan.reference_basis,
+        bases=plan.display_order,  # the columns' order, the reference last
     benchmark:
         "results/benchmarks/fig_relative_error/{dataset}.tsv"
     threads: 1
@@ -114,7 +116,7 @@ rule fig_sweep:
         report("results/figures/sweep_{param}.png", caption=os.path.join(CAPTIONS, "sweep.rst"),
                category="Figures", subcategory="sweeps", labels={"figure": "sweep", "parameter": "{param}"}),
     params:
-        reference=lambda wc: dict(plan.reference[0].as_dict(), k=plan.reference[1]),
+        sweep=lambda wc: plan.sweep_params(wc.param),
     benchmark:
         "results/benchmarks/fig_sweep/{param}.tsv"
     threads: 1

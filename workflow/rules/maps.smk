@@ -4,6 +4,8 @@
 # are kept; one job instead of two halves the Python starts of the per-pair stages, which
 # dominate when hundreds of pairs are run.
 
+from pcgau import registry
+
 
 def pair_inputs(wc):
     ds = plan.datasets[wc.dataset]
@@ -14,9 +16,10 @@ def pair_inputs(wc):
         "basis_target": plan.basis_file(wc.dataset, wc.target, wc.basis),
         "corr": ds.corr_files(wc.source, wc.target),
     }
-    if wc.method != "gt":
+    method = registry.method(wc.method)
+    if method.needs_descriptors:
         out["descriptors"] = plan.descriptors_file(wc.dataset, wc.source, wc.target)
-    if wc.method == "zoomout":  # zoomout.upsample lb/auto: LB (and for LB under auto, PC-GAU) bases
+    if "upsample" in method.defaults:  # zoomout.upsample lb/auto: LB (and for LB under auto, another) bases
         for side, shape in (("source", wc.source), ("target", wc.target)):
             for key, path in plan.zoomout_extra_inputs(wc.dataset, shape, wc.basis).items():
                 out[f"{key}_{side}"] = path
@@ -25,11 +28,15 @@ def pair_inputs(wc):
     return out
 
 
+def _uses(wc, param):
+    return param in registry.method(wc.method).defaults
+
+
 PAIR_PARAMS = dict(  # only what the method uses, so that e.g. a new k0 reruns ZoomOut maps only
     correspondence=lambda wc: plan.datasets[wc.dataset].correspondence,
-    k0=lambda wc: plan.k0 if wc.method == "zoomout" else None,
-    upsample=lambda wc: plan.upsample if wc.method == "zoomout" else None,
-    icp=lambda wc: plan.icp if wc.method != "gt" else None,
+    k0=lambda wc: plan.k0 if _uses(wc, "k0") else None,
+    upsample=lambda wc: plan.upsample if _uses(wc, "upsample") else None,
+    icp=lambda wc: plan.icp if _uses(wc, "icp") else None,
 )
 
 

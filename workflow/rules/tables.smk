@@ -34,6 +34,8 @@ rule tables:
         notes_html=table_report("notes", "notes"),
     params:
         notes=plan.notes(),
+        bases=plan.display_order,  # the column groups of Tables 1 and 2, the reference last
+        reference=plan.reference_basis,  # also for the captions
         fail_ratio=FAIL_RATIO,  # for the captions: the threshold lives in pcgau.tables
     benchmark:
         "results/benchmarks/tables/tables.tsv"

@@ -9,7 +9,7 @@ from pcgau.store import atomic_path
 with one_line_errors("fig_relative_error"), atomic_path(snakemake.output[0]) as out:
     dataset, reference = snakemake.wildcards.dataset, snakemake.params.reference_basis
     rows = [r for r in tables.read_csv(snakemake.input.pairs) if r["dataset"] == dataset]
-    comparisons = tables.pair_comparisons(rows, tables.bases_of(rows, reference))  # the reference last
+    comparisons = tables.pair_comparisons(rows, list(snakemake.params.bases))  # the reference last
     plots.plot_relative_errors(comparisons, out,
                                f"Relative error against {plots.basis_label(reference)} per pair ({dataset})",
                                tables.FAIL_RATIO, reference=reference)

@@ -26,9 +26,9 @@ with one_line_errors(snakemake.rule):
         d = read_artifact(inp.descriptors, required=("desc_M", "desc_N"))[0]
         k0 = p.k0 if wc.method == "zoomout" else k
         upsample = p.upsample if wc.method == "zoomout" else "own"
-        if "lb_source" in inp.keys():  # LB eigenpairs from the LB stage instead of a new solve
-            with_lb(M, inp.lb_source)
-            with_lb(N, inp.lb_target)
+        if "eigen_source" in inp.keys():  # LB eigenpairs from the LB stage instead of a new solve
+            with_lb(M, inp.eigen_source)
+            with_lb(N, inp.eigen_target)
         alt = (read_basis(inp.alt_source, k)[0], read_basis(inp.alt_target, k)[0]) if "alt_source" in inp.keys() else None
         C, p2p = pipeline.match(M, N, PM, PN, wc.method, k=k, k0=k0, icp=p.icp, descriptors=(d["desc_M"], d["desc_N"]),
                                 upsample=upsample, alt=alt)

@@ -6,7 +6,7 @@ complete, so a killed job leaves no half-written table.
 
 import os
 
-from pcgau import tables
+from pcgau import registry, tables
 from pcgau.artifacts import one_line_errors
 from pcgau.store import atomic_dir, read_artifact
 
@@ -14,23 +14,31 @@ out = snakemake.output
 folder = os.path.dirname(out.pairs_csv)  # every output of the rule is in results/tables/
 
 with one_line_errors("tables"), atomic_dir(folder, "tables") as tmp:
+    bases, ref = list(snakemake.params.bases), snakemake.params.reference
     records = [read_artifact(f)[1] for f in snakemake.input]
-    pairs = tables.pair_rows([r for r in records if r.get("stage") in ("pair_metrics", "fmap")])
-    shapes = tables.shape_rows([r for r in records if r.get("stage") == "shape_metrics"])
+    pairs = tables.pair_rows([r for r in records if r.get("stage") in ("pair_metrics", "fmap")], bases)
+    shapes = tables.shape_rows([r for r in records if r.get("stage") == "shape_metrics"], bases)
     stem = lambda path: os.path.join(tmp, os.path.basename(path).rsplit(".", 1)[0])
-    tables.write_table(pairs, tables.PAIR_COLUMNS, stem(out.pairs_csv), "Pairs: average geodesic error per pair, basis, method and parameters",
-                       "AGE is the mean geodesic error on the source (unit area) at the ground-truth points; empty without ground truth.")
-    tables.write_table(shapes, tables.SHAPE_COLUMNS, stem(out.shapes_csv), "Shapes: locality and discrimination metrics per shape and basis",
+    label = {b: registry.basis(b).label for b in bases}
+    compared = ", ".join(label[b] for b in bases[:-1]) or "no other basis"
+    tables.write_table(pairs, tables.pair_columns(bases), stem(out.pairs_csv), "Pairs: average geodesic error per pair, basis, method and parameters",
+                       "AGE is the mean geodesic error on the source (unit area) at the ground-truth points; empty without ground truth. "
+                       "setting: the basis and its parameters, as in the file names.")
+    tables.write_table(shapes, tables.shape_columns(bases), stem(out.shapes_csv), "Shapes: locality and discrimination metrics per shape and basis",
                        "Means over vertices of EGDC, MGD and Dis; max |Phi^T A Phi - I|; mean relative approximation error of the test functions; mean Dirichlet energy of the atoms.")
-    tables.write_table(tables.table1(shapes), tables.TABLE1_COLUMNS, stem(out.table1_csv), "Table 1: EGDC and MGD averaged over the shapes of each dataset",
+    tables.write_table(tables.table1(shapes, bases), tables.table1_columns(bases), stem(out.table1_csv),
+                       "Table 1: EGDC and MGD averaged over the shapes of each dataset",
                        "Higher EGDC and lower MGD (1 is ideal) mean better locality preservation.")
     ratio = f"{tables.FAIL_RATIO:g}"
-    tables.write_table(tables.table2(pairs), tables.TABLE2_COLUMNS, stem(out.table2_csv), "Table 2: mean AGE of PC-GAU and LB and mean relative error",
-                       "mre = mean over pairs of RE = (AGE_pcgau - AGE_lb) / AGE_lb; negative means PC-GAU is better. "
-                       "median_re, min_re, max_re: the distribution of RE over the pairs (max_re: PC-GAU's worst pair); "
-                       f"failed_pcgau, failed_lb: pairs where that basis's AGE exceeds {ratio} x the other's (failed.csv names them).")
-    tables.write_table(tables.failed_rows(pairs), tables.FAILED_COLUMNS, stem(out.failed_csv), "Failed maps: pairs where one basis's AGE far exceeds the other's",
-                       f"One row per failed map: AGE of the failed basis > {ratio} x the other basis's, same dataset, method, k and setting. "
-                       "re = (AGE_pcgau - AGE_lb) / AGE_lb; ratio = the worse AGE over the better one; failed = the basis whose map failed.",
-                       summary=tables.failed_summary(pairs))
+    tables.write_table(tables.table2(pairs, bases), tables.table2_columns(bases), stem(out.table2_csv),
+                       f"Table 2: mean AGE of {', '.join(label.values())} and mean relative error against {label[ref]}",
+                       f"mre = mean over pairs of RE = (AGE - AGE_{ref}) / AGE_{ref} for {compared}; negative means better than {label[ref]}. "
+                       "median_re, min_re, max_re: the distribution of RE over the pairs (max_re: the basis's worst pair); suffixed by the basis "
+                       f"when several are compared. failed_<basis>: pairs where that basis's AGE exceeds {ratio} x the reference's "
+                       f"(for {label[ref]}: {ratio} x the best other basis's); failed.csv names them.")
+    tables.write_table(tables.failed_rows(pairs, bases), tables.comparison_columns(bases), stem(out.failed_csv),
+                       "Failed maps: pairs where one basis's AGE far exceeds the other's",
+                       f"One row per failed map: the AGE of the failed basis > {ratio} x the other's (a basis against {label[ref]}), same dataset, method and k. "
+                       f"re = (AGE - AGE_{ref}) / AGE_{ref}; ratio = the worse AGE over the better one; failed = the basis whose map failed.",
+                       summary=tables.failed_summary(pairs, bases))
     tables.write_notes(list(snakemake.params.notes), stem(out.notes_md))

@@ -1,0 +1,153 @@
+"""A basis added from outside the project: one plug-in file, written here, named in
+``PCGAU_PLUGINS``; no project file is edited. It runs through the library, the command line
+(its own option) and the workflow (its own config key and parameter grid, its own column
+groups in Tables 1 and 2, its RE against the reference, every figure, a sweep of its
+parameter)."""
+
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from meshes import torus, write_off
+from pcgau import metrics, pipeline, registry, tables
+from pcgau import workflow_config as wfc
+from pcgau.store import read_artifact
+from test_workflow import check_ok, merged, run_snakemake
+
+PLUGIN = '''
+"""A random basis, orthonormal in the mass inner product (a plug-in for the tests)."""
+import re
+
+import numpy as np
+
+from pcgau import registry
+
+
+def compute(shape, k, seed=0):
+    a = shape.mass.diagonal()
+    X = np.random.default_rng(seed).standard_normal((shape.n, k))
+    Q, _ = np.linalg.qr(np.sqrt(a)[:, None] * X)
+    return Q / np.sqrt(a)[:, None]
+
+
+def parse(slug):
+    m = re.fullmatch(r"toyplug_seed(\\d+)", slug)
+    return {"seed": int(m.group(1))} if m else None
+
+
+registry.register_basis(registry.Basis(
+    "toyplug", "ToyPlug", "tab:green", compute,
+    params=(registry.Param("seed", 0, "random seed", config=("bases", "toyplug", "seed")),),
+    slug=lambda p: f"toyplug_seed{p['seed']}", parse_slug=parse, slug_re=r"toyplug_seed\\d+"))
+'''
+
+CONFIG = {
+    "datasets": {"synthetic": {"generate": {"seed": 0, "n_poses": 2, "n_remeshed": 0, "resolution": 1000},
+                               "pairs": [["pose0", "pose1"]], "landmarks": {"fps": 6}}},
+    "bases": {"pcgau": {"q": 100}, "toyplug": {"seed": [1, 2]}},
+    "k": 10,
+    "methods": ["gt"],
+    "figures": {"atoms": [1, 2]},
+}
+
+
+@pytest.fixture(scope="module")
+def plugin(tmp_path_factory):
+    """The plug-in file, also registered in this process (the plan is built here too)."""
+    path = tmp_path_factory.mktemp("plugin") / "toyplug.py"
+    path.write_text(PLUGIN)
+    spec = importlib.util.spec_from_file_location("toyplug_in_tests", path)
+    spec.loader.exec_module(importlib.util.module_from_spec(spec))
+    yield path
+    registry.unregister("toyplug")
+
+
+def env_with(plugin):
+    return dict(os.environ, PCGAU_PLUGINS=str(plugin))
+
+
+def test_the_plugin_basis_in_the_library_and_the_cli(plugin, tmp_path):
+    V, F = torus()
+    src = write_off(tmp_path / "src.off", V, F)
+    tgt = write_off(tmp_path / "tgt.off", torus(bend=0.15)[0], F)
+    M = pipeline.load_shape(src)
+    Phi = pipeline.basis(M, "toyplug", k=12, seed=3)
+    assert Phi.shape == (M.n, 12) and metrics.orthonormality_error(Phi, M.mass) < 1e-10
+
+    cli = [sys.executable, "-m", "pcgau.cli"]
+    out = tmp_path / "toy.h5"
+    proc = subprocess.run(cli + ["basis", str(src), "--kind", "toyplug", "--seed", "3", "--k", "12", "-o", str(out)],
+                          capture_output=True, text=True, env=env_with(plugin), timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    d, p = read_artifact(out)
+    assert p["kind"] == "toyplug" and p["seed"] == 3 and np.allclose(d["Phi"], Phi)
+    proc = subprocess.run(cli + ["match", str(src), str(tgt), "--basis", "toyplug", "--method", "gt", "--k", "12",
+                                 "--correspondence", "identity", "identity"],
+                          capture_output=True, text=True, env=env_with(plugin), timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    result = json.loads(proc.stdout.splitlines()[-1])
+    assert result["basis"] == "toyplug" and result["age"] >= 0
+    # without the plug-in the name is unknown, in one line
+    env = dict(os.environ)
+    env.pop("PCGAU_PLUGINS", None)
+    proc = subprocess.run(cli + ["basis", str(src), "--kind", "toyplug", "-o", str(tmp_path / "x.h5")],
+                          capture_output=True, text=True, env=env, timeout=120)
+    assert proc.returncode == 2 and "invalid choice: 'toyplug'" in proc.stderr and not (tmp_path / "x.h5").exists()
+
+
+def test_a_plugin_that_fails_to_import_is_one_line(tmp_path):
+    bad = tmp_path / "broken.py"
+    bad.write_text("raise RuntimeError('half-written plug-in')\n")
+    proc = subprocess.run([sys.executable, "-m", "pcgau.cli", "basis", "--help"], capture_output=True, text=True,
+                          env=dict(os.environ, PCGAU_PLUGINS=str(bad)), timeout=120)
+    assert proc.returncode == 2
+    assert proc.stderr.strip() == f"pcgau: error: PCGAU_PLUGINS: cannot import {bad}: RuntimeError: half-written plug-in"
+
+
+def test_the_plan_of_a_plugin_basis(plugin):
+    plan = wfc.make_plan(merged(CONFIG), check_meshes=False)
+    assert plan.display_order == ["pcgau", "toyplug", "lb"]
+    assert plan.basis_slugs() == ["pcgau_q100_s0.05_n1", "lb", "toyplug_seed1", "toyplug_seed2"]  # the merged config's order
+    assert plan.swept() == ["seed"] and plan.sweep_params("seed")["basis"] == "toyplug"
+    assert plan.basis_inputs("synthetic", "pose0", "toyplug_seed1") == {"shape": "results/synthetic/shapes/pose0.h5"}
+    with pytest.raises(wfc.ConfigError, match=r"^config bases.toyplug: unknown parameter 'sed'; ToyPlug takes seed$"):
+        wfc.make_plan(merged(dict(CONFIG, bases={"toyplug": {"sed": 1}})), check_meshes=False)
+    with pytest.raises(wfc.ConfigError, match=r"^config bases.toyplug.seed: must be an integer, got 0.5$"):
+        wfc.make_plan(merged(dict(CONFIG, bases={"toyplug": {"seed": 0.5}})), check_meshes=False)
+    with pytest.raises(wfc.ConfigError, match=r"^config reference: the reference basis 'lb' is left out"):
+        wfc.make_plan(merged(dict(CONFIG, bases={"lb": False})), check_meshes=False)
+    plan = wfc.make_plan(merged(dict(CONFIG, reference="pcgau", bases={"lb": False, "toyplug": {}})), check_meshes=False)
+    assert plan.display_order == ["toyplug", "pcgau"] and plan.reference_basis == "pcgau"
+
+
+@pytest.mark.slow
+def test_the_workflow_compares_three_bases_with_a_plugin(plugin, tmp_path):
+    proc = run_snakemake(tmp_path, CONFIG, env=env_with(plugin))
+    check_ok(proc)
+    plan = wfc.make_plan(merged(CONFIG), check_meshes=False)
+    for f in plan.targets():
+        assert (tmp_path / f).is_file() and (tmp_path / f).stat().st_size > 0, f
+    assert "results/figures/sweep_seed.png" in plan.targets()
+    bases = ["pcgau", "toyplug", "lb"]
+    pairs = tables.read_csv(tmp_path / "results/tables/pairs.csv")
+    assert {r["setting"] for r in pairs} == {"pcgau_q100_s0.05_n1", "toyplug_seed1", "toyplug_seed2", "lb"}
+    assert [r["seed"] for r in pairs if r["basis"] == "toyplug"] == [1, 2]
+    t2 = tables.read_csv(tmp_path / "results/tables/table2.csv")
+    assert list(t2[0]) == list(tables.table2_columns(bases)) and [r["seed"] for r in t2] == [1, 2]
+    age = {r["setting"]: r["age"] for r in pairs}
+    for row in t2:
+        toy = age[f"toyplug_seed{row['seed']}"]
+        assert (row["age_pcgau"], row["age_toyplug"], row["age_lb"]) == (age["pcgau_q100_s0.05_n1"], toy, age["lb"])
+        assert np.isclose(row["mre_toyplug"], (toy - age["lb"]) / age["lb"])
+        assert row["failed_toyplug"] == int(toy > tables.FAIL_RATIO * age["lb"])
+    t1 = tables.read_csv(tmp_path / "results/tables/table1.csv")
+    assert list(t1[0]) == list(tables.table1_columns(bases)) and all(r["shapes"] == 2 for r in t1)
+    shapes = tables.read_csv(tmp_path / "results/tables/shapes.csv")
+    assert all(r["orthonormality"] < 1e-8 for r in shapes if r["basis"] == "toyplug")
+    # a random basis is not local: its EGDC is below PC-GAU's
+    assert all(r["egdc_toyplug"] < r["egdc_pcgau"] for r in t1)
