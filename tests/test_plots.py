@@ -321,7 +321,7 @@ def test_table_figure_adapters(tmp_path, toy):
     rows += [row("lb", 0.2, method="zoomout") | {"source": src} for src in ("a", "b")]
     pairs = write_pairs(tmp_path / "pairs.csv", rows)
     run_adapter("fig_relative_error", tmp_path / "re.png", {"pairs": str(pairs)},
-                {"fail_ratio": tables.FAIL_RATIO, "reference_basis": "lb"}, {"dataset": "d"})
+                {"fail_ratio": tables.FAIL_RATIO, "reference_basis": "lb", "bases": ["pcgau", "toy", "lb"]}, {"dataset": "d"})
     sweep = {"basis": "pcgau", "param": "sigma", "k": 60,
              "reference": {"pcgau": {"q": 1000, "sigma": 0.05, "normalize": True}, "toy": {}, "lb": {}}}
     run_adapter("fig_sweep", tmp_path / "sweep.png", {"pairs": str(pairs)}, {"sweep": sweep}, {"param": "sigma"})
