@@ -2,6 +2,7 @@
 
     python benchmarks/paper_numbers.py                  # every set below
     python benchmarks/paper_numbers.py --only remeshed  # one set (faust, remeshed, tosca)
+    python benchmarks/paper_numbers.py --bases pcgau,pcgau_multi,hybrid,lb --methods gt,no17,zoomout
 
 Sets: the FAUST registrations (one shared connectivity, identity ground truth), the remeshed FAUST
 (every shape its own connectivity, `.vts` ground truth: the paper's FAUST setting) and TOSCA
@@ -17,7 +18,8 @@ LB's second path is PC-GAU's, so both bases get the same two starts). ZoomOut wi
 sets, and the criteria for choosing a path: ``benchmarks/zoomout_paths.py``.
 
 Parameters are the paper's (unit area, k=60, q=1000, sigma=0.05, normalized Gaussians, the
-6 reference landmarks). Real meshes come from ``PCGAU_DATA`` (default ``../shared/data``).
+6 reference landmarks); the other registered bases (``--bases``) run with their defaults and are
+compared with the last basis of the list, the reference (LB by default), like PC-GAU. Real meshes come from ``PCGAU_DATA`` (default ``../shared/data``).
 """
 
 import argparse
@@ -30,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pcgau import geodesics, metrics, pipeline
+from pcgau import geodesics, metrics, pipeline, registry
 from pcgau.artifacts import landmark_pairs
 from pcgau.correspondence import Correspondence
 from pcgau.tables import FAIL_RATIO  # a map whose AGE exceeds 1.5 x the other basis's has failed
@@ -39,7 +41,7 @@ REPO = Path(__file__).resolve().parent.parent
 FAUST = ["tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023"]
 LANDMARKS = [500, 1500, 2500, 3500, 4500, 5500]          # vertex ids (FAUST registrations)
 LANDMARK_ROWS = [400, 1200, 2000, 2800, 3600, 4400]      # .vts rows (remeshed FAUST)
-KINDS = ("pcgau", "lb")
+KINDS = ["pcgau", "lb"]  # the bases compared, the reference last (--bases)
 
 
 def data_dir():
@@ -48,7 +50,7 @@ def data_dir():
 
 
 def load(paths):
-    shapes, bases, times = {}, {}, {"pcgau": [], "lb": []}
+    shapes, bases, times = {}, {}, {kind: [] for kind in KINDS}
     for p in paths:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # tr_reg_007 (remeshed) has a self-contact: accepted
@@ -92,38 +94,45 @@ def run_pairs(shapes, bases, methods, corr_kind, landmarks=None):
         corr = correspondence(M, N, corr_kind)
         lm = landmark_pairs(landmarks, corr, M) if landmarks else ()
         for method in methods:
-            for kind, other in zip(KINDS, KINDS[::-1]):
+            for kind in KINDS:  # auto's second path: LB's for every basis, PC-GAU's for LB
+                other = registry.DEFAULTS["basis"] if kind == registry.LB else registry.LB
                 p2p = match(M, N, bases[a, kind], bases[b, kind], method, corr, lm,
-                            other=(bases[a, other], bases[b, other]))
+                            other=(bases[a, other], bases[b, other]) if (a, other) in bases else None)
                 ages[a, b, method, kind] = pipeline.evaluate(M, p2p, corr)[1]
-            print(f"  {a} -> {b} {method}: PC-GAU {ages[a, b, method, 'pcgau']:.5f}, LB {ages[a, b, method, 'lb']:.5f}",
+            print(f"  {a} -> {b} {method}: " + ", ".join(f"{label(kind)} {ages[a, b, method, kind]:.5f}" for kind in KINDS),
                   file=sys.stderr, flush=True)
     return ages
 
 
+def label(kind):
+    return registry.basis(kind).label
+
+
 def summarize(ages, methods):
-    """Rows (method, pairs, mean AGE pcgau, mean AGE lb, mean RE, median RE, worst RE, failed)."""
-    rows = []
+    """Rows (method, basis, pairs, mean AGE, mean AGE of the reference, mean RE, median RE,
+    worst RE, failed), one per method and basis other than the reference (the last of KINDS)."""
+    rows, ref = [], KINDS[-1]
     for method in methods:
         pairs = sorted({(a, b) for a, b, m, _ in ages if m == method})
-        pc = np.array([ages[a, b, method, "pcgau"] for a, b in pairs])
-        lb = np.array([ages[a, b, method, "lb"] for a, b in pairs])
-        re = (pc - lb) / lb
-        failed = [f"{'PC-GAU' if x > y else 'LB'} {a}->{b} ({max(x, y) / min(x, y):.2f}x)"
-                  for (a, b), x, y in zip(pairs, pc, lb) if max(x, y) > FAIL_RATIO * min(x, y)]
-        rows.append((method, len(pairs), pc.mean(), lb.mean(), re.mean(), np.median(re), re.max(), failed))
+        lb = np.array([ages[a, b, method, ref] for a, b in pairs])
+        for kind in KINDS[:-1]:
+            pc = np.array([ages[a, b, method, kind] for a, b in pairs])
+            re = (pc - lb) / lb
+            failed = [f"{label(kind) if x > y else label(ref)} {a}->{b} ({max(x, y) / min(x, y):.2f}x)"
+                      for (a, b), x, y in zip(pairs, pc, lb) if max(x, y) > FAIL_RATIO * min(x, y)]
+            rows.append((method, kind, len(pairs), pc.mean(), lb.mean(), re.mean(), np.median(re), re.max(), failed))
     return rows
 
 
 def print_rows(name, rows):
-    for method, count, pc, lb, mre, med, worst, failed in rows:
-        print(f"| {name} | {method} | {count} | {1e3 * pc:.2f} | {1e3 * lb:.2f} | {100 * mre:+.1f} | {100 * med:+.1f} | "
-              f"{100 * worst:+.1f} | {', '.join(failed) or 'none'} |", flush=True)
+    for method, kind, count, pc, lb, mre, med, worst, failed in rows:
+        print(f"| {name} | {method} | {label(kind)} | {count} | {1e3 * pc:.2f} | {1e3 * lb:.2f} | {100 * mre:+.1f} | "
+              f"{100 * med:+.1f} | {100 * worst:+.1f} | {', '.join(failed) or 'none'} |", flush=True)
 
 
 def table1(shapes, bases):
-    vals = {"pcgau": [], "lb": []}
-    approx = {"pcgau": [], "lb": []}
+    vals = {kind: [] for kind in KINDS}
+    approx = {kind: [] for kind in KINDS}
     for name, S in shapes.items():
         D = geodesics.geodesic_matrix(S.V, S.F)
         funcs = metrics.test_functions(S.V, S.F, D_rows=None)
@@ -141,10 +150,16 @@ def main(argv=None):
                     help="run only this set (repeatable); default: all")
     ap.add_argument("--quick", action="store_true", help="the FAUST registrations only (as --only faust)")
     ap.add_argument("--no-table1", action="store_true", help="skip EGDC/MGD and the approximation error")
+    ap.add_argument("--bases", default=",".join(KINDS),
+                    help="registered bases to compare, the reference last (default: %(default)s)")
+    ap.add_argument("--methods", default=None, help="comma-separated methods (default: all of the set)")
     args = ap.parse_args(argv)
+    KINDS[:] = [registry.basis(b).name for b in args.bases.split(",")]
     only = set(args.only or (["faust"] if args.quick else ["faust", "remeshed", "tosca"]))
     root = data_dir()
     methods = ("gt", "no17", "zoomout", "zoomout_gt", "zoomout_lb", "zoomout_gt_lb", "zoomout_auto")
+    if args.methods:
+        methods = tuple(m for m in methods if m in args.methods.split(","))
     sets = []
     if "faust" in only:
         sets.append(("FAUST", [root / "faust" / f"{n}.off" for n in FAUST], methods, "identity", {"indices": LANDMARKS}))
@@ -154,8 +169,9 @@ def main(argv=None):
     if "tosca" in only:
         sets += [("TOSCA wolf", sorted((root / "tosca").glob("wolf*.off")), ("gt",), "identity", None),
                  ("TOSCA centaur", sorted((root / "tosca").glob("centaur*.off")), ("gt",), "identity", None)]
-    print("| dataset | method | pairs | AGE PC-GAU (1e-3) | AGE LB (1e-3) | mean RE (%) | median RE (%) | worst RE (%) | failed maps |\n"
-          "|---|---|---|---|---|---|---|---|---|")
+    ref = label(KINDS[-1])
+    print(f"| dataset | method | basis | pairs | AGE (1e-3) | AGE {ref} (1e-3) | mean RE (%) | median RE (%) | worst RE (%) | failed maps |\n"
+          "|---|---|---|---|---|---|---|---|---|---|")
     out1 = []
     for name, paths, meth, corr_kind, lm in sets:
         shapes, bases, times = load(paths)
@@ -166,9 +182,9 @@ def main(argv=None):
         print(f"\n| {name} | EGDC (s=80) | MGD (t=10) | mean Dis | approximation error of test functions |\n|---|---|---|---|---|")
         for kind in KINDS:
             e, m, d = t1[kind]
-            print(f"| {'PC-GAU' if kind == 'pcgau' else 'LB'} | {e:.3f} | {m:.3f} | {d:.1f} | {approx[kind]:.4f} |")
-        print(f"\nbasis construction (median over the {name} meshes): PC-GAU {np.median(times['pcgau']):.2f} s, "
-              f"LB (k=60) {np.median(times['lb']):.2f} s")
+            print(f"| {label(kind)} | {e:.3f} | {m:.3f} | {d:.1f} | {approx[kind]:.4f} |")
+        print(f"\nbasis construction (median over the {name} meshes, k=60): "
+              + ", ".join(f"{label(kind)} {np.median(times[kind]):.2f} s" for kind in KINDS))
 
 
 if __name__ == "__main__":

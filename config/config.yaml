@@ -29,6 +29,9 @@ datasets:
 bases:
   pcgau: {q: 1000, sigma: 0.05, normalize: true}
   lb: {}
+  # Built on PC-GAU (pcgau/variants.py), off by default: give their parameters (or {}) to run them.
+  pcgau_multi: false                    # {q: 1000, sigmas: [0.02, 0.05, 0.1], normalize: true}
+  hybrid: false                         # {k_lb: 30, q: 1000, sigma: 0.05, normalize: true}
 reference: lb                           # the basis that RE and MRE are computed against
 
 k: 60                                   # basis size; may be a list

@@ -75,6 +75,25 @@ properties:
             minItems: 1
             uniqueItems: true
       lb: {type: [object, boolean, "null"], additionalProperties: false, properties: {}}
+      pcgau_multi:
+        type: [object, boolean, "null"]
+        additionalProperties: false
+        properties:
+          q: {$ref: "#/$defs/posints"}
+          sigmas:
+            description: "the amplitudes of one dictionary, or a list of such lists (a sweep)"
+            type: array
+            minItems: 1
+            items: {type: [number, array], exclusiveMinimum: 0, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
+          normalize: {type: [boolean, array], items: {type: boolean}, minItems: 1, uniqueItems: true}
+      hybrid:
+        type: [object, boolean, "null"]
+        additionalProperties: false
+        properties:
+          k_lb: {type: [integer, array], minimum: 0, items: {type: integer, minimum: 0}, minItems: 1, uniqueItems: true}
+          q: {$ref: "#/$defs/posints"}
+          sigma: {type: [number, array], exclusiveMinimum: 0, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true}
+          normalize: {type: [boolean, array], items: {type: boolean}, minItems: 1, uniqueItems: true}
   reference: {type: string, description: "the basis that RE and MRE are computed against (default lb)"}
   k: {$ref: "#/$defs/posints"}
   methods:

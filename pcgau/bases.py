@@ -77,18 +77,35 @@ def pc_gau_from_geodesics(D, mass, sigma=_D["sigma"], k=_D["k"], normalize=_D["n
         if centers is None:
             raise InputError("sigma", "a per-vertex sigma needs the centres' vertex ids")
         s = s[np.asarray(centers)]
+    a = mass_vector(mass)
+    return principal_atoms(weighted_gaussians(D, a, s, normalize), a, k)
+
+
+def weighted_gaussians(D, mass, sigma, normalize=True):
+    """``A^{1/2} G`` (n, q) float64: the Gaussians ``G[i, j] = exp(-D[i, j]**2 / sigma)`` of the
+    geodesic distances ``D`` (n, q), each divided by its norm ``sqrt(g.T A g)`` when
+    ``normalize``, then weighted by the square root of the vertex areas, so that the plain
+    inner product of two columns is their mesh inner product. ``sigma``: a scalar or (q,).
+    Built in place: one (n, q) float64 array is the peak memory."""
     if not np.isfinite(D).all():
         raise InputError("geodesics", "infinite distances: the mesh is disconnected")
     a = mass_vector(mass)
-    # X = A^{1/2} G, built in place: one (n, q) float64 array is the peak memory
-    X = D.astype(np.float64)
+    X = np.asarray(D).astype(np.float64)
     X **= 2
-    X /= -s
+    X /= -np.asarray(sigma, dtype=np.float64)
     np.exp(X, out=X)
     if normalize:
         X /= np.sqrt(np.einsum("i,ij,ij->j", a, X, X))  # no (n, q) temporary
-    ra = np.sqrt(a)
-    X *= ra[:, None]
+    X *= np.sqrt(a)[:, None]
+    return X
+
+
+def principal_atoms(X, mass, k):
+    """The ``k`` leading principal directions of the columns of ``X = A^{1/2} G`` (uncentered,
+    by decreasing explained energy), as atoms ``A^{-1/2} U`` orthonormal in ``A``, with the
+    sign convention. ``X`` is consumed (overwritten)."""
+    a = mass_vector(mass)
+    q = X.shape[1]
     # Gram route: X^T X = W S^2 W^T, atoms A^{-1/2} X W S^-1: one GEMM and a q x q eigh
     evals, W = la.eigh(X.T @ X, subset_by_index=[q - k, q - 1])
     evals, W = evals[::-1], W[:, ::-1]
@@ -97,7 +114,7 @@ def pc_gau_from_geodesics(D, mass, sigma=_D["sigma"], k=_D["k"], normalize=_D["n
     else:  # near the numerical rank the Gram matrix loses accuracy: use the SVD
         Phi = la.svd(X, full_matrices=False)[0][:, :k]
     del X
-    Phi /= ra[:, None]
+    Phi /= np.sqrt(a)[:, None]
     Phi = reorthonormalize(Phi, a)
     return sign_convention(Phi, a)
 

@@ -48,6 +48,14 @@ def progress(message):
     print(message, file=sys.stderr, flush=True)
 
 
+def number_list(text):
+    """Parse ``X,Y,...`` into a tuple of floats (argparse type of a list-valued parameter)."""
+    try:
+        return tuple(float(t) for t in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers such as 0.02,0.05,0.1, got {text!r}") from None
+
+
 def landmark_list(text):
     """Parse ``I,J,...`` into a list of ints (argparse type)."""
     try:
@@ -318,7 +326,8 @@ def add_basis_parameters(p):
             text = f"{labels}: do not {first.help}" if first.default else f"{labels}: {first.help}"
             shown = f"{name} {shown}"
         else:
-            typed = type(first.default) if isinstance(first.default, (int, float)) else str
+            typed = (number_list if isinstance(first.default, tuple)
+                     else type(first.default) if isinstance(first.default, (int, float)) else str)
             kind = dict(type=typed, choices=first.choices)
             text = f"{labels}: {first.help}"
         p.add_argument(_flag(name, first.default), dest=name, default=first.default if agree else None,

@@ -39,7 +39,9 @@ from .sampling import METHODS as SAMPLINGS
 # ICP passes; ZoomOut from NO17 at k0=20, upsampled in the basis itself.
 DEFAULTS = {"k": 60, "q": 1000, "sigma": 0.05, "normalize": True, "sampling": "euclidean",
             "k0": 20, "icp": 5, "n_lb_descr": 200, "upsample": "own", "final_iters": 10,
-            "basis": "pcgau", "reference": "lb"}
+            "basis": "pcgau", "reference": "lb",
+            # the variants of pcgau.variants: the multi-amplitude dictionary, the LB + PC-GAU hybrid
+            "sigmas": (0.02, 0.05, 0.1), "k_lb": 30}
 """Besides the parameters: ``basis``, the basis of the command line and the library when none is
 named, and ``reference``, the basis that the workflow's relative errors are computed against."""
 
@@ -75,8 +77,8 @@ class Param:
         """``value`` checked against this parameter and converted to its type.
 
         The type is the default's: a bool must be a bool, an int an integer (``2.0`` is 2), a
-        float a number (finite, unless ``check`` says otherwise); with ``choices`` the
-        value must be one of them. Raises
+        float a number (finite, unless ``check`` says otherwise), a tuple a non-empty list of
+        numbers (a tuple of floats); with ``choices`` the value must be one of them. Raises
         :class:`InputError` (``key``, default the name) naming the value.
         """
         key = key or self.name
@@ -84,6 +86,11 @@ class Param:
         if self.choices is not None:
             if value not in self.choices:
                 problem = f"must be one of {', '.join(map(str, self.choices))}, got {value!r}"
+        elif isinstance(self.default, tuple):
+            if isinstance(value, (list, tuple)) and value and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+                value = tuple(float(v) for v in value)
+            else:
+                problem = f"must be a non-empty list of numbers, got {value!r}"
         elif isinstance(self.default, bool):
             if not isinstance(value, bool):
                 problem = f"must be true or false, got {value!r}"
@@ -127,6 +134,8 @@ class Basis:
         when the parameters do not fit the mesh ``path`` (default: k below the vertex count)
     memory : ``(n, k, **params) -> MB`` a job needs beyond the Python process, for an n-vertex
         mesh (the workflow passes ``q``); default 30 n k float64
+    needs_lb : it uses the LB eigenpairs (``shape.lb``); the workflow fills them from the
+        shape's LB file
     needs_geodesics : its atoms come from the geodesic distances of every vertex to ``q``
         farthest-point centres (a parameter ``q``); the workflow computes those once per mesh
         and q and calls ``from_geodesics``
@@ -153,6 +162,7 @@ class Basis:
     check: Callable = None
     memory: Callable = None
     needs_geodesics: bool = False
+    needs_lb: bool = False
     from_geodesics: Callable = None
     extras: Callable = None
     summary: tuple = ()
@@ -407,3 +417,8 @@ register_method(Method(
     params=(_param("k0", "size of the initial NO17 map", ("zoomout", "k0")), _ICP, _NLB,
             _param("upsample", "where NO17 and the upsampling from k0 to k run", ("zoomout", "upsample"), UPSAMPLE),
             _param("final_iters", "fixed-size iterations in the basis after the LB upsampling"))))
+
+
+# ----- bases built on PC-GAU (their own module, registered like a plug-in) ------------------------
+
+from . import variants  # noqa: E402,F401  (registers pcgau_multi and hybrid)

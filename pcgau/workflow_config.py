@@ -315,13 +315,17 @@ class Plan:
         return self.basis_file(dataset, shape, registry.basis(registry.LB).file_slug())
 
     def basis_inputs(self, dataset, shape, slug):
-        """Named inputs of a basis job: the shape, and the FPS centres and geodesics for a
-        basis built from them (``Basis.needs_geodesics``, at its q)."""
+        """Named inputs of a basis job: the shape; the FPS centres and geodesics for a basis
+        built from them (``Basis.needs_geodesics``, at its q); the LB eigenpairs (``eigen``) for
+        a basis that uses them (``Basis.needs_lb``)."""
         name, params = parse_basis_slug(slug)
         out = {"shape": self.path("shape", dataset=dataset, shape=shape)}
-        if registry.basis(name).needs_geodesics:
+        spec = registry.basis(name)
+        if spec.needs_geodesics:
             out["fps"] = self.path("fps", dataset=dataset, shape=shape, q=params["q"])
             out["geodesics"] = self.path("geodesics", dataset=dataset, shape=shape, q=params["q"])
+        if spec.needs_lb:
+            out["eigen"] = self.lb_file(dataset, shape)
         return out
 
     def basis_mem_mb(self, dataset, shape, slug):
@@ -572,7 +576,10 @@ def _basis_grids(config):
             raise ConfigError(f"bases.{name}", f"unknown parameter {unknown[0]!r}; {b.label} takes {takes}")
         values = []
         for p in params:
-            raw = as_list(spec.get(p.name, p.default))
+            raw = spec.get(p.name, p.default)
+            # a list-valued parameter (sigmas: [0.02, 0.05]) is one value; a list of lists, a grid
+            raw = [raw] if isinstance(p.default, tuple) and not (isinstance(raw, (list, tuple)) and raw
+                                                                  and isinstance(raw[0], (list, tuple))) else as_list(raw)
             if not raw:
                 raise ConfigError(f"bases.{name}.{p.name}", "empty list")
             try:

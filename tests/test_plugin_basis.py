@@ -49,7 +49,8 @@ registry.register_basis(registry.Basis(
 CONFIG = {
     "datasets": {"synthetic": {"generate": {"seed": 0, "n_poses": 2, "n_remeshed": 0, "resolution": 1000},
                                "pairs": [["pose0", "pose1"]], "landmarks": {"fps": 6}}},
-    "bases": {"pcgau": {"q": 100}, "toyplug": {"seed": [1, 2]}},
+    "bases": {"pcgau": {"q": 100}, "toyplug": {"seed": [1, 2]},
+              "pcgau_multi": {"q": 100, "sigmas": [0.02, 0.05]}, "hybrid": {"k_lb": 4, "q": 100}},
     "k": 10,
     "methods": ["gt"],
     "figures": {"atoms": [1, 2]},
@@ -111,8 +112,9 @@ def test_a_plugin_that_fails_to_import_is_one_line(tmp_path):
 
 def test_the_plan_of_a_plugin_basis(plugin):
     plan = wfc.make_plan(merged(CONFIG), check_meshes=False)
-    assert plan.display_order == ["pcgau", "toyplug", "lb"]
-    assert plan.basis_slugs() == ["pcgau_q100_s0.05_n1", "lb", "toyplug_seed1", "toyplug_seed2"]  # the merged config's order
+    assert plan.display_order == ["pcgau", "pcgau_multi", "hybrid", "toyplug", "lb"]  # the merged config's order
+    assert plan.basis_slugs() == ["pcgau_q100_s0.05_n1", "lb", "pcgau_multi_q100_s0.02-0.05_n1", "hybrid_l4_q100_s0.05_n1",
+                                  "toyplug_seed1", "toyplug_seed2"]
     assert plan.swept() == ["seed"] and plan.sweep_params("seed")["basis"] == "toyplug"
     assert plan.basis_inputs("synthetic", "pose0", "toyplug_seed1") == {"shape": "results/synthetic/shapes/pose0.h5"}
     with pytest.raises(wfc.ConfigError, match=r"^config bases.toyplug: unknown parameter 'sed'; ToyPlug takes seed$"):
@@ -126,28 +128,37 @@ def test_the_plan_of_a_plugin_basis(plugin):
 
 
 @pytest.mark.slow
-def test_the_workflow_compares_three_bases_with_a_plugin(plugin, tmp_path):
+def test_the_workflow_compares_five_bases_with_a_plugin(plugin, tmp_path):
+    """PC-GAU, its two variants (a list-valued parameter, LB eigenpairs as an input), the
+    plug-in (a sweep of its seed) and LB, the reference."""
     proc = run_snakemake(tmp_path, CONFIG, env=env_with(plugin))
     check_ok(proc)
     plan = wfc.make_plan(merged(CONFIG), check_meshes=False)
     for f in plan.targets():
         assert (tmp_path / f).is_file() and (tmp_path / f).stat().st_size > 0, f
     assert "results/figures/sweep_seed.png" in plan.targets()
-    bases = ["pcgau", "toyplug", "lb"]
     pairs = tables.read_csv(tmp_path / "results/tables/pairs.csv")
-    assert {r["setting"] for r in pairs} == {"pcgau_q100_s0.05_n1", "toyplug_seed1", "toyplug_seed2", "lb"}
+    assert {r["setting"] for r in pairs} == set(plan.basis_slugs())
     assert [r["seed"] for r in pairs if r["basis"] == "toyplug"] == [1, 2]
     t2 = tables.read_csv(tmp_path / "results/tables/table2.csv")
+    bases = [c.removeprefix("age_") for c in t2[0] if c.startswith("age_")]  # the run's order (its merged config's)
+    assert set(bases) == set(plan.display_order) and bases[-1] == "lb"
     assert list(t2[0]) == list(tables.table2_columns(bases)) and [r["seed"] for r in t2] == [1, 2]
+    assert {(r["pcgau_q"], r["pcgau_multi_q"], r["hybrid_q"], r["k_lb"]) for r in t2} == {(100, 100, 100, 4)}
     age = {r["setting"]: r["age"] for r in pairs}
     for row in t2:
         toy = age[f"toyplug_seed{row['seed']}"]
         assert (row["age_pcgau"], row["age_toyplug"], row["age_lb"]) == (age["pcgau_q100_s0.05_n1"], toy, age["lb"])
+        assert (row["age_pcgau_multi"], row["age_hybrid"]) == (age["pcgau_multi_q100_s0.02-0.05_n1"], age["hybrid_l4_q100_s0.05_n1"])
         assert np.isclose(row["mre_toyplug"], (toy - age["lb"]) / age["lb"])
         assert row["failed_toyplug"] == int(toy > tables.FAIL_RATIO * age["lb"])
+    # the hybrid's first k_lb atoms are the LB file's eigenfunctions
+    hybrid = read_artifact(tmp_path / "results/synthetic/bases/pose0/hybrid_l4_q100_s0.05_n1_k10.h5")[0]["Phi"]
+    lb = read_artifact(tmp_path / plan.lb_file("synthetic", "pose0"))[0]["Phi"]
+    assert np.array_equal(hybrid[:, :4], lb[:, :4])
     t1 = tables.read_csv(tmp_path / "results/tables/table1.csv")
     assert list(t1[0]) == list(tables.table1_columns(bases)) and all(r["shapes"] == 2 for r in t1)
     shapes = tables.read_csv(tmp_path / "results/tables/shapes.csv")
-    assert all(r["orthonormality"] < 1e-8 for r in shapes if r["basis"] == "toyplug")
+    assert all(r["orthonormality"] < 1e-8 for r in shapes) and {r["basis"] for r in shapes} == set(bases)
     # a random basis is not local: its EGDC is below PC-GAU's
     assert all(r["egdc_toyplug"] < r["egdc_pcgau"] for r in t1)

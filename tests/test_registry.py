@@ -45,7 +45,8 @@ def toy():
 
 
 def test_every_entry_is_complete():
-    assert registry.basis_names() == ("pcgau", "lb") and registry.method_names() == ("gt", "no17", "zoomout")
+    assert registry.basis_names() == ("pcgau", "lb", "pcgau_multi", "hybrid")
+    assert registry.method_names() == ("gt", "no17", "zoomout")
     for b in registry.bases():
         assert b.label and b.color.startswith("tab:") and callable(b.compute)
         slug = b.file_slug()
@@ -56,12 +57,13 @@ def test_every_entry_is_complete():
         assert m.label and callable(m.run)
         assert all(p.default == registry.DEFAULTS[p.name] for p in m.params)
     assert registry.basis("pcgau").needs_geodesics and not registry.basis("lb").needs_geodesics
+    assert registry.basis("hybrid").needs_lb and not registry.basis("pcgau").needs_lb
     assert registry.method("gt").needs_gt and not registry.method("gt").needs_descriptors
     assert all(registry.method(m).needs_descriptors and not registry.method(m).needs_gt for m in ("no17", "zoomout"))
 
 
 def test_unknown_names_are_one_line_input_errors():
-    with pytest.raises(InputError, match=r"^basis: unknown basis 'x'; choose one of pcgau, lb$"):
+    with pytest.raises(InputError, match=r"^basis: unknown basis 'x'; choose one of pcgau, lb, pcgau_multi, hybrid$"):
         registry.basis("x")
     with pytest.raises(InputError, match=r"^method: unknown method 'x'; choose one of gt, no17, zoomout$"):
         registry.method("x")
@@ -87,7 +89,11 @@ def test_config_yaml_holds_the_registry_defaults():
     assert CONFIG["k"] == registry.DEFAULTS["k"]
     assert list(CONFIG["bases"]) == list(registry.basis_names())
     assert CONFIG["methods"] == list(registry.method_names())
+    run = [name for name, spec in CONFIG["bases"].items() if spec is not False]
+    assert run == [registry.DEFAULTS["basis"], registry.DEFAULTS["reference"]]  # the paper's comparison; the others off
     for entry, p in config_params():
+        if p.config[0] == "bases" and p.config[1] not in run:
+            continue
         value = CONFIG
         for key in p.config:
             value = value[key]

@@ -5,7 +5,7 @@ else from the shape itself."""
 import inspect
 
 from pcgau import registry
-from pcgau.artifacts import one_line_errors, provenance, read_shape
+from pcgau.artifacts import one_line_errors, provenance, read_shape, with_lb
 from pcgau.store import read_artifact, write_artifact
 from pcgau.workflow_config import parse_basis_slug
 
@@ -14,6 +14,8 @@ with one_line_errors(snakemake.rule):
     name, params = parse_basis_slug(wc.slug)
     spec, k = registry.basis(name), int(wc.kmax)
     shape = read_shape(inp.shape)
+    if spec.needs_lb:  # the LB eigenpairs from the LB stage, not a new solve
+        with_lb(shape, inp.eigen)
     data = {}
     if spec.needs_geodesics:
         d = read_artifact(inp.geodesics, required=("D", "centers"))[0]
