@@ -412,6 +412,11 @@ class Plan:
             return out
         raise KeyError(figure)
 
+    def dataset_figure_inputs(self, dataset):
+        """The inputs of every per-dataset figure (:data:`FIGURES`), each named
+        ``<figure>__<input>`` (see :meth:`figure_inputs`), for the job that draws them all."""
+        return {f"{figure}__{key}": value for figure in FIGURES for key, value in self.figure_inputs(figure, dataset).items()}
+
     def figure_params(self, dataset):
         ds = self.datasets[dataset]
         return {"dataset": dataset, "up": ds.up, "atoms": [a for a in self.figures.get("atoms", [1, 2, 3, 5, 10, 20]) if a < self.kmax][:8],

@@ -1,7 +1,9 @@
 # Stage 9: the figures (PNG), each in the report with its caption (reports/captions/).
-# Per dataset, drawn on its first shape with the first value of every parameter list.
+# Per dataset, drawn on its first shape with the first value of every parameter list, by one
+# job (workflow/scripts/fig_dataset.py runs each figure's adapter, fig_<name>.py).
 
 from pcgau.tables import FAIL_RATIO
+from pcgau.workflow_config import FIGURES
 
 CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
 
@@ -11,84 +13,20 @@ def figure_rule_output(name):
                   category="Figures", subcategory="{dataset}", labels={"dataset": "{dataset}", "figure": name})
 
 
-rule fig_transfer:
+rule fig_dataset:  # the five figures of a dataset in one job: one Python and matplotlib start, not five
     input:
-        unpack(lambda wc: plan.figure_inputs("fig1_transfer", wc.dataset)),
+        unpack(lambda wc: plan.dataset_figure_inputs(wc.dataset)),
     output:
-        figure_rule_output("fig1_transfer"),
+        **{name: figure_rule_output(name) for name in FIGURES},
     params:
         fig=lambda wc: plan.figure_params(wc.dataset),
     benchmark:
-        "results/benchmarks/fig_transfer/{dataset}.tsv"
+        "results/benchmarks/fig_dataset/{dataset}.tsv"
     threads: 1
     resources:
         mem_mb=lambda wc: plan.mem_mb("figure", wc.dataset, plan.reference_shape(wc.dataset)),
     script:
-        "../scripts/fig_transfer.py"
-
-
-rule fig_atoms:
-    input:
-        unpack(lambda wc: plan.figure_inputs("fig2_atoms", wc.dataset)),
-    output:
-        figure_rule_output("fig2_atoms"),
-    params:
-        fig=lambda wc: plan.figure_params(wc.dataset),
-    benchmark:
-        "results/benchmarks/fig_atoms/{dataset}.tsv"
-    threads: 1
-    resources:
-        mem_mb=lambda wc: plan.mem_mb("figure", wc.dataset, plan.reference_shape(wc.dataset)),
-    script:
-        "../scripts/fig_atoms.py"
-
-
-rule fig_dirichlet:
-    input:
-        unpack(lambda wc: plan.figure_inputs("fig4_dirichlet", wc.dataset)),
-    output:
-        figure_rule_output("fig4_dirichlet"),
-    params:
-        fig=lambda wc: plan.figure_params(wc.dataset),
-    benchmark:
-        "results/benchmarks/fig_dirichlet/{dataset}.tsv"
-    threads: 1
-    resources:
-        mem_mb=1000,
-    script:
-        "../scripts/fig_dirichlet.py"
-
-
-rule fig_spatial:
-    input:
-        unpack(lambda wc: plan.figure_inputs("fig5_spatial", wc.dataset)),
-    output:
-        figure_rule_output("fig5_spatial"),
-    params:
-        fig=lambda wc: plan.figure_params(wc.dataset),
-    benchmark:
-        "results/benchmarks/fig_spatial/{dataset}.tsv"
-    threads: 1
-    resources:
-        mem_mb=lambda wc: plan.mem_mb("figure", wc.dataset, plan.reference_shape(wc.dataset)),
-    script:
-        "../scripts/fig_spatial.py"
-
-
-rule fig_locality:
-    input:
-        unpack(lambda wc: plan.figure_inputs("locality", wc.dataset)),
-    output:
-        figure_rule_output("locality"),
-    params:
-        fig=lambda wc: plan.figure_params(wc.dataset),
-    benchmark:
-        "results/benchmarks/fig_locality/{dataset}.tsv"
-    threads: 1
-    resources:
-        mem_mb=lambda wc: plan.mem_mb("figure", wc.dataset, plan.reference_shape(wc.dataset)),
-    script:
-        "../scripts/fig_locality.py"
+        "../scripts/fig_dataset.py"
 
 
 rule fig_relative_error:  # per-pair RE of each basis against the reference, failed maps marked; from the pairs table
