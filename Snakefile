@@ -25,7 +25,7 @@ configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 try:
     validate(config, os.path.join(workflow.basedir, "config", "schema.yaml"))
     # unusable meshes stop the run, or are left out under --keep-going: see workflow/rules/shapes.smk
-    plan = wfc.make_plan(config, cache_file=os.path.join(".snakemake", "pcgau", "meshes.json"), bad_meshes="collect")
+    plan = wfc.make_plan(config, cache_file=os.path.join(".snakemake", pcgau.__name__, "meshes.json"), bad_meshes="collect")
 except WorkflowError as exc:
     sys.exit("pcgau config error: " + wfc.schema_error_line(str(exc)))
 except pcgau.InputError as exc:
