@@ -100,7 +100,8 @@ properties:
     type: array
     minItems: 1
     uniqueItems: true
-    items: {enum: [gt, no17, zoomout]}
+    description: "registered methods (pcgau.registry: gt, no17, zoomout, and plug-ins); the plan checks the names"
+    items: {type: string}
   no17:
     type: object
     additionalProperties: false

@@ -102,7 +102,10 @@ def test_config_yaml_holds_the_registry_defaults():
 
 def test_schema_enums_and_keys_are_the_registry():
     props = SCHEMA["properties"]
-    assert props["methods"]["items"]["enum"] == list(registry.method_names())
+    # method names are checked by the plan against the registry (plug-ins too), not by an enum
+    assert props["methods"]["items"] == {"type": "string"}
+    with pytest.raises(wfc.ConfigError, match=r"^config methods: unknown method 'x'; choose from gt, no17, zoomout$"):
+        wfc.make_plan(dict(CONFIG, methods=["gt", "x"]), check_meshes=False)
     assert list(props["bases"]["properties"]) == list(registry.basis_names())
     for b in registry.bases():
         exposed = [p.config[-1] for p in b.params if p.config]

@@ -2,12 +2,14 @@
 pair, then (when the rule asks for ``metrics``) the geodesic error of the map at every
 corresponded point, on the source at unit area, and its mean (AGE).
 
-gt: pcgau.pipeline.match with the ground truth; no17/zoomout: pcgau.pipeline.match with the
-descriptors stored by the descriptor stage (zoomout with ``zoomout.upsample``; under lb/auto the
-LB eigenpairs come from the LB stage's files). Metrics: pcgau.pipeline.evaluate.
+pcgau.pipeline.match with what the method declares (pcgau.registry): the ground truth
+(``needs_gt``), the descriptors stored by the descriptor stage (``needs_descriptors``), and its
+workflow parameters among k0, icp and upsample (ZoomOut under ``zoomout.upsample`` lb/auto: the
+LB eigenpairs, and LB's second path, come from the basis stage's files). Metrics:
+pcgau.pipeline.evaluate.
 """
 
-from pcgau import pipeline
+from pcgau import pipeline, registry
 from pcgau.artifacts import (correspondence, evaluation_geodesics, one_line_errors, provenance, read_basis, read_shape,
                              with_lb)
 from pcgau.store import read_artifact, write_artifact
@@ -20,22 +22,21 @@ with one_line_errors(snakemake.rule):
     PM, _, _ = read_basis(inp.basis_source, k)
     PN, _, _ = read_basis(inp.basis_target, k)
     corr = correspondence(p.correspondence, inp.corr, M.n, N.n)
-    if wc.method == "gt":
-        C, p2p = pipeline.match(M, N, PM, PN, "gt", corr, k=k)
-    else:
+    method = registry.method(wc.method)
+    given = {name: getattr(p, name) for name in ("k0", "icp", "upsample") if getattr(p, name, None) is not None}  # what the method takes
+    descriptors = None
+    if method.needs_descriptors:
         d = read_artifact(inp.descriptors, required=("desc_M", "desc_N"))[0]
-        k0 = p.k0 if wc.method == "zoomout" else k
-        upsample = p.upsample if wc.method == "zoomout" else "own"
-        if "eigen_source" in inp.keys():  # LB eigenpairs from the LB stage instead of a new solve
-            with_lb(M, inp.eigen_source)
-            with_lb(N, inp.eigen_target)
-        alt = (read_basis(inp.alt_source, k)[0], read_basis(inp.alt_target, k)[0]) if "alt_source" in inp.keys() else None
-        C, p2p = pipeline.match(M, N, PM, PN, wc.method, k=k, k0=k0, icp=p.icp, descriptors=(d["desc_M"], d["desc_N"]),
-                                upsample=upsample, alt=alt)
+        descriptors = (d["desc_M"], d["desc_N"])
+    if "eigen_source" in inp.keys():  # LB eigenpairs from the LB stage instead of a new solve
+        with_lb(M, inp.eigen_source)
+        with_lb(N, inp.eigen_target)
+    alt = (read_basis(inp.alt_source, k)[0], read_basis(inp.alt_target, k)[0]) if "alt_source" in inp.keys() else None
+    C, p2p = pipeline.match(M, N, PM, PN, wc.method, corr if method.needs_gt else None, k=k, descriptors=descriptors,
+                            alt=alt, **given)
     kind, bparams = parse_basis_slug(wc.basis)
     params = provenance(wc, stage="fmap", basis=kind, slug=wc.basis, **bparams)
-    if wc.method != "gt":
-        params.update(icp=p.icp, **({"k0": k0, "upsample": upsample} if wc.method == "zoomout" else {}))
+    params.update(given)
     map_inputs = [f for f in inp if "evalgeo" not in inp.keys() or f != inp.evalgeo]
     write_artifact(out.fmap, {"C": C, "p2p": p2p}, params, map_inputs)
     if "metrics" in out.keys():
