@@ -225,14 +225,13 @@ def test_rerun_after_kill_gives_the_clean_tables(resumed, clean):
 
 # ----- determinism ------------------------------------------------------------------------------
 
-def test_two_clean_runs_are_bitwise_identical(clean, tmp_path):
-    again = tmp_path / "again"
-    again.mkdir()
-    check_ok(run(again, *TABLES))  # every artifact and table; the figures are compared by the kill test
-    files = assert_same_results(clean, again, subset=True)
-    assert sum(f.endswith(".h5") for f in files) == N_ARTIFACTS and sum(f.endswith(".csv") for f in files) == 5  # pairs, shapes, table1, table2, failed
-    # no attribute holds a time, a date or a host (nothing to leave out of the comparison)
-    for path in artifacts(again):
+def test_no_artifact_records_a_time_a_date_or_a_host(clean):
+    """Two runs give bit-identical artifacts: test_rerun_after_kill_gives_the_clean_tables
+    compares every artifact of a second, independent run (the killed one and its rerun) with the
+    clean run's, datasets bit for bit and attributes equal. Nothing has to be left out of that
+    comparison: no attribute holds a time, a date, a host or a user."""
+    assert len(artifacts(clean)) == N_ARTIFACTS
+    for path in artifacts(clean):
         with h5py.File(path) as f:
             assert not [k for k in f.attrs if any(w in k.lower() for w in ("time", "date", "host", "user"))], path
 
