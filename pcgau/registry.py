@@ -351,7 +351,13 @@ def _pcgau_from_geodesics(shape, D, centers, k, q=DEFAULTS["q"], sigma=DEFAULTS[
     return pc_gau_from_geodesics(D, shape.mass, sigma, k, normalize, centers)
 
 
-def _positive_finite(value):
+def positive_int(value):
+    """A :attr:`Param.check`: None, or the problem of an integer below 1."""
+    return None if value >= 1 else f"must be a positive integer, got {value}"
+
+
+def positive_finite(value):
+    """A :attr:`Param.check`: None, or the problem of a number that is not > 0 and finite."""
     return None if value > 0 and math.isfinite(value) else f"must be > 0 and finite, got {value}"
 
 
@@ -375,9 +381,9 @@ def _pcgau_parse(slug):
 register_basis(Basis(
     "pcgau", "PC-GAU", "tab:red", _pcgau,
     params=(Param("q", DEFAULTS["q"], "number of Gaussians, 1 <= k <= q <= n", ("bases", "pcgau", "q"),
-                  check=lambda q: None if q >= 1 else f"must be a positive integer, got {q}"),
+                  check=positive_int),
             Param("sigma", DEFAULTS["sigma"], "Gaussian amplitude, > 0, for unit area", ("bases", "pcgau", "sigma"),
-                  check=_positive_finite),
+                  check=positive_finite),
             _param("normalize", "normalize the Gaussians in the mesh inner product", ("bases", "pcgau", "normalize")),
             _param("sampling", "how the q centres are chosen", None, SAMPLINGS)),
     slug=_pcgau_slug, parse_slug=_pcgau_parse, slug_re=r"pcgau_q\d+_s[0-9][0-9.e+-]*_n[01]",

@@ -131,7 +131,7 @@ def _hybrid_parse(slug):
 
 def _q(name):
     return Param("q", DEFAULTS["q"], "number of Gaussian centres, <= n", ("bases", name, "q"),
-                 check=lambda q: None if q >= 1 else f"must be a positive integer, got {q}")
+                 check=registry.positive_int)
 
 
 def _normalize(name):
@@ -158,7 +158,7 @@ registry.register_basis(Basis(
                   check=lambda v: None if v >= 0 else f"must be >= 0, got {v}"),
             _q("hybrid"),
             Param("sigma", DEFAULTS["sigma"], "Gaussian amplitude of the PC-GAU atoms, > 0, for unit area", ("bases", "hybrid", "sigma"),
-                  check=lambda s: None if s > 0 and np.isfinite(s) else f"must be > 0 and finite, got {s}"),
+                  check=registry.positive_finite),
             _normalize("hybrid")),
     slug=_hybrid_slug, parse_slug=_hybrid_parse, slug_re=r"hybrid_l\d+_q\d+_s[0-9][0-9.e+-]*_n[01]",
     needs_geodesics=True, needs_lb=True, from_geodesics=_hybrid_from_geodesics, summary=("k_lb", "q", "sigma"), threads=2,

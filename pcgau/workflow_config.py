@@ -98,7 +98,7 @@ class Setting:
         return {k: float(fmt_number(v)) if isinstance(v, float) else v for k, v in self.values}
 
     def describe(self):
-        """``name`` and, when it has parameters, ``name`` and them: for figure parameters."""
+        """The basis's name, label, colour, file slug and parameters (the figures' ``fig["bases"]``)."""
         spec = self.spec
         return {"name": self.basis, "label": spec.label, "color": spec.color, "slug": self.slug, "params": self.as_dict()}
 
