@@ -32,6 +32,8 @@ bases:
   # Built on PC-GAU (pcgau/variants.py), off by default: give their parameters (or {}) to run them.
   pcgau_multi: false                    # {q: 1000, sigmas: [0.02, 0.05, 0.1], normalize: true}
   hybrid: false                         # {k_lb: 30, q: 1000, sigma: 0.05, normalize: true}
+  # PC-GAU with sigma chosen on each mesh by its own locality (least MGD, pcgau/auto.py)
+  pcgau_auto: false                     # {q: 1000, sigma_min: 0.005, sigma_max: 0.16, steps: 11, normalize: true}
 reference: lb                           # the basis that RE and MRE are computed against
 
 k: 60                                   # basis size; may be a list

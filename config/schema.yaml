@@ -94,6 +94,15 @@ properties:
           q: {$ref: "#/$defs/posints"}
           sigma: {type: [number, array], exclusiveMinimum: 0, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true}
           normalize: {type: [boolean, array], items: {type: boolean}, minItems: 1, uniqueItems: true}
+      pcgau_auto:
+        type: [object, boolean, "null"]
+        additionalProperties: false
+        properties:
+          q: {$ref: "#/$defs/posints"}
+          sigma_min: {type: [number, array], exclusiveMinimum: 0, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true}
+          sigma_max: {type: [number, array], exclusiveMinimum: 0, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true}
+          steps: {$ref: "#/$defs/posints"}
+          normalize: {type: [boolean, array], items: {type: boolean}, minItems: 1, uniqueItems: true}
   reference: {type: string, description: "the basis that RE and MRE are computed against (default lb)"}
   k: {$ref: "#/$defs/posints"}
   methods:

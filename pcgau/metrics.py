@@ -80,7 +80,7 @@ def _rows(geodesics, idx):
     return np.asarray(geodesics[idx], dtype=np.float64)
 
 
-def embedding_metrics(Phi, geodesics, s=80, t=10, chunk=512):
+def embedding_metrics(Phi, geodesics, s=80, t=10, chunk=512, vertices=None):
     """Per-vertex Dis, EGDC and MGD of the embedding ``Emb(x) = Phi[x]`` (section 3.3).
 
     As in the reference code, the neighbour lists include x itself (embedding and geodesic
@@ -98,17 +98,21 @@ def embedding_metrics(Phi, geodesics, s=80, t=10, chunk=512):
     Phi : (n, k) basis
     geodesics : (n, n) geodesic matrix, or a callable ``idx -> (len(idx), n)`` rows of it
     s, t : neighbourhood sizes (the paper: 80 and 10)
+    vertices : (v,) vertex ids x to evaluate (default: every vertex); ``geodesics`` is then
+        called with these ids
 
-    Returns dict of (n,) float64 arrays ``dis``, ``egdc``, ``mgd``.
+    Returns dict of (n,) (or (v,)) float64 arrays ``dis``, ``egdc``, ``mgd``.
     """
     Phi = np.ascontiguousarray(Phi, dtype=np.float64)
     n = Phi.shape[0]
+    xs = np.arange(n) if vertices is None else np.asarray(vertices, dtype=np.int64)
     s, t = min(s, n), min(t, n)
     m = max(s, t, 2)
     sq = np.einsum("ij,ij->i", Phi, Phi)
-    dis, egdc, mgd = np.empty(n), np.empty(n), np.empty(n)
-    for start in range(0, n, chunk):
-        idx = np.arange(start, min(start + chunk, n))
+    dis, egdc, mgd = np.empty(len(xs)), np.empty(len(xs)), np.empty(len(xs))
+    for start in range(0, len(xs), chunk):
+        pos = np.arange(start, min(start + chunk, len(xs)))
+        idx = xs[pos]
         d2 = sq[idx, None] + sq[None, :] - 2.0 * Phi[idx] @ Phi.T
         d2[np.arange(len(idx)), idx] = -1.0  # x itself comes first
         nn = np.argpartition(d2, m - 1, axis=1)[:, :m]
@@ -118,11 +122,11 @@ def embedding_metrics(Phi, geodesics, s=80, t=10, chunk=512):
         emb[:, 0] = 0.0
         G = _rows(geodesics, idx)  # (c, n)
         geo = np.take_along_axis(G, nn, axis=1)
-        dis[idx] = emb[:, 1] / geo[:, 1]
+        dis[pos] = emb[:, 1] / geo[:, 1]
         e, g = emb[:, :s] - emb[:, :s].mean(1, keepdims=True), geo[:, :s] - geo[:, :s].mean(1, keepdims=True)
-        egdc[idx] = (e * g).sum(1) / np.sqrt((e * e).sum(1) * (g * g).sum(1))
+        egdc[pos] = (e * g).sum(1) / np.sqrt((e * e).sum(1) * (g * g).sum(1))
         closest = np.partition(G, t - 1, axis=1)[:, :t]
-        mgd[idx] = geo[:, :t].mean(1) / closest.mean(1)
+        mgd[pos] = geo[:, :t].mean(1) / closest.mean(1)
     return {"dis": dis, "egdc": egdc, "mgd": mgd}
 
 

@@ -41,7 +41,9 @@ DEFAULTS = {"k": 60, "q": 1000, "sigma": 0.05, "normalize": True, "sampling": "e
             "k0": 20, "icp": 5, "n_lb_descr": 200, "upsample": "own", "final_iters": 10,
             "basis": "pcgau", "reference": "lb",
             # the variants of pcgau.variants: the multi-amplitude dictionary, the LB + PC-GAU hybrid
-            "sigmas": (0.02, 0.05, 0.1), "k_lb": 30}
+            "sigmas": (0.02, 0.05, 0.1), "k_lb": 30,
+            # pcgau_auto (pcgau.auto): the amplitudes it tries, geometric from sigma_min to sigma_max
+            "sigma_min": 0.005, "sigma_max": 0.16, "steps": 11}
 """Besides the parameters: ``basis``, the basis of the command line and the library when none is
 named, and ``reference``, the basis that the workflow's relative errors are computed against."""
 
@@ -427,4 +429,4 @@ register_method(Method(
 
 # ----- bases built on PC-GAU (their own module, registered like a plug-in) ------------------------
 
-from . import variants  # noqa: E402,F401  (registers pcgau_multi and hybrid)
+from . import variants, auto  # noqa: E402,F401,I001  (register pcgau_multi and hybrid, then pcgau_auto)

@@ -245,7 +245,7 @@ def test_bases_that_share_a_parameter_get_one_option_and_their_own_defaults(caps
         assert "--n-iter N_ITER ToyRand2: iterations (default: 2)" in text
         assert "--center ToyRand2: center the atoms (default: center off)" in text
         assert "--mode {a,b} ToyRand2: mode (default: a)" in text
-        assert "--no-normalize PC-GAU, PC-GAU multi, LB+PC-GAU: do not normalize the Gaussians" in text
+        assert "--no-normalize PC-GAU, PC-GAU multi, LB+PC-GAU, PC-GAU auto-σ: do not normalize the Gaussians" in text
 
 
 def test_match_lb_upsampled_auto_takes_its_second_path_in_the_default_basis(cli, pair):

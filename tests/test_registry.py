@@ -45,7 +45,7 @@ def toy():
 
 
 def test_every_entry_is_complete():
-    assert registry.basis_names() == ("pcgau", "lb", "pcgau_multi", "hybrid")
+    assert registry.basis_names() == ("pcgau", "lb", "pcgau_multi", "hybrid", "pcgau_auto")
     assert registry.method_names() == ("gt", "no17", "zoomout")
     for b in registry.bases():
         assert b.label and b.color.startswith("tab:") and callable(b.compute)
@@ -63,7 +63,7 @@ def test_every_entry_is_complete():
 
 
 def test_unknown_names_are_one_line_input_errors():
-    with pytest.raises(InputError, match=r"^basis: unknown basis 'x'; choose one of pcgau, lb, pcgau_multi, hybrid$"):
+    with pytest.raises(InputError, match=r"^basis: unknown basis 'x'; choose one of pcgau, lb, pcgau_multi, hybrid, pcgau_auto$"):
         registry.basis("x")
     with pytest.raises(InputError, match=r"^method: unknown method 'x'; choose one of gt, no17, zoomout$"):
         registry.method("x")

@@ -1,0 +1,92 @@
+"""pcgau_auto (pcgau.auto): sigma chosen on each mesh by the least mean MGD of its own basis,
+on a small mesh and on the remeshed FAUST."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+from meshes import torus, write_off
+from pcgau import auto, bases, pipeline, registry
+from pcgau.correspondence import Correspondence
+from pcgau.errors import InputError, MeshWarning
+from pcgau.geodesics import geodesics_from
+from pcgau.sampling import sample_vertices
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory):
+    V, F = torus()
+    S = pipeline.load_shape(write_off(tmp_path_factory.mktemp("auto") / "t.off", V, F))
+    centers = sample_vertices(S.V, S.F, 100, "euclidean", 0)
+    return S, geodesics_from(S.V, S.F, centers, dtype=np.float32), centers
+
+
+def test_parabola_minimum_is_exact_and_stays_in_its_bracket():
+    u = np.log(auto.candidate_sigmas(0.005, 0.08, 5))
+    f = (u - np.log(0.025)) ** 2 + 1.0
+    assert auto._parabola_min(u, f, 2) == pytest.approx(0.025, rel=1e-9)
+    noisy = f + np.array([1e-3, -1e-3, 1e-3, -1e-3, 1e-3]) * 0.01
+    assert auto._parabola_min(u, noisy, 2) == pytest.approx(0.025, rel=1e-2)  # the fit smooths the noise
+    assert auto._parabola_min(u, -f, 2) == pytest.approx(0.02)  # concave: the grid point
+    assert auto._parabola_min(u, (u - np.log(0.06)) ** 2, 2) == pytest.approx(0.04)  # clipped to the bracket
+
+
+def test_the_chosen_sigma_has_the_least_mgd_of_all_tried(small):
+    S, D, c = small
+    grid = auto.candidate_sigmas(0.01, 0.32, 6)  # above the squared covering radius (0.006)
+    sigma, Phi, tried, mgd = auto.choose_sigma(D, S.mass, c, 20, grid)
+    assert np.allclose(tried[:6], grid) and len(tried) == 7 and tried[6] == sigma  # the grid, then the choice
+    i = int(np.argmin(mgd[:6]))
+    assert 0 < i < 5 and grid[i - 1] <= sigma <= grid[i + 1]  # an interior minimum, and sigma beside it
+    assert mgd[6] <= np.sort(mgd[:6])[1]  # as good as the second best grid point at least
+    # the atoms are PC-GAU's at the chosen sigma, A-orthonormal
+    assert np.array_equal(Phi, bases.pc_gau_from_geodesics(D, S.mass, sigma, 20))
+    assert np.abs(Phi.T @ (S.mass @ Phi) - np.eye(20)).max() < 1e-10
+    # the criterion is recomputed, not remembered: it equals a direct evaluation
+    assert mgd[list(tried).index(sigma)] == auto.centre_mgd(Phi, D, c)
+
+
+def test_degenerate_amplitudes_are_not_tried_and_an_unbracketed_minimum_warns(small):
+    S, D, c = small
+    cover = float(np.max(np.min(D, axis=1))) ** 2  # squared covering radius of the 100 centres
+    with pytest.raises(InputError, match=r"^sigma_max: every candidate sigma is below .* squared covering radius"):
+        auto.choose_sigma(D, S.mass, c, 20, [cover / 4, cover / 2])
+    _, _, tried, _ = auto.choose_sigma(D, S.mass, c, 20, [cover / 2, 0.02, 0.04, 0.08])
+    assert min(tried) >= cover
+    with pytest.warns(MeshWarning, match="end of the sigma range"):
+        auto.choose_sigma(D, S.mass, c, 20, [0.5, 1.0, 2.0])  # far too wide: the least MGD is at 0.5
+
+
+def test_registry_entry_slug_and_stored_curve(small, tmp_path):
+    S, _, _ = small
+    b = registry.basis("pcgau_auto")
+    assert b.file_slug() == "pcgau_auto_q1000_s0.005-0.16x11_n1" and b.from_slug(b.file_slug()) == b.defaults
+    assert b.from_slug(b.file_slug({"sigma_min": 1e-5})) == dict(b.defaults, sigma_min=1e-5)
+    Phi = pipeline.basis(S, "pcgau_auto", k=20, q=100, steps=5)
+    extras = b.extras(S, 20)
+    assert Phi.shape == (S.n, 20) and set(extras) == {"sigma", "candidates", "mgd"}
+    assert len(extras["candidates"]) == 5 and extras["sigma"] == extras["candidates"][-1]  # 0.005 < cover
+    with pytest.raises(InputError, match="sigma_min: must be > 0 and <= sigma_max"):
+        pipeline.basis(S, "pcgau_auto", k=20, q=100, sigma_min=0.2, sigma_max=0.1)
+
+
+def test_on_remeshed_faust_the_criterion_lands_near_the_ground_truth_optimum(data_dir):
+    """Measured 2026-12-16 (the closing note of issue 10): on the four remeshed FAUST shapes the
+    mean GT-map AGE over the 12 pairs is least at sigma = 0.03 (0.0138, against 0.0156 at the
+    paper's 0.05) and the least mean MGD is between 0.02 and 0.03. On one pair here: the chosen
+    sigma is in [0.015, 0.04] on both shapes, within 25 % of each other, and the GT map of
+    pcgau_auto is better than PC-GAU's at sigma = 0.05 and than LB's."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MeshWarning)  # tr_reg_007 has a self-contact: accepted
+        M, N = (pipeline.load_shape(data_dir / f"faust_remeshed/{n}.off") for n in ("tr_reg_000", "tr_reg_020"))
+    corr = Correspondence.from_vts(data_dir / "faust_remeshed/tr_reg_000.vts", data_dir / "faust_remeshed/tr_reg_020.vts", M.n, N.n)
+    age = {}
+    for name in ("pcgau_auto", "pcgau", "lb"):
+        PM, PN = pipeline.basis(M, name), pipeline.basis(N, name)
+        age[name] = pipeline.evaluate(M, pipeline.match(M, N, PM, PN, "gt", corr)[1], corr)[1]
+    R = pipeline.load_shape(data_dir / "faust/tr_reg_000.off")
+    pipeline.basis(R, "pcgau_auto")
+    s = [S.cache["pcgau_auto"]["sigma"] for S in (M, N, R)]
+    assert 0.015 <= min(s) and max(s) <= 0.04 and max(s) / min(s) < 1.25, s
+    assert age["pcgau_auto"] < age["pcgau"] < age["lb"], age
