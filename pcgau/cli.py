@@ -148,15 +148,16 @@ def cmd_basis(args):
     spec = registry.basis(args.kind)
     datasets = {"Phi": Phi, "mass": shape.mass.diagonal()}
     params = {"kind": args.kind, "k": args.k, "largest_component": args.largest_component}
-    if spec.extras:
-        datasets.update(spec.extras(shape, args.k))
+    extras = spec.extras(shape, args.k) if spec.extras else {}
+    datasets.update(extras)
     params.update(basis_params)
     if shape.kept is not None:
         datasets["kept"] = shape.kept
     with writing(args.output):
         store.write_artifact(args.output, datasets, params, inputs=[args.mesh])
     err = metrics.orthonormality_error(Phi, shape.mass)
-    print(f"{args.output}: {spec.label} basis of {args.mesh}, n={shape.n}, k={Phi.shape[1]}, "
+    chosen = "".join(f", {name}={float(v):.4g}" for name, v in extras.items() if np.ndim(v) == 0)  # pcgau_auto's sigma
+    print(f"{args.output}: {spec.label} basis of {args.mesh}, n={shape.n}, k={Phi.shape[1]}{chosen}, "
           f"orthonormality error {err:.1e}, {seconds:.1f} s")
     return 0
 

@@ -90,3 +90,16 @@ def test_on_remeshed_faust_the_criterion_lands_near_the_ground_truth_optimum(dat
     s = [S.cache["pcgau_auto"]["sigma"] for S in (M, N, R)]
     assert 0.015 <= min(s) and max(s) <= 0.04 and max(s) / min(s) < 1.25, s
     assert age["pcgau_auto"] < age["pcgau"] < age["lb"], age
+
+
+def test_the_cli_prints_and_stores_the_chosen_sigma(tmp_path, capsys):
+    from pcgau.cli import main
+    from pcgau.store import read_artifact
+
+    V, F = torus()
+    mesh, out = write_off(tmp_path / "t.off", V, F), tmp_path / "auto.h5"
+    assert main(["basis", str(mesh), "--kind", "pcgau_auto", "--q", "100", "--k", "20", "--steps", "5", "-o", str(out)]) == 0
+    data, params = read_artifact(out)
+    line = capsys.readouterr().out
+    assert f"sigma={float(data['sigma']):.4g}," in line and params["steps"] == 5
+    assert data["candidates"][-1] == data["sigma"] and data["Phi"].shape == (len(V), 20)
