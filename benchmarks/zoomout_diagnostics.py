@@ -28,7 +28,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from pcgau import fmaps, pipeline
-from pcgau.bases import mass_vector
+from pcgau.mesh import mass_vector
 from pcgau.correspondence import Correspondence
 from pcgau.p2p import p2p_from_fmap
 

@@ -10,16 +10,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from .errors import InputError, check_positive_int
-from .mesh import cotmatrix, massmatrix, validate_mesh
+from .mesh import cotmatrix, mass_vector, massmatrix, validate_mesh
 from .registry import DEFAULTS as _D
-
-
-def mass_vector(mass):
-    """The diagonal of a lumped mass given as a sparse/dense matrix or a vector; (n,) float64."""
-    if sp.issparse(mass):
-        return np.asarray(mass.diagonal(), dtype=np.float64)
-    mass = np.asarray(mass, dtype=np.float64)
-    return np.diag(mass).copy() if mass.ndim == 2 else mass
 
 
 def sign_convention(Phi, mass):

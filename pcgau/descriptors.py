@@ -7,6 +7,7 @@ projected onto any orthonormal basis with :func:`project`.
 import numpy as np
 
 from .errors import InputError
+from .mesh import mass_vector
 
 
 def _nonconstant(evals, evecs):
@@ -54,6 +55,4 @@ def heat_kernel_maps(evals, evecs, landmarks, n_times=200):
 
 def project(desc, Phi, mass):
     """Coefficients of functions in an A-orthonormal basis: ``Phi.T @ A @ desc``, (k, d)."""
-    from .bases import mass_vector
-
     return Phi.T @ (mass_vector(mass)[:, None] * desc)

@@ -7,7 +7,7 @@ lumped mass; nothing here assumes they are LB eigenfunctions.
 
 import numpy as np
 
-from .bases import mass_vector
+from .mesh import mass_vector
 from .descriptors import heat_kernel_maps, project, wks
 from .p2p import p2p_from_fmap
 

@@ -402,6 +402,14 @@ def massmatrix(V, F):
     return sp.diags(a).tocsr()
 
 
+def mass_vector(mass):
+    """The diagonal of a lumped mass given as a sparse/dense matrix or a vector; (n,) float64."""
+    if sp.issparse(mass):
+        return np.asarray(mass.diagonal(), dtype=np.float64)
+    mass = np.asarray(mass, dtype=np.float64)
+    return np.diag(mass).copy() if mass.ndim == 2 else mass
+
+
 def cotmatrix(V, F):
     """Cotangent stiffness ``S`` (positive semi-definite): ``S_ij = -(cot a_ij + cot b_ij) / 2``.
 

@@ -8,7 +8,7 @@ that returns rows of it instead (see :func:`embedding_metrics`).
 
 import numpy as np
 
-from .bases import mass_vector
+from .mesh import mass_vector
 
 
 def geodesic_errors(p2p, corr_M, corr_N, D_M=None, V=None, F=None):

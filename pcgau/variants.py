@@ -28,7 +28,8 @@ MB = 8e-6  # one float64 in MB
 def pc_gau_multi_from_geodesics(D, mass, sigmas=SIGMAS, k=DEFAULTS["k"], normalize=DEFAULTS["normalize"]):
     """Atoms (n, k), A-orthonormal: PCA of the Gaussians of every amplitude in ``sigmas`` at the
     q centres of ``D`` (n, q); ``1 <= k <= q * len(sigmas)``."""
-    from .bases import mass_vector, principal_atoms, weighted_gaussians
+    from .bases import principal_atoms, weighted_gaussians
+    from .mesh import mass_vector
 
     D = np.asarray(D)
     sigmas = _sigmas(sigmas)
@@ -43,7 +44,8 @@ def hybrid_from_geodesics(D, mass, lb_atoms, k=DEFAULTS["k"], sigma=DEFAULTS["si
     eigenfunctions, A-orthonormal), then the ``k - k_lb`` leading principal components of the
     PC-GAU Gaussians (distances ``D`` (n, q), amplitude ``sigma``) with the span of ``lb_atoms``
     removed. With ``k <= k_lb``: the first k LB eigenfunctions."""
-    from .bases import mass_vector, principal_atoms, reorthonormalize, sign_convention, weighted_gaussians
+    from .bases import principal_atoms, reorthonormalize, sign_convention, weighted_gaussians
+    from .mesh import mass_vector
 
     D, lb_atoms = np.asarray(D), np.asarray(lb_atoms)
     k_lb = lb_atoms.shape[1]
