@@ -73,7 +73,7 @@ def pair(case):
 
 def prepare(case, path):
     """Write the case's inputs: the embedding pair (X, Y), or for z63k the bases and C0."""
-    from pcgau import bases, fmaps, mesh
+    from pcgau import bases, mesh, p2p
 
     V, F, P = pair(case)
     k = 60
@@ -83,7 +83,7 @@ def prepare(case, path):
     else:
         PM, PN = bases.lb_basis(V, F, k)[1], bases.lb_basis(P, F, k)[1]
     massN = mesh.massmatrix(P, F).diagonal()
-    C = fmaps.fmap_from_p2p(np.arange(len(V)), PM, PN, mesh.massmatrix(P, F))
+    C = p2p.fmap_from_p2p(np.arange(len(V)), PM, PN, mesh.massmatrix(P, F))
     if case.startswith("z"):
         np.savez(path, PM=PM, PN=PN, massN=massN, C0=C[:20, :20])
     else:

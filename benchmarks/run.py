@@ -118,8 +118,7 @@ def bench_p2p(reps):
 def child_scaling(kind, n):
     """Run one scaling measurement (in a subprocess); print JSON with seconds and peak RSS."""
     from pcgau import bases, geodesics, metrics, mesh, synthetic
-    from pcgau.fmaps import fmap_from_p2p
-    from pcgau.p2p import p2p_from_fmap
+    from pcgau.p2p import fmap_from_p2p, p2p_from_fmap
 
     levels = max(0, int(np.floor(np.log(n / 1000) / np.log(4))))  # a template of >= 1000 vertices
     base = int(round(n / 4**levels))

@@ -27,10 +27,10 @@ import warnings
 import numpy as np
 from scipy.spatial import cKDTree
 
-from pcgau import fmaps, pipeline
+from pcgau import pipeline
 from pcgau.mesh import mass_vector
 from pcgau.correspondence import Correspondence
-from pcgau.p2p import p2p_from_fmap
+from pcgau.p2p import fmap_from_p2p, p2p_from_fmap
 
 sys.path.insert(0, __import__("os").path.dirname(__file__))
 from paper_numbers import FAUST, data_dir  # noqa: E402
@@ -62,7 +62,7 @@ def diagnose(M, N, PM, PN, corr, D_M):
         p2p = p2p_from_fmap(C, PM[:, :k - 1], PN[:, :k - 1])
         if (k - 1) % 10 == 0:
             traj.append(age(p2p))
-        C = fmaps.fmap_from_p2p(p2p, PM[:, :k], PN[:, :k], N.mass)
+        C = fmap_from_p2p(p2p, PM[:, :k], PN[:, :k], N.mass)
     traj.append(age(p2p_from_fmap(C, PM[:, :60], PN[:, :60])))
     out["zoomout"] = traj
     C, fixed = gt(60), []
@@ -70,7 +70,7 @@ def diagnose(M, N, PM, PN, corr, D_M):
         p2p = p2p_from_fmap(C, PM[:, :60], PN[:, :60])
         if it in (0, 10, 20, 40):
             fixed.append(age(p2p))
-        C = fmaps.fmap_from_p2p(p2p, PM[:, :60], PN[:, :60], N.mass)
+        C = fmap_from_p2p(p2p, PM[:, :60], PN[:, :60], N.mass)
     out["fixed"] = fixed
     return out
 

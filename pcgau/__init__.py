@@ -26,8 +26,8 @@ _EXPORTS = {
     "sampling": ["fps_euclidean", "fps_geodesic", "random_sample", "sample_vertices"],
     "geodesics": ["edge_graph", "geodesics_from", "geodesic_matrix", "geodesic_pairs"],
     "bases": ["pc_gau_basis", "pc_gau_from_geodesics", "lb_basis", "sign_convention"],
-    "p2p": ["p2p_from_fmap", "nearest_neighbors"],
-    "fmaps": ["fmap_from_p2p", "fmap_from_pairs", "zoomout", "no17", "icp_refine"],
+    "p2p": ["p2p_from_fmap", "fmap_from_p2p", "nearest_neighbors"],
+    "fmaps": ["fmap_from_pairs", "zoomout", "no17", "icp_refine"],
     "descriptors": ["wks", "heat_kernel_maps", "project"],
     "correspondence": ["Correspondence", "read_vts", "read_map"],
 }

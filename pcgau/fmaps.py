@@ -12,20 +12,6 @@ from .descriptors import heat_kernel_maps, project, wks
 from .p2p import p2p_from_fmap
 
 
-def fmap_from_p2p(p2p, Phi_M, Phi_N, mass_N):
-    """C from a full point-wise map N -> M by projection: ``C = Phi_N.T A_N Phi_M[p2p]``.
-
-    Parameters
-    ----------
-    p2p : (n_N,) int, source vertex for every target vertex
-    Phi_M : (n_M, k_M), Phi_N : (n_N, k_N), mass_N : lumped mass of N
-
-    Returns (k_N, k_M) float64.
-    """
-    a = mass_vector(mass_N)
-    return Phi_N.T @ (a[:, None] * Phi_M[np.asarray(p2p)])
-
-
 def fmap_from_pairs(idx_M, idx_N, Phi_M, Phi_N):
     """C from sparse corresponding pairs (M[idx_M[r]] ~ N[idx_N[r]]) by least squares.
 
@@ -51,7 +37,7 @@ def zoomout(C0, Phi_M, Phi_N, mass_N, k=60, step=1):
     """ZoomOut (Melzi et al. 2019): grow C from (k0, k0) to (k, k), ``step`` atoms at a time.
 
     Each iteration converts C to a point-wise map and projects that map back with one more
-    atom on each side (``C = Phi_N.T A_N Phi_M[p2p]``, as :func:`fmap_from_p2p`). Returns the
+    atom on each side (``C = Phi_N.T A_N Phi_M[p2p]``, as :func:`pcgau.p2p.fmap_from_p2p`). Returns the
     final C (k, k) and its point-wise map (n_N,).
     """
     kN, kM = C0.shape

@@ -1,8 +1,11 @@
-"""Point-wise maps from functional maps: nearest neighbours in the embedding space."""
+"""Conversions between point-wise and functional maps: a point-wise map from C by nearest
+neighbours in the embedding space (:func:`p2p_from_fmap`), and C from a point-wise map by
+projection (:func:`fmap_from_p2p`)."""
 
 import numpy as np
 
 from .errors import InputError
+from .mesh import mass_vector
 
 #: up to this many (query, point) pairs the blocked product is used; above it, the pruned
 #: search (on FAUST, 6890^2 pairs, the two take about the same time)
@@ -153,3 +156,17 @@ def p2p_from_fmap(C, Phi_M, Phi_N):
         raise InputError("C", f"shape {C.shape} (k_N, k_M) needs at least {kM} atoms on M and {kN} on N; "
                               f"the bases have {Phi_M.shape[1]} and {Phi_N.shape[1]}")
     return nearest_neighbors(Phi_M[:, :kM] @ C.T, Phi_N[:, :kN])
+
+
+def fmap_from_p2p(p2p, Phi_M, Phi_N, mass_N):
+    """C from a full point-wise map N -> M by projection: ``C = Phi_N.T A_N Phi_M[p2p]``.
+
+    Parameters
+    ----------
+    p2p : (n_N,) int, source vertex for every target vertex
+    Phi_M : (n_M, k_M), Phi_N : (n_N, k_N), mass_N : lumped mass of N
+
+    Returns (k_N, k_M) float64.
+    """
+    a = mass_vector(mass_N)
+    return Phi_N.T @ (a[:, None] * Phi_M[np.asarray(p2p)])

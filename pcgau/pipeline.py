@@ -21,7 +21,7 @@ from . import fmaps, metrics, registry
 from .bases import lb_basis
 from .errors import InputError, check_positive_int
 from .mesh import check_connected, cotmatrix, largest_component, load_mesh, massmatrix
-from .p2p import p2p_from_fmap
+from .p2p import fmap_from_p2p, p2p_from_fmap
 
 # Read from pcgau.registry: the names (BASES, METHODS, live, see __getattr__ below), the defaults
 # and ZoomOut's upsampling paths (see match).
@@ -145,7 +145,7 @@ def run_gt(M, N, PM, PN, k, corr, landmarks=(), descriptors=None, alt=None):
     if corr is None:
         raise InputError("gt", "the ground-truth method needs a correspondence")
     if corr.full:
-        C = fmaps.fmap_from_p2p(corr.corr_M, PM, PN, N.mass)
+        C = fmap_from_p2p(corr.corr_M, PM, PN, N.mass)
     else:
         if len(corr.corr_N) < k:
             raise InputError("correspondence", f"{len(corr.corr_N)} corresponding points are fewer than k={k}")

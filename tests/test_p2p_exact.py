@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from pcgau import bases, fmaps, mesh, p2p, synthetic
+from pcgau import bases, mesh, p2p, synthetic
 
 
 def reference(X, Y):
@@ -85,7 +85,7 @@ def test_real_embeddings_faust_and_centaur(real):
         N = real.shape(b)
         idx = np.arange(N.n)
         for PM, PN in ((real.pcgau_basis(a), real.pcgau_basis(b)), (real.lb_basis(a), real.lb_basis(b))):
-            C = fmaps.fmap_from_p2p(idx, PM, PN, N.mass)
+            C = p2p.fmap_from_p2p(idx, PM, PN, N.mass)
             check_both_paths(PM @ C.T, PN, (a, 60))
             if a.startswith("faust"):
                 C20 = C[:20, :20] + 0.02 * np.random.default_rng(0).standard_normal((20, 20))
@@ -104,7 +104,7 @@ def test_a_63k_vertex_pair_equals_brute_force(real):
     assert len(V) > 60_000
     _, PM = bases.lb_basis(V, F, 20)
     _, PN = bases.lb_basis(P, F, 20)
-    C = fmaps.fmap_from_p2p(np.arange(len(V)), PM, PN, mesh.massmatrix(P, F))
+    C = p2p.fmap_from_p2p(np.arange(len(V)), PM, PN, mesh.massmatrix(P, F))
     Y = PN[np.random.default_rng(1).choice(len(P), 4000, replace=False)]
     X = PM @ C.T
     assert len(X) * len(Y) > p2p.BRUTE_PAIRS

@@ -8,7 +8,7 @@ mean RE -20.3% on FAUST and -39.6% on TOSCA.
 import numpy as np
 import pytest
 
-from pcgau import fmaps, metrics, p2p_from_fmap
+from pcgau import fmap_from_p2p, metrics, p2p_from_fmap
 
 FAUST = ("tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023")
 
@@ -26,7 +26,7 @@ def gt_relative_errors(real, names):
             ages = {}
             for kind, basis in (("pcgau", real.pcgau_basis), ("lb", real.lb_basis)):
                 PM, PN = basis(a), basis(b)
-                C = fmaps.fmap_from_p2p(idx, PM, PN, N.mass)
+                C = fmap_from_p2p(idx, PM, PN, N.mass)
                 ages[kind] = real.age_identity(a, p2p_from_fmap(C, PM, PN))
             out[a, b] = (ages["pcgau"], ages["lb"], metrics.relative_error(ages["pcgau"], ages["lb"]))
     return out

@@ -88,7 +88,7 @@ def test_a_seam_on_a_real_mesh_breaks_the_numbers_so_it_is_refused(data_dir):
     Measured: the first 60 LB eigenvalues move by 9.8% on average (21% at most); a vertex in
     the middle of the seam is 0.43 away from its copy (0 on the real surface); the GT AGE of LB
     to tr_reg_007 grows from 0.0107 to 0.0121 (+13%), evaluated on the uncut surface."""
-    from pcgau import InputError, fmaps, geodesic_pairs, geodesics_from, load_mesh, normalize_area, p2p_from_fmap, validate_mesh
+    from pcgau import InputError, fmap_from_p2p, geodesic_pairs, geodesics_from, load_mesh, normalize_area, p2p_from_fmap, validate_mesh
     from pcgau.geodesics import edge_graph
 
     V, F = load_mesh(data_dir / "faust" / "tr_reg_000.off", normalize=True)
@@ -118,7 +118,7 @@ def test_a_seam_on_a_real_mesh_breaks_the_numbers_so_it_is_refused(data_dir):
     orig = np.r_[idx, np.array(path[::-1][1:-1])]  # a copy counts as its original
     ages = []
     for PM in (P0, P1):
-        C = fmaps.fmap_from_p2p(idx, PM[:n], PN, AN)
+        C = fmap_from_p2p(idx, PM[:n], PN, AN)
         ages.append(float(np.mean(geodesic_pairs(V, F, orig[p2p_from_fmap(C, PM, PN)], idx))))
     assert ages[1] > 1.05 * ages[0], ages
 

@@ -12,7 +12,7 @@ from pcgau import fmaps, mesh, metrics, pipeline
 from pcgau.bases import pc_gau_basis
 from pcgau.correspondence import Correspondence
 from pcgau.errors import InputError
-from pcgau.p2p import p2p_from_fmap
+from pcgau.p2p import fmap_from_p2p, p2p_from_fmap
 from tests.meshes import lumpy_torus
 
 
@@ -33,11 +33,11 @@ def test_refine_fixed_is_projection_then_conversion(pair):
     PM, PN = M.lb(20)[1], N.lb(20)[1]
     p0 = np.random.default_rng(0).integers(0, M.n, N.n)
     C1, p1 = fmaps.refine_fixed(p0, PM, PN, N.mass, 1)
-    C = fmaps.fmap_from_p2p(p0, PM, PN, N.mass)
+    C = fmap_from_p2p(p0, PM, PN, N.mass)
     assert np.allclose(C1, C)
     assert np.array_equal(p1, p2p_from_fmap(C, PM, PN))
     C2, p2 = fmaps.refine_fixed(p0, PM, PN, N.mass, 2)
-    assert np.allclose(C2, fmaps.fmap_from_p2p(p1, PM, PN, N.mass))
+    assert np.allclose(C2, fmap_from_p2p(p1, PM, PN, N.mass))
 
 
 def test_upsample_lb_on_lb_is_zoomout_then_more_lb_iterations(pair):
