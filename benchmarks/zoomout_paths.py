@@ -33,6 +33,7 @@ import numpy as np
 
 from pcgau import fmaps, metrics, pipeline
 from pcgau.artifacts import landmark_pairs
+from pcgau.descriptors import no17_descriptors
 from pcgau.tables import FAIL_RATIO
 
 sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parent))
@@ -52,7 +53,7 @@ def spec_of(name, rows):
 
 def pair_record(M, N, bases, lb, corr, lm, k=60, k0=20, final_iters=10):
     """Per basis X: AGE and both criteria of its two candidates ("own", "other")."""
-    descr = fmaps.no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
+    descr = no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
     path = {X: pipeline.match(M, N, *bases[X], "zoomout", corr, lm, k=k, k0=k0, descriptors=descr)[1] for X in KINDS}
     rec = {}
     for X in KINDS:

@@ -1,7 +1,9 @@
 """Spectral descriptors used by NO17: wave kernel signature and landmark heat-kernel maps.
 
-Both are computed from LB eigenpairs (any count, 200 in the reference code) and can then be
-projected onto any orthonormal basis with :func:`project`.
+Both are computed from LB eigenpairs (any count, 200 in the reference code), combined as the
+reference code does by :func:`no17_descriptors`, and can then be projected onto any
+orthonormal basis with :func:`project` or turned into the multiplication operators of a
+basis (:func:`multiplication_operators`) that NO17's commutativity term uses.
 """
 
 import numpy as np
@@ -56,3 +58,43 @@ def heat_kernel_maps(evals, evecs, landmarks, n_times=200):
 def project(desc, Phi, mass):
     """Coefficients of functions in an A-orthonormal basis: ``Phi.T @ A @ desc``, (k, d)."""
     return Phi.T @ (mass_vector(mass)[:, None] * desc)
+
+
+def no17_descriptors(lb_M, lb_N, mass_M, landmarks_M, landmarks_N, n_wks=200, n_hk=200, subsample=10):
+    """The reference code's NO17 descriptors: WKS (200 energies) and heat-kernel maps (200
+    times) of each landmark, from LB eigenpairs, every ``subsample``-th column kept, all
+    divided by the source descriptors' norms.
+
+    Parameters
+    ----------
+    lb_M, lb_N : (evals (K,), evecs (n, K)) LB eigenpairs of each shape (K = 200 in the paper)
+    landmarks_M, landmarks_N : (p,) corresponding vertex ids (p may be 0)
+
+    Returns desc_M (n_M, d), desc_N (n_N, d).
+    """
+    out = []
+    for (evals, evecs), lm in ((lb_M, landmarks_M), (lb_N, landmarks_N)):
+        parts = [wks(evals, evecs, n_wks)]
+        if len(lm):
+            parts.append(heat_kernel_maps(evals, evecs, lm, n_hk))
+        out.append(np.hstack(parts)[:, ::subsample])
+    desc_M, desc_N = out
+    norms = np.sqrt(mass_vector(mass_M) @ desc_M**2)
+    return desc_M / norms, desc_N / norms
+
+
+def multiplication_operators(Phi, mass, funcs, block_bytes=32 << 20):
+    """The operators ``Phi.T A diag(f) Phi`` of each function f, as one stack (d, k, k).
+
+    All d operators come from one product per block of vertices, ``(A f)[block].T`` times the
+    row-wise outer products ``Phi[v] Phi[v].T`` of the block (about 32 MB at a time).
+    """
+    a = mass_vector(mass)
+    n, k = Phi.shape
+    W = a[:, None] * funcs  # (n, d)
+    out = np.zeros((funcs.shape[1], k * k))
+    rows = max(1, block_bytes // (8 * k * k))
+    for s in range(0, n, rows):
+        P = Phi[s:s + rows]
+        out += W[s:s + rows].T @ (P[:, :, None] * P[:, None, :]).reshape(len(P), k * k)
+    return out.reshape(-1, k, k)

@@ -7,8 +7,8 @@ lumped mass; nothing here assumes they are LB eigenfunctions.
 
 import numpy as np
 
+from .descriptors import multiplication_operators, project
 from .mesh import mass_vector
-from .descriptors import heat_kernel_maps, project, wks
 from .p2p import p2p_from_fmap
 
 
@@ -64,46 +64,6 @@ def refine_fixed(p2p, Phi_M, Phi_N, mass_N, n_iter=10):
     for _ in range(n_iter - 1):
         C = APhi_N @ Phi_M[p2p_from_fmap(C, Phi_M, Phi_N)]
     return C, p2p_from_fmap(C, Phi_M, Phi_N)
-
-
-def no17_descriptors(lb_M, lb_N, mass_M, landmarks_M, landmarks_N, n_wks=200, n_hk=200, subsample=10):
-    """The reference code's NO17 descriptors: WKS (200 energies) and heat-kernel maps (200
-    times) of each landmark, from LB eigenpairs, every ``subsample``-th column kept, all
-    divided by the source descriptors' norms.
-
-    Parameters
-    ----------
-    lb_M, lb_N : (evals (K,), evecs (n, K)) LB eigenpairs of each shape (K = 200 in the paper)
-    landmarks_M, landmarks_N : (p,) corresponding vertex ids (p may be 0)
-
-    Returns desc_M (n_M, d), desc_N (n_N, d).
-    """
-    out = []
-    for (evals, evecs), lm in ((lb_M, landmarks_M), (lb_N, landmarks_N)):
-        parts = [wks(evals, evecs, n_wks)]
-        if len(lm):
-            parts.append(heat_kernel_maps(evals, evecs, lm, n_hk))
-        out.append(np.hstack(parts)[:, ::subsample])
-    desc_M, desc_N = out
-    norms = np.sqrt(mass_vector(mass_M) @ desc_M**2)
-    return desc_M / norms, desc_N / norms
-
-
-def multiplication_operators(Phi, mass, funcs, block_bytes=32 << 20):
-    """The operators ``Phi.T A diag(f) Phi`` of each function f, as one stack (d, k, k).
-
-    All d operators come from one product per block of vertices, ``(A f)[block].T`` times the
-    row-wise outer products ``Phi[v] Phi[v].T`` of the block (about 32 MB at a time).
-    """
-    a = mass_vector(mass)
-    n, k = Phi.shape
-    W = a[:, None] * funcs  # (n, d)
-    out = np.zeros((funcs.shape[1], k * k))
-    rows = max(1, block_bytes // (8 * k * k))
-    for s in range(0, n, rows):
-        P = Phi[s:s + rows]
-        out += W[s:s + rows].T @ (P[:, :, None] * P[:, None, :]).reshape(len(P), k * k)
-    return out.reshape(-1, k, k)
 
 
 def _sandwich_sum(X, Y):

@@ -19,6 +19,7 @@ import numpy as np
 
 from . import fmaps, metrics, registry
 from .bases import lb_basis
+from .descriptors import no17_descriptors
 from .errors import InputError, check_positive_int
 from .mesh import check_connected, cotmatrix, largest_component, load_mesh, massmatrix
 from .p2p import fmap_from_p2p, p2p_from_fmap
@@ -115,7 +116,7 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=_D["k"], k0=_D[
         ``no17`` or ``zoomout`` (NO17 at k0, then ZoomOut to k); it takes the keywords it declares
     corr : :class:`~pcgau.correspondence.Correspondence`, needed by ``gt``
     landmarks : (lm_M, lm_N) vertex-id pairs used by NO17's heat-kernel descriptors
-    descriptors : (desc_M, desc_N) precomputed :func:`~pcgau.fmaps.no17_descriptors`, or None
+    descriptors : (desc_M, desc_N) precomputed :func:`~pcgau.descriptors.no17_descriptors`, or None
         to compute them from ``n_lb_descr`` LB eigenpairs and ``landmarks``
     upsample : ZoomOut only. ``own`` (the paper): NO17 at k0 and ZoomOut's upsampling in the
         given bases. ``lb``: NO17 at k0 and the upsampling to k in the LB eigenfunctions of both
@@ -157,7 +158,7 @@ def _no17_setup(M, N, landmarks, descriptors, n_lb_descr):
     """Landmark vertex ids (lm_M, lm_N) and NO17's descriptors (given, or from the LB eigenpairs)."""
     lm_M, lm_N = (np.asarray(landmarks[0]), np.asarray(landmarks[1])) if len(landmarks) else (np.zeros(0, int),) * 2
     if descriptors is None:
-        descriptors = fmaps.no17_descriptors(M.lb(n_lb_descr), N.lb(n_lb_descr), M.mass, lm_M, lm_N)
+        descriptors = no17_descriptors(M.lb(n_lb_descr), N.lb(n_lb_descr), M.mass, lm_M, lm_N)
     return lm_M, lm_N, descriptors
 
 

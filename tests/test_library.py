@@ -7,7 +7,7 @@ import scipy.sparse.csgraph as csgraph
 from scipy.spatial import cKDTree
 
 import pcgau
-from pcgau import bases, fmaps, geodesics, metrics
+from pcgau import bases, descriptors, geodesics, metrics
 from meshes import lumpy_torus, torus, write_off
 
 
@@ -285,4 +285,4 @@ def test_multiplication_operators_match_the_definition(mesh):
     funcs = np.random.default_rng(1).standard_normal((len(V), 5))
     a = A.diagonal()
     ref = np.stack([Phi.T @ ((a * f)[:, None] * Phi) for f in funcs.T])
-    assert np.allclose(fmaps.multiplication_operators(Phi, A, funcs, block_bytes=8 * 144 * 37), ref, atol=1e-12)
+    assert np.allclose(descriptors.multiplication_operators(Phi, A, funcs, block_bytes=8 * 144 * 37), ref, atol=1e-12)

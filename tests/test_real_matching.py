@@ -8,8 +8,9 @@ import functools
 import numpy as np
 import pytest
 
-from pcgau import fmaps, metrics, pipeline
+from pcgau import metrics, pipeline
 from pcgau.correspondence import Correspondence
+from pcgau.descriptors import no17_descriptors
 
 # same person (000/007, 020/023) and across persons; all 12 ordered pairs are in
 # benchmarks/paper_numbers.py (NO17 -28.6%, ZoomOut -23.4% mean RE), four keep CI's time
@@ -22,7 +23,7 @@ def landmarks_and_descriptors(real, a, b):
     """The pair's landmarks and NO17 descriptors (from LB, so shared by both bases and methods)."""
     M, N = real.shape(f"faust/{a}.off"), real.shape(f"faust/{b}.off")
     lm = Correspondence.identity(M.n, N.n).landmarks(real.FAUST_LANDMARKS)
-    return lm, fmaps.no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
+    return lm, no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
 
 
 @functools.lru_cache(maxsize=None)

@@ -11,6 +11,7 @@ import pytest
 from pcgau import fmaps, mesh, metrics, pipeline
 from pcgau.bases import pc_gau_basis
 from pcgau.correspondence import Correspondence
+from pcgau.descriptors import no17_descriptors
 from pcgau.errors import InputError
 from pcgau.p2p import fmap_from_p2p, p2p_from_fmap
 from tests.meshes import lumpy_torus
@@ -139,7 +140,7 @@ def test_remeshed_auto_keeps_the_better_path_where_one_fails(tree_pair):
 
     M, N, corr, bases = tree_pair
     lm = landmark_pairs({"fps": 6}, corr, M)
-    descr = fmaps.no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
+    descr = no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
     own = {kind: pipeline.match(M, N, *bases[kind], "zoomout", corr, lm, descriptors=descr)[1] for kind in ("pcgau", "lb")}
     candidates = [own["pcgau"], fmaps.refine_fixed(own["lb"], *bases["pcgau"], N.mass, 10)[1]]
     LM, LN = bases["lb"]

@@ -1,7 +1,7 @@
 """Stage 5 adapter: NO17 descriptors of a pair from LB eigenpairs and landmarks."""
 
 from pcgau.artifacts import correspondence, landmark_pairs, one_line_errors, provenance, read_basis, read_shape
-from pcgau.fmaps import no17_descriptors
+from pcgau.descriptors import no17_descriptors
 from pcgau.store import write_artifact
 
 with one_line_errors("descriptors"):
