@@ -52,6 +52,18 @@ def load_mesh(path, normalize=False, check=True, warn=True):
     F : (m, 3) int64
     """
     path = os.fspath(path)
+    ext = _check_mesh_file(path)
+    V, F = _read_mesh(path, ext)
+    if check:
+        validate_mesh(V, F, path, warn=warn)
+    if normalize:
+        V = normalize_area(V, F)
+    return V, F
+
+
+def _check_mesh_file(path):
+    """Refuse (:class:`InputError`) a path that is not a readable, non-empty file whose extension
+    pcgau reads and whose content is of that format; returns the extension in lower case."""
     if os.path.isdir(path):
         raise InputError(path, "is a directory, not a mesh file")
     if not os.path.isfile(path):
@@ -68,17 +80,18 @@ def load_mesh(path, normalize=False, check=True, warn=True):
         raise InputError(path, f"{what} (pcgau reads {' '.join(MESH_EXTENSIONS)}){hint}")
     if content is not None and content != ext[1:]:
         raise InputError(path, f"named {ext} but its content is {content.upper()}: rename it to .{content}")
+    return ext
+
+
+def _read_mesh(path, ext):
+    """V, F of a file that passed :func:`_check_mesh_file`: MATLAB files by scipy, the others by
+    pymeshlab, refusing what pymeshlab would drop or renumber."""
     if ext == ".mat":
-        V, F = _load_mat(path)
-    else:
-        if ext == ".obj":
-            _check_obj_face_indices(path)
-        V, F = _load_pymeshlab(path, ext)
-        _check_nothing_dropped(path, V, F, _declared_counts(path, ext))
-    if check:
-        validate_mesh(V, F, path, warn=warn)
-    if normalize:
-        V = normalize_area(V, F)
+        return _load_mat(path)
+    if ext == ".obj":
+        _check_obj_face_indices(path)
+    V, F = _load_pymeshlab(path, ext)
+    _check_nothing_dropped(path, V, F, _declared_counts(path, ext))
     return V, F
 
 
@@ -299,8 +312,21 @@ def validate_mesh(V, F, name=None, warn=None):
     nothing merged"``), or None when the mesh is unremarkable.
     """
     label = "mesh" if name is None else name
-    V = np.asarray(V)
-    F = np.asarray(F)
+    V, F = np.asarray(V), np.asarray(F)
+    _check_usable(label, V, F)
+    found = _unusual(label, V, F)  # (what was found, what was not done about it); a cut seam raises
+    if not found:
+        return None
+    problem = f"{'; '.join(note for note, _ in found)}; accepted, nothing {' or '.join(done for _, done in found)}"
+    if warn or (warn is None and name is not None):
+        warnings.warn(MeshWarning(label, problem), stacklevel=_outside_pcgau())
+    return problem
+
+
+def _check_usable(label, V, F):
+    """Refuse (:class:`InputError` naming ``label``) what :func:`validate_mesh` refuses, but a cut
+    seam: arrays of the wrong shape, non-finite coordinates, faces indexing missing vertices,
+    isolated vertices and zero-area triangles."""
     if V.ndim != 2 or V.shape[1] != 3 or V.shape[0] == 0:
         raise InputError(label, f"vertices must be an (n, 3) array, got shape {V.shape}")
     if F.ndim != 2 or F.shape[1] != 3 or F.shape[0] == 0:
@@ -322,7 +348,13 @@ def validate_mesh(V, F, name=None, warn=None):
     if (areas <= tol).any():
         raise InputError(label, f"{int((areas <= tol).sum())} degenerate (zero-area) triangles (first: {int(np.argmax(areas <= tol))}): "
                                 "their cotangent weights are infinite")
-    notes = []
+
+
+def _unusual(label, V, F):
+    """What :func:`validate_mesh` accepts with a warning, as a list of (note, what pcgau did not
+    do about it): vertices sharing a position (self-contact; refused by :func:`_check_no_seam`
+    when they make a cut seam) and non-manifold edges. Empty when the mesh is unremarkable."""
+    found = []
     n = V.shape[0]
     E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
     keys, counts = np.unique(E[:, 0] * n + E[:, 1], return_counts=True)  # 1-D: faster than rows
@@ -334,18 +366,13 @@ def validate_mesh(V, F, name=None, warn=None):
         _check_no_seam(label, edges[counts == 1], position)
         i = int(coincident[0])
         j = int(coincident[(position[coincident] == position[i]) & (coincident != i)][0])
-        notes.append(f"{coincident.size} vertices share a position with another vertex (self-contact, e.g. {i} and {j})")
+        found.append((f"{coincident.size} vertices share a position with another vertex (self-contact, e.g. {i} and {j})",
+                      "merged"))
     many = counts > 2
     if many.any():
         a, b = edges[np.argmax(many)]
-        notes.append(f"{int(many.sum())} non-manifold edges (shared by more than two triangles, e.g. {a}-{b})")
-    if not notes:
-        return None
-    done = " or ".join(w for w, found in (("merged", coincident.size), ("removed", many.any())) if found)
-    problem = f"{'; '.join(notes)}; accepted, nothing {done}"
-    if warn or (warn is None and name is not None):
-        warnings.warn(MeshWarning(label, problem), stacklevel=_outside_pcgau())
-    return problem
+        found.append((f"{int(many.sum())} non-manifold edges (shared by more than two triangles, e.g. {a}-{b})", "removed"))
+    return found
 
 
 def _check_no_seam(name, boundary, position):
