@@ -77,18 +77,8 @@ def nearest_neighbors(X, Y):
 def _pruned(X, Y, max_work=0.3):
     """Exact nearest neighbours by cluster pruning (see :func:`nearest_neighbors`)."""
     m, n = X.shape[0], Y.shape[0]
-    nc = int(np.clip(2 * np.sqrt(m), 32, 4096))
-    centres = np.sort(np.random.default_rng(0).choice(m, nc, replace=False))
-    C = X[centres]
-    label = _brute(C, X)
-    label[centres] = np.arange(nc)  # a centre is in its own cluster (ties among duplicates)
-    order = np.argsort(label, kind="stable")  # members by cluster, each in index order
-    start = np.searchsorted(label[order], np.arange(nc + 1))
+    C, order, start, radius = _clusters(X)
     Xs = X[order]
-    r2 = np.zeros(nc)
-    off = X - C[label]
-    np.maximum.at(r2, label, np.einsum("ij,ij->i", off, off))
-    radius = np.sqrt(r2)
     xx = np.einsum("ij,ij->i", Xs, Xs)
     yy = np.einsum("ij,ij->i", Y, Y)
     best = np.full(n, np.inf)  # squared distance minus |y|^2
@@ -105,17 +95,61 @@ def _pruned(X, Y, max_work=0.3):
         best[q[better]], arg[q[better]] = v[better], g[better]
 
     own = _brute(C, Y)
-    by_own = np.argsort(own, kind="stable")
-    own_start = np.searchsorted(own[by_own], np.arange(nc + 1))
-    for P in np.flatnonzero(np.diff(own_start)):
-        scan(P, by_own[own_start[P]:own_start[P + 1]])
+    for P, q in _groups(own, np.arange(n), len(C)):
+        scan(P, q)
+    u = np.sqrt(np.maximum(best + yy, 0.0))  # each query's nearest distance so far
+    pairs = _candidate_pairs(Y, yy, u, C, radius, own, np.diff(start), max_work * m * n)
+    if pairs is None:
+        return _brute(X, Y)
+    for P, q in _groups(pairs[1], pairs[0], len(C)):
+        scan(P, q)
+    return arg
 
-    # candidate clusters: |y - c|^2 <= (u + r)^2, u^2 = best + |y|^2; a margin covers rounding
-    u = np.sqrt(np.maximum(best + yy, 0.0))
+
+def _clusters(X):
+    """Cut the rows of ``X`` (m, d) into about ``2 sqrt(m)`` clusters around sampled rows.
+
+    Returns the centres C (nc, d), the rows ordered by cluster (each cluster in index order)
+    ``order`` (m,) with cluster P at ``order[start[P]:start[P + 1]]``, ``start`` (nc + 1,), and
+    each cluster's radius (nc,).
+    """
+    m = X.shape[0]
+    nc = int(np.clip(2 * np.sqrt(m), 32, 4096))
+    centres = np.sort(np.random.default_rng(0).choice(m, nc, replace=False))
+    C = X[centres]
+    label = _brute(C, X)
+    label[centres] = np.arange(nc)  # a centre is in its own cluster (ties among duplicates)
+    order = np.argsort(label, kind="stable")  # members by cluster, each in index order
+    start = np.searchsorted(label[order], np.arange(nc + 1))
+    r2 = np.zeros(nc)
+    off = X - C[label]
+    np.maximum.at(r2, label, np.einsum("ij,ij->i", off, off))
+    return C, order, start, np.sqrt(r2)
+
+
+def _groups(labels, items, count):
+    """For each label P in ``0..count-1`` that occurs, ``(P, items with label P)`` (int64, in their
+    order), P ascending."""
+    by = np.argsort(labels, kind="stable")
+    labels, items = labels[by], items[by]
+    bounds = np.searchsorted(labels, np.arange(count + 1))
+    for P in np.flatnonzero(np.diff(bounds)):
+        yield P, items[bounds[P]:bounds[P + 1]].astype(np.int64)
+
+
+def _candidate_pairs(Y, yy, u, C, radius, own, sizes, max_work):
+    """The (query, cluster) pairs a query must still be compared with, besides its own cluster
+    ``own``: the clusters whose ball (centre ``C``, ``radius``) may hold a point closer than its
+    distance ``u`` so far, ``|y - c|^2 <= (u + r)^2`` (with a margin that covers rounding).
+
+    Returns (queries, clusters), two (p,) int32 arrays; None when the clusters hold more than
+    ``max_work`` points in all (``sizes``: the points per cluster), where pruning does not pay.
+    """
+    nc = len(C)
     cc = np.einsum("ij,ij->i", C, C)
     pairs_q, pairs_P, work = [], [], 0
     rows = int(np.clip((32 << 20) // (8 * nc), 16, 4096))
-    for s in range(0, n, rows):
+    for s in range(0, len(Y), rows):
         Yb = Y[s:s + rows]
         d2 = yy[s:s + rows, None] - 2.0 * (Yb @ C.T) + cc[None, :]
         lim = (u[s:s + rows, None] + radius[None, :]) ** 2
@@ -123,18 +157,12 @@ def _pruned(X, Y, max_work=0.3):
         keep = d2 <= lim
         keep[np.arange(len(Yb)), own[s:s + rows]] = False
         qi, Pi = np.nonzero(keep)
-        work += int(np.diff(start)[Pi].sum())
-        if work > max_work * m * n:
-            return _brute(X, Y)
+        work += int(sizes[Pi].sum())
+        if work > max_work:
+            return None
         pairs_q.append((qi + s).astype(np.int32))
         pairs_P.append(Pi.astype(np.int32))
-    qi, Pi = np.concatenate(pairs_q), np.concatenate(pairs_P)
-    by_P = np.argsort(Pi, kind="stable")
-    qi, Pi = qi[by_P], Pi[by_P]
-    bounds = np.searchsorted(Pi, np.arange(nc + 1))
-    for P in np.flatnonzero(np.diff(bounds)):
-        scan(P, qi[bounds[P]:bounds[P + 1]].astype(np.int64))
-    return arg
+    return np.concatenate(pairs_q), np.concatenate(pairs_P)
 
 
 def p2p_from_fmap(C, Phi_M, Phi_N):
