@@ -9,6 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from matplotlib import colors as mcolors
+from matplotlib import image as mimage
+from matplotlib import rcParams
 from meshes import torus
 
 from pcgau import plots, registry, tables
@@ -32,7 +34,7 @@ def check_png(path):
     """The file is a PNG that matplotlib reads back as an image."""
     with open(path, "rb") as fh:
         assert fh.read(8) == b"\x89PNG\r\n\x1a\n"
-    img = plots.plt.imread(path)
+    img = mimage.imread(path)
     assert img.ndim == 3 and img.shape[0] > 50 and img.shape[1] > 50
 
 
@@ -54,7 +56,7 @@ def test_labels_and_colours_are_looked_up_when_drawn(toy):
     col = plots.basis_colors(["pcgau", "mystery", "toy", "other", "lb"])
     assert list(col) == ["pcgau", "mystery", "toy", "other", "lb"]
     assert (col["pcgau"], col["toy"], col["lb"]) == ("tab:red", "tab:green", "tab:blue")
-    cycle = plots.plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    cycle = rcParams["axes.prop_cycle"].by_key()["color"]
     hexes = {mcolors.to_hex(c) for c in col.values()}
     assert len(hexes) == 5 and col["mystery"] in cycle and col["other"] in cycle  # from the cycle, none taken twice
     assert plots.label_colors(["Toy", "LB", "?"], {"LB": "black"}) == {"Toy": "tab:green", "LB": "black", "?": cycle[0]}

@@ -1,0 +1,31 @@
+"""The paper's figures with matplotlib (Agg backend: no display needed).
+
+Meshes are drawn as shaded triangle collections coloured per vertex value (or per vertex
+RGB). Every function takes arrays, writes one PNG and returns the (closed) matplotlib Figure;
+the data preparation that averages per-vertex values over shapes sharing a template is in
+:func:`template_mean` and :func:`template_to_vertices`.
+
+Every figure draws every basis it is given, in the given order. A basis's label and colour are
+looked up in :mod:`pcgau.registry` when the figure is drawn (:func:`basis_label`,
+:func:`basis_colors`); a name that is not registered is shown as itself, in the next colour of
+matplotlib's cycle. The mesh figures take dicts keyed by label::
+
+    plot_atoms(V, F, {"PC-GAU": Phi_pcgau, "LB": Phi_lb}, [1, 2, 3, 5], "atoms.png")
+
+The modules: :mod:`.common` (the backend, the bases' labels and colours, saving),
+:mod:`.meshes` (mesh rendering, Figures 1 and 2, metric maps, template averaging),
+:mod:`.charts` (Figure 4, time per stage), :mod:`.sweep` (parameter sweeps) and
+:mod:`.relative_error` (RE per pair); every public name is importable from ``pcgau.plots``.
+"""
+
+from .common import basis_colors, basis_label, label_colors  # first: it selects the Agg backend
+from .charts import plot_dirichlet, plot_times
+from .meshes import (AXES, coordinate_colors, draw_mesh, mesh_figure, on_vertices, plot_atoms, plot_metric_maps,
+                     plot_transfer, robust_range, template_mean, template_to_vertices, view_frame)
+from .relative_error import plot_relative_errors
+from .sweep import plot_sweep, same_value, sweep_rows
+
+__all__ = ["basis_colors", "basis_label", "label_colors", "plot_dirichlet", "plot_times", "AXES", "coordinate_colors",
+           "draw_mesh", "mesh_figure", "on_vertices", "plot_atoms", "plot_metric_maps", "plot_transfer", "robust_range",
+           "template_mean", "template_to_vertices", "view_frame", "plot_relative_errors", "plot_sweep", "same_value",
+           "sweep_rows"]

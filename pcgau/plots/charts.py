@@ -1,0 +1,46 @@
+"""Charts of one quantity per basis or per stage: the Dirichlet energy of the atoms (Figure 4)
+and the time per stage of a workflow run."""
+
+import numpy as np
+
+from .common import _save, label_colors, plt
+
+
+def plot_dirichlet(energies, path, title="Dirichlet energy (frequency) of the atoms", colors=None):
+    """Figure 4: Dirichlet energy per atom (dict label -> (k,) energies), one line per basis in
+    the dict's order, coloured by :func:`label_colors` (``colors``: dict label -> colour, e.g.
+    from the workflow's figure parameters). Returns the Figure."""
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    col = label_colors(energies, colors)
+    for label, e in energies.items():
+        ax.plot(np.arange(len(e)), e, "o-", ms=2.5, lw=1, label=label, color=col[label])
+    ax.set_xlabel("atom index")
+    ax.set_ylabel("Dirichlet energy")
+    ax.set_yscale("symlog", linthresh=1.0)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def plot_times(records, path):
+    """Time per stage: total and mean wall-clock seconds of each rule's jobs.
+
+    ``records``: list of (rule, seconds) from the rules' benchmark files. Returns the Figure.
+    """
+    by = {}
+    for rule, s in records:
+        by.setdefault(rule, []).append(float(s))
+    rules = sorted(by, key=lambda r: sum(by[r]))
+    fig, ax = plt.subplots(figsize=(7, 0.35 * max(len(rules), 3) + 1.2))
+    tot = [sum(by[r]) for r in rules]
+    ax.barh(rules, tot, color="tab:gray")
+    for i, r in enumerate(rules):
+        ax.text(tot[i], i, f"  {tot[i]:.1f} s, {len(by[r])} job{'s' if len(by[r]) > 1 else ''}, "
+                f"{np.mean(by[r]):.2f} s each", va="center", fontsize=7)
+    ax.set_xlabel("total wall-clock seconds (sum over the rule's jobs)")
+    ax.set_xlim(0, 1.6 * max(tot) if tot else 1)
+    ax.set_title("Time per stage (from the benchmark files)", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)

@@ -1,0 +1,61 @@
+"""What every figure shares: the Agg backend (no display needed), the bases' labels and colours
+looked up in :mod:`pcgau.registry` when a figure is drawn, and the writing of a PNG."""
+
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib import colors as mcolors  # noqa: E402
+
+from .. import registry  # noqa: E402
+
+
+def basis_label(name):
+    """The registered label of basis ``name``, or the name itself when it is not registered."""
+    return registry.basis(name).label if name in registry.basis_names() else name
+
+
+def _cycle_fill(keys, known):
+    """``known`` (key -> colour or None) completed: a key without a colour gets the next colour
+    of matplotlib's cycle that no other key has."""
+    taken = {mcolors.to_hex(c) for c in known.values() if c is not None}
+    cycle = [c for c in plt.rcParams["axes.prop_cycle"].by_key().get("color", []) if mcolors.to_hex(c) not in taken]
+    cycle = cycle or ["0.4"]
+    out, i = {}, 0
+    for key in dict.fromkeys(keys):
+        if known.get(key) is not None:
+            out[key] = known[key]
+        else:
+            out[key] = cycle[i % len(cycle)]
+            i += 1
+    return out
+
+
+def basis_colors(names):
+    """Colour of each basis name (dict, in the given order): the registry's colour, or, for a
+    name that is not registered, the next colour of matplotlib's cycle not already used."""
+    registered = registry.basis_names()
+    return _cycle_fill(names, {n: registry.basis(n).color if n in registered else None for n in names})
+
+
+def label_colors(labels, colors=None):
+    """Colour of each basis label (dict, in the given order): ``colors[label]`` when given, else
+    the colour of the registered basis with that label, else matplotlib's cycle."""
+    by_label = {b.label: b.color for b in registry.bases()}
+    return _cycle_fill(labels, {lb: (colors or {}).get(lb) or by_label.get(lb) for lb in labels})
+
+
+def _and(labels):
+    """``A``, ``A and B``, ``A, B and C``."""
+    labels = list(labels)
+    return " and ".join(labels) if len(labels) < 3 else ", ".join(labels[:-1]) + " and " + labels[-1]
+
+
+def _save(fig, path):
+    """Write ``fig`` to ``path`` (PNG), close it and return it (its artists stay readable)."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return fig

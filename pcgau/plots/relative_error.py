@@ -1,0 +1,128 @@
+"""The relative-error figure: the per-pair RE of each basis against a reference basis, with the
+failure thresholds and the failed maps marked (the figure of Table 2)."""
+
+import textwrap
+
+import matplotlib.ticker
+import numpy as np
+
+from .. import registry
+from .common import _save, basis_colors, basis_label, plt
+
+
+def _setting_text(row, own=True):
+    """A basis setting of a comparison row as ``q=1000 sigma=0.05 normalize=true`` (the
+    registered parameters present in the row), or its slug, wrapped to fit under a column;
+    with ``own`` False, always the slug (the row's parameters are another basis's)."""
+    b = row["basis"]
+    names = [p.name for p in registry.basis(b).params] if own and b in registry.basis_names() else []
+    parts = [f"{n}={_cell(row[n])}" for n in names if row.get(n) is not None]
+    return textwrap.fill(" ".join(parts) or str(row.get("setting", b)), 20, break_on_hyphens=False)
+
+
+def _cell(v):
+    """A parameter value as text: ``true``/``false``, ``0.05``, ``1000``."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def plot_relative_errors(comparisons, path, title, fail_ratio, reference=None):
+    """The per-pair relative error of each basis against a reference basis,
+    ``RE = (AGE - AGE_ref) / AGE_ref``: one column per method, k, basis and setting (in the
+    order of the rows), one point per pair over a box of the quartiles, a diamond at the mean
+    over the pairs with ``AGE_ref > 0`` (Table 2's mre), a line at 0 and neutral dashed lines at
+    the failure thresholds (the compared basis failed above ``fail_ratio - 1``, the reference
+    below ``1 / fail_ratio - 1``). Failed maps are drawn in the failed basis's colour
+    (:func:`basis_colors`) and labelled ``source -> target``; an infinite RE
+    (AGE_ref = 0 < AGE) is drawn as a triangle at the top of the axis.
+
+    ``comparisons``: :func:`pcgau.tables.pair_comparisons` rows (of one dataset, typically):
+    method, k, basis, setting, source, target, age, age_reference, re, failed (None or a basis
+    name), the basis's parameters and optionally reference_setting (a column per reference
+    setting when there are several); ``reference``: the reference basis's name (default: the
+    rows' ``reference``). Returns the Figure.
+    """
+    comparisons = list(comparisons)
+    if reference is None:
+        reference = comparisons[0]["reference"] if comparisons else "reference"
+    key = lambda r: (r["method"], r["k"], r["basis"], r.get("setting", r["basis"]), r.get("reference_setting"))
+    groups = list(dict.fromkeys(key(r) for r in comparisons))
+    names = list(dict.fromkeys([g[2] for g in groups] + [reference] + [r["failed"] for r in comparisons if r["failed"]]))
+    col = basis_colors(names)
+    ref_label = basis_label(reference)
+    several_k = len({g[1] for g in groups}) > 1
+    several = {b for b in names if len({g[3] for g in groups if g[2] == b}) > 1}
+    several_ref = len({g[4] for g in groups}) > 1
+
+    def column_label(g, sel):
+        text = f"{g[0]}\n{basis_label(g[2])}"
+        if g[2] in several:
+            text += f"\n{_setting_text(sel[0])}"
+        if several_ref:
+            text += f"\nvs {_setting_text(dict(sel[0], basis=reference, setting=g[4]), own=False)}"
+        return text + (f"\nk={g[1]}" if several_k else "")
+
+    hi_th, lo_th = fail_ratio - 1.0, 1.0 / fail_ratio - 1.0
+    finite = [r["re"] for r in comparisons if np.isfinite(r["re"])]
+    top = max(finite + [hi_th]) + 0.15 * (max(finite + [hi_th]) - min(finite + [lo_th]))
+    bottom = min(finite + [lo_th]) - 0.08 * (top - min(finite + [lo_th]))
+    lines = max([column_label(g, [r for r in comparisons if key(r) == g]).count("\n") - 1 for g in groups] + [0])
+    fig, ax = plt.subplots(figsize=(max(4.5, 1.6 * len(groups) + 1.5) + 2.6, 4.4 + 0.15 * lines))
+    ax.axhline(0.0, color="0.3", lw=1)
+    ax.axhline(hi_th, color="0.45", lw=1, ls="--", label=f"basis failed above:\nAGE > {fail_ratio:g} AGE_ref")
+    ax.axhline(lo_th, color="0.45", lw=1, ls=(0, (2, 2)), label=f"reference ({ref_label}) failed below:\nAGE_ref > {fail_ratio:g} AGE")
+    ticks, labelled = [], set()
+    for i, g in enumerate(groups):
+        sel = [r for r in comparisons if key(r) == g]
+        vals = [r["re"] for r in sel if np.isfinite(r["re"])]
+        if vals:
+            ax.boxplot(vals, positions=[i], widths=0.5, whis=(0, 100), showfliers=False, patch_artist=True, manage_ticks=False,
+                       boxprops={"facecolor": "0.92", "edgecolor": "0.6"}, medianprops={"color": "0.3"},
+                       whiskerprops={"color": "0.6"}, capprops={"color": "0.6"})
+        mean = [r["re"] for r in sel if r["age_reference"] > 0]
+        if mean:
+            ax.plot([i + 0.3], [np.mean(mean)], "D", color="0.2", ms=5, label=None if "mean" in labelled else "mean (Table 2 mre)")
+            labelled.add("mean")
+        offsets = np.linspace(-0.18, 0.18, len(sel)) if len(sel) > 1 else [0.0]
+        n_labels = 0
+        for dx, r in zip(offsets, sel):
+            y = r["re"] if np.isfinite(r["re"]) else top
+            if r["failed"]:
+                c = col[r["failed"]]
+                ax.plot([i + dx], [y], "^" if not np.isfinite(r["re"]) else "o", ms=8, color=c,
+                        mec="black", mew=0.8, zorder=4)
+                labelled.add(("failed", r["failed"]))
+                txt = f"{r['source']} \u2192 {r['target']}" + ("" if np.isfinite(r["re"]) else " (RE = inf)")
+                n_labels += 1  # labels beside the point, away from the column's centre, alternately above and below
+                ax.annotate(txt, (i + dx, y), xytext=(6 if dx >= 0 else -6, (-3 if y >= top else 4) if n_labels % 2 else -10),
+                            textcoords="offset points", ha="left" if dx >= 0 else "right", fontsize=7, color=c)
+            else:
+                ax.plot([i + dx], [y], "o", ms=4.5, color="0.15", alpha=0.8, zorder=3)
+                labelled.add("pair")
+        n_b = sum(r["failed"] == g[2] for r in sel)
+        n_ref = sum(r["failed"] == reference for r in sel)
+        ticks.append(f"{column_label(g, sel)}\n{len(sel)} pairs\nfailed: {basis_label(g[2])} {n_b}, {ref_label} {n_ref}")
+    ax.set_xticks(range(len(groups)), ticks, fontsize=8)
+    ax.set_xlim(-0.75, len(groups) - 0.25)
+    ax.set_ylim(bottom, top + 0.04 * (top - bottom))
+    ax.yaxis.set_major_formatter(matplotlib.ticker.PercentFormatter(xmax=1.0))
+    ax.set_ylabel(f"RE = (AGE \u2212 AGE_ref) / AGE_ref\n(ref = {ref_label})")
+    ax.grid(axis="y", alpha=0.3)
+    if groups:
+        from matplotlib.lines import Line2D
+
+        handles = ax.get_legend_handles_labels()
+        marks = [("pair", Line2D([], [], ls="", marker="o", ms=4.5, color="0.15"), "pair")]
+        marks += [(("failed", b), Line2D([], [], ls="", marker="o", ms=8, color=col[b], mec="black", mew=0.8),
+                   f"failed map ({basis_label(b)})") for b in names]
+        marks = [(h, t) for k, h, t in marks if k in labelled]
+        ax.legend(handles[0] + [h for h, _ in marks], handles[1] + [t for _, t in marks],
+                  fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    else:
+        ax.set_xticks([])
+        ax.text(0.5, 0.5, f"no pair with an AGE for a basis and the reference ({ref_label})", ha="center",
+                transform=ax.transAxes)
+    ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
