@@ -5,6 +5,7 @@ import textwrap
 
 import matplotlib.ticker
 import numpy as np
+from matplotlib.lines import Line2D
 
 from .. import registry
 from .common import _save, basis_colors, basis_label, plt
@@ -46,11 +47,52 @@ def plot_relative_errors(comparisons, path, title, fail_ratio, reference=None):
     comparisons = list(comparisons)
     if reference is None:
         reference = comparisons[0]["reference"] if comparisons else "reference"
-    key = lambda r: (r["method"], r["k"], r["basis"], r.get("setting", r["basis"]), r.get("reference_setting"))
-    groups = list(dict.fromkeys(key(r) for r in comparisons))
-    names = list(dict.fromkeys([g[2] for g in groups] + [reference] + [r["failed"] for r in comparisons if r["failed"]]))
+    columns = _columns(comparisons)
+    names = list(dict.fromkeys([g[2] for g in columns] + [reference] + [r["failed"] for r in comparisons if r["failed"]]))
     col = basis_colors(names)
     ref_label = basis_label(reference)
+    column_label = _column_labeller(list(columns), names, reference)
+    bottom, top = _re_range(comparisons, fail_ratio)
+    lines = max([column_label(g, sel).count("\n") - 1 for g, sel in columns.items()] + [0])
+    fig, ax = plt.subplots(figsize=(max(4.5, 1.6 * len(columns) + 1.5) + 2.6, 4.4 + 0.15 * lines))
+    _draw_thresholds(ax, fail_ratio, ref_label)
+    ticks, labelled = [], set()
+    for i, (g, sel) in enumerate(columns.items()):
+        _draw_column(ax, i, sel, col, top, labelled)
+        n_b = sum(r["failed"] == g[2] for r in sel)
+        n_ref = sum(r["failed"] == reference for r in sel)
+        ticks.append(f"{column_label(g, sel)}\n{len(sel)} pairs\nfailed: {basis_label(g[2])} {n_b}, {ref_label} {n_ref}")
+    ax.set_xticks(range(len(ticks)), ticks, fontsize=8)
+    ax.set_xlim(-0.75, len(ticks) - 0.25)
+    ax.set_ylim(bottom, top + 0.04 * (top - bottom))
+    ax.yaxis.set_major_formatter(matplotlib.ticker.PercentFormatter(xmax=1.0))
+    ax.set_ylabel(f"RE = (AGE \u2212 AGE_ref) / AGE_ref\n(ref = {ref_label})")
+    ax.grid(axis="y", alpha=0.3)
+    if ticks:
+        _legend(ax, names, col, labelled)
+    else:
+        ax.set_xticks([])
+        ax.text(0.5, 0.5, f"no pair with an AGE for a basis and the reference ({ref_label})", ha="center",
+                transform=ax.transAxes)
+    ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def _columns(comparisons):
+    """The rows of each column of the figure, keyed by (method, k, basis, setting,
+    reference_setting), in the order of the rows."""
+    columns = {}
+    for r in comparisons:
+        key = (r["method"], r["k"], r["basis"], r.get("setting", r["basis"]), r.get("reference_setting"))
+        columns.setdefault(key, []).append(r)
+    return columns
+
+
+def _column_labeller(groups, names, reference):
+    """The function ``(g, sel) -> label`` of a column (key ``g`` of :func:`_columns`, rows
+    ``sel``): its method and basis, then whatever tells it from the other columns where the
+    columns differ in it: the basis's setting, the reference's setting, k."""
     several_k = len({g[1] for g in groups}) > 1
     several = {b for b in names if len({g[3] for g in groups if g[2] == b}) > 1}
     several_ref = len({g[4] for g in groups}) > 1
@@ -63,66 +105,66 @@ def plot_relative_errors(comparisons, path, title, fail_ratio, reference=None):
             text += f"\nvs {_setting_text(dict(sel[0], basis=reference, setting=g[4]), own=False)}"
         return text + (f"\nk={g[1]}" if several_k else "")
 
+    return column_label
+
+
+def _re_range(comparisons, fail_ratio):
+    """(bottom, top) of the RE axis: every finite RE and both failure thresholds, with room above
+    for the failed maps' labels (an infinite RE is drawn at ``top``)."""
     hi_th, lo_th = fail_ratio - 1.0, 1.0 / fail_ratio - 1.0
     finite = [r["re"] for r in comparisons if np.isfinite(r["re"])]
     top = max(finite + [hi_th]) + 0.15 * (max(finite + [hi_th]) - min(finite + [lo_th]))
     bottom = min(finite + [lo_th]) - 0.08 * (top - min(finite + [lo_th]))
-    lines = max([column_label(g, [r for r in comparisons if key(r) == g]).count("\n") - 1 for g in groups] + [0])
-    fig, ax = plt.subplots(figsize=(max(4.5, 1.6 * len(groups) + 1.5) + 2.6, 4.4 + 0.15 * lines))
-    ax.axhline(0.0, color="0.3", lw=1)
-    ax.axhline(hi_th, color="0.45", lw=1, ls="--", label=f"basis failed above:\nAGE > {fail_ratio:g} AGE_ref")
-    ax.axhline(lo_th, color="0.45", lw=1, ls=(0, (2, 2)), label=f"reference ({ref_label}) failed below:\nAGE_ref > {fail_ratio:g} AGE")
-    ticks, labelled = [], set()
-    for i, g in enumerate(groups):
-        sel = [r for r in comparisons if key(r) == g]
-        vals = [r["re"] for r in sel if np.isfinite(r["re"])]
-        if vals:
-            ax.boxplot(vals, positions=[i], widths=0.5, whis=(0, 100), showfliers=False, patch_artist=True, manage_ticks=False,
-                       boxprops={"facecolor": "0.92", "edgecolor": "0.6"}, medianprops={"color": "0.3"},
-                       whiskerprops={"color": "0.6"}, capprops={"color": "0.6"})
-        mean = [r["re"] for r in sel if r["age_reference"] > 0]
-        if mean:
-            ax.plot([i + 0.3], [np.mean(mean)], "D", color="0.2", ms=5, label=None if "mean" in labelled else "mean (Table 2 mre)")
-            labelled.add("mean")
-        offsets = np.linspace(-0.18, 0.18, len(sel)) if len(sel) > 1 else [0.0]
-        n_labels = 0
-        for dx, r in zip(offsets, sel):
-            y = r["re"] if np.isfinite(r["re"]) else top
-            if r["failed"]:
-                c = col[r["failed"]]
-                ax.plot([i + dx], [y], "^" if not np.isfinite(r["re"]) else "o", ms=8, color=c,
-                        mec="black", mew=0.8, zorder=4)
-                labelled.add(("failed", r["failed"]))
-                txt = f"{r['source']} \u2192 {r['target']}" + ("" if np.isfinite(r["re"]) else " (RE = inf)")
-                n_labels += 1  # labels beside the point, away from the column's centre, alternately above and below
-                ax.annotate(txt, (i + dx, y), xytext=(6 if dx >= 0 else -6, (-3 if y >= top else 4) if n_labels % 2 else -10),
-                            textcoords="offset points", ha="left" if dx >= 0 else "right", fontsize=7, color=c)
-            else:
-                ax.plot([i + dx], [y], "o", ms=4.5, color="0.15", alpha=0.8, zorder=3)
-                labelled.add("pair")
-        n_b = sum(r["failed"] == g[2] for r in sel)
-        n_ref = sum(r["failed"] == reference for r in sel)
-        ticks.append(f"{column_label(g, sel)}\n{len(sel)} pairs\nfailed: {basis_label(g[2])} {n_b}, {ref_label} {n_ref}")
-    ax.set_xticks(range(len(groups)), ticks, fontsize=8)
-    ax.set_xlim(-0.75, len(groups) - 0.25)
-    ax.set_ylim(bottom, top + 0.04 * (top - bottom))
-    ax.yaxis.set_major_formatter(matplotlib.ticker.PercentFormatter(xmax=1.0))
-    ax.set_ylabel(f"RE = (AGE \u2212 AGE_ref) / AGE_ref\n(ref = {ref_label})")
-    ax.grid(axis="y", alpha=0.3)
-    if groups:
-        from matplotlib.lines import Line2D
+    return bottom, top
 
-        handles = ax.get_legend_handles_labels()
-        marks = [("pair", Line2D([], [], ls="", marker="o", ms=4.5, color="0.15"), "pair")]
-        marks += [(("failed", b), Line2D([], [], ls="", marker="o", ms=8, color=col[b], mec="black", mew=0.8),
-                   f"failed map ({basis_label(b)})") for b in names]
-        marks = [(h, t) for k, h, t in marks if k in labelled]
-        ax.legend(handles[0] + [h for h, _ in marks], handles[1] + [t for _, t in marks],
-                  fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
-    else:
-        ax.set_xticks([])
-        ax.text(0.5, 0.5, f"no pair with an AGE for a basis and the reference ({ref_label})", ha="center",
-                transform=ax.transAxes)
-    ax.set_title(title, fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path)
+
+def _draw_thresholds(ax, fail_ratio, ref_label):
+    """The line at RE = 0 and the neutral dashed lines of the two failure thresholds."""
+    ax.axhline(0.0, color="0.3", lw=1)
+    ax.axhline(fail_ratio - 1.0, color="0.45", lw=1, ls="--", label=f"basis failed above:\nAGE > {fail_ratio:g} AGE_ref")
+    ax.axhline(1.0 / fail_ratio - 1.0, color="0.45", lw=1, ls=(0, (2, 2)),
+               label=f"reference ({ref_label}) failed below:\nAGE_ref > {fail_ratio:g} AGE")
+
+
+def _draw_column(ax, i, sel, col, top, labelled):
+    """Column ``i`` (rows ``sel``): the box of its finite REs, the diamond at the mean over the
+    pairs with ``AGE_ref > 0``, a point per pair, failed maps in the failed basis's colour
+    (``col``) with their ``source -> target`` label. Adds what it drew to ``labelled`` (for the
+    legend)."""
+    vals = [r["re"] for r in sel if np.isfinite(r["re"])]
+    if vals:
+        ax.boxplot(vals, positions=[i], widths=0.5, whis=(0, 100), showfliers=False, patch_artist=True, manage_ticks=False,
+                   boxprops={"facecolor": "0.92", "edgecolor": "0.6"}, medianprops={"color": "0.3"},
+                   whiskerprops={"color": "0.6"}, capprops={"color": "0.6"})
+    mean = [r["re"] for r in sel if r["age_reference"] > 0]
+    if mean:
+        ax.plot([i + 0.3], [np.mean(mean)], "D", color="0.2", ms=5, label=None if "mean" in labelled else "mean (Table 2 mre)")
+        labelled.add("mean")
+    offsets = np.linspace(-0.18, 0.18, len(sel)) if len(sel) > 1 else [0.0]
+    n_labels = 0
+    for dx, r in zip(offsets, sel):
+        y = r["re"] if np.isfinite(r["re"]) else top
+        if r["failed"]:
+            c = col[r["failed"]]
+            ax.plot([i + dx], [y], "^" if not np.isfinite(r["re"]) else "o", ms=8, color=c,
+                    mec="black", mew=0.8, zorder=4)
+            labelled.add(("failed", r["failed"]))
+            txt = f"{r['source']} \u2192 {r['target']}" + ("" if np.isfinite(r["re"]) else " (RE = inf)")
+            n_labels += 1  # labels beside the point, away from the column's centre, alternately above and below
+            ax.annotate(txt, (i + dx, y), xytext=(6 if dx >= 0 else -6, (-3 if y >= top else 4) if n_labels % 2 else -10),
+                        textcoords="offset points", ha="left" if dx >= 0 else "right", fontsize=7, color=c)
+        else:
+            ax.plot([i + dx], [y], "o", ms=4.5, color="0.15", alpha=0.8, zorder=3)
+            labelled.add("pair")
+
+
+def _legend(ax, names, col, labelled):
+    """The legend beside the axis: the thresholds and the mean, then the kinds of point drawn
+    (``labelled``: a pair, a failed map of each basis of ``names``)."""
+    handles = ax.get_legend_handles_labels()
+    marks = [("pair", Line2D([], [], ls="", marker="o", ms=4.5, color="0.15"), "pair")]
+    marks += [(("failed", b), Line2D([], [], ls="", marker="o", ms=8, color=col[b], mec="black", mew=0.8),
+               f"failed map ({basis_label(b)})") for b in names]
+    marks = [(h, t) for k, h, t in marks if k in labelled]
+    ax.legend(handles[0] + [h for h, _ in marks], handles[1] + [t for _, t in marks],
+              fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
