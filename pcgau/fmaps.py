@@ -7,23 +7,9 @@ lumped mass; nothing here assumes they are LB eigenfunctions.
 
 import numpy as np
 
-from .bases import mass_vector
-from .descriptors import heat_kernel_maps, project, wks
+from .descriptors import multiplication_operators, project
+from .mesh import mass_vector
 from .p2p import p2p_from_fmap
-
-
-def fmap_from_p2p(p2p, Phi_M, Phi_N, mass_N):
-    """C from a full point-wise map N -> M by projection: ``C = Phi_N.T A_N Phi_M[p2p]``.
-
-    Parameters
-    ----------
-    p2p : (n_N,) int, source vertex for every target vertex
-    Phi_M : (n_M, k_M), Phi_N : (n_N, k_N), mass_N : lumped mass of N
-
-    Returns (k_N, k_M) float64.
-    """
-    a = mass_vector(mass_N)
-    return Phi_N.T @ (a[:, None] * Phi_M[np.asarray(p2p)])
 
 
 def fmap_from_pairs(idx_M, idx_N, Phi_M, Phi_N):
@@ -51,7 +37,7 @@ def zoomout(C0, Phi_M, Phi_N, mass_N, k=60, step=1):
     """ZoomOut (Melzi et al. 2019): grow C from (k0, k0) to (k, k), ``step`` atoms at a time.
 
     Each iteration converts C to a point-wise map and projects that map back with one more
-    atom on each side (``C = Phi_N.T A_N Phi_M[p2p]``, as :func:`fmap_from_p2p`). Returns the
+    atom on each side (``C = Phi_N.T A_N Phi_M[p2p]``, as :func:`pcgau.p2p.fmap_from_p2p`). Returns the
     final C (k, k) and its point-wise map (n_N,).
     """
     kN, kM = C0.shape
@@ -78,46 +64,6 @@ def refine_fixed(p2p, Phi_M, Phi_N, mass_N, n_iter=10):
     for _ in range(n_iter - 1):
         C = APhi_N @ Phi_M[p2p_from_fmap(C, Phi_M, Phi_N)]
     return C, p2p_from_fmap(C, Phi_M, Phi_N)
-
-
-def no17_descriptors(lb_M, lb_N, mass_M, landmarks_M, landmarks_N, n_wks=200, n_hk=200, subsample=10):
-    """The reference code's NO17 descriptors: WKS (200 energies) and heat-kernel maps (200
-    times) of each landmark, from LB eigenpairs, every ``subsample``-th column kept, all
-    divided by the source descriptors' norms.
-
-    Parameters
-    ----------
-    lb_M, lb_N : (evals (K,), evecs (n, K)) LB eigenpairs of each shape (K = 200 in the paper)
-    landmarks_M, landmarks_N : (p,) corresponding vertex ids (p may be 0)
-
-    Returns desc_M (n_M, d), desc_N (n_N, d).
-    """
-    out = []
-    for (evals, evecs), lm in ((lb_M, landmarks_M), (lb_N, landmarks_N)):
-        parts = [wks(evals, evecs, n_wks)]
-        if len(lm):
-            parts.append(heat_kernel_maps(evals, evecs, lm, n_hk))
-        out.append(np.hstack(parts)[:, ::subsample])
-    desc_M, desc_N = out
-    norms = np.sqrt(mass_vector(mass_M) @ desc_M**2)
-    return desc_M / norms, desc_N / norms
-
-
-def multiplication_operators(Phi, mass, funcs, block_bytes=32 << 20):
-    """The operators ``Phi.T A diag(f) Phi`` of each function f, as one stack (d, k, k).
-
-    All d operators come from one product per block of vertices, ``(A f)[block].T`` times the
-    row-wise outer products ``Phi[v] Phi[v].T`` of the block (about 32 MB at a time).
-    """
-    a = mass_vector(mass)
-    n, k = Phi.shape
-    W = a[:, None] * funcs  # (n, d)
-    out = np.zeros((funcs.shape[1], k * k))
-    rows = max(1, block_bytes // (8 * k * k))
-    for s in range(0, n, rows):
-        P = Phi[s:s + rows]
-        out += W[s:s + rows].T @ (P[:, :, None] * P[:, None, :]).reshape(len(P), k * k)
-    return out.reshape(-1, k, k)
 
 
 def _sandwich_sum(X, Y):
