@@ -56,7 +56,8 @@ def brute_force_f64(X, Y, chunk_bytes=32 << 20):
 
 def pair(case):
     """(M vertices, faces, N vertices) of a case, unit area, sharing connectivity."""
-    from pcgau import mesh, pipeline, synthetic
+    from pcgau import mesh, synthetic
+    from pcgau.shape import load_shape
 
     if case == "s204k":
         V0, F0 = synthetic.make_template(resolution=3125)
@@ -64,7 +65,7 @@ def pair(case):
         (V, F), (P, _) = synthetic.subdivide(V0, F0, 3), synthetic.subdivide(P0, F0, 3)
         return mesh.normalize_area(V, F), F, mesh.normalize_area(P, F)
     a, b = {"faust": ("faust/tr_reg_000.off", "faust/tr_reg_020.off")}.get(case, ("tosca/centaur0.off", "tosca/centaur1.off"))
-    M, N = pipeline.load_shape(data_dir() / a), pipeline.load_shape(data_dir() / b)
+    M, N = load_shape(data_dir() / a), load_shape(data_dir() / b)
     if case in ("c63k", "z63k"):
         (V, F), (P, _) = synthetic.subdivide(M.V, M.F, 1), synthetic.subdivide(N.V, N.F, 1)
         return mesh.normalize_area(V, F), F, mesh.normalize_area(P, F)

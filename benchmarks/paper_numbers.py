@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from pcgau import geodesics, metrics, pipeline, registry
+from pcgau.shape import load_shape
 from pcgau.artifacts import landmark_pairs
 from pcgau.correspondence import Correspondence
 from pcgau.tables import FAIL_RATIO  # a map whose AGE exceeds 1.5 x the other basis's has failed
@@ -54,7 +55,7 @@ def load(paths):
     for p in paths:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # tr_reg_007 (remeshed) has a self-contact: accepted
-            S = pipeline.load_shape(p)
+            S = load_shape(p)
         S.path = Path(p)
         shapes[S.name] = S
         for kind in KINDS:

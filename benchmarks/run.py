@@ -47,7 +47,7 @@ def row(task, ours, ref, ref_name, note=""):
 
 
 def faust_shape(name="tr_reg_000"):
-    from pcgau.pipeline import load_shape
+    from pcgau.shape import load_shape
 
     return load_shape(data_dir() / "faust" / f"{name}.off")
 
@@ -56,11 +56,12 @@ def bench_basis(reps):
     from pyFM.mesh import TriMesh
 
     from pcgau import pipeline
+    from pcgau.bases import lb_basis
 
     M = faust_shape()
     t_pc, _ = median_time(lambda: pipeline.basis(M, "pcgau", k=200, q=1000, sigma=0.05), reps)
     t_fm, _ = median_time(lambda: TriMesh(M.V, M.F).process(k=200, intrinsic=False, verbose=False), reps)
-    t_lb, _ = median_time(lambda: pipeline.lb_basis(M.V, M.F, 200, M.mass, M.stiffness), reps)
+    t_lb, _ = median_time(lambda: lb_basis(M.V, M.F, 200, M.mass, M.stiffness), reps)
     return [row(f"PC-GAU basis, q=1000 k=200, FAUST n={M.n}", t_pc, t_fm, "pyFM LB k=200"),
             row(f"our LB basis k=200, FAUST n={M.n}", t_lb, t_fm, "pyFM LB k=200")]
 

@@ -28,6 +28,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from pcgau import fmaps, pipeline
+from pcgau.shape import load_shape
 from pcgau.bases import mass_vector
 from pcgau.correspondence import Correspondence
 from pcgau.p2p import p2p_from_fmap
@@ -89,7 +90,7 @@ def main(argv=None):
     for n in names:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            S = pipeline.load_shape(root / f"{n}.off")
+            S = load_shape(root / f"{n}.off")
         shapes[n] = S
         bases[n, "pcgau"] = pipeline.basis(S, "pcgau")
         bases[n, "lb"] = pipeline.basis(S, "lb")

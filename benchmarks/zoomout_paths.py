@@ -32,6 +32,7 @@ import warnings
 import numpy as np
 
 from pcgau import fmaps, metrics, pipeline
+from pcgau.shape import load_shape
 from pcgau.artifacts import landmark_pairs
 from pcgau.tables import FAIL_RATIO
 
@@ -97,7 +98,7 @@ def main(argv=None):
     for name in FAUST:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # tr_reg_007 has a self-contact: accepted
-            S = pipeline.load_shape(root / f"{name}.off")
+            S = load_shape(root / f"{name}.off")
         S.path = root / f"{name}.off"
         shapes[name] = S
         bases[name] = {X: pipeline.basis(S, X) for X in KINDS}

@@ -1,7 +1,7 @@
 """Typed views of the workflow's HDF5 artifacts, on top of :mod:`pcgau.store`.
 
 A shape artifact holds the unit-area mesh with its lumped mass and cotangent stiffness, so
-that later stages rebuild a :class:`pcgau.pipeline.Shape` without recomputing them; an
+that later stages rebuild a :class:`pcgau.shape.Shape` without recomputing them; an
 evaluation-geodesics artifact holds the full (n, n) float32 matrix, or only the vertex count
 when the mesh is too large (then rows are computed on demand with bounded memory).
 """
@@ -14,13 +14,13 @@ import scipy.sparse as sp
 
 from .correspondence import Correspondence
 from .errors import InputError
-from .pipeline import Shape
 from .registry import LB
+from .shape import Shape
 from .store import read_artifact, write_artifact
 
 
 def write_shape(path, shape, params=None, inputs=()):
-    """Store a :class:`~pcgau.pipeline.Shape`: V, F, mass diagonal and stiffness (CSR parts)."""
+    """Store a :class:`~pcgau.shape.Shape`: V, F, mass diagonal and stiffness (CSR parts)."""
     S = sp.csr_matrix(shape.stiffness)
     data = {"V": shape.V, "F": shape.F, "mass": np.asarray(shape.mass.diagonal()),
             "stiffness_data": S.data, "stiffness_indices": S.indices, "stiffness_indptr": S.indptr}
@@ -28,7 +28,7 @@ def write_shape(path, shape, params=None, inputs=()):
 
 
 def read_shape(path):
-    """The :class:`~pcgau.pipeline.Shape` stored at ``path``."""
+    """The :class:`~pcgau.shape.Shape` stored at ``path``."""
     d, p = read_artifact(path, required=("V", "F", "mass", "stiffness_data", "stiffness_indices", "stiffness_indptr"))
     n = d["V"].shape[0]
     S = sp.csr_matrix((d["stiffness_data"], d["stiffness_indices"], d["stiffness_indptr"]), shape=(n, n))

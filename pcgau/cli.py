@@ -25,6 +25,7 @@ import numpy as np
 from . import __version__, metrics, pipeline, registry, store
 from .correspondence import Correspondence
 from .errors import InputError, MeshWarning, check_positive_int
+from .shape import load_shape
 
 EXIT_BAD_INPUT = 2
 DEFAULTS = registry.DEFAULTS
@@ -91,9 +92,9 @@ def write_map(path, p2p):
 
 
 def load(path, largest=False):
-    """A :class:`pipeline.Shape` scaled to unit area, with a progress message."""
+    """A :class:`~pcgau.shape.Shape` scaled to unit area, with a progress message."""
     progress(f"loading {path}...")
-    return pipeline.load_shape(path, largest=largest)
+    return load_shape(path, largest=largest)
 
 
 def params_of(kind, args):

@@ -12,15 +12,11 @@ ZoomOut from NO17 at k0=20, upsampled in the basis itself (``upsample`` in :func
 """
 
 import inspect
-import os
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import fmaps, metrics, registry
-from .bases import lb_basis
 from .errors import InputError, check_positive_int
-from .mesh import check_connected, cotmatrix, largest_component, load_mesh, massmatrix
 from .p2p import p2p_from_fmap
 
 # Read from pcgau.registry: the names (BASES, METHODS, live, see __getattr__ below), the defaults
@@ -39,55 +35,8 @@ def __getattr__(name):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-@dataclass
-class Shape:
-    """A mesh scaled to unit area with its lumped mass and cotangent stiffness."""
-
-    name: str
-    V: np.ndarray
-    F: np.ndarray
-    mass: object = None
-    stiffness: object = None
-    kept: np.ndarray = None  # original vertex ids when only the largest component is kept
-    cache: dict = field(default_factory=dict, repr=False)
-
-    @property
-    def n(self):
-        return self.V.shape[0]
-
-    def lb(self, k):
-        """LB eigenpairs (evals (k,), Phi (n, k)), computed once per k."""
-        for kk, pair in self.cache.items():
-            if isinstance(kk, tuple) and kk[0] == registry.LB and kk[1] >= k:
-                return pair[0][:k], pair[1][:, :k]
-        pair = lb_basis(self.V, self.F, k, self.mass, self.stiffness)
-        self.cache[(registry.LB, k)] = pair
-        return pair
-
-
-def load_shape(path, largest=False, warn=True):
-    """Load, validate and scale a mesh to unit area; build its mass and stiffness.
-
-    A disconnected mesh is an :class:`InputError` unless ``largest`` keeps only its largest
-    component (then ``Shape.kept`` maps new vertex ids to the file's). A mesh accepted with
-    a :class:`~pcgau.errors.MeshWarning` (self-contact, non-manifold edges; see
-    :func:`~pcgau.mesh.validate_mesh`) warns once, unless ``warn`` is false.
-    """
-    V, F = load_mesh(path, warn=warn)
-    kept = None
-    if largest:
-        V, F, kept = largest_component(V, F)
-    else:
-        check_connected(V, F, path)
-    from .mesh import normalize_area
-
-    V = normalize_area(V, F)
-    name = os.path.splitext(os.path.basename(os.fspath(path)))[0]
-    return Shape(name, V, F, massmatrix(V, F), cotmatrix(V, F), kept)
-
-
 def basis(shape, kind=_D["basis"], k=_D["k"], workers=None, **params):
-    """Atoms (n, k) of the registered basis ``kind`` (``pcgau``, ``lb``, ...) on a :class:`Shape`.
+    """Atoms (n, k) of the registered basis ``kind`` (``pcgau``, ``lb``, ...) on a :class:`~pcgau.shape.Shape`.
 
     ``params`` are the basis's parameters (PC-GAU: ``q``, ``sigma``, ``normalize``, ``sampling``);
     those of other registered bases are ignored, so one set of keywords serves every kind.
@@ -109,7 +58,7 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=_D["k"], k0=_D[
 
     Parameters
     ----------
-    M, N : :class:`Shape` source and target
+    M, N : :class:`~pcgau.shape.Shape` source and target
     Phi_M, Phi_N : (n, >= k) bases (any A-orthonormal basis)
     method : a registered method (:mod:`pcgau.registry`): ``gt`` (C from the ground truth ``corr``),
         ``no17`` or ``zoomout`` (NO17 at k0, then ZoomOut to k); it takes the keywords it declares

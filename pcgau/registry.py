@@ -125,7 +125,7 @@ class Basis:
     """A functional basis.
 
     compute : ``(shape, k, **params) -> Phi (n, k)``, orthonormal in ``shape.mass``, on a
-        :class:`pcgau.pipeline.Shape`; may also take ``workers=`` (thread count)
+        :class:`pcgau.shape.Shape`; may also take ``workers=`` (thread count)
     params : its :class:`Param` besides k
     slug : ``params dict -> str``, the file-name slug (default: the name); ``parse_slug`` is its
         inverse (``str -> params dict``, or None when the string is not this basis's slug) and

@@ -9,6 +9,7 @@ import functools
 import numpy as np
 
 from pcgau import geodesics, pipeline
+from pcgau.shape import load_shape
 
 K, Q, SIGMA = 60, 1000, 0.05
 FAUST = ("tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023")
@@ -22,8 +23,8 @@ def set_root(path):
 
 @functools.lru_cache(maxsize=None)
 def shape(rel):
-    """A :class:`pcgau.pipeline.Shape` from a path relative to the data folder."""
-    return pipeline.load_shape(_ROOT["data"] / rel)
+    """A :class:`pcgau.shape.Shape` from a path relative to the data folder."""
+    return load_shape(_ROOT["data"] / rel)
 
 
 @functools.lru_cache(maxsize=None)

@@ -201,10 +201,10 @@ def test_a_missing_dataset_is_reported_as_incomplete(tmp_path):
 def test_typed_views_and_inspect_report_corruption(tmp_path, capsys):
     from pcgau.cli import main
 
-    from pcgau import pipeline
+    from pcgau.shape import Shape
 
     V, F = torus()
-    shape = pipeline.Shape("x", V, F, pcgau.massmatrix(V, F), pcgau.cotmatrix(V, F))
+    shape = Shape("x", V, F, pcgau.massmatrix(V, F), pcgau.cotmatrix(V, F))
     write_shape(tmp_path / "shape.h5", shape)
     assert read_shape(tmp_path / "shape.h5").n == shape.n
     store.write_artifact(tmp_path / "basis.h5", {"Phi": np.ones((shape.n, 3))})

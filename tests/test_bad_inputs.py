@@ -384,7 +384,7 @@ def test_subprocess_prints_one_line_and_no_traceback(tmp_path, case):
 @pytest.mark.parametrize("case", sorted(BAD_MESHES))
 def test_library_refuses_bad_mesh(tmp_path, case):
     from pcgau import InputError
-    from pcgau.pipeline import load_shape
+    from pcgau.shape import load_shape
 
     mesh = write_bad_mesh(tmp_path, case)
     with pytest.raises(InputError) as exc:
@@ -409,7 +409,8 @@ def test_library_accepts_odd_mesh_with_at_most_one_warning(tmp_path, case):
 
     from pcgau import geodesic_matrix
     from pcgau.errors import MeshWarning
-    from pcgau.pipeline import basis, load_shape
+    from pcgau.pipeline import basis
+    from pcgau.shape import load_shape
 
     mesh = write_odd_mesh(tmp_path, case)
     with warnings.catch_warnings(record=True) as caught:
@@ -559,7 +560,7 @@ def test_bad_mat_arrays(cli, tmp_path, out, arrays, problem):
 
 def test_fewer_vertices_than_q_in_the_library(tmp_path):
     from pcgau import InputError, pc_gau_basis
-    from pcgau.pipeline import load_shape
+    from pcgau.shape import load_shape
 
     shape = load_shape(write_off(tmp_path / "small.off", *torus(6, 5)))
     with pytest.raises(InputError, match=r"^q: q=50 exceeds the number of vertices \(30\)$"):

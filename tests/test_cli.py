@@ -19,7 +19,7 @@ from pcgau import cli as pcgau_cli
 from pcgau import registry
 from pcgau.artifacts import read_basis
 from pcgau.cli import main
-from pcgau.pipeline import load_shape
+from pcgau.shape import load_shape
 from pcgau.registry import Basis, Param
 
 FAST_BASIS = ["--q", "50", "--k", "20"]

@@ -190,7 +190,8 @@ def test_identity_map_gives_identity_fmap_and_zoomout_keeps_it(mesh):
 def test_no17_and_zoomout_on_a_deformed_pair():
     """NO17 with landmarks finds a good map between an asymmetric torus and a stretched copy
     (non-isometric, same connectivity, ground truth = identity), for both bases."""
-    from pcgau.pipeline import Shape, match
+    from pcgau.pipeline import match
+    from pcgau.shape import Shape
 
     def shape(stretch):
         V, F = lumpy_torus(stretch=stretch)

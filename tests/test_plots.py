@@ -257,7 +257,7 @@ def artifacts(tmp_path, toy):
     """Shape, basis, metrics, map and pair-metrics files of three bases on two small tori, and
     the figure parameters of the workflow's plan."""
     from pcgau.artifacts import write_shape
-    from pcgau.pipeline import load_shape
+    from pcgau.shape import load_shape
     from pcgau.store import write_artifact
     from meshes import write_off
 

@@ -15,6 +15,7 @@ import pytest
 
 from meshes import torus, write_off
 from pcgau import metrics, pipeline, registry, tables
+from pcgau.shape import load_shape
 from pcgau import workflow_config as wfc
 from pcgau.store import read_artifact
 from test_workflow import check_ok, merged, run_snakemake
@@ -76,7 +77,7 @@ def test_the_plugin_basis_in_the_library_and_the_cli(plugin, tmp_path):
     V, F = torus()
     src = write_off(tmp_path / "src.off", V, F)
     tgt = write_off(tmp_path / "tgt.off", torus(bend=0.15)[0], F)
-    M = pipeline.load_shape(src)
+    M = load_shape(src)
     Phi = pipeline.basis(M, "toyplug", k=12, seed=3)
     assert Phi.shape == (M.n, 12) and metrics.orthonormality_error(Phi, M.mass) < 1e-10
 

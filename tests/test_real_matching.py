@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from pcgau import fmaps, metrics, pipeline
+from pcgau.shape import load_shape
 from pcgau.correspondence import Correspondence
 
 # same person (000/007, 020/023) and across persons; all 12 ordered pairs are in
@@ -75,8 +76,8 @@ def test_our_lb_pipeline_matches_pyfm(real, a, b):
 def test_cat_lion_every_method_runs(data_dir):
     """Non-isometric pair (source cat, target lion, ground truth lion2cat): every basis and
     method runs end to end and gives a finite AGE (no sign is demanded)."""
-    M = pipeline.load_shape(data_dir / "cat_lion" / "cat-00.off")
-    N = pipeline.load_shape(data_dir / "cat_lion" / "lion-00.off")
+    M = load_shape(data_dir / "cat_lion" / "cat-00.off")
+    N = load_shape(data_dir / "cat_lion" / "lion-00.off")
     corr = Correspondence.from_map(data_dir / "cat_lion" / "lion2cat", M.n, N.n)
     pairs = np.loadtxt(data_dir / "cat_lion" / "landmarks.txt", dtype=int)
     lm = (pairs[:, 0], pairs[:, 1])

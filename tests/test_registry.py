@@ -12,6 +12,7 @@ import yaml
 
 from meshes import torus, write_off
 from pcgau import cli, metrics, pipeline, registry
+from pcgau.shape import load_shape
 from pcgau import workflow_config as wfc
 from pcgau.errors import InputError
 
@@ -121,7 +122,7 @@ def test_a_toy_basis_runs_through_the_pipeline_and_the_cli(toy, tmp_path, capsys
     V, F = torus()
     src = write_off(tmp_path / "src.off", V, F)
     tgt = write_off(tmp_path / "tgt.off", torus(bend=0.15)[0], F)
-    M = pipeline.load_shape(src)
+    M = load_shape(src)
     Phi = pipeline.basis(M, "toy", k=12, seed=3, q=50)  # another basis's parameter is ignored
     assert Phi.shape == (500, 12) and metrics.orthonormality_error(Phi, M.mass) < 1e-10
     assert "toy" in pipeline.BASES

@@ -9,7 +9,8 @@ from pcgau.correspondence import Correspondence, read_vts
 from pcgau.errors import InputError
 from pcgau.geodesics import geodesics_from
 from pcgau.mesh import check_connected, load_mesh
-from pcgau.pipeline import basis, evaluate, load_shape, match
+from pcgau.pipeline import basis, evaluate, match
+from pcgau.shape import load_shape
 
 NAMES = ["pose0", "pose1", "pose2", "pose3", "remesh0"]
 

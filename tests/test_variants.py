@@ -6,6 +6,7 @@ import pytest
 
 from meshes import torus, write_off
 from pcgau import bases, metrics, pipeline, registry, variants
+from pcgau.shape import load_shape
 from pcgau import workflow_config as wfc
 from pcgau.geodesics import geodesics_from
 from pcgau.sampling import sample_vertices
@@ -15,7 +16,7 @@ from pcgau.correspondence import Correspondence
 @pytest.fixture(scope="module")
 def small(tmp_path_factory):
     V, F = torus()
-    S = pipeline.load_shape(write_off(tmp_path_factory.mktemp("variants") / "t.off", V, F))
+    S = load_shape(write_off(tmp_path_factory.mktemp("variants") / "t.off", V, F))
     centers = sample_vertices(S.V, S.F, 100, "euclidean", 0)
     return S, geodesics_from(S.V, S.F, centers, dtype=np.float32), centers
 
@@ -97,7 +98,7 @@ def test_on_faust(data_dir):
     """Orthonormal to 1e-10 on a real mesh, LB first in the hybrid; on this FAUST pair the
     ground-truth map (k=60) of both variants is better than LB's (measured 2026-12-16: LB
     0.0107, PC-GAU 0.0076, multi 0.0091, hybrid 0.0075; benchmarks/paper_numbers.py has all pairs)."""
-    M, N = pipeline.load_shape(data_dir / "faust/tr_reg_000.off"), pipeline.load_shape(data_dir / "faust/tr_reg_007.off")
+    M, N = load_shape(data_dir / "faust/tr_reg_000.off"), load_shape(data_dir / "faust/tr_reg_007.off")
     corr = Correspondence.identity(M.n, N.n)
     age = {}
     for name in ("lb", "pcgau", "pcgau_multi", "hybrid"):

@@ -178,10 +178,10 @@ def test_schema_error_line():
 
 
 def test_evaluation_geodesics_above_the_threshold_are_computed_on_demand(tmp_path, tiny_meshes):
-    from pcgau import pipeline
     from pcgau.artifacts import evaluation_geodesics, geodesic_rows, write_evalgeo
+    from pcgau.shape import load_shape
 
-    shape = pipeline.load_shape(tiny_meshes / "remesh0.off")
+    shape = load_shape(tiny_meshes / "remesh0.off")
     write_evalgeo(tmp_path / "full.h5", shape, max_n=shape.n)
     write_evalgeo(tmp_path / "rows.h5", shape, max_n=shape.n - 1)
     D = evaluation_geodesics(tmp_path / "full.h5", shape)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from pcgau import fmaps, mesh, metrics, pipeline
+from pcgau.shape import Shape, load_shape
 from pcgau.bases import pc_gau_basis
 from pcgau.correspondence import Correspondence
 from pcgau.errors import InputError
@@ -18,7 +19,7 @@ from tests.meshes import lumpy_torus
 
 def _shape(V, F, name):
     V = mesh.normalize_area(V, F)
-    return pipeline.Shape(name, V, F, mesh.massmatrix(V, F), mesh.cotmatrix(V, F))
+    return Shape(name, V, F, mesh.massmatrix(V, F), mesh.cotmatrix(V, F))
 
 
 @pytest.fixture(scope="module")
@@ -99,7 +100,7 @@ def tree_pair(data_dir):
     root = data_dir / "faust_remeshed"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # tr_reg_007's self-contact
-        M, N = (pipeline.load_shape(root / f"tr_reg_{i}.off") for i in ("007", "020"))
+        M, N = (load_shape(root / f"tr_reg_{i}.off") for i in ("007", "020"))
     corr = Correspondence.from_vts(root / "tr_reg_007.vts", root / "tr_reg_020.vts", M.n, N.n)
     bases = {kind: tuple(pipeline.basis(S, kind) for S in (M, N)) for kind in ("pcgau", "lb")}
     return M, N, corr, bases

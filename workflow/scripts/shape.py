@@ -1,10 +1,10 @@
 """Stage 1 adapter: load a mesh, scale it to unit area, store it with mass and stiffness."""
 
-from pcgau import pipeline
 from pcgau.artifacts import one_line_errors, provenance, write_shape
+from pcgau.shape import load_shape
 
 with one_line_errors("shape"):
     # warn=False: the plan printed this mesh's MeshWarning, if any, once when the workflow started
-    shape = pipeline.load_shape(snakemake.input.mesh, warn=False)
+    shape = load_shape(snakemake.input.mesh, warn=False)
     shape.name = snakemake.wildcards.shape
     write_shape(snakemake.output[0], shape, provenance(snakemake.wildcards, stage="shape"), [snakemake.input.mesh])
