@@ -5,7 +5,7 @@
     snakemake --report reports/report.html       # one self-contained HTML file
 
 Every stage writes one HDF5 artifact per unit of work under results/; see
-workflow/rules/*.smk (one file per stage) and pcgau/workflow_config.py (the plan).
+workflow/rules/*.smk (one file per stage) and pcgau/workflow/ (the plan: pcgau.workflow.plan).
 """
 
 import os
@@ -15,7 +15,10 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
 import pcgau
-from pcgau import workflow_config as wfc
+from pcgau.workflow.config import schema_error_line
+from pcgau.workflow.paths import FIGURES
+from pcgau.workflow.plan import make_plan
+from pcgau.workflow.resources import resources_mb
 
 min_version("8.0")
 
@@ -25,9 +28,9 @@ configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 try:
     validate(config, os.path.join(workflow.basedir, "config", "schema.yaml"))
     # unusable meshes stop the run, or are left out under --keep-going: see workflow/rules/shapes.smk
-    plan = wfc.make_plan(config, cache_file=os.path.join(".snakemake", pcgau.__name__, "meshes.json"), bad_meshes="collect")
+    plan = make_plan(config, cache_file=os.path.join(".snakemake", pcgau.__name__, "meshes.json"), bad_meshes="collect")
 except WorkflowError as exc:
-    sys.exit("pcgau config error: " + wfc.schema_error_line(str(exc)))
+    sys.exit("pcgau config error: " + schema_error_line(str(exc)))
 except pcgau.InputError as exc:
     sys.exit(f"pcgau config error: {exc}")
 

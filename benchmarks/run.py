@@ -153,7 +153,7 @@ def child_scaling(kind, n):
 
 
 def bench_scaling(sizes):
-    from pcgau.workflow_config import resources_mb
+    from pcgau.workflow.resources import resources_mb
 
     rows = []
     for n in sizes:

@@ -4,7 +4,7 @@ Every bad file is generated in ``tmp_path`` from a 500-vertex grid torus (see ``
 Most cases run :func:`pcgau.cli.main` in-process; ``test_subprocess_...`` runs a few through
 ``python -m pcgau.cli`` to prove that the real process prints no traceback. Each bad mesh of
 ``meshes.BAD_MESHES`` is also checked through the library (``pcgau.load_shape``), and the
-workflow's checks of correspondences and configs through ``pcgau.workflow_config.make_plan``;
+workflow's checks of correspondences and configs through ``pcgau.workflow.make_plan``;
 ``test_bad_workflow.py`` runs the same cases through Snakemake.
 """
 
@@ -628,7 +628,7 @@ def user_meshes(tmp_path):
 
 
 def plan_error(config, **kwargs):
-    from pcgau import workflow_config as wfc
+    from pcgau import workflow as wfc
 
     with pytest.raises(wfc.ConfigError) as exc:
         wfc.make_plan(config, **kwargs)
@@ -637,7 +637,7 @@ def plan_error(config, **kwargs):
 
 
 def test_good_user_config_makes_a_plan(user_meshes):
-    from pcgau import workflow_config as wfc
+    from pcgau import workflow as wfc
 
     for corr, extra in (("vts", {"landmarks": [0, 99]}), ("identity", {"landmarks": [0, 499]}),
                         ("map", {"maps": str(user_meshes / "{source}_{target}.map"), "landmarks": [0, 499]})):
@@ -713,7 +713,7 @@ def test_unknown_keys_and_bad_values_fail_the_schema(change, message):
     from snakemake.exceptions import WorkflowError
     from snakemake.utils import validate
 
-    from pcgau import workflow_config as wfc
+    from pcgau import workflow as wfc
 
     schema = Path(__file__).resolve().parent.parent / "config" / "schema.yaml"
     with pytest.raises(WorkflowError) as exc:
@@ -724,7 +724,8 @@ def test_unknown_keys_and_bad_values_fail_the_schema(change, message):
 # --- bad meshes in the plan: stop (default) or leave out (bad_meshes="collect") ----------------
 
 def test_plan_leaves_bad_meshes_out_when_collecting(user_meshes, tmp_path):
-    from pcgau import workflow_config as wfc
+    from pcgau import InputError
+    from pcgau import workflow as wfc
 
     for case in ("empty", "seam"):
         write_bad_mesh(user_meshes, case)
@@ -735,7 +736,7 @@ def test_plan_leaves_bad_meshes_out_when_collecting(user_meshes, tmp_path):
     write_bad_mesh(broken, "nan")
     cfg = plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": "none", "pairs": [["s0", "s1"], ["s1", "empty"]]},
                       broken={"meshes": str(broken / "*.off"), "correspondence": "none"})
-    with pytest.raises(wfc.InputError, match="empty.off: empty file"):  # the first, by name
+    with pytest.raises(InputError, match="empty.off: empty file"):  # the first, by name
         wfc.make_plan(cfg)
 
     cache = tmp_path / "meshes.json"
@@ -778,7 +779,7 @@ def test_plan_leaves_bad_meshes_out_when_collecting(user_meshes, tmp_path):
 
 
 def test_plan_with_no_usable_dataset_stops_even_with_keep_going(tmp_path):
-    from pcgau import workflow_config as wfc
+    from pcgau import workflow as wfc
 
     write_off(tmp_path / "a.off", *torus())
     write_bad_mesh(tmp_path, "garbage")
@@ -794,7 +795,7 @@ def test_plan_prints_each_mesh_warning_once_also_from_the_cache(user_meshes, tmp
     accepted with a warning; the verdict cached in meshes.json prints it again (next run)
     without loading the mesh, and a mesh in two datasets is named once."""
     import pcgau.mesh
-    from pcgau import workflow_config as wfc
+    from pcgau import workflow as wfc
 
     fins, contact = write_odd_mesh(user_meshes, "fins"), write_odd_mesh(user_meshes, "selfcontact")
     cfg = plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": "identity"},

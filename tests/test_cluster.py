@@ -16,7 +16,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 
-from pcgau import workflow_config as wfc
+from pcgau import workflow as wfc
 from test_workflow import REPO, TABLES, check_ok, merged, run_snakemake
 
 PROFILES = REPO / "profiles"

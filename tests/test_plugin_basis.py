@@ -16,7 +16,7 @@ import pytest
 from meshes import torus, write_off
 from pcgau import metrics, pipeline, registry, tables
 from pcgau.shape import load_shape
-from pcgau import workflow_config as wfc
+from pcgau import workflow as wfc
 from pcgau.store import read_artifact
 from test_workflow import check_ok, merged, run_snakemake
 

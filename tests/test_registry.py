@@ -13,7 +13,7 @@ import yaml
 from meshes import torus, write_off
 from pcgau import cli, metrics, pipeline, registry
 from pcgau.shape import load_shape
-from pcgau import workflow_config as wfc
+from pcgau import workflow as wfc
 from pcgau.errors import InputError
 
 REPO = Path(__file__).resolve().parent.parent

@@ -7,7 +7,7 @@ import pytest
 from meshes import torus, write_off
 from pcgau import bases, metrics, pipeline, registry, variants
 from pcgau.shape import load_shape
-from pcgau import workflow_config as wfc
+from pcgau import workflow as wfc
 from pcgau.geodesics import geodesics_from
 from pcgau.sampling import sample_vertices
 from pcgau.correspondence import Correspondence

@@ -19,7 +19,8 @@ import pytest
 import yaml
 
 from pcgau import tables
-from pcgau import workflow_config as wfc
+from pcgau import workflow as wfc
+from pcgau.errors import InputError
 
 REPO = Path(__file__).resolve().parent.parent
 SNAKEFILE = REPO / "Snakefile"
@@ -165,7 +166,7 @@ def test_broken_mesh_is_reported_at_parse_time(tmp_path, tiny_meshes):
     (tmp_path / "a.off").write_text((tiny_meshes / "pose0.off").read_text())
     (tmp_path / "b.off").write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n")  # truncated
     cfg = with_datasets({}, mine={"meshes": str(tmp_path / "*.off"), "correspondence": "none"})
-    with pytest.raises(wfc.InputError) as exc:
+    with pytest.raises(InputError) as exc:
         wfc.make_plan(cfg)
     assert "b.off" in str(exc.value)
 

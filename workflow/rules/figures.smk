@@ -3,7 +3,6 @@
 # job (workflow/scripts/fig_dataset.py runs each figure's adapter, fig_<name>.py).
 
 from pcgau.tables import FAIL_RATIO
-from pcgau.workflow_config import FIGURES
 
 CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
 

@@ -17,6 +17,6 @@ for _name, _ds in plan.datasets.items():
             f"results/benchmarks/synthetic/{_name}.tsv"
         threads: 1
         resources:
-            mem_mb=wfc.resources_mb("synthetic"),
+            mem_mb=resources_mb("synthetic"),
         script:
             "../scripts/synthetic.py"

@@ -7,7 +7,7 @@ import inspect
 from pcgau import registry
 from pcgau.artifacts import one_line_errors, provenance, read_shape, with_lb
 from pcgau.store import read_artifact, write_artifact
-from pcgau.workflow_config import parse_basis_slug
+from pcgau.workflow.paths import parse_basis_slug
 
 with one_line_errors(snakemake.rule):
     wc, inp = snakemake.wildcards, snakemake.input

@@ -13,7 +13,7 @@ from pcgau import pipeline, registry
 from pcgau.artifacts import (correspondence, evaluation_geodesics, one_line_errors, provenance, read_basis, read_shape,
                              with_lb)
 from pcgau.store import read_artifact, write_artifact
-from pcgau.workflow_config import parse_basis_slug
+from pcgau.workflow.paths import parse_basis_slug
 
 with one_line_errors(snakemake.rule):
     wc, p, inp, out = snakemake.wildcards, snakemake.params, snakemake.input, snakemake.output

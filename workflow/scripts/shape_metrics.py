@@ -6,7 +6,7 @@ import numpy as np
 from pcgau import metrics
 from pcgau.artifacts import evaluation_geodesics, geodesic_rows, one_line_errors, provenance, read_basis, read_shape
 from pcgau.store import write_artifact
-from pcgau.workflow_config import parse_basis_slug
+from pcgau.workflow.paths import parse_basis_slug
 
 with one_line_errors("shape_metrics"):
     wc = snakemake.wildcards

@@ -1,0 +1,82 @@
+"""The checks of the workflow's config that a schema cannot make, and their one-line errors.
+
+The Snakefile validates the config against ``config/schema.yaml`` first (types, ranges, unknown
+keys); :func:`schema_error_line` turns Snakemake's report of a failed validation into one line.
+Everything else raises :class:`ConfigError`, ``config <key>: <problem>``.
+"""
+
+import re
+
+from ..errors import InputError
+
+CORRESPONDENCES = ("identity", "vts", "map", "none")
+RESERVED = ("tables", "figures", "benchmarks")  # folders of results/ beside the datasets'
+NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
+
+
+class ConfigError(InputError):
+    """A bad configuration: ``config <key>: <problem>`` on one line."""
+
+    def __init__(self, key, problem):
+        super().__init__(f"config {key}", problem)
+
+
+def check_dataset_name(key, name):
+    """A dataset's name names its folder of results/: a file-name word, not one of :data:`RESERVED`."""
+    if not NAME_RE.match(name) or "__" in name or name in RESERVED:
+        raise ConfigError(key, f"dataset name {name!r} must be letters, digits, '_', '.', '+', '-' (no '__'), not {'/'.join(RESERVED)}")
+
+
+def check_mesh_name(key, name, path):
+    """A mesh's name (its file's stem) names its files; ``__`` separates the two shapes of a pair."""
+    if not NAME_RE.match(name) or "__" in name:
+        raise ConfigError(key, f"mesh name {name!r} ({path}) must be letters, digits, '_', '.', '+', '-' without '__'")
+
+
+def as_list(value):
+    """A scalar or a list of them, as a list."""
+    return list(value) if isinstance(value, (list, tuple)) else [value]
+
+
+def positive_ints(key, value):
+    """A positive integer or a list of them (``k``), as a list of ints."""
+    out = []
+    for v in as_list(value):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not float(v).is_integer() or v < 1:
+            raise ConfigError(key, f"must be a positive integer or a list of them, got {v!r}")
+        out.append(int(v))
+    if not out:
+        raise ConfigError(key, "empty list")
+    return out
+
+
+def unique(values):
+    """``values`` without repeats, in their order."""
+    seen = []
+    for v in values:
+        if v not in seen:
+            seen.append(v)
+    return seen
+
+
+def schema_error_line(text):
+    """One line from Snakemake's schema-validation error: ``<key>: <problem>``.
+
+    ``text`` is the message of the WorkflowError raised by ``snakemake.utils.validate``, which
+    holds the jsonschema message (``ValidationError: ...``) and the instance path
+    (``On instance['a']['b']:``) among a dump of the schema.
+    """
+    message = next((ln.split(":", 1)[1].strip() for ln in text.splitlines() if ln.startswith("ValidationError:")), None)
+    where = next((ln for ln in text.splitlines() if ln.startswith("On instance")), "")
+    keys = re.findall(r"\[(?:'([^']*)'|(\d+))\]", where)
+    key = ".".join(a or b for a, b in keys) or "(top level)"
+    if message is None:
+        message = " ".join(text.split())[:300]
+    hint = SCHEMA_HINTS.get(key.split(".")[-1]) if "is not valid under any of the given schemas" in message else None
+    return f"config {key}: {message}" + (f"; {hint}" if hint else "")
+
+
+SCHEMA_HINTS = {
+    "pairs": "use all, a list of [source, target], or {random: N, seed: S}",
+    "landmarks": "use a list of vertex ids (or .vts rows), {fps: N}, or (correspondence: none) one list per shape",
+}

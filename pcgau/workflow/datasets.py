@@ -1,0 +1,348 @@
+"""The datasets of a run: their meshes, pairs, correspondence, landmarks and methods.
+
+:func:`parse_dataset` reads one entry of ``config["datasets"]`` into a :class:`Dataset` and
+checks what a schema cannot: globs that match nothing, meshes that fail to load (through the
+:class:`~pcgau.workflow.meshcache.MeshCache`), missing ``.vts`` or map files and their contents,
+unknown shape names in ``pairs``, landmarks out of range. Each problem is one
+:class:`~pcgau.workflow.config.ConfigError` naming the key.
+"""
+
+import glob
+import itertools
+import os
+from dataclasses import dataclass, field
+
+from .. import registry
+from ..errors import InputError
+from .config import CORRESPONDENCES, ConfigError, check_dataset_name, check_mesh_name
+from .paths import PATHS
+
+
+@dataclass
+class Dataset:
+    """One dataset of the plan: its shapes (name -> mesh path), pairs and how they correspond."""
+
+    name: str
+    kind: str  # "user" or "synthetic"
+    meshes: dict
+    correspondence: str
+    pairs: list
+    methods: list
+    landmarks: object = None  # list of ints, dict shape -> list, or None
+    maps: dict = field(default_factory=dict)  # (source, target) -> map file (correspondence: map)
+    generate: dict = field(default_factory=dict)  # synthetic parameters
+    n: dict = field(default_factory=dict)  # shape -> vertex count, when known at parse time
+    up: str = "auto"  # vertical axis in the figures
+    notes: list = field(default_factory=list)
+    bad: dict = field(default_factory=dict)  # shape -> one-line message (make_plan(bad_meshes="collect"))
+
+    @property
+    def shapes(self):
+        return sorted(self.meshes)
+
+    @property
+    def has_gt(self):
+        return self.correspondence != "none"
+
+    def vts(self, shape):
+        return os.path.splitext(self.meshes[shape])[0] + ".vts"
+
+    def corr_files(self, source, target):
+        """The files that define the ground truth of a pair (none for identity)."""
+        if self.correspondence == "vts":
+            return [self.vts(source), self.vts(target)]
+        if self.correspondence == "map":
+            return [self.maps[(source, target)]]
+        return []
+
+    def template_files(self):
+        """Per-shape files that relate each shape to a common template (vts), else []."""
+        return [self.vts(s) for s in self.shapes] if self.correspondence == "vts" else []
+
+    def landmark_spec(self, source, target):
+        """The landmarks of a pair as the descriptor stage takes them (see
+        :func:`pcgau.artifacts.landmark_pairs`): None, ``{"fps": N}``, ``{"indices": [...]}``
+        (resolved through the correspondence) or ``{"M": [...], "N": [...]}`` (vertex ids)."""
+        lm = self.landmarks
+        if lm is None:
+            return None
+        if isinstance(lm, dict) and set(lm) == {"fps"}:
+            return {"fps": int(lm["fps"])}
+        if isinstance(lm, dict):
+            return {"M": list(lm[source]), "N": list(lm[target])}
+        if self.correspondence == "none":
+            return {"M": list(lm), "N": list(lm)}
+        return {"indices": list(lm)}
+
+
+
+
+def synthetic_names(n_poses=4, n_remeshed=1):
+    """Shape names of the synthetic dataset (as :func:`pcgau.synthetic.write_dataset` names them)."""
+    return [f"pose{i}" for i in range(n_poses)] + [f"remesh{i}" for i in range(n_remeshed)]
+
+
+def parse_dataset(name, entry, methods, cache, collect=False):
+    """The :class:`Dataset` of ``config["datasets"][name]`` (``entry``), matched with ``methods``
+    unless it names its own. ``cache`` (a :class:`~pcgau.workflow.meshcache.MeshCache`, or None
+    to skip loading the meshes) gives the vertex counts; with ``collect`` an unusable mesh is
+    recorded in ``Dataset.bad`` instead of raising."""
+    key = f"datasets.{name}"
+    check_dataset_name(key, name)
+    gen, pattern = entry.get("generate"), entry.get("meshes")
+    if (gen is None) == (pattern is None):
+        raise ConfigError(key, "give exactly one of 'meshes' (a glob of your files) or 'generate' (synthetic shapes)")
+    if gen is not None:
+        gen, meshes, corr = _synthetic(key, name, entry, dict(gen))
+        kind, n, bad = "synthetic", {}, {}  # shape -> vertex count; shape -> message of an unusable mesh
+    else:
+        meshes, corr = _user_meshes(key, entry, pattern)
+        kind, (n, bad) = "user", _vertex_counts(cache, meshes, collect)
+    if corr not in CORRESPONDENCES:
+        raise ConfigError(f"{key}.correspondence", f"unknown {corr!r}; choose one of {', '.join(CORRESPONDENCES)}")
+    shapes = sorted(meshes)
+    if len(shapes) < 2:
+        raise ConfigError(key, f"needs at least two shapes to match, found {len(shapes)}")
+    pairs = _pairs(f"{key}.pairs", entry.get("pairs", "all"), shapes)
+    ds = Dataset(name, kind, meshes, corr, pairs, [], entry.get("landmarks"), generate=gen or {}, n=n, up=entry.get("up", "auto"),
+                 bad=bad)
+    _check_correspondence(key, ds, entry, cache is not None)
+    ds.methods = _methods(key, ds, list(entry.get("methods", methods)))
+    return ds
+
+
+def _synthetic(key, name, entry, gen):
+    """A generated dataset: its parameters (defaults filled in), meshes and correspondence."""
+    gen.setdefault("seed", 0)
+    gen.setdefault("n_poses", 4)
+    gen.setdefault("n_remeshed", 1)
+    from .. import synthetic
+
+    low = getattr(synthetic, "MIN_RESOLUTION", 0)
+    if gen.get("resolution", low) < low:
+        raise ConfigError(f"{key}.generate.resolution", f"must be at least {low} vertices, got {gen['resolution']}")
+    names = synthetic_names(gen["n_poses"], gen["n_remeshed"])
+    meshes = {s: PATHS["mesh"].format(dataset=name, shape=s) for s in names}
+    corr = entry.get("correspondence", "vts")
+    if corr not in ("vts", "none"):
+        raise ConfigError(f"{key}.correspondence", "a synthetic dataset corresponds by its .vts files: use vts or none")
+    return gen, meshes, corr
+
+
+def _user_meshes(key, entry, pattern):
+    """A dataset of the user's files: its meshes (name -> path, from the glob ``pattern``) and
+    correspondence."""
+    files = sorted(glob.glob(os.path.expanduser(str(pattern))))
+    files = [f for f in files if os.path.isfile(f)]
+    if not files:
+        raise ConfigError(f"{key}.meshes", f"glob {pattern!r} matches no file")
+    meshes = {}
+    for f in files:
+        stem = os.path.splitext(os.path.basename(f))[0]
+        if stem in meshes:
+            raise ConfigError(f"{key}.meshes", f"two meshes named {stem!r}: {meshes[stem]} and {f}")
+        check_mesh_name(f"{key}.meshes", stem, f)
+        meshes[stem] = f
+    if "correspondence" not in entry:
+        raise ConfigError(f"{key}.correspondence", f"missing; choose one of {', '.join(CORRESPONDENCES)}")
+    return meshes, entry["correspondence"]
+
+
+def _vertex_counts(cache, meshes, collect):
+    """({shape: vertex count}, {shape: one-line message}) of the meshes, loaded through ``cache``
+    (both empty without one). A mesh that fails raises, unless ``collect``."""
+    n, bad = {}, {}
+    if cache is None:
+        return n, bad
+    for s, f in meshes.items():
+        try:
+            n[s] = cache.vertex_count(f)
+        except InputError as exc:  # names the file and the problem
+            if not collect:
+                raise
+            bad[s] = str(exc)
+    return n, bad
+
+
+def _check_correspondence(key, ds, entry, loaded):
+    """The ground truth and the landmarks against the meshes: equal vertex counts for identity,
+    the ``.vts`` files (read when the meshes were ``loaded``), the map files, the landmarks."""
+    if ds.correspondence == "identity" and ds.n:
+        counts = {c for c in ds.n.values() if c is not None}
+        if len(counts) > 1:
+            raise ConfigError(f"{key}.correspondence", f"identity needs equal vertex counts, found {sorted(counts)}")
+    rows = None  # corresponded points per pair, when known: the landmarks index them
+    if ds.correspondence == "vts" and ds.kind == "user":
+        for s in ds.shapes:
+            if not os.path.isfile(ds.vts(s)):
+                raise ConfigError(f"{key}.correspondence", f"vts: missing {ds.vts(s)} beside {ds.meshes[s]}")
+        if loaded:
+            rows = _check_vts(f"{key}.correspondence", ds)
+    if ds.correspondence == "map":
+        ds.maps = _maps(f"{key}.maps", entry.get("maps"), ds.pairs)
+        if loaded:
+            _check_maps(f"{key}.maps", ds)
+    elif entry.get("maps") is not None:
+        raise ConfigError(f"{key}.maps", "only used with correspondence: map")
+    if ds.correspondence == "identity" and ds.n:
+        rows = min(ds.n.values())
+    _check_landmarks(f"{key}.landmarks", ds, rows)
+
+
+def _methods(key, ds, methods):
+    """The registered ``methods`` that can run on ``ds``; a note for each one left out (no
+    ground truth, no landmarks)."""
+    for m in methods:
+        if m not in registry.method_names():
+            raise ConfigError(f"{key}.methods", f"unknown method {m!r}; choose from {', '.join(registry.method_names())}")
+    skipped = [m for m in methods if registry.method(m).needs_gt] if ds.correspondence == "none" else []
+    if skipped:
+        methods = [m for m in methods if m not in skipped]
+        ds.notes.append(f"{_labels(skipped)} skipped: no ground-truth correspondence (correspondence: none); no errors are computed")
+    skipped = [m for m in methods if registry.method(m).needs_descriptors] if ds.landmarks is None else []
+    if skipped:  # the workflow's NO17 descriptors need landmarks
+        methods = [m for m in methods if m not in skipped]
+        ds.notes.append(f"{_labels(skipped)} skipped: no landmarks given")
+    if not methods:
+        ds.notes.append("no matching method left: only bases and their metrics are computed")
+    return methods
+
+
+def _labels(methods):
+    return " and ".join(registry.method(m).label for m in methods)
+
+
+def _pairs(key, spec, shapes):
+    ordered = [(a, b) for a, b in itertools.permutations(shapes, 2)]
+    if spec == "all":
+        return ordered
+    if isinstance(spec, dict):
+        if set(spec) - {"random", "seed"} or "random" not in spec:
+            raise ConfigError(key, "a random selection is {random: N, seed: S}")
+        import numpy as np
+
+        count = int(spec["random"])
+        if not 1 <= count <= len(ordered):
+            raise ConfigError(key, f"random: {count} must be between 1 and the {len(ordered)} ordered pairs")
+        idx = np.random.default_rng(int(spec.get("seed", 0))).choice(len(ordered), size=count, replace=False)
+        return [ordered[i] for i in sorted(idx)]
+    if isinstance(spec, (list, tuple)):
+        out = []
+        for p in spec:
+            if not isinstance(p, (list, tuple)) or len(p) != 2:
+                raise ConfigError(key, f"each pair is [source, target], got {p!r}")
+            a, b = str(p[0]), str(p[1])
+            for s in (a, b):
+                if s not in shapes:
+                    raise ConfigError(key, f"unknown shape {s!r}; shapes are {', '.join(shapes[:8])}{'...' if len(shapes) > 8 else ''}")
+            if a == b:
+                raise ConfigError(key, f"a pair needs two different shapes, got [{a}, {b}]")
+            if (a, b) not in out:
+                out.append((a, b))
+        if not out:
+            raise ConfigError(key, "empty list of pairs")
+        return out
+    raise ConfigError(key, f"use all, a list of [source, target], or {{random: N, seed: S}}; got {spec!r}")
+
+
+def _maps(key, pattern, pairs):
+    if not pattern:
+        raise ConfigError(key, "correspondence: map needs a 'maps' file pattern such as /data/{source}_to_{target}.txt")
+    pattern = os.path.expanduser(str(pattern))
+    templated = "{source}" in pattern or "{target}" in pattern
+    if not templated and len(pairs) > 1:
+        raise ConfigError(key, f"a single map file serves one pair, but {len(pairs)} pairs are selected; use {{source}} and {{target}} in the pattern or list the pair")
+    out = {}
+    for a, b in pairs:
+        try:
+            path = pattern.format(source=a, target=b) if templated else pattern
+        except (KeyError, IndexError, ValueError):
+            raise ConfigError(key, f"bad pattern {pattern!r}: only {{source}} and {{target}} may be used") from None
+        if not os.path.isfile(path):
+            raise ConfigError(key, f"no map file {path} for the pair ({a}, {b})")
+        out[(a, b)] = path
+    return out
+
+
+def _check_landmarks(key, ds, rows=None):
+    """Landmarks against the correspondence: vertex ids (identity, none: every shape; map: every
+    pair's target) within the mesh, ``.vts`` rows below ``rows``, ``{fps: N}`` with N at most
+    the corresponded points (``rows``, or each map pair's target vertex count)."""
+    lm = ds.landmarks
+    if lm is None:
+        return
+    if isinstance(lm, dict) and "fps" in lm:
+        if set(lm) != {"fps"} or isinstance(lm["fps"], bool) or not isinstance(lm["fps"], int) or lm["fps"] < 1:
+            raise ConfigError(key, "a farthest-point selection is {fps: N} with N >= 1")
+        if ds.correspondence == "none":
+            raise ConfigError(key, "{fps: N} picks corresponding points: it needs a correspondence (not none)")
+        counts = [rows] if rows is not None else [ds.n[t] for _, t in ds.pairs if t in ds.n] if ds.correspondence == "map" else []
+        if counts and lm["fps"] > min(counts):
+            raise ConfigError(key, f"fps: {lm['fps']} exceeds the {min(counts)} corresponded points")
+        return
+    if isinstance(lm, dict):
+        if ds.correspondence != "none":
+            raise ConfigError(key, "per-shape landmarks are for correspondence: none; otherwise give one list")
+        missing = [s for s in ds.shapes if s not in lm]
+        if missing:
+            raise ConfigError(key, f"no landmarks for shape(s) {', '.join(missing[:5])}")
+        lists = {s: _landmark_list(f"{key}.{s}", lm[s]) for s in ds.shapes}
+        if len({len(v) for v in lists.values()}) > 1:
+            raise ConfigError(key, "every shape needs the same number of landmarks")
+        ds.landmarks = lists
+        values = [(s, v) for s, v in lists.items()]
+    else:
+        ds.landmarks = _landmark_list(key, lm)
+        values = [(s, ds.landmarks) for s in ds.shapes] if ds.correspondence in ("identity", "none") else []
+        if ds.correspondence == "map":
+            values = [(t, ds.landmarks) for t in sorted({t for _, t in ds.pairs})]
+        if ds.correspondence == "vts" and rows is not None and max(ds.landmarks) >= rows:
+            raise ConfigError(key, f"vts row {max(ds.landmarks)} out of range: the .vts files have {rows} rows (0-based rows 0..{rows - 1})")
+    for s, v in values:
+        n = ds.n.get(s)
+        if n is not None and max(v) >= n:
+            raise ConfigError(key, f"vertex id {max(v)} out of range for {ds.meshes[s]} ({n} vertices)")
+
+
+def _check_vts(key, ds):
+    """Read every ``.vts`` file of a user dataset: integers, 1-based ids within the mesh, the
+    same row count in every file. Returns that row count."""
+    from ..correspondence import read_vts
+
+    rows = {}
+    for s in ds.shapes:
+        try:
+            rows[s] = len(read_vts(ds.vts(s), ds.n.get(s)))
+        except InputError as exc:  # names the .vts file and the problem
+            raise ConfigError(key, str(exc)) from None
+    counts = sorted(set(rows.values()))
+    if len(counts) > 1:
+        a = min(rows, key=lambda s: (rows[s] != counts[-1], s))
+        b = min(rows, key=lambda s: (rows[s] == counts[-1], s))
+        raise ConfigError(key, f"{ds.vts(b)} has {rows[b]} rows but {ds.vts(a)} has {rows[a]}: .vts files must list the same template points")
+    return counts[0]
+
+
+def _check_maps(key, ds):
+    """Read every map file of a user dataset: one 0-based source id per target vertex."""
+    from ..correspondence import read_map
+
+    for (a, b), path in ds.maps.items():
+        try:
+            read_map(path, ds.n.get(a), ds.n.get(b))
+        except InputError as exc:  # names the map file and the problem
+            raise ConfigError(key, f"{exc} (source {a}, target {b})") from None
+
+
+def _landmark_list(key, value):
+    if not isinstance(value, (list, tuple)) or not value:
+        raise ConfigError(key, f"must be a non-empty list of vertex ids, got {value!r}")
+    out = []
+    for v in value:
+        if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+            raise ConfigError(key, f"must hold 0-based non-negative integers, got {v!r}")
+        out.append(int(v))
+    return out
+
+
+MESH_CHECKS = 3  # version of the mesh checks: a cached verdict from other checks is not reused

@@ -1,0 +1,101 @@
+"""What each figure of the workflow reads and is told: the plan's figure wiring.
+
+The per-dataset figures (:data:`~pcgau.workflow.paths.FIGURES`) are drawn on the dataset's
+first shape, with every basis at its first setting and the first k, by one job that runs each
+figure's adapter (``workflow/scripts/fig_<name>.py``). :class:`FigureWiring` is the part of
+:class:`~pcgau.workflow.plan.Plan` that names their inputs and parameters; it uses the plan's
+settings (``first_settings``, ``ks``, ``kmax``) and paths (``path``, ``basis_file``,
+``shape_metric_files``).
+"""
+
+from .paths import FIGURES, PATHS
+
+ATOMS = [1, 2, 3, 5, 10, 20]  # Figure 2's atoms (0 is the first) unless figures.atoms says
+
+
+class FigureWiring:
+    """The figures' targets, inputs and parameters (a base class of :class:`~pcgau.workflow.plan.Plan`)."""
+
+    def figure_files(self):
+        """Every figure of the run: per dataset, the relative errors (with ground truth), one
+        per sweep, and the time per stage."""
+        out = [PATHS["figure"].format(dataset=d, figure=f) for d in self.datasets for f in FIGURES]
+        out += [PATHS["figure"].format(dataset=d, figure="relative_error") for d, ds in self.datasets.items() if ds.has_gt]
+        out += [PATHS["sweep_figure"].format(param=p) for p in self.swept()]
+        return out + [PATHS["times_figure"]]
+
+    def reference_shape(self, dataset):
+        """The shape the per-dataset figures are drawn on: the first by name."""
+        return self.datasets[dataset].shapes[0]
+
+    def figure_method(self, dataset):
+        """The method of the maps in Figures 1 and 5: the dataset's first, or None."""
+        methods = self.datasets[dataset].methods
+        return methods[0] if methods else None
+
+    def figure_inputs(self, figure, dataset):
+        """Named inputs of a per-dataset figure, every basis at its first setting and the first
+        k: ``basis_<b>`` (Figure 2), ``metrics_<b>`` (Figures 4, 5 and locality; a list per
+        shape in Figure 5), ``map_<b>`` and ``err_<b>`` (Figure 1; ``err_<b>`` a list per pair
+        in Figure 5) for each basis name ``<b>``."""
+        inputs = {"fig1_transfer": self._transfer_inputs, "fig2_atoms": self._atoms_inputs,
+                  "fig4_dirichlet": self._metrics_inputs, "locality": self._metrics_inputs,
+                  "fig5_spatial": self._spatial_inputs}
+        if figure not in inputs:
+            raise KeyError(figure)
+        return inputs[figure](dataset)
+
+    def dataset_figure_inputs(self, dataset):
+        """The inputs of every per-dataset figure (:data:`FIGURES`), each named
+        ``<figure>__<input>`` (see :meth:`figure_inputs`), for the job that draws them all."""
+        return {f"{figure}__{key}": value for figure in FIGURES for key, value in self.figure_inputs(figure, dataset).items()}
+
+    def figure_params(self, dataset):
+        ds = self.datasets[dataset]
+        return {"dataset": dataset, "up": ds.up, "atoms": [a for a in self.figures.get("atoms", ATOMS) if a < self.kmax][:8],
+                "correspondence": ds.correspondence, "method": self.figure_method(dataset), "k": self.ks[0],
+                "bases": [st.describe() for st in self.first_settings().values()], "reference_basis": self.reference_basis,
+                "shapes": ds.shapes, "pairs": [list(p) for p in ds.pairs], "reference": self.reference_shape(dataset)}
+
+    # ----- the inputs of each figure ----------------------------------------------------------
+    def _per_basis(self, prefix, files):
+        """``{<prefix>_<basis>: files(setting)}`` for the first setting of every basis."""
+        return {f"{prefix}_{b}": files(st) for b, st in self.first_settings().items()}
+
+    def _shape_file(self, dataset, shape):
+        return self.path("shape", dataset=dataset, shape=shape)
+
+    def _shape_metrics(self, dataset, setting, shapes):
+        return self.shape_metric_files(dataset, shapes, [setting.slug], [self.ks[0]])
+
+    def _map_file(self, kind, dataset, setting, source, target):
+        """The map (``fmap``) or its errors (``pair_metrics``) of a pair, by the figure's method."""
+        return self.path(kind, dataset=dataset, source=source, target=target, basis=setting.slug,
+                         method=self.figure_method(dataset), k=self.ks[0])
+
+    def _atoms_inputs(self, dataset):  # Figure 2
+        ref = self.reference_shape(dataset)
+        return dict(shape=self._shape_file(dataset, ref), **self._per_basis("basis", lambda st: self.basis_file(dataset, ref, st.slug)))
+
+    def _metrics_inputs(self, dataset):  # Figure 4, locality
+        ref = self.reference_shape(dataset)
+        return dict(shape=self._shape_file(dataset, ref), **self._per_basis("metrics", lambda st: self._shape_metrics(dataset, st, [ref])[0]))
+
+    def _spatial_inputs(self, dataset):  # Figure 5
+        ds = self.datasets[dataset]
+        out = dict(shape=self._shape_file(dataset, self.reference_shape(dataset)), templates=ds.template_files(),
+                   **self._per_basis("metrics", lambda st: self._shape_metrics(dataset, st, ds.shapes)))
+        if ds.has_gt and self.figure_method(dataset):
+            out.update(self._per_basis("err", lambda st: [self._map_file("pair_metrics", dataset, st, a, t) for a, t in ds.pairs]),
+                       target=self._shape_file(dataset, ds.pairs[0][1]))
+        return out
+
+    def _transfer_inputs(self, dataset):  # Figure 1: the first pair
+        ds = self.datasets[dataset]
+        a, t = ds.pairs[0]
+        out = {"source": self._shape_file(dataset, a), "target": self._shape_file(dataset, t)}
+        if self.figure_method(dataset):
+            out.update(self._per_basis("map", lambda st: self._map_file("fmap", dataset, st, a, t)))
+            if ds.has_gt:
+                out.update(self._per_basis("err", lambda st: self._map_file("pair_metrics", dataset, st, a, t)))
+        return out

@@ -1,0 +1,115 @@
+"""Where the workflow writes: every path under ``results/``, spelled once.
+
+:data:`PATHS` holds one pattern per kind of file. An artifact's pattern encodes exactly the
+parameters its stage depends on (its wildcards), so that a parameter change creates new files
+for the affected stages only. The rules (``workflow/rules/*.smk``) take their inputs, outputs,
+benchmark and log files from here, and the plan (:class:`~pcgau.workflow.plan.Plan`) names the
+files it asks for with the same patterns.
+"""
+
+from .. import registry
+from ..errors import InputError
+
+PATHS = {
+    # one artifact per unit of work; the wildcards are the parameters the stage depends on
+    "mesh": "results/{dataset}/meshes/{shape}.off",  # generated (synthetic) datasets only
+    "shape": "results/{dataset}/shapes/{shape}.h5",
+    "fps": "results/{dataset}/fps/{shape}_q{q}.h5",
+    "geodesics": "results/{dataset}/geodesics/{shape}_q{q}.h5",
+    "evalgeo": "results/{dataset}/evalgeo/{shape}.h5",
+    "basis": "results/{dataset}/bases/{shape}/{slug}_k{kmax}.h5",  # slug: the basis and its parameters
+    "descriptors": "results/{dataset}/descriptors/{source}__{target}_lb{nlb}.h5",
+    "fmap": "results/{dataset}/maps/{source}__{target}/{basis}_{method}_k{k}.h5",
+    "pair_metrics": "results/{dataset}/metrics/pairs/{source}__{target}/{basis}_{method}_k{k}.h5",
+    "shape_metrics": "results/{dataset}/metrics/shapes/{shape}/{basis}_k{k}_s{s}_t{t}.h5",
+    "unusable": "results/{dataset}/unusable/{shape}.txt",  # never made: its job fails with the mesh's message
+    # what the run is for
+    "table": "results/tables/{table}.{ext}",
+    "figure": "results/figures/{dataset}/{figure}.png",
+    "sweep_figure": "results/figures/sweep_{param}.png",
+    "times_figure": "results/figures/times.png",
+    # per job: its time and memory (Snakemake's benchmark file), its output (log)
+    "benchmarks": "results/benchmarks",  # the folder the time figure reads
+    "benchmark": "results/benchmarks/{rule}/{job}.tsv",
+    "log": "results/logs/{rule}/{job}.log",
+}
+
+TABLES = ("pairs", "shapes", "table1", "table2", "failed", "notes")
+TABLE_FILES = tuple((t, ext) for t in TABLES for ext in ("csv", "md", "html") if (t, ext) != ("notes", "csv"))
+"""The (table, extension) of every file the tables job writes (notes have no CSV)."""
+FIGURES = ("fig1_transfer", "fig2_atoms", "fig4_dirichlet", "fig5_spatial", "locality")
+"""The figures drawn per dataset by one job (``rule fig_dataset``)."""
+
+# The name of a job among its rule's jobs: its wildcards, as its benchmark and log files are named
+# (``results/benchmarks/<rule>/<job>.tsv``, ``results/logs/<rule>/<job>.log``).
+JOBS = {
+    "synthetic": "{dataset}",  # one rule per dataset, which fills in its name
+    "shape": "{dataset}/{shape}",
+    "unusable_mesh": "{dataset}/{shape}",
+    "fps": "{dataset}/{shape}_q{q}",
+    "geodesics": "{dataset}/{shape}_q{q}",
+    "evalgeo": "{dataset}/{shape}",
+    "basis": "{dataset}/{shape}_{slug}_k{kmax}",  # the rules basis_<name>, one per registered basis
+    "descriptors": "{dataset}/{source}__{target}_lb{nlb}",
+    "pair": "{dataset}/{source}__{target}/{basis}_{method}_k{k}",
+    "fmap": "{dataset}/{source}__{target}/{basis}_{method}_k{k}",
+    "shape_metrics": "{dataset}/{shape}/{basis}_k{k}_s{s}_t{t}",
+    "tables": "tables",
+    "benchmark_table": "benchmarks",
+    "fig_dataset": "{dataset}",
+    "fig_relative_error": "{dataset}",
+    "fig_sweep": "{param}",
+    "fig_times": "times",
+}
+
+# Each {param} of a path has a fixed syntax, used as a wildcard constraint (the basis and method
+# names come from the registry: see Plan.wildcard_constraints).
+WILDCARDS = {
+    "q": r"\d+",
+    "k": r"\d+",
+    "kmax": r"\d+",
+    "nlb": r"\d+",
+    "s": r"\d+",
+    "t": r"\d+",
+    "sigma": r"[0-9][0-9.e+-]*",
+    "normalize": r"[01]",
+}
+
+
+class _Wildcards(dict):
+    """Format values that keep every field not given as the wildcard ``{name}``."""
+
+    def __missing__(self, key):
+        return "{" + key + "}"
+
+
+def pattern(kind, **fixed):
+    """The pattern ``PATHS[kind]`` with the ``fixed`` fields filled in and the others left as
+    wildcards: ``pattern("figure", figure="locality")`` is
+    ``results/figures/{dataset}/locality.png``."""
+    return PATHS[kind].format_map(_Wildcards(fixed))
+
+
+def benchmark_file(rule, stage=None, **fixed):
+    """The benchmark file of a job of ``rule``, named as :data:`JOBS` names the jobs of ``stage``
+    (default the rule), with the ``fixed`` wildcards filled in."""
+    return pattern("benchmark", rule=rule, job=_job(stage or rule, fixed))
+
+
+def log_file(rule, stage=None, **fixed):
+    """The log file of a job of ``rule`` (see :func:`benchmark_file`)."""
+    return pattern("log", rule=rule, job=_job(stage or rule, fixed))
+
+
+def _job(stage, fixed):
+    return JOBS[stage].format_map(_Wildcards(fixed))
+
+
+def parse_basis_slug(slug):
+    """A file-name slug (``lb``, ``pcgau_q{q}_s{sigma}_n{0|1}``, see :mod:`pcgau.registry`) ->
+    (basis name, params dict)."""
+    for b in registry.bases():
+        params = b.from_slug(slug)
+        if params is not None:
+            return b.name, params
+    raise InputError("basis", f"unknown basis slug {slug!r}")

@@ -1,0 +1,383 @@
+"""The workflow's plan: the config expanded into datasets, bases and parameter grids.
+
+Pure Python (no snakemake import), so that every check can be unit-tested and reused. The
+Snakefile validates the config against ``config/schema.yaml`` first, then calls
+:func:`make_plan`, which checks what a schema cannot (see :mod:`pcgau.workflow.datasets`; also
+k against each basis's limits and the meshes' vertex counts) and raises
+:class:`~pcgau.workflow.config.ConfigError` with one line naming the key and the problem.
+
+The bases are those of :mod:`pcgau.registry` that ``config["bases"]`` names, each with its
+grid of :class:`~pcgau.workflow.settings.Setting` (one file slug per setting); ``reference``
+is the basis that relative errors compare the others with (:attr:`Plan.reference_basis`).
+"""
+
+import re
+import sys
+from dataclasses import dataclass, field
+
+from .. import registry
+from .config import ConfigError, positive_ints, unique
+from .datasets import parse_dataset
+from .figures import FigureWiring
+from .meshcache import MeshCache
+from .paths import PATHS, TABLE_FILES, WILDCARDS, parse_basis_slug
+from .resources import resources_mb
+from .settings import basis_grids
+
+
+@dataclass
+class Plan(FigureWiring):
+    """Everything the rules need, derived from the config once at parse time.
+
+    ``bases`` maps each basis of the run (config order) to its grid of
+    :class:`~pcgau.workflow.settings.Setting`; the
+    first setting of each and the first k are the *reference parameters* of the figures;
+    ``reference_basis`` is the basis that relative errors are computed against.
+    """
+
+    datasets: dict
+    bases: dict
+    ks: list
+    n_lb: int
+    k0: int
+    icp: int
+    s: int
+    t: int
+    full_geodesics_max_n: int
+    figures: dict
+    # (dataset, shape) -> (mesh file, one-line message): meshes left out of the plan
+    # (``make_plan(bad_meshes="collect")``), see :meth:`unusable_mesh_report`
+    bad_meshes: dict = field(default_factory=dict)
+    left_out: list = field(default_factory=list)  # notes on datasets left out entirely
+    # one line "<file>: <what>" per mesh accepted with a MeshWarning (see make_plan)
+    mesh_warnings: list = field(default_factory=list)
+    upsample: str = "own"  # ZoomOut's path (pipeline.match): own, lb or auto
+    reference_basis: str = registry.DEFAULTS["reference"]
+
+    def zoomout_extra_inputs(self, dataset, shape, slug):
+        """Basis files a ZoomOut job needs beyond its own basis: the LB basis under ``lb`` and
+        ``auto`` (the second path and the judge of ``auto``); under ``auto`` the LB job's second
+        path is the first other basis of the run (its first setting), if there is one."""
+        if self.upsample == "own":
+            return {}
+        lb = registry.basis(registry.LB).file_slug()
+        out = {"eigen": self.lb_file(dataset, shape)}  # LB eigenpairs (pair inputs eigen_source, eigen_target)
+        others = [grid[0].slug for name, grid in self.bases.items() if name != registry.LB]
+        if self.upsample == "auto" and slug == lb and others:
+            out["alt"] = self.basis_file(dataset, shape, others[0])
+        return out
+
+    @property
+    def kmax(self):
+        return max(self.ks)
+
+    def settings(self):
+        """Every :class:`Setting` of the run, basis by basis."""
+        return [st for grid in self.bases.values() for st in grid]
+
+    @property
+    def qs(self):
+        """The q of the bases built from geodesics (the FPS and geodesics jobs)."""
+        return sorted({st.params["q"] for st in self.settings() if st.spec.needs_geodesics})
+
+    @property
+    def display_order(self):
+        """The bases in the order of the tables and figures: the config's, the reference last."""
+        return [b for b in self.bases if b != self.reference_basis] + [self.reference_basis]
+
+    def first_settings(self):
+        """The reference parameters of the figures: each basis's first setting, by name."""
+        return {b: self.bases[b][0] for b in self.display_order}
+
+    def lb_k(self, dataset):
+        """LB eigenpairs to compute: k atoms, or the NO17 descriptors' count if more."""
+        ds = self.datasets[dataset]
+        needs_descr = any(registry.method(m).needs_descriptors for m in ds.methods)
+        return max(self.kmax, self.n_lb) if needs_descr else self.kmax
+
+    def basis_slugs(self):
+        return [st.slug for st in self.settings()]
+
+    def sweeps(self):
+        """``{id: (basis or None, param)}`` of the parameters with more than one value: ``k``
+        (basis None), and each basis parameter, named by itself when no other basis of the run
+        has a parameter of that name, else ``<basis>_<param>``."""
+        names = [p.name for b in self.bases for p in registry.basis(b).grid_params]
+        out = {}
+        for b, grid in self.bases.items():
+            for p in registry.basis(b).grid_params:
+                if len({st.params[p.name] for st in grid}) > 1:
+                    out[p.name if names.count(p.name) == 1 else f"{b}_{p.name}"] = (b, p.name)
+        if len(self.ks) > 1:
+            out["k"] = (None, "k")
+        return out
+
+    def swept(self):
+        """The ids of :meth:`sweeps`."""
+        return list(self.sweeps())
+
+    def sweep_params(self, sweep_id):
+        """What the sweep figure of ``sweep_id`` needs: the swept basis (None for k) and
+        parameter, every basis's first setting and the first k."""
+        basis, param = self.sweeps()[sweep_id]
+        return {"basis": basis, "param": param, "k": self.ks[0],
+                "reference": {b: st.as_dict() for b, st in self.first_settings().items()}}
+
+    # ----- artifact paths -----------------------------------------------------------------
+    def path(self, stage, **wc):
+        return PATHS[stage].format(**wc)
+
+    def mesh_file(self, dataset, shape):
+        if (dataset, shape) in self.bad_meshes:
+            return self.bad_meshes[(dataset, shape)][0]
+        return self.datasets[dataset].meshes[shape]
+
+    # ----- meshes left out (make_plan(bad_meshes="collect")) ---------------------------------
+    def unusable_files(self):
+        """One target per mesh left out, made by a job that fails with the mesh's message
+        (the ``unusable_mesh`` rule), so that a ``--keep-going`` run reports it and ends in error."""
+        return [self.path("unusable", dataset=d, shape=s) for d, s in sorted(self.bad_meshes)]
+
+    def unusable_message(self, dataset, shape):
+        """The one-line message (``<file>: <problem>``) of a mesh left out."""
+        return self.bad_meshes[(dataset, shape)][1]
+
+    def unusable_mesh_report(self, keep_going):
+        """What the workflow says about the meshes left out: (stop, lines).
+
+        Without ``keep_going`` (or when no dataset is left to run) the run stops before any
+        job with one ``pcgau config error: <file>: <problem>`` line per mesh; with it, one
+        warning line per mesh, and the other meshes and datasets go on.
+        """
+        messages = [self.bad_meshes[key][1] for key in sorted(self.bad_meshes)]
+        if not messages:
+            return False, []
+        if not keep_going or not self.datasets:
+            lines = [f"pcgau config error: {m}" for m in messages]
+            lines[-1] += (" (no dataset has two usable meshes left)" if keep_going
+                          else " (snakemake --keep-going runs the other meshes and leaves these out)")
+            return True, lines
+        return False, [f"pcgau warning: {m} (left out of the tables: --keep-going)" for m in messages]
+
+    def basis_file(self, dataset, shape, slug):
+        """The basis artifact of ``slug`` on a shape: ``kmax`` atoms (the LB file: as many
+        eigenpairs as the descriptors need, :meth:`lb_k`)."""
+        kmax = self.lb_k(dataset) if parse_basis_slug(slug)[0] == registry.LB else self.kmax
+        return self.path("basis", dataset=dataset, shape=shape, slug=slug, kmax=kmax)
+
+    def lb_file(self, dataset, shape):
+        """The LB eigenpairs of a shape (NO17's descriptors, ZoomOut's LB path), whether or not
+        LB is among the compared bases."""
+        return self.basis_file(dataset, shape, registry.basis(registry.LB).file_slug())
+
+    def basis_inputs(self, dataset, shape, slug):
+        """Named inputs of a basis job: the shape; the FPS centres and geodesics for a basis
+        built from them (``Basis.needs_geodesics``, at its q); the LB eigenpairs (``eigen``) for
+        a basis that uses them (``Basis.needs_lb``)."""
+        name, params = parse_basis_slug(slug)
+        out = {"shape": self.path("shape", dataset=dataset, shape=shape)}
+        spec = registry.basis(name)
+        if spec.needs_geodesics:
+            out["fps"] = self.path("fps", dataset=dataset, shape=shape, q=params["q"])
+            out["geodesics"] = self.path("geodesics", dataset=dataset, shape=shape, q=params["q"])
+        if spec.needs_lb:
+            out["eigen"] = self.lb_file(dataset, shape)
+        return out
+
+    def basis_mem_mb(self, dataset, shape, slug):
+        """``mem_mb`` of a basis job (the basis's own memory model)."""
+        name, params = parse_basis_slug(slug)
+        return self.mem_mb(name, dataset, shape, params.get("q"))
+
+    def descriptors_file(self, dataset, source, target):
+        return self.path("descriptors", dataset=dataset, source=source, target=target, nlb=self.n_lb)
+
+    def map_files(self, dataset, kind="fmap"):
+        """The maps of every pair, basis setting, method and k (or their errors: ``pair_metrics``)."""
+        ds = self.datasets[dataset]
+        return [self.path(kind, dataset=dataset, source=s, target=t, basis=b, method=m, k=k)
+                for (s, t) in ds.pairs for b in self.basis_slugs() for m in ds.methods for k in self.ks]
+
+    def pair_metric_files(self, dataset):
+        return self.map_files(dataset, "pair_metrics") if self.datasets[dataset].has_gt else []
+
+    def shape_metric_files(self, dataset, shapes=None, bases=None, ks=None):
+        ds = self.datasets[dataset]
+        return [self.path("shape_metrics", dataset=dataset, shape=sh, basis=b, k=k, s=self.s, t=self.t)
+                for sh in (shapes or ds.shapes) for b in (bases or self.basis_slugs()) for k in (ks or self.ks)]
+
+    def table_inputs(self):
+        """Files the tables read: pair metrics (or maps, without ground truth) and shape metrics."""
+        out = []
+        for name, ds in self.datasets.items():
+            out += self.pair_metric_files(name) if ds.has_gt else self.map_files(name)
+            out += self.shape_metric_files(name)
+        return out
+
+    def table_files(self):
+        return [self.path("table", table=t, ext=ext) for t, ext in TABLE_FILES]
+
+    def targets(self):
+        """What ``rule all`` asks for: the tables, the figures (:meth:`figure_files`) and the
+        benchmarks' table."""
+        return self.table_files() + self.figure_files() + [self.path("table", table="benchmarks", ext="html")]
+
+    def notes(self):
+        return [f"{name}: {note}" for name, ds in self.datasets.items() for note in ds.notes] + list(self.left_out)
+
+    def mem_mb(self, stage, dataset, shape=None, q=None):
+        """``mem_mb`` of one job of ``stage`` (see :func:`resources_mb`)."""
+        ds = self.datasets[dataset]
+        n = ds.n.get(shape) or (int(1.6 * ds.generate.get("resolution", 3000)) if ds.kind == "synthetic" else None)
+        k = self.kmax if stage in ("fmap", "pair") else max(self.kmax, self.lb_k(dataset))
+        return resources_mb(stage, n, q or max(self.qs, default=registry.DEFAULTS["q"]), k, self.full_geodesics_max_n)
+
+    def dataset_regex(self, has_gt):
+        """Regex of the datasets with (or without) ground truth; one that matches nothing if none."""
+        names = [d for d, ds in self.datasets.items() if ds.has_gt == has_gt]
+        return "|".join(re.escape(d) for d in names) or "(?!)"
+
+    def wildcard_constraints(self):
+        shapes = {s for ds in self.datasets.values() for s in ds.shapes} | {s for _, s in self.bad_meshes}
+        shapes = sorted(shapes, key=lambda s: (-len(s), s))
+        shape_re = "|".join(re.escape(s) for s in shapes) or "(?!)"
+        datasets = list(self.datasets) + sorted({d for d, _ in self.bad_meshes} - set(self.datasets))
+        out = dict(WILDCARDS)  # and the names of the registry now (plug-ins too)
+        out.update(basis="|".join(b.wildcard() for b in registry.bases()), method="|".join(registry.method_names()),
+                   param="|".join(re.escape(p) for p in self.swept()) or "(?!)")
+        out.update(dataset="|".join(re.escape(d) for d in datasets) or "(?!)",
+                   shape=shape_re, source=shape_re, target=shape_re)
+        return out
+
+
+
+# ----- building the plan ----------------------------------------------------------------------
+
+def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise", warn=True):
+    """Check ``config`` (already validated against the schema) and expand it into a :class:`Plan`.
+
+    Parameters
+    ----------
+    config : dict, the merged Snakemake config
+    check_meshes : load every user mesh once (cached in ``cache_file`` by path, size and
+        modification time) so that a mesh that fails to load stops the run before any job;
+        the ``.vts`` and map files and the landmarks are then checked against the meshes too
+    bad_meshes : ``"raise"`` (the first unusable mesh raises) or ``"collect"``: a mesh that
+        fails to load, is disconnected or has too few vertices for q (or the LB eigenpairs)
+        is left out of its dataset (with its pairs, and the dataset itself when fewer than
+        two shapes or no pair remain) and recorded in ``Plan.bad_meshes``; the Snakefile
+        then stops or goes on, as :meth:`Plan.unusable_mesh_report` says.
+    warn : print one line ``pcgau warning: <file>: <what>`` on stderr per mesh accepted
+        with a :class:`~pcgau.errors.MeshWarning` (a self-contact, non-manifold edges), also
+        when its verdict comes from the cache; the lines are in ``Plan.mesh_warnings`` either
+        way. The workflow's jobs load such a mesh without repeating the warning.
+
+    Raises :class:`ConfigError` (one line) on the first problem found; bad correspondences
+    and parameters always raise.
+    """
+    if bad_meshes not in ("raise", "collect"):
+        raise ValueError(f"bad_meshes must be 'raise' or 'collect', got {bad_meshes!r}")
+    collect = bad_meshes == "collect"
+    ks = positive_ints("k", config.get("k", registry.DEFAULTS["k"]))
+    reference, grids = _bases(config, ks)
+    methods = _methods(config)
+    plan = _parameters(config, grids, reference, ks)
+    _add_datasets(plan, config, methods, MeshCache(cache_file) if check_meshes else None, collect, warn)
+    grows = [m for ds in plan.datasets.values() for m in ds.methods if "k0" in registry.method(m).defaults]
+    if grows and plan.k0 > min(ks):
+        raise ConfigError("zoomout.k0", f"k0={plan.k0} exceeds k={min(ks)}: ZoomOut grows the map from k0 to k")
+    _check_vertex_counts(plan, collect)
+    return plan
+
+
+def _bases(config, ks):
+    """The reference basis and the grids of the run's bases (the reference always among
+    them), each setting's limit on k checked."""
+    reference = config.get("reference", registry.DEFAULTS["reference"])
+    bases = dict(config.get("bases") or {registry.DEFAULTS["basis"]: {}})
+    if bases.get(reference) is False:
+        raise ConfigError("reference", f"the reference basis {reference!r} is left out (bases.{reference}: false)")
+    bases.setdefault(reference, {})  # relative errors need the reference: run with its defaults when not listed
+    grids = basis_grids(bases)
+    for st in (st for grid in grids.values() for st in grid):
+        limit = st.spec.k_limit(st.params) if st.spec.k_limit else None
+        if limit is not None and max(ks) > limit[0]:
+            raise ConfigError("k", f"k={max(ks)} exceeds {limit[1]}")
+    return reference, grids
+
+
+def _methods(config):
+    """The matching methods of the run (every registered one by default)."""
+    known = registry.method_names()
+    methods = list(config.get("methods", list(known)))
+    for m in methods:
+        if m not in known:
+            raise ConfigError("methods", f"unknown method {m!r}; choose from {', '.join(known)}")
+    return methods
+
+
+def _parameters(config, grids, reference, ks):
+    """A :class:`Plan` without datasets: the bases and the parameters of the other stages."""
+    D = registry.DEFAULTS
+    no17, zo = config.get("no17") or {}, config.get("zoomout") or {}
+    mt, ev = config.get("metrics") or {}, config.get("evaluation") or {}
+    return Plan(datasets={}, bases=grids, reference_basis=reference, ks=unique(ks), n_lb=int(no17.get("n_lb", D["n_lb_descr"])),
+                k0=int(zo.get("k0", D["k0"])), icp=int(no17.get("icp", D["icp"])), s=int(mt.get("s", 80)), t=int(mt.get("t", 10)),
+                full_geodesics_max_n=int(ev.get("full_geodesics_max_n", 12000)),
+                figures=dict(config.get("figures") or {}), upsample=zo.get("upsample", D["upsample"]))
+
+
+def _add_datasets(plan, config, methods, cache, collect, warn):
+    """The enabled datasets of ``config``, their meshes loaded through ``cache`` (None: not
+    loaded); one warning line per mesh accepted with a MeshWarning."""
+    for name, entry in (config.get("datasets") or {}).items():
+        entry = entry or {}
+        if entry.get("enabled", True):
+            plan.datasets[name] = parse_dataset(name, entry, methods, cache, collect)
+    if cache is not None:
+        cache.save()
+        plan.mesh_warnings = [f"{mesh}: {text}" for mesh, text in cache.warnings.items()]
+        for line in plan.mesh_warnings if warn else ():
+            print(f"pcgau warning: {line}", file=sys.stderr, flush=True)
+    if not plan.datasets:
+        raise ConfigError("datasets", "no dataset enabled")
+
+
+def _check_vertex_counts(plan, collect):
+    """Every mesh against the vertices the run needs of it (each setting's bound, the LB
+    eigenpairs): a mesh with too few raises, or under ``collect`` is left out."""
+    bounds = []  # (vertices needed, config key, "name=value") of each setting, the largest first
+    for st in plan.settings():
+        name, value = st.spec.vertex_bound(plan.kmax, st.params)
+        bounds.append((value, "k" if name == "k" else f"bases.{st.basis}.{name}", f"{name}={value}"))
+    bounds.sort(key=lambda b: -b[0])
+    for ds in list(plan.datasets.values()):
+        for shape, n in ds.n.items():
+            error = None
+            over = [b for b in bounds if n is not None and n <= b[0]]
+            if over:
+                error = ConfigError(over[0][1], f"{over[0][2]} is not below the {n} vertices of {ds.meshes[shape]} (dataset {ds.name})")
+            elif n is not None and n <= plan.lb_k(ds.name):
+                error = ConfigError("k", f"{plan.lb_k(ds.name)} LB eigenpairs need more than the {n} vertices of {ds.meshes[shape]}")
+            if error is not None and not collect:
+                raise error
+            if error is not None:
+                ds.bad.setdefault(shape, str(error))
+        if ds.bad:
+            _leave_out_bad_meshes(plan, ds)
+
+
+def _leave_out_bad_meshes(plan, ds):
+    """Move the unusable meshes of ``ds`` to ``plan.bad_meshes``, with their pairs; drop the
+    dataset when fewer than two shapes or no pair remain. Notes say what was left out."""
+    for shape, message in sorted(ds.bad.items()):
+        plan.bad_meshes[(ds.name, shape)] = (ds.meshes[shape], message)
+        ds.notes.append(f"shape {shape} left out ({message})")
+    ds.meshes = {s: f for s, f in ds.meshes.items() if s not in ds.bad}
+    ds.n = {s: n for s, n in ds.n.items() if s not in ds.bad}
+    ds.pairs = [(a, b) for a, b in ds.pairs if a not in ds.bad and b not in ds.bad]
+    if len(ds.meshes) < 2 or not ds.pairs:
+        del plan.datasets[ds.name]
+        plan.left_out += [f"{ds.name}: {note}" for note in ds.notes]
+        plan.left_out.append(f"{ds.name}: dataset left out: {len(ds.bad)} unusable mesh(es) leave "
+                             f"{len(ds.meshes)} shape(s) and {len(ds.pairs)} pair(s) to match")

@@ -1,0 +1,39 @@
+"""Memory estimates of the workflow's jobs, for the rules' ``mem_mb``.
+
+A cluster executor (SLURM, Kubernetes) places a job by the memory its rule declares; each
+estimate is a model of the job's largest arrays for a mesh of ``n`` vertices (a basis's model is
+its registry entry's, :attr:`pcgau.registry.Basis.memory`). :meth:`pcgau.workflow.plan.Plan.mem_mb`
+fills in a job's mesh size, q and k.
+"""
+
+from .. import registry
+
+
+def resources_mb(stage, n=None, q=registry.DEFAULTS["q"], k=200, max_full=12000):
+    """A memory estimate (MB) for one job of ``stage`` on a mesh of ``n`` vertices.
+
+    ``q`` Gaussians, ``k`` atoms (or LB eigenpairs), evaluation matrices kept in full up to
+    ``max_full`` vertices. Generous by design: Python with numpy, scipy and h5py takes about
+    300 MB before any data. Used as the rules' ``mem_mb`` so that a cluster executor (SLURM,
+    Kubernetes) can place the jobs; an unknown ``n`` is taken as 20000.
+    """
+    n = int(n or 20000)
+    full = n <= max_full
+    MB = 1e-6 * 8  # one float64 in MB
+    est = {
+        "synthetic": 100,
+        "shape": 60 * n * MB,
+        "fps": 10 * n * MB,
+        "geodesics": 1.5 * n * q * MB,  # the (n, q) float32 matrix, its shared-memory copy
+        "descriptors": 8 * n * k * MB + 6 * n * 20 * k * MB,
+        # the bases and ZoomOut's products; NO17's (k^2, k^2) operator (formed up to k = 80)
+        "fmap": 6 * n * k * MB + (k * k) ** 2 * MB * (k <= 80),
+        "evalgeo": (1.5 * n * n * 4e-6) if full else 20 * n * MB,  # float32 matrix + shm copy
+        "metrics": (n * n * 4e-6 + 6 * 512 * n * MB) if full else 40 * 512 * n * MB,
+        "figure": 40 * n * MB,
+    }
+    # map, then AGE: the full matrix, or exact bounded searches in ~200 MB blocks
+    est["pair"] = est["fmap"] + ((n * n * 4e-6) if full else 200 + 10 * n * MB)
+    # a basis job: the basis's own memory model (pcgau.registry.Basis.memory)
+    est = registry.basis(stage).memory_mb(n, k, q=q) if stage in registry.basis_names() else est[stage]
+    return int(min(300 + est, 512000))
