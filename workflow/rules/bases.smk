@@ -13,11 +13,11 @@ for _basis in registry.bases():
         input:
             unpack(lambda wc: plan.basis_inputs(wc.dataset, wc.shape, wc.slug)),
         output:
-            "results/{dataset}/bases/{shape}/{slug}_k{kmax}.h5",
+            PATHS["basis"],
         wildcard_constraints:
             slug=_basis.wildcard(),
         benchmark:
-            f"results/benchmarks/basis_{_basis.name}/{{dataset}}/{{shape}}_{{slug}}_k{{kmax}}.tsv"
+            benchmark_file(f"basis_{_basis.name}", "basis")
         threads: _basis.threads
         resources:
             mem_mb=lambda wc: plan.basis_mem_mb(wc.dataset, wc.shape, wc.slug),

@@ -4,18 +4,18 @@
 
 rule descriptors:
     input:
-        source="results/{dataset}/shapes/{source}.h5",
-        target="results/{dataset}/shapes/{target}.h5",
+        source=pattern("shape", shape="{source}"),
+        target=pattern("shape", shape="{target}"),
         lb_source=lambda wc: plan.lb_file(wc.dataset, wc.source),
         lb_target=lambda wc: plan.lb_file(wc.dataset, wc.target),
         corr=lambda wc: plan.datasets[wc.dataset].corr_files(wc.source, wc.target),
     output:
-        "results/{dataset}/descriptors/{source}__{target}_lb{nlb}.h5",
+        PATHS["descriptors"],
     params:
         correspondence=lambda wc: plan.datasets[wc.dataset].correspondence,
         landmarks=lambda wc: plan.datasets[wc.dataset].landmark_spec(wc.source, wc.target),
     benchmark:
-        "results/benchmarks/descriptors/{dataset}/{source}__{target}_lb{nlb}.tsv"
+        benchmark_file("descriptors")
     threads: 1
     resources:
         mem_mb=lambda wc: plan.mem_mb("descriptors", wc.dataset, wc.source),

@@ -8,7 +8,7 @@ CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
 
 
 def figure_rule_output(name):
-    return report(f"results/figures/{{dataset}}/{name}.png", caption=os.path.join(CAPTIONS, f"{name}.rst"),
+    return report(pattern("figure", figure=name), caption=os.path.join(CAPTIONS, f"{name}.rst"),
                   category="Figures", subcategory="{dataset}", labels={"dataset": "{dataset}", "figure": name})
 
 
@@ -20,7 +20,7 @@ rule fig_dataset:  # the five figures of a dataset in one job: one Python and ma
     params:
         fig=lambda wc: plan.figure_params(wc.dataset),
     benchmark:
-        "results/benchmarks/fig_dataset/{dataset}.tsv"
+        benchmark_file("fig_dataset")
     threads: 1
     resources:
         mem_mb=lambda wc: plan.mem_mb("figure", wc.dataset, plan.reference_shape(wc.dataset)),
@@ -30,7 +30,7 @@ rule fig_dataset:  # the five figures of a dataset in one job: one Python and ma
 
 rule fig_relative_error:  # per-pair RE of each basis against the reference, failed maps marked; from the pairs table
     input:
-        pairs="results/tables/pairs.csv",
+        pairs=PATHS["table"].format(table="pairs", ext="csv"),
     output:
         figure_rule_output("relative_error"),
     params:
@@ -38,7 +38,7 @@ rule fig_relative_error:  # per-pair RE of each basis against the reference, fai
         reference_basis=plan.reference_basis,
         bases=plan.display_order,  # the columns' order, the reference last
     benchmark:
-        "results/benchmarks/fig_relative_error/{dataset}.tsv"
+        benchmark_file("fig_relative_error")
     threads: 1
     resources:
         mem_mb=1000,
@@ -48,14 +48,14 @@ rule fig_relative_error:  # per-pair RE of each basis against the reference, fai
 
 rule fig_sweep:
     input:
-        pairs="results/tables/pairs.csv",
+        pairs=PATHS["table"].format(table="pairs", ext="csv"),
     output:
-        report("results/figures/sweep_{param}.png", caption=os.path.join(CAPTIONS, "sweep.rst"),
+        report(PATHS["sweep_figure"], caption=os.path.join(CAPTIONS, "sweep.rst"),
                category="Figures", subcategory="sweeps", labels={"figure": "sweep", "parameter": "{param}"}),
     params:
         sweep=lambda wc: plan.sweep_params(wc.param),
     benchmark:
-        "results/benchmarks/fig_sweep/{param}.tsv"
+        benchmark_file("fig_sweep")
     threads: 1
     resources:
         mem_mb=1000,
@@ -65,14 +65,14 @@ rule fig_sweep:
 
 rule fig_times:
     input:
-        [f for f in plan.targets() if not f.endswith("times.png")],
+        [f for f in plan.targets() if f != PATHS["times_figure"]],
     output:
-        report("results/figures/times.png", caption=os.path.join(CAPTIONS, "times.rst"),
+        report(PATHS["times_figure"], caption=os.path.join(CAPTIONS, "times.rst"),
                category="Figures", subcategory="time per stage", labels={"figure": "times"}),
     params:
-        benchmarks="results/benchmarks",
+        benchmarks=PATHS["benchmarks"],
     benchmark:
-        "results/benchmarks/fig_times/times.tsv"
+        benchmark_file("fig_times")
     threads: 1
     resources:
         mem_mb=1000,

@@ -4,12 +4,12 @@
 
 rule geodesics:
     input:
-        shape="results/{dataset}/shapes/{shape}.h5",
-        fps="results/{dataset}/fps/{shape}_q{q}.h5",
+        shape=PATHS["shape"],
+        fps=PATHS["fps"],
     output:
-        "results/{dataset}/geodesics/{shape}_q{q}.h5",
+        PATHS["geodesics"],
     benchmark:
-        "results/benchmarks/geodesics/{dataset}/{shape}_q{q}.tsv"
+        benchmark_file("geodesics")
     threads: 2
     resources:
         mem_mb=lambda wc: plan.mem_mb("geodesics", wc.dataset, wc.shape, int(wc.q)),
@@ -19,13 +19,13 @@ rule geodesics:
 
 rule evalgeo:
     input:
-        shape="results/{dataset}/shapes/{shape}.h5",
+        shape=PATHS["shape"],
     output:
-        "results/{dataset}/evalgeo/{shape}.h5",
+        PATHS["evalgeo"],
     params:
         max_n=plan.full_geodesics_max_n,
     benchmark:
-        "results/benchmarks/evalgeo/{dataset}/{shape}.tsv"
+        benchmark_file("evalgeo")
     threads: 2
     resources:
         mem_mb=lambda wc: plan.mem_mb("evalgeo", wc.dataset, wc.shape),

@@ -40,38 +40,30 @@ PAIR_PARAMS = dict(  # only what the method uses, so that e.g. a new k0 reruns Z
 )
 
 
-rule pair:  # datasets with ground truth: the map and its metrics
-    input:
-        unpack(pair_inputs),
-    output:
-        fmap="results/{dataset}/maps/{source}__{target}/{basis}_{method}_k{k}.h5",
-        metrics="results/{dataset}/metrics/pairs/{source}__{target}/{basis}_{method}_k{k}.h5",
-    wildcard_constraints:
-        dataset=plan.dataset_regex(has_gt=True),
-    params:
-        **PAIR_PARAMS,
-    benchmark:
-        "results/benchmarks/pair/{dataset}/{source}__{target}/{basis}_{method}_k{k}.tsv"
-    threads: 1
-    resources:
-        mem_mb=lambda wc: plan.mem_mb("pair", wc.dataset, wc.source),
-    script:
-        "../scripts/pair.py"
+def pair_mem_mb(stage):
+    return lambda wc: plan.mem_mb(stage, wc.dataset, wc.source)
 
 
-rule fmap:  # datasets without ground truth: the map only
-    input:
-        unpack(pair_inputs),
-    output:
-        fmap="results/{dataset}/maps/{source}__{target}/{basis}_{method}_k{k}.h5",
-    wildcard_constraints:
-        dataset=plan.dataset_regex(has_gt=False),
-    params:
-        **PAIR_PARAMS,
-    benchmark:
-        "results/benchmarks/fmap/{dataset}/{source}__{target}/{basis}_{method}_k{k}.tsv"
-    threads: 1
-    resources:
-        mem_mb=lambda wc: plan.mem_mb("fmap", wc.dataset, wc.source),
-    script:
-        "../scripts/pair.py"
+# One rule per kind of dataset, from one definition: "pair" on the datasets with ground truth
+# (the map and its metrics), "fmap" on the others (the map only).
+for _name, _has_gt in (("pair", True), ("fmap", False)):
+
+    rule:
+        name:
+            _name
+        input:
+            unpack(pair_inputs),
+        output:
+            fmap=PATHS["fmap"],
+            **({"metrics": PATHS["pair_metrics"]} if _has_gt else {}),
+        wildcard_constraints:
+            dataset=plan.dataset_regex(has_gt=_has_gt),
+        params:
+            **PAIR_PARAMS,
+        benchmark:
+            benchmark_file(_name)
+        threads: 1
+        resources:
+            mem_mb=pair_mem_mb(_name),
+        script:
+            "../scripts/pair.py"

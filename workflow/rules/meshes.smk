@@ -14,7 +14,7 @@ for _name, _ds in plan.datasets.items():
             **_ds.generate,
             outdir=os.path.dirname(_ds.meshes[_ds.shapes[0]]),
         benchmark:
-            f"results/benchmarks/synthetic/{_name}.tsv"
+            benchmark_file("synthetic", dataset=_name)
         threads: 1
         resources:
             mem_mb=resources_mb("synthetic"),

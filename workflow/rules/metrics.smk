@@ -6,12 +6,12 @@
 rule shape_metrics:
     input:
         basis=lambda wc: plan.basis_file(wc.dataset, wc.shape, wc.basis),
-        shape="results/{dataset}/shapes/{shape}.h5",
-        evalgeo="results/{dataset}/evalgeo/{shape}.h5",
+        shape=PATHS["shape"],
+        evalgeo=PATHS["evalgeo"],
     output:
-        "results/{dataset}/metrics/shapes/{shape}/{basis}_k{k}_s{s}_t{t}.h5",
+        PATHS["shape_metrics"],
     benchmark:
-        "results/benchmarks/shape_metrics/{dataset}/{shape}/{basis}_k{k}_s{s}_t{t}.tsv"
+        benchmark_file("shape_metrics")
     threads: 2
     resources:
         mem_mb=lambda wc: plan.mem_mb("metrics", wc.dataset, wc.shape),

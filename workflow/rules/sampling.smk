@@ -3,11 +3,11 @@
 
 rule fps:
     input:
-        shape="results/{dataset}/shapes/{shape}.h5",
+        shape=PATHS["shape"],
     output:
-        "results/{dataset}/fps/{shape}_q{q}.h5",
+        PATHS["fps"],
     benchmark:
-        "results/benchmarks/fps/{dataset}/{shape}_q{q}.tsv"
+        benchmark_file("fps")
     threads: 1
     resources:
         mem_mb=lambda wc: plan.mem_mb("fps", wc.dataset, wc.shape, int(wc.q)),

@@ -36,9 +36,9 @@ rule shape:
     input:
         mesh=mesh_input,
     output:
-        "results/{dataset}/shapes/{shape}.h5",
+        PATHS["shape"],
     benchmark:
-        "results/benchmarks/shape/{dataset}/{shape}.tsv"
+        benchmark_file("shape")
     threads: 1
     resources:
         mem_mb=lambda wc: plan.mem_mb("shape", wc.dataset, wc.shape),
@@ -52,7 +52,7 @@ rule unusable_mesh:
     input:
         mesh=mesh_input,
     output:
-        "results/{dataset}/unusable/{shape}.txt",
+        PATHS["unusable"],
     params:
         message=lambda wc: plan.unusable_message(wc.dataset, wc.shape),
     threads: 1

@@ -4,41 +4,30 @@
 from pcgau.tables import FAIL_RATIO
 
 TABLE_CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
+TABLE_TITLES = {"pairs": "pairs.csv", "shapes": "shapes.csv", "table1": "Table 1", "table2": "Table 2",
+                "failed": "failed maps", "notes": "notes", "benchmarks": "benchmarks"}  # their labels in the report
 
 
-def table_report(name, title):
-    return report(f"results/tables/{name}.html", caption=os.path.join(TABLE_CAPTIONS, f"{name}.rst"),
-                  category="Tables", labels={"table": title})
+def table_output(name, ext):
+    """A table file; the HTML copy is in the report, with its caption."""
+    path = PATHS["table"].format(table=name, ext=ext)
+    if ext != "html":
+        return path
+    return report(path, caption=os.path.join(TABLE_CAPTIONS, f"{name}.rst"), category="Tables", labels={"table": TABLE_TITLES[name]})
 
 
 rule tables:
     input:
         plan.table_inputs(),
     output:
-        pairs_csv="results/tables/pairs.csv",
-        pairs_md="results/tables/pairs.md",
-        pairs_html=table_report("pairs", "pairs.csv"),
-        shapes_csv="results/tables/shapes.csv",
-        shapes_md="results/tables/shapes.md",
-        shapes_html=table_report("shapes", "shapes.csv"),
-        table1_csv="results/tables/table1.csv",
-        table1_md="results/tables/table1.md",
-        table1_html=table_report("table1", "Table 1"),
-        table2_csv="results/tables/table2.csv",
-        table2_md="results/tables/table2.md",
-        table2_html=table_report("table2", "Table 2"),
-        failed_csv="results/tables/failed.csv",
-        failed_md="results/tables/failed.md",
-        failed_html=table_report("failed", "failed maps"),
-        notes_md="results/tables/notes.md",
-        notes_html=table_report("notes", "notes"),
+        **{f"{name}_{ext}": table_output(name, ext) for name, ext in TABLE_FILES},  # pairs_csv, pairs_md, pairs_html, ...
     params:
         notes=plan.notes(),
         bases=plan.display_order,  # the column groups of Tables 1 and 2, the reference last
         reference=plan.reference_basis,  # also for the captions
         fail_ratio=FAIL_RATIO,  # for the captions: the threshold lives in pcgau.tables
     benchmark:
-        "results/benchmarks/tables/tables.tsv"
+        benchmark_file("tables")
     threads: 1
     resources:
         mem_mb=1000,
@@ -50,7 +39,7 @@ rule benchmark_table:  # the committed side-by-side benchmarks (benchmarks/resul
     input:
         os.path.join(workflow.basedir, "benchmarks", "results.md"),
     output:
-        table_report("benchmarks", "benchmarks"),
+        table_output("benchmarks", "html"),
     threads: 1
     resources:
         mem_mb=300,
