@@ -6,7 +6,8 @@
 
 Every stage writes one HDF5 artifact per unit of work under results/; see
 workflow/rules/*.smk (one file per stage) and pcgau/workflow/ (the plan: pcgau.workflow.plan).
-The rules take every path they name from pcgau.workflow.paths (PATHS).
+The rules take every path they name from pcgau.workflow.paths (PATHS); each job's output goes
+to its log, results/logs/<rule>/<job>.log, and its one-line error also to the terminal.
 """
 
 import os
@@ -17,7 +18,7 @@ from snakemake.utils import min_version, validate
 
 import pcgau
 from pcgau.workflow.config import schema_error_line
-from pcgau.workflow.paths import FIGURES, PATHS, TABLE_FILES, benchmark_file, pattern
+from pcgau.workflow.paths import FIGURES, PATHS, TABLE_FILES, benchmark_file, log_file, pattern
 from pcgau.workflow.plan import make_plan
 from pcgau.workflow.resources import resources_mb
 

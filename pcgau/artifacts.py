@@ -6,9 +6,6 @@ evaluation-geodesics artifact holds the full (n, n) float32 matrix, or only the 
 when the mesh is too large (then rows are computed on demand with bounded memory).
 """
 
-import sys
-from contextlib import contextmanager
-
 import numpy as np
 import scipy.sparse as sp
 
@@ -120,29 +117,3 @@ def geodesic_rows(D, shape, workers=None):
 
     G = edge_graph(shape.V, shape.F)
     return lambda idx: geodesics_from(shape.V, shape.F, idx, workers=workers, graph=G).T
-
-
-@contextmanager
-def one_line_errors(stage=""):
-    """Turn an :class:`InputError` into one line on stderr and exit status 1 (for scripts)."""
-    try:
-        yield
-    except InputError as exc:
-        print(f"pcgau{' ' + stage if stage else ''}: {exc}", file=sys.stderr)
-        sys.exit(1)
-
-
-def provenance(wildcards, **extra):
-    """The parameters an artifact records: its wildcards (numbers parsed) and ``extra``."""
-    out = {}
-    for key, value in dict(wildcards.items()).items():
-        if key == "normalize":
-            out[key] = value == "1"
-        elif key in ("q", "k", "kmax", "nlb", "s", "t"):
-            out[key] = int(value)
-        elif key == "sigma":
-            out[key] = float(value)
-        else:
-            out[key] = value
-    out.update(extra)
-    return out

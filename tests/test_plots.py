@@ -247,7 +247,7 @@ def run_adapter(name, output, inputs, params, wildcards=None):
     from snakemake.iocontainers import Namedlist
 
     smk = types.SimpleNamespace(input=Namedlist(fromdict=inputs), output=Namedlist([str(output)]),
-                                params=Namedlist(fromdict=params), wildcards=Namedlist(fromdict=wildcards or {}))
+                                params=Namedlist(fromdict=params), wildcards=Namedlist(fromdict=wildcards or {}), log=Namedlist())
     runpy.run_path(str(SCRIPTS / f"{name}.py"), init_globals={"snakemake": smk}, run_name="__main__")
     check_png(output)
 

@@ -9,9 +9,11 @@ jobs share. Pure Python (no snakemake import), so that every check can be unit-t
 - :mod:`~pcgau.workflow.plan`: :class:`Plan` and :func:`make_plan`, everything the rules need;
 - :mod:`~pcgau.workflow.figures`: the figures' inputs and parameters (part of the plan);
 - :mod:`~pcgau.workflow.paths`: every path under ``results/`` (:data:`PATHS`), the slugs;
-- :mod:`~pcgau.workflow.resources`: the jobs' memory estimates (:func:`resources_mb`).
+- :mod:`~pcgau.workflow.resources`: the jobs' memory estimates (:func:`resources_mb`);
+- :mod:`~pcgau.workflow.job`: a job's log and one-line errors, its artifacts' parameters.
 
-The Snakefile calls :func:`make_plan`; the rules (``workflow/rules/*.smk``) read the plan.
+The Snakefile calls :func:`make_plan`; the rules (``workflow/rules/*.smk``) read the plan and
+:data:`PATHS`; the job scripts (``workflow/scripts/*.py``) use :mod:`~pcgau.workflow.job`.
 """
 
 from .config import ConfigError, schema_error_line

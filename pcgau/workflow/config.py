@@ -10,7 +10,7 @@ import re
 from ..errors import InputError
 
 CORRESPONDENCES = ("identity", "vts", "map", "none")
-RESERVED = ("tables", "figures", "benchmarks")  # folders of results/ beside the datasets'
+RESERVED = ("tables", "figures", "benchmarks", "logs")  # folders of results/ beside the datasets'
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 
 

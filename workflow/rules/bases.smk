@@ -18,6 +18,8 @@ for _basis in registry.bases():
             slug=_basis.wildcard(),
         benchmark:
             benchmark_file(f"basis_{_basis.name}", "basis")
+        log:
+            log_file(f"basis_{_basis.name}", "basis"),
         threads: _basis.threads
         resources:
             mem_mb=lambda wc: plan.basis_mem_mb(wc.dataset, wc.shape, wc.slug),

@@ -16,6 +16,8 @@ rule descriptors:
         landmarks=lambda wc: plan.datasets[wc.dataset].landmark_spec(wc.source, wc.target),
     benchmark:
         benchmark_file("descriptors")
+    log:
+        log_file("descriptors"),
     threads: 1
     resources:
         mem_mb=lambda wc: plan.mem_mb("descriptors", wc.dataset, wc.source),

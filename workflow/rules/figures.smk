@@ -21,6 +21,8 @@ rule fig_dataset:  # the five figures of a dataset in one job: one Python and ma
         fig=lambda wc: plan.figure_params(wc.dataset),
     benchmark:
         benchmark_file("fig_dataset")
+    log:
+        log_file("fig_dataset"),
     threads: 1
     resources:
         mem_mb=lambda wc: plan.mem_mb("figure", wc.dataset, plan.reference_shape(wc.dataset)),
@@ -39,6 +41,8 @@ rule fig_relative_error:  # per-pair RE of each basis against the reference, fai
         bases=plan.display_order,  # the columns' order, the reference last
     benchmark:
         benchmark_file("fig_relative_error")
+    log:
+        log_file("fig_relative_error"),
     threads: 1
     resources:
         mem_mb=1000,
@@ -56,6 +60,8 @@ rule fig_sweep:
         sweep=lambda wc: plan.sweep_params(wc.param),
     benchmark:
         benchmark_file("fig_sweep")
+    log:
+        log_file("fig_sweep"),
     threads: 1
     resources:
         mem_mb=1000,
@@ -73,6 +79,8 @@ rule fig_times:
         benchmarks=PATHS["benchmarks"],
     benchmark:
         benchmark_file("fig_times")
+    log:
+        log_file("fig_times"),
     threads: 1
     resources:
         mem_mb=1000,

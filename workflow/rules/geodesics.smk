@@ -10,6 +10,8 @@ rule geodesics:
         PATHS["geodesics"],
     benchmark:
         benchmark_file("geodesics")
+    log:
+        log_file("geodesics"),
     threads: 2
     resources:
         mem_mb=lambda wc: plan.mem_mb("geodesics", wc.dataset, wc.shape, int(wc.q)),
@@ -26,6 +28,8 @@ rule evalgeo:
         max_n=plan.full_geodesics_max_n,
     benchmark:
         benchmark_file("evalgeo")
+    log:
+        log_file("evalgeo"),
     threads: 2
     resources:
         mem_mb=lambda wc: plan.mem_mb("evalgeo", wc.dataset, wc.shape),

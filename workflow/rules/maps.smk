@@ -62,6 +62,8 @@ for _name, _has_gt in (("pair", True), ("fmap", False)):
             **PAIR_PARAMS,
         benchmark:
             benchmark_file(_name)
+        log:
+            log_file(_name),
         threads: 1
         resources:
             mem_mb=pair_mem_mb(_name),

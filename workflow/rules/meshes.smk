@@ -15,6 +15,8 @@ for _name, _ds in plan.datasets.items():
             outdir=os.path.dirname(_ds.meshes[_ds.shapes[0]]),
         benchmark:
             benchmark_file("synthetic", dataset=_name)
+        log:
+            log_file("synthetic", dataset=_name),
         threads: 1
         resources:
             mem_mb=resources_mb("synthetic"),

@@ -12,6 +12,8 @@ rule shape_metrics:
         PATHS["shape_metrics"],
     benchmark:
         benchmark_file("shape_metrics")
+    log:
+        log_file("shape_metrics"),
     threads: 2
     resources:
         mem_mb=lambda wc: plan.mem_mb("metrics", wc.dataset, wc.shape),

@@ -8,6 +8,8 @@ rule fps:
         PATHS["fps"],
     benchmark:
         benchmark_file("fps")
+    log:
+        log_file("fps"),
     threads: 1
     resources:
         mem_mb=lambda wc: plan.mem_mb("fps", wc.dataset, wc.shape, int(wc.q)),

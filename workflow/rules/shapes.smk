@@ -39,6 +39,8 @@ rule shape:
         PATHS["shape"],
     benchmark:
         benchmark_file("shape")
+    log:
+        log_file("shape"),
     threads: 1
     resources:
         mem_mb=lambda wc: plan.mem_mb("shape", wc.dataset, wc.shape),
@@ -55,8 +57,10 @@ rule unusable_mesh:
         PATHS["unusable"],
     params:
         message=lambda wc: plan.unusable_message(wc.dataset, wc.shape),
+    log:
+        log_file("unusable_mesh"),
     threads: 1
     resources:
         mem_mb=100,
     shell:
-        "echo pcgau error: {params.message:q} >&2; exit 1"
+        "echo pcgau error: {params.message:q} | tee {log:q} >&2; exit 1"

@@ -28,6 +28,8 @@ rule tables:
         fail_ratio=FAIL_RATIO,  # for the captions: the threshold lives in pcgau.tables
     benchmark:
         benchmark_file("tables")
+    log:
+        log_file("tables"),
     threads: 1
     resources:
         mem_mb=1000,
@@ -40,6 +42,8 @@ rule benchmark_table:  # the committed side-by-side benchmarks (benchmarks/resul
         os.path.join(workflow.basedir, "benchmarks", "results.md"),
     output:
         table_output("benchmarks", "html"),
+    log:
+        log_file("benchmark_table"),
     threads: 1
     resources:
         mem_mb=300,

@@ -5,11 +5,12 @@ else from the shape itself."""
 import inspect
 
 from pcgau import registry
-from pcgau.artifacts import one_line_errors, provenance, read_shape, with_lb
+from pcgau.artifacts import read_shape, with_lb
 from pcgau.store import read_artifact, write_artifact
+from pcgau.workflow.job import one_line_errors, provenance
 from pcgau.workflow.paths import parse_basis_slug
 
-with one_line_errors(snakemake.rule):
+with one_line_errors(snakemake.rule, snakemake.log):
     wc, inp = snakemake.wildcards, snakemake.input
     name, params = parse_basis_slug(wc.slug)
     spec, k = registry.basis(name), int(wc.kmax)

@@ -1,10 +1,11 @@
 """Stage 5 adapter: NO17 descriptors of a pair from LB eigenpairs and landmarks."""
 
-from pcgau.artifacts import correspondence, landmark_pairs, one_line_errors, provenance, read_basis, read_shape
+from pcgau.artifacts import correspondence, landmark_pairs, read_basis, read_shape
 from pcgau.fmaps import no17_descriptors
 from pcgau.store import write_artifact
+from pcgau.workflow.job import one_line_errors, provenance
 
-with one_line_errors("descriptors"):
+with one_line_errors("descriptors", snakemake.log):
     nlb = int(snakemake.wildcards.nlb)
     M, N = read_shape(snakemake.input.source), read_shape(snakemake.input.target)
     Phi_M, ev_M, _ = read_basis(snakemake.input.lb_source, nlb)

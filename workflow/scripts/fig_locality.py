@@ -1,10 +1,11 @@
 """EGDC and MGD maps of every basis of the run on the reference shape, one column per basis."""
 
 from pcgau import plots
-from pcgau.artifacts import one_line_errors, read_shape
+from pcgau.artifacts import read_shape
 from pcgau.store import atomic_path, read_artifact
+from pcgau.workflow.job import one_line_errors
 
-with one_line_errors("fig_locality"), atomic_path(snakemake.output[0]) as out:
+with one_line_errors("fig_locality", snakemake.log), atomic_path(snakemake.output[0]) as out:
     f, inp = snakemake.params.fig, snakemake.input
     shape = read_shape(inp.shape)
     m = {b["label"]: read_artifact(inp[f"metrics_{b['name']}"], required=("egdc", "mgd"))[0] for b in f["bases"]}

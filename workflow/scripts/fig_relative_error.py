@@ -3,10 +3,10 @@
 marked (threshold: pcgau.tables.FAIL_RATIO)."""
 
 from pcgau import plots, tables
-from pcgau.artifacts import one_line_errors
 from pcgau.store import atomic_path
+from pcgau.workflow.job import one_line_errors
 
-with one_line_errors("fig_relative_error"), atomic_path(snakemake.output[0]) as out:
+with one_line_errors("fig_relative_error", snakemake.log), atomic_path(snakemake.output[0]) as out:
     dataset, reference = snakemake.wildcards.dataset, snakemake.params.reference_basis
     rows = [r for r in tables.read_csv(snakemake.input.pairs) if r["dataset"] == dataset]
     comparisons = tables.pair_comparisons(rows, list(snakemake.params.bases))  # the reference last

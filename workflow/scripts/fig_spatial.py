@@ -5,9 +5,10 @@ basis of the run."""
 import numpy as np
 
 from pcgau import plots
-from pcgau.artifacts import one_line_errors, read_shape
+from pcgau.artifacts import read_shape
 from pcgau.correspondence import read_vts
 from pcgau.store import atomic_path, read_artifact
+from pcgau.workflow.job import one_line_errors
 
 
 def files(value):
@@ -15,7 +16,7 @@ def files(value):
     return [value] if isinstance(value, str) else list(value)
 
 
-with one_line_errors("fig_spatial"), atomic_path(snakemake.output[0]) as out:
+with one_line_errors("fig_spatial", snakemake.log), atomic_path(snakemake.output[0]) as out:
     f, inp = snakemake.params.fig, snakemake.input
     ref = read_shape(inp.shape)
     bases = f["bases"]

@@ -2,10 +2,11 @@
 run, with their error maps."""
 
 from pcgau import plots
-from pcgau.artifacts import one_line_errors, read_shape
+from pcgau.artifacts import read_shape
 from pcgau.store import atomic_path, read_artifact
+from pcgau.workflow.job import one_line_errors
 
-with one_line_errors("fig_transfer"), atomic_path(snakemake.output[0]) as out:
+with one_line_errors("fig_transfer", snakemake.log), atomic_path(snakemake.output[0]) as out:
     f, inp = snakemake.params.fig, snakemake.input
     M, N = read_shape(inp.source), read_shape(inp.target)
     (a, t), method = f["pairs"][0], f["method"]

@@ -1,10 +1,11 @@
 """Stage 2 adapter: Euclidean farthest point sampling of the q centres."""
 
 from pcgau import sample_vertices
-from pcgau.artifacts import one_line_errors, provenance, read_shape
+from pcgau.artifacts import read_shape
 from pcgau.store import write_artifact
+from pcgau.workflow.job import one_line_errors, provenance
 
-with one_line_errors("fps"):
+with one_line_errors("fps", snakemake.log):
     shape = read_shape(snakemake.input.shape)
     centers = sample_vertices(shape.V, shape.F, int(snakemake.wildcards.q), "euclidean")
     write_artifact(snakemake.output[0], {"centers": centers},

@@ -4,11 +4,12 @@
 import numpy as np
 
 from pcgau import geodesics_from
-from pcgau.artifacts import one_line_errors, provenance, read_shape
+from pcgau.artifacts import read_shape
 from pcgau.geodesics import require_finite
 from pcgau.store import read_artifact, write_artifact
+from pcgau.workflow.job import one_line_errors, provenance
 
-with one_line_errors("geodesics"):
+with one_line_errors("geodesics", snakemake.log):
     shape = read_shape(snakemake.input.shape)
     centers = read_artifact(snakemake.input.fps, required=("centers",))[0]["centers"]
     D = geodesics_from(shape.V, shape.F, centers, dtype=np.float32, workers=snakemake.threads)

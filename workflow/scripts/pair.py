@@ -10,12 +10,12 @@ pcgau.pipeline.evaluate.
 """
 
 from pcgau import pipeline, registry
-from pcgau.artifacts import (correspondence, evaluation_geodesics, one_line_errors, provenance, read_basis, read_shape,
-                             with_lb)
+from pcgau.artifacts import correspondence, evaluation_geodesics, read_basis, read_shape, with_lb
 from pcgau.store import read_artifact, write_artifact
+from pcgau.workflow.job import one_line_errors, provenance
 from pcgau.workflow.paths import parse_basis_slug
 
-with one_line_errors(snakemake.rule):
+with one_line_errors(snakemake.rule, snakemake.log):
     wc, p, inp, out = snakemake.wildcards, snakemake.params, snakemake.input, snakemake.output
     k = int(wc.k)
     M, N = read_shape(inp.source), read_shape(inp.target)

@@ -1,9 +1,10 @@
 """Stage 1 adapter: load a mesh, scale it to unit area, store it with mass and stiffness."""
 
-from pcgau.artifacts import one_line_errors, provenance, write_shape
+from pcgau.artifacts import write_shape
 from pcgau.shape import load_shape
+from pcgau.workflow.job import one_line_errors, provenance
 
-with one_line_errors("shape"):
+with one_line_errors("shape", snakemake.log):
     # warn=False: the plan printed this mesh's MeshWarning, if any, once when the workflow started
     shape = load_shape(snakemake.input.mesh, warn=False)
     shape.name = snakemake.wildcards.shape

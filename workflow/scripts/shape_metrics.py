@@ -4,11 +4,12 @@ and approximation error of test functions on one shape."""
 import numpy as np
 
 from pcgau import metrics
-from pcgau.artifacts import evaluation_geodesics, geodesic_rows, one_line_errors, provenance, read_basis, read_shape
+from pcgau.artifacts import evaluation_geodesics, geodesic_rows, read_basis, read_shape
 from pcgau.store import write_artifact
+from pcgau.workflow.job import one_line_errors, provenance
 from pcgau.workflow.paths import parse_basis_slug
 
-with one_line_errors("shape_metrics"):
+with one_line_errors("shape_metrics", snakemake.log):
     wc = snakemake.wildcards
     shape = read_shape(snakemake.input.shape)
     Phi, _, _ = read_basis(snakemake.input.basis, int(wc.k))

@@ -2,11 +2,11 @@
 
 import os
 
-from pcgau.artifacts import one_line_errors
 from pcgau.errors import InputError
 from pcgau.store import atomic_dir
+from pcgau.workflow.job import one_line_errors
 
-with one_line_errors("synthetic"):
+with one_line_errors("synthetic", snakemake.log):
     from pcgau import synthetic
 
     p = snakemake.params

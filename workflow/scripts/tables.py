@@ -7,13 +7,13 @@ complete, so a killed job leaves no half-written table.
 import os
 
 from pcgau import registry, tables
-from pcgau.artifacts import one_line_errors
 from pcgau.store import atomic_dir, read_artifact
+from pcgau.workflow.job import one_line_errors
 
 out = snakemake.output
 folder = os.path.dirname(out.pairs_csv)  # every output of the rule is in results/tables/
 
-with one_line_errors("tables"), atomic_dir(folder, "tables") as tmp:
+with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as tmp:
     bases, ref = list(snakemake.params.bases), snakemake.params.reference
     records = [read_artifact(f)[1] for f in snakemake.input]
     pairs = tables.pair_rows([r for r in records if r.get("stage") in ("pair_metrics", "fmap")], bases)
