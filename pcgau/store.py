@@ -1,7 +1,7 @@
 """HDF5 artifacts: one file per unit of work, written atomically, with provenance.
 
 Each artifact holds named datasets and attributes: the parameters that made it
-(``params``), the package version (``pcgau_version``), the versions of Python, numpy, scipy
+(``params``), the package version (``pcgau_version``, :data:`VERSION`), the versions of Python, numpy, scipy
 and h5py (``environment``), the SHA-256 digests of its input files (``inputs``) and of each
 of its own datasets (``datasets_sha256``). No attribute records a time or a host, so the same
 inputs give the same attributes, and the same bytes, on every run.
@@ -32,8 +32,12 @@ from importlib import metadata
 import h5py
 import numpy as np
 
-from . import __version__
 from .errors import InputError
+
+try:
+    import tomllib
+except ImportError:  # Python 3.10
+    tomllib = None
 
 
 def file_digest(path, chunk=1 << 20):
@@ -54,6 +58,47 @@ def array_digest(value):
     else:
         h.update(memoryview(np.ascontiguousarray(a)).cast("B"))
     return h.hexdigest()
+
+
+def package_version(root=None):
+    """The version of the pcgau code that runs, read without importing the package.
+
+    In a source tree (an editable install, or a checkout on ``PYTHONPATH``) it is the version
+    in the ``pyproject.toml`` beside the package (``root``: the folder holding ``pcgau/``): the
+    installed metadata may then be another copy's, or older than the file. Otherwise (a regular
+    install) it is the installed distribution's, from :mod:`importlib.metadata`; ``"unknown"``
+    when there is neither.
+    """
+    root = root or os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    version = _pyproject_version(os.path.join(root, "pyproject.toml"))
+    if version is not None:
+        return version
+    try:
+        return metadata.version("pcgau")
+    except metadata.PackageNotFoundError:
+        return "unknown"
+
+
+def _pyproject_version(path):
+    """``project.version`` of the pyproject.toml at ``path`` if it is pcgau's, else None."""
+    try:
+        with open(path, "rb") as fh:
+            text = fh.read().decode()
+    except (OSError, UnicodeDecodeError):
+        return None
+    if tomllib is not None:
+        try:
+            project = tomllib.loads(text).get("project", {})
+        except tomllib.TOMLDecodeError:
+            return None
+    else:  # the [project] table's name and version lines
+        table = re.search(r"^\[project\]\s*$(.*?)(?=^\[|\Z)", text, re.M | re.S)
+        project = dict(re.findall(r'^(name|version)\s*=\s*"([^"]*)"', table.group(1), re.M)) if table else {}
+    return project.get("version") if project.get("name") == "pcgau" else None
+
+
+VERSION = package_version()
+"""The version an artifact records (``pcgau_version``)."""
 
 
 def rebuild_hint(path):
@@ -196,7 +241,7 @@ def _write_h5(path, datasets, params, inputs, compression):
             for key, val in params.items():
                 if isinstance(val, (int, float, str, bool, np.integer, np.floating)):
                     f.attrs[f"param.{key}"] = val
-            f.attrs["pcgau_version"] = __version__
+            f.attrs["pcgau_version"] = VERSION
             f.attrs["environment"] = json.dumps(environment(), sort_keys=True)
             f.attrs["inputs"] = json.dumps(inputs, sort_keys=True)
             f.attrs["datasets_sha256"] = json.dumps(digests, sort_keys=True)

@@ -58,6 +58,30 @@ def test_round_trip_with_provenance(tmp_path):
     assert (tmp_path / "b.h5").read_bytes() == path.read_bytes()
 
 
+def test_the_version_is_read_without_importing_the_package(tmp_path, monkeypatch):
+    """store.VERSION: the pyproject.toml of a source tree (this checkout's is pcgau.__version__),
+    else the installed metadata, else "unknown"; the same without tomllib (Python 3.10)."""
+    from importlib import metadata
+
+    assert store.VERSION == pcgau.__version__ == store.package_version()
+    (tmp_path / "pyproject.toml").write_text('[build-system]\nrequires = ["x"]\n\n[project]\nname = "pcgau"\nversion = "9.8.7"\n'
+                                             'dependencies = ["numpy"]\n\n[tool.x]\nversion = "0"\n')
+    assert store.package_version(tmp_path) == "9.8.7"
+    monkeypatch.setattr(store, "tomllib", None)
+    assert store.package_version(tmp_path) == "9.8.7"
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "pyproject.toml").write_text('[project]\nname = "notpcgau"\nversion = "1.0"\n')
+    monkeypatch.setattr(metadata, "version", lambda name: {"pcgau": "1.2.3"}[name])
+    assert store.package_version(other) == "1.2.3" and store.package_version(tmp_path / "none") == "1.2.3"
+
+    def missing(name):
+        raise metadata.PackageNotFoundError(name)
+
+    monkeypatch.setattr(metadata, "version", missing)
+    assert store.package_version(other) == "unknown"
+
+
 def test_inspect_prints_parameters_version_inputs_and_integrity(tmp_path, capsys):
     from pcgau.cli import main
 
