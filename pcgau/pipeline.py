@@ -1,10 +1,16 @@
 """The method end to end on a pair of shapes, shared by the command line and the workflow.
 
-    M = load_shape("source.off"); N = load_shape("target.off")
-    corr = Correspondence.identity(M.n, N.n)
-    PM, PN = basis(M), basis(N)                      # PC-GAU, the default basis
-    C, p2p = match(M, N, PM, PN, "zoomout", corr, corr.landmarks([500, 1500, 2500]))
-    print(evaluate(M, p2p, corr))
+    from pcgau.correspondence import Correspondence
+    from pcgau.pipeline import basis, evaluate, match
+    from pcgau.shape import load_shape
+
+    M, N = load_shape("tr_reg_000.off"), load_shape("tr_reg_007.off")  # two FAUST registrations
+    corr = Correspondence.identity(M.n, N.n)         # the same vertex order: the ground truth
+    PM, PN = basis(M), basis(N)                      # PC-GAU, the default basis: (n, 60) atoms
+    lm = corr.landmarks([500, 1500, 2500, 3500, 4500, 5500])  # (lm_M, lm_N) vertex ids
+    C, p2p = match(M, N, PM, PN, "zoomout", landmarks=lm)     # C (60, 60); p2p: N -> M
+    err, age = evaluate(M, p2p, corr)                # geodesic errors on M (unit area), their mean
+    print(f"AGE {age:.4f}")
 
 Defaults are the paper's: k=60, PC-GAU with q=1000, sigma=0.05 and normalization; NO17 with
 WKS and landmark heat-kernel maps from 200 LB eigenpairs, weights 0.1/1/1e-3, 5 ICP passes;
