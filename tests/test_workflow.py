@@ -178,6 +178,32 @@ def test_schema_error_line():
     assert wfc.schema_error_line(text) == "config datasets.mine: Additional properties are not allowed ('b' was unexpected)"
 
 
+def test_a_job_prints_to_its_log_and_its_error_also_to_the_terminal(tmp_path):
+    """pcgau.workflow.job.one_line_errors with a log: what the job prints (Python's or a
+    library's, on file descriptors 1 and 2) goes to the log; an InputError is one line on the
+    terminal and in the log, exit status 1; a clean job leaves the terminal silent."""
+    script = tmp_path / "job.py"
+    script.write_text(
+        "import os, sys\n"
+        "from pcgau.errors import InputError\n"
+        "from pcgau.workflow.job import one_line_errors\n"
+        "with one_line_errors('demo', [sys.argv[1]]):\n"
+        "    print('to stdout'); print('to stderr', file=sys.stderr); os.write(2, b'from C\\n')\n"
+        "    if sys.argv[2] == 'fail':\n"
+        "        raise InputError('x.h5', 'broken')\n")
+    for outcome in ("ok", "fail"):
+        log = tmp_path / outcome / "job.log"
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # stdout to a pipe: block-buffered
+        proc = subprocess.run([sys.executable, str(script), str(log), outcome], capture_output=True, text=True, timeout=120, env=env)
+        printed = ["to stdout", "to stderr", "from C"]
+        if outcome == "ok":
+            assert (proc.returncode, proc.stdout, proc.stderr) == (0, "", "")
+            assert log.read_text().splitlines() == printed
+        else:
+            assert (proc.returncode, proc.stdout, proc.stderr) == (1, "", "pcgau demo: x.h5: broken\n")
+            assert log.read_text().splitlines() == printed + ["pcgau demo: x.h5: broken"]
+
+
 def test_evaluation_geodesics_above_the_threshold_are_computed_on_demand(tmp_path, tiny_meshes):
     from pcgau.artifacts import evaluation_geodesics, geodesic_rows, write_evalgeo
     from pcgau.shape import load_shape
@@ -247,6 +273,25 @@ def test_tiny_run_makes_every_table_and_figure(tiny_run):
 
     d, p = read_artifact(tiny_run / "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_k20.h5")
     assert d["Phi"].shape[1] == 20 and p["sigma"] == 0.05 and p["q"] == 150 and p["normalize"] is True
+
+
+def test_every_job_has_a_log_and_no_rule_spells_a_path(tiny_run):
+    """The rules take their paths from pcgau.workflow.paths (no results/ string in the rule
+    files); every job has its own log under results/logs/, which the run made."""
+    for smk in sorted((REPO / "workflow" / "rules").glob("*.smk")):
+        assert "results/" not in smk.read_text(), smk.name
+    proc = check_ok(run_snakemake(tiny_run, TINY, "--dry-run", "--forceall"))
+    blocks = re.findall(r"^(?:local)?rule (\w+):\n(.*?)(?=^\S|\Z)", proc.stdout + proc.stderr, re.M | re.S)
+    logs = []
+    for rule, body in blocks:
+        if rule == "all":  # runs nothing
+            continue
+        log = re.search(r"^    log: (\S+)$", body, re.M)
+        assert log and log.group(1).startswith("results/logs/") and log.group(1).endswith(".log"), (rule, body)
+        logs.append(log.group(1))
+    assert len(logs) > 20 and len(set(logs)) == len(logs)
+    for log in logs:
+        assert (tiny_run / log).is_file(), log
 
 
 def test_tiny_run_table2_distribution_and_failed_maps_agree_with_pairs(tiny_run):

@@ -51,7 +51,8 @@ def _first(log):
 @contextmanager
 def _output_to(path):
     """Send file descriptors 1 and 2 to the end of ``path`` (nothing without one); yields a
-    stream on the stderr of before (``sys.stderr`` itself without a path)."""
+    stream on the stderr of before (``sys.stderr`` itself without a path). Python's stdout is
+    line-buffered meanwhile, so that the log keeps the order of what was printed."""
     if path is None:
         yield sys.stderr
         return
@@ -59,6 +60,8 @@ def _output_to(path):
     sys.stderr.flush()
     saved = os.dup(1), os.dup(2)
     terminal = os.fdopen(os.dup(2), "w")
+    buffered = getattr(sys.stdout, "line_buffering", None)
+    _line_buffering(True)
     try:
         os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
         fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o644)
@@ -74,6 +77,12 @@ def _output_to(path):
         for fd in saved:
             os.close(fd)
         terminal.close()
+        _line_buffering(buffered)
+
+
+def _line_buffering(on):
+    if on is not None and hasattr(sys.stdout, "reconfigure"):
+        sys.stdout.reconfigure(line_buffering=on)
 
 
 def provenance(wildcards, **extra):
