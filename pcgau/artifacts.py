@@ -1,26 +1,23 @@
 """Typed views of the workflow's HDF5 artifacts, on top of :mod:`pcgau.store`.
 
 A shape artifact holds the unit-area mesh with its lumped mass and cotangent stiffness, so
-that later stages rebuild a :class:`pcgau.pipeline.Shape` without recomputing them; an
+that later stages rebuild a :class:`pcgau.shape.Shape` without recomputing them; an
 evaluation-geodesics artifact holds the full (n, n) float32 matrix, or only the vertex count
 when the mesh is too large (then rows are computed on demand with bounded memory).
 """
-
-import sys
-from contextlib import contextmanager
 
 import numpy as np
 import scipy.sparse as sp
 
 from .correspondence import Correspondence
 from .errors import InputError
-from .pipeline import Shape
 from .registry import LB
+from .shape import Shape
 from .store import read_artifact, write_artifact
 
 
 def write_shape(path, shape, params=None, inputs=()):
-    """Store a :class:`~pcgau.pipeline.Shape`: V, F, mass diagonal and stiffness (CSR parts)."""
+    """Store a :class:`~pcgau.shape.Shape`: V, F, mass diagonal and stiffness (CSR parts)."""
     S = sp.csr_matrix(shape.stiffness)
     data = {"V": shape.V, "F": shape.F, "mass": np.asarray(shape.mass.diagonal()),
             "stiffness_data": S.data, "stiffness_indices": S.indices, "stiffness_indptr": S.indptr}
@@ -28,7 +25,7 @@ def write_shape(path, shape, params=None, inputs=()):
 
 
 def read_shape(path):
-    """The :class:`~pcgau.pipeline.Shape` stored at ``path``."""
+    """The :class:`~pcgau.shape.Shape` stored at ``path``."""
     d, p = read_artifact(path, required=("V", "F", "mass", "stiffness_data", "stiffness_indices", "stiffness_indptr"))
     n = d["V"].shape[0]
     S = sp.csr_matrix((d["stiffness_data"], d["stiffness_indices"], d["stiffness_indptr"]), shape=(n, n))
@@ -120,29 +117,3 @@ def geodesic_rows(D, shape, workers=None):
 
     G = edge_graph(shape.V, shape.F)
     return lambda idx: geodesics_from(shape.V, shape.F, idx, workers=workers, graph=G).T
-
-
-@contextmanager
-def one_line_errors(stage=""):
-    """Turn an :class:`InputError` into one line on stderr and exit status 1 (for scripts)."""
-    try:
-        yield
-    except InputError as exc:
-        print(f"pcgau{' ' + stage if stage else ''}: {exc}", file=sys.stderr)
-        sys.exit(1)
-
-
-def provenance(wildcards, **extra):
-    """The parameters an artifact records: its wildcards (numbers parsed) and ``extra``."""
-    out = {}
-    for key, value in dict(wildcards.items()).items():
-        if key == "normalize":
-            out[key] = value == "1"
-        elif key in ("q", "k", "kmax", "nlb", "s", "t"):
-            out[key] = int(value)
-        elif key == "sigma":
-            out[key] = float(value)
-        else:
-            out[key] = value
-    out.update(extra)
-    return out

@@ -12,12 +12,13 @@ from pcgau.correspondence import Correspondence
 from pcgau.errors import InputError, MeshWarning
 from pcgau.geodesics import geodesics_from
 from pcgau.sampling import sample_vertices
+from pcgau.shape import load_shape
 
 
 @pytest.fixture(scope="module")
 def small(tmp_path_factory):
     V, F = torus()
-    S = pipeline.load_shape(write_off(tmp_path_factory.mktemp("auto") / "t.off", V, F))
+    S = load_shape(write_off(tmp_path_factory.mktemp("auto") / "t.off", V, F))
     centers = sample_vertices(S.V, S.F, 100, "euclidean", 0)
     return S, geodesics_from(S.V, S.F, centers, dtype=np.float32), centers
 
@@ -79,13 +80,13 @@ def test_on_remeshed_faust_the_criterion_lands_near_the_ground_truth_optimum(dat
     pcgau_auto is better than PC-GAU's at sigma = 0.05 and than LB's."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MeshWarning)  # tr_reg_007 has a self-contact: accepted
-        M, N = (pipeline.load_shape(data_dir / f"faust_remeshed/{n}.off") for n in ("tr_reg_000", "tr_reg_020"))
+        M, N = (load_shape(data_dir / f"faust_remeshed/{n}.off") for n in ("tr_reg_000", "tr_reg_020"))
     corr = Correspondence.from_vts(data_dir / "faust_remeshed/tr_reg_000.vts", data_dir / "faust_remeshed/tr_reg_020.vts", M.n, N.n)
     age = {}
     for name in ("pcgau_auto", "pcgau", "lb"):
         PM, PN = pipeline.basis(M, name), pipeline.basis(N, name)
         age[name] = pipeline.evaluate(M, pipeline.match(M, N, PM, PN, "gt", corr)[1], corr)[1]
-    R = pipeline.load_shape(data_dir / "faust/tr_reg_000.off")
+    R = load_shape(data_dir / "faust/tr_reg_000.off")
     pipeline.basis(R, "pcgau_auto")
     s = [S.cache["pcgau_auto"]["sigma"] for S in (M, N, R)]
     assert 0.015 <= min(s) and max(s) <= 0.04 and max(s) / min(s) < 1.25, s

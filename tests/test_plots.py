@@ -249,7 +249,7 @@ def run_adapter(name, output, inputs, params, wildcards=None):
     from snakemake.iocontainers import Namedlist
 
     smk = types.SimpleNamespace(input=Namedlist(fromdict=inputs), output=Namedlist([str(output)]),
-                                params=Namedlist(fromdict=params), wildcards=Namedlist(fromdict=wildcards or {}))
+                                params=Namedlist(fromdict=params), wildcards=Namedlist(fromdict=wildcards or {}), log=Namedlist())
     runpy.run_path(str(SCRIPTS / f"{name}.py"), init_globals={"snakemake": smk}, run_name="__main__")
     check_png(output)
 
@@ -259,7 +259,7 @@ def artifacts(tmp_path, toy):
     """Shape, basis, metrics, map and pair-metrics files of three bases on two small tori, and
     the figure parameters of the workflow's plan."""
     from pcgau.artifacts import write_shape
-    from pcgau.pipeline import load_shape
+    from pcgau.shape import load_shape
     from pcgau.store import write_artifact
     from meshes import write_off
 

@@ -14,9 +14,11 @@ for _name, _ds in plan.datasets.items():
             **_ds.generate,
             outdir=os.path.dirname(_ds.meshes[_ds.shapes[0]]),
         benchmark:
-            f"results/benchmarks/synthetic/{_name}.tsv"
+            benchmark_file("synthetic", dataset=_name)
+        log:
+            log_file("synthetic", dataset=_name),
         threads: 1
         resources:
-            mem_mb=wfc.resources_mb("synthetic"),
+            mem_mb=resources_mb("synthetic"),
         script:
             "../scripts/synthetic.py"

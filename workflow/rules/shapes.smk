@@ -36,9 +36,11 @@ rule shape:
     input:
         mesh=mesh_input,
     output:
-        "results/{dataset}/shapes/{shape}.h5",
+        PATHS["shape"],
     benchmark:
-        "results/benchmarks/shape/{dataset}/{shape}.tsv"
+        benchmark_file("shape")
+    log:
+        log_file("shape"),
     threads: 1
     resources:
         mem_mb=lambda wc: plan.mem_mb("shape", wc.dataset, wc.shape),
@@ -52,11 +54,13 @@ rule unusable_mesh:
     input:
         mesh=mesh_input,
     output:
-        "results/{dataset}/unusable/{shape}.txt",
+        PATHS["unusable"],
     params:
         message=lambda wc: plan.unusable_message(wc.dataset, wc.shape),
+    log:
+        log_file("unusable_mesh"),
     threads: 1
     resources:
         mem_mb=100,
     shell:
-        "echo pcgau error: {params.message:q} >&2; exit 1"
+        "echo pcgau error: {params.message:q} | tee {log:q} >&2; exit 1"
