@@ -88,10 +88,12 @@ def _read_mesh(path, ext):
     pymeshlab, refusing what pymeshlab would drop or renumber."""
     if ext == ".mat":
         return _load_mat(path)
-    if ext == ".obj":
-        _check_obj_face_indices(path)
+    from .meshfile import check_face_indices
+
+    declared = _declared_counts(path, ext)
+    check_face_indices(path, ext, declared)  # pymeshlab would crash on a vertex the file does not have
     V, F = _load_pymeshlab(path, ext)
-    _check_nothing_dropped(path, V, F, _declared_counts(path, ext))
+    _check_nothing_dropped(path, V, F, declared)
     return V, F
 
 
@@ -127,28 +129,6 @@ def sniff_format(path):
 
 OBJ_KEYWORDS = {"v", "vt", "vn", "vp", "f", "l", "p", "o", "g", "s", "mtllib", "usemtl", "cstype", "deg", "curv",
                 "surf", "parm", "end"}
-
-
-def _check_obj_face_indices(path):
-    """Refuse an OBJ face that names a vertex the file does not have, before pymeshlab reads it:
-    its OBJ reader corrupts memory on such a face and the process dies (seen on a truncated file
-    whose first ``v`` line lost its ``v``). Indices are 1-based, or negative (relative to the
-    vertices read so far); tokens that are not integers are left to pymeshlab."""
-    n_total, n_seen = _declared_counts(path, ".obj")[0], 0
-    with open(path, "rb") as fh:
-        for number, line in enumerate(fh, 1):
-            head = line.lstrip()[:2]
-            if head in (b"v ", b"v\t"):
-                n_seen += 1
-            elif head in (b"f ", b"f\t"):
-                for token in line.split()[1:]:
-                    try:
-                        i = int(token.split(b"/")[0])
-                    except ValueError:
-                        continue
-                    if not (1 <= i <= n_total or -n_seen <= i <= -1):
-                        raise InputError(path, f"line {number}: a face refers to vertex {i}, but the file has "
-                                               f"{n_total} vertices (truncated or corrupted?)")
 
 
 def _load_pymeshlab(path, ext):

@@ -60,6 +60,9 @@ def array_digest(value):
     return h.hexdigest()
 
 
+DISTRIBUTION = __name__.partition(".")[0]  # this package's distribution name, as pip knows it
+
+
 def package_version(root=None):
     """The version of the pcgau code that runs, read without importing the package.
 
@@ -74,7 +77,7 @@ def package_version(root=None):
     if version is not None:
         return version
     try:
-        return metadata.version("pcgau")
+        return metadata.version(DISTRIBUTION)
     except metadata.PackageNotFoundError:
         return "unknown"
 
@@ -94,7 +97,7 @@ def _pyproject_version(path):
     else:  # the [project] table's name and version lines
         table = re.search(r"^\[project\]\s*$(.*?)(?=^\[|\Z)", text, re.M | re.S)
         project = dict(re.findall(r'^(name|version)\s*=\s*"([^"]*)"', table.group(1), re.M)) if table else {}
-    return project.get("version") if project.get("name") == "pcgau" else None
+    return project.get("version") if project.get("name") == DISTRIBUTION else None
 
 
 VERSION = package_version()

@@ -105,7 +105,7 @@ def test_faces_indexing_missing_vertices(cli, tmp_path, out):
     V, F = torus()
     F[3, 2] = N_VERTS + 7
     mesh = write_off(tmp_path / "holes.off", V, F)
-    check_error(cli(*basis_args(mesh, out)), mesh, f"faces index vertices outside 0..{N_VERTS - 1}")
+    check_error(cli(*basis_args(mesh, out)), mesh, f"a face refers to vertex {N_VERTS + 7}, but the file has {N_VERTS} vertices")
 
 
 def test_zero_area_triangles(cli, tmp_path, out):

@@ -362,6 +362,25 @@ def test_an_obj_face_beyond_the_vertices_is_an_input_error_not_a_crash(tmp_path)
             pcgau.load_mesh(path)
 
 
+
+@pytest.mark.parametrize("index", [-1, 96, 500])
+def test_an_off_face_beyond_the_vertices_is_an_input_error_not_a_crash(tmp_path, index):
+    """pymeshlab's OFF reader corrupts memory on a face index outside the vertices: the test
+    suite's 500-vertex file with index 507 killed a pytest worker once on 2026-12-16. Checked
+    before pymeshlab reads the file, with comments and blank lines in it too."""
+    V, F = torus(12, 8)
+    F[5, 1] = index
+    path = str(tmp_path / "m.off")
+    write_off(path, V, F)
+    with pytest.raises(pcgau.InputError, match=rf"^{re.escape(path)}: line 104: a face refers to vertex {index}, "
+                                               rf"but the file has {len(V)} vertices"):
+        pcgau.load_mesh(path)
+    lines = open(path).read().splitlines()
+    open(path, "w").write("\n".join(lines[:2] + ["# a comment", ""] + lines[2:]) + "\n")
+    with pytest.raises(pcgau.InputError, match=rf"line 106: a face refers to vertex {index},"):
+        pcgau.load_mesh(path)
+
+
 @fuzz(80)
 @given(st.binary(min_size=0, max_size=3000), st.sampled_from(EXTENSIONS))
 def test_garbage_bytes_never_crash_the_loader(data, ext):
