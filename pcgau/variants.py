@@ -152,7 +152,7 @@ registry.register_basis(Basis(
         pc_gau_multi_from_geodesics(D, shape.mass, sigmas, k, normalize),
     k_limit=lambda p: (p["q"] * len(p["sigmas"]), f"q x {len(p['sigmas'])} sigmas = {p['q'] * len(p['sigmas'])} Gaussians"),
     n_limit=lambda k, p: ("q", p["q"]),
-    memory=lambda n, k, q=DEFAULTS["q"], **_: 2 * n * q * len(SIGMAS) * MB + 3 * (q * len(SIGMAS)) ** 2 * MB))
+    memory=lambda n, k, q=DEFAULTS["q"], sigmas=SIGMAS, **_: 2 * n * q * len(sigmas) * MB + 3 * (q * len(sigmas)) ** 2 * MB))
 
 registry.register_basis(Basis(
     "hybrid", "LB+PC-GAU", "tab:orange", _hybrid,

@@ -87,6 +87,10 @@ def test_registry_entries_and_their_config(small):
     assert plan.basis_slugs() == ["pcgau_multi_q200_s0.02-0.05_n1", "pcgau_multi_q200_s0.05-0.1_n1",
                                   "hybrid_l10_q200_s0.05_n1", "hybrid_l20_q200_s0.05_n1", "lb"]
     assert set(plan.swept()) == {"sigmas", "k_lb"}
+    # the memory model counts the amplitudes of each setting: a dictionary of two needs more than one of one
+    mem = {s: plan.basis_mem_mb("synthetic", "pose0", s) for s in plan.basis_slugs()}
+    one = wfc.make_plan(dict(cfg, bases={"pcgau_multi": {"q": 200, "sigmas": [0.05]}}), check_meshes=False)
+    assert mem["pcgau_multi_q200_s0.02-0.05_n1"] > one.basis_mem_mb("synthetic", "pose0", "pcgau_multi_q200_s0.05_n1")
     assert plan.basis_inputs("synthetic", "pose0", "hybrid_l10_q200_s0.05_n1")["eigen"] == plan.lb_file("synthetic", "pose0")
     with pytest.raises(wfc.ConfigError, match=r"^config bases.pcgau_multi.sigmas: must be a list of amplitudes > 0"):
         wfc.make_plan(dict(cfg, bases={"pcgau_multi": {"sigmas": [0.05, 0]}}), check_meshes=False)

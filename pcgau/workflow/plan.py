@@ -187,7 +187,7 @@ class Plan(FigureWiring):
     def basis_mem_mb(self, dataset, shape, slug):
         """``mem_mb`` of a basis job (the basis's own memory model)."""
         name, params = parse_basis_slug(slug)
-        return self.mem_mb(name, dataset, shape, params.get("q"))
+        return self.mem_mb(name, dataset, shape, params.get("q"), params)
 
     def descriptors_file(self, dataset, source, target):
         return self.path("descriptors", dataset=dataset, source=source, target=target, nlb=self.n_lb)
@@ -225,12 +225,12 @@ class Plan(FigureWiring):
     def notes(self):
         return [f"{name}: {note}" for name, ds in self.datasets.items() for note in ds.notes] + list(self.left_out)
 
-    def mem_mb(self, stage, dataset, shape=None, q=None):
-        """``mem_mb`` of one job of ``stage`` (see :func:`resources_mb`)."""
+    def mem_mb(self, stage, dataset, shape=None, q=None, params=None):
+        """``mem_mb`` of one job of ``stage`` (see :func:`resources_mb`; ``params``: a basis job's)."""
         ds = self.datasets[dataset]
         n = ds.n.get(shape) or (int(1.6 * ds.generate.get("resolution", 3000)) if ds.kind == "synthetic" else None)
         k = self.kmax if stage in ("fmap", "pair") else max(self.kmax, self.lb_k(dataset))
-        return resources_mb(stage, n, q or max(self.qs, default=registry.DEFAULTS["q"]), k, self.full_geodesics_max_n)
+        return resources_mb(stage, n, q or max(self.qs, default=registry.DEFAULTS["q"]), k, self.full_geodesics_max_n, params)
 
     def dataset_regex(self, has_gt):
         """Regex of the datasets with (or without) ground truth; one that matches nothing if none."""

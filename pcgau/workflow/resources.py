@@ -9,11 +9,11 @@ fills in a job's mesh size, q and k.
 from .. import registry
 
 
-def resources_mb(stage, n=None, q=registry.DEFAULTS["q"], k=200, max_full=12000):
+def resources_mb(stage, n=None, q=registry.DEFAULTS["q"], k=200, max_full=12000, params=None):
     """A memory estimate (MB) for one job of ``stage`` on a mesh of ``n`` vertices.
 
     ``q`` Gaussians, ``k`` atoms (or LB eigenpairs), evaluation matrices kept in full up to
-    ``max_full`` vertices. Generous by design: Python with numpy, scipy and h5py takes about
+    ``max_full`` vertices; ``params``, a basis job's parameters, go to its memory model. Generous by design: Python with numpy, scipy and h5py takes about
     300 MB before any data. Used as the rules' ``mem_mb`` so that a cluster executor (SLURM,
     Kubernetes) can place the jobs; an unknown ``n`` is taken as 20000.
     """
@@ -35,5 +35,5 @@ def resources_mb(stage, n=None, q=registry.DEFAULTS["q"], k=200, max_full=12000)
     # map, then AGE: the full matrix, or exact bounded searches in ~200 MB blocks
     est["pair"] = est["fmap"] + ((n * n * 4e-6) if full else 200 + 10 * n * MB)
     # a basis job: the basis's own memory model (pcgau.registry.Basis.memory)
-    est = registry.basis(stage).memory_mb(n, k, q=q) if stage in registry.basis_names() else est[stage]
+    est = registry.basis(stage).memory_mb(n, k, **{**(params or {}), "q": q}) if stage in registry.basis_names() else est[stage]
     return int(min(300 + est, 512000))
