@@ -104,9 +104,9 @@ def _auto_from_geodesics(shape, D, centers, k, q=DEFAULTS["q"], sigma_min=DEFAUL
 
 def _auto(shape, k, q=DEFAULTS["q"], sigma_min=DEFAULTS["sigma_min"], sigma_max=DEFAULTS["sigma_max"],
           steps=DEFAULTS["steps"], normalize=DEFAULTS["normalize"], workers=None):
-    from .variants import _geodesics
+    from .bases import centre_geodesics
 
-    D, centers = _geodesics(shape, q, workers=workers)
+    D, centers = centre_geodesics(shape.V, shape.F, q, workers=workers)
     return _auto_from_geodesics(shape, D, centers, k, q, sigma_min, sigma_max, steps, normalize)
 
 

@@ -142,9 +142,6 @@ def pc_gau_basis(V, F, mass=None, q=_D["q"], sigma=_D["sigma"], k=_D["k"], norma
     -------
     Phi : (n, k) float64; with ``return_centers`` also centres (q,) int64.
     """
-    from .geodesics import geodesics_from
-    from .sampling import sample_vertices
-
     validate_mesh(V, F)
     V, F = np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64)
     n = V.shape[0]
@@ -152,10 +149,21 @@ def pc_gau_basis(V, F, mass=None, q=_D["q"], sigma=_D["sigma"], k=_D["k"], norma
     check_positive_int("k", k, q, "q, the number of Gaussians")
     check_sigma(sigma, n, q)
     mass = massmatrix(V, F) if mass is None else mass
-    centers = sample_vertices(V, F, q, sampling, seed)
-    D = geodesics_from(V, F, centers, dtype=np.float32, workers=workers)
+    D, centers = centre_geodesics(V, F, q, sampling, seed, workers)
     Phi = pc_gau_from_geodesics(D, mass, sigma, k, normalize, centers)
     return (Phi, centers) if return_centers else Phi
+
+
+def centre_geodesics(V, F, q, sampling=_D["sampling"], seed=0, workers=None):
+    """``(D, centers)``: q centres sampled on the mesh (``sampling``, see
+    :func:`pcgau.sampling.sample_vertices`) and the (n, q) float32 geodesic distances from them,
+    the input of PC-GAU and of the bases built on it."""
+    from .geodesics import geodesics_from
+    from .sampling import sample_vertices
+
+    q = check_positive_int("q", q, len(V), "the number of vertices")
+    centers = sample_vertices(V, F, q, sampling, seed)
+    return geodesics_from(V, F, centers, dtype=np.float32, workers=workers), centers
 
 
 def lb_basis(V, F, k=_D["k"], mass=None, stiffness=None):

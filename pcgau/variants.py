@@ -77,20 +77,16 @@ def _sigmas_check(value):
     return None
 
 
-def _geodesics(shape, q, sampling=DEFAULTS["sampling"], workers=None):
-    """The (n, q) float32 geodesics from q centres sampled on ``shape`` (as PC-GAU samples them)."""
-    from .geodesics import geodesics_from
-    from .sampling import sample_vertices
+def _centre_geodesics(shape, q, workers):
+    from .bases import centre_geodesics  # here: pcgau.bases imports the registry, which imports this module
 
-    check_positive_int("q", q, shape.n, "the number of vertices")
-    centers = sample_vertices(shape.V, shape.F, q, sampling, 0)
-    return geodesics_from(shape.V, shape.F, centers, dtype=np.float32, workers=workers), centers
+    return centre_geodesics(shape.V, shape.F, q, workers=workers)
 
 
 # ----- the registry entries ---------------------------------------------------------------------
 
 def _multi(shape, k, q=DEFAULTS["q"], sigmas=SIGMAS, normalize=DEFAULTS["normalize"], workers=None):
-    D, _ = _geodesics(shape, q, workers=workers)
+    D, _ = _centre_geodesics(shape, q, workers)
     return pc_gau_multi_from_geodesics(D, shape.mass, sigmas, k, normalize)
 
 
@@ -112,7 +108,7 @@ def _multi_parse(slug):
 
 
 def _hybrid(shape, k, k_lb=K_LB, q=DEFAULTS["q"], sigma=DEFAULTS["sigma"], normalize=DEFAULTS["normalize"], workers=None):
-    D, _ = _geodesics(shape, q, workers=workers)
+    D, _ = _centre_geodesics(shape, q, workers)
     return hybrid_from_geodesics(D, shape.mass, shape.lb(min(k_lb, k))[1], k, sigma, normalize)
 
 
