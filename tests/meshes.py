@@ -168,7 +168,7 @@ PROBLEMS = {
     "notamesh": "unsupported extension '.txt' (pcgau reads .off .ply .obj .stl .mat); its content looks like OFF",
     "nan": "1 of 500 vertices have NaN or infinite coordinates",
     "inf": "1 of 500 vertices have NaN or infinite coordinates",
-    "missingvertex": "a face refers to vertex 507, but the file has 500 vertices",
+    "missingvertex": "line 506: a face refers to vertex 507, but the file has 500 vertices",
     "zeroarea": "2 degenerate (zero-area) triangles (first: ",
     "seam": "the surface is cut along a seam: 12 boundary edges lie on other boundary edges (e.g. edge 0-20 on edge 0-500)",
     "disconnected": "mesh is disconnected (2 components of 500, 80 vertices)",
