@@ -20,7 +20,7 @@ import warnings
 import numpy as np
 
 from paper_numbers import FAUST, data_dir
-from pcgau import auto, metrics, pipeline
+from pcgau import auto, pipeline
 from pcgau.bases import centre_geodesics, pc_gau_from_geodesics
 from pcgau.correspondence import Correspondence
 from pcgau.errors import MeshWarning
@@ -31,10 +31,8 @@ SIGMAS = (0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2)
 
 
 def centre_metrics(Phi, D, centers, s=80, t=10):
-    """Mean MGD (t) and EGDC (s) over the centres, from their geodesic rows ``D`` (n, q)."""
-    at = np.full(D.shape[0], -1, dtype=np.int64)
-    at[centers] = np.arange(len(centers))
-    m = metrics.embedding_metrics(Phi, lambda idx: D[:, at[idx]].T, s=s, t=t, vertices=centers)
+    """Mean MGD (t) and EGDC (s) over the centres (:func:`pcgau.auto.centre_metrics`)."""
+    m = auto.centre_metrics(Phi, D, centers, s, t)
     return float(np.mean(m["mgd"])), float(np.mean(m["egdc"]))
 
 

@@ -46,16 +46,20 @@ def candidate_sigmas(sigma_min=DEFAULTS["sigma_min"], sigma_max=DEFAULTS["sigma_
     return np.geomspace(sigma_min, sigma_max, steps) if steps > 1 else np.array([float(sigma_min)])
 
 
-def centre_mgd(Phi, D, centers, t=MGD_T):
-    """Mean MGD of the embedding ``Phi`` (n, k) over the centres, from their geodesic rows
-    ``D`` (n, q)."""
+def centre_metrics(Phi, D, centers, s=MGD_T, t=MGD_T):
+    """Dis, EGDC (s) and MGD (t) of the embedding ``Phi`` (n, k) at the centres, from their
+    geodesic rows ``D`` (n, q): :func:`pcgau.metrics.embedding_metrics` on that sample."""
     from .metrics import embedding_metrics
 
     D = np.asarray(D)
     at = np.full(D.shape[0], -1, dtype=np.int64)
     at[np.asarray(centers)] = np.arange(D.shape[1])
-    rows = embedding_metrics(Phi, lambda idx: D[:, at[idx]].T, s=t, t=t, vertices=centers)
-    return float(np.mean(rows["mgd"]))
+    return embedding_metrics(Phi, lambda idx: D[:, at[idx]].T, s=s, t=t, vertices=centers)
+
+
+def centre_mgd(Phi, D, centers, t=MGD_T):
+    """Mean MGD of the embedding ``Phi`` (n, k) over the centres (the criterion)."""
+    return float(np.mean(centre_metrics(Phi, D, centers, t, t)["mgd"]))
 
 
 def choose_sigma(D, mass, centers, k, candidates, normalize=DEFAULTS["normalize"]):
