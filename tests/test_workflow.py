@@ -141,6 +141,15 @@ def test_grid_and_pairs(tiny_meshes):
     assert len(plan.map_files("mine")) == 3 * 5 * 1 * 2
     all_pairs = wfc.make_plan(with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20}, mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts"}))
     assert len(all_pairs.datasets["mine"].pairs) == 6
+    # a shape in no pair gets no basis, no per-shape metrics and no place in the figures
+    shapes = all_pairs.datasets["mine"].shapes
+    one = wfc.make_plan(with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20},
+                                      mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts", "pairs": [[shapes[2], shapes[1]]]}))
+    metric_shapes = {Path(p).parent.name for p in one.shape_metric_files("mine")}
+    assert metric_shapes == {shapes[1], shapes[2]} and len(one.shape_metric_files("mine")) == 2 * 2
+    assert one.reference_shape("mine") == shapes[1]
+    assert one.datasets["mine"].template_files() == [one.datasets["mine"].vts(s) for s in shapes[1:]]
+    assert not any(f"/{shapes[0]}/" in str(v) for v in one.dataset_figure_inputs("mine").values())
 
 
 @pytest.mark.parametrize("change, message", [

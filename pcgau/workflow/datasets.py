@@ -41,6 +41,12 @@ class Dataset:
         return sorted(self.meshes)
 
     @property
+    def paired_shapes(self):
+        """The shapes that are in at least one pair, by name: the ones whose bases and
+        per-shape metrics the run needs."""
+        return sorted({s for pair in self.pairs for s in pair})
+
+    @property
     def has_gt(self):
         return self.correspondence != "none"
 
@@ -56,8 +62,8 @@ class Dataset:
         return []
 
     def template_files(self):
-        """Per-shape files that relate each shape to a common template (vts), else []."""
-        return [self.vts(s) for s in self.shapes] if self.correspondence == "vts" else []
+        """The files that relate each shape in a pair to a common template (vts), else []."""
+        return [self.vts(s) for s in self.paired_shapes] if self.correspondence == "vts" else []
 
     def landmark_spec(self, source, target):
         """The landmarks of a pair as the descriptor stage takes them (see

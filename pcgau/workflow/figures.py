@@ -25,8 +25,8 @@ class FigureWiring:
         return out + [PATHS["times_figure"]]
 
     def reference_shape(self, dataset):
-        """The shape the per-dataset figures are drawn on: the first by name."""
-        return self.datasets[dataset].shapes[0]
+        """The shape the per-dataset figures are drawn on: the first by name of those in pairs."""
+        return self.datasets[dataset].paired_shapes[0]
 
     def figure_method(self, dataset):
         """The method of the maps in Figures 1 and 5: the dataset's first, or None."""
@@ -84,7 +84,7 @@ class FigureWiring:
     def _spatial_inputs(self, dataset):  # Figure 5
         ds = self.datasets[dataset]
         out = dict(shape=self._shape_file(dataset, self.reference_shape(dataset)), templates=ds.template_files(),
-                   **self._per_basis("metrics", lambda st: self._shape_metrics(dataset, st, ds.shapes)))
+                   **self._per_basis("metrics", lambda st: self._shape_metrics(dataset, st, ds.paired_shapes)))
         if ds.has_gt and self.figure_method(dataset):
             out.update(self._per_basis("err", lambda st: [self._map_file("pair_metrics", dataset, st, a, t) for a, t in ds.pairs]),
                        target=self._shape_file(dataset, ds.pairs[0][1]))

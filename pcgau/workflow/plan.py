@@ -204,7 +204,7 @@ class Plan(FigureWiring):
     def shape_metric_files(self, dataset, shapes=None, bases=None, ks=None):
         ds = self.datasets[dataset]
         return [self.path("shape_metrics", dataset=dataset, shape=sh, basis=b, k=k, s=self.s, t=self.t)
-                for sh in (shapes or ds.shapes) for b in (bases or self.basis_slugs()) for k in (ks or self.ks)]
+                for sh in (shapes or ds.paired_shapes) for b in (bases or self.basis_slugs()) for k in (ks or self.ks)]
 
     def table_inputs(self):
         """Files the tables read: pair metrics (or maps, without ground truth) and shape metrics."""
