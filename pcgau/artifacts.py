@@ -107,13 +107,3 @@ def evaluation_geodesics(path, shape):
     if int(d["n"]) != shape.n:
         raise InputError(path, f"is for {int(d['n'])} vertices, the shape has {shape.n}")
     return d.get("D")
-
-
-def geodesic_rows(D, shape, workers=None):
-    """``D`` itself, or (when None) a function ``idx -> (len(idx), n)`` computing rows of it."""
-    if D is not None:
-        return D
-    from .geodesics import edge_graph, geodesics_from
-
-    G = edge_graph(shape.V, shape.F)
-    return lambda idx: geodesics_from(shape.V, shape.F, idx, workers=workers, graph=G).T

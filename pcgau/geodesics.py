@@ -150,20 +150,79 @@ def geodesic_pairs(V, F, a, b, workers=None, graph=None):
     return out
 
 
-def _bounded_local(V, G, a, b, radius, side):
-    """``d(a[i], b[i])`` where it is at most ``radius`` (else ``inf``): the sources are grouped
-    in cubes of ``side``, each searched on the subgraph within ``radius`` of its cube."""
-    out = np.full(len(a), np.inf)
+def nearest_distances(V, F, sources, t, graph=None):
+    """The ``t`` smallest edge-graph distances from each source (the source itself first, at
+    0), exactly, without a full search: each source is searched by a Dijkstra bounded at a
+    radius of two typical edges, on the subgraph within that radius of its cell of sources;
+    sources with fewer than ``t`` vertices within it get twice the radius, and so on (a path
+    of length at most ``r`` never leaves that subgraph, so every distance within ``r`` is exact).
+
+    Returns (len(sources), t) float64, ascending along each row; ``inf`` where a source's
+    connected component has fewer than ``t`` vertices.
+    """
+    sources = np.asarray(sources, dtype=np.int64)
+    G = edge_graph(V, F) if graph is None else graph
+    t = min(int(t), G.shape[0])
+    out = np.full((len(sources), t), np.inf)
+    h = float(np.median(G.data)) if G.nnz else 1.0
+    extent = float(np.ptp(V, axis=0).max())
+    cell = float(np.sqrt(face_areas(V, F).sum() / 300.0))
+    todo, radius = np.arange(len(sources)), 2.0 * h
+    while len(todo) and radius < extent:
+        rows = np.full((len(todo), t), np.inf)
+        for sel, D in _local_searches(V, G, sources[todo], radius, max(radius, cell)):
+            if D.shape[1] < t:
+                D = np.pad(D, ((0, 0), (0, t - D.shape[1])), constant_values=np.inf)
+            rows[sel] = np.sort(np.partition(D, t - 1, axis=1)[:, :t], axis=1)
+        done = np.isfinite(rows[:, -1])
+        out[todo[done]] = rows[done]
+        todo, radius = todo[~done], 2.0 * radius
+    if len(todo):  # sources whose t-th nearest vertex is farther than the mesh's extent
+        D = dijkstra(G, directed=False, indices=sources[todo])
+        out[todo] = np.sort(np.partition(D, t - 1, axis=1)[:, :t], axis=1)
+    return out
+
+
+def _cells(V, a, side):
+    """Positions of ``a`` grouped by the cube of ``side`` its vertex lies in: a list of arrays."""
     cell = np.floor((V[a] - V.min(axis=0)) / side).astype(np.int64)
     _, cell_of = np.unique(cell, axis=0, return_inverse=True)
     cell_of = cell_of.ravel()
     order = np.argsort(cell_of, kind="stable")
-    splits = np.flatnonzero(np.diff(cell_of[order])) + 1
+    return np.split(order, np.flatnonzero(np.diff(cell_of[order])) + 1)
+
+
+def _within(V, points, radius):
+    """Vertex ids inside the box of ``points`` grown by ``radius``: a superset of every vertex
+    within Euclidean (so also geodesic) distance ``radius`` of one of them."""
+    lo = points.min(axis=0) - radius
+    hi = points.max(axis=0) + radius
+    return np.flatnonzero(np.all((V >= lo) & (V <= hi), axis=1))
+
+
+def _local_searches(V, G, a, radius, side):
+    """For each cell of the sources ``a`` (cubes of ``side``): ``(sel, D)``, the positions
+    ``sel`` of its sources in ``a`` and their Dijkstra rows ``D`` bounded at ``radius``, on the
+    subgraph of the vertices within ``radius`` of the cell (columns: those vertices)."""
     local = np.full(G.shape[0], -1, dtype=np.int64)
-    for sel in np.split(order, splits):
-        lo = V[a[sel]].min(axis=0) - radius
-        hi = V[a[sel]].max(axis=0) + radius
-        sub = np.flatnonzero(np.all((V >= lo) & (V <= hi), axis=1))
+    for sel in _cells(V, a, side):
+        sub = _within(V, V[a[sel]], radius)
+        local[sub] = np.arange(len(sub))
+        Gs = G[sub][:, sub]
+        block = max(1, int(2e8 // (8 * len(sub))))
+        for start in range(0, len(sel), block):
+            part = sel[start:start + block]
+            yield part, dijkstra(Gs, directed=False, indices=local[a[part]], limit=radius)
+        local[sub] = -1
+
+
+def _bounded_local(V, G, a, b, radius, side):
+    """``d(a[i], b[i])`` where it is at most ``radius`` (else ``inf``): the sources are grouped
+    in cubes of ``side``, each searched on the subgraph within ``radius`` of its cube."""
+    out = np.full(len(a), np.inf)
+    local = np.full(G.shape[0], -1, dtype=np.int64)
+    for sel in _cells(V, a, side):
+        sub = _within(V, V[a[sel]], radius)
         local[sub] = np.arange(len(sub))
         Gs = G[sub][:, sub]
         uniq, inv = np.unique(a[sel], return_inverse=True)

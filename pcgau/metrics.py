@@ -74,13 +74,7 @@ def relative_error(age_ours, age_lb):
     return (age_ours - age_lb) / age_lb
 
 
-def _rows(geodesics, idx):
-    if callable(geodesics):
-        return np.asarray(geodesics(idx), dtype=np.float64)
-    return np.asarray(geodesics[idx], dtype=np.float64)
-
-
-def embedding_metrics(Phi, geodesics, s=80, t=10, chunk=512, vertices=None):
+def embedding_metrics(Phi, geodesics=None, s=80, t=10, chunk=512, vertices=None, mesh=None):
     """Per-vertex Dis, EGDC and MGD of the embedding ``Emb(x) = Phi[x]`` (section 3.3).
 
     As in the reference code, the neighbour lists include x itself (embedding and geodesic
@@ -96,38 +90,110 @@ def embedding_metrics(Phi, geodesics, s=80, t=10, chunk=512, vertices=None):
     Parameters
     ----------
     Phi : (n, k) basis
-    geodesics : (n, n) geodesic matrix, or a callable ``idx -> (len(idx), n)`` rows of it
+    geodesics : (n, n) geodesic matrix, or a callable ``idx -> (len(idx), n)`` rows of it, or
+        None with ``mesh``
+    mesh : ``(V, F)``, when ``geodesics`` is None: the distances the metrics need (x to its s
+        nearest embeddings, and x's t nearest vertices) are found by bounded searches
+        (:func:`pcgau.geodesics.geodesic_pairs`, :func:`pcgau.geodesics.nearest_distances`),
+        exactly, without a row of n distances; the cost follows the neighbourhoods, not n
     s, t : neighbourhood sizes (the paper: 80 and 10)
     vertices : (v,) vertex ids x to evaluate (default: every vertex); ``geodesics`` is then
         called with these ids
 
     Returns dict of (n,) (or (v,)) float64 arrays ``dis``, ``egdc``, ``mgd``.
     """
+    if geodesics is None and mesh is None:
+        raise TypeError("embedding_metrics needs the geodesics or the mesh (V, F)")
     Phi = np.ascontiguousarray(Phi, dtype=np.float64)
     n = Phi.shape[0]
     xs = np.arange(n) if vertices is None else np.asarray(vertices, dtype=np.int64)
     s, t = min(s, n), min(t, n)
     m = max(s, t, 2)
     sq = np.einsum("ij,ij->i", Phi, Phi)
-    dis, egdc, mgd = np.empty(len(xs)), np.empty(len(xs)), np.empty(len(xs))
-    for start in range(0, len(xs), chunk):
-        pos = np.arange(start, min(start + chunk, len(xs)))
+    out = {name: np.empty(len(xs)) for name in ("dis", "egdc", "mgd")}
+    if geodesics is None:
+        from .geodesics import edge_graph
+
+        V, F = mesh
+        graph = edge_graph(V, F)
+    step = chunk if geodesics is not None else 16 * chunk  # the searches: fewer, larger calls
+    for start in range(0, len(xs), step):
+        pos = np.arange(start, min(start + step, len(xs)))
         idx = xs[pos]
-        d2 = sq[idx, None] + sq[None, :] - 2.0 * Phi[idx] @ Phi.T
-        d2[np.arange(len(idx)), idx] = -1.0  # x itself comes first
-        nn = np.argpartition(d2, m - 1, axis=1)[:, :m]
-        order = np.take_along_axis(d2, nn, axis=1).argsort(axis=1, kind="stable")
-        nn = np.take_along_axis(nn, order, axis=1)  # (c, m) by embedding distance
-        emb = np.sqrt(np.maximum(np.take_along_axis(d2, nn, axis=1), 0.0))
-        emb[:, 0] = 0.0
-        G = _rows(geodesics, idx)  # (c, n)
-        geo = np.take_along_axis(G, nn, axis=1)
-        dis[pos] = emb[:, 1] / geo[:, 1]
+        nn, emb = _embedding_neighbours(Phi, sq, idx, m, chunk)
+        if geodesics is None:
+            geo, closest = _local_geodesics(V, F, graph, idx, nn, t)
+        else:
+            G = _rows(geodesics, idx)  # (c, n)
+            geo = np.take_along_axis(G, nn, axis=1)
+            closest = np.partition(G, t - 1, axis=1)[:, :t]
+        out["dis"][pos] = emb[:, 1] / geo[:, 1]
         e, g = emb[:, :s] - emb[:, :s].mean(1, keepdims=True), geo[:, :s] - geo[:, :s].mean(1, keepdims=True)
-        egdc[pos] = (e * g).sum(1) / np.sqrt((e * e).sum(1) * (g * g).sum(1))
-        closest = np.partition(G, t - 1, axis=1)[:, :t]
-        mgd[pos] = geo[:, :t].mean(1) / closest.mean(1)
-    return {"dis": dis, "egdc": egdc, "mgd": mgd}
+        out["egdc"][pos] = (e * g).sum(1) / np.sqrt((e * e).sum(1) * (g * g).sum(1))
+        out["mgd"][pos] = geo[:, :t].mean(1) / closest.mean(1)
+    return out
+
+
+def _local_geodesics(V, F, graph, idx, nn, t):
+    """``(geo, closest)``: the distances from each x of ``idx`` to its neighbours ``nn`` (c, m)
+    and its ``t`` smallest distances, exactly, from one Dijkstra per x bounded at 1.5 times the
+    Euclidean distance of its farthest neighbour (capped at twice the median of that radius
+    over ``idx``), on the subgraph within that radius of x's cell; what a bounded search did
+    not reach is finished by :func:`pcgau.geodesics.geodesic_pairs` and
+    :func:`pcgau.geodesics.nearest_distances`."""
+    from scipy.sparse.csgraph import dijkstra
+
+    from .geodesics import _cells, _within, face_areas, geodesic_pairs, nearest_distances
+
+    c, m = nn.shape
+    geo, closest = np.full((c, m), np.inf), np.full((c, t), np.inf)
+    need = 1.5 * np.linalg.norm(V[nn] - V[idx][:, None, :], axis=2).max(axis=1)
+    radius = np.minimum(need, 2.0 * np.median(need))
+    side = float(np.sqrt(face_areas(V, F).sum() / 300.0))
+    local = np.full(graph.shape[0], -1, dtype=np.int64)
+    for sel in _cells(V, idx, side):
+        r = float(radius[sel].max())
+        sub = _within(V, V[idx[sel]], r)
+        local[sub] = np.arange(len(sub))
+        D = dijkstra(graph[sub][:, sub], directed=False, indices=local[idx[sel]], limit=r)
+        ln = local[nn[sel]]
+        geo[sel] = np.where(ln >= 0, np.take_along_axis(D, np.maximum(ln, 0), axis=1), np.inf)
+        if D.shape[1] >= t:
+            closest[sel] = np.sort(np.partition(D, t - 1, axis=1)[:, :t], axis=1)
+        local[sub] = -1
+    left = ~np.isfinite(geo)
+    if left.any():
+        rows, cols = np.nonzero(left)
+        geo[rows, cols] = geodesic_pairs(V, F, idx[rows], nn[rows, cols], graph=graph)
+    short = ~np.isfinite(closest[:, -1])
+    if short.any():
+        closest[short] = nearest_distances(V, F, idx[short], t, graph=graph)
+    return geo, closest
+
+
+def _rows(geodesics, idx):
+    if callable(geodesics):
+        return np.asarray(geodesics(idx), dtype=np.float64)
+    return np.asarray(geodesics[idx], dtype=np.float64)
+
+
+def _embedding_neighbours(Phi, sq, idx, m, chunk):
+    """The ``m`` nearest embeddings of each vertex of ``idx`` (itself first), by increasing
+    embedding distance: ids (len(idx), m) int64 and distances (len(idx), m), exact float64
+    (``sq``: the squared norms of the rows of ``Phi``)."""
+    nn = np.empty((len(idx), m), dtype=np.int64)
+    emb = np.empty((len(idx), m))
+    for start in range(0, len(idx), chunk):
+        rows = idx[start:start + chunk]
+        d2 = sq[rows, None] + sq[None, :] - 2.0 * Phi[rows] @ Phi.T
+        d2[np.arange(len(rows)), rows] = -1.0  # x itself comes first
+        part = np.argpartition(d2, m - 1, axis=1)[:, :m]
+        order = np.take_along_axis(d2, part, axis=1).argsort(axis=1, kind="stable")
+        part = np.take_along_axis(part, order, axis=1)
+        e = np.sqrt(np.maximum(np.take_along_axis(d2, part, axis=1), 0.0))
+        e[:, 0] = 0.0
+        nn[start:start + len(rows)], emb[start:start + len(rows)] = part, e
+    return nn, emb
 
 
 def dirichlet_energy(Phi, stiffness, mass):

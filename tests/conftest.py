@@ -55,6 +55,24 @@ def real(data_dir):
     return realdata
 
 
+@pytest.fixture(scope="module")
+def torus_centres(tmp_path_factory):
+    """``(shape, D, centres)``: a small torus as a :class:`pcgau.shape.Shape`, 100 centres by
+    farthest point sampling and the (n, 100) float32 geodesics from them (the inputs of the
+    bases built on PC-GAU)."""
+    import numpy as np
+
+    from meshes import torus, write_off
+    from pcgau.geodesics import geodesics_from
+    from pcgau.sampling import sample_vertices
+    from pcgau.shape import load_shape
+
+    V, F = torus()
+    S = load_shape(write_off(tmp_path_factory.mktemp("torus") / "t.off", V, F))
+    centers = sample_vertices(S.V, S.F, 100, "euclidean", 0)
+    return S, geodesics_from(S.V, S.F, centers, dtype=np.float32), centers
+
+
 # fixtures that read the real meshes or run Snakemake end to end (tens of seconds to minutes)
 SLOW_FIXTURES = {"data_dir", "real", "tiny_run", "clean", "resumed", "runs", "folder"}
 

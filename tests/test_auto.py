@@ -1,5 +1,5 @@
 """pcgau_auto (pcgau.auto): sigma chosen on each mesh by the least mean MGD of its own basis,
-on a small mesh and on the remeshed FAUST."""
+on a small torus and on the remeshed FAUST."""
 
 import warnings
 
@@ -10,17 +10,7 @@ from meshes import torus, write_off
 from pcgau import auto, bases, pipeline, registry
 from pcgau.correspondence import Correspondence
 from pcgau.errors import InputError, MeshWarning
-from pcgau.geodesics import geodesics_from
-from pcgau.sampling import sample_vertices
 from pcgau.shape import load_shape
-
-
-@pytest.fixture(scope="module")
-def small(tmp_path_factory):
-    V, F = torus()
-    S = load_shape(write_off(tmp_path_factory.mktemp("auto") / "t.off", V, F))
-    centers = sample_vertices(S.V, S.F, 100, "euclidean", 0)
-    return S, geodesics_from(S.V, S.F, centers, dtype=np.float32), centers
 
 
 def test_parabola_minimum_is_exact_and_stays_in_its_bracket():
@@ -33,8 +23,8 @@ def test_parabola_minimum_is_exact_and_stays_in_its_bracket():
     assert auto._parabola_min(u, (u - np.log(0.06)) ** 2, 2) == pytest.approx(0.04)  # clipped to the bracket
 
 
-def test_the_chosen_sigma_has_the_least_mgd_of_all_tried(small):
-    S, D, c = small
+def test_the_chosen_sigma_has_the_least_mgd_of_all_tried(torus_centres):
+    S, D, c = torus_centres
     grid = auto.candidate_sigmas(0.01, 0.32, 6)  # above the squared covering radius (0.006)
     sigma, Phi, tried, mgd = auto.choose_sigma(D, S.mass, c, 20, grid)
     assert np.allclose(tried[:6], grid) and len(tried) == 7 and tried[6] == sigma  # the grid, then the choice
@@ -48,8 +38,8 @@ def test_the_chosen_sigma_has_the_least_mgd_of_all_tried(small):
     assert mgd[list(tried).index(sigma)] == auto.centre_mgd(Phi, D, c)
 
 
-def test_degenerate_amplitudes_are_not_tried_and_an_unbracketed_minimum_warns(small):
-    S, D, c = small
+def test_degenerate_amplitudes_are_not_tried_and_an_unbracketed_minimum_warns(torus_centres):
+    S, D, c = torus_centres
     cover = float(np.max(np.min(D, axis=1))) ** 2  # squared covering radius of the 100 centres
     with pytest.raises(InputError, match=r"^sigma_max: every candidate sigma is below .* squared covering radius"):
         auto.choose_sigma(D, S.mass, c, 20, [cover / 4, cover / 2])
@@ -59,8 +49,8 @@ def test_degenerate_amplitudes_are_not_tried_and_an_unbracketed_minimum_warns(sm
         auto.choose_sigma(D, S.mass, c, 20, [0.5, 1.0, 2.0])  # far too wide: the least MGD is at 0.5
 
 
-def test_registry_entry_slug_and_stored_curve(small, tmp_path):
-    S, _, _ = small
+def test_registry_entry_slug_and_stored_curve(torus_centres, tmp_path):
+    S, _, _ = torus_centres
     b = registry.basis("pcgau_auto")
     assert b.file_slug() == "pcgau_auto_q1000_s0.005-0.16x11_n1" and b.from_slug(b.file_slug()) == b.defaults
     assert b.from_slug(b.file_slug({"sigma_min": 1e-5})) == dict(b.defaults, sigma_min=1e-5)

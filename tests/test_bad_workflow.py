@@ -26,7 +26,7 @@ REPO = Path(__file__).resolve().parent.parent
 SNAKEFILE = REPO / "Snakefile"
 TINY = {"bases": {"pcgau": {"q": 50, "sigma": 0.05}}, "k": 10, "methods": ["gt"], "figures": {"atoms": [1, 2]}}
 CASES = sorted(BAD_MESHES) + ["small"]  # "small": 30 vertices, fewer than q = 50
-TWO_THREAD_RULES = ("geodesics", "evalgeo", "basis_pcgau", "shape_metrics")
+TWO_THREAD_RULES = ("geodesics", "evalgeo", "basis_pcgau")
 TABLES = ["results/tables/pairs.csv", "results/tables/shapes.csv", "results/tables/table2.csv", "results/tables/notes.md"]
 
 

@@ -245,6 +245,24 @@ def test_embedding_metrics_match_brute_force(mesh):
         assert np.allclose(got[name], r, rtol=1e-8), name
     rows = metrics.embedding_metrics(Phi, lambda idx: D[idx], s=30, t=5)
     assert np.allclose(rows["egdc"], got["egdc"])
+    # bounded searches instead of float64 rows: the same values (to rounding: other paths of equal length)
+    exact = metrics.embedding_metrics(Phi, geodesics.geodesic_matrix(V, F, dtype=np.float64), s=30, t=5)
+    local = metrics.embedding_metrics(Phi, mesh=(V, F), s=30, t=5, chunk=97)
+    for name in got:
+        assert np.allclose(local[name], exact[name], rtol=1e-12, atol=0), name
+
+
+def test_nearest_distances_are_the_smallest_of_each_row(mesh):
+    V, F = mesh
+    D = geodesics.geodesic_matrix(V, F, dtype=np.float64)
+    src = np.array([0, 7, 100, len(V) - 1])
+    for t in (1, 10, 60):
+        got = geodesics.nearest_distances(V, F, src, t)
+        assert got.shape == (4, t) and np.allclose(got, np.sort(D[src], axis=1)[:, :t], rtol=1e-12, atol=0)
+    # a component smaller than t: its missing distances are inf
+    V2, F2 = np.vstack([V, V[F[0]] + 10.0]), np.vstack([F, [[len(V), len(V) + 1, len(V) + 2]]])
+    d = geodesics.nearest_distances(V2, F2, np.array([0, len(V)]), 5)
+    assert np.isfinite(d[0]).all() and np.isfinite(d[1, :3]).all() and np.isinf(d[1, 3:]).all()
 
 
 def test_dirichlet_energy_orthonormality_and_approximation(mesh):

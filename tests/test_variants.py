@@ -1,38 +1,27 @@
 """The bases built on PC-GAU (pcgau.variants): the multi-amplitude dictionary and the LB + PC-GAU
-hybrid, on a small mesh and on the real meshes (FAUST and TOSCA centaur)."""
+hybrid, on a small torus and on the real meshes (FAUST and TOSCA centaur)."""
 
 import numpy as np
 import pytest
 
-from meshes import torus, write_off
-from pcgau import bases, metrics, pipeline, registry, variants
+from pcgau import bases, pipeline, registry, variants
 from pcgau.shape import load_shape
 from pcgau import workflow as wfc
-from pcgau.geodesics import geodesics_from
-from pcgau.sampling import sample_vertices
 from pcgau.correspondence import Correspondence
-
-
-@pytest.fixture(scope="module")
-def small(tmp_path_factory):
-    V, F = torus()
-    S = load_shape(write_off(tmp_path_factory.mktemp("variants") / "t.off", V, F))
-    centers = sample_vertices(S.V, S.F, 100, "euclidean", 0)
-    return S, geodesics_from(S.V, S.F, centers, dtype=np.float32), centers
 
 
 def a_orthonormality(Phi, S):
     return np.abs(Phi.T @ (S.mass @ Phi) - np.eye(Phi.shape[1])).max()
 
 
-def test_multi_with_one_amplitude_is_pcgau(small):
-    S, D, c = small
+def test_multi_with_one_amplitude_is_pcgau(torus_centres):
+    S, D, c = torus_centres
     one = variants.pc_gau_multi_from_geodesics(D, S.mass, [0.05], 20)
     assert np.array_equal(one, bases.pc_gau_from_geodesics(D, S.mass, 0.05, 20, True, c))
 
 
-def test_multi_atoms_are_orthonormal_and_span_every_amplitude_better_than_one(small):
-    S, D, _ = small
+def test_multi_atoms_are_orthonormal_and_span_every_amplitude_better_than_one(torus_centres):
+    S, D, _ = torus_centres
     Phi = variants.pc_gau_multi_from_geodesics(D, S.mass, (0.02, 0.05, 0.1), 40)
     assert Phi.shape == (S.n, 40) and a_orthonormality(Phi, S) < 1e-10
     # PCA of the whole dictionary captures more of its energy with 40 atoms than the 40 atoms of
@@ -52,8 +41,8 @@ def test_multi_atoms_are_orthonormal_and_span_every_amplitude_better_than_one(sm
         variants.pc_gau_multi_from_geodesics(D, S.mass, (0.02, -1), 20)
 
 
-def test_hybrid_keeps_lb_first_and_adds_orthogonal_pcgau_atoms(small):
-    S, D, _ = small
+def test_hybrid_keeps_lb_first_and_adds_orthogonal_pcgau_atoms(torus_centres):
+    S, D, _ = torus_centres
     evals, lb = S.lb(15)
     Phi = variants.hybrid_from_geodesics(D, S.mass, lb, 40, 0.05)
     assert Phi.shape == (S.n, 40) and a_orthonormality(Phi, S) < 1e-10
@@ -70,8 +59,8 @@ def test_hybrid_keeps_lb_first_and_adds_orthogonal_pcgau_atoms(small):
     assert np.array_equal(variants.hybrid_from_geodesics(D, S.mass, lb, 10), lb[:, :10])
 
 
-def test_registry_entries_and_their_config(small):
-    S, _, _ = small
+def test_registry_entries_and_their_config(torus_centres):
+    S, _, _ = torus_centres
     for name in ("pcgau_multi", "hybrid"):
         b = registry.basis(name)
         assert b.from_slug(b.file_slug()) == b.defaults and b.needs_geodesics

@@ -214,7 +214,7 @@ def test_a_job_prints_to_its_log_and_its_error_also_to_the_terminal(tmp_path):
 
 
 def test_evaluation_geodesics_above_the_threshold_are_computed_on_demand(tmp_path, tiny_meshes):
-    from pcgau.artifacts import evaluation_geodesics, geodesic_rows, write_evalgeo
+    from pcgau.artifacts import evaluation_geodesics, write_evalgeo
     from pcgau.shape import load_shape
 
     shape = load_shape(tiny_meshes / "remesh0.off")
@@ -223,9 +223,14 @@ def test_evaluation_geodesics_above_the_threshold_are_computed_on_demand(tmp_pat
     D = evaluation_geodesics(tmp_path / "full.h5", shape)
     assert D.shape == (shape.n, shape.n) and D.dtype == np.float32
     assert evaluation_geodesics(tmp_path / "rows.h5", shape) is None
-    rows = geodesic_rows(None, shape)
-    idx = np.array([0, 5, shape.n - 1])
-    assert np.allclose(rows(idx), D[idx], rtol=1e-6)
+    # without the matrix, the per-shape metrics come from bounded searches: the same values
+    from pcgau.bases import lb_basis
+    from pcgau.metrics import embedding_metrics
+
+    Phi = lb_basis(shape.V, shape.F, 20, shape.mass, shape.stiffness)[1]
+    stored, searched = embedding_metrics(Phi, D), embedding_metrics(Phi, None, mesh=(shape.V, shape.F))
+    for name in stored:
+        assert np.allclose(searched[name], stored[name], rtol=1e-5), name
 
 
 # ----- tables ----------------------------------------------------------------------------------

@@ -14,7 +14,7 @@ rule shape_metrics:
         benchmark_file("shape_metrics")
     log:
         log_file("shape_metrics"),
-    threads: 2
+    threads: 1
     resources:
         mem_mb=lambda wc: plan.mem_mb("metrics", wc.dataset, wc.shape),
     script:

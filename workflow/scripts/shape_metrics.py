@@ -4,7 +4,7 @@ and approximation error of test functions on one shape."""
 import numpy as np
 
 from pcgau import metrics
-from pcgau.artifacts import evaluation_geodesics, geodesic_rows, read_basis, read_shape
+from pcgau.artifacts import evaluation_geodesics, read_basis, read_shape
 from pcgau.store import write_artifact
 from pcgau.workflow.job import one_line_errors, provenance
 from pcgau.workflow.paths import parse_basis_slug
@@ -13,8 +13,9 @@ with one_line_errors("shape_metrics", snakemake.log):
     wc = snakemake.wildcards
     shape = read_shape(snakemake.input.shape)
     Phi, _, _ = read_basis(snakemake.input.basis, int(wc.k))
-    rows = geodesic_rows(evaluation_geodesics(snakemake.input.evalgeo, shape), shape, snakemake.threads)
-    emb = metrics.embedding_metrics(Phi, rows, s=int(wc.s), t=int(wc.t))
+    D = evaluation_geodesics(snakemake.input.evalgeo, shape)  # None above full_geodesics_max_n
+    # without the stored matrix, bounded searches find the distances the metrics need, exactly
+    emb = metrics.embedding_metrics(Phi, D, s=int(wc.s), t=int(wc.t), mesh=(shape.V, shape.F))
     energy = metrics.dirichlet_energy(Phi, shape.stiffness, shape.mass)
     funcs = metrics.test_functions(shape.V, shape.F)
     approx = metrics.approximation_error(Phi, shape.mass, funcs)
