@@ -15,12 +15,24 @@ def fps_euclidean(V, q, start=0):
     """
     V = np.asarray(V, dtype=np.float64)
     q = check_positive_int("q", q, V.shape[0], "the number of vertices")
+    X, Y, Z = (np.ascontiguousarray(V[:, i]) for i in range(3))  # one contiguous column each
     chosen = np.empty(q, np.int64)
     chosen[0] = start
-    dist = np.sum((V - V[start]) ** 2, axis=1)
+    dist, d, t = np.empty(len(V)), np.empty(len(V)), np.empty(len(V))
+
+    def squared_distances_to(c, out):  # (x - x_c)^2 + (y - y_c)^2 + (z - z_c)^2, in place
+        np.subtract(X, X[c], out=out)
+        np.multiply(out, out, out=out)
+        for C in (Y, Z):
+            np.subtract(C, C[c], out=t)
+            np.multiply(t, t, out=t)
+            out += t
+        return out
+
+    squared_distances_to(start, dist)
     for i in range(1, q):
         chosen[i] = int(np.argmax(dist))
-        np.minimum(dist, np.sum((V - V[chosen[i]]) ** 2, axis=1), out=dist)
+        np.minimum(dist, squared_distances_to(chosen[i], d), out=dist)
     return chosen
 
 
