@@ -84,11 +84,16 @@ def _check_mesh_file(path):
 
 
 def _read_mesh(path, ext):
-    """V, F of a file that passed :func:`_check_mesh_file`: MATLAB files by scipy, the others by
-    pymeshlab, refusing what pymeshlab would drop or renumber."""
+    """V, F of a file that passed :func:`_check_mesh_file`: MATLAB files by scipy, plain OFF
+    files here (:func:`pcgau.meshfile.read_plain_off`), the others by pymeshlab, refusing what
+    pymeshlab would drop or renumber."""
     if ext == ".mat":
         return _load_mat(path)
-    from .meshfile import check_face_indices
+    from .meshfile import check_face_indices, read_plain_off
+
+    plain = read_plain_off(path) if ext == ".off" else None
+    if plain is not None:
+        return plain
 
     declared = _declared_counts(path, ext)
     check_face_indices(path, ext, declared)  # pymeshlab would crash on a vertex the file does not have

@@ -85,3 +85,47 @@ def _check_off(path, n, m):
         bad = idx[(idx < 0) | (idx >= n)]
         if bad.size:
             raise _out_of_range(path, number, int(bad[0]), n)
+
+
+def read_plain_off(path):
+    """``(V, F)`` of a plain ASCII OFF file, read here without pymeshlab (whose import and plugin
+    loading cost about 0.3 s a process, more than the file itself), or None for any other file.
+
+    Plain: an ``OFF`` line, a line of counts ``n m [e]``, then exactly n lines of three finite
+    coordinates and m lines ``3 i j k`` of valid, distinct vertex ids, and nothing else (blank
+    lines only at the end). Everything else (comments, colours, normals, polygons, counts on the
+    ``OFF`` line, a face that pymeshlab would drop) returns None and goes to pymeshlab, so that
+    its errors and its reading stay the same; a plain file gives the same arrays either way.
+    """
+    with open(path, "rb") as fh:
+        text = fh.read().decode("latin-1")
+    if "#" in text:
+        return None
+    lines = text.rstrip().splitlines()
+    if len(lines) < 2 or lines[0].strip() != "OFF":
+        return None
+    counts = lines[1].split()
+    if len(counts) not in (2, 3) or not all(c.isdigit() for c in counts):
+        return None
+    n, m = int(counts[0]), int(counts[1])
+    if n == 0 or m == 0 or len(lines) != 2 + n + m:
+        return None
+    vertex_lines, face_lines = lines[2:2 + n], lines[2 + n:]
+    if any(len(ln.split()) != 3 for ln in vertex_lines) or any(len(ln.split()) != 4 for ln in face_lines):
+        return None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", DeprecationWarning)
+            V = np.fromstring(" ".join(vertex_lines), dtype=np.float64, sep=" ")
+            T = np.fromstring(" ".join(face_lines), dtype=np.int64, sep=" ")
+    except ValueError:
+        return None
+    if V.size != 3 * n or T.size != 4 * m or not np.isfinite(V).all():
+        return None
+    V, T = V.reshape(n, 3), T.reshape(m, 4)
+    F = np.ascontiguousarray(T[:, 1:])
+    if (T[:, 0] != 3).any() or F.min() < 0 or F.max() >= n:
+        return None
+    if ((F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 0] == F[:, 2])).any():
+        return None
+    return V, F

@@ -51,6 +51,29 @@ def test_loaders_preserve_vertex_order(tmp_path, mesh):
         assert np.allclose(V3, V, atol=1e-6) and np.array_equal(F3, F)
 
 
+def test_plain_off_is_read_without_pymeshlab_to_the_same_arrays(tmp_path, mesh):
+    """A plain OFF file is parsed here; anything else (comments, colours, quads, counts on the
+    OFF line, a face pymeshlab would drop) goes to pymeshlab as before."""
+    from pcgau import meshfile
+    from pcgau.mesh import _load_pymeshlab
+
+    V, F = mesh
+    plain = write_off(tmp_path / "plain.off", V, F)
+    V1, F1 = meshfile.read_plain_off(plain)
+    V2, F2 = _load_pymeshlab(str(plain), ".off")
+    assert np.array_equal(V1, V2) and np.array_equal(F1, F2) and F1.dtype == F2.dtype == np.int64
+    text = plain.read_text().splitlines()
+    others = {"comment": ["OFF", "# made by hand"] + text[1:], "counts_on_off_line": [f"OFF {text[1]}"] + text[2:],
+              "colour": text[:-1] + [text[-1] + " 255 0 0"], "quad": text[:-1] + ["4 0 1 2 3"],
+              "repeated_vertex": text[:-1] + ["3 0 0 1"], "coff": ["COFF"] + text[1:]}
+    for name, lines in others.items():
+        path = tmp_path / f"{name}.off"
+        path.write_text("\n".join(lines) + "\n")
+        assert meshfile.read_plain_off(path) is None, name
+    V3, F3 = pcgau.load_mesh(tmp_path / "counts_on_off_line.off")  # pymeshlab reads it: the same mesh
+    assert np.array_equal(V3, V1) and np.array_equal(F3, F1)
+
+
 def test_load_normalizes_to_unit_area_by_scaling_only(tmp_path, mesh):
     V, F = mesh
     path = write_off(tmp_path / "big.off", 3.0 * V + 1.0, F)

@@ -37,3 +37,18 @@ def test_lb_eigenvalues_match_pyfm(real):
     assert abs(ours[0]) < 1e-8 and abs(theirs[0]) < 1e-6
     rel = np.abs(ours[1:] - theirs[1:]) / theirs[1:]
     assert rel.max() <= 1e-4, f"max relative difference {rel.max():.2e}"
+
+
+def test_every_real_off_file_reads_the_same_without_pymeshlab(data_dir):
+    """The plain-OFF reader (pcgau.meshfile) gives pymeshlab's arrays, bit for bit, on every
+    OFF file of the data folder (the paper's meshes and the remeshed FAUST)."""
+    from pcgau import meshfile
+    from pcgau.mesh import _load_pymeshlab
+
+    files = sorted(data_dir.rglob("*.off"))
+    assert len(files) >= 15
+    for f in files:
+        plain = meshfile.read_plain_off(f)
+        assert plain is not None, f"{f.name} is not read as plain OFF"
+        V, F = _load_pymeshlab(str(f), ".off")
+        assert np.array_equal(plain[0], V) and np.array_equal(plain[1], F), f.name
