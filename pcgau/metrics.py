@@ -155,7 +155,7 @@ def _local_geodesics(V, F, graph, idx, nn, t):
         r = float(radius[sel].max())
         sub = _within(V, V[idx[sel]], r)
         local[sub] = np.arange(len(sub))
-        D = dijkstra(graph[sub][:, sub], directed=False, indices=local[idx[sel]], limit=r)
+        D = dijkstra(graph[sub][:, sub], directed=True, indices=local[idx[sel]], limit=r)
         ln = local[nn[sel]]
         geo[sel] = np.where(ln >= 0, np.take_along_axis(D, np.maximum(ln, 0), axis=1), np.inf)
         if D.shape[1] >= t:

@@ -46,10 +46,10 @@ def fps_geodesic(V, F, q, start=0):
     G = edge_graph(V, F)
     chosen = np.empty(q, np.int64)
     chosen[0] = start
-    dist = dijkstra(G, directed=False, indices=start)
+    dist = dijkstra(G, directed=True, indices=start)
     for i in range(1, q):
         chosen[i] = int(np.argmax(dist))
-        np.minimum(dist, dijkstra(G, directed=False, indices=chosen[i]), out=dist)
+        np.minimum(dist, dijkstra(G, directed=True, indices=chosen[i]), out=dist)
     return chosen
 
 

@@ -28,7 +28,7 @@ def resources_mb(stage, n=None, q=registry.DEFAULTS["q"], k=200, max_full=12000,
         "descriptors": 8 * n * k * MB + 6 * n * 20 * k * MB,
         # the bases and ZoomOut's products; NO17's (k^2, k^2) operator (formed up to k = 80)
         "fmap": 6 * n * k * MB + (k * k) ** 2 * MB * (k <= 80),
-        "evalgeo": (1.5 * n * n * 4e-6) if full else 20 * n * MB,  # float32 matrix + shm copy
+        "evalgeo": (1.5 * n * n * 4e-6) if full else 20 * n * MB,  # the float32 matrix, with room
         # the embedding's nearest neighbours in blocks of 512 rows; then the stored matrix, or
         # the bounded searches (cells' Dijkstra rows, geodesic_pairs' ~200 MB blocks)
         "metrics": 6 * 512 * n * MB + ((n * n * 4e-6) if full else 400),
