@@ -163,10 +163,25 @@ def cmd_basis(args):
     return 0
 
 
-def correspondence(specs, M, N):
-    """The :class:`Correspondence` of two ``--correspondence`` specs, or None without them."""
+def correspondence(specs, M, N, paths):
+    """The :class:`Correspondence` of two ``--correspondence`` specs, or None without them.
+    ``identity`` needs one connectivity: other vertex counts, or fewer than half of the triangles
+    in common, are refused naming both mesh files; a few triangles that differ give a warning."""
     if specs is None:
         return None
+    if tuple(specs) == ("identity", "identity"):
+        from .mesh import IDENTITY_MIN_SHARED, shared_triangles
+
+        both = f"{paths[0]}, {paths[1]}"
+        if M.n != N.n:
+            raise InputError(both, f"identity needs the same vertices: {M.n} and {N.n}; give two .vts files or a map instead")
+        shared = shared_triangles(M.F, N.F)
+        if shared < IDENTITY_MIN_SHARED:
+            raise InputError(both, f"identity needs one connectivity: {M.n} vertices each but {100 * shared:.0f}% of the "
+                                   "triangles in common; give two .vts files or a map instead")
+        if shared < 1:
+            warnings.warn(MeshWarning(both, f"identity: {100 * shared:.1f}% of the triangles in common; the vertex order "
+                                            "is taken as the correspondence"))
     return Correspondence.from_specs(specs[0], specs[1], M.n, N.n)
 
 
@@ -182,7 +197,7 @@ def landmark_pairs(indices, corr):
 def cmd_match(args):
     """``pcgau match``: match two shapes, write the map, print a JSON summary."""
     M, N = load(args.source), load(args.target)
-    corr = correspondence(args.correspondence, M, N)
+    corr = correspondence(args.correspondence, M, N, (args.source, args.target))
     method = registry.method(args.method)
     if method.needs_gt and corr is None:
         raise InputError("method", f"{args.method} needs a ground-truth correspondence "

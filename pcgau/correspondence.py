@@ -77,7 +77,7 @@ class Correspondence:
     @classmethod
     def identity(cls, n_M, n_N, name="identity"):
         if n_M != n_N:
-            raise InputError(name, f"identity correspondence needs equal vertex counts (source {n_M}, target {n_N})")
+            raise InputError(name, f"needs equal vertex counts (source {n_M}, target {n_N})")
         return cls(np.arange(n_M), np.arange(n_N), "identity")
 
     @classmethod

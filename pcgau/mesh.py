@@ -4,6 +4,7 @@ A mesh is a pair of arrays ``V`` (n, 3) float64 and ``F`` (m, 3) int64. Vertex c
 order are those of the file, exactly: ground truth is given by vertex index.
 """
 
+import hashlib
 import os
 import re
 import sys
@@ -240,6 +241,30 @@ def _load_mat(path):
             raise InputError(path, "TRIV must hold 1-based integer vertex indices")
         return V, F.astype(np.int64) - 1
     raise InputError(path, "no struct with VERT/TRIV or X,Y,Z/TRIV found")
+
+
+def _triangle_keys(F):
+    """Each triangle as its sorted vertex ids, one opaque 24-byte key per face."""
+    T = np.ascontiguousarray(np.sort(np.asarray(F, dtype=np.int64), axis=1))
+    return T.view(np.dtype((np.void, 3 * 8))).ravel()
+
+
+def connectivity_digest(F):
+    """A digest of the set of triangles of ``F``, each as its set of vertex ids: equal for
+    meshes of one connectivity, whatever the order of the faces and of the corners in each
+    (TOSCA's centaurs list 1-2% of theirs in another order)."""
+    return hashlib.sha256(np.sort(_triangle_keys(F)).tobytes()).hexdigest()[:16]
+
+
+def shared_triangles(F1, F2):
+    """Share of the triangles (as sets of vertex ids) of the longer of two face lists that the
+    other has too: 1 for one connectivity; about 0 for two meshes whose vertex orders are
+    unrelated (then ``identity`` is no correspondence)."""
+    k1, k2 = np.unique(_triangle_keys(F1)), np.unique(_triangle_keys(F2))
+    return len(np.intersect1d(k1, k2, assume_unique=True)) / max(len(k1), len(k2))
+
+
+IDENTITY_MIN_SHARED = 0.5  # below this share of common triangles, identity is refused
 
 
 def face_areas(V, F):

@@ -19,6 +19,16 @@ def torus(nu=25, nv=20, bend=0.0):
     return V.reshape(-1, 3), F
 
 
+def torus_renumbered(nu=25, nv=20, bend=0.0, seed=0):
+    """:func:`torus` with its vertices in another order (the faces renumbered to match): the
+    same surface and vertex count, but vertex i is not vertex i, so identity is no ground truth
+    (as two remeshings that happen to have as many vertices)."""
+    V, F = torus(nu, nv, bend)
+    order = np.random.default_rng(seed).permutation(len(V))  # new vertex j is old vertex order[j]
+    new_id = np.argsort(order)
+    return V[order], new_id[F]
+
+
 def write_off(path, V, F):
     """Write an OFF file (coordinates as numpy prints them, NaN included); return the path."""
     with open(path, "w") as fh:

@@ -14,7 +14,7 @@ import h5py
 import numpy as np
 import pytest
 
-from meshes import (BAD_MESHES, ODD_MESHES, PROBLEMS, WARNINGS, grid, torus, torus_with_hole, write_bad_mesh, write_ints,
+from meshes import (BAD_MESHES, ODD_MESHES, PROBLEMS, WARNINGS, grid, torus, torus_renumbered, torus_with_hole, write_bad_mesh, write_ints,
                     write_obj, write_odd_mesh, write_off, write_ply)
 from test_cli import FAST_BASIS, cli, pair, run_subprocess  # noqa: F401 (fixtures)
 
@@ -311,7 +311,22 @@ def test_identity_between_different_vertex_counts(cli, pair, tmp_path, map_out):
     small = write_off(tmp_path / "small.off", *torus(20, 15))
     check_error(cli("match", pair[0], small, "--method", "gt", *FAST_BASIS, "--correspondence", "identity",
                     "identity", "-o", map_out),
-                "identity", "identity correspondence needs equal vertex counts (source 500, target 300)")
+                f"{pair[0]}, {small}", "identity needs the same vertices: 500 and 300")
+
+
+def test_identity_between_meshes_of_another_connectivity(cli, pair, tmp_path, map_out):
+    """Equal vertex counts, other triangles: identity is no ground truth (it gave an AGE of
+    about 0.26 with no warning); the faces' order and the corners' order may differ."""
+    other = write_off(tmp_path / "flipped.off", *torus_renumbered())
+    check_error(cli("match", pair[0], other, "--method", "gt", *FAST_BASIS, "--correspondence", "identity",
+                    "identity", "-o", map_out),
+                f"{pair[0]}, {other}", "identity needs one connectivity: 500 vertices each but 0% of the triangles in common")
+    assert not os.path.exists(map_out)
+    V, F = torus(bend=0.15)
+    shuffled = write_off(tmp_path / "shuffled.off", V, np.roll(F[::-1], 1, axis=1))  # faces and corners reordered
+    code, _, err = cli("match", pair[0], shuffled, "--method", "gt", *FAST_BASIS, "--correspondence", "identity", "identity",
+                       "-o", tmp_path / "accepted.txt")
+    assert code == 0, err
 
 
 def test_q_larger_than_the_smaller_mesh(cli, pair, tmp_path, map_out):

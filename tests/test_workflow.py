@@ -156,7 +156,7 @@ def test_grid_and_pairs(tiny_meshes):
     ({"k": 200, "bases": {"pcgau": {"q": 100}}}, "config k: k=200 exceeds q=100"),
     ({"zoomout": {"k0": 90}}, "config zoomout.k0"),
     ({"datasets": {"mine": {"meshes": "/nonexistent/*.off", "correspondence": "identity"}}}, "matches no file"),
-    ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "identity"}}}, "identity needs equal vertex counts"),
+    ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "identity"}}}, "identity needs the same vertices on every shape"),
     ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "vts", "pairs": [["pose0", "nope"]]}}}, "unknown shape 'nope'"),
     ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "map", "maps": "/nonexistent/{source}_{target}"}}}, "no map file"),
     ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "none", "landmarks": {"fps": 4}}}}, "needs a correspondence"),
@@ -169,6 +169,53 @@ def test_bad_configs_raise_one_line(tiny_meshes, change, message):
     with pytest.raises(wfc.ConfigError) as exc:
         wfc.make_plan(merged(change))
     assert message in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_identity_needs_one_connectivity(tmp_path):
+    """Equal vertex counts, other triangles: refused, naming both files (it gave a meaningless
+    ground-truth AGE of about 0.26 with no warning); reordered faces are the same connectivity."""
+    from meshes import torus, torus_renumbered, write_off
+
+    V, F = torus()
+    a = write_off(tmp_path / "a.off", V, F)
+    write_off(tmp_path / "b.off", torus(bend=0.1)[0], np.roll(F[::-1], 1, axis=1))
+    cfg = with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20}, mine={"meshes": str(tmp_path / "*.off"), "correspondence": "identity"})
+    assert wfc.make_plan(cfg, cache_file=tmp_path / "cache.json").datasets["mine"].pairs == [("a", "b"), ("b", "a")]
+    c = write_off(tmp_path / "c.off", *torus_renumbered())
+    with pytest.raises(wfc.ConfigError) as exc:
+        wfc.make_plan(cfg, cache_file=tmp_path / "cache.json")
+    assert str(exc.value) == (f"config datasets.mine.correspondence: identity needs one connectivity: {a} and {c} have "
+                              "500 vertices each but share 0% of their triangles; give vts or map files instead")
+    # a few triangles more (non-manifold fins) on the same vertices: accepted, with a note
+    from meshes import write_odd_mesh
+
+    (tmp_path / "c.off").unlink()
+    fins = write_odd_mesh(tmp_path, "fins")
+    plan = wfc.make_plan(with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20},
+                                       mine={"meshes": str(tmp_path / "*.off"), "correspondence": "identity"}),
+                         cache_file=tmp_path / "cache.json", warn=False)
+    assert any(note.startswith(f"identity: {fins} shares 99.") for note in plan.datasets["mine"].notes), plan.datasets["mine"].notes
+    fins.unlink()
+    # unequal counts name the files too
+    write_off(tmp_path / "c.off", *torus(20, 15))
+    with pytest.raises(wfc.ConfigError, match=f"{a} has 500, {c} has 300"):
+        wfc.make_plan(cfg, cache_file=tmp_path / "cache.json")
+
+
+def test_random_pairs_are_drawn_among_the_usable_meshes(tmp_path):
+    """With unusable meshes left out (--keep-going), {random: N} draws its N pairs among the
+    meshes left; before, it drew among all of them and lost the pairs of the broken one."""
+    from meshes import torus, write_off
+
+    for i in range(3):
+        write_off(tmp_path / f"t{i}.off", *torus(bend=0.05 * i))
+    (tmp_path / "broken.off").write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n")  # truncated
+    cfg = with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20},
+                        mine={"meshes": str(tmp_path / "*.off"), "correspondence": "none", "pairs": {"random": 6, "seed": 0}})
+    ds = wfc.make_plan(cfg, bad_meshes="collect").datasets["mine"]
+    assert sorted(ds.pairs) == sorted((a, b) for a in ("t0", "t1", "t2") for b in ("t0", "t1", "t2") if a != b)
+    cfg["datasets"]["mine"]["pairs"]["random"] = 9  # more than the 6 left: all of them
+    assert len(wfc.make_plan(cfg, bad_meshes="collect").datasets["mine"].pairs) == 6
 
 
 def test_broken_mesh_is_reported_at_parse_time(tmp_path, tiny_meshes):

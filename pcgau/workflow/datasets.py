@@ -35,6 +35,7 @@ class Dataset:
     up: str = "auto"  # vertical axis in the figures
     notes: list = field(default_factory=list)
     bad: dict = field(default_factory=dict)  # shape -> one-line message (make_plan(bad_meshes="collect"))
+    pair_spec: object = "all"  # the config's pairs: "all", a list, or {random: N, seed: S}
 
     @property
     def shapes(self):
@@ -111,8 +112,8 @@ def parse_dataset(name, entry, methods, cache, collect=False):
         raise ConfigError(key, f"needs at least two shapes to match, found {len(shapes)}")
     pairs = _pairs(f"{key}.pairs", entry.get("pairs", "all"), shapes)
     ds = Dataset(name, kind, meshes, corr, pairs, [], entry.get("landmarks"), generate=gen or {}, n=n, up=entry.get("up", "auto"),
-                 bad=bad)
-    _check_correspondence(key, ds, entry, cache is not None)
+                 bad=bad, pair_spec=entry.get("pairs", "all"))
+    _check_correspondence(key, ds, entry, cache)
     ds.methods = _methods(key, ds, list(entry.get("methods", methods)))
     return ds
 
@@ -170,23 +171,49 @@ def _vertex_counts(cache, meshes, collect):
     return n, bad
 
 
-def _check_correspondence(key, ds, entry, loaded):
-    """The ground truth and the landmarks against the meshes: equal vertex counts for identity,
-    the ``.vts`` files (read when the meshes were ``loaded``), the map files, the landmarks."""
+def _check_identity(key, ds, cache):
+    """``identity`` means one connectivity (as the FAUST registrations and TOSCA's classes; the
+    order of the faces may differ): each shape is compared with the first by name. Other vertex
+    counts, or fewer than half of the triangles in common (unrelated vertex orders: the AGE would
+    be meaningless), are refused, naming both files; a few triangles added or removed (non-manifold
+    fins, a hole) get a note."""
+    usable = [s for s in ds.shapes if ds.n.get(s) is not None]
+    if len(usable) < 2:
+        return
+    first = usable[0]
+    for s in usable[1:]:
+        a, b = ds.meshes[first], ds.meshes[s]
+        if ds.n[s] != ds.n[first]:
+            raise ConfigError(key, f"identity needs the same vertices on every shape: {a} has {ds.n[first]}, "
+                                   f"{b} has {ds.n[s]}; give vts or map files instead")
+        if cache.faces(b) == cache.faces(a):
+            continue
+        from ..mesh import IDENTITY_MIN_SHARED  # only here: the Snakefile's start stays without scipy
+
+        shared = cache.shared_triangles(a, b)
+        if shared < IDENTITY_MIN_SHARED:
+            raise ConfigError(key, f"identity needs one connectivity: {a} and {b} have {ds.n[s]} vertices each but share "
+                                   f"{100 * shared:.0f}% of their triangles; give vts or map files instead")
+        ds.notes.append(f"identity: {b} shares {100 * shared:.1f}% of its triangles with {a}; "
+                        "the vertex order is taken as the correspondence")
+
+
+def _check_correspondence(key, ds, entry, cache):
+    """The ground truth and the landmarks against the meshes: one connectivity for identity,
+    the ``.vts`` files and the map files (read when the meshes were loaded through ``cache``),
+    the landmarks."""
     if ds.correspondence == "identity" and ds.n:
-        counts = {c for c in ds.n.values() if c is not None}
-        if len(counts) > 1:
-            raise ConfigError(f"{key}.correspondence", f"identity needs equal vertex counts, found {sorted(counts)}")
+        _check_identity(f"{key}.correspondence", ds, cache)
     rows = None  # corresponded points per pair, when known: the landmarks index them
     if ds.correspondence == "vts" and ds.kind == "user":
         for s in ds.shapes:
             if not os.path.isfile(ds.vts(s)):
                 raise ConfigError(f"{key}.correspondence", f"vts: missing {ds.vts(s)} beside {ds.meshes[s]}")
-        if loaded:
+        if cache is not None:
             rows = _check_vts(f"{key}.correspondence", ds)
     if ds.correspondence == "map":
         ds.maps = _maps(f"{key}.maps", entry.get("maps"), ds.pairs)
-        if loaded:
+        if cache is not None:
             _check_maps(f"{key}.maps", ds)
     elif entry.get("maps") is not None:
         raise ConfigError(f"{key}.maps", "only used with correspondence: map")
@@ -216,6 +243,17 @@ def _methods(key, ds, methods):
 
 def _labels(methods):
     return " and ".join(registry.method(m).label for m in methods)
+
+
+def usable_pairs(ds):
+    """The pairs of ``ds`` among its usable shapes (those not in ``ds.bad``): a random selection
+    is drawn again among them (as many as there are, if fewer than asked), others are filtered."""
+    shapes = [s for s in ds.shapes if s not in ds.bad]
+    spec = ds.pair_spec
+    if isinstance(spec, dict) and len(shapes) >= 2:
+        count = min(int(spec["random"]), len(shapes) * (len(shapes) - 1))
+        return _pairs(f"datasets.{ds.name}.pairs", dict(spec, random=count), shapes)
+    return [(a, b) for a, b in ds.pairs if a not in ds.bad and b not in ds.bad]
 
 
 def _pairs(key, spec, shapes):
@@ -350,5 +388,3 @@ def _landmark_list(key, value):
         out.append(int(v))
     return out
 
-
-MESH_CHECKS = 3  # version of the mesh checks: a cached verdict from other checks is not reused

@@ -11,11 +11,11 @@ import os
 
 from ..errors import InputError
 
-MESH_CHECKS = 3  # version of the mesh checks: a cached verdict from other checks is not reused
+MESH_CHECKS = 4  # version of the mesh checks: a cached verdict from other checks is not reused
 
 
 class MeshCache:
-    """What loading each mesh gave (its vertex count and the text of its
+    """What loading each mesh gave (its vertex count, a digest of its faces and the text of its
     :class:`~pcgau.errors.MeshWarning`, or the one-line message of its error), keyed by
     path, size, modification time and :data:`MESH_CHECKS`. ``warnings`` maps each mesh
     accepted with a warning, from the file or the cache, to that warning's text."""
@@ -42,7 +42,7 @@ class MeshCache:
             if rec.get("warning"):
                 self.warnings[mesh] = rec["warning"]
             return rec["n"]
-        from ..mesh import check_connected, load_mesh, validate_mesh
+        from ..mesh import check_connected, connectivity_digest, load_mesh, validate_mesh
 
         rec = {"size": st.st_size, "mtime_ns": st.st_mtime_ns, "checks": MESH_CHECKS}
         try:
@@ -53,11 +53,33 @@ class MeshCache:
             self.data[key] = dict(rec, error=exc.problem)
             self.dirty = True
             raise InputError(mesh, exc.problem) from None
-        self.data[key] = dict(rec, n=int(V.shape[0]), **({"warning": warning} if warning else {}))
+        faces = connectivity_digest(F)
+        self.data[key] = dict(rec, n=int(V.shape[0]), faces=faces, **({"warning": warning} if warning else {}))
         self.dirty = True
         if warning:
             self.warnings[mesh] = warning
         return int(V.shape[0])
+
+    def faces(self, mesh):
+        """The mesh's :func:`connectivity_digest`, after :meth:`vertex_count` has loaded it
+        (or found it in the cache)."""
+        self.vertex_count(mesh)
+        return self.data[os.path.abspath(mesh)]["faces"]
+
+    def shared_triangles(self, a, b):
+        """:func:`pcgau.mesh.shared_triangles` of two meshes' faces (loaded once, then cached
+        with both files' size and modification time)."""
+        stamp = [(os.stat(m).st_size, os.stat(m).st_mtime_ns) for m in (a, b)]
+        key = f"{os.path.abspath(a)}\n{os.path.abspath(b)}"
+        rec = self.data.get(key)
+        if rec and rec.get("stamp") == [list(x) for x in stamp] and rec.get("checks") == MESH_CHECKS:
+            return rec["shared"]
+        from ..mesh import load_mesh, shared_triangles
+
+        shared = shared_triangles(load_mesh(a, check=False)[1], load_mesh(b, check=False)[1])
+        self.data[key] = {"stamp": [list(x) for x in stamp], "checks": MESH_CHECKS, "shared": shared}
+        self.dirty = True
+        return shared
 
     def save(self):
         if not (self.path and self.dirty):
