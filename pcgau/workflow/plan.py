@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 from .. import registry
 from .config import ConfigError, positive_ints, unique
-from .datasets import parse_dataset
+from .datasets import parse_dataset, usable_pairs
 from .figures import FigureWiring
 from .meshcache import MeshCache
 from .paths import PATHS, TABLE_FILES, WILDCARDS, parse_basis_slug
@@ -373,9 +373,9 @@ def _leave_out_bad_meshes(plan, ds):
     for shape, message in sorted(ds.bad.items()):
         plan.bad_meshes[(ds.name, shape)] = (ds.meshes[shape], message)
         ds.notes.append(f"shape {shape} left out ({message})")
+    ds.pairs = usable_pairs(ds)  # a random selection is drawn among the usable shapes
     ds.meshes = {s: f for s, f in ds.meshes.items() if s not in ds.bad}
     ds.n = {s: n for s, n in ds.n.items() if s not in ds.bad}
-    ds.pairs = [(a, b) for a, b in ds.pairs if a not in ds.bad and b not in ds.bad]
     if len(ds.meshes) < 2 or not ds.pairs:
         del plan.datasets[ds.name]
         plan.left_out += [f"{ds.name}: {note}" for note in ds.notes]
