@@ -467,7 +467,10 @@ def test_subprocess_warning_is_one_line(tmp_path):
     fins = write_odd_mesh(tmp_path, "fins")
     proc = run_subprocess("match", mesh, fins, *FAST_BASIS, "--method", "gt", "--correspondence", "identity", "identity")
     assert proc.returncode == 0, proc.stderr
-    assert warning_lines(proc.stderr) == [f"pcgau: warning: {mesh}: {WARNINGS['selfcontact']}", f"pcgau: warning: {fins}: {WARNINGS['fins']}"]
+    assert warning_lines(proc.stderr)[:2] == [f"pcgau: warning: {mesh}: {WARNINGS['selfcontact']}", f"pcgau: warning: {fins}: {WARNINGS['fins']}"]
+    # the fins are triangles the other mesh lacks: identity still holds by vertex order, with a warning
+    assert warning_lines(proc.stderr)[2:] == [f"pcgau: warning: {mesh}, {fins}: identity: 99.7% of the triangles in common; "
+                                              "the vertex order is taken as the correspondence"]
 
 
 @pytest.mark.slow
