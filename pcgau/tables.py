@@ -189,8 +189,9 @@ def relative_error(age, age_reference):
 
     Never divides by zero: when ``AGE_reference == 0``, RE is ``0.0`` if ``AGE == 0`` too (two
     exact maps: no difference) and ``+inf`` otherwise (infinitely worse; that map is failed by
-    :func:`failed_basis`). Table 2's ``mre`` keeps the paper's definition, the mean over the
-    pairs with ``AGE_reference > 0`` only.
+    :func:`failed_basis`). Table 2's ``mre`` is the mean of these over every pair it counts, so
+    a pair matched exactly by both bases (a shape with itself) counts as 0 instead of
+    vanishing, and one the reference alone matches exactly makes the mean ``+inf``.
     """
     if age_reference > 0:
         return (age - age_reference) / age_reference
@@ -303,8 +304,8 @@ def table2(rows, bases=None):
     """The paper's Table 2: per dataset, method, k and combination of the bases' settings, the
     mean AGE of every basis over the pairs matched with all of them (``age_<basis>``); for each
     basis compared with the reference (the last of ``bases``), the mean relative error
-    ``mre = mean((AGE - AGE_reference) / AGE_reference)`` over the pairs with
-    ``AGE_reference > 0`` and the distribution of the per-pair RE (:func:`relative_error`):
+    ``mre = mean((AGE - AGE_reference) / AGE_reference)`` over the same pairs (two exact maps:
+    RE 0; see :func:`relative_error`) and the distribution of the per-pair RE:
     ``median_re``, ``min_re``, ``max_re`` (the basis's worst pair), suffixed ``_<basis>`` when
     more than one basis is compared; ``failed_<basis>``: the pairs where that basis's map
     failed against the reference, and for the reference, against the best of the others
@@ -329,7 +330,7 @@ def table2(rows, bases=None):
         for b, stat, column in _re_columns(bases):
             both = [(per[b][p], per[reference][p]) for p in pairs]
             re = [relative_error(a, r) for a, r in both]
-            row[column] = {"mre": lambda: _mean([(a - r) / r for a, r in both if r > 0]),
+            row[column] = {"mre": lambda: _mean(re),
                            "median_re": lambda: statistics.median(re) if re else None,
                            "min_re": lambda: min(re) if re else None,
                            "max_re": lambda: max(re) if re else None}[stat]()

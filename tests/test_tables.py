@@ -73,7 +73,11 @@ def test_table2_distribution_columns():
     assert tuple(row) == columns
     assert row["pairs"] == 6
     assert math.isclose(row["age_pcgau"], 8.5 / 6) and math.isclose(row["age_lb"], 5.5 / 6)
-    assert row["mre"] == (-0.5 + 0.5 + 3.0 - 1.0) / 4  # the paper's mean: pairs with AGE_lb > 0 only
+    assert row["mre"] == math.inf  # the mean of the six REs: LB alone is exact on e -> f
+    # without that pair: the mean over the 5 pairs counted, the exact pair d -> c as RE 0 (it vanished before)
+    five = tables.table2([r for r in records() if (r["source"], r["target"]) != ("e", "f")])
+    row5 = [r for r in five if r["sigma"] == 0.05][0]
+    assert row5["pairs"] == 5 and row5["mre"] == pytest.approx((-0.5 + 0.5 + 3.0 + 0.0 - 1.0) / 5)
     # RE sorted: -1, -0.5, 0, 0.5, 3, inf
     assert row["median_re"] == 0.25 and row["min_re"] == -1.0 and row["max_re"] == math.inf
     assert row["failed_pcgau"] == 2 and row["failed_lb"] == 2
