@@ -245,6 +245,11 @@ def cmd_inspect(args):
     """``pcgau inspect``: print what an artifact holds and the parameters that made it."""
     if not os.path.isfile(args.file):
         raise InputError(args.file, "no such file")
+    import h5py
+
+    if not h5py.is_hdf5(args.file):  # a map text file, a mesh: not an artifact, nothing to rebuild
+        raise InputError(args.file, "not an HDF5 file: pcgau inspect reads the .h5 artifacts of pcgau basis and of "
+                                    "the workflow (a map written by pcgau match -o is text: one source vertex id per line)")
     for line in store.describe_artifact(args.file):
         print(line)
     return 0

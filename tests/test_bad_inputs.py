@@ -356,7 +356,14 @@ def test_unwritable_map_leaves_nothing_behind(cli, pair, tmp_path):
 
 def test_inspect_missing_or_not_hdf5(cli, pair, tmp_path):
     check_error(cli("inspect", tmp_path / "none.h5"), tmp_path / "none.h5", "no such file")
-    check_error(cli("inspect", pair[0]), pair[0], "unreadable or corrupted HDF5 artifact")
+    check_error(cli("inspect", pair[0]), pair[0], "not an HDF5 file: pcgau inspect reads the .h5 artifacts")
+    text_map = tmp_path / "map.txt"  # what pcgau match -o writes: the advice to rerun snakemake made no sense
+    text_map.write_text("0\n1\n2\n")
+    check_error(cli("inspect", text_map), text_map, "a map written by pcgau match -o is text")
+    assert "forcerun" not in cli("inspect", text_map)[2]
+    broken = tmp_path / "broken.h5"  # an HDF5 file cut short: corrupted, and the workflow can rebuild it
+    broken.write_bytes(b"\x89HDF\r\n\x1a\n" + bytes(100))
+    check_error(cli("inspect", broken), broken, "unreadable or corrupted HDF5 artifact")
 
 
 @pytest.mark.parametrize("argv, what, problem", [
