@@ -171,7 +171,7 @@ def nearest_distances(V, F, sources, t, graph=None):
     todo, radius = np.arange(len(sources)), 2.0 * h
     while len(todo) and radius < extent:
         rows = np.full((len(todo), t), np.inf)
-        for sel, D in _local_searches(V, G, sources[todo], radius, max(radius, cell)):
+        for sel, _, D in _local_searches(V, G, sources[todo], radius, max(radius, cell)):
             if D.shape[1] < t:
                 D = np.pad(D, ((0, 0), (0, t - D.shape[1])), constant_values=np.inf)
             rows[sel] = np.sort(np.partition(D, t - 1, axis=1)[:, :t], axis=1)
@@ -202,18 +202,22 @@ def _within(V, points, radius):
 
 
 def _local_searches(V, G, a, radius, side):
-    """For each cell of the sources ``a`` (cubes of ``side``): ``(sel, D)``, the positions
-    ``sel`` of its sources in ``a`` and their Dijkstra rows ``D`` bounded at ``radius``, on the
-    subgraph of the vertices within ``radius`` of the cell (columns: those vertices)."""
+    """For each cell of the sources ``a`` (cubes of ``side``): ``(sel, local, D)``, the positions
+    ``sel`` of its sources in ``a`` and their Dijkstra rows ``D`` bounded at the cell's radius,
+    on the subgraph of the vertices within that radius of the cell; ``local`` maps a vertex id to
+    its column of ``D`` (-1 outside the subgraph; valid until the next cell). ``radius``: a
+    scalar, or one per source (a cell is searched to the largest of its sources')."""
+    radius = np.broadcast_to(np.asarray(radius, dtype=np.float64), (len(a),))
     local = np.full(G.shape[0], -1, dtype=np.int64)
     for sel in _cells(V, a, side):
-        sub = _within(V, V[a[sel]], radius)
+        r = float(radius[sel].max())
+        sub = _within(V, V[a[sel]], r)
         local[sub] = np.arange(len(sub))
         Gs = G[sub][:, sub]
         block = max(1, int(2e8 // (8 * len(sub))))
         for start in range(0, len(sel), block):
             part = sel[start:start + block]
-            yield part, dijkstra(Gs, directed=True, indices=local[a[part]], limit=radius)
+            yield part, local, dijkstra(Gs, directed=True, indices=local[a[part]], limit=r)
         local[sub] = -1
 
 

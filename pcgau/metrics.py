@@ -141,26 +141,18 @@ def _local_geodesics(V, F, graph, idx, nn, t):
     over ``idx``), on the subgraph within that radius of x's cell; what a bounded search did
     not reach is finished by :func:`pcgau.geodesics.geodesic_pairs` and
     :func:`pcgau.geodesics.nearest_distances`."""
-    from scipy.sparse.csgraph import dijkstra
-
-    from .geodesics import _cells, _within, face_areas, geodesic_pairs, nearest_distances
+    from .geodesics import _local_searches, face_areas, geodesic_pairs, nearest_distances
 
     c, m = nn.shape
     geo, closest = np.full((c, m), np.inf), np.full((c, t), np.inf)
     need = 1.5 * np.linalg.norm(V[nn] - V[idx][:, None, :], axis=2).max(axis=1)
     radius = np.minimum(need, 2.0 * np.median(need))
     side = float(np.sqrt(face_areas(V, F).sum() / 300.0))
-    local = np.full(graph.shape[0], -1, dtype=np.int64)
-    for sel in _cells(V, idx, side):
-        r = float(radius[sel].max())
-        sub = _within(V, V[idx[sel]], r)
-        local[sub] = np.arange(len(sub))
-        D = dijkstra(graph[sub][:, sub], directed=True, indices=local[idx[sel]], limit=r)
+    for sel, local, D in _local_searches(V, graph, idx, radius, side):
         ln = local[nn[sel]]
         geo[sel] = np.where(ln >= 0, np.take_along_axis(D, np.maximum(ln, 0), axis=1), np.inf)
         if D.shape[1] >= t:
             closest[sel] = np.sort(np.partition(D, t - 1, axis=1)[:, :t], axis=1)
-        local[sub] = -1
     left = ~np.isfinite(geo)
     if left.any():
         rows, cols = np.nonzero(left)
