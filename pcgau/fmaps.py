@@ -40,15 +40,39 @@ def zoomout(C0, Phi_M, Phi_N, mass_N, k=60, step=1):
     atom on each side (``C = Phi_N.T A_N Phi_M[p2p]``, as :func:`pcgau.p2p.fmap_from_p2p`). Returns the
     final C (k, k) and its point-wise map (n_N,).
     """
+    return zoomout_sizes(C0, Phi_M, Phi_N, mass_N, [k], step)[0]
+
+
+def zoomout_sizes(C0, Phi_M, Phi_N, mass_N, ks, step=1):
+    """:func:`zoomout` to each size of ``ks``: ``[(C, p2p) for k in ks]``, from as few runs as
+    the sizes allow.
+
+    An iteration does not depend on where the run stops, so a run to the largest k passes
+    through every smaller size on its way (with ``step=1``: all of them), and the (C, p2p) taken
+    there are those of a run to that size, the same arrays bit for bit (tests/test_library.py).
+    A size the larger runs step over gets a run of its own.
+    """
+    out = {}
+    for k in sorted({int(k) for k in ks}, reverse=True):
+        if k not in out:
+            out.update(_zoomout_run(C0, Phi_M, Phi_N, mass_N, k, step, ks))
+    return [out[int(k)] for k in ks]
+
+
+def _zoomout_run(C0, Phi_M, Phi_N, mass_N, k, step, keep):
+    """One ZoomOut run to k: ``{size: (C, p2p)}`` at k and at each size of ``keep`` it passes."""
     kN, kM = C0.shape
-    C = C0
+    C, out = C0, {}
     Phi_M = np.ascontiguousarray(Phi_M[:, :k])
     APhi_N = np.ascontiguousarray((mass_vector(mass_N)[:, None] * Phi_N[:, :k]).T)  # (k, n_N)
     while kN < k or kM < k:
-        kN, kM = min(kN + step, k), min(kM + step, k)
         p2p = p2p_from_fmap(C, Phi_M, Phi_N)
+        if kN == kM and kN in keep:
+            out[kN] = C, p2p
+        kN, kM = min(kN + step, k), min(kM + step, k)
         C = APhi_N[:kN] @ Phi_M[p2p, :kM]
-    return C, p2p_from_fmap(C, Phi_M, Phi_N)
+    out[k] = C, p2p_from_fmap(C, Phi_M, Phi_N)
+    return out
 
 
 def refine_fixed(p2p, Phi_M, Phi_N, mass_N, n_iter=10):

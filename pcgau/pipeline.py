@@ -89,11 +89,27 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=_D["k"], k0=_D[
 
     Returns C (k, k), p2p (n_N,) int64.
     """
-    k = check_positive_int("k", k, min(Phi_M.shape[1], Phi_N.shape[1]), "the basis size")
+    return match_sizes(M, N, Phi_M, Phi_N, method, [k], corr, landmarks, k0, icp, n_lb_descr, descriptors, upsample,
+                       final_iters, alt)[0]
+
+
+def match_sizes(M, N, Phi_M, Phi_N, method, ks, corr=None, landmarks=(), k0=_D["k0"], icp=_D["icp"],
+                n_lb_descr=_D["n_lb_descr"], descriptors=None, upsample=_D["upsample"], final_iters=_D["final_iters"],
+                alt=None):
+    """:func:`match` at each basis size of ``ks``: ``[(C, p2p) for k in ks]``, the same maps.
+
+    A method that can share work between sizes declares ``run_sizes`` in the registry (ZoomOut:
+    one run to the largest k passes through the smaller ones, :func:`pcgau.fmaps.zoomout_sizes`);
+    the others run once per k. The workflow computes all the sizes of a pair in one job.
+    """
+    limit = min(Phi_M.shape[1], Phi_N.shape[1])
+    ks = [check_positive_int("k", k, limit, "the basis size") for k in ks]
     spec = registry.method(method)
     given = {"k0": k0, "icp": icp, "n_lb_descr": n_lb_descr, "upsample": upsample, "final_iters": final_iters}
     params = {p.name: given.get(p.name, p.default) for p in spec.params}
-    return spec.run(M, N, Phi_M[:, :k], Phi_N[:, :k], k, corr, landmarks, descriptors, alt, **params)
+    if spec.run_sizes is not None:
+        return spec.run_sizes(M, N, Phi_M, Phi_N, ks, corr, landmarks, descriptors, alt, **params)
+    return [spec.run(M, N, Phi_M[:, :k], Phi_N[:, :k], k, corr, landmarks, descriptors, alt, **params) for k in ks]
 
 
 def run_gt(M, N, PM, PN, k, corr, landmarks=(), descriptors=None, alt=None):
@@ -135,26 +151,39 @@ def run_no17(M, N, PM, PN, k, corr=None, landmarks=(), descriptors=None, alt=Non
 def run_zoomout(M, N, PM, PN, k, corr=None, landmarks=(), descriptors=None, alt=None, k0=_D["k0"], icp=_D["icp"],
                 n_lb_descr=_D["n_lb_descr"], upsample=_D["upsample"], final_iters=_D["final_iters"]):
     """Method ``zoomout``: NO17 at k0, then ZoomOut to k, upsampled as ``upsample`` says (see :func:`match`)."""
-    kk = check_positive_int("k0", k0, k, "k")
+    return run_zoomout_sizes(M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb_descr, upsample,
+                             final_iters)[0]
+
+
+def run_zoomout_sizes(M, N, PM, PN, ks, corr=None, landmarks=(), descriptors=None, alt=None, k0=_D["k0"],
+                      icp=_D["icp"], n_lb_descr=_D["n_lb_descr"], upsample=_D["upsample"], final_iters=_D["final_iters"]):
+    """:func:`run_zoomout` at each k of ``ks`` (bases with at least max(ks) atoms): one NO17 map
+    at k0 and one ZoomOut run per path, taken at every size on the way."""
+    kmax = max(ks)
+    kk = check_positive_int("k0", k0, min(ks), "k")
     upsample = _check_upsample(upsample, final_iters)
     _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb_descr)
+    PM, PN = PM[:, :kmax], PN[:, :kmax]
 
     def no17_at(UM, UN):
         return _no17_at(M, N, UM, UN, kk, descriptors, icp)
 
     if upsample == "own":
-        return zoomout_map(M, N, no17_at(PM, PN), PM, PN, k, "own")
+        return fmaps.zoomout_sizes(no17_at(PM, PN), PM, PN, N.mass, ks)
     # the LB atoms come from the same M.lb(k) solve as zoomout_map's (not a separate k0 solve)
-    AM, AN = (M.lb(k)[1], N.lb(k)[1]) if alt is None else (alt[0][:, :k], alt[1][:, :k])
-    _, p2p_alt = fmaps.zoomout(no17_at(AM, AN), AM, AN, N.mass, k)
-    polished = fmaps.refine_fixed(p2p_alt, PM, PN, N.mass, final_iters)
+    AM, AN = (M.lb(kmax)[1], N.lb(kmax)[1]) if alt is None else (alt[0][:, :kmax], alt[1][:, :kmax])
+    alt_maps = fmaps.zoomout_sizes(no17_at(AM, AN), AM, AN, N.mass, ks)
+    polished = [fmaps.refine_fixed(p2p, PM[:, :k], PN[:, :k], N.mass, final_iters) for k, (_, p2p) in zip(ks, alt_maps)]
     if upsample == registry.LB:
         return polished
-    candidates = [fmaps.zoomout(no17_at(PM, PN), PM, PN, N.mass, k), polished]
+    own = fmaps.zoomout_sizes(no17_at(PM, PN), PM, PN, N.mass, ks)
     # judged in LB for every basis: M's first k/2 eigenfunctions pulled back, against N's first k
-    LM, LN = M.lb(k)[1], N.lb(k)[1]
-    cost = [metrics.spectral_leak(p2p, LM[:, :max(1, k // 2)], LN, N.mass) for _, p2p in candidates]
-    return candidates[int(np.argmin(cost))]
+    LM, LN = M.lb(kmax)[1], N.lb(kmax)[1]
+    out = []
+    for k, candidates in zip(ks, zip(own, polished)):
+        cost = [metrics.spectral_leak(p2p, LM[:, :max(1, k // 2)], LN[:, :k], N.mass) for _, p2p in candidates]
+        out.append(candidates[int(np.argmin(cost))])
+    return out
 
 
 def _check_upsample(upsample, final_iters):

@@ -216,6 +216,9 @@ class Method:
     needs_gt : needs the ground-truth correspondence
     needs_descriptors : needs NO17's descriptors (so ``n_lb_descr`` LB eigenpairs and, in the
         workflow, landmarks)
+    run_sizes : optional ``(M, N, Phi_M, Phi_N, ks, corr, ...) -> [(C, p2p) per k]``, the maps
+        of ``run`` at several k from shared work (see :func:`pcgau.pipeline.match_sizes`);
+        without it each k is a call of ``run``
     """
 
     name: str
@@ -224,6 +227,7 @@ class Method:
     params: tuple = ()
     needs_gt: bool = False
     needs_descriptors: bool = False
+    run_sizes: Callable = None
 
     @property
     def defaults(self):
@@ -421,7 +425,7 @@ _NLB = _param("n_lb_descr", "LB eigenpairs behind the WKS and heat-kernel descri
 register_method(Method("gt", "GT", _in_pipeline("run_gt"), needs_gt=True))
 register_method(Method("no17", "NO17", _in_pipeline("run_no17"), params=(_ICP, _NLB), needs_descriptors=True))
 register_method(Method(
-    "zoomout", "ZoomOut", _in_pipeline("run_zoomout"), needs_descriptors=True,
+    "zoomout", "ZoomOut", _in_pipeline("run_zoomout"), needs_descriptors=True, run_sizes=_in_pipeline("run_zoomout_sizes"),
     params=(_param("k0", "size of the initial NO17 map", ("zoomout", "k0")), _ICP, _NLB,
             _param("upsample", "where NO17 and the upsampling from k0 to k run", ("zoomout", "upsample"), UPSAMPLE),
             _param("final_iters", "fixed-size iterations in the basis after the LB upsampling"))))

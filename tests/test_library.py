@@ -209,6 +209,22 @@ def test_identity_map_gives_identity_fmap_and_zoomout_keeps_it(mesh):
     assert np.allclose(Cs, np.eye(40), atol=1e-8)
 
 
+def test_zoomout_sizes_are_the_runs_to_each_size(mesh):
+    """One ZoomOut run gives the (C, p2p) of the runs to every smaller size on its way, bit for
+    bit, and a size a larger step jumps over gets its own run (the workflow's batched maps)."""
+    V, F = mesh
+    A = pcgau.massmatrix(V, F)
+    Phi = pcgau.pc_gau_basis(V, F, A, q=120, k=40)
+    C0 = np.linalg.qr(np.random.default_rng(1).standard_normal((8, 8)))[0]  # a wrong start: maps change on the way
+    ks = [40, 8, 25, 13]
+    for step in (1, 4):
+        runs = pcgau.fmaps.zoomout_sizes(C0, Phi, Phi, A, ks, step=step)
+        for k, (C, p2p) in zip(ks, runs):
+            C1, p1 = pcgau.zoomout(C0, Phi, Phi, A, k=k, step=step)
+            assert C.shape == (k, k) and np.array_equal(C, C1) and np.array_equal(p2p, p1), (step, k)
+    assert not np.array_equal(runs[1][1], runs[0][1])  # the map at 8 is not the one at 40: the run went somewhere
+
+
 @pytest.mark.slow
 def test_no17_and_zoomout_on_a_deformed_pair():
     """NO17 with landmarks finds a good map between an asymmetric torus and a stretched copy

@@ -53,6 +53,23 @@ def test_upsample_lb_on_lb_is_zoomout_then_more_lb_iterations(pair):
         pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb_descr=40, upsample="pcgau")
 
 
+def test_match_sizes_are_the_maps_of_match_at_each_k(pair):
+    """The workflow computes every k of a pair in one job (pipeline.match_sizes): the maps are
+    those of pipeline.match at each k, bit for bit, for every method and ZoomOut upsampling."""
+    M, N, corr = pair
+    lm = corr.landmarks([0, 100, 200, 300, 400, 500])
+    PM, PN = pc_gau_basis(M.V, M.F, M.mass, q=150, k=24), pc_gau_basis(N.V, N.F, N.mass, q=150, k=24)
+    ks = [24, 12, 17]
+    runs = [("gt", {}), ("no17", {})] + [("zoomout", {"upsample": u}) for u in ("own", "lb", "auto")]
+    for method, kw in runs:
+        sizes = pipeline.match_sizes(M, N, PM, PN, method, ks, corr, lm, k0=10, n_lb_descr=40, **kw)
+        for k, (C, p2p) in zip(ks, sizes):
+            C1, p1 = pipeline.match(M, N, PM, PN, method, corr, lm, k=k, k0=10, n_lb_descr=40, **kw)
+            assert C.shape == (k, k) and np.array_equal(C, C1) and np.array_equal(p2p, p1), (method, kw, k)
+    with pytest.raises(InputError, match="k0"):
+        pipeline.match_sizes(M, N, PM, PN, "zoomout", [24, 8], corr, lm, k0=10, n_lb_descr=40)
+
+
 def test_distance_distortion_is_zero_for_the_truth_and_grows_with_a_wrong_map(pair):
     M, N, _ = pair
     lm = np.array([0, 100, 200, 300, 400, 500])
