@@ -51,9 +51,9 @@ JOBS = {
     "evalgeo": "{dataset}/{shape}",
     "basis": "{dataset}/{shape}_{slug}_k{kmax}",  # the rules basis_<name>, one per registered basis
     "descriptors": "{dataset}/{source}__{target}_lb{nlb}",
-    "pair": "{dataset}/{source}__{target}/{basis}_{method}_k{k}",
-    "fmap": "{dataset}/{source}__{target}/{basis}_{method}_k{k}",
-    "shape_metrics": "{dataset}/{shape}/{basis}_k{k}_s{s}_t{t}",
+    "pair": "{dataset}/{source}__{target}/{basis}_{method}",  # every k of the pair in one job
+    "fmap": "{dataset}/{source}__{target}/{basis}_{method}",
+    "shape_metrics": "{dataset}/{shape}/{basis}_s{s}_t{t}",  # every k in one job
     "tables": "tables",
     "benchmark_table": "benchmarks",
     "fig_dataset": "{dataset}",

@@ -1,8 +1,10 @@
-# Stages 6 and 7a, batched: one job per pair, basis, method and k computes the functional map
-# C with its point-wise map (target -> source), and then, on a dataset with ground truth, the
-# geodesic error of that map at every corresponded point and its mean (AGE). Both artifacts
-# are kept; one job instead of two halves the Python starts of the per-pair stages, which
-# dominate when hundreds of pairs are run.
+# Stages 6 and 7a, batched: one job per pair, basis and method computes, at every k of the run,
+# the functional map C with its point-wise map (target -> source) and then, on a dataset with
+# ground truth, the geodesic error of that map at every corresponded point and its mean (AGE).
+# One artifact per k, as before; one job reads the shapes, bases, descriptors and evaluation
+# geodesics once for all of them and runs ZoomOut once to the largest k (the smaller ones are on
+# its way: pcgau.pipeline.match_sizes). The Python start and the reads, repeated per k, were
+# most of a map's time when hundreds of pairs were run. A new k reruns the pair's job.
 
 from pcgau import registry
 
@@ -53,9 +55,9 @@ for _name, _has_gt in (("pair", True), ("fmap", False)):
             _name
         input:
             unpack(pair_inputs),
-        output:
-            fmap=PATHS["fmap"],
-            **({"metrics": PATHS["pair_metrics"]} if _has_gt else {}),
+        output:  # named by k (fmap_k20, metrics_k20, ...): the script reads the sizes from them
+            **{f"fmap_k{k}": pattern("fmap", k=k) for k in plan.ks},
+            **({f"metrics_k{k}": pattern("pair_metrics", k=k) for k in plan.ks} if _has_gt else {}),
         wildcard_constraints:
             dataset=plan.dataset_regex(has_gt=_has_gt),
         params:

@@ -1,6 +1,7 @@
 # Stage 7b: metrics per shape and basis: per-vertex Dis, EGDC and MGD, the atoms' Dirichlet
-# energies, orthonormality and function-approximation errors. (Per-pair metrics are made with
-# the map, in maps.smk.)
+# energies, orthonormality and function-approximation errors, one artifact per k of the run,
+# all made by one job per shape and basis (it reads the shape, the basis and the evaluation
+# geodesics once). Per-pair metrics are made with the map, in maps.smk.
 
 
 rule shape_metrics:
@@ -8,8 +9,8 @@ rule shape_metrics:
         basis=lambda wc: plan.basis_file(wc.dataset, wc.shape, wc.basis),
         shape=PATHS["shape"],
         evalgeo=PATHS["evalgeo"],
-    output:
-        PATHS["shape_metrics"],
+    output:  # named by k (k20, k30, ...): the script reads the sizes from them
+        **{f"k{k}": pattern("shape_metrics", k=k) for k in plan.ks},
     benchmark:
         benchmark_file("shape_metrics")
     log:

@@ -1,8 +1,9 @@
-"""Stages 6 and 7a adapter: functional map C (k, k) and point-wise map (target -> source) of a
-pair, then (when the rule asks for ``metrics``) the geodesic error of the map at every
-corresponded point, on the source at unit area, and its mean (AGE).
+"""Stages 6 and 7a adapter: at every k of the run, the functional map C (k, k) and point-wise
+map (target -> source) of a pair, then (on a dataset with ground truth) the geodesic error of
+the map at every corresponded point, on the source at unit area, and its mean (AGE). One
+artifact per k; the outputs are named ``fmap_k<k>`` and ``metrics_k<k>``.
 
-pcgau.pipeline.match with what the method declares (pcgau.registry): the ground truth
+pcgau.pipeline.match_sizes with what the method declares (pcgau.registry): the ground truth
 (``needs_gt``), the descriptors stored by the descriptor stage (``needs_descriptors``), and its
 workflow parameters among k0, icp and upsample (ZoomOut under ``zoomout.upsample`` lb/auto: the
 LB eigenpairs, and LB's second path, come from the basis stage's files). Metrics:
@@ -17,10 +18,11 @@ from pcgau.workflow.paths import parse_basis_slug
 
 with one_line_errors(snakemake.rule, snakemake.log):
     wc, p, inp, out = snakemake.wildcards, snakemake.params, snakemake.input, snakemake.output
-    k = int(wc.k)
+    ks = [int(name[len("fmap_k"):]) for name in out.keys() if name.startswith("fmap_k")]
+    kmax = max(ks)
     M, N = read_shape(inp.source), read_shape(inp.target)
-    PM, _, _ = read_basis(inp.basis_source, k)
-    PN, _, _ = read_basis(inp.basis_target, k)
+    PM, _, _ = read_basis(inp.basis_source, kmax)
+    PN, _, _ = read_basis(inp.basis_target, kmax)
     corr = correspondence(p.correspondence, inp.corr, M.n, N.n)
     method = registry.method(wc.method)
     given = {name: getattr(p, name) for name in ("k0", "icp", "upsample") if getattr(p, name, None) is not None}  # what the method takes
@@ -31,16 +33,22 @@ with one_line_errors(snakemake.rule, snakemake.log):
     if "eigen_source" in inp.keys():  # LB eigenpairs from the LB stage instead of a new solve
         with_lb(M, inp.eigen_source)
         with_lb(N, inp.eigen_target)
-    alt = (read_basis(inp.alt_source, k)[0], read_basis(inp.alt_target, k)[0]) if "alt_source" in inp.keys() else None
-    C, p2p = pipeline.match(M, N, PM, PN, wc.method, corr if method.needs_gt else None, k=k, descriptors=descriptors,
-                            alt=alt, **given)
+    alt = (read_basis(inp.alt_source, kmax)[0], read_basis(inp.alt_target, kmax)[0]) if "alt_source" in inp.keys() else None
+    maps = pipeline.match_sizes(M, N, PM, PN, wc.method, ks, corr if method.needs_gt else None, descriptors=descriptors,
+                                alt=alt, **given)
     kind, bparams = parse_basis_slug(wc.basis)
-    params = provenance(wc, stage="fmap", basis=kind, slug=wc.basis, **bparams)
-    params.update(given)
     map_inputs = [f for f in inp if "evalgeo" not in inp.keys() or f != inp.evalgeo]
-    write_artifact(out.fmap, {"C": C, "p2p": p2p}, params, map_inputs)
-    if "metrics" in out.keys():
-        err, age = pipeline.evaluate(M, p2p, corr, evaluation_geodesics(inp.evalgeo, M))
-        params.update(stage="pair_metrics", age=age, points=len(err))
-        write_artifact(out.metrics, {"error": err, "corr_M": corr.corr_M, "corr_N": corr.corr_N}, params,
-                       [out.fmap, inp.source, inp.target, inp.evalgeo, *inp.corr])
+    D = evaluation_geodesics(inp.evalgeo, M) if "evalgeo" in inp.keys() else None  # read once for every k
+    for k, (C, p2p) in zip(ks, maps):
+        params = provenance(wc, stage="fmap", basis=kind, slug=wc.basis, k=k, **bparams)
+        params.update(given)
+        fmap = out[f"fmap_k{k}"]
+        write_artifact(fmap, {"C": C, "p2p": p2p}, params, map_inputs)
+        line = f"{wc.source} -> {wc.target}, {wc.basis} {wc.method} k={k}: map written"
+        if f"metrics_k{k}" in out.keys():
+            err, age = pipeline.evaluate(M, p2p, corr, D)
+            params.update(stage="pair_metrics", age=age, points=len(err))
+            write_artifact(out[f"metrics_k{k}"], {"error": err, "corr_M": corr.corr_M, "corr_N": corr.corr_N}, params,
+                           [fmap, inp.source, inp.target, inp.evalgeo, *inp.corr])
+            line += f", AGE {age:.5f}"
+        print(line, flush=True)  # the job's log: its progress

@@ -1,5 +1,6 @@
 """Stage 7 adapter: a basis's per-vertex Dis, EGDC, MGD, Dirichlet energies, orthonormality
-and approximation error of test functions on one shape."""
+and approximation error of test functions on one shape, at every k of the run (its first k
+atoms); one artifact per k, the outputs named ``k<k>``."""
 
 import numpy as np
 
@@ -10,18 +11,22 @@ from pcgau.workflow.job import one_line_errors, provenance
 from pcgau.workflow.paths import parse_basis_slug
 
 with one_line_errors("shape_metrics", snakemake.log):
-    wc = snakemake.wildcards
+    wc, out = snakemake.wildcards, snakemake.output
+    ks = [int(name[1:]) for name in out.keys()]
     shape = read_shape(snakemake.input.shape)
-    Phi, _, _ = read_basis(snakemake.input.basis, int(wc.k))
+    atoms, _, _ = read_basis(snakemake.input.basis, max(ks))
     D = evaluation_geodesics(snakemake.input.evalgeo, shape)  # None above full_geodesics_max_n
-    # without the stored matrix, bounded searches find the distances the metrics need, exactly
-    emb = metrics.embedding_metrics(Phi, D, s=int(wc.s), t=int(wc.t), mesh=(shape.V, shape.F))
-    energy = metrics.dirichlet_energy(Phi, shape.stiffness, shape.mass)
     funcs = metrics.test_functions(shape.V, shape.F)
-    approx = metrics.approximation_error(Phi, shape.mass, funcs)
     kind, bparams = parse_basis_slug(wc.basis)
-    params = provenance(wc, stage="shape_metrics", basis=kind, slug=wc.basis, **bparams)
-    params.update({m: float(np.mean(v)) for m, v in emb.items()})
-    params.update(orthonormality=metrics.orthonormality_error(Phi, shape.mass),
-                  approximation_error=float(np.mean(approx)), dirichlet_mean=float(np.mean(energy)))
-    write_artifact(snakemake.output[0], dict(emb, dirichlet=energy, approximation=approx), params, snakemake.input)
+    for k in ks:
+        Phi = atoms[:, :k]
+        # without the stored matrix, bounded searches find the distances the metrics need, exactly
+        emb = metrics.embedding_metrics(Phi, D, s=int(wc.s), t=int(wc.t), mesh=(shape.V, shape.F))
+        energy = metrics.dirichlet_energy(Phi, shape.stiffness, shape.mass)
+        approx = metrics.approximation_error(Phi, shape.mass, funcs)
+        params = provenance(wc, stage="shape_metrics", basis=kind, slug=wc.basis, k=k, **bparams)
+        params.update({m: float(np.mean(v)) for m, v in emb.items()})
+        params.update(orthonormality=metrics.orthonormality_error(Phi, shape.mass),
+                      approximation_error=float(np.mean(approx)), dirichlet_mean=float(np.mean(energy)))
+        write_artifact(out[f"k{k}"], dict(emb, dirichlet=energy, approximation=approx), params, snakemake.input)
+        print(f"{wc.shape}, {wc.basis} k={k}: " + ", ".join(f"{m} {params[m]:.4g}" for m in emb), flush=True)
