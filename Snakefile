@@ -2,7 +2,7 @@
 
     snakemake -c2                                # the default synthetic experiment
     snakemake -c2 --configfile mine.yaml         # your meshes (see README.md)
-    snakemake --report reports/report.html       # one self-contained HTML file
+    snakemake --report reports/report.html       # one self-contained HTML file, of a finished run
 
 Every stage writes one HDF5 artifact per unit of work under results/; see
 workflow/rules/*.smk (one file per stage) and pcgau/workflow/ (the plan: pcgau.workflow.plan).
@@ -20,6 +20,7 @@ import pcgau
 from pcgau.workflow.config import schema_error_line
 from pcgau.workflow.paths import FIGURES, PATHS, TABLE_FILES, benchmark_file, log_file, pattern
 from pcgau.workflow.plan import make_plan
+from pcgau.workflow.report import pending_jobs, report_requested, stale_report_line
 from pcgau.workflow.resources import resources_mb
 
 min_version("8.0")
@@ -35,6 +36,16 @@ except WorkflowError as exc:
     sys.exit("pcgau config error: " + schema_error_line(str(exc)))
 except pcgau.InputError as exc:
     sys.exit(f"pcgau config error: {exc}")
+
+# --report: only of this config's finished run (one line otherwise, see pcgau.workflow.report)
+if report_requested() and os.environ.get("PCGAU_REPORT_CHECK", "1") != "0":
+    try:
+        _pending = pending_jobs(workflow.main_snakefile, os.getcwd(), dict(workflow.config_settings.overwrite_config))
+    except RuntimeError as exc:
+        sys.exit(f"pcgau report: cannot tell whether results/ are up to date: {exc}")
+    if _pending:
+        sys.exit(stale_report_line(_pending, [os.path.relpath(f) for f in workflow.config_settings.configfiles],
+                                   bool(workflow.config_settings.config)))
 
 wildcard_constraints:
     **plan.wildcard_constraints(),

@@ -21,6 +21,7 @@ import yaml
 from pcgau import tables
 from pcgau import workflow as wfc
 from pcgau.errors import InputError
+from pcgau.workflow.report import job_stats
 
 REPO = Path(__file__).resolve().parent.parent
 SNAKEFILE = REPO / "Snakefile"
@@ -59,17 +60,7 @@ def check_ok(proc):
 def planned_jobs(workdir, config):
     """Rule -> job count of a dry run (the "Job stats" table), {} when nothing is to be done."""
     proc = check_ok(run_snakemake(workdir, config, "--dry-run", "--quiet", "rules"))
-    text = proc.stdout + proc.stderr
-    if "Nothing to be done" in text:
-        return {}
-    jobs = {}
-    block = text.split("Job stats:", 1)[1]
-    for line in block.splitlines()[3:]:
-        m = re.match(r"^(\S+)\s+(\d+)$", line.strip())
-        if not m or m.group(1) == "total":
-            break
-        jobs[m.group(1)] = int(m.group(2))
-    return jobs
+    return job_stats(proc.stdout + proc.stderr)
 
 
 TABLES = ["results/tables/table1.csv", "results/tables/table2.csv", "results/tables/pairs.csv", "results/tables/shapes.csv"]
@@ -458,6 +449,25 @@ def test_report_is_one_html_file(tiny_run):
     assert len(html) > 100_000 and "fig5_spatial.png" in html and "table2.html" in html
     assert "failed.html" in html and "relative_error.png" in html  # the failed maps and the RE of every pair
     assert "benchmarks.html" in html  # the committed side-by-side benchmarks
+
+
+def test_report_refuses_the_results_of_another_config(tiny_run, tmp_path):
+    """After a run with config A, then one with config B, ``--report`` with A showed A's figures
+    beside B's tables (one path for every config). Now it stops with one line naming what has
+    not run and the command to run, and writes no report; after A's run again it is built."""
+    work = tmp_path / "run"
+    shutil.copytree(tiny_run, work, symlinks=True)
+    other = dict(TINY, zoomout={"k0": 12})  # config B: other ZoomOut maps, so other tables
+    check_ok(run_snakemake(work, other))
+    proc = run_snakemake(work, TINY, "--report", "stale.html")
+    assert proc.returncode != 0 and not (work / "stale.html").exists()
+    lines = [line for line in proc.stderr.splitlines() if line.startswith("pcgau report:")]
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr[-2000:]
+    assert "not this config's run" in lines[0] and "tables 1" in lines[0] and "pair 4" in lines[0], lines[0]
+    assert "run `snakemake -c2 --configfile " in lines[0] and "cfg.yaml` first" in lines[0], lines[0]
+    check_ok(run_snakemake(work, TINY))
+    check_ok(run_snakemake(work, TINY, "--report", "stale.html"))
+    assert "table2.html" in (work / "stale.html").read_text()
 
 
 def test_benchmark_table_for_the_report(tiny_run):
