@@ -193,6 +193,29 @@ def test_identity_needs_one_connectivity(tmp_path):
         wfc.make_plan(cfg, cache_file=tmp_path / "cache.json")
 
 
+def test_mesh_names_all_bad_ones_in_one_line_and_any_alphabet(tmp_path):
+    """A space, '__' or a leading '_' in mesh names is refused for all of them at once (they were
+    refused one at a time); letters of other alphabets are names, through Snakemake too."""
+    from meshes import torus, write_off
+
+    for name in ("a b", "x__y", "_lead", "löwe", "кот", "ok"):
+        write_off(tmp_path / f"{name}.off", *torus())
+    cfg = with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20}, mine={"meshes": str(tmp_path / "*.off"), "correspondence": "identity"})
+    with pytest.raises(wfc.ConfigError) as exc:
+        wfc.make_plan(cfg, check_meshes=False)
+    msg = str(exc.value)
+    assert msg.startswith("config datasets.mine.meshes: mesh names ") and "\n" not in msg
+    assert all(f"{n!r} ({tmp_path / (n + '.off')})" in msg for n in ("a b", "x__y", "_lead")), msg
+    assert "löwe" not in msg and "кот" not in msg and "no '__'" in msg
+    for name in ("a b", "x__y", "_lead"):
+        (tmp_path / f"{name}.off").unlink()
+    assert wfc.make_plan(cfg, check_meshes=False).datasets["mine"].shapes == ["löwe", "ok", "кот"]  # file-name order
+    work = tmp_path / "run"
+    targets = [f"results/mine/shapes/{n}.h5" for n in ("löwe", "кот")]
+    check_ok(run_snakemake(work, cfg, *targets))
+    assert all((work / t).is_file() for t in targets)
+
+
 def test_random_pairs_are_drawn_among_the_usable_meshes(tmp_path):
     """With unusable meshes left out (--keep-going), {random: N} draws its N pairs among the
     meshes left; before, it drew among all of them and lost the pairs of the broken one."""

@@ -11,7 +11,9 @@ from ..errors import InputError
 
 CORRESPONDENCES = ("identity", "vts", "map", "none")
 RESERVED = ("tables", "figures", "benchmarks", "logs")  # folders of results/ beside the datasets'
-NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
+NAME_RE = re.compile(r"^[^\W_][\w.+-]*$")  # letters of any alphabet, digits, _ . + -; a letter or digit first
+NAME_RULE = ("letters (of any alphabet), digits, '_', '.', '+' and '-', starting with a letter or digit, "
+             "with no '__' (it joins the two shapes of a pair in file names)")
 
 
 class ConfigError(InputError):
@@ -23,14 +25,22 @@ class ConfigError(InputError):
 
 def check_dataset_name(key, name):
     """A dataset's name names its folder of results/: a file-name word, not one of :data:`RESERVED`."""
-    if not NAME_RE.match(name) or "__" in name or name in RESERVED:
-        raise ConfigError(key, f"dataset name {name!r} must be letters, digits, '_', '.', '+', '-' (no '__'), not {'/'.join(RESERVED)}")
+    if not _good_name(name) or name in RESERVED:
+        raise ConfigError(key, f"dataset name {name!r} must be {NAME_RULE}, and not {'/'.join(RESERVED)}")
 
 
-def check_mesh_name(key, name, path):
-    """A mesh's name (its file's stem) names its files; ``__`` separates the two shapes of a pair."""
-    if not NAME_RE.match(name) or "__" in name:
-        raise ConfigError(key, f"mesh name {name!r} ({path}) must be letters, digits, '_', '.', '+', '-' without '__'")
+def check_mesh_names(key, files):
+    """A mesh's name (its file's stem) names its files: every bad name of a dataset in one error.
+    ``files``: name -> path."""
+    bad = [f"{name!r} ({path})" for name, path in files.items() if not _good_name(name)]
+    if bad:
+        raise ConfigError(key, f"mesh name{'s' if len(bad) > 1 else ''} {', '.join(bad)}: a mesh's name (its file name "
+                               f"without the extension) names its results, so it must be {NAME_RULE}; rename the "
+                               f"file{'s' if len(bad) > 1 else ''}")
+
+
+def _good_name(name):
+    return bool(NAME_RE.match(name)) and "__" not in name
 
 
 def as_list(value):

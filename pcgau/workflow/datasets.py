@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 from .. import registry
 from ..errors import InputError
-from .config import CORRESPONDENCES, ConfigError, check_dataset_name, check_mesh_name
+from .config import CORRESPONDENCES, ConfigError, check_dataset_name, check_mesh_names
 from .paths import PATHS
 
 
@@ -148,8 +148,8 @@ def _user_meshes(key, entry, pattern):
         stem = os.path.splitext(os.path.basename(f))[0]
         if stem in meshes:
             raise ConfigError(f"{key}.meshes", f"two meshes named {stem!r}: {meshes[stem]} and {f}")
-        check_mesh_name(f"{key}.meshes", stem, f)
         meshes[stem] = f
+    check_mesh_names(f"{key}.meshes", meshes)
     if "correspondence" not in entry:
         raise ConfigError(f"{key}.correspondence", f"missing; choose one of {', '.join(CORRESPONDENCES)}")
     return meshes, entry["correspondence"]
