@@ -23,6 +23,7 @@ import warnings
 import numpy as np
 
 from . import __version__, metrics, pipeline, registry, store
+from . import progress as progress_module
 from .correspondence import Correspondence
 from .errors import InputError, MeshWarning, check_positive_int
 from .shape import load_shape
@@ -432,6 +433,7 @@ def main(argv=None):
     """Run ``pcgau``; return the exit code (0, or 2 for bad input, 130 when interrupted)."""
     try:
         args = build_parser().parse_args(argv)
+        progress_module.show()  # the library's own progress (ZoomOut's sizes, NO17's descriptors) on stderr
         with one_line_warnings():
             return args.run(args)
     except (InputError, UsageError) as exc:

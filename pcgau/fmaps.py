@@ -10,6 +10,7 @@ import numpy as np
 from .descriptors import multiplication_operators, project
 from .mesh import mass_vector
 from .p2p import p2p_from_fmap
+from .progress import report
 
 
 def fmap_from_pairs(idx_M, idx_N, Phi_M, Phi_N):
@@ -63,6 +64,8 @@ def _zoomout_run(C0, Phi_M, Phi_N, mass_N, k, step, keep):
     """One ZoomOut run to k: ``{size: (C, p2p)}`` at k and at each size of ``keep`` it passes."""
     kN, kM = C0.shape
     C, out = C0, {}
+    if kN < k or kM < k:
+        report("ZoomOut: %d to %d atoms", min(kN, kM), k)
     Phi_M = np.ascontiguousarray(Phi_M[:, :k])
     APhi_N = np.ascontiguousarray((mass_vector(mass_N)[:, None] * Phi_N[:, :k]).T)  # (k, n_N)
     while kN < k or kM < k:
@@ -71,6 +74,8 @@ def _zoomout_run(C0, Phi_M, Phi_N, mass_N, k, step, keep):
             out[kN] = C, p2p
         kN, kM = min(kN + step, k), min(kM + step, k)
         C = APhi_N[:kN] @ Phi_M[p2p, :kM]
+        if kN % 10 == 0 and kN < k:
+            report("ZoomOut: %d of %d atoms", kN, k)  # a message every 10 sizes
     out[k] = C, p2p_from_fmap(C, Phi_M, Phi_N)
     return out
 

@@ -25,6 +25,7 @@ from . import fmaps, metrics, registry
 from .descriptors import no17_descriptors
 from .errors import InputError, check_positive_int
 from .p2p import fmap_from_p2p, p2p_from_fmap
+from .progress import report
 
 # Read from pcgau.registry: the names (BASES, METHODS, live, see __getattr__ below), the defaults
 # and ZoomOut's upsampling paths (see match).
@@ -129,6 +130,7 @@ def _no17_setup(M, N, landmarks, descriptors, n_lb_descr):
     """Landmark vertex ids (lm_M, lm_N) and NO17's descriptors (given, or from the LB eigenpairs)."""
     lm_M, lm_N = (np.asarray(landmarks[0]), np.asarray(landmarks[1])) if len(landmarks) else (np.zeros(0, int),) * 2
     if descriptors is None:
+        report("NO17: descriptors from %d LB eigenpairs of each shape", n_lb_descr)
         descriptors = no17_descriptors(M.lb(n_lb_descr), N.lb(n_lb_descr), M.mass, lm_M, lm_N)
     return lm_M, lm_N, descriptors
 

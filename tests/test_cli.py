@@ -144,6 +144,10 @@ def test_match_zoomout_with_landmarks_and_without_correspondence(cli, pair):
     assert code == 0
     assert (result["method"], result["k"], result["k0"], result["n_landmarks"]) == ("zoomout", 20, 10, 4)
     assert np.isfinite(result["age"]) and result["age"] < 0.1
+    # the matching stage reports its progress (it was silent for 46 s on a 19k-vertex pair)
+    lines = stderr.splitlines()
+    assert "  NO17: descriptors from 40 LB eigenpairs of each shape" in lines and "  ZoomOut: 10 to 20 atoms" in lines
+    assert lines.index("  ZoomOut: 10 to 20 atoms") > next(i for i, l in enumerate(lines) if l.startswith("matching"))
 
     code, stdout, _ = cli("match", *pair, *fast)
     result = last_json(stdout)

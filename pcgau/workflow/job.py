@@ -14,6 +14,7 @@ import traceback
 from contextlib import contextmanager
 
 from ..errors import InputError
+from ..progress import show as show_progress
 
 
 @contextmanager
@@ -27,6 +28,7 @@ def one_line_errors(stage="", log=None):
     started with), where Python prints a traceback as before.
     """
     with _output_to(_first(log)) as terminal:
+        show_progress()  # the library's progress messages go to the log too
         try:
             yield
         except InputError as exc:
