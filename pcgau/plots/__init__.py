@@ -14,8 +14,10 @@ matplotlib's cycle. The mesh figures take dicts keyed by label::
 
 The modules: :mod:`.common` (the backend, the bases' labels and colours, saving),
 :mod:`.meshes` (mesh rendering, Figures 1 and 2, metric maps, template averaging),
-:mod:`.charts` (Figure 4, time per stage), :mod:`.sweep` (parameter sweeps) and
-:mod:`.relative_error` (RE per pair); every public name is importable from ``pcgau.plots``.
+:mod:`.charts` (Figure 4, time per stage), :mod:`.sweep` (parameter sweeps),
+:mod:`.relative_error` (RE per pair) and :mod:`.view3d` (the interactive 3D view of every pair's
+maps, one self-contained HTML page drawn with plotly's WebGL); every public name is importable
+from ``pcgau.plots``.
 """
 
 from .common import basis_colors, basis_label, label_colors  # first: it selects the Agg backend
@@ -24,8 +26,9 @@ from .meshes import (AXES, coordinate_colors, draw_mesh, mesh_figure, on_vertice
                      plot_transfer, robust_range, template_mean, template_to_vertices, view_frame)
 from .relative_error import plot_relative_errors
 from .sweep import plot_sweep, same_value, sweep_rows
+from .view3d import view3d_data, view3d_html, write_view3d
 
 __all__ = ["basis_colors", "basis_label", "label_colors", "plot_dirichlet", "plot_times", "AXES", "coordinate_colors",
            "draw_mesh", "mesh_figure", "on_vertices", "plot_atoms", "plot_metric_maps", "plot_transfer", "robust_range",
            "template_mean", "template_to_vertices", "view_frame", "plot_relative_errors", "plot_sweep", "same_value",
-           "sweep_rows"]
+           "sweep_rows", "view3d_data", "view3d_html", "write_view3d"]

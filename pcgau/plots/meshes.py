@@ -15,15 +15,17 @@ from .common import _and, _save, plt
 AXES = {"x": 0, "y": 1, "z": 2}
 
 
-def view_frame(V, up="auto"):
+def view_frame(V, up="auto", ext=None):
     """Coordinates for display (n, 3) with the third column pointing up.
 
     ``up``: ``x``, ``y``, ``z`` (optionally ``-``-prefixed), or ``auto``: y or z, whichever
     has the larger extent (meshes are usually stored y-up or z-up). The view looks along the
     thinner of the two remaining axes, so the broad side of the shape faces the camera.
+    ``ext``: the (3,) extents that choose the axes, default ``V``'s own; give several shapes
+    the same (their largest, say) to show them all in one frame.
     """
     V = np.asarray(V, dtype=np.float64)
-    ext = V.max(0) - V.min(0)
+    ext = V.max(0) - V.min(0) if ext is None else np.asarray(ext, dtype=np.float64)
     if up == "auto":
         up = "y" if ext[1] >= ext[2] else "z"
     u = AXES[up.lstrip("-")]
