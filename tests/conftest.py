@@ -2,7 +2,8 @@
 
 Tests that need the real meshes read ``PCGAU_DATA`` (default ``../shared/data`` beside the
 repository). They skip when it is missing, except when ``PCGAU_REQUIRE_DATA=1`` (CI), where
-a missing folder fails them.
+a missing folder fails them. The same holds for the tests in headless Chromium (the
+``chromium`` fixture, :mod:`browser`) when the ``chromium`` executable is missing.
 
 ``python -m pytest -n auto --dist loadfile -m "not slow"`` is the everyday subset (about 40 s on 2 cores). A test
 is ``slow`` when it is marked so, or when it uses the real meshes or a fixture that runs the
@@ -55,6 +56,21 @@ def real(data_dir):
     return realdata
 
 
+@pytest.fixture(scope="session")
+def chromium():
+    """A headless Chromium (:class:`browser.Chromium`), one per test process; open pages with
+    ``chromium.open(url)`` and close them."""
+    import browser
+
+    if browser.find_chromium() is None:
+        msg = "chromium not found (apt-get install chromium, or set PCGAU_CHROMIUM)"
+        if os.environ.get("PCGAU_REQUIRE_DATA") == "1":
+            pytest.fail(msg + " and PCGAU_REQUIRE_DATA=1")
+        pytest.skip(msg)
+    with browser.Chromium() as b:
+        yield b
+
+
 @pytest.fixture(scope="module")
 def torus_centres(tmp_path_factory):
     """``(shape, D, centres)``: a small torus as a :class:`pcgau.shape.Shape`, 100 centres by
@@ -73,8 +89,9 @@ def torus_centres(tmp_path_factory):
     return S, geodesics_from(S.V, S.F, centers, dtype=np.float32), centers
 
 
-# fixtures that read the real meshes or run Snakemake end to end (tens of seconds to minutes)
-SLOW_FIXTURES = {"data_dir", "real", "tiny_run", "clean", "resumed", "runs", "folder"}
+# fixtures that read the real meshes, run Snakemake end to end (tens of seconds to minutes) or
+# start Chromium (a page with plotly's bundle takes 5 to 20 s to load on its CPU renderer)
+SLOW_FIXTURES = {"data_dir", "real", "tiny_run", "clean", "resumed", "runs", "folder", "chromium"}
 
 
 def pytest_collection_modifyitems(config, items):

@@ -1,11 +1,16 @@
-"""The interactive 3D view (:mod:`pcgau.plots.view3d`): what the page holds and refuses."""
+"""The interactive 3D view (:mod:`pcgau.plots.view3d`): what the page holds and refuses, and the
+page itself in headless Chromium (``tests/browser.py``): it loads offline without a console
+error, draws every panel whole, colours the errors, and its pair selector and linked cameras
+work. The view of a workflow run and the report are tested in ``test_workflow.py``."""
 
 import base64
+import io
 import json
 import re
 
 import numpy as np
 import pytest
+from matplotlib import image as mimage
 from meshes import lumpy_torus, torus
 
 from pcgau.plots import coordinate_colors, view_frame
@@ -92,3 +97,81 @@ def test_the_page_is_self_contained(tmp_path):
     assert json.loads(data) == json.loads(json.dumps(view3d_data(shapes, pairs, title="tori <&>", note="a note")))
     path = write_view3d(tmp_path / "sub" / "v.html", shapes, pairs)
     assert path.read_text(encoding="utf-8").startswith("<!DOCTYPE html>")
+
+
+# ----- in headless Chromium ---------------------------------------------------------------
+
+READY = "window.view3dReady && window.view3dReady.then(() => true)"
+SCENE_BOXES = """(() => {  // each scene's box in page pixels, as [name, left, top, right, bottom]
+  const gd = document.getElementById("view"), r = gd.getBoundingClientRect(), L = gd._fullLayout;
+  const s = L._size;
+  return Object.keys(gd.layout).filter(k => /^scene\\d*$/.test(k) && L[k] && L[k]._scene).map(k => {
+    const d = L[k].domain;
+    return [k, r.left + window.scrollX + s.l + d.x[0] * s.w, r.top + window.scrollY + s.t + (1 - d.y[1]) * s.h,
+            r.left + window.scrollX + s.l + d.x[1] * s.w, r.top + window.scrollY + s.t + (1 - d.y[0]) * s.h];
+  });
+})()"""
+
+
+def panels(png, boxes):
+    """{scene: (h, w, 3) RGB floats} cut out of a screenshot."""
+    img = mimage.imread(io.BytesIO(png), format="png")[..., :3]
+    return {name: img[int(round(t)):int(round(b)), int(round(lft)):int(round(r))] for name, lft, t, r, b in boxes}
+
+
+def drawn(panel):
+    """The mask of the pixels that are not the white background."""
+    return (panel < 0.97).any(axis=2)
+
+
+def test_the_view_in_headless_chromium(tmp_path, chromium):
+    shapes, pairs = two_tori()
+    path = write_view3d(tmp_path / "view3d.html", shapes, pairs, title="tori", up="z", colors={"PC-GAU": "tab:red", "LB": "tab:blue"})
+    page = chromium.open(path.as_uri(), ready=READY)
+    try:
+        assert page.errors == []
+        assert all(u.split(":", 1)[0] in ("file", "data", "blob", "about") for u in page.requests), page.requests
+        # one WebGL scene per panel: the source, the target through each map, each map's errors
+        scenes = ["scene", "scene2", "scene3", "scene5", "scene6"]
+        assert page.evaluate("Array.from(document.querySelectorAll('.gl-container canvas'), c => c.parentElement.id)") == scenes
+        boxes = page.evaluate(SCENE_BOXES)
+        assert [b[0] for b in boxes] == scenes
+        cut = panels(page.screenshot(full_page=True), boxes)
+        for name, panel in cut.items():
+            mask = drawn(panel)
+            assert mask.mean() > 0.05, (name, mask.mean())  # a torus covers a good part of its panel
+            rows, cols = np.nonzero(mask)
+            # whole: nothing drawn on the panel's edges (a clipped mesh would touch them)
+            assert rows.min() > 2 and cols.min() > 2 and rows.max() < mask.shape[0] - 3 and cols.max() < mask.shape[1] - 3, name
+        source = cut["scene"][drawn(cut["scene"])]
+        assert len({tuple(c) for c in np.round(source * 16)}) > 100  # coloured by the coordinates, not flat
+        # errors: the exact map's (zero everywhere: the palest colour) against the shifted one's
+        dark = {s: 1 - cut[s][drawn(cut[s])].mean() for s in ("scene5", "scene6")}
+        assert dark["scene6"] > dark["scene5"] + 0.15, dark
+        titles = page.evaluate("document.getElementById('view').layout.annotations.map(a => a.text)")
+        assert titles[:3] == ["source a", "target b, PC-GAU", "target b, LB"] and titles[3].startswith("error, PC-GAU (AGE 0.00")
+        # the pair selector
+        options = page.evaluate("Array.from(document.getElementById('pair').options, o => o.text)")
+        assert options == ["a \u2192 b", "b \u2192 a"]
+        page.evaluate("(() => { const s = document.getElementById('pair'); s.value = '1'; s.dispatchEvent(new Event('change'));"
+                      " return window.view3dReady.then(() => true); })()")
+        titles = page.evaluate("document.getElementById('view').layout.annotations.map(a => a.text)")
+        assert titles[0] == "source b" and "LB: no ground truth" in titles
+        # linked cameras: a drag on the source turns every panel
+        x0, top, x1, bottom = boxes[0][1:]
+        x, y = (x0 + x1) / 2, (top + bottom) / 2 - page.evaluate("window.scrollY")
+        eye = "(() => { const gd = document.getElementById('view'), F = gd._fullLayout; return Object.keys(F)" \
+              ".filter(k => /^scene\\d*$/.test(k) && F[k]._scene).map(k => gd.layout[k].camera.eye); })()"  # the drawn scenes
+        before = page.evaluate(f"(() => {{ const e = {eye}; window.eyeBefore = JSON.stringify(e[0]); return e; }})()")
+        page.send("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": x, "y": y})
+        page.send("Input.dispatchMouseEvent", {"type": "mousePressed", "x": x, "y": y, "button": "left", "clickCount": 1})
+        for i in range(1, 9):
+            page.send("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": x + 20 * i, "y": y + 4 * i, "button": "left", "buttons": 1})
+        page.send("Input.dispatchMouseEvent", {"type": "mouseReleased", "x": x + 160, "y": y + 32, "button": "left", "clickCount": 1})
+        page.wait_for(f"(() => {{ const e = {eye}; return e.every(v => JSON.stringify(v) === JSON.stringify(e[0])) "
+                      "&& JSON.stringify(e[0]) !== window.eyeBefore; })()", timeout=20)
+        after = page.evaluate(eye)
+        assert len(after) == 4 and abs(after[0]["x"] - before[0]["x"]) > 0.05, (before[0], after[0])  # no LB error here
+        assert page.errors == []
+    finally:
+        page.close()
