@@ -79,6 +79,8 @@ def test_each_mesh_is_sent_once_and_each_pair_its_maps():
     (lambda s, p: p[0]["errors"].update(ZO=np.zeros(540)), "pair 0 (a -> b): errors of 'ZO', which has no map"),
     (lambda s, p: s.update(a=(s["a"][0], s["a"][1] + 1000)), "shape 'a': F indexes vertices outside 0..539"),
     (lambda s, p: p.clear(), "no pair to show"),
+    (lambda s, p: [q.update(maps={f"B{i}": np.arange(540) for i in range(15)}, errors=None) for q in p],
+     "15 bases: at most 14 fit in one view"),
 ])
 def test_bad_input_is_refused_with_one_line(change, message):
     shapes, pairs = two_tori()
@@ -172,6 +174,27 @@ def test_the_view_in_headless_chromium(tmp_path, chromium):
                       "&& JSON.stringify(e[0]) !== window.eyeBefore; })()", timeout=20)
         after = page.evaluate(eye)
         assert len(after) == 4 and abs(after[0]["x"] - before[0]["x"]) > 0.05, (before[0], after[0])  # no LB error here
+        assert page.errors == []
+    finally:
+        page.close()
+
+
+def test_more_bases_than_two_rows_fit_share_one_row(tmp_path, chromium):
+    """Eight bases: 1 + 2 x 8 scenes exceed the 16 WebGL contexts a browser keeps (the 17th
+    loses the first), so one row of targets shows the maps or, as chosen, their errors."""
+    shapes, pairs = two_tori()
+    labels = [f"B{i}" for i in range(8)]
+    pairs = [dict(p, maps={b: p["maps"]["LB"] for b in labels}, errors={b: pairs[0]["errors"]["LB"] for b in labels}) for p in pairs]
+    page = chromium.open(write_view3d(tmp_path / "v.html", shapes, pairs).as_uri(), ready=READY)
+    try:
+        canvases = "document.querySelectorAll('.gl-container canvas').length"
+        assert page.evaluate(canvases) == 9 and page.evaluate("document.getElementById('rows').hidden") is False
+        page.evaluate("(() => { const s = document.getElementById('row'); s.value = 'error'; s.dispatchEvent(new Event('change'));"
+                      " return window.view3dReady.then(() => true); })()")
+        titles = page.evaluate("document.getElementById('view').layout.annotations.map(a => a.text)")
+        assert titles[1].startswith("error, B0 (AGE ") and len(titles) == 9
+        cut = panels(page.screenshot(full_page=True), page.evaluate(SCENE_BOXES))
+        assert len(cut) == 9 and all(drawn(c).mean() > 0.05 for c in cut.values())
         assert page.errors == []
     finally:
         page.close()

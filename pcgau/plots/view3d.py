@@ -4,7 +4,9 @@ The page draws, for the pair chosen in its selector, the source coloured by its 
 coordinates (:func:`~pcgau.plots.meshes.coordinate_colors`), the target coloured through each
 basis's point-wise map (every target vertex takes the colour of its matched source vertex),
 and, with ground truth, each map's geodesic error on the target: Figure 1's panels, for every
-pair, with the cameras of all panels linked (turn one, all turn).
+pair, with the cameras of all panels linked (turn one, all turn). A browser keeps 16 WebGL
+contexts, one per panel: with more than 7 bases, one row of targets shows either the maps or
+their errors (a selector on the page), and more than 14 bases do not fit.
 
 The WebGL part is plotly's (``plotly.offline.get_plotlyjs()``, inlined, so the file works
 offline). Each mesh is sent once, each pair sends only its maps and errors; the arrays are
@@ -99,6 +101,8 @@ def view3d_data(shapes, pairs, title="", up="auto", note=None, colors=None):
     if not pairs:
         raise ValueError("no pair to show")
     labels = list((pairs[0].get("maps") or {}))
+    if len(labels) > 14:
+        raise ValueError(f"{len(labels)} bases: at most 14 fit in one view (a browser keeps 16 WebGL contexts, one per panel)")
     checked = [_check_pair(i, p, n, labels) for i, p in enumerate(pairs)]
     sources = {a for a, _, _, _ in checked}
     shown = [name for name in meshes if name in sources or name in {t for _, t, _, _ in checked}]  # the others: not sent
@@ -202,6 +206,8 @@ h1 {{ font-size: 17px; margin: 4px 0; }}
 <div id="note"></div>
 <div id="controls">
 <label>pair <select id="pair"></select></label>
+<label id="rows" hidden>show <select id="row"><option value="transfer">the maps</option>
+<option value="error">their errors</option></select></label>
 <span id="legend"></span>
 </div>
 <div id="view"></div>
@@ -252,7 +258,12 @@ _SCRIPT = r"""
   }
   const bases = D.bases, ncol = 1 + bases.length;
   const hasErrors = D.pairs.some(p => p.errors);
-  const nrow = hasErrors ? 2 : 1;
+  // a browser keeps 16 WebGL contexts (one per scene): with more bases than the two rows fit,
+  // one row of targets shows the maps or their errors, as the "show" selector says
+  const MAX_SCENES = 15, both = hasErrors && 1 + 2 * bases.length <= MAX_SCENES;
+  const nrow = both ? 2 : 1;
+  const rowChoice = document.getElementById("row");
+  if (hasErrors && !both) document.getElementById("rows").hidden = false;
   const TOP = 0.07;  // the part of a row above its scene, for the panel's title
   const scenes = [];
   const gd = document.getElementById("view");
@@ -301,11 +312,13 @@ _SCRIPT = r"""
     const p = D.pairs[index], M = mesh(p.source), N = mesh(p.target);
     const traces = [trace(M, "scene", M.rgb)], notes = [title("source " + p.source, 0, 0)];
     scenes.length = 0; scenes.push("scene");
-    bases.forEach((b, c) => {
-      const p2p = decode(p.maps[b].data, p.maps[b].dtype);
-      traces.push(trace(N, sceneName(0, c + 1), Array.from(p2p, v => M.rgb[v])));
-      notes.push(title("target " + p.target + ", " + b, 0, c + 1, D.colors[b]));
-      scenes.push(sceneName(0, c + 1));
+    const mapRow = both || rowChoice.value === "transfer" ? 0 : -1;
+    const errorRow = both ? 1 : hasErrors && rowChoice.value === "error" ? 0 : -1;
+    if (mapRow >= 0) bases.forEach((b, c) => {
+      const p2p = decode(p.maps[b].data, p.maps[b].dtype), s = sceneName(mapRow, c + 1);
+      traces.push(trace(N, s, Array.from(p2p, v => M.rgb[v])));
+      notes.push(title("target " + p.target + ", " + b, mapRow, c + 1, D.colors[b]));
+      scenes.push(s);
     });
     if (!bases.length) {
       traces.push(trace(N, sceneName(0, 1), null));
@@ -314,16 +327,16 @@ _SCRIPT = r"""
     }
     const legend = document.getElementById("legend");
     legend.innerHTML = "";
-    if (hasErrors) {
+    if (errorRow >= 0) {
       bases.forEach((b, c) => {
-        const s = sceneName(1, c + 1);
+        const s = sceneName(errorRow, c + 1);
         if (p.errors && p.errors[b]) {
           const e = decode(p.errors[b], "f4");
           traces.push(trace(N, s, errorColors(e, p.vmax), Array.from(e, x => Number.isFinite(x) ? "error " + x.toPrecision(3) : "no ground truth")));
-          notes.push(title("error, " + b + " (AGE " + fmt(p.age[b]) + ")", 1, c + 1, D.colors[b]));
+          notes.push(title("error, " + b + " (AGE " + fmt(p.age[b]) + ")", errorRow, c + 1, D.colors[b]));
           scenes.push(s);
         } else {
-          notes.push(title(b + ": no ground truth", 1, c + 1));
+          notes.push(title(b + ": no ground truth", errorRow, c + 1));
         }
       });
       if (p.errors) {
@@ -352,6 +365,7 @@ _SCRIPT = r"""
   const select = document.getElementById("pair");
   D.pairs.forEach((p, i) => select.add(new Option(p.source + " \u2192 " + p.target, String(i))));
   select.addEventListener("change", () => { window.view3dReady = draw(Number(select.value)); });
+  rowChoice.addEventListener("change", () => { window.view3dReady = draw(Number(select.value)); });
   window.view3dReady = draw(0).then(() => {
     gd.on("plotly_relayouting", ev => link(ev, false));
     gd.on("plotly_relayout", ev => link(ev, true));
