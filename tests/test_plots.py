@@ -244,14 +244,14 @@ def test_sweep_figures(tmp_path, toy):
 SCRIPTS = REPO / "workflow" / "scripts"
 
 
-def run_adapter(name, output, inputs, params, wildcards=None):
+def run_adapter(name, output, inputs, params, wildcards=None, check=check_png):
     """Run ``workflow/scripts/<name>.py`` as Snakemake would, with these named inputs and params."""
     from snakemake.iocontainers import Namedlist
 
     smk = types.SimpleNamespace(input=Namedlist(fromdict=inputs), output=Namedlist([str(output)]),
                                 params=Namedlist(fromdict=params), wildcards=Namedlist(fromdict=wildcards or {}), log=Namedlist())
     runpy.run_path(str(SCRIPTS / f"{name}.py"), init_globals={"snakemake": smk}, run_name="__main__")
-    check_png(output)
+    check(output)
 
 
 @pytest.fixture
@@ -313,6 +313,40 @@ def test_mesh_figure_adapters(tmp_path, artifacts):
     run_adapter("fig_spatial", tmp_path / "fig5_no_gt.png", spatial, fig)
     run_adapter("fig_spatial", tmp_path / "fig5_other.png", dict(spatial, target=a.shapes["b"], **per_basis(a, "err")),
                 {"fig": dict(a.fig, correspondence="none")})
+
+
+def view3d_page_data(path):
+    """The data block of a 3D view page."""
+    import json
+    import re
+
+    page = open(path, encoding="utf-8").read()
+    assert page.startswith("<!DOCTYPE html>") and "Plotly" in page
+    return json.loads(re.search(r'<script type="application/json" id="view3d-data">(.*?)</script>', page, re.S).group(1))
+
+
+def test_view3d_adapter(tmp_path, artifacts):
+    """workflow/scripts/view3d.py: every pair, every basis in order with its registry colour; the
+    errors and the stored AGE with ground truth; the shapes alone without a method."""
+    from pcgau.store import write_artifact
+
+    a = artifacts
+    view = {k: a.fig[k] for k in ("dataset", "up", "method", "k", "bases", "pairs")} | {"shapes": ["a", "b"]}
+    maps = {f"map_{b}": [a.files[f"map_{b}"]] * 2 for b in a.names}
+    write_artifact(a.files["err_lb"][1], {"error": np.full(140, 0.25), "corr_N": np.arange(140)}, {"age": 0.5})
+    inputs = dict(shapes=[a.shapes["a"], a.shapes["b"]], **maps, **per_basis(a, "err"))
+    run_adapter("view3d", tmp_path / "v.html", inputs, {"view": view}, check=view3d_page_data)
+    d = view3d_page_data(tmp_path / "v.html")
+    assert d["bases"] == ["PC-GAU", "Toy", "LB"] and d["colors"] == {"PC-GAU": "#d62728", "Toy": "#2ca02c", "LB": "#1f77b4"}
+    assert [[p["source"], p["target"]] for p in d["pairs"]] == [["a", "b"], ["b", "a"]] and sorted(d["shapes"]) == ["a", "b"]
+    assert d["pairs"][1]["age"]["LB"] == 0.5 and 0 < d["pairs"][0]["age"]["LB"] < 1  # stored, else the mean of the errors
+    assert "zoomout, k=8" in d["note"] and "geodesic error" in d["note"]
+    run_adapter("view3d", tmp_path / "no_gt.html", dict(shapes=inputs["shapes"], **maps), {"view": view}, check=view3d_page_data)
+    assert all("errors" not in p for p in view3d_page_data(tmp_path / "no_gt.html")["pairs"])
+    run_adapter("view3d", tmp_path / "no_method.html", {"shapes": inputs["shapes"]}, {"view": dict(view, method=None)},
+                check=view3d_page_data)
+    d = view3d_page_data(tmp_path / "no_method.html")
+    assert d["bases"] == [] and d["note"].startswith("No matching method ran")
 
 
 def test_table_figure_adapters(tmp_path, toy):

@@ -5,13 +5,16 @@ small config, so the repository itself is never written to. Runs on the real mes
 ``data_dir`` fixture (``PCGAU_DATA``; skipped when missing unless ``PCGAU_REQUIRE_DATA=1``).
 """
 
+import base64
 import html
+import json
 import math
 import os
 import re
 import shutil
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -414,7 +417,7 @@ def test_sigma_change_reruns_only_pcgau_and_downstream(tiny_run):
     assert jobs["basis_pcgau"] == 3 and jobs["shape_metrics"] == 3
     # the maps and metrics of PC-GAU only (one job each): 2 pairs x 3 methods
     assert jobs["pair"] == 6
-    assert set(jobs) <= {"basis_pcgau", "pair", "shape_metrics", "tables", "all"} | {
+    assert set(jobs) <= {"basis_pcgau", "pair", "shape_metrics", "tables", "view3d", "all"} | {
         r for r in jobs if r.startswith("fig_")}
 
 
@@ -452,12 +455,89 @@ def test_zoomout_upsample_auto_reruns_only_zoomout_maps_and_equals_pipeline_matc
         assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p) and params["upsample"] == "auto"
 
 
-def test_report_is_one_html_file(tiny_run):
+@pytest.fixture(scope="module")
+def tiny_report(tiny_run):
+    """The tiny run's report (``snakemake --report report.html``)."""
     check_ok(run_snakemake(tiny_run, TINY, "--report", "report.html"))
-    html = (tiny_run / "report.html").read_text()
+    return tiny_run / "report.html"
+
+
+def test_report_is_one_html_file(tiny_report):
+    html = tiny_report.read_text()
     assert len(html) > 100_000 and "fig5_spatial.png" in html and "table2.html" in html
     assert "failed.html" in html and "relative_error.png" in html  # the failed maps and the RE of every pair
     assert "benchmarks.html" in html  # the committed side-by-side benchmarks
+    assert "view3d.html" in html  # the interactive 3D view
+
+
+def test_tiny_run_view3d_holds_every_pair(tiny_run):
+    """The 3D view of the run: every pair, both bases, Figure 1's maps and errors (from the
+    stored artifacts), each mesh once."""
+    from pcgau.store import read_artifact
+
+    page = (tiny_run / "results/figures/synthetic/view3d.html").read_text(encoding="utf-8")
+    data = json.loads(re.search(r'<script type="application/json" id="view3d-data">(.*?)</script>', page, re.S).group(1))
+    assert sorted(data["shapes"]) == ["pose0", "pose1", "remesh0"] and data["bases"] == ["PC-GAU", "LB"]
+    assert [[p["source"], p["target"]] for p in data["pairs"]] == TINY["datasets"]["synthetic"]["pairs"]
+    for p in data["pairs"]:
+        for basis, slug in (("PC-GAU", "pcgau_q150_s0.05_n1"), ("LB", "lb")):
+            stored = read_artifact(tiny_run / f"results/synthetic/maps/{p['source']}__{p['target']}/{slug}_gt_k20.h5")[0]["p2p"]
+            assert np.array_equal(np.frombuffer(base64.b64decode(p["maps"][basis]["data"]), "<u2"), stored)
+            age = read_artifact(tiny_run / f"results/synthetic/metrics/pairs/{p['source']}__{p['target']}/{slug}_gt_k20.h5")[1]
+            assert p["age"][basis] == pytest.approx(age["age"], rel=1e-6)  # the mean over the ground-truth points
+
+
+REPORT_READY = "typeof app !== 'undefined' && document.querySelector('#app').children.length > 0"
+
+
+def test_report_in_headless_chromium(tiny_run, tiny_report, chromium):
+    """The report loads without a console error; its DOM, once the app has rendered each
+    result's panel, holds the tables' labels, every caption and a table; as a zip, its 3D view
+    draws in its frame (Chromium shows no page over 2 MB from the self-contained report's data
+    URLs)."""
+    page = chromium.open(tiny_report.as_uri(), ready=REPORT_READY)
+    try:
+        assert page.errors == []
+        results = page.evaluate("Object.keys(results)")
+        assert {"results/tables/table1.html", "results/tables/table2.html", "results/figures/synthetic/fig1_transfer.png",
+                "results/figures/synthetic/view3d.html"} <= set(results)
+        page.evaluate("app.showCategory('Tables'), true")
+        text = page.wait_for("document.body.innerText.includes('Table 2') && document.body.innerText")
+        for label in ("Table 1", "Table 2", "failed maps", "pairs.csv", "shapes.csv", "notes", "benchmarks"):
+            assert label in text
+        # every result's caption, as its information panel renders it
+        for path in results:
+            caption = page.evaluate(f"(() => {{ const d = document.createElement('div'); d.innerHTML = results[{json.dumps(path)}].caption;"
+                                    " return d.textContent.replace(/\\s+/g, ' ').trim(); })()")
+            assert len(caption) > 50, path
+            page.evaluate(f"app.showResultInfo({json.dumps(path)}), true")
+            page.wait_for(f"document.body.innerText.replace(/\\s+/g, ' ').includes({json.dumps(caption[:60])})", timeout=20)
+        for path, start in (("results/figures/synthetic/view3d.html", "Interactive 3D view of dataset synthetic"),
+                            ("results/figures/synthetic/fig1_transfer.png", "Figure 1 — a correspondence shown by colour transfer")):
+            page.evaluate(f"app.showResultInfo({json.dumps(path)}), true")
+            page.wait_for(f"document.body.innerText.replace(/\\s+/g, ' ').includes({json.dumps(start)})", timeout=20)
+        # a table, in the report's frame
+        page.evaluate("app.setView({content: 'html', contentPath: results['results/tables/table2.html'].data_uri,"
+                      " resultPath: 'results/tables/table2.html'}), true")
+        head = page.wait_for("document.querySelector('table th') && Array.from(document.querySelectorAll('th'), h => h.textContent)", frame=0)
+        assert "age_pcgau" in head and "mre" in head
+        assert page.errors == []
+    finally:
+        page.close()
+    # the zip report keeps each result as a file beside it: the 3D view opens in its frame
+    check_ok(run_snakemake(tiny_run, TINY, "--report", "report.zip"))
+    unzipped = tiny_run / "report_zip"
+    shutil.rmtree(unzipped, ignore_errors=True)
+    with zipfile.ZipFile(tiny_run / "report.zip") as z:
+        z.extractall(unzipped)
+    page = chromium.open((unzipped / "report" / "report.html").as_uri(), ready=REPORT_READY)
+    try:
+        view = "results/figures/synthetic/view3d.html"
+        page.evaluate(f"app.setView({{content: 'html', contentPath: results['{view}'].data_uri, resultPath: '{view}'}}), true")
+        assert page.wait_for("document.querySelectorAll('.gl-container canvas').length", frame=0, timeout=90) == 5
+        assert page.frame_urls()[0].endswith("/view3d.html") and page.errors == []
+    finally:
+        page.close()
 
 
 def test_benchmark_table_for_the_report(tiny_run):

@@ -2,13 +2,15 @@
 
 The per-dataset figures (:data:`~pcgau.workflow.paths.FIGURES`) are drawn on the dataset's
 first shape, with every basis at its first setting and the first k, by one job that runs each
-figure's adapter (``workflow/scripts/fig_<name>.py``). :class:`FigureWiring` is the part of
+figure's adapter (``workflow/scripts/fig_<name>.py``); the interactive 3D view of a dataset
+(``rule view3d``) shows Figure 1's maps for every pair. :class:`FigureWiring` is the part of
 :class:`~pcgau.workflow.plan.Plan` that names their inputs and parameters; it uses the plan's
 settings (``first_settings``, ``ks``, ``kmax``) and paths (``path``, ``basis_file``,
 ``shape_metric_files``).
 """
 
 from .paths import FIGURES, PATHS
+from .resources import view3d_mb
 
 ATOMS = [1, 2, 3, 5, 10, 20]  # Figure 2's atoms (0 is the first) unless figures.atoms says
 
@@ -17,9 +19,10 @@ class FigureWiring:
     """The figures' targets, inputs and parameters (a base class of :class:`~pcgau.workflow.plan.Plan`)."""
 
     def figure_files(self):
-        """Every figure of the run: per dataset, the relative errors (with ground truth), one
-        per sweep, and the time per stage."""
+        """Every figure of the run: per dataset, the 3D view, the relative errors (with ground
+        truth), one per sweep, and the time per stage."""
         out = [PATHS["figure"].format(dataset=d, figure=f) for d in self.datasets for f in FIGURES]
+        out += [PATHS["view3d"].format(dataset=d) for d in self.datasets]
         out += [PATHS["figure"].format(dataset=d, figure="relative_error") for d, ds in self.datasets.items() if ds.has_gt]
         out += [PATHS["sweep_figure"].format(param=p) for p in self.swept()]
         return out + [PATHS["times_figure"]]
@@ -57,6 +60,29 @@ class FigureWiring:
                 "bases": [st.describe() for st in self.first_settings().values()], "reference_basis": self.reference_basis,
                 "shapes": ds.shapes, "pairs": [list(p) for p in ds.pairs], "reference": self.reference_shape(dataset)}
 
+    def view3d_inputs(self, dataset):
+        """Named inputs of the 3D view of a dataset: ``shapes``, one file per shape of
+        :meth:`view3d_params`'s ``shapes``; with a method, Figure 1's ``map_<b>`` and, with
+        ground truth, ``err_<b>`` for every pair, each a list in the order of the pairs."""
+        ds = self.datasets[dataset]
+        out = {"shapes": [self._shape_file(dataset, s) for s in ds.paired_shapes]}
+        out.update(self._pair_inputs(dataset, ds.pairs, lambda files: files))
+        return out
+
+    def view3d_params(self, dataset):
+        """What the 3D view is told: Figure 1's parameters (the method, k, the bases at their first
+        setting, the vertical axis), every paired shape and every pair, in its inputs' order."""
+        ds = self.datasets[dataset]
+        return {"dataset": dataset, "up": ds.up, "method": self.figure_method(dataset), "k": self.ks[0],
+                "bases": [st.describe() for st in self.first_settings().values()],
+                "shapes": list(ds.paired_shapes), "pairs": [list(p) for p in ds.pairs]}
+
+    def view3d_mem_mb(self, dataset):
+        """``mem_mb`` of the 3D view's job (:func:`~pcgau.workflow.resources.view3d_mb`)."""
+        ds = self.datasets[dataset]
+        n = {s: self.vertex_count(dataset, s) or 20000 for s in ds.paired_shapes}
+        return view3d_mb(list(n.values()), [n[t] for _, t in ds.pairs], len(self.bases) if self.figure_method(dataset) else 0)
+
     # ----- the inputs of each figure ----------------------------------------------------------
     def _per_basis(self, prefix, files):
         """``{<prefix>_<basis>: files(setting)}`` for the first setting of every basis."""
@@ -90,12 +116,21 @@ class FigureWiring:
                        target=self._shape_file(dataset, ds.pairs[0][1]))
         return out
 
+    def _pair_inputs(self, dataset, pairs, pick):
+        """``map_<b>`` (and ``err_<b>``, with ground truth) of every basis for ``pairs``, by the
+        figures' method (none without one): ``pick`` makes each basis's list of files (one per
+        pair) the input (the list itself, or its one file)."""
+        ds = self.datasets[dataset]
+        out = {}
+        if self.figure_method(dataset):
+            kinds = {"map": "fmap", "err": "pair_metrics"} if ds.has_gt else {"map": "fmap"}
+            for prefix, kind in kinds.items():
+                out.update(self._per_basis(prefix, lambda st: pick([self._map_file(kind, dataset, st, a, t) for a, t in pairs])))
+        return out
+
     def _transfer_inputs(self, dataset):  # Figure 1: the first pair
         ds = self.datasets[dataset]
         a, t = ds.pairs[0]
         out = {"source": self._shape_file(dataset, a), "target": self._shape_file(dataset, t)}
-        if self.figure_method(dataset):
-            out.update(self._per_basis("map", lambda st: self._map_file("fmap", dataset, st, a, t)))
-            if ds.has_gt:
-                out.update(self._per_basis("err", lambda st: self._map_file("pair_metrics", dataset, st, a, t)))
+        out.update(self._pair_inputs(dataset, [(a, t)], lambda files: files[0]))
         return out

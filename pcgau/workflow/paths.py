@@ -26,6 +26,7 @@ PATHS = {
     # what the run is for
     "table": "results/tables/{table}.{ext}",
     "figure": "results/figures/{dataset}/{figure}.png",
+    "view3d": "results/figures/{dataset}/view3d.html",  # the interactive 3D view of every pair
     "sweep_figure": "results/figures/sweep_{param}.png",
     "times_figure": "results/figures/times.png",
     # per job: its time and memory (Snakemake's benchmark file), its output (log)
@@ -57,6 +58,7 @@ JOBS = {
     "tables": "tables",
     "benchmark_table": "benchmarks",
     "fig_dataset": "{dataset}",
+    "view3d": "{dataset}",
     "fig_relative_error": "{dataset}",
     "fig_sweep": "{param}",
     "fig_times": "times",

@@ -225,10 +225,16 @@ class Plan(FigureWiring):
     def notes(self):
         return [f"{name}: {note}" for name, ds in self.datasets.items() for note in ds.notes] + list(self.left_out)
 
+    def vertex_count(self, dataset, shape):
+        """The vertex count of a shape when known at parse time (a user mesh's; a synthetic
+        shape's estimate from its resolution), else None."""
+        ds = self.datasets[dataset]
+        return ds.n.get(shape) or (int(1.6 * ds.generate.get("resolution", 3000)) if ds.kind == "synthetic" else None)
+
     def mem_mb(self, stage, dataset, shape=None, q=None, params=None):
         """``mem_mb`` of one job of ``stage`` (see :func:`resources_mb`; ``params``: a basis job's)."""
         ds = self.datasets[dataset]
-        n = ds.n.get(shape) or (int(1.6 * ds.generate.get("resolution", 3000)) if ds.kind == "synthetic" else None)
+        n = self.vertex_count(dataset, shape)
         k = self.kmax if stage in ("fmap", "pair") else max(self.kmax, self.lb_k(dataset))
         return resources_mb(stage, n, q or max(self.qs, default=registry.DEFAULTS["q"]), k, self.full_geodesics_max_n, params)
 

@@ -39,3 +39,13 @@ def resources_mb(stage, n=None, q=registry.DEFAULTS["q"], k=200, max_full=12000,
     # a basis job: the basis's own memory model (pcgau.registry.Basis.memory)
     est = registry.basis(stage).memory_mb(n, k, **{**(params or {}), "q": q}) if stage in registry.basis_names() else est[stage]
     return int(min(300 + est, 512000))
+
+
+def view3d_mb(shape_ns, target_ns, n_bases):
+    """A memory estimate (MB) for the 3D view of a dataset (``rule view3d``): its shapes of
+    ``shape_ns`` vertices, pairs whose targets have ``target_ns`` vertices, ``n_bases`` maps per
+    pair. The page (plotly's 4.8 MB bundle, then every mesh once and every map and error map as
+    base64) is held about three times over (the data, its JSON, the page), beside one shape's
+    arrays at a time."""
+    page = 5e6 + 4 / 3 * (sum(39 * n for n in shape_ns) + n_bases * sum(8 * n for n in target_ns))
+    return int(min(300 + 3 * page / 1e6 + 200 * max(shape_ns, default=0) / 1e6, 512000))

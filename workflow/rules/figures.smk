@@ -1,6 +1,7 @@
 # Stage 9: the figures (PNG), each in the report with its caption (reports/captions/).
 # Per dataset, drawn on its first shape with the first value of every parameter list, by one
-# job (workflow/scripts/fig_dataset.py runs each figure's adapter, fig_<name>.py).
+# job (workflow/scripts/fig_dataset.py runs each figure's adapter, fig_<name>.py); and the
+# dataset's interactive 3D view (HTML, workflow/scripts/view3d.py).
 
 from pcgau.tables import FAIL_RATIO
 
@@ -28,6 +29,25 @@ rule fig_dataset:  # the five figures of a dataset in one job: one Python and ma
         mem_mb=lambda wc: plan.mem_mb("figure", wc.dataset, plan.reference_shape(wc.dataset)),
     script:
         "../scripts/fig_dataset.py"
+
+
+rule view3d:  # the interactive 3D view of a dataset: Figure 1's panels for every pair, in one HTML file
+    input:
+        unpack(lambda wc: plan.view3d_inputs(wc.dataset)),
+    output:
+        report(pattern("view3d"), caption=os.path.join(CAPTIONS, "view3d.rst"), category="Figures",
+               subcategory="{dataset}", labels={"dataset": "{dataset}", "figure": "view3d (interactive)"}),
+    params:
+        view=lambda wc: plan.view3d_params(wc.dataset),
+    benchmark:
+        benchmark_file("view3d")
+    log:
+        log_file("view3d"),
+    threads: 1
+    resources:
+        mem_mb=lambda wc: plan.view3d_mem_mb(wc.dataset),
+    script:
+        "../scripts/view3d.py"
 
 
 rule fig_relative_error:  # per-pair RE of each basis against the reference, failed maps marked; from the pairs table
