@@ -6,7 +6,8 @@ port, no websocket, no dependency. WebGL runs on SwiftShader, the CPU renderer s
 Chromium (``--use-angle=swiftshader``), as there is no GPU::
 
     with Chromium() as browser:
-        page = browser.open("file:///tmp/view3d.html", ready="window.view3dReady")
+        page = browser.open(Path("view3d.html").resolve().as_uri(),
+                            ready="window.view3dReady && window.view3dReady.then(() => true)")
         assert page.errors == [] and page.evaluate("document.querySelectorAll('canvas').length") > 0
         png = page.screenshot()
 
