@@ -557,20 +557,18 @@ def test_report_in_headless_chromium(tiny_run, tiny_report, chromium):
 def test_report_refuses_the_results_of_another_config(tiny_run, tmp_path):
     """After a run with config A, then one with config B, ``--report`` with A showed A's figures
     beside B's tables (one path for every config). Now it stops with one line naming what has
-    not run and the command to run, and writes no report; after A's run again it is built."""
+    not run and the command to run, and writes no report (the report of a finished run:
+    test_report_is_one_html_file)."""
     work = tmp_path / "run"
     shutil.copytree(tiny_run, work, symlinks=True)
     other = dict(TINY, zoomout={"k0": 12})  # config B: other ZoomOut maps, so other tables
-    check_ok(run_snakemake(work, other))
+    check_ok(run_snakemake(work, other, "results/tables/table2.csv"))  # B's tables (its figures do not matter)
     proc = run_snakemake(work, TINY, "--report", "stale.html")
     assert proc.returncode != 0 and not (work / "stale.html").exists()
     lines = [line for line in proc.stderr.splitlines() if line.startswith("pcgau report:")]
     assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr[-2000:]
     assert "not this config's run" in lines[0] and "tables 1" in lines[0] and "pair 4" in lines[0], lines[0]
     assert "run `snakemake -c2 --configfile " in lines[0] and "cfg.yaml` first" in lines[0], lines[0]
-    check_ok(run_snakemake(work, TINY))
-    check_ok(run_snakemake(work, TINY, "--report", "stale.html"))
-    assert "table2.html" in (work / "stale.html").read_text()
 
 
 def test_benchmark_table_for_the_report(tiny_run):
