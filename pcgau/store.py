@@ -40,12 +40,46 @@ except ImportError:  # Python 3.10
     tomllib = None
 
 
+#: while :func:`remember_digests` is active: file identity -> SHA-256 (see :func:`file_digest`)
+_DIGESTS = None
+
+
+@contextmanager
+def remember_digests():
+    """Within the block, :func:`file_digest` hashes each file once.
+
+    For a workflow job (:func:`pcgau.workflow.job.one_line_errors`), whose inputs do not change
+    while it runs and which records the same ones in an artifact per k: FAUST's 190 MB evaluation
+    geodesics were hashed 9 times by a map job, 13 of its 22 s. A file is known by its identity
+    (device, inode, size, modification and change times), so one written again is hashed again
+    (except a rewrite in place to the same size within the same tick of the file clock, a few
+    ms: a job's inputs are not rewritten while it runs, and its own artifacts are replaced by a
+    rename, which gives a new inode).
+    """
+    global _DIGESTS
+    outer = _DIGESTS
+    if outer is None:
+        _DIGESTS = {}
+    try:
+        yield
+    finally:
+        _DIGESTS = outer
+
+
 def file_digest(path, chunk=1 << 20):
-    """SHA-256 hex digest of a file."""
+    """SHA-256 hex digest of a file (read once per file inside :func:`remember_digests`)."""
+    key = None
+    if _DIGESTS is not None:
+        st = os.stat(path)
+        key = (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+        if key in _DIGESTS:
+            return _DIGESTS[key]
     h = hashlib.sha256()
     with open(path, "rb") as fh:
         for block in iter(lambda: fh.read(chunk), b""):
             h.update(block)
+    if key is not None:
+        _DIGESTS[key] = h.hexdigest()
     return h.hexdigest()
 
 

@@ -35,6 +35,32 @@ def leftovers(folder):
     return sorted(p.name for p in folder.iterdir() if ".tmp-" in p.name)
 
 
+def test_a_job_hashes_each_input_once_and_a_rewritten_one_again(tmp_path, monkeypatch):
+    """Inside store.remember_digests (every workflow job), a file recorded as an input of several
+    artifacts is read once; a file written again (in place or replaced) is read again; outside,
+    every call reads the file."""
+    import hashlib
+
+    src = tmp_path / "geo.bin"
+    src.write_bytes(b"a" * 5000)
+    reads = []
+    real_open = open
+    monkeypatch.setattr(store, "open", lambda p, *a, **k: reads.append(os.fspath(p)) or real_open(p, *a, **k),
+                        raising=False)
+    with store.remember_digests():
+        first = [store.file_digest(src) for _ in range(3)]
+        assert first == [hashlib.sha256(b"a" * 5000).hexdigest()] * 3 and len(reads) == 1
+        time.sleep(0.05)  # a later clock tick: the file times are as coarse as the kernel's tick
+        with real_open(src, "r+b") as fh:  # the same size, in place
+            fh.write(b"b")
+        assert store.file_digest(src) == hashlib.sha256(b"b" + b"a" * 4999).hexdigest()
+        (tmp_path / "new.bin").write_bytes(b"c" * 5000)
+        os.replace(tmp_path / "new.bin", src)  # replaced, as write_artifact does
+        assert store.file_digest(src) == hashlib.sha256(b"c" * 5000).hexdigest() and len(reads) == 3
+    store.file_digest(src), store.file_digest(src)
+    assert len(reads) == 5
+
+
 def test_round_trip_with_provenance(tmp_path):
     (tmp_path / "mesh.off").write_text("OFF\n")
     path = tmp_path / "out" / "a.h5"

@@ -15,6 +15,7 @@ from contextlib import contextmanager
 
 from ..errors import InputError
 from ..progress import show as show_progress
+from ..store import remember_digests
 
 
 @contextmanager
@@ -27,7 +28,7 @@ def one_line_errors(stage="", log=None):
     traceback of a failed job; the error line also goes to the terminal (the stderr the job was
     started with), where Python prints a traceback as before.
     """
-    with _output_to(_first(log)) as terminal:
+    with _output_to(_first(log)) as terminal, remember_digests():  # a job's inputs are hashed once
         show_progress()  # the library's progress messages go to the log too
         try:
             yield
