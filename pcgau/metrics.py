@@ -102,6 +102,24 @@ def embedding_metrics(Phi, geodesics=None, s=80, t=10, chunk=512, vertices=None,
 
     Returns dict of (n,) (or (v,)) float64 arrays ``dis``, ``egdc``, ``mgd``.
     """
+    return _embedding_metrics(Phi, geodesics, s, t, chunk, vertices, mesh, {})
+
+
+def embedding_metrics_sizes(atoms, ks, geodesics=None, s=80, t=10, chunk=512, vertices=None, mesh=None):
+    """:func:`embedding_metrics` of the first k atoms for each k of ``ks``: a list of its dicts,
+    the values of :func:`embedding_metrics` at each k bit for bit.
+
+    A workflow job computes every k of a shape: with the geodesic matrix (or rows of it), the t
+    smallest distances from each vertex, which do not depend on the basis, are found once.
+    """
+    closest = {}
+    return [_embedding_metrics(np.asarray(atoms)[:, :int(k)], geodesics, s, t, chunk, vertices, mesh, closest)
+            for k in ks]
+
+
+def _embedding_metrics(Phi, geodesics, s, t, chunk, vertices, mesh, closest_of):
+    """:func:`embedding_metrics`; ``closest_of``: a dict, chunk start -> the t smallest geodesic
+    distances of its vertices, filled and reused (only with ``geodesics``)."""
     if geodesics is None and mesh is None:
         raise TypeError("embedding_metrics needs the geodesics or the mesh (V, F)")
     Phi = np.ascontiguousarray(Phi, dtype=np.float64)
@@ -123,10 +141,14 @@ def embedding_metrics(Phi, geodesics=None, s=80, t=10, chunk=512, vertices=None,
         nn, emb = _embedding_neighbours(Phi, sq, idx, m, chunk)
         if geodesics is None:
             geo, closest = _local_geodesics(V, F, graph, idx, nn, t)
+        elif isinstance(geodesics, np.ndarray) and start in closest_of:  # only the entries needed
+            geo, closest = np.asarray(geodesics[idx[:, None], nn], dtype=np.float64), closest_of[start]
         else:
             G = _rows(geodesics, idx)  # (c, n)
             geo = np.take_along_axis(G, nn, axis=1)
-            closest = np.partition(G, t - 1, axis=1)[:, :t]
+            if start not in closest_of:
+                closest_of[start] = np.partition(G, t - 1, axis=1)[:, :t].copy()  # not a view of G
+            closest = closest_of[start]
         out["dis"][pos] = emb[:, 1] / geo[:, 1]
         e, g = emb[:, :s] - emb[:, :s].mean(1, keepdims=True), geo[:, :s] - geo[:, :s].mean(1, keepdims=True)
         out["egdc"][pos] = (e * g).sum(1) / np.sqrt((e * e).sum(1) * (g * g).sum(1))

@@ -291,6 +291,21 @@ def test_embedding_metrics_match_brute_force(mesh):
         assert np.allclose(local[name], exact[name], rtol=1e-12, atol=0), name
 
 
+def test_embedding_metrics_sizes_are_the_metrics_at_each_k(mesh):
+    """One call for several k (the workflow's shape_metrics job) gives each k's values bit for bit:
+    with a float32 matrix (as stored), float64 rows by a callable, and bounded searches."""
+    V, F = mesh
+    Phi = pcgau.pc_gau_basis(V, F, pcgau.massmatrix(V, F), q=100, k=24)
+    D32 = geodesics.geodesic_matrix(V, F)
+    ks = [24, 8, 16]
+    for geo, kw in ((D32, {}), (lambda idx: D32[idx].astype(np.float64), {}), (None, {"mesh": (V, F)})):
+        together = metrics.embedding_metrics_sizes(Phi, ks, geo, s=30, t=5, chunk=97, **kw)
+        for k, got in zip(ks, together):
+            alone = metrics.embedding_metrics(Phi[:, :k], geo, s=30, t=5, chunk=97, **kw)
+            assert all(np.array_equal(got[name], alone[name]) for name in alone), k
+    assert not np.array_equal(together[0]["egdc"], together[1]["egdc"])  # the sizes do differ
+
+
 def test_nearest_distances_are_the_smallest_of_each_row(mesh):
     V, F = mesh
     D = geodesics.geodesic_matrix(V, F, dtype=np.float64)

@@ -18,10 +18,10 @@ with one_line_errors("shape_metrics", snakemake.log):
     D = evaluation_geodesics(snakemake.input.evalgeo, shape)  # None above full_geodesics_max_n
     funcs = metrics.test_functions(shape.V, shape.F)
     kind, bparams = parse_basis_slug(wc.basis)
-    for k in ks:
+    # without the stored matrix, bounded searches find the distances the metrics need, exactly
+    per_k = metrics.embedding_metrics_sizes(atoms, ks, D, s=int(wc.s), t=int(wc.t), mesh=(shape.V, shape.F))
+    for k, emb in zip(ks, per_k):
         Phi = atoms[:, :k]
-        # without the stored matrix, bounded searches find the distances the metrics need, exactly
-        emb = metrics.embedding_metrics(Phi, D, s=int(wc.s), t=int(wc.t), mesh=(shape.V, shape.F))
         energy = metrics.dirichlet_energy(Phi, shape.stiffness, shape.mass)
         approx = metrics.approximation_error(Phi, shape.mass, funcs)
         params = provenance(wc, stage="shape_metrics", basis=kind, slug=wc.basis, k=k, **bparams)
