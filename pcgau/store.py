@@ -26,7 +26,7 @@ import platform
 import re
 import secrets
 import shutil
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from importlib import metadata
 
 import h5py
@@ -189,6 +189,19 @@ def atomic_path(path):
     finally:
         if os.path.lexists(tmp):
             os.unlink(tmp)
+
+
+@contextmanager
+def atomic_paths(paths):
+    """:func:`atomic_path` for several files written together (a figure and its PDF): a list
+    of temporary paths, each renamed to its file when the block ends without error (each rename
+    atomic), all removed otherwise.
+
+        with atomic_paths(["x.png", "x.pdf"]) as (png, pdf):
+            ...
+    """
+    with ExitStack() as stack:
+        yield [stack.enter_context(atomic_path(p)) for p in paths]
 
 
 @contextmanager

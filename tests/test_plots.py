@@ -1,5 +1,7 @@
 """The figure layer with three bases: every figure draws every basis it is given, in order, with
-the registry's labels and colours looked up when it is drawn (fast: no workflow run)."""
+the registry's labels and colours looked up when it is drawn; the files (PNG at the asked dpi, PDF,
+SVG), the labelled colour bars, the layout (no empty cell, nothing clipped, no wide blank band) and
+which way is up (synthetic meshes turned by known rotations; the real meshes, slow)."""
 
 import csv
 import runpy
@@ -16,6 +18,7 @@ from meshes import torus
 from pcgau import plots, registry, tables
 
 REPO = Path(__file__).resolve().parent.parent
+LOW = 72  # dpi of the figures whose pixels no test reads (their layout is in inches); the default is checked once
 TOY = registry.Basis("toy", "Toy", "tab:green", compute=lambda s, k: None)
 
 
@@ -30,12 +33,30 @@ def rgba(c):
     return mcolors.to_rgba(c)
 
 
-def check_png(path):
-    """The file is a PNG that matplotlib reads back as an image."""
+def check_png(path, dpi=plots.DPI):
+    """The file is a PNG that matplotlib reads back as an image, at ``dpi`` (its pHYs chunk, read
+    by PIL)."""
+    from PIL import Image
+
     with open(path, "rb") as fh:
         assert fh.read(8) == b"\x89PNG\r\n\x1a\n"
     img = mimage.imread(path)
     assert img.ndim == 3 and img.shape[0] > 50 and img.shape[1] > 50
+    with Image.open(path) as im:
+        assert [round(d) for d in im.info["dpi"]] == [dpi, dpi], im.info.get("dpi")
+
+
+def check_pdf(path):
+    """The file is a whole PDF."""
+    with open(path, "rb") as fh:
+        head = fh.read()
+    assert head.startswith(b"%PDF-") and b"%%EOF" in head[-32:], path
+
+
+def check_svg(path):
+    """The file is a whole SVG document."""
+    text = Path(path).read_text()
+    assert text.lstrip().startswith("<?xml") and "<svg" in text[:2000] and text.rstrip().endswith("</svg>"), path
 
 
 def titles(fig):
@@ -69,35 +90,35 @@ def test_mesh_figures_draw_every_basis(tmp_path, toy):
     labels = ["PC-GAU", "Toy", "LB"]
     Phi = {lb: rng.standard_normal((n, 6)) for lb in labels}
 
-    fig = plots.plot_atoms(V, F, Phi, [1, 2, 7], tmp_path / "atoms.png")
-    check_png(tmp_path / "atoms.png")
+    fig = plots.plot_atoms(V, F, Phi, [1, 2, 7], tmp_path / "atoms.png", dpi=LOW)
+    check_png(tmp_path / "atoms.png", LOW)
     assert [t for t in titles(fig) if t] == [f"{lb} atom {j}" for lb in labels for j in (1, 2)]
     assert [f"{lb}: atom 7 > k" for lb in labels] == [t for t in texts(fig) if "> k" in t]
     assert fig.get_suptitle() == "First atoms of PC-GAU, Toy and LB"
-    assert fig.axes[0].get_subplotspec().get_gridspec().get_geometry() == (3, 3)  # one row per basis
+    assert plots.grid_geometry(fig) == (3, 3)  # one row per basis
 
     energies = {lb: np.sort(rng.random(6)) * 10 for lb in labels + ["mystery"]}
-    fig = plots.plot_dirichlet(energies, tmp_path / "dirichlet.png", colors={"mystery": "black"})
-    check_png(tmp_path / "dirichlet.png")
+    fig = plots.plot_dirichlet(energies, tmp_path / "dirichlet.png", colors={"mystery": "black"}, dpi=LOW)
+    check_png(tmp_path / "dirichlet.png", LOW)
     ax = fig.axes[0]
     assert legend_texts(ax) == labels + ["mystery"]
     assert [rgba(line.get_color()) for line in ax.lines] == [rgba(c) for c in ("tab:red", "tab:green", "tab:blue", "black")]
 
     values = {lb: rng.random(n) for lb in labels}
     fig = plots.plot_metric_maps((V, F, "auto"), [("EGDC", values, "magma"), ("MGD", dict(values, Toy=None), "magma_r")],
-                                 tmp_path / "maps.png", "maps")
-    check_png(tmp_path / "maps.png")
+                                 tmp_path / "maps.png", "maps", dpi=LOW)
+    check_png(tmp_path / "maps.png", LOW)
     assert [t.split(" (mean")[0] for t in titles(fig) if t] == [f"EGDC: {lb}" for lb in labels] + ["MGD: PC-GAU", "MGD: LB"]
     assert "MGD\nToy: not available" in texts(fig)
 
     p2p = {lb: rng.integers(0, n, n) for lb in labels}
     errors = {"PC-GAU": rng.random(n), "Toy": None, "LB": rng.random(n)}
-    fig = plots.plot_transfer((V, F), (V, F), p2p, errors, tmp_path / "transfer.png", "transfer")
-    check_png(tmp_path / "transfer.png")
+    fig = plots.plot_transfer((V, F), (V, F), p2p, errors, tmp_path / "transfer.png", "transfer", dpi=LOW)
+    check_png(tmp_path / "transfer.png", LOW)
     shown = [t for t in titles(fig) if t]
     assert shown[:4] == ["source"] + [f"target, {lb}" for lb in labels]
     assert [t.split(" (AGE")[0] for t in shown[4:]] == ["error, PC-GAU", "error, LB"] and "Toy: no ground truth" in texts(fig)
-    assert fig.axes[0].get_subplotspec().get_gridspec().get_geometry() == (2, 4)  # one column per basis + the source
+    assert plots.grid_geometry(fig) == (2, 4)  # one column per basis + the source
 
 
 def comparison(basis, setting, source, age, age_ref, failed=None, method="zoomout", k=60, **params):
@@ -327,3 +348,266 @@ def test_table_figure_adapters(tmp_path, toy):
     sweep = {"basis": "pcgau", "param": "sigma", "k": 60,
              "reference": {"pcgau": {"q": 1000, "sigma": 0.05, "normalize": True}, "toy": {}, "lb": {}}}
     run_adapter("fig_sweep", tmp_path / "sweep.png", {"pairs": str(pairs)}, {"sweep": sweep}, {"param": "sigma"})
+
+
+# ----- files, colour bars, layout ----------------------------------------------------------------
+
+def colorbar_labels(fig):
+    """The labels of a figure's colour bars, their lines joined."""
+    return [ax.get_ylabel().replace("\n", " ") for ax in fig.axes if ax.get_label() == "colorbar"]
+
+
+def mesh_axes(fig):
+    return [ax for ax in fig.axes if ax.get_label() != "colorbar" and ax.collections]
+
+
+def check_layout(fig):
+    """Every panel and colour bar inside the figure, none overlapping another; every mesh inside
+    its panel with a margin (nothing clipped); every cell of the grid used (no empty panel)."""
+    boxes = [ax.get_position() for ax in fig.axes]
+    for b in boxes:
+        assert 0 <= b.x0 < b.x1 <= 1 and 0 <= b.y0 < b.y1 <= 1, b
+    for i, b in enumerate(boxes):
+        for c in boxes[i + 1:]:
+            assert min(b.x1, c.x1) <= max(b.x0, c.x0) + 1e-9 or min(b.y1, c.y1) <= max(b.y0, c.y0) + 1e-9, (b, c)
+    for ax in mesh_axes(fig):
+        xy = np.concatenate([p.vertices for p in ax.collections[0].get_paths()])
+        (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+        pad = 0.9 * plots.meshes.MARGIN * np.ptp(xy, axis=0).max()
+        assert x0 + pad <= xy[:, 0].min() and xy[:, 0].max() <= x1 - pad, (ax.get_title(), (x0, x1), np.ptp(xy, axis=0))
+        assert y0 + pad <= xy[:, 1].min() and xy[:, 1].max() <= y1 - pad, (ax.get_title(), (y0, y1))
+    panels = [ax.get_position() for ax in fig.axes if ax.get_label() != "colorbar"]
+    tops, lefts = sorted({round(b.y1, 6) for b in panels}), sorted({round(b.x0, 6) for b in panels})
+    covered = {(r, lefts.index(round(b.x0, 6))) for b in panels for r, t in enumerate(tops) if b.y0 < t - 1e-6 <= b.y1}
+    assert covered == {(r, c) for r in range(len(tops)) for c in range(len(lefts))}
+
+
+def blank_bands(path):
+    """The widest band of blank (white) pixel rows and of columns of a PNG, as fractions of its
+    height and width."""
+    img = mimage.imread(path)[..., :3]
+    blank = (img > 0.98).all(axis=2)
+
+    def widest(flags):
+        best = run = 0
+        for f in flags:
+            run = run + 1 if f else 0
+            best = max(best, run)
+        return best / len(flags)
+
+    return widest(blank.all(axis=1)), widest(blank.all(axis=0))
+
+
+def creature(h=0.1, seed=0):
+    """The synthetic quadruped (pcgau.synthetic, stored z-up: legs along -z), coarse, unit area."""
+    from pcgau.synthetic.body import make_body
+    from pcgau.synthetic.meshing import implicit_mesh
+
+    V, F = implicit_mesh(make_body(seed), h)
+    a = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1).sum()
+    return V / np.sqrt(a), F
+
+
+@pytest.fixture(scope="module")
+def quadruped():
+    return creature()
+
+
+def test_figures_are_written_in_every_format_at_the_asked_dpi(tmp_path, quadruped):
+    V, F = quadruped
+    n = len(V)
+    rng = np.random.default_rng(0)
+    paths = [tmp_path / "a.png", tmp_path / "a.pdf", tmp_path / "a.svg"]
+    plots.plot_atoms(V, F, {"PC-GAU": rng.standard_normal((n, 4))}, [1, 2], paths)
+    check_png(paths[0])  # the default, plots.DPI
+    assert plots.DPI >= 200
+    check_pdf(paths[1])
+    check_svg(paths[2])
+    assert b"/Subtype /Image" in paths[1].read_bytes()  # the mesh rasterized, the text as text
+    assert "<image" in paths[2].read_text()
+    # the same figure gives the same bytes (no date, no random id): reruns leave the files equal
+    again = [tmp_path / "b.png", tmp_path / "b.pdf", tmp_path / "b.svg"]
+    plots.plot_atoms(V, F, {"PC-GAU": np.random.default_rng(0).standard_normal((n, 4))}, [1, 2], again)
+    assert all(p.read_bytes() == q.read_bytes() for p, q in zip(paths, again))
+    plots.plot_dirichlet({"LB": np.arange(5.0)}, tmp_path / "d.png", dpi=300)
+    check_png(tmp_path / "d.png", 300)
+    with pytest.raises(ValueError, match="not 'jpg'"):
+        plots.plot_dirichlet({"LB": np.arange(5.0)}, tmp_path / "d.jpg")
+
+
+def test_colour_bars_name_their_quantity_and_unit(tmp_path, quadruped):
+    V, F = quadruped
+    n = len(V)
+    rng = np.random.default_rng(0)
+    labels = ["PC-GAU", "LB"]
+    fig = plots.plot_atoms(V, F, {lb: rng.standard_normal((n, 4)) for lb in labels}, [1, 2, 3], tmp_path / "atoms.png", dpi=LOW)
+    assert colorbar_labels(fig) == ["atom value / its largest |value|"]  # one for the figure: every atom scaled to [-1, 1]
+    assert [ax.get_ylim() for ax in fig.axes if ax.get_label() == "colorbar"] == [(-1.0, 1.0)]
+    errors = {lb: rng.random(n) for lb in labels}
+    fig = plots.plot_transfer((V, F), (V, F), {lb: rng.integers(0, n, n) for lb in labels}, errors, tmp_path / "t.png", "t",
+                              dpi=LOW)
+    assert colorbar_labels(fig) == ["geodesic error on the source (unit-area mesh)"]  # the error row's
+    rows = [("EGDC", errors, "magma", plots.METRIC_LABELS["egdc"]), ("MGD", errors, "magma_r", plots.METRIC_LABELS["mgd"])]
+    fig = plots.plot_metric_maps((V, F, "auto"), rows, tmp_path / "m.png", "maps", dpi=LOW)
+    assert colorbar_labels(fig) == [
+        "EGDC: correlation of embedding and geodesic distances (1 is ideal)", "MGD: ratio of mean geodesic distances (1 is ideal)"]
+    fig = plots.plot_metric_maps((V, F, "auto"), [("Dis", errors, "magma")], tmp_path / "m1.png", "maps", dpi=LOW)
+    assert colorbar_labels(fig) == ["Dis"]  # without a unit given: the metric's name
+    ax = plots.plot_dirichlet({"LB": np.arange(5.0)}, tmp_path / "d.png", dpi=LOW).axes[0]
+    assert "unit-area mesh" in ax.get_ylabel() and ax.get_xlabel() == "atom index (0 is the first)"
+
+
+@pytest.mark.parametrize("shape", ["quadruped", "tall"])
+def test_layout_fills_the_grid_and_clips_nothing(tmp_path, quadruped, shape):
+    """Figure 1 is exactly its panels (the source takes two rows), every mesh inside its panel,
+    no panel over another, and no blank band wider than a panel's margin, for a wide (quadruped)
+    and a tall (the same turned upright on its tail) mesh."""
+    V, F = quadruped
+    if shape == "tall":
+        V = V[:, [2, 1, 0]] * [1, 1, -1]  # head-to-tail along z: a tall panel
+    n = len(V)
+    rng = np.random.default_rng(0)
+    labels = ["PC-GAU", "Toy", "LB"]
+    fig = plots.plot_transfer((V, F), (V, F), {lb: rng.integers(0, n, n) for lb in labels},
+                              {lb: rng.random(n) for lb in labels}, tmp_path / "t.png", "a title " * 12, up="z", dpi=LOW)
+    assert plots.grid_geometry(fig) == (2, 4) and len(mesh_axes(fig)) == 1 + 2 * len(labels)
+    check_layout(fig)
+    rows, cols = blank_bands(tmp_path / "t.png")
+    assert rows < 0.12 and cols < 0.12, (rows, cols)
+    fig = plots.plot_transfer((V, F), (V, F), {lb: rng.integers(0, n, n) for lb in labels}, None, tmp_path / "u.png", "t", up="z",
+                              dpi=LOW)
+    assert plots.grid_geometry(fig) == (1, 4) and not colorbar_labels(fig)  # no ground truth: one row, no colour bar
+    check_layout(fig)
+    fig = plots.plot_atoms(V, F, {lb: rng.standard_normal((n, 12)) for lb in labels}, [1, 2, 3, 5, 10], tmp_path / "a.png",
+                           up="z", dpi=LOW)
+    assert plots.grid_geometry(fig) == (3, 5)
+    check_layout(fig)
+    assert max(blank_bands(tmp_path / "a.png")) < 0.12
+
+
+# ----- which way is up -------------------------------------------------------------------------
+
+def rotation(axis, degrees):
+    a = np.radians(degrees)
+    c, s = np.cos(a), np.sin(a)
+    i, j = [k for k in range(3) if k != "xyz".index(axis)]
+    R = np.eye(3)
+    R[i, i], R[i, j], R[j, i], R[j, j] = c, -s, s, c
+    return R
+
+
+def axis_name(d):
+    """The coordinate axis (``x``, ``-y``, ...) nearest to the direction ``d``."""
+    k = int(np.argmax(np.abs(d)))
+    return ("-" if d[k] < 0 else "") + "xyz"[k]
+
+
+@pytest.mark.parametrize("turn", [None, ("x", 90), ("x", -90), ("y", 90), ("y", -90), ("x", 180), ("z", 90)])
+def test_upright_axis_follows_a_known_rotation(quadruped, turn):
+    """The quadruped stored z-up, turned by a known rotation R: up is R e_z, also when the turn is
+    off by 10 degrees about another axis (the feet, the lowest tenth along R e_z, are then in the
+    lowest fifth of the chosen axis); an explicit up still wins."""
+    V, F = quadruped
+    R = rotation(*turn) if turn else np.eye(3)
+    W = V @ R.T
+    up = axis_name(R @ [0, 0, 1.0])
+    assert plots.upright_axis((W, F)) == up
+    assert plots.view_depth((W, F), up) == axis_name(R @ [0, 1.0, 0])[-1]  # seen from its side (left-right: y)
+    k, sign = "xyz".index(up[-1]), (-1 if up[0] == "-" else 1)
+    assert np.allclose(plots.view_frame(W, up, F)[:, 2], sign * (W[:, k] - 0.5 * (W[:, k].max() + W[:, k].min())))
+    tilted = rotation("z" if turn is None or turn[0] != "z" else "x", 10) @ R
+    T = V @ tilted.T
+    assert plots.upright_axis((T, F)) == up
+    true = T @ (tilted @ [0, 0, 1.0])
+    h = plots.view_frame(T, up, F)[:, 2]
+    assert (h[true <= np.percentile(true, 10)] <= np.percentile(h, 20)).all()
+    other = "y" if up[-1] != "y" else "-x"  # explicit: that axis is up, whatever the rule says
+    j, sign = "xyz".index(other[-1]), (-1 if other[0] == "-" else 1)
+    assert np.allclose(plots.view_frame(W, other, F)[:, 2], sign * (W[:, j] - 0.5 * (W[:, j].max() + W[:, j].min())))
+
+
+def test_up_must_be_an_axis(quadruped):
+    V, F = quadruped
+    for bad in ("up", "--y", "w", "Y"):
+        with pytest.raises(ValueError, match="up must be auto, x, y, z"):
+            plots.view_frame(V, bad, F)
+    with pytest.raises(ValueError, match="need the faces F"):
+        plots.view_frame(V, "auto")
+    with pytest.raises(ValueError, match="depth axis must be x, y or z other than up"):
+        plots.view_frame(V, "-z", F, depth="z")
+    assert np.allclose(plots.view_frame(V, "z", depth="y"), plots.view_frame(V, "z", F))  # given both: F not needed
+
+
+# the stored up axis of each real set (data README: FAUST y-up, TOSCA z-up; cat and lion y-up)
+REAL_UP = {"faust": "y", "faust_remeshed": "y", "tosca": "z", "cat_lion": "y"}
+REAL_DEPTH = {"faust": "z", "faust_remeshed": "z", "tosca": "x", "cat_lion": "x"}  # humans from the front, animals from the side
+# the one real shape the rule turns on its side (pcgau/plots/upright.py, "Limits")
+REAL_EXCEPTIONS = {"tosca/centaur3"}
+
+
+@pytest.fixture(scope="module")
+def real_meshes(data_dir):
+    import warnings
+
+    from pcgau import load_mesh
+
+    out = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the remeshed FAUST's self-contacts
+        for folder in REAL_UP:
+            for path in sorted((data_dir / folder).glob("*.off")):
+                out[f"{folder}/{path.stem}"] = load_mesh(path, normalize=True)
+    return out
+
+
+def test_real_meshes_stand_upright(real_meshes):
+    """Every real shape but the documented exception gets its set's stored up, feet down: the
+    lowest tenth of its vertices along the chosen up are the lowest tenth along the true up
+    (the feet, hooves, paws); summed over each set (as a dataset's figures do) every set does."""
+    wrong = {}
+    for name, (V, F) in real_meshes.items():
+        up = plots.upright_axis((V, F))
+        if up != REAL_UP[name.split("/")[0]]:
+            wrong[name] = up
+            continue
+        h = plots.view_frame(V, up, F)[:, 2]
+        true = V[:, "xyz".index(REAL_UP[name.split("/")[0]])]
+        low = h <= np.percentile(h, 10)
+        assert np.array_equal(low, true - true.min() <= np.percentile(true - true.min(), 10)), name
+    assert set(wrong) == REAL_EXCEPTIONS, wrong
+    sets = {}
+    for name, mesh in real_meshes.items():
+        sets.setdefault(name.rstrip("0123456789"), []).append(mesh)  # tosca/wolf, tosca/centaur, faust/tr_reg_, ...
+    assert {s: plots.upright_axis(m) for s, m in sets.items()} == {s: REAL_UP[s.split("/")[0]] for s in sets}
+    assert {s: plots.view_depth(m, REAL_UP[s.split("/")[0]]) for s, m in sets.items()} == {
+        s: REAL_DEPTH[s.split("/")[0]] for s in sets}
+
+
+@pytest.mark.slow
+def test_synthetic_dataset_stands_upright():
+    """The five shapes of the default synthetic dataset (stored z-up), each on its own."""
+    from pcgau.synthetic import make_dataset
+
+    assert {name: plots.upright_axis((V, F)) for name, (V, F, _) in make_dataset(seed=0).items()} == {
+        name: "z" for name in ("pose0", "pose1", "pose2", "pose3", "remesh0")}
+
+
+def test_real_figures_are_upright_and_unclipped(tmp_path, real_meshes):
+    """Figure 1 of a TOSCA centaur pair and a remeshed FAUST pair with up: auto: the projected
+    vertical of every panel is the set's up (the feet at the bottom of the panel), nothing clipped."""
+    for a, b in (("tosca/centaur0", "tosca/centaur1"), ("faust_remeshed/tr_reg_000", "faust_remeshed/tr_reg_020")):
+        (VM, FM), (VN, FN) = real_meshes[a], real_meshes[b]
+        p2p = {"PC-GAU": np.zeros(len(VN), dtype=int), "LB": np.zeros(len(VN), dtype=int)}
+        err = {lb: np.random.default_rng(0).random(len(VN)) for lb in p2p}
+        fig = plots.plot_transfer((VM, FM), (VN, FN), p2p, err, tmp_path / "t.png", f"{a} -> {b}")
+        check_png(tmp_path / "t.png")
+        check_layout(fig)
+        k = "xyz".index(REAL_UP[a.split("/")[0]])
+        up, depth = plots.resolve_view("auto", [(VM, FM), (VN, FN)])
+        assert up == REAL_UP[a.split("/")[0]] and depth == {"tosca": "x", "faust_remeshed": "z"}[a.split("/")[0]]
+        for V, F in ((VM, FM), (VN, FN)):  # on the screen, the feet (lowest tenth along the true up) at the bottom
+            y = plots.project(V, up, F)[0][:, 1]
+            assert (y[V[:, k] <= np.percentile(V[:, k], 10)] <= np.percentile(y, 25)).all()
+        # the screen's vertical is the true up (tilted by the view's elevation only)
+        xy, _, _ = plots.project(VM, "auto", FM)
+        assert np.corrcoef(xy[:, 1], VM[:, k])[0, 1] > 0.95

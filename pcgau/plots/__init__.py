@@ -1,7 +1,9 @@
 """The paper's figures with matplotlib (Agg backend: no display needed).
 
 Meshes are drawn as shaded triangle collections coloured per vertex value (or per vertex
-RGB). Every function takes arrays, writes one PNG and returns the (closed) matplotlib Figure;
+RGB), upright (:mod:`.upright`, for ``up="auto"``). Every function takes arrays, writes the
+figure to a path or a list of paths (PNG, PDF, SVG by the extension; ``dpi``, default
+:data:`DPI`) and returns the (closed) matplotlib Figure;
 the data preparation that averages per-vertex values over shapes sharing a template is in
 :func:`template_mean` and :func:`template_to_vertices`.
 
@@ -14,18 +16,24 @@ matplotlib's cycle. The mesh figures take dicts keyed by label::
 
 The modules: :mod:`.common` (the backend, the bases' labels and colours, saving),
 :mod:`.meshes` (mesh rendering, Figures 1 and 2, metric maps, template averaging),
+:mod:`.layout` (the mesh figures' grid, to the inch), :mod:`.upright` (which way is up),
 :mod:`.charts` (Figure 4, time per stage), :mod:`.sweep` (parameter sweeps) and
 :mod:`.relative_error` (RE per pair); every public name is importable from ``pcgau.plots``.
 """
 
-from .common import basis_colors, basis_label, label_colors  # first: it selects the Agg backend
+from .common import DPI, FORMATS, basis_colors, basis_label, label_colors  # first: it selects the Agg backend
 from .charts import plot_dirichlet, plot_times
-from .meshes import (AXES, coordinate_colors, draw_mesh, mesh_figure, on_vertices, plot_atoms, plot_metric_maps,
-                     plot_transfer, robust_range, template_mean, template_to_vertices, view_frame)
+from .layout import grid_geometry
+from .meshes import (AXES, METRIC_LABELS, coordinate_colors, draw_mesh, mesh_figure, on_vertices, plot_atoms,
+                     plot_metric_maps, plot_transfer, project, resolve_view, robust_range, template_mean,
+                     template_to_vertices, view_frame)
 from .relative_error import plot_relative_errors
 from .sweep import plot_sweep, same_value, sweep_rows
+from .upright import upright_axis, view_depth
 
-__all__ = ["basis_colors", "basis_label", "label_colors", "plot_dirichlet", "plot_times", "AXES", "coordinate_colors",
-           "draw_mesh", "mesh_figure", "on_vertices", "plot_atoms", "plot_metric_maps", "plot_transfer", "robust_range",
-           "template_mean", "template_to_vertices", "view_frame", "plot_relative_errors", "plot_sweep", "same_value",
-           "sweep_rows"]
+__all__ = ["DPI", "FORMATS", "basis_colors", "basis_label", "label_colors", "plot_dirichlet", "plot_times",
+           "grid_geometry", "AXES", "METRIC_LABELS", "coordinate_colors", "draw_mesh", "mesh_figure", "on_vertices",
+           "plot_atoms",
+           "plot_metric_maps", "plot_transfer", "project", "resolve_view", "robust_range", "template_mean",
+           "template_to_vertices", "view_frame", "plot_relative_errors", "plot_sweep", "same_value", "sweep_rows",
+           "upright_axis", "view_depth"]

@@ -6,7 +6,7 @@ import numpy as np
 from .common import _save, label_colors, plt
 
 
-def plot_dirichlet(energies, path, title="Dirichlet energy (frequency) of the atoms", colors=None):
+def plot_dirichlet(energies, path, title="Dirichlet energy (frequency) of the atoms", colors=None, dpi=None):
     """Figure 4: Dirichlet energy per atom (dict label -> (k,) energies), one line per basis in
     the dict's order, coloured by :func:`label_colors` (``colors``: dict label -> colour, e.g.
     from the workflow's figure parameters). Returns the Figure."""
@@ -14,17 +14,17 @@ def plot_dirichlet(energies, path, title="Dirichlet energy (frequency) of the at
     col = label_colors(energies, colors)
     for label, e in energies.items():
         ax.plot(np.arange(len(e)), e, "o-", ms=2.5, lw=1, label=label, color=col[label])
-    ax.set_xlabel("atom index")
-    ax.set_ylabel("Dirichlet energy")
+    ax.set_xlabel("atom index (0 is the first)")
+    ax.set_ylabel("Dirichlet energy $\\phi^T S \\phi \\,/\\, \\phi^T A \\phi$\n(unit-area mesh)")
     ax.set_yscale("symlog", linthresh=1.0)
     ax.grid(alpha=0.3)
     ax.legend()
     ax.set_title(title, fontsize=10)
     fig.tight_layout()
-    return _save(fig, path)
+    return _save(fig, path, dpi)
 
 
-def plot_times(records, path):
+def plot_times(records, path, dpi=None):
     """Time per stage: total and mean wall-clock seconds of each rule's jobs.
 
     ``records``: list of (rule, seconds) from the rules' benchmark files. Returns the Figure.
@@ -43,4 +43,4 @@ def plot_times(records, path):
     ax.set_xlim(0, 1.6 * max(tot) if tot else 1)
     ax.set_title("Time per stage (from the benchmark files)", fontsize=10)
     fig.tight_layout()
-    return _save(fig, path)
+    return _save(fig, path, dpi)

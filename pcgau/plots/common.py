@@ -1,5 +1,6 @@
 """What every figure shares: the Agg backend (no display needed), the bases' labels and colours
-looked up in :mod:`pcgau.registry` when a figure is drawn, and the writing of a PNG."""
+looked up in :mod:`pcgau.registry` when a figure is drawn, and the writing of a figure to one
+or several files (PNG, PDF, SVG: :func:`_save`)."""
 
 import os
 
@@ -10,6 +11,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib import colors as mcolors  # noqa: E402
 
 from .. import registry  # noqa: E402
+
+DPI = 200
+"""Resolution of the PNG files (and of the meshes, rasterized, in the PDF and SVG files)."""
+FORMATS = ("png", "pdf", "svg")
+"""The file formats a figure can be written in, by the file's extension."""
+# the same figure gives the same bytes: no date in a PDF or SVG, no random ids in an SVG
+_METADATA = {"pdf": {"CreationDate": None}, "svg": {"Date": None}, "png": {}}
+plt.rcParams["svg.hashsalt"] = "pcgau"
 
 
 def basis_label(name):
@@ -53,9 +62,24 @@ def _and(labels):
     return " and ".join(labels) if len(labels) < 3 else ", ".join(labels[:-1]) + " and " + labels[-1]
 
 
-def _save(fig, path):
-    """Write ``fig`` to ``path`` (PNG), close it and return it (its artists stay readable)."""
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=110)
+def figure_format(path):
+    """The format of a figure file by its extension (one of :data:`FORMATS`)."""
+    ext = os.path.splitext(os.fspath(path))[1].lstrip(".").lower()
+    if ext not in FORMATS:
+        raise ValueError(f"{os.fspath(path)}: a figure is written as {', '.join(FORMATS)} (by the extension), not {ext!r}")
+    return ext
+
+
+def _save(fig, path, dpi=None, tight=True):
+    """Write ``fig`` to ``path``, a file name or a list of them (the same figure in each file's
+    format, by its extension: :data:`FORMATS`), at ``dpi`` (default :data:`DPI`), close it and
+    return it (its artists stay readable). ``tight``: crop the page to what is drawn (charts);
+    False keeps the figure's own layout (the mesh figures, laid out to the inch)."""
+    paths = [path] if isinstance(path, (str, os.PathLike)) else list(path)
+    formats = [figure_format(p) for p in paths]
+    extra = {"bbox_inches": "tight", "pad_inches": 0.04} if tight else {}
+    for p, fmt in zip(paths, formats):
+        os.makedirs(os.path.dirname(os.path.abspath(p)), exist_ok=True)
+        fig.savefig(p, format=fmt, dpi=dpi or DPI, metadata=_METADATA[fmt], **extra)
     plt.close(fig)
     return fig

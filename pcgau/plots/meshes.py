@@ -1,38 +1,97 @@
-"""Meshes drawn as shaded triangle collections coloured per vertex value (or per vertex RGB), and
-the figures made of them: the atoms (Figure 2), per-vertex metric maps, the colour transfer of a
+"""Meshes drawn as shaded triangles coloured per vertex value (or per vertex RGB), and the
+figures made of them: the atoms (Figure 2), per-vertex metric maps, the colour transfer of a
 correspondence (Figure 1); with the data preparation that averages per-vertex values over shapes
-sharing a template (:func:`template_mean`, :func:`template_to_vertices`)."""
+sharing a template (:func:`template_mean`, :func:`template_to_vertices`).
 
-import textwrap
+A mesh is projected orthographically (:func:`project`: upright by :func:`view_frame`, seen from
+slightly above) and drawn as a 2-D collection of triangles, far ones first, rasterized in PDF
+and SVG files (the text and colour bars stay vectors). Each panel's limits are the mesh's
+projected extent plus a margin (:data:`MARGIN`), so nothing is clipped; :func:`mesh_figure`
+lays the panels out to the inch (:mod:`.layout`), with no empty cell and one labelled colour
+bar per row (or per figure).
+"""
 
-import matplotlib.ticker
 import numpy as np
 from matplotlib import colors as mcolors
-from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+from matplotlib.collections import PolyCollection
 
 from .common import _and, _save, plt
+from .layout import MeshGrid
+from .upright import upright_axis, view_depth
 
 AXES = {"x": 0, "y": 1, "z": 2}
+ELEVATION = 8.0  # degrees: the camera looks slightly down on the mesh
+MARGIN = 0.03  # blank space around a mesh in its panel, a fraction of its larger projected extent
+METRIC_LABELS = {  # colour bar labels: the quantity drawn and its unit
+    "error": "geodesic error on the source (unit-area mesh)",
+    "error_mean": "geodesic error on the source (unit-area meshes; mean of the pairs)",
+    "dis": "Dis = embedding / geodesic distance (unit-area mesh)",
+    "dis_mean": "Dis = embedding / geodesic distance (unit-area meshes; mean of the shapes)",
+    "egdc": "EGDC: correlation of embedding and geodesic distances (1 is ideal)",
+    "mgd": "MGD: ratio of mean geodesic distances (1 is ideal)",
+    "atom": "atom value / its largest |value|",
+}
 
 
-def view_frame(V, up="auto"):
-    """Coordinates for display (n, 3) with the third column pointing up.
+def check_up(up):
+    """``up`` if it is ``auto`` or an axis (``x``, ``-y``, ...), else a ValueError."""
+    if up != "auto" and (not isinstance(up, str) or up.lstrip("-") not in AXES or up.count("-") > 1):
+        raise ValueError(f"up must be auto, x, y, z, -x, -y or -z, not {up!r}")
+    return up
 
-    ``up``: ``x``, ``y``, ``z`` (optionally ``-``-prefixed), or ``auto``: y or z, whichever
-    has the larger extent (meshes are usually stored y-up or z-up). The view looks along the
-    thinner of the two remaining axes, so the broad side of the shape faces the camera.
+
+def resolve_view(up, meshes, depth=None):
+    """``(up, depth)`` for the meshes ``[(V, F), ...]`` drawn together (one frame for all of
+    them): ``up``, or for ``auto`` the axis :func:`pcgau.plots.upright.upright_axis` chooses, and
+    ``depth``, or when None the axis the camera looks along,
+    :func:`pcgau.plots.upright.view_depth`."""
+    meshes = list(meshes)
+    up = upright_axis(meshes) if check_up(up) == "auto" else up
+    if depth is None:
+        depth = view_depth(meshes, up)
+    if depth not in AXES or depth == up.lstrip("-"):
+        raise ValueError(f"the view's depth axis must be x, y or z other than up ({up}), not {depth!r}")
+    return up, depth
+
+
+def view_frame(V, up="auto", F=None, depth=None):
+    """Coordinates for display (n, 3): columns (side, depth, up), centred on the bounding box.
+
+    ``up``: ``x``, ``y``, ``z`` (optionally ``-``-prefixed), or ``auto``: the axis
+    :func:`pcgau.plots.upright.upright_axis` chooses (the legs down). ``depth``: the axis the
+    camera looks along, by default the one across which the mesh is thinnest
+    (:func:`pcgau.plots.upright.view_depth`), so that its broad side faces the camera (a human
+    from the front, an animal from the side). ``auto`` and the default depth need the faces ``F``.
     """
     V = np.asarray(V, dtype=np.float64)
-    ext = V.max(0) - V.min(0)
-    if up == "auto":
-        up = "y" if ext[1] >= ext[2] else "z"
+    if (check_up(up) == "auto" or depth is None) and F is None:
+        raise ValueError("up='auto' and the default depth need the faces F (pcgau.plots.upright)")
+    up, depth = resolve_view(up, [(V, np.asarray(F))] if F is not None else [], depth)
     u = AXES[up.lstrip("-")]
     e_up = np.eye(3)[u] * (-1.0 if up.startswith("-") else 1.0)
-    depth = min((a for a in range(3) if a != u), key=lambda a: ext[a])
-    e_depth = -np.eye(3)[depth]  # the camera sits on the +depth side (FAUST faces +z)
+    e_depth = -np.eye(3)[AXES[depth]]  # the camera sits on the +depth side (FAUST faces +z)
     e_side = np.cross(e_depth, e_up)  # (side, depth, up) is right-handed: no mirror image
     X = V - 0.5 * (V.max(0) + V.min(0))
     return X @ np.column_stack([e_side, e_depth, e_up])
+
+
+def project(V, up="auto", F=None, elevation=ELEVATION, depth=None):
+    """The orthographic view of a mesh: ``(xy, distance, P)``, its 2-D screen coordinates (n, 2),
+    the distance of each vertex from the camera (n,) (larger: farther) and the display frame
+    ``P = view_frame(V, up, F, depth)``; the camera looks along the depth axis, ``elevation``
+    degrees down."""
+    P = view_frame(V, up, F, depth)
+    e = np.radians(elevation)
+    xy = np.column_stack([P[:, 0], P[:, 1] * np.sin(e) + P[:, 2] * np.cos(e)])
+    return xy, P[:, 1] * np.cos(e) - P[:, 2] * np.sin(e), P
+
+
+def projected_aspect(V, F, up, depth=None):
+    """Height over width of a mesh's panel: its projected extent with the margins."""
+    xy = project(V, up, F, depth=depth)[0]
+    ext = np.ptp(xy, axis=0)
+    pad = 2 * MARGIN * ext.max()
+    return float((ext[1] + pad) / max(ext[0] + pad, 1e-12))
 
 
 def _shade(P, F):
@@ -43,13 +102,16 @@ def _shade(P, F):
     return 0.55 + 0.45 * np.abs(n @ light)
 
 
-def draw_mesh(ax, V, F, values=None, rgb=None, cmap="viridis", vmin=None, vmax=None, norm=None, up="auto", title=None):
-    """Draw a mesh on a 3-D axis, coloured by per-vertex ``values`` (NaN: grey) or ``rgb``.
+def draw_mesh(ax, V, F, values=None, rgb=None, cmap="viridis", vmin=None, vmax=None, norm=None, up="auto", title=None,
+              depth=None):
+    """Draw a mesh on a 2-D axis, coloured by per-vertex ``values`` (NaN: grey) or ``rgb``.
 
+    The axis's limits are the projected extent plus :data:`MARGIN` on every side, widened to the
+    axis's shape at equal scale (never narrowed: nothing is clipped; place the axis first).
     Returns the ScalarMappable for a colour bar (None with ``rgb``).
     """
-    P = view_frame(V, up)
     F = np.asarray(F)
+    xy, distance, P = project(V, up, F, depth=depth)
     sm = None
     if rgb is not None:
         fc = np.asarray(rgb, dtype=np.float64)[F].mean(axis=1)
@@ -66,60 +128,65 @@ def draw_mesh(ax, V, F, values=None, rgb=None, cmap="viridis", vmin=None, vmax=N
         fc[~np.isfinite(vals)] = (0.8, 0.8, 0.8, 1.0)
         sm = plt.cm.ScalarMappable(norm=norm, cmap=cm)
     fc[:, :3] *= _shade(P, F)[:, None]
-    # painter's order: far faces first (the camera looks along +y of the display frame)
-    order = np.argsort(-P[F].mean(axis=1)[:, 1])
-    ax.add_collection3d(Poly3DCollection(P[F[order]], facecolors=fc[order], edgecolors="none", linewidths=0))
-    lo, hi = P.min(0), P.max(0)
-    ext = np.maximum(hi - lo, 1e-3 * (hi - lo).max())
-    ax.set_xlim(lo[0], hi[0])
-    ax.set_ylim(lo[1], hi[1])
-    ax.set_zlim(lo[2], hi[2])
-    ax.set_box_aspect(tuple(ext), zoom=1.1)
-    ax.view_init(elev=8, azim=-90)
+    order = np.argsort(-distance[F].mean(axis=1), kind="stable")  # painter's order: far faces first
+    # edges in the face colour hide the hairline seams between antialiased triangles
+    ax.add_collection(PolyCollection(xy[F[order]], facecolors=fc[order], edgecolors=fc[order], linewidths=0.15,
+                                     rasterized=True))
+    _fit(ax, xy)
     ax.set_axis_off()
-    ax.set_proj_type("ortho")
     if title:
-        ax.set_title(title, fontsize=9)
+        ax.set_title(title, fontsize=8, pad=2)
     return sm
 
 
-def mesh_figure(panels, path, ncols=None, title=None, panel_size=2.6, colorbars=True):
-    """Write a grid of mesh panels to ``path``.
+def _fit(ax, xy):
+    """Limits of ``ax``: the extent of the points ``xy`` plus :data:`MARGIN`, the shorter side
+    widened (centred) so that x and y have one scale in the axis's box as placed."""
+    lo, hi = xy.min(0), xy.max(0)
+    pad = MARGIN * (hi - lo).max()
+    lo, hi = lo - pad, hi + pad
+    box = ax.get_position()
+    width, height = ax.figure.get_size_inches() * (box.width, box.height)
+    span = hi - lo
+    if span[1] / span[0] < height / width:
+        span[1] = span[0] * height / width
+    else:
+        span[0] = span[1] * width / height
+    centre = 0.5 * (lo + hi)
+    ax.set_xlim(centre[0] - span[0] / 2, centre[0] + span[0] / 2)
+    ax.set_ylim(centre[1] - span[1] / 2, centre[1] + span[1] / 2)
 
-    ``panels``: list of dicts with keys ``V``, ``F`` and ``values`` or ``rgb``, and optionally
-    ``title``, ``cmap``, ``vmin``, ``vmax``, ``norm``, ``up``, ``label`` (colour bar label),
-    or a ``text`` panel; None leaves a cell empty. Returns the Figure.
+
+def mesh_figure(panels, path, ncols=None, title=None, panel_size=2.6, colorbar="row", dpi=None):
+    """Write a grid of mesh panels to ``path`` (a file or a list of files: PNG, PDF, SVG).
+
+    ``panels``, in rows of ``ncols`` cells of ``panel_size**2`` square inches (shaped as the
+    meshes' median projected extent): dicts with keys ``V``, ``F`` and ``values`` or ``rgb``,
+    and optionally ``title``, ``cmap``, ``vmin``, ``vmax``, ``norm``, ``up``, ``depth``, ``label`` (the
+    colour bar's label: the quantity and its unit) and ``rows`` (2: the panel also takes the cell
+    below it), or a ``text`` panel; None leaves a cell empty. ``colorbar``: ``"row"``, one colour
+    bar at the right of each row with values (its panels share one range: that of its first
+    value panel), ``"figure"``, one for the whole figure, or None. Returns the Figure.
     """
     ncols = ncols or len(panels)
-    nrows = int(np.ceil(len(panels) / ncols))
-    aspects = []
-    for p in panels:
-        if p is not None and "V" in p:
-            ext = np.ptp(view_frame(p["V"], p.get("up", "auto")), axis=0)
-            aspects.append(ext[2] / max(ext[0], 1e-12))
-    aspect = float(np.clip(np.median(aspects), 0.75, 1.8)) if aspects else 1.0
-    extra = 0.9 if colorbars else 0.5  # inches for each panel's title and colour bar
-    height = (panel_size * aspect + extra) * nrows + (0.7 if title else 0.1)
-    fig = plt.figure(figsize=(panel_size * ncols, height))
-    for i, p in enumerate(panels):
-        if p is None:
-            continue
-        ax = fig.add_subplot(nrows, ncols, i + 1, projection="3d")
+    grid = MeshGrid(panels, ncols)
+    aspects = [projected_aspect(p["V"], p["F"], p.get("up", "auto"), p.get("depth")) for p in panels
+               if p is not None and "V" in p]
+    aspect = float(np.clip(np.median(aspects), 0.4, 2.5)) if aspects else 1.0
+    # cells of the same area whatever the shape: a standing human narrower and taller than a wolf
+    fig = grid.figure(panel_size / np.sqrt(aspect), panel_size * np.sqrt(aspect), title, colorbar)
+    mappables = {}
+    for p, ax, row in grid.axes(fig):
         if p.get("text"):
             ax.set_axis_off()
-            ax.text2D(0.5, 0.5, p["text"], ha="center", va="center", transform=ax.transAxes, fontsize=9, wrap=True)
+            ax.text(0.5, 0.5, p["text"], ha="center", va="center", transform=ax.transAxes, fontsize=8, wrap=True)
             continue
         sm = draw_mesh(ax, p["V"], p["F"], p.get("values"), p.get("rgb"), p.get("cmap", "viridis"), p.get("vmin"),
-                       p.get("vmax"), p.get("norm"), p.get("up", "auto"), p.get("title"))
-        if colorbars and sm is not None and p.get("colorbar", True):
-            cb = fig.colorbar(sm, ax=ax, orientation="horizontal", shrink=0.7, pad=0.0, fraction=0.05, aspect=25)
-            cb.ax.tick_params(labelsize=7)
-            cb.ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(4))
-    if title:
-        fig.suptitle("\n".join(textwrap.wrap(title, int(11 * panel_size * ncols))), fontsize=10)
-    fig.subplots_adjust(left=0.01, right=0.97, bottom=0.15 / height, top=1 - (0.75 if title else 0.3) / height,
-                        wspace=0.05, hspace=0.3)
-    return _save(fig, path)
+                       p.get("vmax"), p.get("norm"), p.get("up", "auto"), grid.title(p), p.get("depth"))
+        if colorbar and sm is not None and p.get("colorbar", True):
+            mappables.setdefault(row if colorbar == "row" else 0, (sm, p.get("label", "")))
+    grid.colorbars(fig, mappables, colorbar)
+    return _save(fig, path, dpi, tight=False)
 
 
 def coordinate_colors(V):
@@ -138,10 +205,12 @@ def robust_range(*arrays, lo=2, hi=98):
     return float(a), float(b if b > a else a + 1e-12)
 
 
-def plot_atoms(V, F, bases, atoms, path, up="auto"):
+def plot_atoms(V, F, bases, atoms, path, up="auto", dpi=None, depth=None):
     """Figure 2: the atoms ``atoms`` of each basis (dict label -> (n, k) Phi), one row each,
-    in the dict's order. Returns the Figure."""
+    in the dict's order, each atom divided by its largest absolute value (one colour bar for
+    all). ``up``, ``depth``: the view (:func:`view_frame`). Returns the Figure."""
     atoms = list(atoms)
+    up, depth = resolve_view(up, [(V, F)], depth)
     panels = []
     for label, Phi in bases.items():
         for j in atoms:
@@ -149,23 +218,31 @@ def plot_atoms(V, F, bases, atoms, path, up="auto"):
                 panels.append({"text": f"{label}: atom {j} > k"})
                 continue
             f = Phi[:, j]
-            m = np.abs(f).max() or 1.0
-            panels.append({"V": V, "F": F, "values": f, "cmap": "RdBu_r", "vmin": -m, "vmax": m, "up": up,
-                           "title": f"{label} atom {j}", "colorbar": False})
-    return mesh_figure(panels, path, ncols=max(len(atoms), 1), title=f"First atoms of {_and(bases)}", panel_size=2.2)
+            panels.append({"V": V, "F": F, "values": f / (np.abs(f).max() or 1.0), "cmap": "RdBu_r", "vmin": -1.0,
+                           "vmax": 1.0, "up": up, "depth": depth, "title": f"{label} atom {j}",
+                           "label": METRIC_LABELS["atom"]})
+    return mesh_figure(panels, path, ncols=max(len(atoms), 1), title=f"First atoms of {_and(bases)}", panel_size=2.0,
+                       colorbar="figure", dpi=dpi)
 
 
-def plot_metric_maps(meshes, metrics, path, title):
+def plot_metric_maps(meshes, metrics, path, title, dpi=None):
     """Per-vertex metric maps, one row per metric and one column per basis (in the dicts' order).
 
-    ``meshes``: (V, F, up) used for every panel, or a dict metric -> (V, F, up);
-    ``metrics``: list of (metric label, dict basis label -> (n,) values or None, cmap), each
-    row with a common colour range (2nd-98th percentiles). Missing values: a text panel.
+    ``meshes``: (V, F, up) or (V, F, up, depth) used for every panel, or a dict metric -> such a
+    tuple;
+    ``metrics``: list of (metric label, dict basis label -> (n,) values or None, cmap) or
+    (metric label, values, cmap, colour bar label: the quantity and its unit), each row with a
+    common colour range (2nd-98th percentiles) and one colour bar. Missing values: a text
+    panel. ``up`` ``auto`` and the depth (when not given) are resolved once for all the meshes.
     Returns the Figure.
     """
+    frames = [meshes] if not isinstance(meshes, dict) else list(meshes.values())
+    given = {(f[2], f[3] if len(f) > 3 else None) for f in frames}  # (up, depth) as given
+    views = {(up, depth): resolve_view(up, [(f[0], f[1]) for f in frames], depth) for up, depth in given}
     panels, ncols = [], max(len(m[1]) for m in metrics)
-    for label, values, cmap in metrics:
-        V, F, up = meshes[label] if isinstance(meshes, dict) else meshes
+    for label, values, cmap, *unit in metrics:
+        V, F, *view = meshes[label] if isinstance(meshes, dict) else meshes
+        up, depth = views[(view[0], view[1] if len(view) > 1 else None)]
         present = [v for v in values.values() if v is not None]
         vmin, vmax = robust_range(*present) if present else (0, 1)
         for basis, v in values.items():
@@ -173,35 +250,37 @@ def plot_metric_maps(meshes, metrics, path, title):
                 panels.append({"text": f"{label}\n{basis}: not available"})
             else:
                 panels.append({"V": V, "F": F, "values": v, "cmap": cmap, "vmin": vmin, "vmax": vmax, "up": up,
-                               "title": f"{label}: {basis} (mean {np.nanmean(v):.3g})", "label": label})
+                               "depth": depth, "title": f"{label}: {basis} (mean {np.nanmean(v):.3g})",
+                               "label": unit[0] if unit else label})
         panels += [None] * (ncols - len(values))
-    return mesh_figure(panels, path, ncols=ncols, title=title, panel_size=3.0)
+    return mesh_figure(panels, path, ncols=ncols, title=title, panel_size=2.6, dpi=dpi)
 
 
-def plot_transfer(source, target, p2p, errors, path, title, up="auto"):
+def plot_transfer(source, target, p2p, errors, path, title, up="auto", dpi=None, depth=None):
     """Figure 1: a correspondence shown by colour transfer, with its error maps.
 
     ``source``, ``target``: (V, F); ``p2p``: dict basis label -> (n_N,) map target -> source,
     one column per basis in the dict's order; ``errors``: dict basis label -> (n_N,)
-    per-target-vertex error (NaN where unknown) or None, drawn in a second row.
-    Returns the Figure.
+    per-target-vertex error (NaN where unknown) or None, drawn in a second row under the
+    targets (the source then spans both rows), with one colour bar. The view (``up``, ``depth``:
+    :func:`view_frame`) is resolved once for both meshes. Returns the Figure.
     """
     VM, FM = source
     VN, FN = target
+    view = dict(zip(("up", "depth"), resolve_view(up, [source, target], depth)))
     col = coordinate_colors(VM)
     labels = list(p2p)
-    panels = [{"V": VM, "F": FM, "rgb": col, "title": "source", "up": up}]
-    panels += [{"V": VN, "F": FN, "rgb": col[p2p[b]], "title": f"target, {b}", "up": up} for b in labels]
     errs = [e for e in (errors or {}).values() if e is not None]
+    panels = [{"V": VM, "F": FM, "rgb": col, "title": "source", "rows": 2 if errs else 1, **view}]
+    panels += [{"V": VN, "F": FN, "rgb": col[p2p[b]], "title": f"target, {b}", **view} for b in labels]
     if errs:
         vmax = robust_range(*errs, lo=0, hi=99)[1]
-        panels.append(None)
         for b in labels:
             e = errors.get(b)
             panels.append({"text": f"{b}: no ground truth"} if e is None else
-                          {"V": VN, "F": FN, "values": e, "cmap": "magma_r", "vmin": 0, "vmax": vmax, "up": up,
-                           "title": f"error, {b} (AGE {np.nanmean(e):.3g})", "label": "geodesic error"})
-    return mesh_figure(panels, path, ncols=len(labels) + 1, title=title, panel_size=2.8)
+                          {"V": VN, "F": FN, "values": e, "cmap": "magma_r", "vmin": 0, "vmax": vmax, **view,
+                           "title": f"error, {b} (AGE {np.nanmean(e):.3g})", "label": METRIC_LABELS["error"]})
+    return mesh_figure(panels, path, ncols=len(labels) + 1, title=title, panel_size=2.4, dpi=dpi)
 
 
 def template_mean(values, rows):

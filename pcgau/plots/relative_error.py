@@ -28,7 +28,7 @@ def _cell(v):
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
-def plot_relative_errors(comparisons, path, title, fail_ratio, reference=None):
+def plot_relative_errors(comparisons, path, title, fail_ratio, reference=None, dpi=None):
     """The per-pair relative error of each basis against a reference basis,
     ``RE = (AGE - AGE_ref) / AGE_ref``: one column per method, k, basis and setting (in the
     order of the rows), one point per pair over a box of the quartiles, a diamond at the mean
@@ -76,7 +76,7 @@ def plot_relative_errors(comparisons, path, title, fail_ratio, reference=None):
                 transform=ax.transAxes)
     ax.set_title(title, fontsize=10)
     fig.tight_layout()
-    return _save(fig, path)
+    return _save(fig, path, dpi)
 
 
 def _columns(comparisons):

@@ -56,7 +56,7 @@ _GROUP_LINES = ("-", "--", "-.", ":")
 _GROUP_DASHES = ((0, (5, 2)), (0, (2, 2)), (0, (6, 2, 1, 2)), (0, (8, 3)), (0, (3, 1, 1, 1, 1, 1)))
 
 
-def plot_sweep(rows, sweep, path):
+def plot_sweep(rows, sweep, path, dpi=None):
     """AGE against one swept parameter: the mean over the pairs, one line per basis, dataset and
     method; colour: the basis's (:func:`basis_colors`), marker and line style: the dataset and
     method.
@@ -94,7 +94,7 @@ def plot_sweep(rows, sweep, path):
         ax.set_xticks([0, 1], ["false", "true"])
     what = param if swept is None else f"{basis_label(swept)} {param}"
     ax.set_xlabel(what)
-    ax.set_ylabel("mean AGE")
+    ax.set_ylabel("mean AGE (geodesic error, unit-area mesh)")
     ax.grid(alpha=0.3)
     if groups:
         ax.legend(fontsize=7)
@@ -102,7 +102,7 @@ def plot_sweep(rows, sweep, path):
         ax.text(0.5, 0.5, "no pair with ground truth", ha="center", transform=ax.transAxes)
     ax.set_title(f"Average geodesic error against {what}", fontsize=10)
     fig.tight_layout()
-    return _save(fig, path)
+    return _save(fig, path, dpi)
 
 
 def _num(v):
