@@ -46,3 +46,6 @@ metrics: {s: 80, t: 10}                 # EGDC neighbourhood s, MGD neighbourhoo
 evaluation: {full_geodesics_max_n: 12000}   # above this vertex count, no n x n matrix is stored
 figures:
   atoms: [1, 2, 3, 5, 10, 20]           # atoms drawn in Figure 2 (0 is the first)
+  format: [png, pdf]                    # each figure as a PNG (in the report) and a PDF (or svg) beside it
+  dpi: 200                              # resolution of the PNG files (and of the meshes in the PDF)
+  pairs: 6                              # Figure 1 for the first 6 pairs of each dataset (one file each), or all

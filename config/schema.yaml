@@ -139,3 +139,14 @@ properties:
     additionalProperties: false
     properties:
       atoms: {type: array, items: {type: integer, minimum: 0}, minItems: 1, maxItems: 8}
+      format:
+        description: "files of each figure: the PNG (in the report) and a PDF or SVG beside it"
+        oneOf:
+          - {enum: [png, pdf, svg]}
+          - {type: array, items: {enum: [png, pdf, svg]}, minItems: 1, uniqueItems: true}
+      dpi: {type: integer, minimum: 50, maximum: 1200, description: "resolution of the PNG files"}
+      pairs:
+        description: "the pairs of a dataset drawn in Figure 1 (one file each): the first N, or all"
+        oneOf:
+          - {type: integer, minimum: 1}
+          - {enum: [all]}

@@ -166,7 +166,7 @@ def test_keep_going_plans_the_good_dataset_and_one_failing_job_per_bad_mesh(runs
     text = proc.stdout + proc.stderr
     jobs = dict(line.split() for line in text.split("Job stats:", 1)[1].splitlines()[3:] if len(line.split()) == 2)
     assert jobs["unusable_mesh"] == str(len(CASES)) and jobs["shape"] == "3"  # the good dataset's three meshes
-    assert jobs["tables"] == "1" and jobs["fig_dataset"] == "1"  # the bad dataset (one usable mesh) is left out
+    assert jobs["tables"] == "1" and jobs["fig_dataset_good"] == "1"  # the bad dataset (one usable mesh) is left out
     left_out = [ln for ln in text.splitlines() if ln.startswith("pcgau warning: ") and "(left out" in ln]
     assert len(left_out) == len(CASES) and all(w.endswith("(left out of the tables: --keep-going)") for w in left_out)
     assert accepted_warnings(text, root) == [fins_warning(root)]

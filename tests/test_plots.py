@@ -265,14 +265,17 @@ def test_sweep_figures(tmp_path, toy):
 SCRIPTS = REPO / "workflow" / "scripts"
 
 
-def run_adapter(name, output, inputs, params, wildcards=None):
-    """Run ``workflow/scripts/<name>.py`` as Snakemake would, with these named inputs and params."""
+def run_adapter(name, output, inputs, params, wildcards=None, dpi=plots.DPI):
+    """Run ``workflow/scripts/<name>.py`` as Snakemake would, with these named inputs and params,
+    its outputs the PNG ``output`` and the PDF beside it; both are checked (the PNG at ``dpi``)."""
     from snakemake.iocontainers import Namedlist
 
-    smk = types.SimpleNamespace(input=Namedlist(fromdict=inputs), output=Namedlist([str(output)]),
+    outputs = [str(output), str(Path(output).with_suffix(".pdf"))]
+    smk = types.SimpleNamespace(input=Namedlist(fromdict=inputs), output=Namedlist(outputs),
                                 params=Namedlist(fromdict=params), wildcards=Namedlist(fromdict=wildcards or {}), log=Namedlist())
     runpy.run_path(str(SCRIPTS / f"{name}.py"), init_globals={"snakemake": smk}, run_name="__main__")
-    check_png(output)
+    check_png(output, dpi)
+    check_pdf(outputs[1])
 
 
 @pytest.fixture
@@ -310,7 +313,8 @@ def artifacts(tmp_path, toy):
         for path in files[f"err_{name}"]:
             write_artifact(path, {"error": rng.random(n), "corr_N": np.arange(n)})
     fig = {"dataset": "d", "up": "auto", "atoms": [1, 2, 3], "correspondence": "identity", "method": "zoomout", "k": 8,
-           "bases": bases, "reference_basis": "lb", "shapes": ["a", "b"], "pairs": [["a", "b"], ["b", "a"]], "reference": "a"}
+           "bases": bases, "reference_basis": "lb", "shapes": ["a", "b"], "pairs": [["a", "b"], ["b", "a"]], "reference": "a",
+           "formats": ["png", "pdf"], "dpi": LOW}
     return types.SimpleNamespace(shapes=shapes, files=files, fig=fig, names=[b["name"] for b in bases])
 
 
@@ -320,20 +324,60 @@ def per_basis(artifacts, prefix, first=False):
 
 
 def test_mesh_figure_adapters(tmp_path, artifacts):
-    a, fig = artifacts, {"fig": artifacts.fig}
-    run_adapter("fig_atoms", tmp_path / "fig2.png", dict(shape=a.shapes["a"], **per_basis(a, "basis")), fig)
-    run_adapter("fig_dirichlet", tmp_path / "fig4.png", dict(shape=a.shapes["a"], **per_basis(a, "metrics", first=True)), fig)
-    run_adapter("fig_locality", tmp_path / "locality.png", dict(shape=a.shapes["a"], **per_basis(a, "metrics", first=True)), fig)
+    a, fig, dpi = artifacts, {"fig": artifacts.fig}, artifacts.fig["dpi"]
+    run_adapter("fig_atoms", tmp_path / "fig2.png", dict(shape=a.shapes["a"], **per_basis(a, "basis")), fig, dpi=dpi)
+    run_adapter("fig_dirichlet", tmp_path / "fig4.png", dict(shape=a.shapes["a"], **per_basis(a, "metrics", first=True)), fig,
+                dpi=dpi)
+    run_adapter("fig_locality", tmp_path / "locality.png", dict(shape=a.shapes["a"], **per_basis(a, "metrics", first=True)),
+                fig, dpi=dpi)
     transfer = dict(source=a.shapes["a"], target=a.shapes["b"], **per_basis(a, "map"))
-    run_adapter("fig_transfer", tmp_path / "fig1.png", dict(transfer, **per_basis(a, "err", first=True)), fig)
-    run_adapter("fig_transfer", tmp_path / "fig1_no_gt.png", transfer, fig)
+    run_adapter("fig_transfer", tmp_path / "fig1.png", dict(transfer, **per_basis(a, "err", first=True)), fig, dpi=dpi)
+    run_adapter("fig_transfer", tmp_path / "fig1_no_gt.png", transfer, fig, dpi=dpi)
     run_adapter("fig_transfer", tmp_path / "fig1_no_method.png", {"source": a.shapes["a"], "target": a.shapes["b"]},
-                {"fig": dict(a.fig, method=None)})
+                {"fig": dict(a.fig, method=None)}, dpi=dpi)
     spatial = dict(shape=a.shapes["a"], templates=[], **per_basis(a, "metrics"))
-    run_adapter("fig_spatial", tmp_path / "fig5.png", dict(spatial, target=a.shapes["b"], **per_basis(a, "err")), fig)
-    run_adapter("fig_spatial", tmp_path / "fig5_no_gt.png", spatial, fig)
+    run_adapter("fig_spatial", tmp_path / "fig5.png", dict(spatial, target=a.shapes["b"], **per_basis(a, "err")), fig, dpi=dpi)
+    run_adapter("fig_spatial", tmp_path / "fig5_no_gt.png", spatial, fig, dpi=dpi)
     run_adapter("fig_spatial", tmp_path / "fig5_other.png", dict(spatial, target=a.shapes["b"], **per_basis(a, "err")),
-                {"fig": dict(a.fig, correspondence="none")})
+                {"fig": dict(a.fig, correspondence="none")}, dpi=dpi)
+
+
+def test_dataset_figure_job_draws_figure_1_per_pair_in_one_frame(tmp_path, artifacts, monkeypatch):
+    """fig_dataset.py, as the workflow runs it: Figure 1 once per pair (the pair in its title), every
+    figure in the PNG and the PDF, and ``up: auto`` decided once for the dataset's shapes."""
+    from snakemake.iocontainers import Namedlist
+
+    a = artifacts
+    calls, figures = [], []
+    real, real_save = plots.upright_axis, plots.meshes._save
+
+    def counted(meshes, *args):
+        calls.append(len(meshes))
+        return real(meshes, *args)
+
+    monkeypatch.setattr(plots.meshes, "upright_axis", counted)  # what resolve_view calls for "auto"
+    monkeypatch.setattr(plots.meshes, "_save", lambda fig, *args, **kw: figures.append(fig) or real_save(fig, *args, **kw))
+    items = [["fig1_transfer_0", "fig1_transfer", ["a", "b"]], ["fig1_transfer_1", "fig1_transfer", ["b", "a"]],
+             ["fig2_atoms", "fig2_atoms", None], ["fig4_dirichlet", "fig4_dirichlet", None]]
+    inputs = {}
+    for i, (s, t) in enumerate((("a", "b"), ("b", "a"))):
+        inputs.update({f"fig1_transfer_{i}__source": a.shapes[s], f"fig1_transfer_{i}__target": a.shapes[t]})
+        inputs.update({f"fig1_transfer_{i}__{k}": v for k, v in per_basis(a, "map").items()})
+        inputs.update({f"fig1_transfer_{i}__{k}": v[i] for k, v in per_basis(a, "err").items()})
+    inputs.update({f"fig2_atoms__{k}": v for k, v in dict(shape=a.shapes["a"], **per_basis(a, "basis")).items()})
+    inputs.update({f"fig4_dirichlet__{k}": v for k, v in dict(shape=a.shapes["a"], **per_basis(a, "metrics", first=True)).items()})
+    outputs = {}
+    for key, *_ in items:
+        outputs.update({key: str(tmp_path / f"{key}.png"), f"{key}_pdf": str(tmp_path / f"{key}.pdf")})
+    smk = types.SimpleNamespace(input=Namedlist(fromdict=inputs), output=Namedlist(fromdict=outputs),
+                                params=types.SimpleNamespace(fig=dict(a.fig, items=items)), wildcards=Namedlist(), threads=1,
+                                log=Namedlist())
+    runpy.run_path(str(SCRIPTS / "fig_dataset.py"), init_globals={"snakemake": smk}, run_name="__main__")
+    assert calls == [2]  # once, for the two shapes of the job
+    for key, *_ in items:
+        check_png(outputs[key], LOW)
+        check_pdf(outputs[f"{key}_pdf"])
+    assert [f.get_suptitle().split(",")[:2] for f in figures[:2]] == [["d: source a", " target b"], ["d: source b", " target a"]]
 
 
 def test_table_figure_adapters(tmp_path, toy):
@@ -344,10 +388,12 @@ def test_table_figure_adapters(tmp_path, toy):
     rows += [row("lb", 0.2, method="zoomout") | {"source": src} for src in ("a", "b")]
     pairs = write_pairs(tmp_path / "pairs.csv", rows)
     run_adapter("fig_relative_error", tmp_path / "re.png", {"pairs": str(pairs)},
-                {"fail_ratio": tables.FAIL_RATIO, "reference_basis": "lb", "bases": ["pcgau", "toy", "lb"]}, {"dataset": "d"})
+                {"fail_ratio": tables.FAIL_RATIO, "reference_basis": "lb", "bases": ["pcgau", "toy", "lb"], "dpi": 150},
+                {"dataset": "d"}, dpi=150)
     sweep = {"basis": "pcgau", "param": "sigma", "k": 60,
              "reference": {"pcgau": {"q": 1000, "sigma": 0.05, "normalize": True}, "toy": {}, "lb": {}}}
-    run_adapter("fig_sweep", tmp_path / "sweep.png", {"pairs": str(pairs)}, {"sweep": sweep}, {"param": "sigma"})
+    run_adapter("fig_sweep", tmp_path / "sweep.png", {"pairs": str(pairs)}, {"sweep": sweep, "dpi": 250}, {"param": "sigma"},
+                dpi=250)
 
 
 # ----- files, colour bars, layout ----------------------------------------------------------------

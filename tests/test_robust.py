@@ -9,9 +9,9 @@ with the README's command. ``clean`` is shared by every test of the module.
 
 Determinism, as tested: every HDF5 dataset (dtype, shape and bytes) and attribute, every table
 (CSV, Markdown, HTML) and every generated mesh is bitwise identical between two clean runs; the
-resumed run matches the clean one on those and on every figure too. The exceptions are
-``results/figures/times.png`` (it draws the measured wall-clock time of each job) and the
-benchmark files under ``results/benchmarks/`` (the measured times themselves). Artifacts record
+resumed run matches the clean one on those and on every figure too (PNG and PDF). The exceptions
+are ``results/figures/times.png`` and ``.pdf`` (they draw the measured wall-clock time of each
+job) and the benchmark files under ``results/benchmarks/`` (the measured times themselves). Artifacts record
 no time or host, so no attribute needs to be left out. This holds for runs with the same
 ``--cores``: a job's BLAS threads are its rule's ``threads`` capped by ``--cores`` (Snakemake
 sets ``OMP_NUM_THREADS``/``OPENBLAS_NUM_THREADS``), and OpenBLAS splits a matrix product
@@ -49,7 +49,7 @@ SMALL = {
     "figures": {"atoms": [1, 2]},
 }
 N_ARTIFACTS = 2 * 4 + 2 * 2 + 1 + 6 + 6 + 2 * 2  # shapes, fps, geodesics, evalgeo; bases; descriptors; maps; pair and shape metrics
-VARYING = {"results/figures/times.png"}
+VARYING = {"results/figures/times.png", "results/figures/times.pdf"}
 TABLES = [f"results/tables/{t}.csv" for t in ("pairs", "shapes", "table1", "table2")]  # wall-clock times drawn: differs between any two runs
 
 

@@ -126,6 +126,31 @@ def test_sigma_only_config_changes_sigma_only():
     assert a.basis_file("synthetic", "pose0", a.bases["pcgau"][0].slug) != b.basis_file("synthetic", "pose0", b.bases["pcgau"][0].slug)
 
 
+def test_figure_files_formats_and_pairs():
+    """Every figure is a PNG and, per figures.format, a PDF or SVG beside it (outputs of the same
+    job); Figure 1 is one file per pair, for the first figures.pairs pairs (default 6) or all."""
+    plan = wfc.make_plan(DEFAULT_CONFIG)
+    pairs = plan.datasets["synthetic"].pairs
+    assert plan.figure_formats == ["png", "pdf"] and plan.figure_dpi == 200 and plan.figure_pairs("synthetic") == pairs
+    files = plan.figure_files()
+    fig1 = [f for f in files if "/fig1_transfer" in f]
+    assert fig1 == [f"results/figures/synthetic/fig1_transfer_{a}__{t}.{ext}" for a, t in pairs for ext in ("png", "pdf")]
+    assert all(f[:-4] + ".pdf" in files for f in files if f.endswith(".png")) and len(files) == 2 * (len(pairs) + 4 + 1 + 1)
+    outputs = plan.dataset_figure_outputs("synthetic")  # the rule's: the PNG under the item's key, the PDF under <key>_pdf
+    assert [(k, p) for k, p, *_ in outputs][:2] == [("fig1_transfer_0", "results/figures/{dataset}/fig1_transfer_pose0__pose1.png"),
+                                                  ("fig1_transfer_0_pdf", "results/figures/{dataset}/fig1_transfer_pose0__pose1.pdf")]
+    params = plan.figure_params("synthetic")
+    assert params["items"][0] == ["fig1_transfer_0", "fig1_transfer", list(pairs[0])] and params["dpi"] == 200
+    inputs = plan.dataset_figure_inputs("synthetic")
+    assert inputs["fig1_transfer_3__target"] == plan.path("shape", dataset="synthetic", shape=pairs[3][1])
+    two = wfc.make_plan(merged({"figures": {"pairs": 2, "format": "svg", "dpi": 300}}))
+    assert two.figure_pairs("synthetic") == pairs[:2] and two.figure_formats == ["png", "svg"] and two.figure_dpi == 300
+    assert [f for f in two.figure_files() if "/fig1_transfer" in f] == [
+        f"results/figures/synthetic/fig1_transfer_{a}__{t}.{ext}" for a, t in pairs[:2] for ext in ("png", "svg")]
+    png_only = wfc.make_plan(merged({"figures": {"format": ["png"], "pairs": "all"}}))
+    assert all(f.endswith(".png") for f in png_only.figure_files()) and png_only.figure_pairs("synthetic") == pairs
+
+
 @pytest.mark.slow
 def test_grid_and_pairs(tiny_meshes):
     cfg = with_datasets({"bases": {"pcgau": {"q": [100, 200], "sigma": [0.03, 0.05], "normalize": True}}, "k": [10, 20]},
@@ -336,6 +361,21 @@ def test_tiny_run_makes_every_table_and_figure(tiny_run):
     assert d["Phi"].shape[1] == 20 and p["sigma"] == 0.05 and p["q"] == 150 and p["normalize"] is True
 
 
+def test_tiny_run_figures_are_png_at_200_dpi_with_a_pdf_and_figure_1_per_pair(tiny_run):
+    from PIL import Image
+
+    figures = sorted((tiny_run / "results/figures").rglob("*.png"))
+    names = {f.name for f in figures}
+    assert {"fig1_transfer_pose0__pose1.png", "fig1_transfer_pose1__remesh0.png"} <= names  # one per pair of TINY
+    assert not {"fig1_transfer.png"} & names
+    for png in figures:
+        with Image.open(png) as im:
+            assert [round(d) for d in im.info["dpi"]] == [200, 200], png
+        pdf = png.with_suffix(".pdf").read_bytes()
+        assert pdf.startswith(b"%PDF-") and b"%%EOF" in pdf[-32:], png
+    assert len(list((tiny_run / "results/figures").rglob("*.pdf"))) == len(figures) == 2 + 4 + 1 + 1
+
+
 def test_every_job_has_a_log_and_no_rule_spells_a_path(tiny_run):
     """The rules take their paths from pcgau.workflow.paths (no results/ string in the rule
     files); every job has its own log under results/logs/, which the run made."""
@@ -456,6 +496,7 @@ def test_report_is_one_html_file(tiny_run):
     check_ok(run_snakemake(tiny_run, TINY, "--report", "report.html"))
     html = (tiny_run / "report.html").read_text()
     assert len(html) > 100_000 and "fig5_spatial.png" in html and "table2.html" in html
+    assert "fig1_transfer_pose0__pose1.png" in html and "pose1 -> remesh0" in html  # Figure 1 per pair, labelled
     assert "failed.html" in html and "relative_error.png" in html  # the failed maps and the RE of every pair
     assert "benchmarks.html" in html  # the committed side-by-side benchmarks
 
@@ -492,6 +533,8 @@ def test_user_meshes_without_correspondence(tmp_path, tiny_meshes):
     ("sigma_negative", {"bases": {"pcgau": {"sigma": [0.05, -0.1]}}}, "config bases.pcgau.sigma"),
     ("glob", {"datasets": {"mine": {"meshes": "/nonexistent/*.ply", "correspondence": "identity"}}}, "matches no file"),
     ("bad_mesh", {"datasets": {"mine": {"meshes": "BAD/*.off", "correspondence": "none"}}}, "bad.off"),
+    ("figure_format", {"figures": {"format": ["png", "jpg"]}}, "config figures.format"),
+    ("figure_dpi", {"figures": {"dpi": 20}}, "config figures.dpi"),
 ])
 @pytest.mark.slow
 def test_bad_config_stops_before_any_job(tmp_path, tiny_meshes, name, change, message):

@@ -1,28 +1,86 @@
 """What each figure of the workflow reads and is told: the plan's figure wiring.
 
 The per-dataset figures (:data:`~pcgau.workflow.paths.FIGURES`) are drawn on the dataset's
-first shape, with every basis at its first setting and the first k, by one job that runs each
-figure's adapter (``workflow/scripts/fig_<name>.py``). :class:`FigureWiring` is the part of
-:class:`~pcgau.workflow.plan.Plan` that names their inputs and parameters; it uses the plan's
-settings (``first_settings``, ``ks``, ``kmax``) and paths (``path``, ``basis_file``,
-``shape_metric_files``).
+first shape, with every basis at its first setting and the first k, by one job per dataset that
+runs each figure's adapter (``workflow/scripts/fig_<name>.py``); Figure 1 is drawn once per
+pair, for the first ``figures.pairs`` pairs of the dataset (:meth:`FigureWiring.figure_pairs`),
+each in its own file ``fig1_transfer_<source>__<target>.png``. Every figure is a PNG (the
+report's) and, for each other format of ``figures.format``, the same figure beside it
+(``.pdf``, ``.svg``): outputs of the same job (:func:`format_files`). :class:`FigureWiring` is
+the part of :class:`~pcgau.workflow.plan.Plan` that names their inputs, outputs and
+parameters; it uses the plan's settings (``first_settings``, ``ks``, ``kmax``) and paths
+(``path``, ``basis_file``, ``shape_metric_files``).
 """
 
 from .paths import FIGURES, PATHS
 
 ATOMS = [1, 2, 3, 5, 10, 20]  # Figure 2's atoms (0 is the first) unless figures.atoms says
+FORMATS = ["png", "pdf"]  # unless figures.format says; the PNG is always made (the report shows it)
+DPI = 200  # unless figures.dpi says
+PAIRS = 6  # Figure 1's pairs per dataset unless figures.pairs says (an int or "all")
+
+
+def format_files(png, formats):
+    """The files of a figure: the PNG ``png`` (a path or a pattern) and the same name with each
+    other extension of ``formats``, the PNG first."""
+    stem = png[: -len(".png")]
+    return [png] + [f"{stem}.{ext}" for ext in formats if ext != "png"]
 
 
 class FigureWiring:
     """The figures' targets, inputs and parameters (a base class of :class:`~pcgau.workflow.plan.Plan`)."""
 
+    @property
+    def figure_formats(self):
+        """The formats of every figure (``figures.format``), the PNG first."""
+        given = self.figures.get("format", FORMATS)
+        return list(dict.fromkeys(["png"] + ([given] if isinstance(given, str) else list(given))))
+
+    @property
+    def figure_dpi(self):
+        return int(self.figures.get("dpi", DPI))
+
+    def figure_pairs(self, dataset):
+        """The pairs drawn in Figure 1 (one file each): the dataset's first ``figures.pairs``
+        pairs, in the order of its pairs, or all of them."""
+        cap = self.figures.get("pairs", PAIRS)
+        pairs = [tuple(p) for p in self.datasets[dataset].pairs]
+        return pairs if cap == "all" else pairs[:int(cap)]
+
+    def figure_items(self, dataset):
+        """The figures drawn by a dataset's job, each ``(key, figure, pair)``: Figure 1 once
+        per pair of :meth:`figure_pairs` (key ``fig1_transfer_<i>``), then the others of
+        :data:`FIGURES` (key: the figure's name; pair None)."""
+        out = []
+        for figure in FIGURES:
+            if figure == "fig1_transfer":
+                out += [(f"{figure}_{i}", figure, pair) for i, pair in enumerate(self.figure_pairs(dataset))]
+            else:
+                out.append((figure, figure, None))
+        return out
+
+    def _figure_png(self, figure, pair, dataset="{dataset}"):
+        name = figure if pair is None else f"{figure}_{pair[0]}__{pair[1]}"
+        return PATHS["figure"].format(dataset=dataset, figure=name)
+
+    def dataset_figure_outputs(self, dataset):
+        """The outputs of a dataset's figure job, each ``(key, path, figure, pair, format)``: for
+        each item of :meth:`figure_items` its PNG (key: the item's) and its other formats (key
+        ``<item>_<format>``). The paths keep the ``{dataset}`` wildcard (the captions use it)."""
+        out = []
+        for key, figure, pair in self.figure_items(dataset):
+            for fmt, path in zip(self.figure_formats, format_files(self._figure_png(figure, pair), self.figure_formats)):
+                out.append((key if fmt == "png" else f"{key}_{fmt}", path, figure, pair, fmt))
+        return out
+
     def figure_files(self):
-        """Every figure of the run: per dataset, the relative errors (with ground truth), one
-        per sweep, and the time per stage."""
-        out = [PATHS["figure"].format(dataset=d, figure=f) for d in self.datasets for f in FIGURES]
-        out += [PATHS["figure"].format(dataset=d, figure="relative_error") for d, ds in self.datasets.items() if ds.has_gt]
-        out += [PATHS["sweep_figure"].format(param=p) for p in self.swept()]
-        return out + [PATHS["times_figure"]]
+        """Every figure file of the run: per dataset, its figures (:meth:`figure_items`) and the
+        relative errors (with ground truth), one per sweep, and the time per stage; each PNG
+        with its other formats."""
+        pngs = [self._figure_png(f, pair, d) for d in self.datasets for _, f, pair in self.figure_items(d)]
+        pngs += [PATHS["figure"].format(dataset=d, figure="relative_error") for d, ds in self.datasets.items() if ds.has_gt]
+        pngs += [PATHS["sweep_figure"].format(param=p) for p in self.swept()]
+        return [f for png in pngs + [PATHS["times_figure"]] for f in format_files(png, self.figure_formats)]
 
     def reference_shape(self, dataset):
         """The shape the per-dataset figures are drawn on: the first by name of those in pairs."""
@@ -36,9 +94,10 @@ class FigureWiring:
     def figure_inputs(self, figure, dataset):
         """Named inputs of a per-dataset figure, every basis at its first setting and the first
         k: ``basis_<b>`` (Figure 2), ``metrics_<b>`` (Figures 4, 5 and locality; a list per
-        shape in Figure 5), ``map_<b>`` and ``err_<b>`` (Figure 1; ``err_<b>`` a list per pair
-        in Figure 5) for each basis name ``<b>``."""
-        inputs = {"fig1_transfer": self._transfer_inputs, "fig2_atoms": self._atoms_inputs,
+        shape in Figure 5), ``map_<b>`` and ``err_<b>`` (Figure 1, of its first pair;
+        ``err_<b>`` a list per pair in Figure 5) for each basis name ``<b>``."""
+        inputs = {"fig1_transfer": lambda d: self._transfer_inputs(d, self.figure_pairs(d)[0]),
+                  "fig2_atoms": self._atoms_inputs,
                   "fig4_dirichlet": self._metrics_inputs, "locality": self._metrics_inputs,
                   "fig5_spatial": self._spatial_inputs}
         if figure not in inputs:
@@ -46,16 +105,25 @@ class FigureWiring:
         return inputs[figure](dataset)
 
     def dataset_figure_inputs(self, dataset):
-        """The inputs of every per-dataset figure (:data:`FIGURES`), each named
-        ``<figure>__<input>`` (see :meth:`figure_inputs`), for the job that draws them all."""
-        return {f"{figure}__{key}": value for figure in FIGURES for key, value in self.figure_inputs(figure, dataset).items()}
+        """The inputs of every figure of a dataset's job (:meth:`figure_items`), each named
+        ``<item>__<input>`` (see :meth:`figure_inputs`)."""
+        out = {}
+        for key, figure, pair in self.figure_items(dataset):
+            inputs = self._transfer_inputs(dataset, pair) if pair is not None else self.figure_inputs(figure, dataset)
+            out.update({f"{key}__{name}": value for name, value in inputs.items()})
+        return out
 
     def figure_params(self, dataset):
+        """The parameters of a dataset's figure job: what the figures show and how they are
+        written (``formats``, ``dpi``); ``items``: ``[key, figure, pair or None]`` of each
+        figure (:meth:`figure_items`)."""
         ds = self.datasets[dataset]
         return {"dataset": dataset, "up": ds.up, "atoms": [a for a in self.figures.get("atoms", ATOMS) if a < self.kmax][:8],
                 "correspondence": ds.correspondence, "method": self.figure_method(dataset), "k": self.ks[0],
                 "bases": [st.describe() for st in self.first_settings().values()], "reference_basis": self.reference_basis,
-                "shapes": ds.shapes, "pairs": [list(p) for p in ds.pairs], "reference": self.reference_shape(dataset)}
+                "shapes": ds.shapes, "pairs": [list(p) for p in ds.pairs], "reference": self.reference_shape(dataset),
+                "formats": self.figure_formats, "dpi": self.figure_dpi,
+                "items": [[key, figure, list(pair) if pair else None] for key, figure, pair in self.figure_items(dataset)]}
 
     # ----- the inputs of each figure ----------------------------------------------------------
     def _per_basis(self, prefix, files):
@@ -90,9 +158,9 @@ class FigureWiring:
                        target=self._shape_file(dataset, ds.pairs[0][1]))
         return out
 
-    def _transfer_inputs(self, dataset):  # Figure 1: the first pair
+    def _transfer_inputs(self, dataset, pair):  # Figure 1 of a pair
         ds = self.datasets[dataset]
-        a, t = ds.pairs[0]
+        a, t = pair
         out = {"source": self._shape_file(dataset, a), "target": self._shape_file(dataset, t)}
         if self.figure_method(dataset):
             out.update(self._per_basis("map", lambda st: self._map_file("fmap", dataset, st, a, t)))

@@ -1,41 +1,72 @@
-# Stage 9: the figures (PNG), each in the report with its caption (reports/captions/).
+# Stage 9: the figures, each a PNG in the report with its caption (reports/captions/) and, for
+# each other format of figures.format, the same figure beside it (.pdf, .svg): outputs of the
+# same rule, written by the same job (pcgau.workflow.figures.format_files).
 # Per dataset, drawn on its first shape with the first value of every parameter list, by one
-# job (workflow/scripts/fig_dataset.py runs each figure's adapter, fig_<name>.py).
+# job (workflow/scripts/fig_dataset.py runs each figure's adapter, fig_<name>.py); Figure 1 once
+# per pair of plan.figure_pairs (figures.pairs). One rule per dataset, as its Figure 1 files
+# depend on its pairs; each keeps the {dataset} wildcard (constrained to its dataset) for the
+# captions, the log and the benchmark file.
+
+import re
 
 from pcgau.tables import FAIL_RATIO
+from pcgau.workflow.figures import format_files
 
 CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
 
 
-def figure_rule_output(name):
-    return report(pattern("figure", figure=name), caption=os.path.join(CAPTIONS, f"{name}.rst"),
-                  category="Figures", subcategory="{dataset}", labels={"dataset": "{dataset}", "figure": name})
+def figure_report(png, name, subcategory="{dataset}", **labels):
+    """A figure's PNG in the report: its caption, category and labels."""
+    return report(png, caption=os.path.join(CAPTIONS, f"{name}.rst"), category="Figures", subcategory=subcategory,
+                  labels=labels or {"dataset": "{dataset}", "figure": name})
 
 
-rule fig_dataset:  # the five figures of a dataset in one job: one Python and matplotlib start, not five
-    input:
-        unpack(lambda wc: plan.dataset_figure_inputs(wc.dataset)),
-    output:
-        **{name: figure_rule_output(name) for name in FIGURES},
-    params:
-        fig=lambda wc: plan.figure_params(wc.dataset),
-    benchmark:
-        benchmark_file("fig_dataset")
-    log:
-        log_file("fig_dataset"),
-    threads: 1
-    resources:
-        mem_mb=lambda wc: plan.mem_mb("figure", wc.dataset, plan.reference_shape(wc.dataset)),
-    script:
-        "../scripts/fig_dataset.py"
+def figure_rule_output(png, name, **report_args):
+    """A rule's output: the PNG in the report, then its other formats (figures.format)."""
+    return [figure_report(png, name, **report_args)] + format_files(png, plan.figure_formats)[1:]
+
+
+def dataset_figure_output(path, figure, pair, fmt):
+    """A file of a dataset's figure: the PNG in the report (Figure 1's labelled by its pair), or
+    another format of it."""
+    if fmt != "png":
+        return path
+    labels = {"dataset": "{dataset}", "figure": figure} | ({"pair": f"{pair[0]} -> {pair[1]}"} if pair else {})
+    return figure_report(path, figure, **labels)
+
+
+for _name in plan.datasets:
+
+    rule:  # the figures of a dataset in one job: one Python and matplotlib start, not one per figure
+        name:
+            f"fig_dataset_{_name}"
+        input:
+            **plan.dataset_figure_inputs(_name),
+        output:
+            **{key: dataset_figure_output(path, figure, pair, fmt)
+               for key, path, figure, pair, fmt in plan.dataset_figure_outputs(_name)},
+        wildcard_constraints:
+            dataset=re.escape(_name),
+        params:
+            fig=plan.figure_params(_name),
+        benchmark:
+            benchmark_file("fig_dataset")
+        log:
+            log_file("fig_dataset")
+        threads: 1
+        resources:
+            mem_mb=plan.mem_mb("figure", _name, plan.reference_shape(_name)),
+        script:
+            "../scripts/fig_dataset.py"
 
 
 rule fig_relative_error:  # per-pair RE of each basis against the reference, failed maps marked; from the pairs table
     input:
         pairs=PATHS["table"].format(table="pairs", ext="csv"),
     output:
-        figure_rule_output("relative_error"),
+        figure_rule_output(pattern("figure", figure="relative_error"), "relative_error"),
     params:
+        dpi=plan.figure_dpi,
         fail_ratio=FAIL_RATIO,  # for the caption (pcgau.tables.FAIL_RATIO, which the script uses)
         reference_basis=plan.reference_basis,
         bases=plan.display_order,  # the columns' order, the reference last
@@ -54,9 +85,9 @@ rule fig_sweep:
     input:
         pairs=PATHS["table"].format(table="pairs", ext="csv"),
     output:
-        report(PATHS["sweep_figure"], caption=os.path.join(CAPTIONS, "sweep.rst"),
-               category="Figures", subcategory="sweeps", labels={"figure": "sweep", "parameter": "{param}"}),
+        figure_rule_output(PATHS["sweep_figure"], "sweep", subcategory="sweeps", figure="sweep", parameter="{param}"),
     params:
+        dpi=plan.figure_dpi,
         sweep=lambda wc: plan.sweep_params(wc.param),
     benchmark:
         benchmark_file("fig_sweep")
@@ -71,11 +102,11 @@ rule fig_sweep:
 
 rule fig_times:
     input:
-        [f for f in plan.targets() if f != PATHS["times_figure"]],
+        [f for f in plan.targets() if f not in format_files(PATHS["times_figure"], plan.figure_formats)],
     output:
-        report(PATHS["times_figure"], caption=os.path.join(CAPTIONS, "times.rst"),
-               category="Figures", subcategory="time per stage", labels={"figure": "times"}),
+        figure_rule_output(PATHS["times_figure"], "times", subcategory="time per stage", figure="times"),
     params:
+        dpi=plan.figure_dpi,
         benchmarks=PATHS["benchmarks"],
     benchmark:
         benchmark_file("fig_times")

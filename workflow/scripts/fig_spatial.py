@@ -7,7 +7,7 @@ import numpy as np
 from pcgau import plots
 from pcgau.artifacts import read_shape
 from pcgau.correspondence import read_vts
-from pcgau.store import atomic_path, read_artifact
+from pcgau.store import atomic_paths, read_artifact
 from pcgau.workflow.job import one_line_errors
 
 
@@ -16,7 +16,7 @@ def files(value):
     return [value] if isinstance(value, str) else list(value)
 
 
-with one_line_errors("fig_spatial", snakemake.log), atomic_path(snakemake.output[0]) as out:
+with one_line_errors("fig_spatial", snakemake.log), atomic_paths(snakemake.output) as out:
     f, inp = snakemake.params.fig, snakemake.input
     ref = read_shape(inp.shape)
     bases = f["bases"]
@@ -32,19 +32,21 @@ with one_line_errors("fig_spatial", snakemake.log), atomic_path(snakemake.output
         dis_maps = {b: plots.template_to_vertices(plots.template_mean(v, rows), rows[0], ref.V) for b, v in dis.items()}
         err_maps = {b: plots.template_to_vertices(np.mean([d["error"] for d in v], axis=0), rows[0], ref.V) for b, v in errs.items()}
         where = f"averaged over {len(f['shapes'])} shapes and {len(f['pairs'])} pairs ({f['method']})"
-        meshes = (ref.V, ref.F, f["up"])
+        meshes = (ref.V, ref.F, f["up"], f.get("depth"))
     else:  # no common template: the reference's Dis, and the first pair's error on its target
         dis_maps = {b: v[0] for b, v in dis.items()}
-        meshes = {"Dis": (ref.V, ref.F, f["up"])}
+        meshes = {"Dis": (ref.V, ref.F, f["up"], f.get("depth"))}
         err_maps = {}
         if errs:
             tgt = read_shape(inp.target)
             err_maps = {b: plots.on_vertices(v[0]["error"], v[0]["corr_N"], tgt.n) for b, v in errs.items()}
-            meshes["geodesic error"] = (tgt.V, tgt.F, f["up"])
+            meshes["geodesic error"] = (tgt.V, tgt.F, f["up"], f.get("depth"))
         where = (f"on {f['reference']} and the first pair's target (no common template)" if errs
                  else f"on {f['reference']} (no ground truth, no error)")
     if not shared:
         meshes.setdefault("geodesic error", meshes["Dis"])
     err_maps = {b["label"]: err_maps.get(b["label"]) for b in bases}  # None: "not available" (no ground truth or no method)
-    plots.plot_metric_maps(meshes, [("Dis", dis_maps, "magma"), ("geodesic error", err_maps, "magma_r")],
-                           out, f"Dis and geodesic error, {where}; darker is worse")
+    error_label = plots.METRIC_LABELS["error_mean" if shared else "error"]
+    plots.plot_metric_maps(meshes, [("Dis", dis_maps, "magma", plots.METRIC_LABELS["dis_mean" if shared else "dis"]),
+                                    ("geodesic error", err_maps, "magma_r", error_label)],
+                           out, f"Dis and geodesic error, {where}; darker is worse", dpi=f.get("dpi"))
