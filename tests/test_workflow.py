@@ -5,13 +5,16 @@ small config, so the repository itself is never written to. Runs on the real mes
 ``data_dir`` fixture (``PCGAU_DATA``; skipped when missing unless ``PCGAU_REQUIRE_DATA=1``).
 """
 
+import base64
 import html
+import json
 import math
 import os
 import re
 import shutil
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +24,7 @@ import yaml
 from pcgau import tables
 from pcgau import workflow as wfc
 from pcgau.errors import InputError
+from pcgau.workflow.report import job_stats
 
 REPO = Path(__file__).resolve().parent.parent
 SNAKEFILE = REPO / "Snakefile"
@@ -59,17 +63,7 @@ def check_ok(proc):
 def planned_jobs(workdir, config):
     """Rule -> job count of a dry run (the "Job stats" table), {} when nothing is to be done."""
     proc = check_ok(run_snakemake(workdir, config, "--dry-run", "--quiet", "rules"))
-    text = proc.stdout + proc.stderr
-    if "Nothing to be done" in text:
-        return {}
-    jobs = {}
-    block = text.split("Job stats:", 1)[1]
-    for line in block.splitlines()[3:]:
-        m = re.match(r"^(\S+)\s+(\d+)$", line.strip())
-        if not m or m.group(1) == "total":
-            break
-        jobs[m.group(1)] = int(m.group(2))
-    return jobs
+    return job_stats(proc.stdout + proc.stderr)
 
 
 TABLES = ["results/tables/table1.csv", "results/tables/table2.csv", "results/tables/pairs.csv", "results/tables/shapes.csv"]
@@ -135,7 +129,8 @@ def test_figure_files_formats_and_pairs():
     files = plan.figure_files()
     fig1 = [f for f in files if "/fig1_transfer" in f]
     assert fig1 == [f"results/figures/synthetic/fig1_transfer_{a}__{t}.{ext}" for a, t in pairs for ext in ("png", "pdf")]
-    assert all(f[:-4] + ".pdf" in files for f in files if f.endswith(".png")) and len(files) == 2 * (len(pairs) + 4 + 1 + 1)
+    assert all(f[:-4] + ".pdf" in files for f in files if f.endswith(".png")) and len(files) == 2 * (len(pairs) + 4 + 1 + 1) + 1
+    assert files[-1] == "results/figures/synthetic/view3d.html"  # the 3D view: one HTML file, no other format
     outputs = plan.dataset_figure_outputs("synthetic")  # the rule's: the PNG under the item's key, the PDF under <key>_pdf
     assert [(k, p) for k, p, *_ in outputs][:2] == [("fig1_transfer_0", "results/figures/{dataset}/fig1_transfer_pose0__pose1.png"),
                                                   ("fig1_transfer_0_pdf", "results/figures/{dataset}/fig1_transfer_pose0__pose1.pdf")]
@@ -148,7 +143,8 @@ def test_figure_files_formats_and_pairs():
     assert [f for f in two.figure_files() if "/fig1_transfer" in f] == [
         f"results/figures/synthetic/fig1_transfer_{a}__{t}.{ext}" for a, t in pairs[:2] for ext in ("png", "svg")]
     png_only = wfc.make_plan(merged({"figures": {"format": ["png"], "pairs": "all"}}))
-    assert all(f.endswith(".png") for f in png_only.figure_files()) and png_only.figure_pairs("synthetic") == pairs
+    assert [f for f in png_only.figure_files() if not f.endswith(".png")] == ["results/figures/synthetic/view3d.html"]
+    assert png_only.figure_pairs("synthetic") == pairs
 
 
 @pytest.mark.slow
@@ -225,6 +221,29 @@ def test_identity_needs_one_connectivity(tmp_path):
     write_off(tmp_path / "c.off", *torus(20, 15))
     with pytest.raises(wfc.ConfigError, match=f"{a} has 500, {c} has 300"):
         wfc.make_plan(cfg, cache_file=tmp_path / "cache.json")
+
+
+def test_mesh_names_all_bad_ones_in_one_line_and_any_alphabet(tmp_path):
+    """A space, '__' or a leading '_' in mesh names is refused for all of them at once (they were
+    refused one at a time); letters of other alphabets are names, through Snakemake too."""
+    from meshes import torus, write_off
+
+    for name in ("a b", "x__y", "_lead", "löwe", "кот", "ok"):
+        write_off(tmp_path / f"{name}.off", *torus())
+    cfg = with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20}, mine={"meshes": str(tmp_path / "*.off"), "correspondence": "identity"})
+    with pytest.raises(wfc.ConfigError) as exc:
+        wfc.make_plan(cfg, check_meshes=False)
+    msg = str(exc.value)
+    assert msg.startswith("config datasets.mine.meshes: mesh names ") and "\n" not in msg
+    assert all(f"{n!r} ({tmp_path / (n + '.off')})" in msg for n in ("a b", "x__y", "_lead")), msg
+    assert "löwe" not in msg and "кот" not in msg and "no '__'" in msg
+    for name in ("a b", "x__y", "_lead"):
+        (tmp_path / f"{name}.off").unlink()
+    assert wfc.make_plan(cfg, check_meshes=False).datasets["mine"].shapes == ["löwe", "ok", "кот"]  # file-name order
+    work = tmp_path / "run"
+    targets = [f"results/mine/shapes/{n}.h5" for n in ("löwe", "кот")]
+    check_ok(run_snakemake(work, cfg, *targets))
+    assert all((work / t).is_file() for t in targets)
 
 
 def test_random_pairs_are_drawn_among_the_usable_meshes(tmp_path):
@@ -454,7 +473,7 @@ def test_sigma_change_reruns_only_pcgau_and_downstream(tiny_run):
     assert jobs["basis_pcgau"] == 3 and jobs["shape_metrics"] == 3
     # the maps and metrics of PC-GAU only (one job each): 2 pairs x 3 methods
     assert jobs["pair"] == 6
-    assert set(jobs) <= {"basis_pcgau", "pair", "shape_metrics", "tables", "all"} | {
+    assert set(jobs) <= {"basis_pcgau", "pair", "shape_metrics", "tables", "view3d", "all"} | {
         r for r in jobs if r.startswith("fig_")}
 
 
@@ -492,13 +511,107 @@ def test_zoomout_upsample_auto_reruns_only_zoomout_maps_and_equals_pipeline_matc
         assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p) and params["upsample"] == "auto"
 
 
-def test_report_is_one_html_file(tiny_run):
+@pytest.fixture(scope="module")
+def tiny_report(tiny_run):
+    """The tiny run's report (``snakemake --report report.html``)."""
     check_ok(run_snakemake(tiny_run, TINY, "--report", "report.html"))
-    html = (tiny_run / "report.html").read_text()
+    return tiny_run / "report.html"
+
+
+def test_report_is_one_html_file(tiny_report):
+    html = tiny_report.read_text()
     assert len(html) > 100_000 and "fig5_spatial.png" in html and "table2.html" in html
     assert "fig1_transfer_pose0__pose1.png" in html and "pose1 -> remesh0" in html  # Figure 1 per pair, labelled
     assert "failed.html" in html and "relative_error.png" in html  # the failed maps and the RE of every pair
     assert "benchmarks.html" in html  # the committed side-by-side benchmarks
+    assert "view3d.html" in html  # the interactive 3D view
+
+
+def test_tiny_run_view3d_holds_every_pair(tiny_run):
+    """The 3D view of the run: every pair, both bases, Figure 1's maps and errors (from the
+    stored artifacts), each mesh once."""
+    from pcgau.store import read_artifact
+
+    page = (tiny_run / "results/figures/synthetic/view3d.html").read_text(encoding="utf-8")
+    data = json.loads(re.search(r'<script type="application/json" id="view3d-data">(.*?)</script>', page, re.S).group(1))
+    assert sorted(data["shapes"]) == ["pose0", "pose1", "remesh0"] and data["bases"] == ["PC-GAU", "LB"]
+    assert [[p["source"], p["target"]] for p in data["pairs"]] == TINY["datasets"]["synthetic"]["pairs"]
+    for p in data["pairs"]:
+        for basis, slug in (("PC-GAU", "pcgau_q150_s0.05_n1"), ("LB", "lb")):
+            stored = read_artifact(tiny_run / f"results/synthetic/maps/{p['source']}__{p['target']}/{slug}_gt_k20.h5")[0]["p2p"]
+            assert np.array_equal(np.frombuffer(base64.b64decode(p["maps"][basis]["data"]), "<u2"), stored)
+            age = read_artifact(tiny_run / f"results/synthetic/metrics/pairs/{p['source']}__{p['target']}/{slug}_gt_k20.h5")[1]
+            assert p["age"][basis] == pytest.approx(age["age"], rel=1e-6)  # the mean over the ground-truth points
+
+
+REPORT_READY = "typeof app !== 'undefined' && document.querySelector('#app').children.length > 0"
+
+
+def test_report_in_headless_chromium(tiny_run, tiny_report, chromium):
+    """The report loads without a console error; its DOM, once the app has rendered each
+    result's panel, holds the tables' labels, every caption and a table; as a zip, its 3D view
+    draws in its frame (Chromium shows no page over 2 MB from the self-contained report's data
+    URLs)."""
+    page = chromium.open(tiny_report.as_uri(), ready=REPORT_READY)
+    try:
+        assert page.errors == []
+        results = page.evaluate("Object.keys(results)")
+        assert {"results/tables/table1.html", "results/tables/table2.html",
+                "results/figures/synthetic/fig1_transfer_pose0__pose1.png", "results/figures/synthetic/view3d.html"} <= set(results)
+        page.evaluate("app.showCategory('Tables'), true")
+        text = page.wait_for("document.body.innerText.includes('Table 2') && document.body.innerText")
+        for label in ("Table 1", "Table 2", "failed maps", "pairs.csv", "shapes.csv", "notes", "benchmarks"):
+            assert label in text
+        # every result's caption, as its information panel renders it
+        for path in results:
+            caption = page.evaluate(f"(() => {{ const d = document.createElement('div'); d.innerHTML = results[{json.dumps(path)}].caption;"
+                                    " return d.textContent.replace(/\\s+/g, ' ').trim(); })()")
+            assert len(caption) > 50, path
+            page.evaluate(f"app.showResultInfo({json.dumps(path)}), true")
+            page.wait_for(f"document.body.innerText.replace(/\\s+/g, ' ').includes({json.dumps(caption[:60])})", timeout=20)
+        for path, start in (("results/figures/synthetic/view3d.html", "Interactive 3D view of dataset synthetic"),
+                            ("results/figures/synthetic/fig1_transfer_pose0__pose1.png", "Figure 1 — a correspondence shown by colour transfer")):
+            page.evaluate(f"app.showResultInfo({json.dumps(path)}), true")
+            page.wait_for(f"document.body.innerText.replace(/\\s+/g, ' ').includes({json.dumps(start)})", timeout=20)
+        # a table, in the report's frame
+        page.evaluate("app.setView({content: 'html', contentPath: results['results/tables/table2.html'].data_uri,"
+                      " resultPath: 'results/tables/table2.html'}), true")
+        head = page.wait_for("document.querySelector('table th') && Array.from(document.querySelectorAll('th'), h => h.textContent)", frame=0)
+        assert "age_pcgau" in head and "mre" in head
+        assert page.errors == []
+    finally:
+        page.close()
+    # the zip report keeps each result as a file beside it: the 3D view opens in its frame
+    check_ok(run_snakemake(tiny_run, TINY, "--report", "report.zip"))
+    unzipped = tiny_run / "report_zip"
+    shutil.rmtree(unzipped, ignore_errors=True)
+    with zipfile.ZipFile(tiny_run / "report.zip") as z:
+        z.extractall(unzipped)
+    page = chromium.open((unzipped / "report" / "report.html").as_uri(), ready=REPORT_READY)
+    try:
+        view = "results/figures/synthetic/view3d.html"
+        page.evaluate(f"app.setView({{content: 'html', contentPath: results['{view}'].data_uri, resultPath: '{view}'}}), true")
+        assert page.wait_for("document.querySelectorAll('.gl-container canvas').length", frame=0, timeout=90) == 5
+        assert page.frame_urls()[0].endswith("/view3d.html") and page.errors == []
+    finally:
+        page.close()
+
+
+def test_report_refuses_the_results_of_another_config(tiny_run, tmp_path):
+    """After a run with config A, then one with config B, ``--report`` with A showed A's figures
+    beside B's tables (one path for every config). Now it stops with one line naming what has
+    not run and the command to run, and writes no report (the report of a finished run:
+    test_report_is_one_html_file)."""
+    work = tmp_path / "run"
+    shutil.copytree(tiny_run, work, symlinks=True)
+    other = dict(TINY, zoomout={"k0": 12})  # config B: other ZoomOut maps, so other tables
+    check_ok(run_snakemake(work, other, "results/tables/table2.csv"))  # B's tables (its figures do not matter)
+    proc = run_snakemake(work, TINY, "--report", "stale.html")
+    assert proc.returncode != 0 and not (work / "stale.html").exists()
+    lines = [line for line in proc.stderr.splitlines() if line.startswith("pcgau report:")]
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr[-2000:]
+    assert "not this config's run" in lines[0] and "tables 1" in lines[0] and "pair 4" in lines[0], lines[0]
+    assert "run `snakemake -c2 --configfile " in lines[0] and "cfg.yaml` first" in lines[0], lines[0]
 
 
 def test_benchmark_table_for_the_report(tiny_run):

@@ -17,8 +17,10 @@ matplotlib's cycle. The mesh figures take dicts keyed by label::
 The modules: :mod:`.common` (the backend, the bases' labels and colours, saving),
 :mod:`.meshes` (mesh rendering, Figures 1 and 2, metric maps, template averaging),
 :mod:`.layout` (the mesh figures' grid, to the inch), :mod:`.upright` (which way is up),
-:mod:`.charts` (Figure 4, time per stage), :mod:`.sweep` (parameter sweeps) and
-:mod:`.relative_error` (RE per pair); every public name is importable from ``pcgau.plots``.
+:mod:`.charts` (Figure 4, time per stage), :mod:`.sweep` (parameter sweeps),
+:mod:`.relative_error` (RE per pair) and :mod:`.view3d` (the interactive 3D view of every pair's
+maps, one self-contained HTML page drawn with plotly's WebGL, in the frame of :func:`resolve_view`);
+every public name is importable from ``pcgau.plots``.
 """
 
 from .common import DPI, FORMATS, basis_colors, basis_label, label_colors  # first: it selects the Agg backend
@@ -30,10 +32,10 @@ from .meshes import (AXES, METRIC_LABELS, coordinate_colors, draw_mesh, mesh_fig
 from .relative_error import plot_relative_errors
 from .sweep import plot_sweep, same_value, sweep_rows
 from .upright import upright_axis, view_depth
+from .view3d import view3d_data, view3d_html, write_view3d
 
 __all__ = ["DPI", "FORMATS", "basis_colors", "basis_label", "label_colors", "plot_dirichlet", "plot_times",
            "grid_geometry", "AXES", "METRIC_LABELS", "coordinate_colors", "draw_mesh", "mesh_figure", "on_vertices",
-           "plot_atoms",
-           "plot_metric_maps", "plot_transfer", "project", "resolve_view", "robust_range", "template_mean",
-           "template_to_vertices", "view_frame", "plot_relative_errors", "plot_sweep", "same_value", "sweep_rows",
-           "upright_axis", "view_depth"]
+           "plot_atoms", "plot_metric_maps", "plot_transfer", "project", "resolve_view", "robust_range",
+           "template_mean", "template_to_vertices", "view_frame", "plot_relative_errors", "plot_sweep", "same_value",
+           "sweep_rows", "upright_axis", "view_depth", "view3d_data", "view3d_html", "write_view3d"]

@@ -6,13 +6,15 @@ runs each figure's adapter (``workflow/scripts/fig_<name>.py``); Figure 1 is dra
 pair, for the first ``figures.pairs`` pairs of the dataset (:meth:`FigureWiring.figure_pairs`),
 each in its own file ``fig1_transfer_<source>__<target>.png``. Every figure is a PNG (the
 report's) and, for each other format of ``figures.format``, the same figure beside it
-(``.pdf``, ``.svg``): outputs of the same job (:func:`format_files`). :class:`FigureWiring` is
-the part of :class:`~pcgau.workflow.plan.Plan` that names their inputs, outputs and
-parameters; it uses the plan's settings (``first_settings``, ``ks``, ``kmax``) and paths
-(``path``, ``basis_file``, ``shape_metric_files``).
+(``.pdf``, ``.svg``): outputs of the same job (:func:`format_files`). The interactive 3D view of
+a dataset (``rule view3d``, one HTML file) shows Figure 1's maps for every pair.
+:class:`FigureWiring` is the part of :class:`~pcgau.workflow.plan.Plan` that names their inputs,
+outputs and parameters; it uses the plan's settings (``first_settings``, ``ks``, ``kmax``) and
+paths (``path``, ``basis_file``, ``shape_metric_files``).
 """
 
 from .paths import FIGURES, PATHS
+from .resources import view3d_mb
 
 ATOMS = [1, 2, 3, 5, 10, 20]  # Figure 2's atoms (0 is the first) unless figures.atoms says
 FORMATS = ["png", "pdf"]  # unless figures.format says; the PNG is always made (the report shows it)
@@ -74,13 +76,14 @@ class FigureWiring:
         return out
 
     def figure_files(self):
-        """Every figure file of the run: per dataset, its figures (:meth:`figure_items`) and the
-        relative errors (with ground truth), one per sweep, and the time per stage; each PNG
-        with its other formats."""
+        """Every figure file of the run: per dataset, its figures (:meth:`figure_items`), the 3D
+        view and the relative errors (with ground truth), one per sweep, and the time per stage;
+        each PNG with its other formats."""
         pngs = [self._figure_png(f, pair, d) for d in self.datasets for _, f, pair in self.figure_items(d)]
         pngs += [PATHS["figure"].format(dataset=d, figure="relative_error") for d, ds in self.datasets.items() if ds.has_gt]
         pngs += [PATHS["sweep_figure"].format(param=p) for p in self.swept()]
-        return [f for png in pngs + [PATHS["times_figure"]] for f in format_files(png, self.figure_formats)]
+        views = [PATHS["view3d"].format(dataset=d) for d in self.datasets]
+        return [f for png in pngs + [PATHS["times_figure"]] for f in format_files(png, self.figure_formats)] + views
 
     def reference_shape(self, dataset):
         """The shape the per-dataset figures are drawn on: the first by name of those in pairs."""
@@ -125,6 +128,29 @@ class FigureWiring:
                 "formats": self.figure_formats, "dpi": self.figure_dpi,
                 "items": [[key, figure, list(pair) if pair else None] for key, figure, pair in self.figure_items(dataset)]}
 
+    def view3d_inputs(self, dataset):
+        """Named inputs of the 3D view of a dataset: ``shapes``, one file per shape of
+        :meth:`view3d_params`'s ``shapes``; with a method, Figure 1's ``map_<b>`` and, with
+        ground truth, ``err_<b>`` for every pair, each a list in the order of the pairs."""
+        ds = self.datasets[dataset]
+        out = {"shapes": [self._shape_file(dataset, s) for s in ds.paired_shapes]}
+        out.update(self._pair_inputs(dataset, ds.pairs, lambda files: files))
+        return out
+
+    def view3d_params(self, dataset):
+        """What the 3D view is told: Figure 1's parameters (the method, k, the bases at their first
+        setting, the vertical axis), every paired shape and every pair, in its inputs' order."""
+        ds = self.datasets[dataset]
+        return {"dataset": dataset, "up": ds.up, "method": self.figure_method(dataset), "k": self.ks[0],
+                "bases": [st.describe() for st in self.first_settings().values()],
+                "shapes": list(ds.paired_shapes), "pairs": [list(p) for p in ds.pairs]}
+
+    def view3d_mem_mb(self, dataset):
+        """``mem_mb`` of the 3D view's job (:func:`~pcgau.workflow.resources.view3d_mb`)."""
+        ds = self.datasets[dataset]
+        n = {s: self.vertex_count(dataset, s) or 20000 for s in ds.paired_shapes}
+        return view3d_mb(list(n.values()), [n[t] for _, t in ds.pairs], len(self.bases) if self.figure_method(dataset) else 0)
+
     # ----- the inputs of each figure ----------------------------------------------------------
     def _per_basis(self, prefix, files):
         """``{<prefix>_<basis>: files(setting)}`` for the first setting of every basis."""
@@ -158,12 +184,21 @@ class FigureWiring:
                        target=self._shape_file(dataset, ds.pairs[0][1]))
         return out
 
+    def _pair_inputs(self, dataset, pairs, pick):
+        """``map_<b>`` (and ``err_<b>``, with ground truth) of every basis for ``pairs``, by the
+        figures' method (none without one): ``pick`` makes each basis's list of files (one per
+        pair) the input (the list itself, or its one file)."""
+        ds = self.datasets[dataset]
+        out = {}
+        if self.figure_method(dataset):
+            kinds = {"map": "fmap", "err": "pair_metrics"} if ds.has_gt else {"map": "fmap"}
+            for prefix, kind in kinds.items():
+                out.update(self._per_basis(prefix, lambda st: pick([self._map_file(kind, dataset, st, a, t) for a, t in pairs])))
+        return out
+
     def _transfer_inputs(self, dataset, pair):  # Figure 1 of a pair
         ds = self.datasets[dataset]
         a, t = pair
         out = {"source": self._shape_file(dataset, a), "target": self._shape_file(dataset, t)}
-        if self.figure_method(dataset):
-            out.update(self._per_basis("map", lambda st: self._map_file("fmap", dataset, st, a, t)))
-            if ds.has_gt:
-                out.update(self._per_basis("err", lambda st: self._map_file("pair_metrics", dataset, st, a, t)))
+        out.update(self._pair_inputs(dataset, [(a, t)], lambda files: files[0]))
         return out

@@ -26,6 +26,7 @@ PATHS = {
     # what the run is for
     "table": "results/tables/{table}.{ext}",
     "figure": "results/figures/{dataset}/{figure}.png",
+    "view3d": "results/figures/{dataset}/view3d.html",  # the interactive 3D view of every pair
     "sweep_figure": "results/figures/sweep_{param}.png",
     "times_figure": "results/figures/times.png",
     # per job: its time and memory (Snakemake's benchmark file), its output (log)
@@ -51,12 +52,13 @@ JOBS = {
     "evalgeo": "{dataset}/{shape}",
     "basis": "{dataset}/{shape}_{slug}_k{kmax}",  # the rules basis_<name>, one per registered basis
     "descriptors": "{dataset}/{source}__{target}_lb{nlb}",
-    "pair": "{dataset}/{source}__{target}/{basis}_{method}_k{k}",
-    "fmap": "{dataset}/{source}__{target}/{basis}_{method}_k{k}",
-    "shape_metrics": "{dataset}/{shape}/{basis}_k{k}_s{s}_t{t}",
+    "pair": "{dataset}/{source}__{target}/{basis}_{method}",  # every k of the pair in one job
+    "fmap": "{dataset}/{source}__{target}/{basis}_{method}",
+    "shape_metrics": "{dataset}/{shape}/{basis}_s{s}_t{t}",  # every k in one job
     "tables": "tables",
     "benchmark_table": "benchmarks",
     "fig_dataset": "{dataset}",
+    "view3d": "{dataset}",
     "fig_relative_error": "{dataset}",
     "fig_sweep": "{param}",
     "fig_times": "times",

@@ -5,7 +5,8 @@
 # job (workflow/scripts/fig_dataset.py runs each figure's adapter, fig_<name>.py); Figure 1 once
 # per pair of plan.figure_pairs (figures.pairs). One rule per dataset, as its Figure 1 files
 # depend on its pairs; each keeps the {dataset} wildcard (constrained to its dataset) for the
-# captions, the log and the benchmark file.
+# captions, the log and the benchmark file. And the dataset's interactive 3D view of every pair
+# (HTML, workflow/scripts/view3d.py), in the figures' upright frame.
 
 import re
 
@@ -58,6 +59,24 @@ for _name in plan.datasets:
             mem_mb=plan.mem_mb("figure", _name, plan.reference_shape(_name)),
         script:
             "../scripts/fig_dataset.py"
+
+
+rule view3d:  # the interactive 3D view of a dataset: Figure 1's panels for every pair, in one HTML file
+    input:
+        unpack(lambda wc: plan.view3d_inputs(wc.dataset)),
+    output:
+        figure_report(pattern("view3d"), "view3d", dataset="{dataset}", figure="view3d (interactive)"),
+    params:
+        view=lambda wc: plan.view3d_params(wc.dataset),
+    benchmark:
+        benchmark_file("view3d")
+    log:
+        log_file("view3d"),
+    threads: 1
+    resources:
+        mem_mb=lambda wc: plan.view3d_mem_mb(wc.dataset),
+    script:
+        "../scripts/view3d.py"
 
 
 rule fig_relative_error:  # per-pair RE of each basis against the reference, failed maps marked; from the pairs table
