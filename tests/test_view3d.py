@@ -13,7 +13,7 @@ import pytest
 from matplotlib import image as mimage
 from meshes import lumpy_torus, torus
 
-from pcgau.plots import coordinate_colors, view_frame
+from pcgau.plots import coordinate_colors, resolve_view, view_frame
 from pcgau.plots.view3d import view3d_data, view3d_html, write_view3d
 
 TYPES = {"u1": np.uint8, "u2": "<u2", "u4": "<u4", "f4": "<f4"}
@@ -44,15 +44,20 @@ def test_each_mesh_is_sent_once_and_each_pair_its_maps():
     shapes, pairs = two_tori()
     d = view3d_data(shapes, pairs, title="tori", up="z")
     assert set(d["shapes"]) == {"a", "b"} and d["bases"] == ["PC-GAU", "LB"]  # "unused" is in no pair
-    ext = np.max([np.ptp(shapes[s][0], axis=0) for s in "ab"], axis=0)
+    up, depth = resolve_view("z", [shapes[s] for s in "ab"])  # one frame for the shapes shown, as the figures'
     for name, (V, F) in shapes.items():
         if name == "unused":
             continue
         s = d["shapes"][name]
         assert s["n"] == len(V) and s["F"]["dtype"] == "u2"  # 540 vertices: 16-bit indices
-        assert np.array_equal(decode(s["V"], "f4").reshape(-1, 3), view_frame(V, "z", ext).astype(np.float32))
+        assert np.array_equal(decode(s["V"], "f4").reshape(-1, 3), view_frame(V, up, depth=depth).astype(np.float32))
         assert np.array_equal(decode(s["F"]["data"], "u2").reshape(-1, 3), F)
         assert np.array_equal(decode(s["rgb"], "u1").reshape(-1, 3), np.rint(255 * coordinate_colors(V)))
+    auto = view3d_data(shapes, pairs, up="auto")  # the figures' upright rule (pcgau.plots.upright), for both together
+    up, depth = resolve_view("auto", [shapes[s] for s in "ab"])
+    for name in "ab":
+        assert np.array_equal(decode(auto["shapes"][name]["V"], "f4").reshape(-1, 3),
+                              view_frame(shapes[name][0], up, depth=depth).astype(np.float32))
     first, second = d["pairs"]
     assert np.array_equal(decode(first["maps"]["LB"]["data"], "u2"), pairs[0]["maps"]["LB"])
     lb = decode(first["errors"]["LB"], "f4")

@@ -25,7 +25,7 @@ import os
 
 import numpy as np
 
-from .meshes import coordinate_colors, view_frame
+from .meshes import coordinate_colors, resolve_view, view_frame
 
 ERROR_CMAP = "magma_r"  # Figure 1's error colour map: darker is worse
 NAN_COLOR = "#cccccc"  # vertices without ground truth
@@ -107,12 +107,12 @@ def view3d_data(shapes, pairs, title="", up="auto", note=None, colors=None):
     sources = {a for a, _, _, _ in checked}
     shown = [name for name in meshes if name in sources or name in {t for _, t, _, _ in checked}]  # the others: not sent
     # one frame for all (a camera turned in one panel shows the others from the same side): the
-    # axes that view_frame would choose for the largest extents of the shapes
-    ext = np.max([np.ptp(np.asarray(meshes[name][0], dtype=np.float64), axis=0) for name in shown], axis=0)
+    # up and depth axes of the figures (resolve_view) for the shapes shown, together
+    up, depth = resolve_view(up, [meshes[name] for name in shown])
     out_shapes = {}
     for name in shown:
         V, F = meshes[name]
-        entry = {"n": n[name], "V": _b64(view_frame(V, up, ext), "<f4"), "F": _encoded_indices(F, n[name])}
+        entry = {"n": n[name], "V": _b64(view_frame(V, up, depth=depth), "<f4"), "F": _encoded_indices(F, n[name])}
         if name in sources:
             entry["rgb"] = _b64(np.rint(255 * coordinate_colors(V)), "u1")
         out_shapes[name] = entry
@@ -155,9 +155,10 @@ def view3d_html(shapes, pairs, title="", up="auto", note=None, colors=None):
     title : str
         the page's heading.
     up : str
-        the vertical axis of the meshes (``x``, ``y``, ``z``, ``-y``, ..., ``auto``: see
-        :func:`~pcgau.plots.meshes.view_frame`); every shape is shown in the frame chosen for
-        their largest extents.
+        the vertical axis of the meshes (``x``, ``y``, ``z``, ``-y``, ..., ``auto``: the
+        figures' upright rule, :mod:`pcgau.plots.upright`); every shape is shown in the one
+        frame :func:`~pcgau.plots.meshes.resolve_view` chooses for the shapes together, as in
+        the figures.
     note : str, optional
         a line under the heading (what the maps are).
     colors : dict, optional
