@@ -1,0 +1,113 @@
+"""ZoomOut 20 -> 60: pcgau's against pyFM's ``zoomout_refine``, in the same basis from the same C0.
+
+    python benchmarks/zoomout_pyfm.py                 # FAUST and TOSCA centaur, 5 reps
+    python benchmarks/zoomout_pyfm.py --cases faust --reps 7
+
+Procedure (benchmarks/procs.py, as every ratio in benchmarks/results.md): each measurement is
+a fresh Python process that loads the case's cached inputs and times only the ZoomOut; the two
+implementations alternate (A B, B A, ...); a row gives the median and range of ``--reps``
+runs, the cores other processes kept busy, and whether the two gave the same final map.
+
+Both sides get the same inputs: the LB eigenfunctions (k = 60) of the two unit-area meshes
+and C0, the ground-truth functional map at 20 atoms. pcgau: ``pcgau.fmaps.zoomout(C0, PM, PN,
+mass_N, k=60)``, which returns C and the final point-wise map. pyFM, as its users call it: a
+``FunctionalMapping`` of the two meshes (carrying that basis, ``pcgau.interop.pyfm.trimesh``),
+then ``fm.zoomout_refine(C0, nit=40, step=1)`` and ``fm.get_p2p(FM=C)`` for the final map.
+
+Cases (``PCGAU_DATA``, default ``../shared/data``):
+  faust   FAUST tr_reg_000 -> tr_reg_020 (6890 vertices)
+  centaur TOSCA centaur0 -> centaur1 (15768 vertices)
+"""
+
+import argparse
+import hashlib
+import json
+import os
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import procs
+
+REPO = Path(__file__).resolve().parent.parent
+CASES = {"faust": ("faust/tr_reg_000.off", "faust/tr_reg_020.off"),
+         "centaur": ("tosca/centaur0.off", "tosca/centaur1.off")}
+K0, K = 20, 60
+
+
+def data_dir():
+    path = Path(os.environ.get("PCGAU_DATA", REPO.parent / "shared" / "data"))
+    return path if path.is_absolute() else (REPO / path).resolve()
+
+
+def prepare(case, path):
+    """Write the case's inputs (meshes, LB bases, C0); returns the vertex count."""
+    from pcgau import bases, p2p
+    from pcgau.shape import load_shape
+
+    M, N = (load_shape(data_dir() / name) for name in CASES[case])
+    PM, PN = bases.lb_basis(M.V, M.F, K)[1], bases.lb_basis(N.V, N.F, K)[1]
+    C0 = p2p.fmap_from_p2p(np.arange(M.n), PM[:, :K0], PN[:, :K0], N.mass)  # both registrations share vertices
+    np.savez(path, meshes=[str(data_dir() / name) for name in CASES[case]], PM=PM, PN=PN, C0=C0, massN=N.mass.diagonal())
+    return M.n
+
+
+def child(impl, path):
+    """One measurement in this fresh process: JSON with the seconds and a hash of the final map."""
+    d = np.load(path)
+    if impl == "pcgau":
+        from pcgau import fmaps
+
+        t = time.perf_counter()
+        _, out = fmaps.zoomout(d["C0"], d["PM"], d["PN"], d["massN"], k=K)
+    else:
+        from pyFM.functional import FunctionalMapping
+
+        from pcgau.interop.pyfm import trimesh
+
+        m1, m2 = trimesh(str(d["meshes"][0]), d["PM"]), trimesh(str(d["meshes"][1]), d["PN"])
+        fm = FunctionalMapping(m1, m2)
+        t = time.perf_counter()
+        C = fm.zoomout_refine(d["C0"], nit=K - K0, step=1)
+        out = fm.get_p2p(FM=C)
+    seconds = time.perf_counter() - t
+    print(json.dumps({"seconds": seconds, "hash": hashlib.sha1(np.asarray(out, np.int64).tobytes()).hexdigest()}))
+
+
+def measure(case, reps, workdir):
+    path = Path(workdir) / f"{case}.npz"
+    n = prepare(case, path)
+    res = procs.interleaved({impl: [sys.executable, __file__, "--child", impl, str(path)] for impl in ("pcgau", "pyfm")},
+                            reps, log=lambda msg: print(f"  {case} {msg}", file=sys.stderr, flush=True))
+    secs = {impl: [r["seconds"] for r in runs] for impl, runs in res["runs"].items()}
+    same = len({r["hash"] for runs in res["runs"].values() for r in runs}) == 1
+    a, b = statistics.median(secs["pcgau"]), statistics.median(secs["pyfm"])
+    return (f"| ZoomOut {K0} -> {K}, {case} n={n}, LB, same C0 | {procs.summary(secs['pcgau'])} | "
+            f"{procs.summary(secs['pyfm'])} | {a / b:.2f} | {'same final map' if same else 'FINAL MAPS DIFFER'}; "
+            f"{procs.conditions(res)} |")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
+    ap.add_argument("--reps", type=int, default=5, help="measurements of each implementation (median, range)")
+    ap.add_argument("--child", nargs=2, help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.child:
+        return child(*args.child)
+    cases = args.cases.split(",")
+    unknown = sorted(set(cases) - set(CASES))
+    if unknown:
+        ap.error(f"unknown case(s) {', '.join(unknown)}; choose from {', '.join(CASES)}")
+    print("| task | pcgau (s) | pyFM zoomout_refine (s) | ratio | note |\n|---|---|---|---|---|")
+    with tempfile.TemporaryDirectory(prefix="pcgau-zoomout-") as work:
+        for case in cases:
+            print(measure(case, args.reps, work), flush=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
