@@ -117,8 +117,13 @@ def test_mesh_figures_draw_every_basis(tmp_path, toy):
     check_png(tmp_path / "transfer.png", LOW)
     shown = [t for t in titles(fig) if t]
     assert shown[:4] == ["source"] + [f"target, {lb}" for lb in labels]
-    assert [t.split(" (AGE")[0] for t in shown[4:]] == ["error, PC-GAU", "error, LB"] and "Toy: no ground truth" in texts(fig)
+    assert [t.split(" (mean")[0] for t in shown[4:]] == ["error, PC-GAU", "error, LB"] and "Toy: no ground truth" in texts(fig)
     assert plots.grid_geometry(fig) == (2, 4)  # one column per basis + the source
+    # with the maps' AGE (the mean over the ground-truth points, as stored): that number, not the
+    # mean over the coloured vertices (they differ under vts, where a vertex holds several points or none)
+    fig = plots.plot_transfer((V, F), (V, F), p2p, errors, tmp_path / "transfer.png", "transfer", dpi=LOW,
+                              ages={"PC-GAU": 0.01620, "LB": 0.01991})
+    assert [t for t in titles(fig) if t][4:] == ["error, PC-GAU (AGE 0.0162)", "error, LB (AGE 0.0199)"]
 
 
 def comparison(basis, setting, source, age, age_ref, failed=None, method="zoomout", k=60, **params):
@@ -315,7 +320,7 @@ def artifacts(tmp_path, toy):
         write_artifact(files[f"map_{name}"], {"p2p": rng.integers(0, n, n)})
         files[f"err_{name}"] = [str(tmp_path / f"err_{name}_{p}.h5") for p in ("ab", "ba")]
         for path in files[f"err_{name}"]:
-            write_artifact(path, {"error": rng.random(n), "corr_N": np.arange(n)})
+            write_artifact(path, {"error": rng.random(n), "corr_N": np.arange(n)}, {"age": 0.0123})
     fig = {"dataset": "d", "up": "auto", "atoms": [1, 2, 3], "correspondence": "identity", "method": "zoomout", "k": 8,
            "bases": bases, "reference_basis": "lb", "shapes": ["a", "b"], "pairs": [["a", "b"], ["b", "a"]], "reference": "a",
            "formats": ["png", "pdf"], "dpi": LOW}
@@ -382,6 +387,8 @@ def test_dataset_figure_job_draws_figure_1_per_pair_in_one_frame(tmp_path, artif
         check_png(outputs[key], LOW)
         check_pdf(outputs[f"{key}_pdf"])
     assert [f.get_suptitle().split(",")[:2] for f in figures[:2]] == [["d: source a", " target b"], ["d: source b", " target a"]]
+    # the error panels print each map's stored AGE (as Table 2 and the 3D view), not a mean of the drawn vertices
+    assert [t for t in titles(figures[0]) if t.startswith("error")] == [f"error, {b} (AGE 0.0123)" for b in ("PC-GAU", "Toy", "LB")]
 
 
 def view3d_page_data(path):

@@ -256,14 +256,17 @@ def plot_metric_maps(meshes, metrics, path, title, dpi=None):
     return mesh_figure(panels, path, ncols=ncols, title=title, panel_size=2.6, dpi=dpi)
 
 
-def plot_transfer(source, target, p2p, errors, path, title, up="auto", dpi=None, depth=None):
+def plot_transfer(source, target, p2p, errors, path, title, up="auto", dpi=None, depth=None, ages=None):
     """Figure 1: a correspondence shown by colour transfer, with its error maps.
 
     ``source``, ``target``: (V, F); ``p2p``: dict basis label -> (n_N,) map target -> source,
     one column per basis in the dict's order; ``errors``: dict basis label -> (n_N,)
     per-target-vertex error (NaN where unknown) or None, drawn in a second row under the
-    targets (the source then spans both rows), with one colour bar. The view (``up``, ``depth``:
-    :func:`view_frame`) is resolved once for both meshes. Returns the Figure.
+    targets (the source then spans both rows), with one colour bar. ``ages``: dict basis label
+    -> the map's AGE (the mean over the corresponded points, as the tables give it), printed
+    in the error panel's title; without it the title gives the mean over the coloured vertices,
+    which differs where a vertex holds several ground-truth points or none (``vts``). The view
+    (``up``, ``depth``: :func:`view_frame`) is resolved once for both meshes. Returns the Figure.
     """
     VM, FM = source
     VN, FN = target
@@ -279,7 +282,8 @@ def plot_transfer(source, target, p2p, errors, path, title, up="auto", dpi=None,
             e = errors.get(b)
             panels.append({"text": f"{b}: no ground truth"} if e is None else
                           {"V": VN, "F": FN, "values": e, "cmap": "magma_r", "vmin": 0, "vmax": vmax, **view,
-                           "title": f"error, {b} (AGE {np.nanmean(e):.3g})", "label": METRIC_LABELS["error"]})
+                           "title": f"error, {b} (AGE {ages[b]:.3g})" if ages and b in ages else
+                           f"error, {b} (mean {np.nanmean(e):.3g})", "label": METRIC_LABELS["error"]})
     return mesh_figure(panels, path, ncols=len(labels) + 1, title=title, panel_size=2.4, dpi=dpi)
 
 

@@ -31,7 +31,8 @@ with one_line_errors("fig_spatial", snakemake.log), atomic_paths(snakemake.outpu
         rows = [read_vts(p) for p in files(inp.templates)] if kind == "vts" else [np.arange(len(d)) for d in first]
         dis_maps = {b: plots.template_to_vertices(plots.template_mean(v, rows), rows[0], ref.V) for b, v in dis.items()}
         err_maps = {b: plots.template_to_vertices(np.mean([d["error"] for d in v], axis=0), rows[0], ref.V) for b, v in errs.items()}
-        where = f"averaged over {len(f['shapes'])} shapes and {len(f['pairs'])} pairs ({f['method']})"
+        ns, npairs = len(f["shapes"]), len(f["pairs"])
+        where = f"averaged over {ns} shape{'s' * (ns != 1)} and {npairs} pair{'s' * (npairs != 1)} ({f['method']})"
         meshes = (ref.V, ref.F, f["up"], f.get("depth"))
     else:  # no common template: the reference's Dis, and the first pair's error on its target
         dis_maps = {b: v[0] for b, v in dis.items()}

@@ -17,7 +17,7 @@ with one_line_errors("fig_transfer", snakemake.log), atomic_paths(snakemake.outp
                           dpi=f.get("dpi"))
     else:
         p2p = {b["label"]: read_artifact(inp[f"map_{b['name']}"], required=("p2p",))[0]["p2p"] for b in f["bases"]}
-        errors = None
+        errors, ages = None, {}
         if any(f"err_{b['name']}" in inp.keys() for b in f["bases"]):
             errors = {}
             for b in f["bases"]:
@@ -25,9 +25,11 @@ with one_line_errors("fig_transfer", snakemake.log), atomic_paths(snakemake.outp
                 if path is None:
                     errors[b["label"]] = None
                     continue
-                d = read_artifact(path, required=("error", "corr_N"))[0]
+                d, params = read_artifact(path, required=("error", "corr_N"))
                 errors[b["label"]] = plots.on_vertices(d["error"], d["corr_N"], N.n)
+                if "age" in params:  # the stored AGE, as the tables and the 3D view print it
+                    ages[b["label"]] = params["age"]
         title = (f"{f['dataset']}: source {a}, target {t}, {method}, k={f['k']} "
                  "(target vertices take the colour of their matched source vertex)")
         plots.plot_transfer((M.V, M.F), (N.V, N.F), p2p, errors, out, title, up=f["up"], dpi=f.get("dpi"),
-                            depth=f.get("depth"))
+                            depth=f.get("depth"), ages=ages)
