@@ -389,20 +389,26 @@ def to_markdown(rows, columns, digits=4):
     return "\n".join(lines) + "\n"
 
 
-def to_html(rows, columns, title, description="", digits=4, summary=""):
-    """A small standalone HTML page holding the table (for the report); ``summary``, when given,
-    is a bold paragraph above the table and replaces the "no rows" mark of an empty one."""
+def _html_table(rows, columns, digits=4):
     head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
     body = "\n".join("<tr>" + "".join(f"<td>{html.escape(_cell(r.get(c), digits))}</td>" for c in columns) + "</tr>" for r in rows)
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def to_html(rows, columns, title, description="", digits=4, summary="", extra=()):
+    """A small standalone HTML page holding the table (for the report); ``summary``, when given,
+    is a bold paragraph above the table and replaces the "no rows" mark of an empty one;
+    ``extra``: further ``(heading, rows, columns)`` tables below it."""
     style = ("body{font-family:sans-serif;font-size:13px;margin:12px}table{border-collapse:collapse}"
              "th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
              "td:first-child,th:first-child{text-align:left}")
     desc = f"<p>{html.escape(description)}</p>" if description else ""
     desc += f"<p><strong>{html.escape(summary)}</strong></p>" if summary else ""
     empty = "" if rows or summary else "<p><em>no rows</em></p>"
+    more = "".join(f"<h4>{html.escape(h)}</h4>{_html_table(r, c, digits)}" for h, r, c in extra)
     return (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
             f"<style>{style}</style></head><body><h3>{html.escape(title)}</h3>{desc}"
-            f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>{empty}</body></html>\n")
+            f"{_html_table(rows, columns, digits)}{empty}{more}</body></html>\n")
 
 
 def markdown_table(text):
@@ -422,14 +428,16 @@ def markdown_table(text):
     return columns or [], rows, " ".join(other)
 
 
-def write_table(rows, columns, stem, title=None, description="", summary=""):
+def write_table(rows, columns, stem, title=None, description="", summary="", extra=()):
     """Write ``stem``.csv, ``stem``.md and ``stem``.html; ``summary`` (a sentence, e.g. saying
-    that the table is empty and why) opens the .md and the .html (the .csv has the header only)."""
+    that the table is empty and why) opens the .md and the .html (the .csv has the header only);
+    ``extra``, further ``(heading, rows, columns)`` tables, follow in the .md and the .html."""
     write_csv(rows, columns, stem + ".csv")
     with open(stem + ".md", "w") as fh:
-        fh.write((summary + "\n\n" if summary else "") + to_markdown(rows, columns))
+        fh.write((summary + "\n\n" if summary else "") + to_markdown(rows, columns)
+                 + "".join(f"\n## {h}\n\n" + to_markdown(r, c) for h, r, c in extra))
     with open(stem + ".html", "w") as fh:
-        fh.write(to_html(rows, columns, title or os.path.basename(stem), description, summary=summary))
+        fh.write(to_html(rows, columns, title or os.path.basename(stem), description, summary=summary, extra=extra))
 
 
 def write_notes(notes, stem):
@@ -443,21 +451,44 @@ def write_notes(notes, stem):
                  + "".join(f"<li>{html.escape(n)}</li>" for n in items) + "</ul></body></html>\n")
 
 
-def benchmark_records(folder):
-    """(rule, seconds) of every benchmark file under ``folder``/<rule>/..., as Snakemake writes
-    them (a TSV whose first column ``s`` is the wall-clock time)."""
+BENCHMARK_COLUMNS = ("rule", "jobs", "total_s", "median_s", "max_s", "max_rss_mb")
+
+
+def benchmark_records(jobs):
+    """One dict per job of ``jobs``, ``[(rule, benchmark file), ...]``: ``rule``, ``file``,
+    ``s`` (wall-clock seconds) and ``max_rss_mb`` (peak resident memory in MB; None when
+    Snakemake could not measure it, ``NA``), from the first measurement of each file (a TSV with
+    a header, as Snakemake's ``benchmark:`` writes it). Files without a measurement are left out."""
     out = []
-    for root, _, files in os.walk(folder):
-        for name in files:
-            if not name.endswith(".tsv"):
-                continue
-            rule = os.path.relpath(root, folder).split(os.sep)[0]
-            rule = os.path.splitext(name)[0] if rule == "." else rule
-            with open(os.path.join(root, name)) as fh:
-                lines = fh.read().splitlines()
-            for line in lines[1:]:
-                try:
-                    out.append((rule, float(line.split("\t")[0])))
-                except ValueError:
-                    pass
-    return sorted(out)
+    for rule, path in jobs:
+        with open(path) as fh:
+            lines = [line.split("\t") for line in fh.read().splitlines() if line.strip()]
+        if len(lines) < 2 or "s" not in lines[0]:
+            continue
+        row = dict(zip(lines[0], lines[1]))
+        try:
+            seconds = float(row["s"])
+        except ValueError:
+            continue
+        try:
+            rss = float(row.get("max_rss", "NA"))
+        except ValueError:
+            rss = None
+        out.append({"rule": rule, "file": path, "s": seconds, "max_rss_mb": rss})
+    return out
+
+
+def benchmark_rows(records):
+    """Per rule (by total time, largest first): ``jobs``, ``total_s``, ``median_s`` and
+    ``max_s`` of the jobs' wall-clock seconds and ``max_rss_mb``, the largest peak memory
+    (columns :data:`BENCHMARK_COLUMNS`)."""
+    by = defaultdict(list)
+    for r in records:
+        by[r["rule"]].append(r)
+    rows = []
+    for rule, rs in by.items():
+        s = [r["s"] for r in rs]
+        rss = [r["max_rss_mb"] for r in rs if r["max_rss_mb"] is not None]
+        rows.append({"rule": rule, "jobs": len(rs), "total_s": round(sum(s), 3), "median_s": round(statistics.median(s), 3),
+                     "max_s": round(max(s), 3), "max_rss_mb": round(max(rss), 1) if rss else None})
+    return sorted(rows, key=lambda r: (-r["total_s"], r["rule"]))

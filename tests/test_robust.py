@@ -10,8 +10,9 @@ with the README's command. ``clean`` is shared by every test of the module.
 Determinism, as tested: every HDF5 dataset (dtype, shape and bytes) and attribute, every table
 (CSV, Markdown, HTML) and every generated mesh is bitwise identical between two clean runs; the
 resumed run matches the clean one on those and on every figure too (PNG and PDF). The exceptions
-are ``results/figures/times.png`` and ``.pdf`` (they draw the measured wall-clock time of each
-job) and the benchmark files under ``results/benchmarks/`` (the measured times themselves). Artifacts record
+are ``results/figures/times.png`` and ``.pdf`` and ``results/tables/benchmarks.*`` (they hold
+the measured wall-clock time of each job) and the benchmark files under ``results/benchmarks/``
+(the measured times themselves). Artifacts record
 no time or host, so no attribute needs to be left out. This holds for runs with the same
 ``--cores``: a job's BLAS threads are its rule's ``threads`` capped by ``--cores`` (Snakemake
 sets ``OMP_NUM_THREADS``/``OPENBLAS_NUM_THREADS``), and OpenBLAS splits a matrix product
@@ -49,7 +50,8 @@ SMALL = {
     "figures": {"atoms": [1, 2]},
 }
 N_ARTIFACTS = 2 * 4 + 2 * 2 + 1 + 6 + 6 + 2 * 2  # shapes, fps, geodesics, evalgeo; bases; descriptors; maps; pair and shape metrics
-VARYING = {"results/figures/times.png", "results/figures/times.pdf"}
+VARYING = {"results/figures/times.png", "results/figures/times.pdf", "results/tables/benchmarks.csv", "results/tables/benchmarks.md",
+           "results/tables/benchmarks.html"}
 TABLES = [f"results/tables/{t}.csv" for t in ("pairs", "shapes", "table1", "table2")]  # wall-clock times drawn: differs between any two runs
 
 
@@ -211,8 +213,8 @@ def test_killed_run_left_only_complete_artifacts(resumed):
 def test_rerun_after_kill_gives_the_clean_tables(resumed, clean):
     work = resumed["work"]
     tables = sorted(p.name for p in (clean / "results" / "tables").glob("*.csv"))
-    assert tables == ["failed.csv", "pairs.csv", "shapes.csv", "table1.csv", "table2.csv"]
-    for name in tables:
+    assert tables == ["benchmarks.csv", "failed.csv", "pairs.csv", "shapes.csv", "table1.csv", "table2.csv"]
+    for name in tables[1:]:  # benchmarks.csv: the jobs' measured times (VARYING)
         assert (work / "results" / "tables" / name).read_bytes() == (clean / "results" / "tables" / name).read_bytes(), name
     # and everything else too, datasets bit for bit
     assert_same_results(clean, work)

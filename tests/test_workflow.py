@@ -409,6 +409,9 @@ def test_every_job_has_a_log_and_no_rule_spells_a_path(tiny_run):
         log = re.search(r"^    log: (\S+)$", body, re.M)
         assert log and log.group(1).startswith("results/logs/") and log.group(1).endswith(".log"), (rule, body)
         logs.append(log.group(1))
+        # its benchmark file is named as its log (the benchmarks table finds a job's by its log)
+        bench = re.search(r"^    benchmark: (\S+)$", body, re.M)
+        assert bench is None or bench.group(1) == wfc.paths.benchmark_of_log(log.group(1))[1], (rule, body)
     assert len(logs) > 20 and len(set(logs)) == len(logs)
     for log in logs:
         assert (tiny_run / log).is_file(), log
@@ -473,7 +476,7 @@ def test_sigma_change_reruns_only_pcgau_and_downstream(tiny_run):
     assert jobs["basis_pcgau"] == 3 and jobs["shape_metrics"] == 3
     # the maps and metrics of PC-GAU only (one job each): 2 pairs x 3 methods
     assert jobs["pair"] == 6
-    assert set(jobs) <= {"basis_pcgau", "pair", "shape_metrics", "tables", "view3d", "all"} | {
+    assert set(jobs) <= {"basis_pcgau", "pair", "shape_metrics", "tables", "view3d", "benchmark_table", "all"} | {
         r for r in jobs if r.startswith("fig_")}
 
 
@@ -523,7 +526,7 @@ def test_report_is_one_html_file(tiny_report):
     assert len(html) > 100_000 and "fig5_spatial.png" in html and "table2.html" in html
     assert "fig1_transfer_pose0__pose1.png" in html and "pose1 -> remesh0" in html  # Figure 1 per pair, labelled
     assert "failed.html" in html and "relative_error.png" in html  # the failed maps and the RE of every pair
-    assert "benchmarks.html" in html  # the committed side-by-side benchmarks
+    assert "benchmarks.html" in html  # this run's benchmarks
     assert "view3d.html" in html  # the interactive 3D view
 
 
@@ -614,16 +617,56 @@ def test_report_refuses_the_results_of_another_config(tiny_run, tmp_path):
     assert "run `snakemake -c2 --configfile " in lines[0] and "cfg.yaml` first" in lines[0], lines[0]
 
 
-def test_benchmark_table_for_the_report(tiny_run):
-    """benchmarks/results.md (from benchmarks/run.py) reaches the report as an HTML table with
-    every measured row."""
-    columns, rows, text = tables.markdown_table((REPO / "benchmarks" / "results.md").read_text())
-    assert columns == ["task", "ours (s)", "reference (s)", "ratio", "note"] and len(rows) >= 5
-    assert "Measured on" in text
-    for r in rows:
-        float(r["ours (s)"])  # every row holds a measured time
+def test_benchmark_table_is_this_runs_jobs(tiny_run, tmp_path):
+    """results/tables/benchmarks.* hold this run's timings per rule, read from the benchmark
+    files of the jobs of this config's DAG only (a leftover of an earlier run with another sigma
+    is not counted), and each dataset's parameters; the time figure draws its CSV."""
+    from pcgau.workflow.report import run_benchmarks
+
+    rows = tables.read_csv(tiny_run / "results/tables/benchmarks.csv")
+    assert list(rows[0]) == list(tables.BENCHMARK_COLUMNS)
+    by = {r["rule"]: r for r in rows}
+    # 3 shapes; 2 pairs x 2 bases x 3 methods; both bases' jobs; no job of its own or after it
+    assert by["shape"]["jobs"] == 3 and by["pair"]["jobs"] == 12 and by["basis_pcgau"]["jobs"] == 3 and by["tables"]["jobs"] == 1
+    assert not {"benchmark_table", "fig_times"} & set(by) and {"fig_dataset", "view3d", "descriptors"} <= set(by)
+    on_disk = {}  # rule -> the seconds of each of its benchmark files (the tiny run's only run: all of them)
+    for f in (tiny_run / "results/benchmarks").rglob("*.tsv"):
+        seconds = float(f.read_text().split("\n")[1].split("\t")[0])
+        on_disk.setdefault(f.relative_to(tiny_run / "results/benchmarks").parts[0], []).append(seconds)
+    for rule, r in by.items():
+        assert r["jobs"] == len(on_disk[rule]) and r["total_s"] == pytest.approx(sum(on_disk[rule]), abs=0.01), rule
+        assert r["median_s"] <= r["max_s"] <= r["total_s"] and r["max_rss_mb"] > 10, r
     page = (tiny_run / "results/tables/benchmarks.html").read_text()
-    assert all(html.escape(r["task"]) in page for r in rows) and page.count("<tr>") == len(rows) + 1
+    assert f"{sum(r['jobs'] for r in rows)} jobs" in page and "Parameters of each dataset" in page
+    for text in ("q=150 sigma=0.05 normalize=True", "eigenpairs=40", "gt, no17 (icp=2 n_lb=40), zoomout (k0=10 icp=2 n_lb=40 upsample=own)"):
+        assert html.escape(text) in page, text
+    # Snakemake's summary names the jobs of this DAG, not a leftover of an earlier run (another sigma)
+    work = tmp_path / "run"
+    shutil.copytree(tiny_run, work, symlinks=True)
+    leftover = work / "results/benchmarks/pair/synthetic/pose0__pose1/pcgau_q150_s0.08_n1_gt.tsv"
+    leftover.write_text("s\th:m:s\tmax_rss\n999.0\t0:16:39\t5.0\n")
+    jobs = run_benchmarks(SNAKEFILE, work, merged(TINY))
+    assert str(leftover.relative_to(work)) not in {p for _, p in jobs} and len(jobs) == sum(r["jobs"] for r in rows) + 2
+    assert {r for r, _ in jobs} == set(by) | {"benchmark_table", "fig_times"}  # finished now, so counted
+
+
+def test_benchmark_rows_from_a_summary():
+    """The jobs of a ``snakemake --summary`` table: those that ran (a log) and are up to date,
+    each once, by their log's benchmark file; per rule, count, total, median, largest, peak memory."""
+    from pcgau.workflow.report import summary_benchmarks
+
+    text = "\n".join(["Building DAG of jobs...", "output_file\tdate\trule\tlog-file(s)\tstatus\tplan",
+                      "results/a.h5\tWed\tshape\tresults/logs/shape/d/a.log\tok\tno update",
+                      "results/a2.h5\tWed\tshape\tresults/logs/shape/d/a.log\tok\tno update",  # the same job's other output
+                      "results/b.h5\tWed\tshape\tresults/logs/shape/d/b.log\tok\tupdate pending",
+                      "results/c.h5\t-\tpair\t-\tmissing\tupdate pending",
+                      "results/t.csv\tWed\ttables\tresults/logs/tables/tables.log\tok\tno update"])
+    assert summary_benchmarks(text) == [("shape", "results/benchmarks/shape/d/a.tsv"), ("tables", "results/benchmarks/tables/tables.tsv")]
+    assert summary_benchmarks("nothing") == [] and wfc.paths.benchmark_of_log("results/other.log") is None
+    records = [{"rule": "pair", "s": s, "max_rss_mb": m} for s, m in ((1.0, 100.0), (3.0, None), (8.0, 50.0))]
+    assert tables.benchmark_rows(records + [{"rule": "shape", "s": 0.5, "max_rss_mb": None}]) == [
+        {"rule": "pair", "jobs": 3, "total_s": 12.0, "median_s": 3.0, "max_s": 8.0, "max_rss_mb": 100.0},
+        {"rule": "shape", "jobs": 1, "total_s": 0.5, "median_s": 0.5, "max_s": 0.5, "max_rss_mb": None}]
 
 
 @pytest.mark.slow
@@ -713,7 +756,8 @@ def test_sweep_rows_and_plots(tmp_path):
     assert sorted(r["age"] for r in sel) == [1.0, 1.5, 2.0]
     assert sorted(r["age"] for r in plots.sweep_rows(rows, plan.sweep_params("k"))) == [1.0, 1.5, 7.0]
     plots.plot_sweep(sel, plan.sweep_params("sigma"), tmp_path / "sweep.png")
-    plots.plot_times([("fmap", 1.0), ("fmap", 2.0), ("shape", 0.5)], tmp_path / "times.png")
+    plots.plot_times([{"rule": "fmap", "jobs": 2, "total_s": 3.0, "median_s": 1.5}, {"rule": "shape", "jobs": 1, "total_s": 0.5,
+                      "median_s": 0.5}], tmp_path / "times.png")
     assert (tmp_path / "sweep.png").stat().st_size > 1000 and (tmp_path / "times.png").stat().st_size > 1000
 
 

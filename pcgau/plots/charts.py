@@ -24,23 +24,24 @@ def plot_dirichlet(energies, path, title="Dirichlet energy (frequency) of the at
     return _save(fig, path, dpi)
 
 
-def plot_times(records, path, dpi=None):
-    """Time per stage: total and mean wall-clock seconds of each rule's jobs.
+def plot_times(rows, path, dpi=None):
+    """Time per stage: total wall-clock seconds of each rule's jobs, with their count and median.
 
-    ``records``: list of (rule, seconds) from the rules' benchmark files. Returns the Figure.
+    ``rows``: one dict per rule with ``rule``, ``jobs``, ``total_s`` and ``median_s``, as
+    :func:`pcgau.tables.benchmark_rows` makes them from the rules' benchmark files (the
+    workflow's ``results/tables/benchmarks.csv``). Returns the Figure.
     """
-    by = {}
-    for rule, s in records:
-        by.setdefault(rule, []).append(float(s))
-    rules = sorted(by, key=lambda r: sum(by[r]))
+    rows = sorted(rows, key=lambda r: (float(r["total_s"]), r["rule"]))
+    rules = [r["rule"] for r in rows]
+    tot = [float(r["total_s"]) for r in rows]
     fig, ax = plt.subplots(figsize=(7, 0.35 * max(len(rules), 3) + 1.2))
-    tot = [sum(by[r]) for r in rules]
     ax.barh(rules, tot, color="tab:gray")
-    for i, r in enumerate(rules):
-        ax.text(tot[i], i, f"  {tot[i]:.1f} s, {len(by[r])} job{'s' if len(by[r]) > 1 else ''}, "
-                f"{np.mean(by[r]):.2f} s each", va="center", fontsize=7)
+    for i, r in enumerate(rows):
+        n = int(r["jobs"])
+        ax.text(tot[i], i, f"  {tot[i]:.1f} s, {n} job{'s' if n > 1 else ''}, median {float(r['median_s']):.2f} s",
+                va="center", fontsize=7)
     ax.set_xlabel("total wall-clock seconds (sum over the rule's jobs)")
     ax.set_xlim(0, 1.6 * max(tot) if tot else 1)
-    ax.set_title("Time per stage (from the benchmark files)", fontsize=10)
+    ax.set_title("Time per stage (this run's jobs, from their benchmark files)", fontsize=10)
     fig.tight_layout()
     return _save(fig, path, dpi)

@@ -107,6 +107,17 @@ def _job(stage, fixed):
     return JOBS[stage].format_map(_Wildcards(fixed))
 
 
+def benchmark_of_log(log):
+    """``(rule, benchmark file)`` of the job whose log file is ``log`` (every rule names its
+    benchmark and its log by the same rule and job: :func:`benchmark_file`, :func:`log_file`),
+    or None for a path that is not a job's log."""
+    head, tail = PATHS["log"].split("{rule}/{job}")
+    if not (log.startswith(head) and log.endswith(tail)) or "/" not in log[len(head):-len(tail)]:
+        return None
+    rule, job = log[len(head):-len(tail)].split("/", 1)
+    return rule, PATHS["benchmark"].format(rule=rule, job=job)
+
+
 def parse_basis_slug(slug):
     """A file-name slug (``lb``, ``pcgau_q{q}_s{sigma}_n{0|1}``, see :mod:`pcgau.registry`) ->
     (basis name, params dict)."""

@@ -225,6 +225,32 @@ class Plan(FigureWiring):
     def notes(self):
         return [f"{name}: {note}" for name, ds in self.datasets.items() for note in ds.notes] + list(self.left_out)
 
+    def method_params(self, method):
+        """The run's parameters that ``method`` uses, by their config names (``k0``, ``n_lb``, ...)."""
+        given = {"n_lb_descr": ("n_lb", self.n_lb), "icp": ("icp", self.icp), "k0": ("k0", self.k0),
+                 "upsample": ("upsample", self.upsample)}
+        return dict(given[p] for p in registry.method(method).defaults if p in given)
+
+    def run_parameters(self):
+        """Each dataset's parameters, one row each (the benchmarks table's second part): its
+        ``shapes`` (in pairs) and ``pairs``, ``correspondence``, ``methods`` with theirs, ``k``,
+        and one column per basis (by label, in display order) with every setting of its grid
+        (LB: its eigenpairs, k or the NO17 descriptors' count)."""
+        text = lambda params: " ".join(f"{k}={v}" for k, v in params.items())
+        rows = []
+        for name, ds in self.datasets.items():
+            methods = [m + (f" ({text(self.method_params(m))})" if self.method_params(m) else "") for m in ds.methods]
+            row = {"dataset": name, "shapes": len(ds.paired_shapes), "pairs": len(ds.pairs), "correspondence": ds.correspondence,
+                   "methods": ", ".join(methods) or "none", "k": ", ".join(str(k) for k in self.ks)}
+            for b in self.display_order:
+                extra = {"eigenpairs": self.lb_k(name)} if b == registry.LB else {}
+                row[registry.basis(b).label] = "; ".join(text(dict(st.as_dict(), **extra)) or "-" for st in self.bases[b])
+            rows.append(row)
+        return rows
+
+    def run_parameter_columns(self):
+        return ["dataset", "shapes", "pairs", "correspondence", "methods", "k"] + [registry.basis(b).label for b in self.display_order]
+
     def vertex_count(self, dataset, shape):
         """The vertex count of a shape when known at parse time (a user mesh's; a synthetic
         shape's estimate from its resolution), else None."""

@@ -119,14 +119,13 @@ rule fig_sweep:
         "../scripts/fig_sweep.py"
 
 
-rule fig_times:
+rule fig_times:  # the benchmarks table's per-rule times (rule benchmark_table, which runs after every other job)
     input:
-        [f for f in plan.targets() if f not in format_files(PATHS["times_figure"], plan.figure_formats)],
+        PATHS["table"].format(table="benchmarks", ext="csv"),
     output:
         figure_rule_output(PATHS["times_figure"], "times", subcategory="time per stage", figure="times"),
     params:
         dpi=plan.figure_dpi,
-        benchmarks=PATHS["benchmarks"],
     benchmark:
         benchmark_file("fig_times")
     log:

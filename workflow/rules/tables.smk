@@ -2,10 +2,11 @@
 
 
 from pcgau.tables import FAIL_RATIO
+from pcgau.workflow.figures import format_files
 
 TABLE_CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
 TABLE_TITLES = {"pairs": "pairs.csv", "shapes": "shapes.csv", "table1": "Table 1", "table2": "Table 2",
-                "failed": "failed maps", "notes": "notes", "benchmarks": "benchmarks"}  # their labels in the report
+                "failed": "failed maps", "notes": "notes", "benchmarks": "benchmarks of this run"}  # their labels in the report
 
 
 def table_output(name, ext):
@@ -37,15 +38,23 @@ rule tables:
         "../scripts/tables.py"
 
 
-rule benchmark_table:  # the committed side-by-side benchmarks (benchmarks/results.md), for the report
-    input:
-        os.path.join(workflow.basedir, "benchmarks", "results.md"),
+BENCHMARKS = {ext: PATHS["table"].format(table="benchmarks", ext=ext) for ext in ("csv", "md", "html")}
+
+
+rule benchmark_table:  # this run's timings per rule, from the benchmark files of the current DAG's jobs, and its parameters
+    input:  # everything but itself and the time figure (which draws its CSV): it runs last
+        [f for f in plan.targets() if f not in list(BENCHMARKS.values()) + format_files(PATHS["times_figure"], plan.figure_formats)],
     output:
-        table_output("benchmarks", "html"),
+        **{ext: table_output("benchmarks", ext) for ext in BENCHMARKS},
+    params:
+        parameters=plan.run_parameters(),
+        parameter_columns=plan.run_parameter_columns(),
+    benchmark:
+        benchmark_file("benchmark_table")
     log:
         log_file("benchmark_table"),
     threads: 1
     resources:
-        mem_mb=300,
+        mem_mb=1000,
     script:
         "../scripts/benchmark_table.py"

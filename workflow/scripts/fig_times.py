@@ -1,8 +1,8 @@
-"""Time-per-stage adapter: wall-clock seconds of every job from the rules' benchmark files."""
+"""Time-per-stage adapter: the wall-clock seconds of each rule's jobs, from the run's benchmarks table."""
 
 from pcgau import plots, tables
 from pcgau.store import atomic_paths
 from pcgau.workflow.job import one_line_errors
 
 with one_line_errors("fig_times", snakemake.log), atomic_paths(snakemake.output) as out:
-    plots.plot_times(tables.benchmark_records(snakemake.params.benchmarks), out, dpi=snakemake.params.dpi)
+    plots.plot_times(tables.read_csv(snakemake.input[0]), out, dpi=snakemake.params.dpi)
