@@ -147,6 +147,17 @@ def test_figure_files_formats_and_pairs():
     assert png_only.figure_pairs("synthetic") == pairs
 
 
+def test_figures_are_named_as_their_captions_name_them():
+    """Each figure's label in the report (FIGURE_TITLES) is the bold head of its caption, up to
+    its colon; every figure of the run has one."""
+    from pcgau.workflow.figures import FIGURE_TITLES
+
+    assert set(wfc.paths.FIGURES) | {"relative_error", "sweep", "times", "view3d"} == set(FIGURE_TITLES)
+    for name, title in FIGURE_TITLES.items():
+        head = re.search(r"\*\*(.+?)\*\*", (REPO / "reports" / "captions" / f"{name}.rst").read_text(), re.S).group(1)
+        assert re.sub(r"\s+", " ", head).startswith(title.split(":")[0].replace(" {param}", "")), (name, head)
+
+
 @pytest.mark.slow
 def test_grid_and_pairs(tiny_meshes):
     cfg = with_datasets({"bases": {"pcgau": {"q": [100, 200], "sigma": [0.03, 0.05], "normalize": True}}, "k": [10, 20]},
@@ -524,7 +535,8 @@ def tiny_report(tiny_run):
 def test_report_is_one_html_file(tiny_report):
     html = tiny_report.read_text()
     assert len(html) > 100_000 and "fig5_spatial.png" in html and "table2.html" in html
-    assert "fig1_transfer_pose0__pose1.png" in html and "pose1 -> remesh0" in html  # Figure 1 per pair, labelled
+    assert "fig1_transfer_pose0__pose1.png" in html and '"pair": "pose1 \\u2192 remesh0"' in html  # Figure 1 per pair, labelled
+    assert '"figure": "Figure 1: colour transfer"' in html and '"figure": "fig1_transfer"' not in html  # named by its caption
     assert "failed.html" in html and "relative_error.png" in html  # the failed maps and the RE of every pair
     assert "benchmarks.html" in html  # this run's benchmarks
     assert "view3d.html" in html  # the interactive 3D view
@@ -576,6 +588,16 @@ def test_report_in_headless_chromium(tiny_run, tiny_report, chromium):
                             ("results/figures/synthetic/fig1_transfer_pose0__pose1.png", "Figure 1 — a correspondence shown by colour transfer")):
             page.evaluate(f"app.showResultInfo({json.dumps(path)}), true")
             page.wait_for(f"document.body.innerText.replace(/\\s+/g, ' ').includes({json.dumps(start)})", timeout=20)
+        # the figures of a dataset, listed by what their captions call them (and Figure 1 by its pair), not by file
+        page.evaluate("app.showCategory('Figures'), true")
+        page.wait_for("Array.from(document.querySelectorAll('a')).some(a => a.textContent.trim() === 'synthetic')")
+        page.evaluate("Array.from(document.querySelectorAll('a')).find(a => a.textContent.trim() === 'synthetic').click(), true")
+        listing = page.wait_for("document.body.innerText.includes('Figure 2: the first atoms') && document.body.innerText")
+        for title in ("Figure 1: colour transfer\tpose0 \u2192 pose1", "Figure 1: colour transfer\tpose1 \u2192 remesh0",
+                      "Figure 4: Dirichlet energy", "Figure 5:", "Locality: EGDC and MGD maps", "Relative error per pair",
+                      "Interactive 3D view"):
+            assert title in listing, title
+        assert "fig1_transfer" not in listing and "fig2_atoms" not in listing
         # a table, in the report's frame
         page.evaluate("app.setView({content: 'html', contentPath: results['results/tables/table2.html'].data_uri,"
                       " resultPath: 'results/tables/table2.html'}), true")

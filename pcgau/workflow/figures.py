@@ -20,6 +20,22 @@ ATOMS = [1, 2, 3, 5, 10, 20]  # Figure 2's atoms (0 is the first) unless figures
 FORMATS = ["png", "pdf"]  # unless figures.format says; the PNG is always made (the report shows it)
 DPI = 200  # unless figures.dpi says
 PAIRS = 6  # Figure 1's pairs per dataset unless figures.pairs says (an int or "all")
+FIGURE_TITLES = {  # each figure's name in the report (its "figure" label): what its caption calls it
+    "fig1_transfer": "Figure 1: colour transfer",
+    "fig2_atoms": "Figure 2: the first atoms of each basis",
+    "fig4_dirichlet": "Figure 4: Dirichlet energy of the atoms",
+    "fig5_spatial": "Figure 5: spatial distribution of Dis and of the error",
+    "locality": "Locality: EGDC and MGD maps",
+    "relative_error": "Relative error per pair",
+    "sweep": "AGE against {param}",  # the swept parameter's wildcard
+    "times": "Time per stage",
+    "view3d": "Interactive 3D view",
+}
+
+
+def pair_label(source, target):
+    """A pair as the report's labels and tables name it: ``source → target``."""
+    return f"{source} \u2192 {target}"
 
 
 def format_files(png, formats):

@@ -11,15 +11,17 @@
 import re
 
 from pcgau.tables import FAIL_RATIO
-from pcgau.workflow.figures import format_files
+from pcgau.workflow.figures import FIGURE_TITLES, format_files, pair_label
 
 CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
 
 
 def figure_report(png, name, subcategory="{dataset}", **labels):
-    """A figure's PNG in the report: its caption, category and labels."""
+    """A figure's PNG in the report: its caption, category and labels, the figure named as its
+    caption names it (FIGURE_TITLES), after the dataset and before the other labels."""
+    labels = ({} if subcategory != "{dataset}" else {"dataset": "{dataset}"}) | {"figure": FIGURE_TITLES[name]} | labels
     return report(png, caption=os.path.join(CAPTIONS, f"{name}.rst"), category="Figures", subcategory=subcategory,
-                  labels=labels or {"dataset": "{dataset}", "figure": name})
+                  labels=labels)
 
 
 def figure_rule_output(png, name, **report_args):
@@ -32,8 +34,7 @@ def dataset_figure_output(path, figure, pair, fmt):
     another format of it."""
     if fmt != "png":
         return path
-    labels = {"dataset": "{dataset}", "figure": figure} | ({"pair": f"{pair[0]} -> {pair[1]}"} if pair else {})
-    return figure_report(path, figure, **labels)
+    return figure_report(path, figure, **({"pair": pair_label(*pair)} if pair else {}))
 
 
 for _name in plan.datasets:
@@ -65,7 +66,7 @@ rule view3d:  # the interactive 3D view of a dataset: Figure 1's panels for ever
     input:
         unpack(lambda wc: plan.view3d_inputs(wc.dataset)),
     output:
-        figure_report(pattern("view3d"), "view3d", dataset="{dataset}", figure="view3d (interactive)"),
+        figure_report(pattern("view3d"), "view3d"),
     params:
         view=lambda wc: plan.view3d_params(wc.dataset),
     benchmark:
@@ -104,7 +105,7 @@ rule fig_sweep:
     input:
         pairs=PATHS["table"].format(table="pairs", ext="csv"),
     output:
-        figure_rule_output(PATHS["sweep_figure"], "sweep", subcategory="sweeps", figure="sweep", parameter="{param}"),
+        figure_rule_output(PATHS["sweep_figure"], "sweep", subcategory="sweeps"),
     params:
         dpi=plan.figure_dpi,
         sweep=lambda wc: plan.sweep_params(wc.param),
@@ -123,7 +124,7 @@ rule fig_times:  # the benchmarks table's per-rule times (rule benchmark_table, 
     input:
         PATHS["table"].format(table="benchmarks", ext="csv"),
     output:
-        figure_rule_output(PATHS["times_figure"], "times", subcategory="time per stage", figure="times"),
+        figure_rule_output(PATHS["times_figure"], "times", subcategory="time per stage"),
     params:
         dpi=plan.figure_dpi,
     benchmark:
