@@ -132,6 +132,29 @@ def shape_rows(records, bases=None):
     return _rows(records, shape_columns(bases), ("dataset", "shape", "basis", "k") + tuple(param_names(bases)))
 
 
+def per_pair_columns(bases, methods):
+    """Columns of the per-pair table: the pair, ``age_<basis>_<method>`` for every basis and method."""
+    return ("dataset", "source", "target") + tuple(f"age_{b}_{m}" for b in bases for m in methods) + ("figure1",)
+
+
+def per_pair_rows(rows, pairs, settings, k, methods=None):
+    """One row per pair of ``pairs`` (``[(dataset, source, target, figure or None), ...]``, in
+    that order): the AGE of each basis at its setting ``settings`` (basis -> the setting's slug)
+    and each method at ``k``, from the rows of :func:`pair_rows` (None where there is none, as
+    without ground truth), and the pair's Figure 1 file (``figure1``; None when the pair is not
+    drawn). ``methods``: their order (default: the registry's, those found in ``rows``)."""
+    found = {r["method"] for r in rows}
+    methods = list(methods) if methods is not None else [m for m in registry.method_names() if m in found]
+    age = {(r["dataset"], r["source"], r["target"], r["basis"], r["method"]): r["age"] for r in rows
+           if r["k"] == k and r["setting"] == settings.get(r["basis"])}
+    out = []
+    for dataset, source, target, figure in pairs:
+        row = {"dataset": dataset, "source": source, "target": target, "figure1": figure}
+        row.update({f"age_{b}_{m}": age.get((dataset, source, target, b, m)) for b in settings for m in methods})
+        out.append(row)
+    return out, per_pair_columns(list(settings), methods)
+
+
 def _combinations(rows, keys, bases):
     """``[(key values, {basis: setting}, {basis: params})]``: per value of ``keys``, every
     combination of one setting of each of ``bases`` found there (in sorted order); a basis with
@@ -389,16 +412,26 @@ def to_markdown(rows, columns, digits=4):
     return "\n".join(lines) + "\n"
 
 
-def _html_table(rows, columns, digits=4):
+def _html_cell(value, digits, link=None):
+    text = html.escape(_cell(value, digits))
+    if link is None or value is None:
+        return text
+    return f"<a href=\"{html.escape(link(value))}\">{html.escape(os.path.basename(str(value)))}</a>"
+
+
+def _html_table(rows, columns, digits=4, links=None):
+    links = links or {}
     head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
-    body = "\n".join("<tr>" + "".join(f"<td>{html.escape(_cell(r.get(c), digits))}</td>" for c in columns) + "</tr>" for r in rows)
+    body = "\n".join("<tr>" + "".join(f"<td>{_html_cell(r.get(c), digits, links.get(c))}</td>" for c in columns) + "</tr>"
+                     for r in rows)
     return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
 
 
-def to_html(rows, columns, title, description="", digits=4, summary="", extra=()):
+def to_html(rows, columns, title, description="", digits=4, summary="", extra=(), links=None):
     """A small standalone HTML page holding the table (for the report); ``summary``, when given,
     is a bold paragraph above the table and replaces the "no rows" mark of an empty one;
-    ``extra``: further ``(heading, rows, columns)`` tables below it."""
+    ``extra``: further ``(heading, rows, columns)`` tables below it; ``links``: column -> a
+    function of a cell's value giving the href of a link on its file name (a path)."""
     style = ("body{font-family:sans-serif;font-size:13px;margin:12px}table{border-collapse:collapse}"
              "th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
              "td:first-child,th:first-child{text-align:left}")
@@ -408,7 +441,7 @@ def to_html(rows, columns, title, description="", digits=4, summary="", extra=()
     more = "".join(f"<h4>{html.escape(h)}</h4>{_html_table(r, c, digits)}" for h, r, c in extra)
     return (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
             f"<style>{style}</style></head><body><h3>{html.escape(title)}</h3>{desc}"
-            f"{_html_table(rows, columns, digits)}{empty}{more}</body></html>\n")
+            f"{_html_table(rows, columns, digits, links)}{empty}{more}</body></html>\n")
 
 
 def markdown_table(text):
@@ -428,16 +461,17 @@ def markdown_table(text):
     return columns or [], rows, " ".join(other)
 
 
-def write_table(rows, columns, stem, title=None, description="", summary="", extra=()):
+def write_table(rows, columns, stem, title=None, description="", summary="", extra=(), links=None):
     """Write ``stem``.csv, ``stem``.md and ``stem``.html; ``summary`` (a sentence, e.g. saying
     that the table is empty and why) opens the .md and the .html (the .csv has the header only);
-    ``extra``, further ``(heading, rows, columns)`` tables, follow in the .md and the .html."""
+    ``extra``, further ``(heading, rows, columns)`` tables, follow in the .md and the .html;
+    ``links``: see :func:`to_html`."""
     write_csv(rows, columns, stem + ".csv")
     with open(stem + ".md", "w") as fh:
         fh.write((summary + "\n\n" if summary else "") + to_markdown(rows, columns)
                  + "".join(f"\n## {h}\n\n" + to_markdown(r, c) for h, r, c in extra))
     with open(stem + ".html", "w") as fh:
-        fh.write(to_html(rows, columns, title or os.path.basename(stem), description, summary=summary, extra=extra))
+        fh.write(to_html(rows, columns, title or os.path.basename(stem), description, summary=summary, extra=extra, links=links))
 
 
 def write_notes(notes, stem):

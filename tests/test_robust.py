@@ -213,7 +213,7 @@ def test_killed_run_left_only_complete_artifacts(resumed):
 def test_rerun_after_kill_gives_the_clean_tables(resumed, clean):
     work = resumed["work"]
     tables = sorted(p.name for p in (clean / "results" / "tables").glob("*.csv"))
-    assert tables == ["benchmarks.csv", "failed.csv", "pairs.csv", "shapes.csv", "table1.csv", "table2.csv"]
+    assert tables == ["benchmarks.csv", "failed.csv", "pairs.csv", "per_pair.csv", "shapes.csv", "table1.csv", "table2.csv"]
     for name in tables[1:]:  # benchmarks.csv: the jobs' measured times (VARYING)
         assert (work / "results" / "tables" / name).read_bytes() == (clean / "results" / "tables" / name).read_bytes(), name
     # and everything else too, datasets bit for bit

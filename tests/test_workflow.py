@@ -354,6 +354,26 @@ def test_tables_compare_each_pcgau_setting_with_lb():
                    "egdc_lb": 0.7, "mgd_pcgau": 1.1, "mgd_lb": 1.4, "dis_pcgau": 9.0, "dis_lb": 5.0}]
 
 
+def test_per_pair_rows():
+    """One row per pair, in the given order: the AGE of each basis (at its given setting) and
+    method at k, None where missing; the Figure 1 file or None."""
+    pc = {"dataset": "d", "basis": "pcgau", "setting": "pcgau_a", "k": 20}
+    ab = dict(pc, source="a", target="b")
+    rows = [dict(ab, method="gt", age=1.0), dict(ab, method="zoomout", age=2.0),
+            dict(ab, method="gt", age=9.0, setting="pcgau_other"), dict(ab, method="gt", age=8.0, k=30),  # not the figures'
+            {"dataset": "d", "basis": "lb", "setting": "lb", "k": 20, "source": "b", "target": "a", "method": "gt", "age": 3.0}]
+    pairs = [("d", "b", "a", None), ("d", "a", "b", "fig.png")]
+    out, columns = tables.per_pair_rows(rows, pairs, {"pcgau": "pcgau_a", "lb": "lb"}, 20)
+    assert columns == ("dataset", "source", "target", "age_pcgau_gt", "age_pcgau_zoomout", "age_lb_gt", "age_lb_zoomout", "figure1")
+    assert out == [{"dataset": "d", "source": "b", "target": "a", "figure1": None, "age_pcgau_gt": None, "age_pcgau_zoomout": None,
+                    "age_lb_gt": 3.0, "age_lb_zoomout": None},
+                   {"dataset": "d", "source": "a", "target": "b", "figure1": "fig.png", "age_pcgau_gt": 1.0, "age_pcgau_zoomout": 2.0,
+                    "age_lb_gt": None, "age_lb_zoomout": None}]
+    plan = wfc.make_plan(merged({"figures": {"pairs": 1}}), check_meshes=False)
+    assert plan.per_pair() == [["synthetic", "pose0", "pose1", "results/figures/synthetic/fig1_transfer_pose0__pose1.png"]] + [
+        ["synthetic", a, t, None] for a, t in plan.datasets["synthetic"].pairs[1:]]
+
+
 def test_csv_round_trip(tmp_path):
     rows = [{"dataset": "d", "source": "a", "target": "b", "basis": "lb", "setting": "lb", "method": "gt", "age": 0.25, "k": 20,
              "q": None, "sigma": None, "normalize": None}]
@@ -389,6 +409,19 @@ def test_tiny_run_makes_every_table_and_figure(tiny_run):
 
     d, p = read_artifact(tiny_run / "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_k20.h5")
     assert d["Phi"].shape[1] == 20 and p["sigma"] == 0.05 and p["q"] == 150 and p["normalize"] is True
+    # the per-pair table: TINY's pairs in order, every basis and method's AGE from pairs.csv, Figure 1's file linked
+    per_pair = tables.read_csv(tiny_run / "results/tables/per_pair.csv")
+    assert [[r["source"], r["target"]] for r in per_pair] == TINY["datasets"]["synthetic"]["pairs"]
+    assert list(per_pair[0]) == ["dataset", "source", "target"] + [f"age_{b}_{m}" for b in ("pcgau", "lb")
+                                                                  for m in ("gt", "no17", "zoomout")] + ["figure1"]
+    for r in per_pair:
+        for p in pairs:
+            if (p["source"], p["target"]) == (r["source"], r["target"]):
+                assert r[f"age_{p['basis']}_{p['method']}"] == p["age"]
+        assert r["figure1"] == f"results/figures/synthetic/fig1_transfer_{r['source']}__{r['target']}.png"
+        assert (tiny_run / r["figure1"]).is_file()
+    page = (tiny_run / "results/tables/per_pair.html").read_text()
+    assert '<a href="../figures/synthetic/fig1_transfer_pose1__remesh0.png">fig1_transfer_pose1__remesh0.png</a>' in page
 
 
 def test_tiny_run_figures_are_png_at_200_dpi_with_a_pdf_and_figure_1_per_pair(tiny_run):
@@ -538,7 +571,7 @@ def test_report_is_one_html_file(tiny_report):
     assert "fig1_transfer_pose0__pose1.png" in html and '"pair": "pose1 \\u2192 remesh0"' in html  # Figure 1 per pair, labelled
     assert '"figure": "Figure 1: colour transfer"' in html and '"figure": "fig1_transfer"' not in html  # named by its caption
     assert "failed.html" in html and "relative_error.png" in html  # the failed maps and the RE of every pair
-    assert "benchmarks.html" in html  # this run's benchmarks
+    assert "benchmarks.html" in html and "per_pair.html" in html  # this run's benchmarks; the per-pair table
     assert "view3d.html" in html  # the interactive 3D view
 
 
@@ -575,7 +608,7 @@ def test_report_in_headless_chromium(tiny_run, tiny_report, chromium):
                 "results/figures/synthetic/fig1_transfer_pose0__pose1.png", "results/figures/synthetic/view3d.html"} <= set(results)
         page.evaluate("app.showCategory('Tables'), true")
         text = page.wait_for("document.body.innerText.includes('Table 2') && document.body.innerText")
-        for label in ("Table 1", "Table 2", "failed maps", "pairs.csv", "shapes.csv", "notes", "benchmarks"):
+        for label in ("Table 1", "Table 2", "failed maps", "pairs.csv", "shapes.csv", "notes", "benchmarks", "per pair: AGE and Figure 1"):
             assert label in text
         # every result's caption, as its information panel renders it
         for path in results:

@@ -65,6 +65,15 @@ class FigureWiring:
         pairs = [tuple(p) for p in self.datasets[dataset].pairs]
         return pairs if cap == "all" else pairs[:int(cap)]
 
+    def per_pair(self):
+        """Every pair of the run for the per-pair table: ``[dataset, source, target, Figure 1's
+        PNG or None]``, a dataset's pairs in their order (None past :meth:`figure_pairs`)."""
+        out = []
+        for d, ds in self.datasets.items():
+            drawn = set(self.figure_pairs(d))
+            out += [[d, a, t, self._figure_png("fig1_transfer", (a, t), d) if (a, t) in drawn else None] for a, t in ds.pairs]
+        return out
+
     def figure_items(self, dataset):
         """The figures drawn by a dataset's job, each ``(key, figure, pair)``: Figure 1 once
         per pair of :meth:`figure_pairs` (key ``fig1_transfer_<i>``), then the others of

@@ -35,7 +35,7 @@ PATHS = {
     "log": "results/logs/{rule}/{job}.log",
 }
 
-TABLES = ("pairs", "shapes", "table1", "table2", "failed", "notes")
+TABLES = ("pairs", "shapes", "table1", "table2", "failed", "per_pair", "notes")
 TABLE_FILES = tuple((t, ext) for t in TABLES for ext in ("csv", "md", "html") if (t, ext) != ("notes", "csv"))
 """The (table, extension) of every file the tables job writes (notes have no CSV)."""
 FIGURES = ("fig1_transfer", "fig2_atoms", "fig4_dirichlet", "fig5_spatial", "locality")

@@ -5,8 +5,9 @@ from pcgau.tables import FAIL_RATIO
 from pcgau.workflow.figures import format_files
 
 TABLE_CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
-TABLE_TITLES = {"pairs": "pairs.csv", "shapes": "shapes.csv", "table1": "Table 1", "table2": "Table 2",
-                "failed": "failed maps", "notes": "notes", "benchmarks": "benchmarks of this run"}  # their labels in the report
+TABLE_TITLES = {"pairs": "pairs.csv", "shapes": "shapes.csv", "table1": "Table 1", "table2": "Table 2",  # their labels in the report
+                "failed": "failed maps", "per_pair": "per pair: AGE and Figure 1", "notes": "notes",
+                "benchmarks": "benchmarks of this run"}
 
 
 def table_output(name, ext):
@@ -27,6 +28,9 @@ rule tables:
         bases=plan.display_order,  # the column groups of Tables 1 and 2, the reference last
         reference=plan.reference_basis,  # also for the captions
         fail_ratio=FAIL_RATIO,  # for the captions: the threshold lives in pcgau.tables
+        per_pair=plan.per_pair(),  # every pair with its Figure 1 file, for the per-pair table
+        first_settings={b: st.slug for b, st in plan.first_settings().items()},  # the figures' parameters
+        k=plan.ks[0],
     benchmark:
         benchmark_file("tables")
     log:

@@ -41,4 +41,11 @@ with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as t
                        f"One row per failed map: the AGE of the failed basis > {ratio} x the other's (a basis against {label[ref]}), same dataset, method and k. "
                        f"re = (AGE - AGE_{ref}) / AGE_{ref}; ratio = the worse AGE over the better one; failed = the basis whose map failed.",
                        summary=tables.failed_summary(pairs, bases))
+    p = snakemake.params
+    per_pair, columns = tables.per_pair_rows(pairs, [tuple(r) for r in p.per_pair], dict(p.first_settings), p.k)
+    tables.write_table(per_pair, columns, stem(out.per_pair_csv), "Per pair: the AGE of each basis and method, and the pair's Figure 1",
+                       f"One row per pair of each dataset, in the order of its pairs: age_<basis>_<method> at k={p.k} and each basis's "
+                       "first setting (Figure 1's parameters; pairs.csv has every setting and k), empty without ground truth; "
+                       "figure1: the pair's Figure 1 file (empty for a pair past figures.pairs), a link from results/tables/.",
+                       links={"figure1": lambda path: os.path.relpath(path, folder)})
     tables.write_notes(list(snakemake.params.notes), stem(out.notes_md))
