@@ -147,6 +147,17 @@ def test_figure_files_formats_and_pairs():
     assert png_only.figure_pairs("synthetic") == pairs
 
 
+def test_figures_are_named_as_their_captions_name_them():
+    """Each figure's label in the report (FIGURE_TITLES) is the bold head of its caption, up to
+    its colon; every figure of the run has one."""
+    from pcgau.workflow.figures import FIGURE_TITLES
+
+    assert set(wfc.paths.FIGURES) | {"relative_error", "sweep", "times", "view3d"} == set(FIGURE_TITLES)
+    for name, title in FIGURE_TITLES.items():
+        head = re.search(r"\*\*(.+?)\*\*", (REPO / "reports" / "captions" / f"{name}.rst").read_text(), re.S).group(1)
+        assert re.sub(r"\s+", " ", head).startswith(title.split(":")[0].replace(" {param}", "")), (name, head)
+
+
 @pytest.mark.slow
 def test_grid_and_pairs(tiny_meshes):
     cfg = with_datasets({"bases": {"pcgau": {"q": [100, 200], "sigma": [0.03, 0.05], "normalize": True}}, "k": [10, 20]},
@@ -343,6 +354,26 @@ def test_tables_compare_each_pcgau_setting_with_lb():
                    "egdc_lb": 0.7, "mgd_pcgau": 1.1, "mgd_lb": 1.4, "dis_pcgau": 9.0, "dis_lb": 5.0}]
 
 
+def test_per_pair_rows():
+    """One row per pair, in the given order: the AGE of each basis (at its given setting) and
+    method at k, None where missing; the Figure 1 file or None."""
+    pc = {"dataset": "d", "basis": "pcgau", "setting": "pcgau_a", "k": 20}
+    ab = dict(pc, source="a", target="b")
+    rows = [dict(ab, method="gt", age=1.0), dict(ab, method="zoomout", age=2.0),
+            dict(ab, method="gt", age=9.0, setting="pcgau_other"), dict(ab, method="gt", age=8.0, k=30),  # not the figures'
+            {"dataset": "d", "basis": "lb", "setting": "lb", "k": 20, "source": "b", "target": "a", "method": "gt", "age": 3.0}]
+    pairs = [("d", "b", "a", None), ("d", "a", "b", "fig.png")]
+    out, columns = tables.per_pair_rows(rows, pairs, {"pcgau": "pcgau_a", "lb": "lb"}, 20)
+    assert columns == ("dataset", "source", "target", "age_pcgau_gt", "age_pcgau_zoomout", "age_lb_gt", "age_lb_zoomout", "figure1")
+    assert out == [{"dataset": "d", "source": "b", "target": "a", "figure1": None, "age_pcgau_gt": None, "age_pcgau_zoomout": None,
+                    "age_lb_gt": 3.0, "age_lb_zoomout": None},
+                   {"dataset": "d", "source": "a", "target": "b", "figure1": "fig.png", "age_pcgau_gt": 1.0, "age_pcgau_zoomout": 2.0,
+                    "age_lb_gt": None, "age_lb_zoomout": None}]
+    plan = wfc.make_plan(merged({"figures": {"pairs": 1}}), check_meshes=False)
+    assert plan.per_pair() == [["synthetic", "pose0", "pose1", "results/figures/synthetic/fig1_transfer_pose0__pose1.png"]] + [
+        ["synthetic", a, t, None] for a, t in plan.datasets["synthetic"].pairs[1:]]
+
+
 def test_csv_round_trip(tmp_path):
     rows = [{"dataset": "d", "source": "a", "target": "b", "basis": "lb", "setting": "lb", "method": "gt", "age": 0.25, "k": 20,
              "q": None, "sigma": None, "normalize": None}]
@@ -378,6 +409,19 @@ def test_tiny_run_makes_every_table_and_figure(tiny_run):
 
     d, p = read_artifact(tiny_run / "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_k20.h5")
     assert d["Phi"].shape[1] == 20 and p["sigma"] == 0.05 and p["q"] == 150 and p["normalize"] is True
+    # the per-pair table: TINY's pairs in order, every basis and method's AGE from pairs.csv, Figure 1's file linked
+    per_pair = tables.read_csv(tiny_run / "results/tables/per_pair.csv")
+    assert [[r["source"], r["target"]] for r in per_pair] == TINY["datasets"]["synthetic"]["pairs"]
+    assert list(per_pair[0]) == ["dataset", "source", "target"] + [f"age_{b}_{m}" for b in ("pcgau", "lb")
+                                                                  for m in ("gt", "no17", "zoomout")] + ["figure1"]
+    for r in per_pair:
+        for p in pairs:
+            if (p["source"], p["target"]) == (r["source"], r["target"]):
+                assert r[f"age_{p['basis']}_{p['method']}"] == p["age"]
+        assert r["figure1"] == f"results/figures/synthetic/fig1_transfer_{r['source']}__{r['target']}.png"
+        assert (tiny_run / r["figure1"]).is_file()
+    page = (tiny_run / "results/tables/per_pair.html").read_text()
+    assert '<a href="../figures/synthetic/fig1_transfer_pose1__remesh0.png">fig1_transfer_pose1__remesh0.png</a>' in page
 
 
 def test_tiny_run_figures_are_png_at_200_dpi_with_a_pdf_and_figure_1_per_pair(tiny_run):
@@ -409,6 +453,9 @@ def test_every_job_has_a_log_and_no_rule_spells_a_path(tiny_run):
         log = re.search(r"^    log: (\S+)$", body, re.M)
         assert log and log.group(1).startswith("results/logs/") and log.group(1).endswith(".log"), (rule, body)
         logs.append(log.group(1))
+        # its benchmark file is named as its log (the benchmarks table finds a job's by its log)
+        bench = re.search(r"^    benchmark: (\S+)$", body, re.M)
+        assert bench is None or bench.group(1) == wfc.paths.benchmark_of_log(log.group(1))[1], (rule, body)
     assert len(logs) > 20 and len(set(logs)) == len(logs)
     for log in logs:
         assert (tiny_run / log).is_file(), log
@@ -473,7 +520,7 @@ def test_sigma_change_reruns_only_pcgau_and_downstream(tiny_run):
     assert jobs["basis_pcgau"] == 3 and jobs["shape_metrics"] == 3
     # the maps and metrics of PC-GAU only (one job each): 2 pairs x 3 methods
     assert jobs["pair"] == 6
-    assert set(jobs) <= {"basis_pcgau", "pair", "shape_metrics", "tables", "view3d", "all"} | {
+    assert set(jobs) <= {"basis_pcgau", "pair", "shape_metrics", "tables", "view3d", "benchmark_table", "all"} | {
         r for r in jobs if r.startswith("fig_")}
 
 
@@ -521,9 +568,10 @@ def tiny_report(tiny_run):
 def test_report_is_one_html_file(tiny_report):
     html = tiny_report.read_text()
     assert len(html) > 100_000 and "fig5_spatial.png" in html and "table2.html" in html
-    assert "fig1_transfer_pose0__pose1.png" in html and "pose1 -> remesh0" in html  # Figure 1 per pair, labelled
+    assert "fig1_transfer_pose0__pose1.png" in html and '"pair": "pose1 \\u2192 remesh0"' in html  # Figure 1 per pair, labelled
+    assert '"figure": "Figure 1: colour transfer"' in html and '"figure": "fig1_transfer"' not in html  # named by its caption
     assert "failed.html" in html and "relative_error.png" in html  # the failed maps and the RE of every pair
-    assert "benchmarks.html" in html  # the committed side-by-side benchmarks
+    assert "benchmarks.html" in html and "per_pair.html" in html  # this run's benchmarks; the per-pair table
     assert "view3d.html" in html  # the interactive 3D view
 
 
@@ -560,7 +608,7 @@ def test_report_in_headless_chromium(tiny_run, tiny_report, chromium):
                 "results/figures/synthetic/fig1_transfer_pose0__pose1.png", "results/figures/synthetic/view3d.html"} <= set(results)
         page.evaluate("app.showCategory('Tables'), true")
         text = page.wait_for("document.body.innerText.includes('Table 2') && document.body.innerText")
-        for label in ("Table 1", "Table 2", "failed maps", "pairs.csv", "shapes.csv", "notes", "benchmarks"):
+        for label in ("Table 1", "Table 2", "failed maps", "pairs.csv", "shapes.csv", "notes", "benchmarks", "per pair: AGE and Figure 1"):
             assert label in text
         # every result's caption, as its information panel renders it
         for path in results:
@@ -573,6 +621,16 @@ def test_report_in_headless_chromium(tiny_run, tiny_report, chromium):
                             ("results/figures/synthetic/fig1_transfer_pose0__pose1.png", "Figure 1 — a correspondence shown by colour transfer")):
             page.evaluate(f"app.showResultInfo({json.dumps(path)}), true")
             page.wait_for(f"document.body.innerText.replace(/\\s+/g, ' ').includes({json.dumps(start)})", timeout=20)
+        # the figures of a dataset, listed by what their captions call them (and Figure 1 by its pair), not by file
+        page.evaluate("app.showCategory('Figures'), true")
+        page.wait_for("Array.from(document.querySelectorAll('a')).some(a => a.textContent.trim() === 'synthetic')")
+        page.evaluate("Array.from(document.querySelectorAll('a')).find(a => a.textContent.trim() === 'synthetic').click(), true")
+        listing = page.wait_for("document.body.innerText.includes('Figure 2: the first atoms') && document.body.innerText")
+        for title in ("Figure 1: colour transfer\tpose0 \u2192 pose1", "Figure 1: colour transfer\tpose1 \u2192 remesh0",
+                      "Figure 4: Dirichlet energy", "Figure 5:", "Locality: EGDC and MGD maps", "Relative error per pair",
+                      "Interactive 3D view"):
+            assert title in listing, title
+        assert "fig1_transfer" not in listing and "fig2_atoms" not in listing
         # a table, in the report's frame
         page.evaluate("app.setView({content: 'html', contentPath: results['results/tables/table2.html'].data_uri,"
                       " resultPath: 'results/tables/table2.html'}), true")
@@ -614,16 +672,56 @@ def test_report_refuses_the_results_of_another_config(tiny_run, tmp_path):
     assert "run `snakemake -c2 --configfile " in lines[0] and "cfg.yaml` first" in lines[0], lines[0]
 
 
-def test_benchmark_table_for_the_report(tiny_run):
-    """benchmarks/results.md (from benchmarks/run.py) reaches the report as an HTML table with
-    every measured row."""
-    columns, rows, text = tables.markdown_table((REPO / "benchmarks" / "results.md").read_text())
-    assert columns == ["task", "ours (s)", "reference (s)", "ratio", "note"] and len(rows) >= 5
-    assert "Measured on" in text
-    for r in rows:
-        float(r["ours (s)"])  # every row holds a measured time
+def test_benchmark_table_is_this_runs_jobs(tiny_run, tmp_path):
+    """results/tables/benchmarks.* hold this run's timings per rule, read from the benchmark
+    files of the jobs of this config's DAG only (a leftover of an earlier run with another sigma
+    is not counted), and each dataset's parameters; the time figure draws its CSV."""
+    from pcgau.workflow.report import run_benchmarks
+
+    rows = tables.read_csv(tiny_run / "results/tables/benchmarks.csv")
+    assert list(rows[0]) == list(tables.BENCHMARK_COLUMNS)
+    by = {r["rule"]: r for r in rows}
+    # 3 shapes; 2 pairs x 2 bases x 3 methods; both bases' jobs; no job of its own or after it
+    assert by["shape"]["jobs"] == 3 and by["pair"]["jobs"] == 12 and by["basis_pcgau"]["jobs"] == 3 and by["tables"]["jobs"] == 1
+    assert not {"benchmark_table", "fig_times"} & set(by) and {"fig_dataset", "view3d", "descriptors"} <= set(by)
+    on_disk = {}  # rule -> the seconds of each of its benchmark files (the tiny run's only run: all of them)
+    for f in (tiny_run / "results/benchmarks").rglob("*.tsv"):
+        seconds = float(f.read_text().split("\n")[1].split("\t")[0])
+        on_disk.setdefault(f.relative_to(tiny_run / "results/benchmarks").parts[0], []).append(seconds)
+    for rule, r in by.items():
+        assert r["jobs"] == len(on_disk[rule]) and r["total_s"] == pytest.approx(sum(on_disk[rule]), abs=0.01), rule
+        assert r["median_s"] <= r["max_s"] <= r["total_s"] and r["max_rss_mb"] > 10, r
     page = (tiny_run / "results/tables/benchmarks.html").read_text()
-    assert all(html.escape(r["task"]) in page for r in rows) and page.count("<tr>") == len(rows) + 1
+    assert f"{sum(r['jobs'] for r in rows)} jobs" in page and "Parameters of each dataset" in page
+    for text in ("q=150 sigma=0.05 normalize=True", "eigenpairs=40", "gt, no17 (icp=2 n_lb=40), zoomout (k0=10 icp=2 n_lb=40 upsample=own)"):
+        assert html.escape(text) in page, text
+    # Snakemake's summary names the jobs of this DAG, not a leftover of an earlier run (another sigma)
+    work = tmp_path / "run"
+    shutil.copytree(tiny_run, work, symlinks=True)
+    leftover = work / "results/benchmarks/pair/synthetic/pose0__pose1/pcgau_q150_s0.08_n1_gt.tsv"
+    leftover.write_text("s\th:m:s\tmax_rss\n999.0\t0:16:39\t5.0\n")
+    jobs = run_benchmarks(SNAKEFILE, work, merged(TINY))
+    assert str(leftover.relative_to(work)) not in {p for _, p in jobs} and len(jobs) == sum(r["jobs"] for r in rows) + 2
+    assert {r for r, _ in jobs} == set(by) | {"benchmark_table", "fig_times"}  # finished now, so counted
+
+
+def test_benchmark_rows_from_a_summary():
+    """The jobs of a ``snakemake --summary`` table: those that ran (a log) and are up to date,
+    each once, by their log's benchmark file; per rule, count, total, median, largest, peak memory."""
+    from pcgau.workflow.report import summary_benchmarks
+
+    text = "\n".join(["Building DAG of jobs...", "output_file\tdate\trule\tlog-file(s)\tstatus\tplan",
+                      "results/a.h5\tWed\tshape\tresults/logs/shape/d/a.log\tok\tno update",
+                      "results/a2.h5\tWed\tshape\tresults/logs/shape/d/a.log\tok\tno update",  # the same job's other output
+                      "results/b.h5\tWed\tshape\tresults/logs/shape/d/b.log\tok\tupdate pending",
+                      "results/c.h5\t-\tpair\t-\tmissing\tupdate pending",
+                      "results/t.csv\tWed\ttables\tresults/logs/tables/tables.log\tok\tno update"])
+    assert summary_benchmarks(text) == [("shape", "results/benchmarks/shape/d/a.tsv"), ("tables", "results/benchmarks/tables/tables.tsv")]
+    assert summary_benchmarks("nothing") == [] and wfc.paths.benchmark_of_log("results/other.log") is None
+    records = [{"rule": "pair", "s": s, "max_rss_mb": m} for s, m in ((1.0, 100.0), (3.0, None), (8.0, 50.0))]
+    assert tables.benchmark_rows(records + [{"rule": "shape", "s": 0.5, "max_rss_mb": None}]) == [
+        {"rule": "pair", "jobs": 3, "total_s": 12.0, "median_s": 3.0, "max_s": 8.0, "max_rss_mb": 100.0},
+        {"rule": "shape", "jobs": 1, "total_s": 0.5, "median_s": 0.5, "max_s": 0.5, "max_rss_mb": None}]
 
 
 @pytest.mark.slow
@@ -713,7 +811,8 @@ def test_sweep_rows_and_plots(tmp_path):
     assert sorted(r["age"] for r in sel) == [1.0, 1.5, 2.0]
     assert sorted(r["age"] for r in plots.sweep_rows(rows, plan.sweep_params("k"))) == [1.0, 1.5, 7.0]
     plots.plot_sweep(sel, plan.sweep_params("sigma"), tmp_path / "sweep.png")
-    plots.plot_times([("fmap", 1.0), ("fmap", 2.0), ("shape", 0.5)], tmp_path / "times.png")
+    plots.plot_times([{"rule": "fmap", "jobs": 2, "total_s": 3.0, "median_s": 1.5}, {"rule": "shape", "jobs": 1, "total_s": 0.5,
+                      "median_s": 0.5}], tmp_path / "times.png")
     assert (tmp_path / "sweep.png").stat().st_size > 1000 and (tmp_path / "times.png").stat().st_size > 1000
 
 

@@ -35,7 +35,7 @@ PATHS = {
     "log": "results/logs/{rule}/{job}.log",
 }
 
-TABLES = ("pairs", "shapes", "table1", "table2", "failed", "notes")
+TABLES = ("pairs", "shapes", "table1", "table2", "failed", "per_pair", "notes")
 TABLE_FILES = tuple((t, ext) for t in TABLES for ext in ("csv", "md", "html") if (t, ext) != ("notes", "csv"))
 """The (table, extension) of every file the tables job writes (notes have no CSV)."""
 FIGURES = ("fig1_transfer", "fig2_atoms", "fig4_dirichlet", "fig5_spatial", "locality")
@@ -105,6 +105,17 @@ def log_file(rule, stage=None, **fixed):
 
 def _job(stage, fixed):
     return JOBS[stage].format_map(_Wildcards(fixed))
+
+
+def benchmark_of_log(log):
+    """``(rule, benchmark file)`` of the job whose log file is ``log`` (every rule names its
+    benchmark and its log by the same rule and job: :func:`benchmark_file`, :func:`log_file`),
+    or None for a path that is not a job's log."""
+    head, tail = PATHS["log"].split("{rule}/{job}")
+    if not (log.startswith(head) and log.endswith(tail)) or "/" not in log[len(head):-len(tail)]:
+        return None
+    rule, job = log[len(head):-len(tail)].split("/", 1)
+    return rule, PATHS["benchmark"].format(rule=rule, job=job)
 
 
 def parse_basis_slug(slug):
