@@ -17,12 +17,9 @@ Cases (``PCGAU_DATA``, default ``../shared/data``): ``faust`` (tr_reg_000, 6890 
 ``centaur`` (TOSCA centaur0, 15768 vertices).
 """
 
-import argparse
 import json
-import os
 import statistics
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -30,14 +27,8 @@ import numpy as np
 
 import procs
 
-REPO = Path(__file__).resolve().parent.parent
 CASES = {"faust": "faust/tr_reg_000.off", "centaur": "tosca/centaur0.off"}
 Q = 1000
-
-
-def data_dir():
-    path = Path(os.environ.get("PCGAU_DATA", REPO.parent / "shared" / "data"))
-    return path if path.is_absolute() else (REPO / path).resolve()
 
 
 def child(impl, mesh, out):
@@ -62,10 +53,10 @@ def child(impl, mesh, out):
 
 
 def measure(case, reps, work):
-    mesh = str(data_dir() / CASES[case])
+    mesh = str(procs.data_dir() / CASES[case])
     outs = {impl: str(Path(work) / f"{case}_{impl}.npy") for impl in ("pcgau", "scipy")}
     res = procs.interleaved({impl: [sys.executable, __file__, "--child", impl, mesh, outs[impl]] for impl in outs},
-                            reps, log=lambda msg: print(f"  {case} {msg}", file=sys.stderr, flush=True))
+                            reps, log=procs.log_for(case))
     secs = {impl: [r["seconds"] for r in runs] for impl, runs in res["runs"].items()}
     A, B = np.load(outs["pcgau"]), np.load(outs["scipy"])
     diff = float(np.abs(A - B).max() / B.max())
@@ -75,21 +66,7 @@ def measure(case, reps, work):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
-    ap.add_argument("--reps", type=int, default=5, help="measurements of each implementation (median, range)")
-    ap.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
-    args = ap.parse_args(argv)
-    if args.child:
-        return child(*args.child)
-    cases = args.cases.split(",")
-    unknown = sorted(set(cases) - set(CASES))
-    if unknown:
-        ap.error(f"unknown case(s) {', '.join(unknown)}; choose from {', '.join(CASES)}")
-    print("| task | pcgau (s) | scipy dijkstra, one call (s) | ratio | note |\n|---|---|---|---|---|")
-    with tempfile.TemporaryDirectory(prefix="pcgau-geodesics-") as work:
-        for case in cases:
-            print(measure(case, args.reps, work), flush=True)
+    return procs.main_cases(__doc__, CASES, "| task | pcgau (s) | scipy dijkstra, one call (s) | ratio | note |\n|---|---|---|---|---|", measure, child, 3, argv)
 
 
 if __name__ == "__main__":

@@ -19,13 +19,10 @@ Cases (``PCGAU_DATA``, default ``../shared/data``):
   s204k   the synthetic 203970-vertex template and pose (as `run.py --only scaling`), LB k=60
 """
 
-import argparse
 import hashlib
 import json
-import os
 import statistics
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -33,13 +30,7 @@ import numpy as np
 
 import procs
 
-REPO = Path(__file__).resolve().parent.parent
 CASES = ("faust", "centaur", "c63k", "zcentaur", "z63k", "s204k")
-
-
-def data_dir():
-    path = Path(os.environ.get("PCGAU_DATA", REPO.parent / "shared" / "data"))
-    return path if path.is_absolute() else (REPO / path).resolve()
 
 
 def brute_force_f64(X, Y, chunk_bytes=32 << 20):
@@ -65,7 +56,7 @@ def pair(case):
         (V, F), (P, _) = synthetic.subdivide(V0, F0, 3), synthetic.subdivide(P0, F0, 3)
         return mesh.normalize_area(V, F), F, mesh.normalize_area(P, F)
     a, b = {"faust": ("faust/tr_reg_000.off", "faust/tr_reg_020.off")}.get(case, ("tosca/centaur0.off", "tosca/centaur1.off"))
-    M, N = load_shape(data_dir() / a), load_shape(data_dir() / b)
+    M, N = load_shape(procs.data_dir() / a), load_shape(procs.data_dir() / b)
     if case in ("c63k", "z63k"):
         (V, F), (P, _) = synthetic.subdivide(M.V, M.F, 1), synthetic.subdivide(N.V, N.F, 1)
         return mesh.normalize_area(V, F), F, mesh.normalize_area(P, F)
@@ -114,7 +105,7 @@ def measure(case, reps, workdir):
     impls = ("exact",) if case == "z63k" else ("exact", "brute64")
     res = procs.interleaved({impl: [sys.executable, __file__, "--child", case, impl, str(path)]
                              for impl in impls}, reps,
-                            log=lambda msg: print(f"  {case} {msg}", file=sys.stderr, flush=True))
+                            log=procs.log_for(case))
     secs = {impl: [r["seconds"] for r in runs] for impl, runs in res["runs"].items()}
     same = len({r["hash"] for runs in res["runs"].values() for r in runs}) == 1
     task = f"ZoomOut 20 -> 60, n={n}, LB" if case.startswith("z") else f"exact point-wise conversion, n={n}, k=60"
@@ -126,21 +117,7 @@ def measure(case, reps, workdir):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
-    ap.add_argument("--reps", type=int, default=5, help="measurements of each implementation (median, range)")
-    ap.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
-    args = ap.parse_args(argv)
-    if args.child:
-        return child(*args.child)
-    cases = args.cases.split(",")
-    unknown = sorted(set(cases) - set(CASES))
-    if unknown:
-        ap.error(f"unknown case(s) {', '.join(unknown)}; choose from {', '.join(CASES)}")
-    print("| task | exact search (s) | float64 brute force (s) | ratio | note |\n|---|---|---|---|---|")
-    with tempfile.TemporaryDirectory(prefix="pcgau-p2p-") as work:
-        for case in cases:
-            print(measure(case, args.reps, work), flush=True)
+    return procs.main_cases(__doc__, CASES, "| task | exact search (s) | float64 brute force (s) | ratio | note |\n|---|---|---|---|---|", measure, child, 3, argv)
 
 
 if __name__ == "__main__":

@@ -8,12 +8,16 @@ is what "measured under load" means: above ``OTHERS_MAX`` cores the row is marke
 must be rerun before anyone quotes it.
 """
 
+import argparse
 import json
 import os
 import resource
 import statistics
 import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 OTHERS_MAX = 0.25  # cores used by other processes, on average over the row
 
@@ -70,3 +74,37 @@ def conditions(result):
     note = (f"median (range) of {reps} fresh processes each, interleaved; other processes "
             f"{result['others']:.2f} cores busy, load average {result['load'][0]:.2f} -> {result['load'][1]:.2f}")
     return note + ("; LOADED: rerun before quoting" if result["loaded"] else "")
+
+
+def data_dir():
+    """The real meshes: ``PCGAU_DATA``, default ``../shared/data`` beside the repository."""
+    repo = Path(__file__).resolve().parent.parent
+    path = Path(os.environ.get("PCGAU_DATA", repo.parent / "shared" / "data"))
+    return path if path.is_absolute() else (repo / path).resolve()
+
+
+def main_cases(doc, cases, header, measure, child, child_args, argv=None):
+    """The command line of a benchmark made of cases: ``--cases``, ``--reps`` and the hidden
+    ``--child`` (its ``child_args`` values go to ``child``); prints the Markdown ``header``, then
+    ``measure(case, reps, workdir)``'s row for each case, in one temporary folder."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--cases", default=",".join(cases), help=f"comma-separated, of {', '.join(cases)}")
+    ap.add_argument("--reps", type=int, default=5, help="measurements of each implementation (median, range)")
+    ap.add_argument("--child", nargs=child_args, help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.child:
+        return child(*args.child)
+    chosen = args.cases.split(",")
+    unknown = sorted(set(chosen) - set(cases))
+    if unknown:
+        ap.error(f"unknown case(s) {', '.join(unknown)}; choose from {', '.join(cases)}")
+    print(header, flush=True)
+    with tempfile.TemporaryDirectory(prefix="pcgau-bench-") as work:
+        for case in chosen:
+            print(measure(case, args.reps, work), flush=True)
+    return 0
+
+
+def log_for(case):
+    """A progress printer for :func:`interleaved`, on stderr."""
+    return lambda msg: print(f"  {case} {msg}", file=sys.stderr, flush=True)

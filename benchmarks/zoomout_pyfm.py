@@ -19,13 +19,10 @@ Cases (``PCGAU_DATA``, default ``../shared/data``):
   centaur TOSCA centaur0 -> centaur1 (15768 vertices)
 """
 
-import argparse
 import hashlib
 import json
-import os
 import statistics
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -33,15 +30,9 @@ import numpy as np
 
 import procs
 
-REPO = Path(__file__).resolve().parent.parent
 CASES = {"faust": ("faust/tr_reg_000.off", "faust/tr_reg_020.off"),
          "centaur": ("tosca/centaur0.off", "tosca/centaur1.off")}
 K0, K = 20, 60
-
-
-def data_dir():
-    path = Path(os.environ.get("PCGAU_DATA", REPO.parent / "shared" / "data"))
-    return path if path.is_absolute() else (REPO / path).resolve()
 
 
 def prepare(case, path):
@@ -49,10 +40,10 @@ def prepare(case, path):
     from pcgau import bases, p2p
     from pcgau.shape import load_shape
 
-    M, N = (load_shape(data_dir() / name) for name in CASES[case])
+    M, N = (load_shape(procs.data_dir() / name) for name in CASES[case])
     PM, PN = bases.lb_basis(M.V, M.F, K)[1], bases.lb_basis(N.V, N.F, K)[1]
     C0 = p2p.fmap_from_p2p(np.arange(M.n), PM[:, :K0], PN[:, :K0], N.mass)  # both registrations share vertices
-    np.savez(path, meshes=[str(data_dir() / name) for name in CASES[case]], PM=PM, PN=PN, C0=C0, massN=N.mass.diagonal())
+    np.savez(path, meshes=[str(procs.data_dir() / name) for name in CASES[case]], PM=PM, PN=PN, C0=C0, massN=N.mass.diagonal())
     return M.n
 
 
@@ -82,7 +73,7 @@ def measure(case, reps, workdir):
     path = Path(workdir) / f"{case}.npz"
     n = prepare(case, path)
     res = procs.interleaved({impl: [sys.executable, __file__, "--child", impl, str(path)] for impl in ("pcgau", "pyfm")},
-                            reps, log=lambda msg: print(f"  {case} {msg}", file=sys.stderr, flush=True))
+                            reps, log=procs.log_for(case))
     secs = {impl: [r["seconds"] for r in runs] for impl, runs in res["runs"].items()}
     same = len({r["hash"] for runs in res["runs"].values() for r in runs}) == 1
     a, b = statistics.median(secs["pcgau"]), statistics.median(secs["pyfm"])
@@ -92,21 +83,7 @@ def measure(case, reps, workdir):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
-    ap.add_argument("--reps", type=int, default=5, help="measurements of each implementation (median, range)")
-    ap.add_argument("--child", nargs=2, help=argparse.SUPPRESS)
-    args = ap.parse_args(argv)
-    if args.child:
-        return child(*args.child)
-    cases = args.cases.split(",")
-    unknown = sorted(set(cases) - set(CASES))
-    if unknown:
-        ap.error(f"unknown case(s) {', '.join(unknown)}; choose from {', '.join(CASES)}")
-    print("| task | pcgau (s) | pyFM zoomout_refine (s) | ratio | note |\n|---|---|---|---|---|")
-    with tempfile.TemporaryDirectory(prefix="pcgau-zoomout-") as work:
-        for case in cases:
-            print(measure(case, args.reps, work), flush=True)
+    return procs.main_cases(__doc__, CASES, "| task | pcgau (s) | pyFM zoomout_refine (s) | ratio | note |\n|---|---|---|---|---|", measure, child, 2, argv)
 
 
 if __name__ == "__main__":
