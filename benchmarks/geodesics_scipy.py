@@ -18,7 +18,6 @@ Cases (``PCGAU_DATA``, default ``../shared/data``): ``faust`` (tr_reg_000, 6890 
 """
 
 import json
-import statistics
 import sys
 import time
 from pathlib import Path
@@ -57,16 +56,15 @@ def measure(case, reps, work):
     outs = {impl: str(Path(work) / f"{case}_{impl}.npy") for impl in ("pcgau", "scipy")}
     res = procs.interleaved({impl: [sys.executable, __file__, "--child", impl, mesh, outs[impl]] for impl in outs},
                             reps, log=procs.log_for(case))
-    secs = {impl: [r["seconds"] for r in runs] for impl, runs in res["runs"].items()}
     A, B = np.load(outs["pcgau"]), np.load(outs["scipy"])
     diff = float(np.abs(A - B).max() / B.max())
-    a, b = statistics.median(secs["pcgau"]), statistics.median(secs["scipy"])
-    return (f"| {Q} geodesic searches, {case} n={len(A)} | {procs.summary(secs['pcgau'])} | {procs.summary(secs['scipy'])} | "
-            f"{a / b:.2f} | ours float32: largest difference {diff:.1g} of the diameter; {procs.conditions(res)} |")
+    return procs.ratio_row(f"{Q} geodesic searches, {case} n={len(A)}", res, "pcgau", "scipy",
+                           f"ours float32: largest difference {diff:.1g} of the diameter")
 
 
 def main(argv=None):
-    return procs.main_cases(__doc__, CASES, "| task | pcgau (s) | scipy dijkstra, one call (s) | ratio | note |\n|---|---|---|---|---|", measure, child, 3, argv)
+    header = "| task | pcgau (s) | scipy dijkstra, one call (s) | ratio | note |\n|---|---|---|---|---|"
+    return procs.main_cases(__doc__, CASES, header, measure, child, 3, argv)
 
 
 if __name__ == "__main__":

@@ -21,7 +21,6 @@ Cases (``PCGAU_DATA``, default ``../shared/data``):
 
 import hashlib
 import json
-import statistics
 import sys
 import time
 from pathlib import Path
@@ -106,18 +105,16 @@ def measure(case, reps, workdir):
     res = procs.interleaved({impl: [sys.executable, __file__, "--child", case, impl, str(path)]
                              for impl in impls}, reps,
                             log=procs.log_for(case))
-    secs = {impl: [r["seconds"] for r in runs] for impl, runs in res["runs"].items()}
     same = len({r["hash"] for runs in res["runs"].values() for r in runs}) == 1
     task = f"ZoomOut 20 -> 60, n={n}, LB" if case.startswith("z") else f"exact point-wise conversion, n={n}, k=60"
-    if "brute64" not in secs:
-        return f"| {task} ({case}) | {procs.summary(secs['exact'])} | | | {procs.conditions(res)} |"
-    a, b = statistics.median(secs["exact"]), statistics.median(secs["brute64"])
-    return (f"| {task} ({case}) | {procs.summary(secs['exact'])} | {procs.summary(secs['brute64'])} | {a / b:.2f} | "
-            f"{'identical maps' if same else 'MAPS DIFFER'}; {procs.conditions(res)} |")
+    if "brute64" not in res["runs"]:
+        return f"| {task} ({case}) | {procs.summary(procs.seconds(res)['exact'])} | | | {procs.conditions(res)} |"
+    return procs.ratio_row(f"{task} ({case})", res, "exact", "brute64", "identical maps" if same else "MAPS DIFFER")
 
 
 def main(argv=None):
-    return procs.main_cases(__doc__, CASES, "| task | exact search (s) | float64 brute force (s) | ratio | note |\n|---|---|---|---|---|", measure, child, 3, argv)
+    header = "| task | exact search (s) | float64 brute force (s) | ratio | note |\n|---|---|---|---|---|"
+    return procs.main_cases(__doc__, CASES, header, measure, child, 3, argv)
 
 
 if __name__ == "__main__":

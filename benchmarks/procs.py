@@ -68,6 +68,19 @@ def summary(values):
     return f"{statistics.median(values):.2f} ({min(values):.2f}-{max(values):.2f})"
 
 
+def seconds(result):
+    """``{label: [seconds, ...]}`` of an :func:`interleaved` result."""
+    return {label: [r["seconds"] for r in runs] for label, runs in result["runs"].items()}
+
+
+def ratio_row(task, result, ours, ref, note):
+    """The Markdown row of a comparison: ``task``, the two sides' :func:`summary`, the ratio of
+    their medians (``ours`` over ``ref``, labels of ``result``), ``note`` and the conditions."""
+    secs = seconds(result)
+    ratio = statistics.median(secs[ours]) / statistics.median(secs[ref])
+    return f"| {task} | {summary(secs[ours])} | {summary(secs[ref])} | {ratio:.2f} | {note}; {conditions(result)} |"
+
+
 def conditions(result):
     """The note every row carries: repetitions, other processes' load, and the verdict."""
     reps = len(next(iter(result["runs"].values())))

@@ -21,7 +21,6 @@ Cases (``PCGAU_DATA``, default ``../shared/data``):
 
 import hashlib
 import json
-import statistics
 import sys
 import time
 from pathlib import Path
@@ -74,16 +73,14 @@ def measure(case, reps, workdir):
     n = prepare(case, path)
     res = procs.interleaved({impl: [sys.executable, __file__, "--child", impl, str(path)] for impl in ("pcgau", "pyfm")},
                             reps, log=procs.log_for(case))
-    secs = {impl: [r["seconds"] for r in runs] for impl, runs in res["runs"].items()}
     same = len({r["hash"] for runs in res["runs"].values() for r in runs}) == 1
-    a, b = statistics.median(secs["pcgau"]), statistics.median(secs["pyfm"])
-    return (f"| ZoomOut {K0} -> {K}, {case} n={n}, LB, same C0 | {procs.summary(secs['pcgau'])} | "
-            f"{procs.summary(secs['pyfm'])} | {a / b:.2f} | {'same final map' if same else 'FINAL MAPS DIFFER'}; "
-            f"{procs.conditions(res)} |")
+    return procs.ratio_row(f"ZoomOut {K0} -> {K}, {case} n={n}, LB, same C0", res, "pcgau", "pyfm",
+                           "same final map" if same else "FINAL MAPS DIFFER")
 
 
 def main(argv=None):
-    return procs.main_cases(__doc__, CASES, "| task | pcgau (s) | pyFM zoomout_refine (s) | ratio | note |\n|---|---|---|---|---|", measure, child, 2, argv)
+    header = "| task | pcgau (s) | pyFM zoomout_refine (s) | ratio | note |\n|---|---|---|---|---|"
+    return procs.main_cases(__doc__, CASES, header, measure, child, 2, argv)
 
 
 if __name__ == "__main__":

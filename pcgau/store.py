@@ -78,9 +78,10 @@ def file_digest(path, chunk=1 << 20):
     with open(path, "rb") as fh:
         for block in iter(lambda: fh.read(chunk), b""):
             h.update(block)
+    digest = h.hexdigest()
     if key is not None:
-        _DIGESTS[key] = h.hexdigest()
-    return h.hexdigest()
+        _DIGESTS[key] = digest
+    return digest
 
 
 def array_digest(value):
