@@ -21,15 +21,16 @@ def _brute(X, Y, chunk_bytes=32 << 20):
     Its error is at most ``t = 1.1 (d + 5) u (2 max|x| |y| + max|x|^2)`` with ``u = 2^-24``
     (the rounding of the inputs and the float32 dot product of length d + 1), so a row whose
     second smallest value is above ``min + 2t`` has found the exact nearest point; the other rows
-    (a few percent) are computed again in float64.
+    (a few percent) are computed again in float64, and the rows still tied there go to
+    :func:`_settle`.
     """
     d = X.shape[1]
     xx = np.einsum("ij,ij->i", X, X)
     Xa = np.ascontiguousarray(np.hstack([-2.0 * X, xx[:, None]]).T)
     Ya = np.hstack([Y, np.ones((Y.shape[0], 1))])
     Xa32, Ya32 = Xa.astype(np.float32), Ya.astype(np.float32)
-    tol = 2.2 * (d + 5) * 2.0 ** -24 * (2.0 * np.sqrt(xx.max(initial=0.0)) * np.linalg.norm(Y, axis=1)
-                                        + xx.max(initial=0.0))
+    tol = _tolerance(xx, Y, 2.0 ** -24)
+    tol64 = _tolerance(xx, Y, 2.0 ** -53)
     out = np.empty(Y.shape[0], np.int64)
     rows = int(np.clip(chunk_bytes // (4 * max(1, X.shape[0])), 16, 8192))
     for s in range(0, Y.shape[0], rows):
@@ -40,9 +41,45 @@ def _brute(X, Y, chunk_bytes=32 << 20):
         D[r, j] = np.inf
         tie = np.flatnonzero(D.min(axis=1) <= lim)  # near-ties: those rows in float64
         if len(tie):
-            j[tie] = np.argmin(Ya[s + tie] @ Xa, axis=1)
+            j[tie] = _argmin_settled(X, Y, s + tie, Ya[s + tie] @ Xa, tol64[s + tie])
         out[s:s + rows] = j
     return out
+
+
+def _tolerance(xx, Y, u):
+    """Twice the rounding bound ``t`` of ``|x|^2 - 2 x.y`` at unit roundoff ``u`` for each query
+    (see :func:`_brute`); ``xx`` holds the ``|x|^2`` of the points searched."""
+    d, top = Y.shape[1], xx.max(initial=0.0)
+    return 2.2 * (d + 5) * u * (2.0 * np.sqrt(top) * np.linalg.norm(Y, axis=1) + top)
+
+
+def _argmin_settled(X, Y, q, D, tol):
+    """Row-wise argmin of the float64 values ``D`` (queries ``q``, every point of ``X``), where
+    a row's near-ties (values within ``tol`` of its minimum) are settled by :func:`_settle`."""
+    j = np.argmin(D, axis=1)
+    near = D <= D[np.arange(len(D)), j][:, None] + tol[:, None]
+    tied = np.flatnonzero(near.sum(axis=1) > 1)
+    if len(tied):
+        r, c = np.nonzero(near[tied])
+        _, j[tied] = _settle(X, Y, q[tied[r]], c)
+    return j
+
+
+def _settle(X, Y, q, j):
+    """The nearest of candidate points ``j`` for queries ``q`` ((p,) each; a query may appear
+    several times) by ``sum((x - y)^2)``, computed in the same order for every pair, so copies
+    of one point get equal values and the lowest index wins.
+
+    The product form ``|x|^2 - 2 x.y`` rounds differently at different places in a BLAS block,
+    so two copies of a point can differ there by an ulp; its near-ties come here.
+
+    Returns (queries, their nearest candidate), each query once, in ascending order.
+    """
+    diff = X[j] - Y[q]
+    d2 = np.add.reduce(diff * diff, axis=1)
+    o = np.lexsort((j, d2, q))
+    first = np.r_[True, q[o][1:] != q[o][:-1]]
+    return q[o][first], j[o][first]
 
 
 def nearest_neighbors(X, Y):
@@ -83,16 +120,30 @@ def _pruned(X, Y, max_work=0.3):
     yy = np.einsum("ij,ij->i", Y, Y)
     best = np.full(n, np.inf)  # squared distance minus |y|^2
     arg = np.full(n, m, np.int64)
+    tol = _tolerance(xx, Y, 2.0 ** -53)
+    tied = np.zeros(n, bool)  # queries with a second point within tol of their best
 
     def scan(P, q):
-        """Compare the queries ``q`` with the members of cluster ``P``; keep the nearest."""
+        """Compare the queries ``q`` with the members of cluster ``P``; keep the nearest and
+        mark the queries with a near-tie."""
         a, b = start[P], start[P + 1]
         D = xx[a:b][None, :] - 2.0 * (Y[q] @ Xs[a:b].T)
+        r = np.arange(len(q))
         j = np.argmin(D, axis=1)
-        v = D[np.arange(len(q)), j]
-        g = order[a + j]
-        better = (v < best[q]) | ((v == best[q]) & (g < arg[q]))
-        best[q[better]], arg[q[better]] = v[better], g[better]
+        v = D[r, j]
+        if b - a > 1:
+            D[r, j] = np.inf
+            tied[q[D.min(axis=1) <= v + tol[q]]] = True
+        tied[q[np.abs(v - best[q]) <= tol[q]]] = True
+        better = v < best[q]
+        best[q[better]], arg[q[better]] = v[better], order[a + j[better]]
+
+    def near(P, q):
+        """The members of cluster ``P`` within tol of the best of each query ``q``, as pairs."""
+        a, b = start[P], start[P + 1]
+        D = xx[a:b][None, :] - 2.0 * (Y[q] @ Xs[a:b].T)
+        r, c = np.nonzero(D <= (best[q] + tol[q])[:, None])
+        return q[r], order[a + c]
 
     own = _brute(C, Y)
     for P, q in _groups(own, np.arange(n), len(C)):
@@ -103,6 +154,13 @@ def _pruned(X, Y, max_work=0.3):
         return _brute(X, Y)
     for P, q in _groups(pairs[1], pairs[0], len(C)):
         scan(P, q)
+    if tied.any():  # settle the near-ties among every point of the clusters each query saw
+        keep = tied[pairs[0]]
+        seen_q = np.concatenate([np.flatnonzero(tied), pairs[0][keep]])
+        seen_P = np.concatenate([own[tied], pairs[1][keep]])
+        found = [near(P, q) for P, q in _groups(seen_P, seen_q, len(C))]
+        q, j = _settle(X, Y, np.concatenate([f[0] for f in found]), np.concatenate([f[1] for f in found]))
+        arg[q] = j
     return arg
 
 

@@ -53,6 +53,18 @@ def test_exact_duplicates_go_to_the_lowest_index(search):
     assert np.array_equal(got, np.arange(800))
 
 
+def test_settle_decides_near_ties_the_same_way_for_every_copy():
+    """The product form rounds by a point's place in a BLAS block (two copies of a point can
+    differ by an ulp there, as on AMD Zen 3); near-ties are settled by sum((x - y)^2), equal for
+    copies, so the lowest index wins whatever order the candidates come in."""
+    rng = np.random.default_rng(8)
+    X = rng.standard_normal((6, 5))
+    X[4] = X[1]
+    Y = X[[1, 3]] + 1e-9
+    q, j = p2p._settle(X, Y, np.array([0, 0, 0, 1, 1]), np.array([4, 1, 2, 3, 5]))
+    assert q.tolist() == [0, 1] and j.tolist() == [1, 3]
+
+
 def test_pruned_falls_back_when_nothing_can_be_pruned():
     """Isotropic Gaussian clouds in 40-d (no sheet): the pruned search gives up on
     clusters and still returns the exact answer."""
