@@ -11,6 +11,7 @@ import re
 import numpy as np
 import pytest
 from matplotlib import image as mimage
+from browser import BrowserError
 from meshes import lumpy_torus, torus
 
 from pcgau.plots import coordinate_colors, resolve_view, view_frame
@@ -169,14 +170,20 @@ def test_the_view_in_headless_chromium(tmp_path, chromium):
         x, y = (x0 + x1) / 2, (top + bottom) / 2 - page.evaluate("window.scrollY")
         eye = "(() => { const gd = document.getElementById('view'), F = gd._fullLayout; return Object.keys(F)" \
               ".filter(k => /^scene\\d*$/.test(k) && F[k]._scene).map(k => gd.layout[k].camera.eye); })()"  # the drawn scenes
-        before = page.evaluate(f"(() => {{ const e = {eye}; window.eyeBefore = JSON.stringify(e[0]); return e; }})()")
-        page.send("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": x, "y": y})
-        page.send("Input.dispatchMouseEvent", {"type": "mousePressed", "x": x, "y": y, "button": "left", "clickCount": 1})
-        for i in range(1, 9):
-            page.send("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": x + 20 * i, "y": y + 4 * i, "button": "left", "buttons": 1})
-        page.send("Input.dispatchMouseEvent", {"type": "mouseReleased", "x": x + 160, "y": y + 32, "button": "left", "clickCount": 1})
-        page.wait_for(f"(() => {{ const e = {eye}; return e.every(v => JSON.stringify(v) === JSON.stringify(e[0])) "
-                      "&& JSON.stringify(e[0]) !== window.eyeBefore; })()", timeout=20)
+        before = page.evaluate(f"(() => {{ const e = {eye}; window.xBefore = e[0].x; return e; }})()")
+        turned = f"(() => {{ const e = {eye}; return e.every(v => JSON.stringify(v) === JSON.stringify(e[0])) " \
+                 "&& Math.abs(e[0].x - window.xBefore) > 0.05; })()"  # every panel turned, the same way
+        for attempt in range(4):  # plotly drops a drag made in the first ~0.2 s after a redraw
+            page.send("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": x, "y": y})
+            page.send("Input.dispatchMouseEvent", {"type": "mousePressed", "x": x, "y": y, "button": "left", "clickCount": 1})
+            for i in range(1, 9):
+                page.send("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": x + 20 * i, "y": y + 4 * i, "button": "left", "buttons": 1})
+            page.send("Input.dispatchMouseEvent", {"type": "mouseReleased", "x": x + 160, "y": y + 32, "button": "left", "clickCount": 1})
+            try:
+                page.wait_for(turned, timeout=5)
+                break
+            except BrowserError:
+                assert attempt < 3, "four drags on the source did not turn the panels"
         after = page.evaluate(eye)
         assert len(after) == 4 and abs(after[0]["x"] - before[0]["x"]) > 0.05, (before[0], after[0])  # no LB error here
         assert page.errors == []
