@@ -684,13 +684,18 @@ def test_benchmark_table_is_this_runs_jobs(tiny_run, tmp_path):
     # 3 shapes; 2 pairs x 2 bases x 3 methods; both bases' jobs; no job of its own or after it
     assert by["shape"]["jobs"] == 3 and by["pair"]["jobs"] == 12 and by["basis_pcgau"]["jobs"] == 3 and by["tables"]["jobs"] == 1
     assert not {"benchmark_table", "fig_times"} & set(by) and {"fig_dataset", "view3d", "descriptors"} <= set(by)
-    on_disk = {}  # rule -> the seconds of each of its benchmark files (the tiny run's only run: all of them)
+    on_disk, rss = {}, {}  # rule -> the seconds, the peak RSS of each of its benchmark files (all: the tiny run's only run)
     for f in (tiny_run / "results/benchmarks").rglob("*.tsv"):
-        seconds = float(f.read_text().split("\n")[1].split("\t")[0])
-        on_disk.setdefault(f.relative_to(tiny_run / "results/benchmarks").parts[0], []).append(seconds)
+        head, values = (line.split("\t") for line in f.read_text().split("\n")[:2])
+        rule = f.relative_to(tiny_run / "results/benchmarks").parts[0]
+        on_disk.setdefault(rule, []).append(float(values[0]))
+        rss.setdefault(rule, []).append(float(values[head.index("max_rss")]))
     for rule, r in by.items():
         assert r["jobs"] == len(on_disk[rule]) and r["total_s"] == pytest.approx(sum(on_disk[rule]), abs=0.01), rule
-        assert r["median_s"] <= r["max_s"] <= r["total_s"] and r["max_rss_mb"] > 10, r
+        assert r["median_s"] <= r["max_s"] <= r["total_s"] and r["max_rss_mb"] == pytest.approx(max(rss[rule]), abs=0.05), r
+    # a map job holds numpy, scipy and h5py (Snakemake samples a job's memory, so a job of under a
+    # second, like a table's, may show only its first megabytes)
+    assert by["pair"]["max_rss_mb"] > 50, by["pair"]
     page = (tiny_run / "results/tables/benchmarks.html").read_text()
     assert f"{sum(r['jobs'] for r in rows)} jobs" in page and "Parameters of each dataset" in page
     for text in ("q=150 sigma=0.05 normalize=True", "eigenpairs=40", "gt, no17 (icp=2 n_lb=40), zoomout (k0=10 icp=2 n_lb=40 upsample=own)"):
