@@ -190,7 +190,9 @@ def test_keep_going_the_bad_meshes_fail_and_the_good_dataset_finishes(runs):
     assert not list((work / "results").glob("bad/**/*.*"))
     pairs = tables.read_csv(work / "results/tables/pairs.csv")
     assert {(r["dataset"], r["source"], r["target"]) for r in pairs} == {("good", "ring0", "ring1"), ("good", "ring0", "fins")}
-    assert len(pairs) == 4 and all(0 < r["age"] < 0.5 for r in pairs)  # PC-GAU and LB, on a mesh with a hole, with fins
+    # PC-GAU and LB, on a mesh with a hole, with fins (the torus and its finned copy, the same vertices,
+    # can be matched exactly: AGE 0)
+    assert len(pairs) == 4 and all(0 <= r["age"] < 0.5 for r in pairs) and any(r["age"] > 0 for r in pairs)
     shapes = tables.read_csv(work / "results/tables/shapes.csv")
     assert {r["shape"] for r in shapes} == {"ring0", "ring1", "fins"} and all(r["orthonormality"] < 1e-8 for r in shapes)
     notes = (work / "results/tables/notes.md").read_text()
