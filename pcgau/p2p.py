@@ -56,12 +56,15 @@ def _tolerance(xx, Y, u):
 def _argmin_settled(X, Y, q, D, tol):
     """Row-wise argmin of the float64 values ``D`` (queries ``q``, every point of ``X``), where
     a row's near-ties (values within ``tol`` of its minimum) are settled by :func:`_settle`."""
+    r = np.arange(len(D))
     j = np.argmin(D, axis=1)
-    near = D <= D[np.arange(len(D)), j][:, None] + tol[:, None]
-    tied = np.flatnonzero(near.sum(axis=1) > 1)
+    v = D[r, j]
+    D[r, j] = np.inf
+    tied = np.flatnonzero(D.min(axis=1) <= v + tol)
+    D[r, j] = v
     if len(tied):
-        r, c = np.nonzero(near[tied])
-        _, j[tied] = _settle(X, Y, q[tied[r]], c)
+        rows, c = np.nonzero(D[tied] <= (v[tied] + tol[tied])[:, None])
+        _, j[tied] = _settle(X, Y, q[tied[rows]], c)
     return j
 
 
