@@ -12,12 +12,13 @@ from .mesh import mass_vector
 BRUTE_PAIRS = 100_000_000
 
 
-def _brute(X, Y, chunk_bytes=32 << 20):
+def _brute(X, Y, chunk_bytes=8 << 20):
     """Exact nearest neighbours by blocked matrix products, in float32 with a float64 re-check.
 
     The squared distance minus the per-query constant ``|y|^2``, ``|x|^2 - 2 x.y``, is one
-    float32 BLAS product of ``[y, 1]`` and ``[-2x, |x|^2]`` per block of about 32 MB of
-    distances (large enough for BLAS threads to pay off, small enough to bound memory).
+    float32 BLAS product of ``[y, 1]`` and ``[-2x, |x|^2]`` per block of about 8 MB of
+    distances, written into one buffer (large enough for BLAS threads to pay off, small enough
+    to stay in cache for the passes that follow).
     Its error is at most ``t = 1.1 (d + 5) u (2 max|x| |y| + max|x|^2)`` with ``u = 2^-24``
     (the rounding of the inputs and the float32 dot product of length d + 1), so a row whose
     second smallest value is above ``min + 2t`` has found the exact nearest point; the other rows
@@ -30,11 +31,12 @@ def _brute(X, Y, chunk_bytes=32 << 20):
     Ya = np.hstack([Y, np.ones((Y.shape[0], 1))])
     Xa32, Ya32 = Xa.astype(np.float32), Ya.astype(np.float32)
     tol = _tolerance(xx, Y, 2.0 ** -24)
-    tol64 = _tolerance(xx, Y, 2.0 ** -53)
+    tol64 = tol * 2.0 ** -29  # the same bound at u = 2^-53
     out = np.empty(Y.shape[0], np.int64)
     rows = int(np.clip(chunk_bytes // (4 * max(1, X.shape[0])), 16, 8192))
+    buf = np.empty((min(rows, Y.shape[0]), X.shape[0]), np.float32)  # reused: no page faults per block
     for s in range(0, Y.shape[0], rows):
-        D = Ya32[s:s + rows] @ Xa32
+        D = np.matmul(Ya32[s:s + rows], Xa32, out=buf[:min(rows, Y.shape[0] - s)])
         j = np.argmin(D, axis=1)
         r = np.arange(len(D))
         lim = D[r, j] + tol[s:s + rows].astype(np.float32)
