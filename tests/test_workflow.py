@@ -692,7 +692,7 @@ def test_benchmark_table_is_this_runs_jobs(tiny_run, tmp_path):
         rss.setdefault(rule, []).append(float(values[head.index("max_rss")]))
     for rule, r in by.items():
         assert r["jobs"] == len(on_disk[rule]) and r["total_s"] == pytest.approx(sum(on_disk[rule]), abs=0.01), rule
-        assert r["median_s"] <= r["max_s"] <= r["total_s"] and r["max_rss_mb"] == pytest.approx(max(rss[rule]), abs=0.05), r
+        assert r["median_s"] <= r["max_s"] <= r["total_s"] and r["max_rss_mb"] == round(max(rss[rule]), 1), r
     # a map job holds numpy, scipy and h5py (Snakemake samples a job's memory, so a job of under a
     # second, like a table's, may show only its first megabytes)
     assert by["pair"]["max_rss_mb"] > 50, by["pair"]
