@@ -184,21 +184,58 @@ def nearest_distances(V, F, sources, t, graph=None):
     return out
 
 
-def _cells(V, a, side):
-    """Positions of ``a`` grouped by the cube of ``side`` its vertex lies in: a list of arrays."""
-    cell = np.floor((V[a] - V.min(axis=0)) / side).astype(np.int64)
-    _, cell_of = np.unique(cell, axis=0, return_inverse=True)
-    cell_of = cell_of.ravel()
-    order = np.argsort(cell_of, kind="stable")
-    return np.split(order, np.flatnonzero(np.diff(cell_of[order])) + 1)
+class _Grid:
+    """The vertices of ``V`` bucketed in cubes of ``side`` (from the lowest corner of ``V``), to
+    find the vertices near a cube without a pass over all of them."""
+
+    def __init__(self, V, side):
+        self.V, self.side, self.lo = V, float(side), V.min(axis=0)
+        cube = self.cube_of(V)
+        self.dims = cube.max(axis=0) + 1
+        key = self._key(cube)
+        self.order = np.argsort(key, kind="stable")
+        self.keys = key[self.order]
+
+    def cube_of(self, points):
+        return np.floor((points - self.lo) / self.side).astype(np.int64)
+
+    def _key(self, cube):
+        return (cube[..., 0] * self.dims[1] + cube[..., 1]) * self.dims[2] + cube[..., 2]
+
+    def cells(self, a):
+        """The positions of the vertex ids ``a`` grouped by the cube they lie in: a list of arrays."""
+        key = self._key(self.cube_of(self.V[a]))
+        order = np.argsort(key, kind="stable")
+        return np.split(order, np.flatnonzero(np.diff(key[order])) + 1)
+
+    def within(self, points, radius):
+        """The vertex ids (ascending) inside the box of ``points`` grown by ``radius``: a
+        superset of every vertex within Euclidean (so also geodesic) distance ``radius`` of one
+        of them. Only the cubes the box overlaps are looked at (``cube_of`` is monotone, so a
+        vertex in the box lies in a cube between those of the box's corners)."""
+        box_lo, box_hi = points.min(axis=0) - radius, points.max(axis=0) + radius
+        lo = np.maximum(self.cube_of(box_lo), 0)
+        hi = np.minimum(self.cube_of(box_hi), self.dims - 1)
+        xs, ys = np.arange(lo[0], hi[0] + 1), np.arange(lo[1], hi[1] + 1)
+        rows = ((xs[:, None] * self.dims[1] + ys[None, :]) * self.dims[2]).ravel()
+        runs = np.searchsorted(self.keys, rows[:, None] + [lo[2], hi[2] + 1])  # one z-run per (x, y)
+        cand = np.concatenate([self.order[i:j] for i, j in runs] + [np.empty(0, np.int64)])
+        P = self.V[cand]
+        return np.sort(cand[np.all((P >= box_lo) & (P <= box_hi), axis=1)])
 
 
-def _within(V, points, radius):
-    """Vertex ids inside the box of ``points`` grown by ``radius``: a superset of every vertex
-    within Euclidean (so also geodesic) distance ``radius`` of one of them."""
-    lo = points.min(axis=0) - radius
-    hi = points.max(axis=0) + radius
-    return np.flatnonzero(np.all((V >= lo) & (V <= hi), axis=1))
+def _subgraph(G, sub, local):
+    """``G[sub][:, sub]`` for ascending ``sub`` (``local`` maps ``sub`` to 0..len(sub)-1 and every
+    other vertex to -1), without scipy's general fancy indexing: the same CSR arrays."""
+    starts, counts = G.indptr[sub], np.diff(G.indptr)[sub]
+    total = int(counts.sum())
+    row = np.repeat(np.arange(len(sub)), counts)
+    idx = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts) + np.repeat(starts, counts)
+    cols = local[G.indices[idx]]
+    keep = cols >= 0
+    indptr = np.zeros(len(sub) + 1, dtype=G.indptr.dtype)
+    np.cumsum(np.bincount(row[keep], minlength=len(sub)), out=indptr[1:])
+    return sp.csr_matrix((G.data[idx[keep]], cols[keep].astype(G.indices.dtype), indptr), shape=(len(sub), len(sub)))
 
 
 def _local_searches(V, G, a, radius, side):
@@ -209,11 +246,12 @@ def _local_searches(V, G, a, radius, side):
     scalar, or one per source (a cell is searched to the largest of its sources')."""
     radius = np.broadcast_to(np.asarray(radius, dtype=np.float64), (len(a),))
     local = np.full(G.shape[0], -1, dtype=np.int64)
-    for sel in _cells(V, a, side):
+    grid = _Grid(V, side)
+    for sel in grid.cells(a):
         r = float(radius[sel].max())
-        sub = _within(V, V[a[sel]], r)
+        sub = grid.within(V[a[sel]], r)
         local[sub] = np.arange(len(sub))
-        Gs = G[sub][:, sub]
+        Gs = _subgraph(G, sub, local)
         block = max(1, int(2e8 // (8 * len(sub))))
         for start in range(0, len(sel), block):
             part = sel[start:start + block]
@@ -226,10 +264,11 @@ def _bounded_local(V, G, a, b, radius, side):
     in cubes of ``side``, each searched on the subgraph within ``radius`` of its cube."""
     out = np.full(len(a), np.inf)
     local = np.full(G.shape[0], -1, dtype=np.int64)
-    for sel in _cells(V, a, side):
-        sub = _within(V, V[a[sel]], radius)
+    grid = _Grid(V, side)
+    for sel in grid.cells(a):
+        sub = grid.within(V[a[sel]], radius)
         local[sub] = np.arange(len(sub))
-        Gs = G[sub][:, sub]
+        Gs = _subgraph(G, sub, local)
         uniq, inv = np.unique(a[sel], return_inverse=True)
         inv = inv.ravel()
         lb = local[b[sel]]

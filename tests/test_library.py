@@ -109,6 +109,28 @@ def test_geodesics_parallel_equals_scipy(mesh):
     assert np.allclose(geodesics.geodesic_pairs(V, F, a, b), full[a, b], atol=1e-6)
 
 
+def test_grid_finds_every_vertex_of_the_box_and_the_subgraph_is_scipys():
+    """The local searches' vertex grid: the ids inside a box grown by a radius (smaller and
+    larger than a cube, at the mesh's corners and far outside), as a pass over every vertex
+    finds them; and the subgraph equals scipy's ``G[sub][:, sub]``, array for array."""
+    V, F = lumpy_torus()
+    G = geodesics.edge_graph(V, F)
+    grid = geodesics._Grid(V, side=0.3)
+    rng = np.random.default_rng(3)
+    local = np.full(len(V), -1)
+    for radius in (0.0, 0.05, 0.3, 0.7, 5.0):
+        for _ in range(20):
+            points = V[rng.choice(len(V), rng.integers(1, 6))]
+            lo, hi = points.min(axis=0) - radius, points.max(axis=0) + radius
+            sub = grid.within(points, radius)
+            assert np.array_equal(sub, np.flatnonzero(np.all((V >= lo) & (V <= hi), axis=1)))
+            local[sub] = np.arange(len(sub))
+            mine, ref = geodesics._subgraph(G, sub, local), G[sub][:, sub]
+            assert all(np.array_equal(getattr(mine, k), getattr(ref, k)) for k in ("indptr", "indices", "data"))
+            local[sub] = -1
+    assert len(grid.within(V[:1] + 100.0, 1.0)) == 0
+
+
 @pytest.mark.slow
 def test_geodesic_pairs_exact_for_near_and_far_pairs():
     """The bounded local searches and the unbounded fallback together give exact distances,
