@@ -132,17 +132,28 @@ def child_scaling(kind, n):
         bases.pc_gau_basis(V, F, A, q=1000, sigma=0.05, k=60)
     elif kind == "lb":
         bases.lb_basis(V, F, 60, A)
-    elif kind == "age":
+    elif kind in ("age", "zoomout"):
         P0, _ = synthetic.make_pose(V0, F0, pose=1)
         P, _ = synthetic.subdivide(P0, F0, levels)
         P = mesh.normalize_area(P, F)
         evals, PhiM = bases.lb_basis(V, F, 60, A)
         _, PhiN = bases.lb_basis(P, F, 60)
-        t = time.perf_counter()  # time the evaluation itself: GT C, p2p and exact AGE
-        idx = np.arange(len(V))
-        p2p = p2p_from_fmap(fmap_from_p2p(idx, PhiM, PhiN, mesh.massmatrix(P, F)), PhiM, PhiN)
-        t_p2p = time.perf_counter() - t
-        age = metrics.age(geodesics.geodesic_pairs(V, F, p2p, idx))
+        idx, AN = np.arange(len(V)), mesh.massmatrix(P, F)
+        t = time.perf_counter()  # time the evaluation itself: GT C, p2p and exact AGE; or ZoomOut
+        if kind == "age":
+            p2p = p2p_from_fmap(fmap_from_p2p(idx, PhiM, PhiN, AN), PhiM, PhiN)
+            t_p2p = time.perf_counter() - t
+            age = metrics.age(geodesics.geodesic_pairs(V, F, p2p, idx))
+        else:  # from the GT C at k = 20 to 60, as the workflow's ZoomOut jobs refine
+            from pcgau import fmaps
+
+            fmaps.zoomout(fmap_from_p2p(idx, PhiM[:, :20], PhiN[:, :20], AN), PhiM, PhiN, AN.diagonal(), k=60)
+    elif kind == "metrics":  # a shape_metrics job's work without a stored matrix: bounded searches
+        Phi = bases.pc_gau_basis(V, F, A, q=1000, sigma=0.05, k=60)
+        t = time.perf_counter()
+        metrics.embedding_metrics(Phi, None, mesh=(V, F))
+        metrics.dirichlet_energy(Phi, mesh.cotmatrix(V, F), A)
+        metrics.approximation_error(Phi, A, metrics.test_functions(V, F))
     seconds = time.perf_counter() - t
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # MB (Linux: KiB)
     out = {"kind": kind, "n": len(V), "seconds": seconds, "peak_rss_mb": rss}
@@ -151,21 +162,30 @@ def child_scaling(kind, n):
     print(json.dumps(out))
 
 
-def bench_scaling(sizes):
+SCALING = (("pcgau", "PC-GAU q=1000 k=60", "pcgau"), ("lb", "LB k=60", "lb"),
+           ("age", "AGE of a GT map, exact, no n x n", "pair"), ("zoomout", "ZoomOut 20 -> 60 (LB)", "pair"),
+           ("metrics", "per-shape metrics (PC-GAU k=60), bounded searches", "metrics"))
+
+
+def bench_scaling(sizes, reps):
+    """Per size, each kind of :func:`child_scaling` in fresh processes, the kinds alternating
+    (benchmarks/procs.py): median (range) of ``reps``, the largest peak RSS beside the rule's
+    ``mem_mb``."""
+    import procs
     from pcgau.workflow.resources import resources_mb
 
     rows = []
     for n in sizes:
-        for kind, label in (("pcgau", "PC-GAU q=1000 k=60"), ("lb", "LB k=60"), ("age", "AGE of a GT map, exact, no n x n")):
-            res = subprocess.run([sys.executable, __file__, "--child", kind, str(n)], capture_output=True, text=True)
-            if res.returncode != 0:
-                rows.append(f"| {label}, n~{n} | failed | | | {res.stderr.strip().splitlines()[-1] if res.stderr else ''} |")
-                continue
-            r = json.loads(res.stdout.strip().splitlines()[-1])
-            est = resources_mb({"pcgau": "pcgau", "lb": "lb", "age": "pair"}[kind], r["n"], 1000, 60)
-            rows.append(f"| {label}, synthetic n={r['n']} | {r['seconds']:.1f} | | | "
-                        f"peak RSS {r['peak_rss_mb']:.0f} MB (the rule's mem_mb: {est} MB)"
-                        + (f"; of which C and p2p {r['p2p_seconds']:.1f} s, AGE {r['age']:.5f}" if kind == "age" else "") + " |")
+        res = procs.interleaved({kind: [sys.executable, __file__, "--child", kind, str(n)] for kind, _, _ in SCALING}, reps,
+                                log=lambda m, n=n: print(f"n~{n} {m}", file=sys.stderr, flush=True))
+        for kind, label, rule in SCALING:
+            runs = res["runs"][kind]
+            r = runs[-1]
+            est = resources_mb(rule, r["n"], 1000, 60)
+            extra = f"; of which C and p2p {statistics.median(x['p2p_seconds'] for x in runs):.1f} s" if kind == "age" else ""
+            rows.append(f"| {label}, synthetic n={r['n']} | {procs.summary([x['seconds'] for x in runs])} | | | "
+                        f"peak RSS {max(x['peak_rss_mb'] for x in runs):.0f} MB (the rule's mem_mb: {est} MB){extra}; "
+                        f"{procs.conditions(res)} |")
     return rows
 
 
@@ -231,7 +251,7 @@ def main(argv=None):
     for name in sections:
         print(f"benchmark: {name}...", file=sys.stderr, flush=True)
         if name == "scaling":
-            lines += bench_scaling([int(s) for s in args.sizes.split(",")])
+            lines += bench_scaling([int(s) for s in args.sizes.split(",")], args.reps)
         elif name == "orchestration":
             lines += bench_orchestration(args.configfile)
         else:
