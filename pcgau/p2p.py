@@ -37,11 +37,7 @@ def _brute(X, Y, chunk_bytes=8 << 20):
     buf = np.empty((min(rows, Y.shape[0]), X.shape[0]), np.float32)  # reused: no page faults per block
     for s in range(0, Y.shape[0], rows):
         D = np.matmul(Ya32[s:s + rows], Xa32, out=buf[:min(rows, Y.shape[0] - s)])
-        j = np.argmin(D, axis=1)
-        r = np.arange(len(D))
-        lim = D[r, j] + tol[s:s + rows].astype(np.float32)
-        D[r, j] = np.inf
-        tie = np.flatnonzero(D.min(axis=1) <= lim)  # near-ties: those rows in float64
+        j, _, tie = _nearest_and_ties(D, tol[s:s + rows].astype(np.float32))  # near-ties: in float64
         if len(tie):
             j[tie] = _argmin_settled(X, Y, s + tie, Ya[s + tie] @ Xa, tol64[s + tie])
         out[s:s + rows] = j
@@ -55,15 +51,22 @@ def _tolerance(xx, Y, u):
     return 2.2 * (d + 5) * u * (2.0 * np.sqrt(top) * np.linalg.norm(Y, axis=1) + top)
 
 
-def _argmin_settled(X, Y, q, D, tol):
-    """Row-wise argmin of the float64 values ``D`` (queries ``q``, every point of ``X``), where
-    a row's near-ties (values within ``tol`` of its minimum) are settled by :func:`_settle`."""
+def _nearest_and_ties(D, tol):
+    """Row-wise argmin ``j`` and minimum ``v`` of ``D``, and the rows holding a second value
+    within ``tol`` (per row) of their minimum (``D`` is left as it was)."""
     r = np.arange(len(D))
     j = np.argmin(D, axis=1)
     v = D[r, j]
     D[r, j] = np.inf
     tied = np.flatnonzero(D.min(axis=1) <= v + tol)
     D[r, j] = v
+    return j, v, tied
+
+
+def _argmin_settled(X, Y, q, D, tol):
+    """Row-wise argmin of the float64 values ``D`` (queries ``q``, every point of ``X``), where
+    a row's near-ties (values within ``tol`` of its minimum) are settled by :func:`_settle`."""
+    j, v, tied = _nearest_and_ties(D, tol)
     if len(tied):
         rows, c = np.nonzero(D[tied] <= (v[tied] + tol[tied])[:, None])
         _, j[tied] = _settle(X, Y, q[tied[rows]], c)
@@ -128,25 +131,25 @@ def _pruned(X, Y, max_work=0.3):
     tol = _tolerance(xx, Y, 2.0 ** -53)
     tied = np.zeros(n, bool)  # queries with a second point within tol of their best
 
+    def distances(P, q):
+        """``|x|^2 - 2 x.y`` of the queries ``q`` (rows) to the members of cluster ``P``, and
+        where the cluster starts in ``order``."""
+        a, b = start[P], start[P + 1]
+        return xx[a:b][None, :] - 2.0 * (Y[q] @ Xs[a:b].T), a
+
     def scan(P, q):
         """Compare the queries ``q`` with the members of cluster ``P``; keep the nearest and
         mark the queries with a near-tie."""
-        a, b = start[P], start[P + 1]
-        D = xx[a:b][None, :] - 2.0 * (Y[q] @ Xs[a:b].T)
-        r = np.arange(len(q))
-        j = np.argmin(D, axis=1)
-        v = D[r, j]
-        if b - a > 1:
-            D[r, j] = np.inf
-            tied[q[D.min(axis=1) <= v + tol[q]]] = True
+        D, a = distances(P, q)
+        j, v, close = _nearest_and_ties(D, tol[q])
+        tied[q[close]] = True
         tied[q[np.abs(v - best[q]) <= tol[q]]] = True
         better = v < best[q]
         best[q[better]], arg[q[better]] = v[better], order[a + j[better]]
 
     def near(P, q):
         """The members of cluster ``P`` within tol of the best of each query ``q``, as pairs."""
-        a, b = start[P], start[P + 1]
-        D = xx[a:b][None, :] - 2.0 * (Y[q] @ Xs[a:b].T)
+        D, a = distances(P, q)
         r, c = np.nonzero(D <= (best[q] + tol[q])[:, None])
         return q[r], order[a + c]
 
