@@ -16,7 +16,6 @@ memory). Cases: ``faust`` (FAUST tr_reg_000, 6890 vertices, from ``PCGAU_DATA``)
 
 import argparse
 import json
-import os
 import shutil
 import statistics
 import subprocess
@@ -27,13 +26,7 @@ from pathlib import Path
 
 import procs
 
-REPO = Path(__file__).resolve().parent.parent
 CASES = ("faust", "s51k")
-
-
-def data_dir():
-    path = Path(os.environ.get("PCGAU_DATA", REPO.parent / "shared" / "data"))
-    return path if path.is_absolute() else (REPO / path).resolve()
 
 
 def write_s51k(path):
@@ -74,7 +67,7 @@ def main():
     print("|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for case in args.cases.split(","):
-            mesh = data_dir() / "faust" / "tr_reg_000.off" if case == "faust" else write_s51k(Path(tmp) / "s51k.off")
+            mesh = procs.data_dir() / "faust" / "tr_reg_000.off" if case == "faust" else write_s51k(Path(tmp) / "s51k.off")
             out = Path(tmp) / "basis.h5"
             wrap = [sys.executable, __file__, "--timed"]
             commands = {

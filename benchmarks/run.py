@@ -22,13 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
+import procs
+
 REPO = Path(__file__).resolve().parent.parent
 SECTIONS = ("basis", "geodesics", "zoomout", "p2p", "scaling", "orchestration")
-
-
-def data_dir():
-    path = Path(os.environ.get("PCGAU_DATA", REPO.parent / "shared" / "data"))
-    return path if path.is_absolute() else (REPO / path).resolve()
 
 
 def median_time(fn, reps):
@@ -49,7 +46,7 @@ def row(task, ours, ref, ref_name, note=""):
 def faust_shape(name="tr_reg_000"):
     from pcgau.shape import load_shape
 
-    return load_shape(data_dir() / "faust" / f"{name}.off")
+    return load_shape(procs.data_dir() / "faust" / f"{name}.off")
 
 
 def bench_basis(reps):
@@ -171,7 +168,6 @@ def bench_scaling(sizes, reps):
     """Per size, each kind of :func:`child_scaling` in fresh processes, the kinds alternating
     (benchmarks/procs.py): median (range) of ``reps``, the largest peak RSS beside the rule's
     ``mem_mb``."""
-    import procs
     from pcgau.workflow.resources import resources_mb
 
     rows = []

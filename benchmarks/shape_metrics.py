@@ -14,7 +14,6 @@ interleaved, median and range, the load of other processes). Both must give the 
 
 import argparse
 import json
-import os
 import sys
 import tempfile
 import time
@@ -23,13 +22,6 @@ from pathlib import Path
 import numpy as np
 
 import procs
-
-REPO = Path(__file__).resolve().parent.parent
-
-
-def data_dir():
-    path = Path(os.environ.get("PCGAU_DATA", REPO.parent / "shared" / "data"))
-    return path if path.is_absolute() else (REPO / path).resolve()
 
 
 def child(how, mesh, basis_file):
@@ -64,7 +56,7 @@ def main():
     from pcgau import pipeline
     from pcgau.shape import load_shape
 
-    mesh = data_dir() / "tosca" / f"{args.shape}.off"
+    mesh = procs.data_dir() / "tosca" / f"{args.shape}.off"
     shape = load_shape(mesh)
     with tempfile.TemporaryDirectory() as tmp:
         basis_file = Path(tmp) / "phi.npy"
