@@ -18,7 +18,7 @@ from snakemake.utils import min_version, validate
 
 import pcgau
 from pcgau.workflow.config import schema_error_line
-from pcgau.workflow.paths import FIGURES, PATHS, TABLE_FILES, benchmark_file, log_file, pattern
+from pcgau.workflow.paths import FIGURES, PATHS, TABLE_FILES, benchmark_file, log_file, pattern, per_size
 from pcgau.workflow.plan import make_plan
 from pcgau.workflow.report import pending_jobs, report_requested, stale_report_line
 from pcgau.workflow.resources import resources_mb

@@ -92,6 +92,18 @@ def pattern(kind, **fixed):
     return PATHS[kind].format_map(_Wildcards(fixed))
 
 
+def per_size(kind, ks):
+    """The named outputs of a job that writes one ``kind`` artifact per size k (every k of the
+    run in one job): ``{"<kind>_k<k>": pattern(kind, k=k)}``, read back by :func:`sizes_of`."""
+    return {f"{kind}_k{k}": pattern(kind, k=k) for k in ks}
+
+
+def sizes_of(outputs, kind):
+    """The sizes k of a job's ``kind`` outputs named by :func:`per_size`, in their order."""
+    head = f"{kind}_k"
+    return [int(name[len(head):]) for name in outputs.keys() if name.startswith(head)]
+
+
 def benchmark_file(rule, stage=None, **fixed):
     """The benchmark file of a job of ``rule``, named as :data:`JOBS` names the jobs of ``stage``
     (default the rule), with the ``fixed`` wildcards filled in."""

@@ -55,9 +55,9 @@ for _name, _has_gt in (("pair", True), ("fmap", False)):
             _name
         input:
             unpack(pair_inputs),
-        output:  # named by k (fmap_k20, metrics_k20, ...): the script reads the sizes from them
-            **{f"fmap_k{k}": pattern("fmap", k=k) for k in plan.ks},
-            **({f"metrics_k{k}": pattern("pair_metrics", k=k) for k in plan.ks} if _has_gt else {}),
+        output:  # named by k (fmap_k20, pair_metrics_k20, ...): the script reads the sizes from them
+            **per_size("fmap", plan.ks),
+            **(per_size("pair_metrics", plan.ks) if _has_gt else {}),
         wildcard_constraints:
             dataset=plan.dataset_regex(has_gt=_has_gt),
         params:

@@ -9,8 +9,8 @@ rule shape_metrics:
         basis=lambda wc: plan.basis_file(wc.dataset, wc.shape, wc.basis),
         shape=PATHS["shape"],
         evalgeo=PATHS["evalgeo"],
-    output:  # named by k (k20, k30, ...): the script reads the sizes from them
-        **{f"k{k}": pattern("shape_metrics", k=k) for k in plan.ks},
+    output:  # named by k (shape_metrics_k20, ...): the script reads the sizes from them
+        **per_size("shape_metrics", plan.ks),
     benchmark:
         benchmark_file("shape_metrics")
     log:

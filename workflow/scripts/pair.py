@@ -1,7 +1,7 @@
 """Stages 6 and 7a adapter: at every k of the run, the functional map C (k, k) and point-wise
 map (target -> source) of a pair, then (on a dataset with ground truth) the geodesic error of
 the map at every corresponded point, on the source at unit area, and its mean (AGE). One
-artifact per k; the outputs are named ``fmap_k<k>`` and ``metrics_k<k>``.
+artifact per k; the outputs are named ``fmap_k<k>`` and ``pair_metrics_k<k>``.
 
 pcgau.pipeline.match_sizes with what the method declares (pcgau.registry): the ground truth
 (``needs_gt``), the descriptors stored by the descriptor stage (``needs_descriptors``), and its
@@ -14,11 +14,11 @@ from pcgau import pipeline, registry
 from pcgau.artifacts import correspondence, evaluation_geodesics, read_basis, read_shape, with_lb
 from pcgau.store import read_artifact, write_artifact
 from pcgau.workflow.job import one_line_errors, provenance
-from pcgau.workflow.paths import parse_basis_slug
+from pcgau.workflow.paths import parse_basis_slug, sizes_of
 
 with one_line_errors(snakemake.rule, snakemake.log):
     wc, p, inp, out = snakemake.wildcards, snakemake.params, snakemake.input, snakemake.output
-    ks = [int(name[len("fmap_k"):]) for name in out.keys() if name.startswith("fmap_k")]
+    ks = sizes_of(out, "fmap")
     kmax = max(ks)
     M, N = read_shape(inp.source), read_shape(inp.target)
     PM, _, _ = read_basis(inp.basis_source, kmax)
@@ -45,10 +45,10 @@ with one_line_errors(snakemake.rule, snakemake.log):
         fmap = out[f"fmap_k{k}"]
         write_artifact(fmap, {"C": C, "p2p": p2p}, params, map_inputs)
         line = f"{wc.source} -> {wc.target}, {wc.basis} {wc.method} k={k}: map written"
-        if f"metrics_k{k}" in out.keys():
+        if f"pair_metrics_k{k}" in out.keys():
             err, age = pipeline.evaluate(M, p2p, corr, D)
             params.update(stage="pair_metrics", age=age, points=len(err))
-            write_artifact(out[f"metrics_k{k}"], {"error": err, "corr_M": corr.corr_M, "corr_N": corr.corr_N}, params,
+            write_artifact(out[f"pair_metrics_k{k}"], {"error": err, "corr_M": corr.corr_M, "corr_N": corr.corr_N}, params,
                            [fmap, inp.source, inp.target, inp.evalgeo, *inp.corr])
             line += f", AGE {age:.5f}"
         print(line, flush=True)  # the job's log: its progress
