@@ -24,7 +24,6 @@ compared with the last basis of the list, the reference (LB by default), like PC
 
 import argparse
 import itertools
-import os
 import sys
 import time
 import warnings
@@ -37,17 +36,12 @@ from pcgau.shape import load_shape
 from pcgau.artifacts import landmark_pairs
 from pcgau.correspondence import Correspondence
 from pcgau.tables import FAIL_RATIO  # a map whose AGE exceeds 1.5 x the other basis's has failed
+from procs import data_dir  # the real meshes (PCGAU_DATA), as every benchmark finds them
 
-REPO = Path(__file__).resolve().parent.parent
 FAUST = ["tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023"]
 LANDMARKS = [500, 1500, 2500, 3500, 4500, 5500]          # vertex ids (FAUST registrations)
 LANDMARK_ROWS = [400, 1200, 2000, 2800, 3600, 4400]      # .vts rows (remeshed FAUST)
 KINDS = ["pcgau", "lb"]  # the bases compared, the reference last (--bases)
-
-
-def data_dir():
-    path = Path(os.environ.get("PCGAU_DATA", REPO.parent / "shared" / "data"))
-    return path if path.is_absolute() else (REPO / path).resolve()
 
 
 def load(paths):
