@@ -174,8 +174,7 @@ def run_zoomout_sizes(M, N, PM, PN, ks, corr=None, landmarks=(), descriptors=Non
         return fmaps.zoomout_sizes(no17_at(PM, PN), PM, PN, N.mass, ks)
     # the LB atoms come from the same M.lb(k) solve as zoomout_map's (not a separate k0 solve)
     AM, AN = (M.lb(kmax)[1], N.lb(kmax)[1]) if alt is None else (alt[0][:, :kmax], alt[1][:, :kmax])
-    alt_maps = fmaps.zoomout_sizes(no17_at(AM, AN), AM, AN, N.mass, ks)
-    polished = [fmaps.refine_fixed(p2p, PM[:, :k], PN[:, :k], N.mass, final_iters) for k, (_, p2p) in zip(ks, alt_maps)]
+    polished = _upsampled_in(no17_at(AM, AN), AM, AN, PM, PN, N.mass, ks, final_iters)
     if upsample == registry.LB:
         return polished
     own = fmaps.zoomout_sizes(no17_at(PM, PN), PM, PN, N.mass, ks)
@@ -210,8 +209,14 @@ def zoomout_map(M, N, C0, Phi_M, Phi_N, k=_D["k"], upsample="own", final_iters=_
     check_positive_int("final_iters", final_iters, 1000, "1000")
     if upsample == "own":
         return fmaps.zoomout(C0, PM, PN, N.mass, k)
-    _, p2p = fmaps.zoomout(C0, M.lb(k)[1], N.lb(k)[1], N.mass, k)
-    return fmaps.refine_fixed(p2p, PM, PN, N.mass, final_iters)
+    return _upsampled_in(C0, M.lb(k)[1], N.lb(k)[1], PM, PN, N.mass, [k], final_iters)[0]
+
+
+def _upsampled_in(C0, AM, AN, PM, PN, mass_N, ks, final_iters):
+    """ZoomOut's second path at each k of ``ks``: the upsampling from C0 in the atoms ``AM, AN``
+    (LB's, or another basis's), then ``final_iters`` fixed-size iterations in ``PM, PN``."""
+    maps = fmaps.zoomout_sizes(C0, AM, AN, mass_N, ks)
+    return [fmaps.refine_fixed(p2p, PM[:, :k], PN[:, :k], mass_N, final_iters) for k, (_, p2p) in zip(ks, maps)]
 
 
 def evaluate(M, p2p, corr, D_M=None):
