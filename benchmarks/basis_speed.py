@@ -10,11 +10,16 @@ the file, the basis, writing it for ours), the two commands alternating (benchma
     B  python -c "from pyFM.mesh import TriMesh; TriMesh(MESH, area_normalize=True).process(k=200, intrinsic=False, verbose=False)"
 
 B is pyFM's own call, as its README shows it (it computes the LB eigenpairs and keeps them in
-memory). ``--floor`` adds a third process, interleaved with the two: the part of A whose results fix the
-atoms' bits (the imports of ``pcgau basis``, reading the mesh, the 1000 farthest point samples,
-their edge-graph Dijkstra searches, the Gaussians, their Gram matrix and its 200 leading
-eigenpairs; not the atoms' product, re-orthonormalization, signs or output), and prints its
-ratio to B: a lower bound of A's for any change that keeps the bases as they are.
+memory). ``--floor`` adds two processes, interleaved with the others, that stop early:
+
+    searches  the imports of ``pcgau basis``, reading the mesh, the 1000 farthest point samples
+              and their edge-graph Dijkstra searches: what PC-GAU with q=1000 cannot skip
+    floor     the same, then the Gaussians, their Gram matrix and its 200 leading eigenpairs:
+              every step whose result fixes the atoms' bits (not the atoms' product, their
+              re-orthonormalization, signs or output)
+
+and prints their ratios to B: lower bounds of A's ratio, for any change (searches) and for
+any change that keeps the bases bit for bit (floor).
 
 Cases: ``faust`` (FAUST tr_reg_000, 6890 vertices, from ``PCGAU_DATA``), ``s51k``
 (the synthetic template subdivided twice, 50994 vertices, written to a temporary OFF file).
@@ -35,13 +40,15 @@ import procs
 CASES = ("faust", "s51k")
 
 
-# the floor: the steps of `pcgau basis --kind pcgau --q 1000 --k 200` whose results fix the atoms'
-# bits (same imports, the 1000 Dijkstra searches, the Gaussians, their Gram matrix and its 200
-# leading eigenpairs), without forming the atoms, re-orthonormalizing, signing or writing them
-FLOOR = ("import sys; import numpy as np, scipy.linalg as la; import pcgau.cli; "
-         "from pcgau.shape import load_shape; from pcgau.bases import centre_geodesics, weighted_gaussians; "
-         "s = load_shape(sys.argv[1]); D, _ = centre_geodesics(s.V, s.F, 1000); "
-         "X = weighted_gaussians(D, s.mass, 0.05); la.eigh(X.T @ X, subset_by_index=[800, 999])")
+# the early stops of `pcgau basis --kind pcgau --q 1000 --k 200` (same imports, same calls)
+SEARCHES = ("import sys; import numpy as np, scipy.linalg as la; import pcgau.cli; "
+            "from pcgau.shape import load_shape; from pcgau.bases import centre_geodesics, weighted_gaussians; "
+            "s = load_shape(sys.argv[1]); D, _ = centre_geodesics(s.V, s.F, 1000)")
+FLOORS = {
+    "searches": ("imports, reading, sampling and the 1000 Dijkstra searches alone", SEARCHES),
+    "floor": ("the same with the Gaussians, their Gram matrix and its eigh (the steps fixing the atoms' bits)",
+              SEARCHES + "; X = weighted_gaussians(D, s.mass, 0.05); la.eigh(X.T @ X, subset_by_index=[800, 999])"),
+}
 
 
 def write_s51k(path):
@@ -74,7 +81,7 @@ def main():
     ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--floor", action="store_true",
-                    help="also time the steps that fix the atoms' bits alone (a lower bound of A)")
+                    help="also time two early stops of A, lower bounds of its time (see above)")
     ap.add_argument("--timed", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.timed:
@@ -94,17 +101,18 @@ def main():
                                 "area_normalize=True).process(k=200, intrinsic=False, verbose=False)", str(mesh)],
             }
             if args.floor:
-                commands["floor"] = wrap + [sys.executable, "-c", FLOOR, str(mesh)]
+                commands.update({label: wrap + [sys.executable, "-c", code, str(mesh)]
+                                 for label, (_, code) in FLOORS.items()})
             res = procs.interleaved(commands, args.reps, log=lambda m: print(m, file=sys.stderr))
             t = {label: [r["seconds"] for r in runs] for label, runs in res["runs"].items()}
             ratio = statistics.median(t["pcgau"]) / statistics.median(t["pyfm"])
             print(f"| whole-process basis k=200 (PC-GAU q=1000 vs pyFM LB), {case} | {procs.summary(t['pcgau'])} "
                   f"| {procs.summary(t['pyfm'])} | {ratio:.2f} | {procs.conditions(res)} |", flush=True)
-            if args.floor:
-                floor = statistics.median(t["floor"]) / statistics.median(t["pyfm"])
-                print(f"| floor: imports, reading, sampling, Dijkstra, Gaussians, Gram and eigh alone, {case} "
-                      f"| {procs.summary(t['floor'])} | {procs.summary(t['pyfm'])} | {floor:.2f} "
-                      f"| the same runs (interleaved with both) |", flush=True)
+            for label, (task, _) in FLOORS.items():
+                if label in t:
+                    bound = statistics.median(t[label]) / statistics.median(t["pyfm"])
+                    print(f"| {label}: {task}, {case} | {procs.summary(t[label])} | {procs.summary(t['pyfm'])} "
+                          f"| {bound:.2f} | the same runs, interleaved with both |", flush=True)
 
 
 if __name__ == "__main__":
