@@ -28,7 +28,6 @@ Cases: ``faust`` (FAUST tr_reg_000, 6890 vertices, from ``PCGAU_DATA``), ``s51k`
 import argparse
 import json
 import shutil
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -104,15 +103,12 @@ def main():
                 commands.update({label: wrap + [sys.executable, "-c", code, str(mesh)]
                                  for label, (_, code) in FLOORS.items()})
             res = procs.interleaved(commands, args.reps, log=lambda m: print(m, file=sys.stderr))
-            t = {label: [r["seconds"] for r in runs] for label, runs in res["runs"].items()}
-            ratio = statistics.median(t["pcgau"]) / statistics.median(t["pyfm"])
-            print(f"| whole-process basis k=200 (PC-GAU q=1000 vs pyFM LB), {case} | {procs.summary(t['pcgau'])} "
-                  f"| {procs.summary(t['pyfm'])} | {ratio:.2f} | {procs.conditions(res)} |", flush=True)
+            print(procs.ratio_row(f"whole-process basis k=200 (PC-GAU q=1000 vs pyFM LB), {case}", res, "pcgau", "pyfm",
+                                  "the two commands above"), flush=True)
             for label, (task, _) in FLOORS.items():
-                if label in t:
-                    bound = statistics.median(t[label]) / statistics.median(t["pyfm"])
-                    print(f"| {label}: {task}, {case} | {procs.summary(t[label])} | {procs.summary(t['pyfm'])} "
-                          f"| {bound:.2f} | the same runs, interleaved with both |", flush=True)
+                if label in res["runs"]:
+                    print(procs.ratio_row(f"{label}: {task}, {case}", res, label, "pyfm",
+                                          "the same runs, interleaved with both (a lower bound)"), flush=True)
 
 
 if __name__ == "__main__":
