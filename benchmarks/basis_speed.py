@@ -40,13 +40,17 @@ CASES = ("faust", "s51k")
 
 
 # the early stops of `pcgau basis --kind pcgau --q 1000 --k 200` (same imports, same calls)
-SEARCHES = ("import sys; import numpy as np, scipy.linalg as la; import pcgau.cli; "
-            "from pcgau.shape import load_shape; from pcgau.bases import centre_geodesics, weighted_gaussians; "
-            "s = load_shape(sys.argv[1]); D, _ = centre_geodesics(s.V, s.F, 1000)")
+SEARCHES = (
+    "import sys; import numpy as np, scipy.linalg as la; import pcgau.cli; "
+    "from pcgau.shape import load_shape; from pcgau.bases import centre_geodesics, weighted_gaussians; "
+    "s = load_shape(sys.argv[1]); D, _ = centre_geodesics(s.V, s.F, 1000)"
+)
 FLOORS = {
     "searches": ("imports, reading, sampling and the 1000 Dijkstra searches alone", SEARCHES),
-    "floor": ("the same with the Gaussians, their Gram matrix and its eigh (the steps fixing the atoms' bits)",
-              SEARCHES + "; X = weighted_gaussians(D, s.mass, 0.05); la.eigh(X.T @ X, subset_by_index=[800, 999])"),
+    "floor": (
+        "the same with the Gaussians, their Gram matrix and its eigh (the steps fixing the atoms' bits)",
+        SEARCHES + "; X = weighted_gaussians(D, s.mass, 0.05); la.eigh(X.T @ X, subset_by_index=[800, 999])",
+    ),
 }
 
 
@@ -79,8 +83,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
     ap.add_argument("--reps", type=int, default=5)
-    ap.add_argument("--floor", action="store_true",
-                    help="also time two early stops of A, lower bounds of its time (see above)")
+    ap.add_argument(
+        "--floor", action="store_true", help="also time two early stops of A, lower bounds of its time (see above)"
+    )
     ap.add_argument("--timed", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.timed:
@@ -90,25 +95,64 @@ def main():
     print("|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for case in args.cases.split(","):
-            mesh = procs.data_dir() / "faust" / "tr_reg_000.off" if case == "faust" else write_s51k(Path(tmp) / "s51k.off")
+            mesh = (
+                procs.data_dir() / "faust" / "tr_reg_000.off" if case == "faust" else write_s51k(Path(tmp) / "s51k.off")
+            )
             out = Path(tmp) / "basis.h5"
             wrap = [sys.executable, __file__, "--timed"]
             commands = {
-                "pcgau": wrap + [pcgau, "basis", str(mesh), "--kind", "pcgau", "--q", "1000", "--sigma", "0.05",
-                                 "--k", "200", "-o", str(out)],
-                "pyfm": wrap + [sys.executable, "-c", "import sys; from pyFM.mesh import TriMesh; TriMesh(sys.argv[1], "
-                                "area_normalize=True).process(k=200, intrinsic=False, verbose=False)", str(mesh)],
+                "pcgau": wrap
+                + [
+                    pcgau,
+                    "basis",
+                    str(mesh),
+                    "--kind",
+                    "pcgau",
+                    "--q",
+                    "1000",
+                    "--sigma",
+                    "0.05",
+                    "--k",
+                    "200",
+                    "-o",
+                    str(out),
+                ],
+                "pyfm": wrap
+                + [
+                    sys.executable,
+                    "-c",
+                    "import sys; from pyFM.mesh import TriMesh; TriMesh(sys.argv[1], "
+                    "area_normalize=True).process(k=200, intrinsic=False, verbose=False)",
+                    str(mesh),
+                ],
             }
             if args.floor:
-                commands.update({label: wrap + [sys.executable, "-c", code, str(mesh)]
-                                 for label, (_, code) in FLOORS.items()})
+                commands.update(
+                    {label: wrap + [sys.executable, "-c", code, str(mesh)] for label, (_, code) in FLOORS.items()}
+                )
             res = procs.interleaved(commands, args.reps, log=lambda m: print(m, file=sys.stderr))
-            print(procs.ratio_row(f"whole-process basis k=200 (PC-GAU q=1000 vs pyFM LB), {case}", res, "pcgau", "pyfm",
-                                  "the two commands above"), flush=True)
+            print(
+                procs.ratio_row(
+                    f"whole-process basis k=200 (PC-GAU q=1000 vs pyFM LB), {case}",
+                    res,
+                    "pcgau",
+                    "pyfm",
+                    "the two commands above",
+                ),
+                flush=True,
+            )
             for label, (task, _) in FLOORS.items():
                 if label in res["runs"]:
-                    print(procs.ratio_row(f"{label}: {task}, {case}", res, label, "pyfm",
-                                          "the same runs, interleaved with both (a lower bound)"), flush=True)
+                    print(
+                        procs.ratio_row(
+                            f"{label}: {task}, {case}",
+                            res,
+                            label,
+                            "pyfm",
+                            "the same runs, interleaved with both (a lower bound)",
+                        ),
+                        flush=True,
+                    )
 
 
 if __name__ == "__main__":

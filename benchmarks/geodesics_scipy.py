@@ -54,12 +54,20 @@ def child(impl, mesh, out):
 def measure(case, reps, work):
     mesh = str(procs.data_dir() / CASES[case])
     outs = {impl: str(Path(work) / f"{case}_{impl}.npy") for impl in ("pcgau", "scipy")}
-    res = procs.interleaved({impl: [sys.executable, __file__, "--child", impl, mesh, outs[impl]] for impl in outs},
-                            reps, log=procs.log_for(case))
+    res = procs.interleaved(
+        {impl: [sys.executable, __file__, "--child", impl, mesh, outs[impl]] for impl in outs},
+        reps,
+        log=procs.log_for(case),
+    )
     A, B = np.load(outs["pcgau"]), np.load(outs["scipy"])
     diff = float(np.abs(A - B).max() / B.max())
-    return procs.ratio_row(f"{Q} geodesic searches, {case} n={len(A)}", res, "pcgau", "scipy",
-                           f"ours float32: largest difference {diff:.1g} of the diameter")
+    return procs.ratio_row(
+        f"{Q} geodesic searches, {case} n={len(A)}",
+        res,
+        "pcgau",
+        "scipy",
+        f"ours float32: largest difference {diff:.1g} of the diameter",
+    )
 
 
 def main(argv=None):

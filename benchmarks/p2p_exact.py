@@ -40,7 +40,7 @@ def brute_force_f64(X, Y, chunk_bytes=32 << 20):
     out = np.empty(Y.shape[0], np.int64)
     rows = int(np.clip(chunk_bytes // (8 * max(1, X.shape[0])), 16, 4096))
     for s in range(0, Y.shape[0], rows):
-        out[s:s + rows] = np.argmin(Ya[s:s + rows] @ Xa, axis=1)
+        out[s : s + rows] = np.argmin(Ya[s : s + rows] @ Xa, axis=1)
     return out
 
 
@@ -54,7 +54,9 @@ def pair(case):
         P0, _ = synthetic.make_pose(V0, F0, pose=1)
         (V, F), (P, _) = synthetic.subdivide(V0, F0, 3), synthetic.subdivide(P0, F0, 3)
         return mesh.normalize_area(V, F), F, mesh.normalize_area(P, F)
-    a, b = {"faust": ("faust/tr_reg_000.off", "faust/tr_reg_020.off")}.get(case, ("tosca/centaur0.off", "tosca/centaur1.off"))
+    a, b = {"faust": ("faust/tr_reg_000.off", "faust/tr_reg_020.off")}.get(
+        case, ("tosca/centaur0.off", "tosca/centaur1.off")
+    )
     M, N = load_shape(procs.data_dir() / a), load_shape(procs.data_dir() / b)
     if case in ("c63k", "z63k"):
         (V, F), (P, _) = synthetic.subdivide(M.V, M.F, 1), synthetic.subdivide(N.V, N.F, 1)
@@ -102,9 +104,11 @@ def measure(case, reps, workdir):
     path = Path(workdir) / f"{case}.npz"
     n = prepare(case, path)
     impls = ("exact",) if case == "z63k" else ("exact", "brute64")
-    res = procs.interleaved({impl: [sys.executable, __file__, "--child", case, impl, str(path)]
-                             for impl in impls}, reps,
-                            log=procs.log_for(case))
+    res = procs.interleaved(
+        {impl: [sys.executable, __file__, "--child", case, impl, str(path)] for impl in impls},
+        reps,
+        log=procs.log_for(case),
+    )
     same = len({r["hash"] for runs in res["runs"].values() for r in runs}) == 1
     task = f"ZoomOut 20 -> 60, n={n}, LB" if case.startswith("z") else f"exact point-wise conversion, n={n}, k=60"
     if "brute64" not in res["runs"]:

@@ -39,8 +39,8 @@ from pcgau.tables import FAIL_RATIO  # a map whose AGE exceeds 1.5 x the other b
 from procs import data_dir  # the real meshes (PCGAU_DATA), as every benchmark finds them
 
 FAUST = ["tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023"]
-LANDMARKS = [500, 1500, 2500, 3500, 4500, 5500]          # vertex ids (FAUST registrations)
-LANDMARK_ROWS = [400, 1200, 2000, 2800, 3600, 4400]      # .vts rows (remeshed FAUST)
+LANDMARKS = [500, 1500, 2500, 3500, 4500, 5500]  # vertex ids (FAUST registrations)
+LANDMARK_ROWS = [400, 1200, 2000, 2800, 3600, 4400]  # .vts rows (remeshed FAUST)
 KINDS = ["pcgau", "lb"]  # the bases compared, the reference last (--bases)
 
 
@@ -91,11 +91,23 @@ def run_pairs(shapes, bases, methods, corr_kind, landmarks=None):
         for method in methods:
             for kind in KINDS:  # auto's second path: LB's for every basis, PC-GAU's for LB
                 other = registry.DEFAULTS["basis"] if kind == registry.LB else registry.LB
-                p2p = match(M, N, bases[a, kind], bases[b, kind], method, corr, lm,
-                            other=(bases[a, other], bases[b, other]) if (a, other) in bases else None)
+                p2p = match(
+                    M,
+                    N,
+                    bases[a, kind],
+                    bases[b, kind],
+                    method,
+                    corr,
+                    lm,
+                    other=(bases[a, other], bases[b, other]) if (a, other) in bases else None,
+                )
                 ages[a, b, method, kind] = pipeline.evaluate(M, p2p, corr)[1]
-            print(f"  {a} -> {b} {method}: " + ", ".join(f"{label(kind)} {ages[a, b, method, kind]:.5f}" for kind in KINDS),
-                  file=sys.stderr, flush=True)
+            print(
+                f"  {a} -> {b} {method}: "
+                + ", ".join(f"{label(kind)} {ages[a, b, method, kind]:.5f}" for kind in KINDS),
+                file=sys.stderr,
+                flush=True,
+            )
     return ages
 
 
@@ -113,16 +125,22 @@ def summarize(ages, methods):
         for kind in KINDS[:-1]:
             pc = np.array([ages[a, b, method, kind] for a, b in pairs])
             re = (pc - lb) / lb
-            failed = [f"{label(kind) if x > y else label(ref)} {a}->{b} ({max(x, y) / min(x, y):.2f}x)"
-                      for (a, b), x, y in zip(pairs, pc, lb) if max(x, y) > FAIL_RATIO * min(x, y)]
+            failed = [
+                f"{label(kind) if x > y else label(ref)} {a}->{b} ({max(x, y) / min(x, y):.2f}x)"
+                for (a, b), x, y in zip(pairs, pc, lb)
+                if max(x, y) > FAIL_RATIO * min(x, y)
+            ]
             rows.append((method, kind, len(pairs), pc.mean(), lb.mean(), re.mean(), np.median(re), re.max(), failed))
     return rows
 
 
 def print_rows(name, rows):
     for method, kind, count, pc, lb, mre, med, worst, failed in rows:
-        print(f"| {name} | {method} | {label(kind)} | {count} | {1e3 * pc:.2f} | {1e3 * lb:.2f} | {100 * mre:+.1f} | "
-              f"{100 * med:+.1f} | {100 * worst:+.1f} | {', '.join(failed) or 'none'} |", flush=True)
+        print(
+            f"| {name} | {method} | {label(kind)} | {count} | {1e3 * pc:.2f} | {1e3 * lb:.2f} | {100 * mre:+.1f} | "
+            f"{100 * med:+.1f} | {100 * worst:+.1f} | {', '.join(failed) or 'none'} |",
+            flush=True,
+        )
 
 
 def table1(shapes, bases):
@@ -141,12 +159,19 @@ def table1(shapes, bases):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--only", choices=("faust", "remeshed", "tosca"), action="append",
-                    help="run only this set (repeatable); default: all")
+    ap.add_argument(
+        "--only",
+        choices=("faust", "remeshed", "tosca"),
+        action="append",
+        help="run only this set (repeatable); default: all",
+    )
     ap.add_argument("--quick", action="store_true", help="the FAUST registrations only (as --only faust)")
     ap.add_argument("--no-table1", action="store_true", help="skip EGDC/MGD and the approximation error")
-    ap.add_argument("--bases", default=",".join(KINDS),
-                    help="registered bases to compare, the reference last (default: %(default)s)")
+    ap.add_argument(
+        "--bases",
+        default=",".join(KINDS),
+        help="registered bases to compare, the reference last (default: %(default)s)",
+    )
     ap.add_argument("--methods", default=None, help="comma-separated methods (default: all of the set)")
     args = ap.parse_args(argv)
     KINDS[:] = [registry.basis(b).name for b in args.bases.split(",")]
@@ -157,16 +182,29 @@ def main(argv=None):
         methods = tuple(m for m in methods if m in args.methods.split(","))
     sets = []
     if "faust" in only:
-        sets.append(("FAUST", [root / "faust" / f"{n}.off" for n in FAUST], methods, "identity", {"indices": LANDMARKS}))
+        sets.append(
+            ("FAUST", [root / "faust" / f"{n}.off" for n in FAUST], methods, "identity", {"indices": LANDMARKS})
+        )
     if "remeshed" in only:
-        sets.append(("FAUST remeshed", [root / "faust_remeshed" / f"{n}.off" for n in FAUST], methods, "vts",
-                     {"indices": LANDMARK_ROWS}))
+        sets.append(
+            (
+                "FAUST remeshed",
+                [root / "faust_remeshed" / f"{n}.off" for n in FAUST],
+                methods,
+                "vts",
+                {"indices": LANDMARK_ROWS},
+            )
+        )
     if "tosca" in only:
-        sets += [("TOSCA wolf", sorted((root / "tosca").glob("wolf*.off")), ("gt",), "identity", None),
-                 ("TOSCA centaur", sorted((root / "tosca").glob("centaur*.off")), ("gt",), "identity", None)]
+        sets += [
+            ("TOSCA wolf", sorted((root / "tosca").glob("wolf*.off")), ("gt",), "identity", None),
+            ("TOSCA centaur", sorted((root / "tosca").glob("centaur*.off")), ("gt",), "identity", None),
+        ]
     ref = label(KINDS[-1])
-    print(f"| dataset | method | basis | pairs | AGE (1e-3) | AGE {ref} (1e-3) | mean RE (%) | median RE (%) | worst RE (%) | failed maps |\n"
-          "|---|---|---|---|---|---|---|---|---|---|")
+    print(
+        f"| dataset | method | basis | pairs | AGE (1e-3) | AGE {ref} (1e-3) | mean RE (%) | median RE (%) | worst RE (%) | failed maps |\n"
+        "|---|---|---|---|---|---|---|---|---|---|"
+    )
     out1 = []
     for name, paths, meth, corr_kind, lm in sets:
         shapes, bases, times = load(paths)
@@ -174,12 +212,16 @@ def main(argv=None):
         if name.startswith("FAUST") and not args.no_table1:
             out1.append((name, *table1(shapes, bases), times))
     for name, t1, approx, times in out1:
-        print(f"\n| {name} | EGDC (s=80) | MGD (t=10) | mean Dis | approximation error of test functions |\n|---|---|---|---|---|")
+        print(
+            f"\n| {name} | EGDC (s=80) | MGD (t=10) | mean Dis | approximation error of test functions |\n|---|---|---|---|---|"
+        )
         for kind in KINDS:
             e, m, d = t1[kind]
             print(f"| {label(kind)} | {e:.3f} | {m:.3f} | {d:.1f} | {approx[kind]:.4f} |")
-        print(f"\nbasis construction (median over the {name} meshes, k=60): "
-              + ", ".join(f"{label(kind)} {np.median(times[kind]):.2f} s" for kind in KINDS))
+        print(
+            f"\nbasis construction (median over the {name} meshes, k=60): "
+            + ", ".join(f"{label(kind)} {np.median(times[kind]):.2f} s" for kind in KINDS)
+        )
 
 
 if __name__ == "__main__":

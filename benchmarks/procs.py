@@ -53,7 +53,7 @@ def interleaved(commands, reps, log=None):
     load0 = os.getloadavg()[0]
     busy0, ours0, wall0 = _busy_seconds(), _children_seconds(), time.monotonic()
     for r in range(reps):
-        for label in (labels if r % 2 == 0 else labels[::-1]):
+        for label in labels if r % 2 == 0 else labels[::-1]:
             out = run_json(commands[label])
             runs[label].append(out)
             if log:
@@ -84,8 +84,10 @@ def ratio_row(task, result, ours, ref, note):
 def conditions(result):
     """The note every row carries: repetitions, other processes' load, and the verdict."""
     reps = len(next(iter(result["runs"].values())))
-    note = (f"median (range) of {reps} fresh processes each, interleaved; other processes "
-            f"{result['others']:.2f} cores busy, load average {result['load'][0]:.2f} -> {result['load'][1]:.2f}")
+    note = (
+        f"median (range) of {reps} fresh processes each, interleaved; other processes "
+        f"{result['others']:.2f} cores busy, load average {result['load'][0]:.2f} -> {result['load'][1]:.2f}"
+    )
     return note + ("; LOADED: rerun before quoting" if result["loaded"] else "")
 
 

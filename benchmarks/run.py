@@ -40,7 +40,11 @@ def median_time(fn, reps):
 
 def row(task, ours, ref, ref_name, note=""):
     ratio = f"{ours / ref:.2f}" if ref else ""
-    return f"| {task} | {ours:.2f} | {ref:.2f} ({ref_name}) | {ratio} | {note} |" if ref else f"| {task} | {ours:.2f} | | | {note} |"
+    return (
+        f"| {task} | {ours:.2f} | {ref:.2f} ({ref_name}) | {ratio} | {note} |"
+        if ref
+        else f"| {task} | {ours:.2f} | | | {note} |"
+    )
 
 
 def faust_shape(name="tr_reg_000"):
@@ -59,8 +63,10 @@ def bench_basis(reps):
     t_pc, _ = median_time(lambda: pipeline.basis(M, "pcgau", k=200, q=1000, sigma=0.05), reps)
     t_fm, _ = median_time(lambda: TriMesh(M.V, M.F).process(k=200, intrinsic=False, verbose=False), reps)
     t_lb, _ = median_time(lambda: lb_basis(M.V, M.F, 200, M.mass, M.stiffness), reps)
-    return [row(f"PC-GAU basis, q=1000 k=200, FAUST n={M.n}", t_pc, t_fm, "pyFM LB k=200"),
-            row(f"our LB basis k=200, FAUST n={M.n}", t_lb, t_fm, "pyFM LB k=200")]
+    return [
+        row(f"PC-GAU basis, q=1000 k=200, FAUST n={M.n}", t_pc, t_fm, "pyFM LB k=200"),
+        row(f"our LB basis k=200, FAUST n={M.n}", t_lb, t_fm, "pyFM LB k=200"),
+    ]
 
 
 def bench_geodesics(reps):
@@ -75,8 +81,10 @@ def bench_geodesics(reps):
     t_qs, _ = median_time(lambda: dijkstra(G, directed=False, indices=src), reps)
     t_n, _ = median_time(lambda: geodesics.geodesic_matrix(M.V, M.F), reps)
     t_ns, _ = median_time(lambda: dijkstra(G, directed=False), reps)
-    return [row(f"geodesics n x q (q=1000), FAUST", t_q, t_qs, "one scipy dijkstra call"),
-            row(f"geodesics n x n, FAUST n={M.n}", t_n, t_ns, "one scipy dijkstra call")]
+    return [
+        row(f"geodesics n x q (q=1000), FAUST", t_q, t_qs, "one scipy dijkstra call"),
+        row(f"geodesics n x n, FAUST n={M.n}", t_n, t_ns, "one scipy dijkstra call"),
+    ]
 
 
 def bench_zoomout(reps):
@@ -95,8 +103,15 @@ def bench_zoomout(reps):
     idx = np.arange(M.n)
     a1 = metrics.age(geodesics.geodesic_pairs(M.V, M.F, p_ours, idx))
     a2 = metrics.age(geodesics.geodesic_pairs(M.V, M.F, p_fm, idx))
-    return [row("ZoomOut 20 -> 60, FAUST 000 -> 020 (LB, same initial C)", t_ours, t_fm, "pyFM zoomout_refine",
-                f"AGE ours {a1:.5f}, pyFM {a2:.5f} ({100 * (a1 - a2) / a2:+.2f}%)")]
+    return [
+        row(
+            "ZoomOut 20 -> 60, FAUST 000 -> 020 (LB, same initial C)",
+            t_ours,
+            t_fm,
+            "pyFM zoomout_refine",
+            f"AGE ours {a1:.5f}, pyFM {a2:.5f} ({100 * (a1 - a2) / a2:+.2f}%)",
+        )
+    ]
 
 
 def bench_p2p(reps):
@@ -109,8 +124,15 @@ def bench_p2p(reps):
     t_ours, a = median_time(lambda: p2p.nearest_neighbors(PM, PN), reps)
     t_kd, b = median_time(lambda: cKDTree(PM).query(PN, workers=-1)[1], reps)
     same = np.mean(a == b)
-    return [row(f"point-wise conversion n={M.n}, k=60", t_ours, t_kd, "cKDTree build + query, all cores",
-                f"{100 * same:.2f}% identical matches")]
+    return [
+        row(
+            f"point-wise conversion n={M.n}, k=60",
+            t_ours,
+            t_kd,
+            "cKDTree build + query, all cores",
+            f"{100 * same:.2f}% identical matches",
+        )
+    ]
 
 
 def child_scaling(kind, n):
@@ -159,9 +181,13 @@ def child_scaling(kind, n):
     print(json.dumps(out))
 
 
-SCALING = (("pcgau", "PC-GAU q=1000 k=60", "pcgau"), ("lb", "LB k=60", "lb"),
-           ("age", "AGE of a GT map, exact, no n x n", "pair"), ("zoomout", "ZoomOut 20 -> 60 (LB)", "pair"),
-           ("metrics", "per-shape metrics (PC-GAU k=60), bounded searches", "metrics"))
+SCALING = (
+    ("pcgau", "PC-GAU q=1000 k=60", "pcgau"),
+    ("lb", "LB k=60", "lb"),
+    ("age", "AGE of a GT map, exact, no n x n", "pair"),
+    ("zoomout", "ZoomOut 20 -> 60 (LB)", "pair"),
+    ("metrics", "per-shape metrics (PC-GAU k=60), bounded searches", "metrics"),
+)
 
 
 def bench_scaling(sizes, reps):
@@ -172,16 +198,25 @@ def bench_scaling(sizes, reps):
 
     rows = []
     for n in sizes:
-        res = procs.interleaved({kind: [sys.executable, __file__, "--child", kind, str(n)] for kind, _, _ in SCALING}, reps,
-                                log=lambda m, n=n: print(f"n~{n} {m}", file=sys.stderr, flush=True))
+        res = procs.interleaved(
+            {kind: [sys.executable, __file__, "--child", kind, str(n)] for kind, _, _ in SCALING},
+            reps,
+            log=lambda m, n=n: print(f"n~{n} {m}", file=sys.stderr, flush=True),
+        )
         for kind, label, rule in SCALING:
             runs = res["runs"][kind]
             r = runs[-1]
             est = resources_mb(rule, r["n"], 1000, 60)
-            extra = f"; of which C and p2p {statistics.median(x['p2p_seconds'] for x in runs):.1f} s" if kind == "age" else ""
-            rows.append(f"| {label}, synthetic n={r['n']} | {procs.summary([x['seconds'] for x in runs])} | | | "
-                        f"peak RSS {max(x['peak_rss_mb'] for x in runs):.0f} MB (the rule's mem_mb: {est} MB){extra}; "
-                        f"{procs.conditions(res)} |")
+            extra = (
+                f"; of which C and p2p {statistics.median(x['p2p_seconds'] for x in runs):.1f} s"
+                if kind == "age"
+                else ""
+            )
+            rows.append(
+                f"| {label}, synthetic n={r['n']} | {procs.summary([x['seconds'] for x in runs])} | | | "
+                f"peak RSS {max(x['peak_rss_mb'] for x in runs):.0f} MB (the rule's mem_mb: {est} MB){extra}; "
+                f"{procs.conditions(res)} |"
+            )
     return rows
 
 
@@ -226,9 +261,11 @@ def bench_orchestration(configfile=None):
         per_rule.setdefault(rule, []).append(b - a)
     small = ", ".join(f"{r} {len(v)} x {np.median(v):.2f} s" for r, v in sorted(per_rule.items()) if len(v) >= 10)
     name = Path(configfile).name if configfile else "default"
-    return [f"| `snakemake -c2` run ({name} config), {len(jobs)} jobs | {wall:.1f} | {total:.1f} (sum of the jobs' benchmark s) | "
-            f"{total / wall:.2f} cores busy | no job running {100 * (1 - busy / wall):.0f}% of the wall time; "
-            f"median job: {small} |"]
+    return [
+        f"| `snakemake -c2` run ({name} config), {len(jobs)} jobs | {wall:.1f} | {total:.1f} (sum of the jobs' benchmark s) | "
+        f"{total / wall:.2f} cores busy | no job running {100 * (1 - busy / wall):.0f}% of the wall time; "
+        f"median job: {small} |"
+    ]
 
 
 def main(argv=None):

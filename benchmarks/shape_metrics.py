@@ -62,17 +62,22 @@ def main():
         basis_file = Path(tmp) / "phi.npy"
         np.save(basis_file, pipeline.basis(shape, "pcgau", k=60, q=1000, sigma=0.05))
         me = [sys.executable, __file__, "--child"]
-        res = procs.interleaved({h: me + [h, str(mesh), str(basis_file)] for h in ("bounded", "rows")}, args.reps,
-                                log=lambda m: print(m, file=sys.stderr))
+        res = procs.interleaved(
+            {h: me + [h, str(mesh), str(basis_file)] for h in ("bounded", "rows")},
+            args.reps,
+            log=lambda m: print(m, file=sys.stderr),
+        )
         a, b = np.load(basis_file.with_suffix(".bounded.npz")), np.load(basis_file.with_suffix(".rows.npz"))
         worst = max(float(np.max(np.abs(a[k] - b[k]) / np.maximum(np.abs(b[k]), 1e-300))) for k in b.files)
     t = {h: [r["seconds"] for r in res["runs"][h]] for h in res["runs"]}
     ratio = np.median(t["bounded"]) / np.median(t["rows"])
     print("| task | bounded searches (s) | full rows, 2 processes (s) | ratio | note |")
     print("|---|---|---|---|---|")
-    print(f"| per-shape metrics (Dis, EGDC, MGD, Dirichlet, approximation), {args.shape} n={shape.n}, PC-GAU k=60 "
-          f"| {procs.summary(t['bounded'])} | {procs.summary(t['rows'])} | {ratio:.2f} "
-          f"| largest relative difference of a per-vertex value {worst:.1e}; {procs.conditions(res)} |")
+    print(
+        f"| per-shape metrics (Dis, EGDC, MGD, Dirichlet, approximation), {args.shape} n={shape.n}, PC-GAU k=60 "
+        f"| {procs.summary(t['bounded'])} | {procs.summary(t['rows'])} | {ratio:.2f} "
+        f"| largest relative difference of a per-vertex value {worst:.1e}; {procs.conditions(res)} |"
+    )
 
 
 if __name__ == "__main__":

@@ -52,8 +52,11 @@ def run(folder, corr_kind, sigmas, q=1000, k=60):
     ages = {s: [] for s in sigmas}
     for a, b in itertools.permutations(FAUST, 2):
         M, N = shapes[a], shapes[b]
-        corr = (Correspondence.identity(M.n, N.n) if corr_kind == "identity" else
-                Correspondence.from_vts(folder / f"{a}.vts", folder / f"{b}.vts", M.n, N.n))
+        corr = (
+            Correspondence.identity(M.n, N.n)
+            if corr_kind == "identity"
+            else Correspondence.from_vts(folder / f"{a}.vts", folder / f"{b}.vts", M.n, N.n)
+        )
         for s in sigmas:
             p2p = pipeline.match(M, N, atoms[a, s], atoms[b, s], "gt", corr, k=k)[1]
             ages[s].append(pipeline.evaluate(M, p2p, corr)[1])
@@ -63,13 +66,19 @@ def run(folder, corr_kind, sigmas, q=1000, k=60):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--only", choices=sorted(SETS), action="append", help="a set (repeatable; default both)")
-    ap.add_argument("--sigmas", type=lambda t: tuple(float(x) for x in t.split(",")), default=SIGMAS,
-                    help="comma-separated amplitudes (default %(default)s)")
+    ap.add_argument(
+        "--sigmas",
+        type=lambda t: tuple(float(x) for x in t.split(",")),
+        default=SIGMAS,
+        help="comma-separated amplitudes (default %(default)s)",
+    )
     args = ap.parse_args(argv)
     for key in args.only or sorted(SETS):
         sub, corr_kind = SETS[key]
         shapes, crit, ages = run(data_dir() / sub, corr_kind, args.sigmas)
-        print(f"\n{key} ({len(ages[args.sigmas[0]])} ordered pairs; GT-map AGE in 1e-3; MGD, EGDC: means over shapes)\n")
+        print(
+            f"\n{key} ({len(ages[args.sigmas[0]])} ordered pairs; GT-map AGE in 1e-3; MGD, EGDC: means over shapes)\n"
+        )
         print("| sigma | GT AGE | MGD (t=10) | EGDC (s=80) |\n|---|---|---|---|")
         for s in args.sigmas:
             mgd, egdc = np.mean([crit[n, s] for n in FAUST], axis=0)

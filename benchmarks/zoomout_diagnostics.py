@@ -55,12 +55,14 @@ def diagnose(M, N, PM, PN, corr, D_M):
     energy = np.einsum("ij,ij->j", PM[:, :60], M.stiffness @ PM[:, :60])
     _, rows = cKDTree(N.V[corr.corr_N]).query(N.V)
     full = corr.corr_M[rows]
-    out = {"energy": [energy[k - 1] for k in KS],
-           "consistency": [span_consistency(PM, PN, full, aN, k) for k in KS],
-           "gt": [age(p2p_from_fmap(gt(k), PM, PN)) for k in KS[1:]]}
+    out = {
+        "energy": [energy[k - 1] for k in KS],
+        "consistency": [span_consistency(PM, PN, full, aN, k) for k in KS],
+        "gt": [age(p2p_from_fmap(gt(k), PM, PN)) for k in KS[1:]],
+    }
     C, traj = gt(20), []
     for k in range(21, 61):  # ZoomOut from the ground truth at 20, one atom a step
-        p2p = p2p_from_fmap(C, PM[:, :k - 1], PN[:, :k - 1])
+        p2p = p2p_from_fmap(C, PM[:, : k - 1], PN[:, : k - 1])
         if (k - 1) % 10 == 0:
             traj.append(age(p2p))
         C = fmap_from_p2p(p2p, PM[:, :k], PN[:, :k], N.mass)
@@ -78,9 +80,12 @@ def diagnose(M, N, PM, PN, corr, D_M):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--pairs", nargs="+", default=["tr_reg_007:tr_reg_020", "tr_reg_000:tr_reg_007",
-                                                    "tr_reg_020:tr_reg_023", "tr_reg_000:tr_reg_023"],
-                    help="source:target names in faust_remeshed")
+    ap.add_argument(
+        "--pairs",
+        nargs="+",
+        default=["tr_reg_007:tr_reg_020", "tr_reg_000:tr_reg_007", "tr_reg_020:tr_reg_023", "tr_reg_000:tr_reg_023"],
+        help="source:target names in faust_remeshed",
+    )
     args = ap.parse_args(argv)
     from pcgau.geodesics import geodesic_matrix
 
@@ -95,8 +100,10 @@ def main(argv=None):
         bases[n, "pcgau"] = pipeline.basis(S, "pcgau")
         bases[n, "lb"] = pipeline.basis(S, "lb")
         D[n] = geodesic_matrix(S.V, S.F)
-    print("| pair | basis | Dirichlet energy, atoms 10..60 | span inconsistency k=10..60 | GT C AGE k=20..60 | "
-          "ZoomOut from GT@20, AGE at k=20..60 | fixed-60 iterations 0/10/20/40 |\n|---|---|---|---|---|---|---|")
+    print(
+        "| pair | basis | Dirichlet energy, atoms 10..60 | span inconsistency k=10..60 | GT C AGE k=20..60 | "
+        "ZoomOut from GT@20, AGE at k=20..60 | fixed-60 iterations 0/10/20/40 |\n|---|---|---|---|---|---|---|"
+    )
     for p in args.pairs:
         a, b = p.split(":")
         M, N = shapes[a], shapes[b]
@@ -104,8 +111,11 @@ def main(argv=None):
         for kind in ("pcgau", "lb"):
             r = diagnose(M, N, bases[a, kind], bases[b, kind], corr, D[a])
             f = lambda xs, fmt: " ".join(fmt % x for x in xs)
-            print(f"| {a}->{b} | {kind} | {f(r['energy'], '%.0f')} | {f(r['consistency'], '%.3f')} | {f(r['gt'], '%.1f')} | "
-                  f"{f(r['zoomout'], '%.1f')} | {f(r['fixed'], '%.1f')} |", flush=True)
+            print(
+                f"| {a}->{b} | {kind} | {f(r['energy'], '%.0f')} | {f(r['consistency'], '%.3f')} | {f(r['gt'], '%.1f')} | "
+                f"{f(r['zoomout'], '%.1f')} | {f(r['fixed'], '%.1f')} |",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

@@ -60,9 +60,11 @@ def pair_record(M, N, bases, lb, corr, lm, k=60, k0=20, final_iters=10):
     for X in KINDS:
         cands = {"own": path[X], "other": fmaps.refine_fixed(path[OTHER[X]], *bases[X], N.mass, final_iters)[1]}
         for c, p2p in cands.items():
-            rec[X, c] = {"age": pipeline.evaluate(M, p2p, corr)[1],
-                         "leak": metrics.spectral_leak(p2p, lb[0][:, :k // 2], lb[1], N.mass),
-                         "landmarks": metrics.distance_distortion(p2p, *lm, M.V, M.F, N.V, N.F)}
+            rec[X, c] = {
+                "age": pipeline.evaluate(M, p2p, corr)[1],
+                "leak": metrics.spectral_leak(p2p, lb[0][:, : k // 2], lb[1], N.mass),
+                "landmarks": metrics.distance_distortion(p2p, *lm, M.V, M.F, N.V, N.F),
+            }
     return rec
 
 
@@ -83,16 +85,26 @@ def summary_rows(label, recs):
         pc = np.array([pick(r, "pcgau", how) for r in recs.values()])
         lb = np.array([pick(r, "lb", how) for r in recs.values()])
         re = (pc - lb) / lb
-        failed = [f"{'PC-GAU' if x > y else 'LB'} {a}->{b} ({max(x, y) / min(x, y):.2f}x)"
-                  for (a, b), x, y in zip(recs, pc, lb) if max(x, y) > FAIL_RATIO * min(x, y)]
-        print(f"| {label} | {how} | {1e3 * pc.mean():.2f} | {1e3 * lb.mean():.2f} | {100 * re.mean():+.1f} | "
-              f"{100 * np.median(re):+.1f} | {100 * re.max():+.1f} | {', '.join(failed) or 'none'} |", flush=True)
+        failed = [
+            f"{'PC-GAU' if x > y else 'LB'} {a}->{b} ({max(x, y) / min(x, y):.2f}x)"
+            for (a, b), x, y in zip(recs, pc, lb)
+            if max(x, y) > FAIL_RATIO * min(x, y)
+        ]
+        print(
+            f"| {label} | {how} | {1e3 * pc.mean():.2f} | {1e3 * lb.mean():.2f} | {100 * re.mean():+.1f} | "
+            f"{100 * np.median(re):+.1f} | {100 * re.max():+.1f} | {', '.join(failed) or 'none'} |",
+            flush=True,
+        )
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--sets", nargs="+", default=["ref", "fps", "0", "1", "2", "3", "4"],
-                    help="landmark sets: ref, fps or a seed (default: %(default)s)")
+    ap.add_argument(
+        "--sets",
+        nargs="+",
+        default=["ref", "fps", "0", "1", "2", "3", "4"],
+        help="landmark sets: ref, fps or a seed (default: %(default)s)",
+    )
     args = ap.parse_args(argv)
     root = data_dir() / "faust_remeshed"
     shapes, bases = {}, {}
@@ -104,8 +116,10 @@ def main(argv=None):
         shapes[name] = S
         bases[name] = {X: pipeline.basis(S, X) for X in KINDS}
     rows = len((root / f"{FAUST[0]}.vts").read_text().split())
-    print("| landmarks | ZoomOut | AGE PC-GAU | AGE LB | mean RE (%) | median RE (%) | worst RE (%) | failed maps |\n"
-          "|---|---|---|---|---|---|---|---|")
+    print(
+        "| landmarks | ZoomOut | AGE PC-GAU | AGE LB | mean RE (%) | median RE (%) | worst RE (%) | failed maps |\n"
+        "|---|---|---|---|---|---|---|---|"
+    )
     hits = {c: [] for c in ("leak", "landmarks")}
     for name in args.sets:
         spec = spec_of(name, rows)
@@ -114,23 +128,32 @@ def main(argv=None):
             M, N = shapes[a], shapes[b]
             corr = correspondence(M, N, "vts")
             lm = landmark_pairs(spec, corr, M)
-            recs[a, b] = r = pair_record(M, N, {X: (bases[a][X], bases[b][X]) for X in KINDS}, (M.lb(60)[1], N.lb(60)[1]),
-                                         corr, lm)
+            recs[a, b] = r = pair_record(
+                M, N, {X: (bases[a][X], bases[b][X]) for X in KINDS}, (M.lb(60)[1], N.lb(60)[1]), corr, lm
+            )
             for X in KINDS:
                 own, other = r[X, "own"], r[X, "other"]
                 gap = max(own["age"], other["age"]) / min(own["age"], other["age"])
                 for c in hits:
                     hits[c].append(((own[c] <= other[c]) == (own["age"] <= other["age"]), gap))
-            print(f"  {name} {a} -> {b}: " + ", ".join(f"{X} {c} {1e3 * v['age']:.2f} (leak {v['leak']:.4f}, "
-                                                      f"landmarks {v['landmarks']:.4f})" for (X, c), v in r.items()),
-                  file=sys.stderr, flush=True)
+            print(
+                f"  {name} {a} -> {b}: "
+                + ", ".join(
+                    f"{X} {c} {1e3 * v['age']:.2f} (leak {v['leak']:.4f}, landmarks {v['landmarks']:.4f})"
+                    for (X, c), v in r.items()
+                ),
+                file=sys.stderr,
+                flush=True,
+            )
         label = {"ref": "reference rows", "fps": "fps 6"}.get(name, f"seed {name}: {spec.get('indices')}")
         summary_rows(label, recs)
     print()
     for c, h in hits.items():
         big = [ok for ok, gap in h if gap > 1.3]
-        print(f"criterion {c}: keeps the better candidate on {sum(ok for ok, _ in h)}/{len(h)} (pair, set, basis), "
-              f"on {sum(big)}/{len(big)} where the candidates differ by more than 1.3x")
+        print(
+            f"criterion {c}: keeps the better candidate on {sum(ok for ok, _ in h)}/{len(h)} (pair, set, basis), "
+            f"on {sum(big)}/{len(big)} where the candidates differ by more than 1.3x"
+        )
 
 
 if __name__ == "__main__":

@@ -29,8 +29,10 @@ import numpy as np
 
 import procs
 
-CASES = {"faust": ("faust/tr_reg_000.off", "faust/tr_reg_020.off"),
-         "centaur": ("tosca/centaur0.off", "tosca/centaur1.off")}
+CASES = {
+    "faust": ("faust/tr_reg_000.off", "faust/tr_reg_020.off"),
+    "centaur": ("tosca/centaur0.off", "tosca/centaur1.off"),
+}
 K0, K = 20, 60
 
 
@@ -42,7 +44,14 @@ def prepare(case, path):
     M, N = (load_shape(procs.data_dir() / name) for name in CASES[case])
     PM, PN = bases.lb_basis(M.V, M.F, K)[1], bases.lb_basis(N.V, N.F, K)[1]
     C0 = p2p.fmap_from_p2p(np.arange(M.n), PM[:, :K0], PN[:, :K0], N.mass)  # both registrations share vertices
-    np.savez(path, meshes=[str(procs.data_dir() / name) for name in CASES[case]], PM=PM, PN=PN, C0=C0, massN=N.mass.diagonal())
+    np.savez(
+        path,
+        meshes=[str(procs.data_dir() / name) for name in CASES[case]],
+        PM=PM,
+        PN=PN,
+        C0=C0,
+        massN=N.mass.diagonal(),
+    )
     return M.n
 
 
@@ -71,11 +80,19 @@ def child(impl, path):
 def measure(case, reps, workdir):
     path = Path(workdir) / f"{case}.npz"
     n = prepare(case, path)
-    res = procs.interleaved({impl: [sys.executable, __file__, "--child", impl, str(path)] for impl in ("pcgau", "pyfm")},
-                            reps, log=procs.log_for(case))
+    res = procs.interleaved(
+        {impl: [sys.executable, __file__, "--child", impl, str(path)] for impl in ("pcgau", "pyfm")},
+        reps,
+        log=procs.log_for(case),
+    )
     same = len({r["hash"] for runs in res["runs"].values() for r in runs}) == 1
-    return procs.ratio_row(f"ZoomOut {K0} -> {K}, {case} n={n}, LB, same C0", res, "pcgau", "pyfm",
-                           "same final map" if same else "FINAL MAPS DIFFER")
+    return procs.ratio_row(
+        f"ZoomOut {K0} -> {K}, {case} n={n}, LB, same C0",
+        res,
+        "pcgau",
+        "pyfm",
+        "same final map" if same else "FINAL MAPS DIFFER",
+    )
 
 
 def main(argv=None):

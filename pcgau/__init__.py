@@ -21,8 +21,16 @@ __version__ = "0.1.0"
 # where NO17 runs).
 _EXPORTS = {
     "errors": ["InputError"],
-    "mesh": ["load_mesh", "normalize_area", "massmatrix", "cotmatrix", "face_areas", "validate_mesh",
-             "connected_components", "largest_component"],
+    "mesh": [
+        "load_mesh",
+        "normalize_area",
+        "massmatrix",
+        "cotmatrix",
+        "face_areas",
+        "validate_mesh",
+        "connected_components",
+        "largest_component",
+    ],
     "sampling": ["fps_euclidean", "fps_geodesic", "random_sample", "sample_vertices"],
     "geodesics": ["edge_graph", "geodesics_from", "geodesic_matrix", "geodesic_pairs"],
     "bases": ["pc_gau_basis", "pc_gau_from_geodesics", "lb_basis", "sign_convention"],

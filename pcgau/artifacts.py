@@ -19,8 +19,14 @@ from .store import read_artifact, write_artifact
 def write_shape(path, shape, params=None, inputs=()):
     """Store a :class:`~pcgau.shape.Shape`: V, F, mass diagonal and stiffness (CSR parts)."""
     S = sp.csr_matrix(shape.stiffness)
-    data = {"V": shape.V, "F": shape.F, "mass": np.asarray(shape.mass.diagonal()),
-            "stiffness_data": S.data, "stiffness_indices": S.indices, "stiffness_indptr": S.indptr}
+    data = {
+        "V": shape.V,
+        "F": shape.F,
+        "mass": np.asarray(shape.mass.diagonal()),
+        "stiffness_data": S.data,
+        "stiffness_indices": S.indices,
+        "stiffness_indptr": S.indptr,
+    }
     write_artifact(path, data, dict(params or {}, name=shape.name, n=shape.n), inputs)
 
 

@@ -71,8 +71,11 @@ def choose_sigma(D, mass, centers, k, candidates, normalize=DEFAULTS["normalize"
     cover = float(np.max(np.min(D, axis=1))) ** 2
     tried = sorted(float(s) for s in candidates if s >= cover)
     if not tried:
-        raise InputError("sigma_max", f"every candidate sigma is below {cover:.3g}, the squared covering radius "
-                                      f"of the {D.shape[1]} centres: raise sigma_max (or q)")
+        raise InputError(
+            "sigma_max",
+            f"every candidate sigma is below {cover:.3g}, the squared covering radius "
+            f"of the {D.shape[1]} centres: raise sigma_max (or q)",
+        )
     scores = [centre_mgd(pc_gau_from_geodesics(D, mass, s, k, normalize), D, centers) for s in tried]
     i = int(np.argmin(scores))
     if 0 < i < len(tried) - 1:
@@ -80,8 +83,13 @@ def choose_sigma(D, mass, centers, k, candidates, normalize=DEFAULTS["normalize"
     else:
         sigma = tried[i]
         if len(tried) > 1:
-            warnings.warn(MeshWarning(f"pcgau_auto: the least MGD is at the end of the sigma range ({sigma:.3g}); "
-                                      f"widen sigma_min/sigma_max"), stacklevel=2)
+            warnings.warn(
+                MeshWarning(
+                    f"pcgau_auto: the least MGD is at the end of the sigma range ({sigma:.3g}); "
+                    f"widen sigma_min/sigma_max"
+                ),
+                stacklevel=2,
+            )
     Phi = pc_gau_from_geodesics(D, mass, sigma, k, normalize)
     return sigma, Phi, np.array(tried + [sigma]), np.array(scores + [centre_mgd(Phi, D, centers)])
 
@@ -99,15 +107,36 @@ def _parabola_min(u, f, i):
 
 # ----- the registry entry -----------------------------------------------------------------------
 
-def _auto_from_geodesics(shape, D, centers, k, q=DEFAULTS["q"], sigma_min=DEFAULTS["sigma_min"],
-                         sigma_max=DEFAULTS["sigma_max"], steps=DEFAULTS["steps"], normalize=DEFAULTS["normalize"], **_):
-    sigma, Phi, tried, mgd = choose_sigma(D, shape.mass, centers, k, candidate_sigmas(sigma_min, sigma_max, steps), normalize)
+
+def _auto_from_geodesics(
+    shape,
+    D,
+    centers,
+    k,
+    q=DEFAULTS["q"],
+    sigma_min=DEFAULTS["sigma_min"],
+    sigma_max=DEFAULTS["sigma_max"],
+    steps=DEFAULTS["steps"],
+    normalize=DEFAULTS["normalize"],
+    **_,
+):
+    sigma, Phi, tried, mgd = choose_sigma(
+        D, shape.mass, centers, k, candidate_sigmas(sigma_min, sigma_max, steps), normalize
+    )
     shape.cache["pcgau_auto"] = {"sigma": np.float64(sigma), "candidates": tried, "mgd": mgd}
     return Phi
 
 
-def _auto(shape, k, q=DEFAULTS["q"], sigma_min=DEFAULTS["sigma_min"], sigma_max=DEFAULTS["sigma_max"],
-          steps=DEFAULTS["steps"], normalize=DEFAULTS["normalize"], workers=None):
+def _auto(
+    shape,
+    k,
+    q=DEFAULTS["q"],
+    sigma_min=DEFAULTS["sigma_min"],
+    sigma_max=DEFAULTS["sigma_max"],
+    steps=DEFAULTS["steps"],
+    normalize=DEFAULTS["normalize"],
+    workers=None,
+):
     from .bases import centre_geodesics
 
     D, centers = centre_geodesics(shape.V, shape.F, q, workers=workers)
@@ -120,8 +149,10 @@ def _extras(shape, k):
 
 
 def _slug(p):
-    return (f"pcgau_auto_q{p['q']}_s{fmt_number(p['sigma_min'])}-{fmt_number(p['sigma_max'])}"
-            f"x{p['steps']}_n{int(p['normalize'])}")
+    return (
+        f"pcgau_auto_q{p['q']}_s{fmt_number(p['sigma_min'])}-{fmt_number(p['sigma_max'])}"
+        f"x{p['steps']}_n{int(p['normalize'])}"
+    )
 
 
 def _parse(slug):
@@ -130,26 +161,65 @@ def _parse(slug):
     m = re.fullmatch(r"pcgau_auto_q(\d+)_s([0-9][0-9.e+]*(?:e-\d+)?)-([0-9][0-9.e+]*(?:e-\d+)?)x(\d+)_n([01])", slug)
     if not m:
         return None
-    return {"q": int(m.group(1)), "sigma_min": float(m.group(2)), "sigma_max": float(m.group(3)),
-            "steps": int(m.group(4)), "normalize": m.group(5) == "1"}
+    return {
+        "q": int(m.group(1)),
+        "sigma_min": float(m.group(2)),
+        "sigma_max": float(m.group(3)),
+        "steps": int(m.group(4)),
+        "normalize": m.group(5) == "1",
+    }
 
 
 def _key(name):
     return ("bases", "pcgau_auto", name)
 
 
-registry.register_basis(Basis(
-    "pcgau_auto", "PC-GAU auto-σ", "tab:green", _auto,
-    params=(Param("q", DEFAULTS["q"], "number of Gaussian centres, <= n", _key("q"), check=registry.positive_int),
-            Param("sigma_min", DEFAULTS["sigma_min"], "smallest amplitude tried (unit area), > 0", _key("sigma_min"),
-                  check=registry.positive_finite),
-            Param("sigma_max", DEFAULTS["sigma_max"], "largest amplitude tried (unit area), >= sigma_min", _key("sigma_max"),
-                  check=registry.positive_finite),
-            Param("steps", DEFAULTS["steps"], "amplitudes tried, spaced geometrically", _key("steps"), check=registry.positive_int),
-            Param("normalize", DEFAULTS["normalize"], "normalize the Gaussians in the mesh inner product", _key("normalize"))),
-    slug=_slug, parse_slug=_parse, slug_re=r"pcgau_auto_q\d+_s[0-9][0-9.e+-]*x\d+_n[01]",
-    needs_geodesics=True, from_geodesics=_auto_from_geodesics, extras=_extras, summary=("q", "sigma_min", "sigma_max"),
-    threads=2,
-    k_limit=lambda p: (p["q"], f"q={p['q']}: a PC-GAU basis has at most q atoms"),
-    n_limit=lambda k, p: ("q", p["q"]),
-    memory=lambda n, k, q=DEFAULTS["q"], **_: 2 * n * q * MB + 3 * q * q * MB + 3 * n * k * MB))
+registry.register_basis(
+    Basis(
+        "pcgau_auto",
+        "PC-GAU auto-σ",
+        "tab:green",
+        _auto,
+        params=(
+            Param("q", DEFAULTS["q"], "number of Gaussian centres, <= n", _key("q"), check=registry.positive_int),
+            Param(
+                "sigma_min",
+                DEFAULTS["sigma_min"],
+                "smallest amplitude tried (unit area), > 0",
+                _key("sigma_min"),
+                check=registry.positive_finite,
+            ),
+            Param(
+                "sigma_max",
+                DEFAULTS["sigma_max"],
+                "largest amplitude tried (unit area), >= sigma_min",
+                _key("sigma_max"),
+                check=registry.positive_finite,
+            ),
+            Param(
+                "steps",
+                DEFAULTS["steps"],
+                "amplitudes tried, spaced geometrically",
+                _key("steps"),
+                check=registry.positive_int,
+            ),
+            Param(
+                "normalize",
+                DEFAULTS["normalize"],
+                "normalize the Gaussians in the mesh inner product",
+                _key("normalize"),
+            ),
+        ),
+        slug=_slug,
+        parse_slug=_parse,
+        slug_re=r"pcgau_auto_q\d+_s[0-9][0-9.e+-]*x\d+_n[01]",
+        needs_geodesics=True,
+        from_geodesics=_auto_from_geodesics,
+        extras=_extras,
+        summary=("q", "sigma_min", "sigma_max"),
+        threads=2,
+        k_limit=lambda p: (p["q"], f"q={p['q']}: a PC-GAU basis has at most q atoms"),
+        n_limit=lambda k, p: ("q", p["q"]),
+        memory=lambda n, k, q=DEFAULTS["q"], **_: 2 * n * q * MB + 3 * q * q * MB + 3 * n * k * MB,
+    )
+)

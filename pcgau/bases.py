@@ -38,7 +38,9 @@ def check_sigma(sigma, n, q):
     if s.ndim > 1 or (s.ndim == 1 and len(s) not in (n, q)):
         raise InputError("sigma", f"must be a scalar or one value per vertex ({n}), got shape {s.shape}")
     if not np.isfinite(s).all() or (s <= 0).any():
-        raise InputError("sigma", f"must be positive and finite, got {sigma if s.ndim == 0 else 'an array with min %g' % s.min()}")
+        raise InputError(
+            "sigma", f"must be positive and finite, got {sigma if s.ndim == 0 else 'an array with min %g' % s.min()}"
+        )
     return s
 
 
@@ -120,8 +122,19 @@ def reorthonormalize(Phi, mass):
     return la.solve_triangular(L, Phi.T, lower=True).T
 
 
-def pc_gau_basis(V, F, mass=None, q=_D["q"], sigma=_D["sigma"], k=_D["k"], normalize=_D["normalize"],
-                 sampling=_D["sampling"], seed=0, workers=None, return_centers=False):
+def pc_gau_basis(
+    V,
+    F,
+    mass=None,
+    q=_D["q"],
+    sigma=_D["sigma"],
+    k=_D["k"],
+    normalize=_D["normalize"],
+    sampling=_D["sampling"],
+    seed=0,
+    workers=None,
+    return_centers=False,
+):
     """The PC-GAU basis of a mesh (the paper's defaults: q=1000, sigma=0.05, normalized, k=60).
 
     ``sigma`` is in squared length units: 0.05 is meant for a mesh of unit total area

@@ -55,7 +55,9 @@ def number_list(text):
     try:
         return tuple(float(t) for t in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected comma-separated numbers such as 0.02,0.05,0.1, got {text!r}") from None
+        raise argparse.ArgumentTypeError(
+            f"expected comma-separated numbers such as 0.02,0.05,0.1, got {text!r}"
+        ) from None
 
 
 def landmark_list(text):
@@ -63,8 +65,9 @@ def landmark_list(text):
     try:
         return [int(t) for t in text.split(",")]
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected comma-separated integers such as 500,1500,2500, got {text!r}") \
-            from None
+        raise argparse.ArgumentTypeError(
+            f"expected comma-separated integers such as 500,1500,2500, got {text!r}"
+        ) from None
 
 
 @contextlib.contextmanager
@@ -159,8 +162,10 @@ def cmd_basis(args):
         store.write_artifact(args.output, datasets, params, inputs=[args.mesh])
     err = metrics.orthonormality_error(Phi, shape.mass)
     chosen = "".join(f", {name}={float(v):.4g}" for name, v in extras.items() if np.ndim(v) == 0)  # pcgau_auto's sigma
-    print(f"{args.output}: {spec.label} basis of {args.mesh}, n={shape.n}, k={Phi.shape[1]}{chosen}, "
-          f"orthonormality error {err:.1e}, {seconds:.1f} s")
+    print(
+        f"{args.output}: {spec.label} basis of {args.mesh}, n={shape.n}, k={Phi.shape[1]}{chosen}, "
+        f"orthonormality error {err:.1e}, {seconds:.1f} s"
+    )
     return 0
 
 
@@ -175,14 +180,24 @@ def correspondence(specs, M, N, paths):
 
         both = f"{paths[0]}, {paths[1]}"
         if M.n != N.n:
-            raise InputError(both, f"identity needs the same vertices: {M.n} and {N.n}; give two .vts files or a map instead")
+            raise InputError(
+                both, f"identity needs the same vertices: {M.n} and {N.n}; give two .vts files or a map instead"
+            )
         shared = shared_triangles(M.F, N.F)
         if shared < IDENTITY_MIN_SHARED:
-            raise InputError(both, f"identity needs one connectivity: {M.n} vertices each but {100 * shared:.0f}% of the "
-                                   "triangles in common; give two .vts files or a map instead")
+            raise InputError(
+                both,
+                f"identity needs one connectivity: {M.n} vertices each but {100 * shared:.0f}% of the "
+                "triangles in common; give two .vts files or a map instead",
+            )
         if shared < 1:
-            warnings.warn(MeshWarning(both, f"identity: {100 * shared:.1f}% of the triangles in common; the vertex order "
-                                            "is taken as the correspondence"))
+            warnings.warn(
+                MeshWarning(
+                    both,
+                    f"identity: {100 * shared:.1f}% of the triangles in common; the vertex order "
+                    "is taken as the correspondence",
+                )
+            )
     return Correspondence.from_specs(specs[0], specs[1], M.n, N.n)
 
 
@@ -201,8 +216,11 @@ def cmd_match(args):
     corr = correspondence(args.correspondence, M, N, (args.source, args.target))
     method = registry.method(args.method)
     if method.needs_gt and corr is None:
-        raise InputError("method", f"{args.method} needs a ground-truth correspondence "
-                                   "(--correspondence identity identity, two .vts files, or map MAPFILE)")
+        raise InputError(
+            "method",
+            f"{args.method} needs a ground-truth correspondence "
+            "(--correspondence identity identity, two .vts files, or map MAPFILE)",
+        )
     landmarks = landmark_pairs(args.landmarks, corr)
     basis_params = params_of(args.basis, args)
     check_basis_params(args.basis, args.k, basis_params, [M, N], [args.source, args.target])
@@ -213,16 +231,34 @@ def cmd_match(args):
     if "k0" in method.defaults:
         check_positive_int("k0", args.k0, args.k, "k")
     for shape, path in ((M, args.source), (N, args.target)) if method.needs_descriptors else ():
-        check_positive_int("lb-descriptors", args.lb_descriptors, shape.n - 1,
-                           f"the number of vertices of {path} minus one")
+        check_positive_int(
+            "lb-descriptors", args.lb_descriptors, shape.n - 1, f"the number of vertices of {path} minus one"
+        )
     t0 = time.perf_counter()
     Phi_M = compute_basis(M, args.source, args.basis, args.k, basis_params)
     Phi_N = compute_basis(N, args.target, args.basis, args.k, basis_params)
-    alt = None if alt_kind is None else tuple(compute_basis(S, path, alt_kind, args.k, alt_params)
-                                              for S, path in ((M, args.source), (N, args.target)))
+    alt = (
+        None
+        if alt_kind is None
+        else tuple(
+            compute_basis(S, path, alt_kind, args.k, alt_params) for S, path in ((M, args.source), (N, args.target))
+        )
+    )
     progress(f"matching {args.target} to {args.source} with {args.method} (k={args.k})...")
-    _, p2p = pipeline.match(M, N, Phi_M, Phi_N, args.method, corr, landmarks, k=args.k, k0=args.k0,
-                            n_lb_descr=args.lb_descriptors, upsample=args.upsample, alt=alt)
+    _, p2p = pipeline.match(
+        M,
+        N,
+        Phi_M,
+        Phi_N,
+        args.method,
+        corr,
+        landmarks,
+        k=args.k,
+        k0=args.k0,
+        n_lb_descr=args.lb_descriptors,
+        upsample=args.upsample,
+        alt=alt,
+    )
     seconds = time.perf_counter() - t0
     age = None
     if corr is not None:
@@ -230,9 +266,18 @@ def cmd_match(args):
         age = pipeline.evaluate(M, p2p, corr)[1]
     if args.output:
         write_map(args.output, p2p)
-    result = {"age": age, "seconds": round(seconds, 3), "basis": args.basis, "method": args.method, "k": args.k,
-              "n_source": M.n, "n_target": N.n, "correspondence": corr.kind if corr else None,
-              "n_landmarks": len(args.landmarks or ()), "map": args.output}
+    result = {
+        "age": age,
+        "seconds": round(seconds, 3),
+        "basis": args.basis,
+        "method": args.method,
+        "k": args.k,
+        "n_source": M.n,
+        "n_target": N.n,
+        "correspondence": corr.kind if corr else None,
+        "n_landmarks": len(args.landmarks or ()),
+        "map": args.output,
+    }
     result.update({name: basis_params[name] for name in registry.basis(args.basis).summary})
     if method.needs_descriptors:
         result["lb_descriptors"] = args.lb_descriptors
@@ -249,8 +294,11 @@ def cmd_inspect(args):
     import h5py
 
     if not h5py.is_hdf5(args.file):  # a map text file, a mesh: not an artifact, nothing to rebuild
-        raise InputError(args.file, "not an HDF5 file: pcgau inspect reads the .h5 artifacts of pcgau basis and of "
-                                    "the workflow (a map written by pcgau match -o is text: one source vertex id per line)")
+        raise InputError(
+            args.file,
+            "not an HDF5 file: pcgau inspect reads the .h5 artifacts of pcgau basis and of "
+            "the workflow (a map written by pcgau match -o is text: one source vertex id per line)",
+        )
     for line in store.describe_artifact(args.file):
         print(line)
     return 0
@@ -289,7 +337,7 @@ The mesh is scaled to unit total area first. The artifact holds the atoms `Phi` 
 orthonormal in the lumped mass (the same key as the workflow's bases), the mass diagonal `mass` (n,),
 the basis's own extra datasets (the eigenvalues `evals` (k,) for LB), `kept` (original vertex ids)
 with --largest-component, and as attributes the parameters, the pcgau version and the SHA-256 of
-the mesh. The defaults are the paper's: k={DEFAULTS['k']} atoms, and for each basis the options below.
+the mesh. The defaults are the paper's: k={DEFAULTS["k"]} atoms, and for each basis the options below.
 
 bases (--kind) and their options:
 {bases}
@@ -349,60 +397,109 @@ def add_basis_parameters(p):
             text = f"{labels}: do not {first.help}" if first.default else f"{labels}: {first.help}"
             shown = f"{name} {shown}"
         else:
-            typed = (number_list if isinstance(first.default, tuple)
-                     else type(first.default) if isinstance(first.default, (int, float)) else str)
+            typed = (
+                number_list
+                if isinstance(first.default, tuple)
+                else type(first.default)
+                if isinstance(first.default, (int, float))
+                else str
+            )
             kind = dict(type=typed, choices=first.choices)
             text = f"{labels}: {first.help}"
-        p.add_argument(_flag(name, first.default), dest=name, default=first.default if agree else None,
-                       help=f"{text} (default: {shown})".replace("%", "%%"), **kind)
+        p.add_argument(
+            _flag(name, first.default),
+            dest=name,
+            default=first.default if agree else None,
+            help=f"{text} (default: {shown})".replace("%", "%%"),
+            **kind,
+        )
 
 
 def build_parser():
     """The argument parser of ``pcgau`` and its subcommands."""
-    parser = _Parser(prog=__package__,  # the command is named after the package: pcgau
-                     description="PC-GAU: functional bases and shape matching with functional maps.",
-                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = _Parser(
+        prog=__package__,  # the command is named after the package: pcgau
+        description="PC-GAU: functional bases and shape matching with functional maps.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     parser.add_argument("--version", action="version", version=f"pcgau {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
 
-    p = sub.add_parser("basis", help="compute a basis of a mesh into an HDF5 artifact", description=basis_help(),
-                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "basis",
+        help="compute a basis of a mesh into an HDF5 artifact",
+        description=basis_help(),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("mesh", metavar="MESH", help="mesh file (.off .ply .obj .stl .mat)")
-    p.add_argument("--kind", choices=registry.basis_names(), default=DEFAULT_BASIS,
-                   help="which basis (default: %(default)s)")
+    p.add_argument(
+        "--kind", choices=registry.basis_names(), default=DEFAULT_BASIS, help="which basis (default: %(default)s)"
+    )
     add_basis_parameters(p)
-    p.add_argument("--largest-component", action="store_true",
-                   help="keep only the largest connected component (otherwise a disconnected mesh is an error)")
+    p.add_argument(
+        "--largest-component",
+        action="store_true",
+        help="keep only the largest connected component (otherwise a disconnected mesh is an error)",
+    )
     p.add_argument("-o", "--output", required=True, metavar="OUT.h5", help="artifact to write")
     p.set_defaults(run=cmd_basis)
 
-    p = sub.add_parser("match", help="match two shapes, write the map, print a JSON summary", description=MATCH_HELP,
-                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "match",
+        help="match two shapes, write the map, print a JSON summary",
+        description=MATCH_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("source", metavar="SOURCE", help="source mesh M (the map's values are its vertex ids)")
     p.add_argument("target", metavar="TARGET", help="target mesh N (the map has one entry per vertex)")
-    p.add_argument("--basis", choices=registry.basis_names(), default=DEFAULT_BASIS,
-                   help="which basis (default: %(default)s)")
+    p.add_argument(
+        "--basis", choices=registry.basis_names(), default=DEFAULT_BASIS, help="which basis (default: %(default)s)"
+    )
     add_basis_parameters(p)
     p.add_argument("--method", choices=registry.method_names(), required=True, help="how C is estimated")
-    p.add_argument("--correspondence", nargs=2, metavar=("SPEC_SOURCE", "SPEC_TARGET"), default=None,
-                   help="ground truth: 'identity identity', SOURCE.vts TARGET.vts, or 'map MAPFILE' (default: none)")
-    p.add_argument("--landmarks", type=landmark_list, default=None, metavar="I,J,...",
-                   help="NO17/ZoomOut landmarks, indices into the correspondence (default: none, WKS only)")
-    p.add_argument("--k0", type=int, default=DEFAULTS["k0"],
-                   help="zoomout: size of the initial NO17 map (default: %(default)s)")
-    p.add_argument("--upsample", choices=pipeline.UPSAMPLE, default=DEFAULTS["upsample"],
-                   help="zoomout: run NO17 and the upsampling from k0 to k in the basis itself (own, the paper) or in "
-                        "LB, then 10 fixed-size iterations in the basis (lb); auto runs both (for --basis "
-                        f"{LB} the second path is {registry.basis(_alt_basis(LB)).label}'s) and keeps the map "
-                        "that sends low LB frequencies to low frequencies best (see docs/remeshed.md) "
-                        "(default: %(default)s)")
-    p.add_argument("--lb-descriptors", type=int, default=DEFAULTS["n_lb_descr"], metavar="N",
-                   help="no17/zoomout: LB eigenpairs behind the WKS and heat-kernel descriptors (default: %(default)s)")
+    p.add_argument(
+        "--correspondence",
+        nargs=2,
+        metavar=("SPEC_SOURCE", "SPEC_TARGET"),
+        default=None,
+        help="ground truth: 'identity identity', SOURCE.vts TARGET.vts, or 'map MAPFILE' (default: none)",
+    )
+    p.add_argument(
+        "--landmarks",
+        type=landmark_list,
+        default=None,
+        metavar="I,J,...",
+        help="NO17/ZoomOut landmarks, indices into the correspondence (default: none, WKS only)",
+    )
+    p.add_argument(
+        "--k0", type=int, default=DEFAULTS["k0"], help="zoomout: size of the initial NO17 map (default: %(default)s)"
+    )
+    p.add_argument(
+        "--upsample",
+        choices=pipeline.UPSAMPLE,
+        default=DEFAULTS["upsample"],
+        help="zoomout: run NO17 and the upsampling from k0 to k in the basis itself (own, the paper) or in "
+        "LB, then 10 fixed-size iterations in the basis (lb); auto runs both (for --basis "
+        f"{LB} the second path is {registry.basis(_alt_basis(LB)).label}'s) and keeps the map "
+        "that sends low LB frequencies to low frequencies best (see docs/remeshed.md) "
+        "(default: %(default)s)",
+    )
+    p.add_argument(
+        "--lb-descriptors",
+        type=int,
+        default=DEFAULTS["n_lb_descr"],
+        metavar="N",
+        help="no17/zoomout: LB eigenpairs behind the WKS and heat-kernel descriptors (default: %(default)s)",
+    )
     p.add_argument("-o", "--output", default=None, metavar="MAP.txt", help="write the map here")
     p.set_defaults(run=cmd_match)
 
-    p = sub.add_parser("inspect", help="print what an HDF5 artifact holds and its parameters",
-                       description=INSPECT_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "inspect",
+        help="print what an HDF5 artifact holds and its parameters",
+        description=INSPECT_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("file", metavar="FILE.h5", help="artifact written by pcgau or the workflow")
     p.set_defaults(run=cmd_inspect)
     return parser

@@ -42,7 +42,10 @@ def read_vts(path, n=None):
     """
     ids = _read_ints(path)
     if ids.min() < 1 or (n is not None and ids.max() > n):
-        raise InputError(path, f"vts indices must be 1-based vertex ids in 1..{n if n is not None else 'n'} (found {ids.min()}..{ids.max()})")
+        raise InputError(
+            path,
+            f"vts indices must be 1-based vertex ids in 1..{n if n is not None else 'n'} (found {ids.min()}..{ids.max()})",
+        )
     return ids - 1
 
 
@@ -52,7 +55,10 @@ def read_map(path, n_source=None, n_target=None):
     if n_target is not None and len(ids) != n_target:
         raise InputError(path, f"map has {len(ids)} entries but the target mesh has {n_target} vertices")
     if ids.min() < 0 or (n_source is not None and ids.max() >= n_source):
-        raise InputError(path, f"map indices must be 0-based source vertex ids in 0..{(n_source - 1) if n_source is not None else 'n-1'} (found {ids.min()}..{ids.max()})")
+        raise InputError(
+            path,
+            f"map indices must be 0-based source vertex ids in 0..{(n_source - 1) if n_source is not None else 'n-1'} (found {ids.min()}..{ids.max()})",
+        )
     return ids
 
 
@@ -84,7 +90,9 @@ class Correspondence:
     def from_vts(cls, vts_M, vts_N, n_M, n_N):
         a, b = read_vts(vts_M, n_M), read_vts(vts_N, n_N)
         if len(a) != len(b):
-            raise InputError(vts_N, f"has {len(b)} rows but {vts_M} has {len(a)}: .vts files must list the same template points")
+            raise InputError(
+                vts_N, f"has {len(b)} rows but {vts_M} has {len(a)}: .vts files must list the same template points"
+            )
         return cls(a, b, "vts")
 
     @classmethod
@@ -101,7 +109,10 @@ class Correspondence:
             return cls.from_map(spec_N, n_M, n_N)
         if str(spec_M).endswith(".vts") and str(spec_N).endswith(".vts"):
             return cls.from_vts(spec_M, spec_N, n_M, n_N)
-        raise InputError("correspondence", f"unsupported pair of specs ({spec_M!r}, {spec_N!r}); use 'identity identity', two .vts paths, or 'map MAPFILE'")
+        raise InputError(
+            "correspondence",
+            f"unsupported pair of specs ({spec_M!r}, {spec_N!r}); use 'identity identity', two .vts paths, or 'map MAPFILE'",
+        )
 
     def landmarks(self, indices, name="landmarks"):
         """Landmark pairs (lm_M, lm_N) from indices into the correspondence (see class doc)."""
@@ -115,6 +126,9 @@ class Correspondence:
         pos = {int(v): r for r, v in enumerate(self.corr_N)}
         missing = [int(i) for i in idx if int(i) not in pos]
         if missing:
-            raise InputError(name, f"vertex ids out of range or without correspondence: {missing[:5]} (target has {len(self.corr_N)} corresponded vertices)")
+            raise InputError(
+                name,
+                f"vertex ids out of range or without correspondence: {missing[:5]} (target has {len(self.corr_N)} corresponded vertices)",
+            )
         rows = np.array([pos[int(i)] for i in idx])
         return self.corr_M[rows], self.corr_N[rows]

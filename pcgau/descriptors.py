@@ -95,6 +95,6 @@ def multiplication_operators(Phi, mass, funcs, block_bytes=32 << 20):
     out = np.zeros((funcs.shape[1], k * k))
     rows = max(1, block_bytes // (8 * k * k))
     for s in range(0, n, rows):
-        P = Phi[s:s + rows]
-        out += W[s:s + rows].T @ (P[:, :, None] * P[:, None, :]).reshape(len(P), k * k)
+        P = Phi[s : s + rows]
+        out += W[s : s + rows].T @ (P[:, :, None] * P[:, None, :]).reshape(len(P), k * k)
     return out.reshape(-1, k, k)

@@ -10,7 +10,6 @@ position, non-manifold edges) is accepted with one :class:`MeshWarning`, a one-l
 message of the same form; the command line prints it as ``pcgau: warning: <file>: ...``.
 """
 
-
 import numbers
 
 import numpy as np
@@ -41,8 +40,11 @@ def check_positive_int(name, value, upper=None, upper_name=None):
 
     Integers and integral floats (``60.0``) are accepted; ``None``, strings, booleans and
     fractional or non-finite numbers are refused."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral, numbers.Real)) \
-            or not float(value).is_integer():
+    if (
+        isinstance(value, (bool, np.bool_))
+        or not isinstance(value, (numbers.Integral, numbers.Real))
+        or not float(value).is_integer()
+    ):
         raise InputError(name, f"must be a positive integer, got {value!r}")
     value = int(value)
     if value < 1:

@@ -109,8 +109,7 @@ def _sandwich_sum(X, Y):
     return lambda C: np.matmul(np.matmul(X, C), Y).sum(axis=0)
 
 
-def no17(Phi_M, Phi_N, mass_M, mass_N, desc_M, desc_N, lap_M, lap_N,
-         weights=(1e-1, 1.0, 1e-3), maxiter=500, icp=0):
+def no17(Phi_M, Phi_N, mass_M, mass_N, desc_M, desc_N, lap_M, lap_N, weights=(1e-1, 1.0, 1e-3), maxiter=500, icp=0):
     """NO17 (Nogneng & Ovsjanikov 2017): descriptor preservation with commutativity.
 
     Minimizes, from C = 0 with L-BFGS,
@@ -151,7 +150,12 @@ def no17(Phi_M, Phi_N, mass_M, mass_N, desc_M, desc_N, lap_M, lap_N,
 
     from scipy.optimize import minimize  # imported here: it costs ~0.5 s and only NO17 needs it
 
-    res = minimize(energy, np.zeros(kN * kM), jac=True, method="L-BFGS-B",
-                      options={"maxiter": maxiter, "maxcor": 20, "ftol": 1e-14, "gtol": 1e-10})
+    res = minimize(
+        energy,
+        np.zeros(kN * kM),
+        jac=True,
+        method="L-BFGS-B",
+        options={"maxiter": maxiter, "maxcor": 20, "ftol": 1e-14, "gtol": 1e-10},
+    )
     C = res.x.reshape(kN, kM)
     return icp_refine(C, Phi_M, Phi_N, icp) if icp else C

@@ -48,8 +48,8 @@ _SHARED = None  # (graph, output array): what the forked workers inherit
 
 def _fill(out, G, sources, col0, limit):
     for start in range(0, len(sources), 64):
-        block = sources[start:start + 64]
-        out[:, col0 + start:col0 + start + len(block)] = dijkstra(G, directed=True, indices=block, limit=limit).T
+        block = sources[start : start + 64]
+        out[:, col0 + start : col0 + start + len(block)] = dijkstra(G, directed=True, indices=block, limit=limit).T
 
 
 def _worker(args):
@@ -135,13 +135,13 @@ def geodesic_pairs(V, F, a, b, workers=None, graph=None):
     need = 1.5 * np.linalg.norm(V[a[todo]] - V[b[todo]], axis=1)
     level = np.ceil(np.log2(np.maximum(need / h, 1.0))).astype(int)
     while len(todo):
-        radius = h * 2.0 ** level
+        radius = h * 2.0**level
         if radius.min() >= extent / 3:
             break
         found = np.full(len(todo), np.inf)
         for j in np.unique(level[radius < extent / 3]):
             sel = np.flatnonzero(level == j)
-            r = h * 2.0 ** j
+            r = h * 2.0**j
             found[sel] = _bounded_local(V, G, a[todo[sel]], b[todo[sel]], r, max(r, cell))
         out[todo] = found
         left = ~np.isfinite(found)
@@ -254,7 +254,7 @@ def _local_searches(V, G, a, radius, side):
         Gs = _subgraph(G, sub, local)
         block = max(1, int(2e8 // (8 * len(sub))))
         for start in range(0, len(sel), block):
-            part = sel[start:start + block]
+            part = sel[start : start + block]
             yield part, local, dijkstra(Gs, directed=True, indices=local[a[part]], limit=r)
         local[sub] = -1
 
@@ -277,7 +277,7 @@ def _bounded_local(V, G, a, b, radius, side):
             mine = np.flatnonzero((inv >= start) & (inv < start + block) & (lb >= 0))
             if len(mine) == 0:
                 continue
-            D = dijkstra(Gs, directed=True, indices=local[uniq[start:start + block]], limit=radius)
+            D = dijkstra(Gs, directed=True, indices=local[uniq[start : start + block]], limit=radius)
             out[sel[mine]] = D[inv[mine] - start, lb[mine]]
         local[sub] = -1
     out[out > radius] = np.inf
@@ -292,7 +292,7 @@ def _unbounded(V, F, G, a, b, workers):
     block = max(64, int(2e8 // (8 * G.shape[0])))
     for start in range(0, len(uniq), block):
         sel = np.flatnonzero((inv >= start) & (inv < start + block))
-        D = geodesics_from(V, F, uniq[start:start + block], workers=workers, graph=G)
+        D = geodesics_from(V, F, uniq[start : start + block], workers=workers, graph=G)
         out[sel] = D[b[sel], inv[sel] - start]
     return out
 
@@ -300,5 +300,8 @@ def _unbounded(V, F, G, a, b, workers):
 def require_finite(D, name="mesh"):
     """Raise :class:`InputError` if a distance matrix holds ``inf`` (disconnected mesh)."""
     if not np.isfinite(D).all():
-        raise InputError(name, "mesh is disconnected: some vertices cannot be reached along edges; "
-                         "use its largest component (--largest-component / largest_component: true)")
+        raise InputError(
+            name,
+            "mesh is disconnected: some vertices cannot be reached along edges; "
+            "use its largest component (--largest-component / largest_component: true)",
+        )

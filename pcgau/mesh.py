@@ -133,8 +133,26 @@ def sniff_format(path):
     return None
 
 
-OBJ_KEYWORDS = {"v", "vt", "vn", "vp", "f", "l", "p", "o", "g", "s", "mtllib", "usemtl", "cstype", "deg", "curv",
-                "surf", "parm", "end"}
+OBJ_KEYWORDS = {
+    "v",
+    "vt",
+    "vn",
+    "vp",
+    "f",
+    "l",
+    "p",
+    "o",
+    "g",
+    "s",
+    "mtllib",
+    "usemtl",
+    "cstype",
+    "deg",
+    "curv",
+    "surf",
+    "parm",
+    "end",
+}
 
 
 def _load_pymeshlab(path, ext):
@@ -203,7 +221,9 @@ def _check_nothing_dropped(path, V, F, declared):
     n, m = declared
     if n is None:  # STL: facets only
         if F.shape[0] < m:
-            raise InputError(path, f"{m - F.shape[0]} of {m} facets have NaN or infinite coordinates or repeat a corner")
+            raise InputError(
+                path, f"{m - F.shape[0]} of {m} facets have NaN or infinite coordinates or repeat a corner"
+            )
         return
     if V.shape[0] != n:
         raise InputError(path, f"{n - V.shape[0]} of {n} vertices have NaN or infinite coordinates")
@@ -343,21 +363,31 @@ def _check_usable(label, V, F):
         raise InputError(label, f"faces must be an (m, 3) array of triangles, got shape {F.shape}")
     bad = ~np.isfinite(V).all(axis=1)
     if bad.any():
-        raise InputError(label, f"{int(bad.sum())} vertices have NaN or infinite coordinates (first: {int(np.argmax(bad))})")
+        raise InputError(
+            label, f"{int(bad.sum())} vertices have NaN or infinite coordinates (first: {int(np.argmax(bad))})"
+        )
     if F.min() < 0 or F.max() >= V.shape[0]:
-        raise InputError(label, f"faces index vertices outside 0..{V.shape[0] - 1} (min {int(F.min())}, max {int(F.max())})")
+        raise InputError(
+            label, f"faces index vertices outside 0..{V.shape[0] - 1} (min {int(F.min())}, max {int(F.max())})"
+        )
     used = np.zeros(V.shape[0], bool)
     used[F.ravel()] = True
     if not used.all():
-        raise InputError(label, f"{int((~used).sum())} vertices belong to no triangle (first: {int(np.argmax(~used))}); "
-                                "they have no area (zero lumped mass: the mass matrix is singular) and no distance to "
-                                "the rest, so neither basis is defined there (pcgau removes nothing: ground truth indexes "
-                                "the file's vertices)")
+        raise InputError(
+            label,
+            f"{int((~used).sum())} vertices belong to no triangle (first: {int(np.argmax(~used))}); "
+            "they have no area (zero lumped mass: the mass matrix is singular) and no distance to "
+            "the rest, so neither basis is defined there (pcgau removes nothing: ground truth indexes "
+            "the file's vertices)",
+        )
     areas = face_areas(V, F)
     tol = 1e-14 * max(float(np.median(areas)), np.finfo(float).tiny)
     if (areas <= tol).any():
-        raise InputError(label, f"{int((areas <= tol).sum())} degenerate (zero-area) triangles (first: {int(np.argmax(areas <= tol))}): "
-                                "their cotangent weights are infinite")
+        raise InputError(
+            label,
+            f"{int((areas <= tol).sum())} degenerate (zero-area) triangles (first: {int(np.argmax(areas <= tol))}): "
+            "their cotangent weights are infinite",
+        )
 
 
 def _unusual(label, V, F):
@@ -376,12 +406,18 @@ def _unusual(label, V, F):
         _check_no_seam(label, edges[counts == 1], position)
         i = int(coincident[0])
         j = int(coincident[(position[coincident] == position[i]) & (coincident != i)][0])
-        found.append((f"{coincident.size} vertices share a position with another vertex (self-contact, e.g. {i} and {j})",
-                      "merged"))
+        found.append(
+            (
+                f"{coincident.size} vertices share a position with another vertex (self-contact, e.g. {i} and {j})",
+                "merged",
+            )
+        )
     many = counts > 2
     if many.any():
         a, b = edges[np.argmax(many)]
-        found.append((f"{int(many.sum())} non-manifold edges (shared by more than two triangles, e.g. {a}-{b})", "removed"))
+        found.append(
+            (f"{int(many.sum())} non-manifold edges (shared by more than two triangles, e.g. {a}-{b})", "removed")
+        )
     return found
 
 
@@ -403,10 +439,13 @@ def _check_no_seam(name, boundary, position):
     (a, b), (c, d) = boundary[e], boundary[other]
     if position[c] != position[a]:
         c, d = d, c
-    raise InputError(name, f"the surface is cut along a seam: {on_seam.size} boundary edges lie on other boundary edges "
-                           f"(e.g. edge {a}-{b} on edge {c}-{d}), as in a UV-seam export or a triangle soup; geodesics "
-                           "cannot cross the seam and the Laplacian sees a boundary there, so distances, bases and "
-                           "errors near it are wrong (pcgau merges nothing: ground truth indexes the file's vertices)")
+    raise InputError(
+        name,
+        f"the surface is cut along a seam: {on_seam.size} boundary edges lie on other boundary edges "
+        f"(e.g. edge {a}-{b} on edge {c}-{d}), as in a UV-seam export or a triangle soup; geodesics "
+        "cannot cross the seam and the Laplacian sees a boundary there, so distances, bases and "
+        "errors near it are wrong (pcgau merges nothing: ground truth indexes the file's vertices)",
+    )
 
 
 def _outside_pcgau():
@@ -499,5 +538,8 @@ def check_connected(V, F, name="mesh"):
     count, labels = connected_components(F, V.shape[0])
     if count > 1:
         sizes = np.sort(np.bincount(labels))[::-1]
-        raise InputError(name, f"mesh is disconnected ({count} components of {', '.join(map(str, sizes[:4]))}{'...' if count > 4 else ''} vertices); "
-                         "keep its largest component (pcgau basis --largest-component, pcgau.largest_component) or repair the file")
+        raise InputError(
+            name,
+            f"mesh is disconnected ({count} components of {', '.join(map(str, sizes[:4]))}{'...' if count > 4 else ''} vertices); "
+            "keep its largest component (pcgau basis --largest-component, pcgau.largest_component) or repair the file",
+        )

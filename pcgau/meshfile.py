@@ -25,8 +25,9 @@ def check_face_indices(path, ext, declared):
 
 
 def _out_of_range(path, number, i, n):
-    return InputError(path, f"line {number}: a face refers to vertex {i}, but the file has {n} vertices "
-                            f"(truncated or corrupted?)")
+    return InputError(
+        path, f"line {number}: a face refers to vertex {i}, but the file has {n} vertices (truncated or corrupted?)"
+    )
 
 
 def _check_obj(path, n_total):
@@ -59,7 +60,7 @@ def _check_off(path, n, m):
         rows = list(enumerate(lines, 1))
     header = rows[0][1].split()
     start = 1 if len(header) > 1 and re.fullmatch(r"\d+", header[1]) else 2  # counts on the OFF line, or the next
-    faces = rows[start + n:start + n + m]
+    faces = rows[start + n : start + n + m]
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", DeprecationWarning)
@@ -74,12 +75,12 @@ def _check_off(path, n, m):
         bad = np.flatnonzero(((table[:, 1:] < 0) | (table[:, 1:] >= n)).any(axis=1))
         if bad.size == 0:
             return
-        faces = faces[bad[0]:bad[0] + 1]
+        faces = faces[bad[0] : bad[0] + 1]
     for number, line in faces:
         tokens = line.split()
         try:
             c = int(tokens[0])
-            idx = np.array(tokens[1:1 + c], dtype=np.int64)
+            idx = np.array(tokens[1 : 1 + c], dtype=np.int64)
         except (ValueError, IndexError):
             continue  # not a face line pcgau can read: pymeshlab's own error names it
         bad = idx[(idx < 0) | (idx >= n)]
@@ -110,7 +111,7 @@ def read_plain_off(path):
     n, m = int(counts[0]), int(counts[1])
     if n == 0 or m == 0 or len(lines) != 2 + n + m:
         return None
-    vertex_lines, face_lines = lines[2:2 + n], lines[2 + n:]
+    vertex_lines, face_lines = lines[2 : 2 + n], lines[2 + n :]
     if any(len(ln.split()) != 3 for ln in vertex_lines) or any(len(ln.split()) != 4 for ln in face_lines):
         return None
     try:

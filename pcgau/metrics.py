@@ -66,7 +66,7 @@ def spectral_leak(p2p, Psi_M, Psi_N, mass_N):
     a = mass_vector(mass_N)
     F = np.asarray(Psi_M)[np.asarray(p2p)]
     coef = np.asarray(Psi_N).T @ (a[:, None] * F)
-    return float(1.0 - np.sum(coef ** 2) / np.sum(a[:, None] * F ** 2))
+    return float(1.0 - np.sum(coef**2) / np.sum(a[:, None] * F**2))
 
 
 def relative_error(age_ours, age_lb):
@@ -113,8 +113,9 @@ def embedding_metrics_sizes(atoms, ks, geodesics=None, s=80, t=10, chunk=512, ve
     smallest distances from each vertex, which do not depend on the basis, are found once.
     """
     closest = {}
-    return [_embedding_metrics(np.asarray(atoms)[:, :int(k)], geodesics, s, t, chunk, vertices, mesh, closest)
-            for k in ks]
+    return [
+        _embedding_metrics(np.asarray(atoms)[:, : int(k)], geodesics, s, t, chunk, vertices, mesh, closest) for k in ks
+    ]
 
 
 def _embedding_metrics(Phi, geodesics, s, t, chunk, vertices, mesh, closest_of):
@@ -198,7 +199,7 @@ def _embedding_neighbours(Phi, sq, idx, m, chunk):
     nn = np.empty((len(idx), m), dtype=np.int64)
     emb = np.empty((len(idx), m))
     for start in range(0, len(idx), chunk):
-        rows = idx[start:start + chunk]
+        rows = idx[start : start + chunk]
         d2 = sq[rows, None] + sq[None, :] - 2.0 * Phi[rows] @ Phi.T
         d2[np.arange(len(rows)), rows] = -1.0  # x itself comes first
         part = np.argpartition(d2, m - 1, axis=1)[:, :m]
@@ -206,7 +207,7 @@ def _embedding_neighbours(Phi, sq, idx, m, chunk):
         part = np.take_along_axis(part, order, axis=1)
         e = np.sqrt(np.maximum(np.take_along_axis(d2, part, axis=1), 0.0))
         e[:, 0] = 0.0
-        nn[start:start + len(rows)], emb[start:start + len(rows)] = part, e
+        nn[start : start + len(rows)], emb[start : start + len(rows)] = part, e
     return nn, emb
 
 

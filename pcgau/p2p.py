@@ -30,17 +30,17 @@ def _brute(X, Y, chunk_bytes=8 << 20):
     Xa = np.ascontiguousarray(np.hstack([-2.0 * X, xx[:, None]]).T)
     Ya = np.hstack([Y, np.ones((Y.shape[0], 1))])
     Xa32, Ya32 = Xa.astype(np.float32), Ya.astype(np.float32)
-    tol = _tolerance(xx, Y, 2.0 ** -24)
-    tol64 = tol * 2.0 ** -29  # the same bound at u = 2^-53
+    tol = _tolerance(xx, Y, 2.0**-24)
+    tol64 = tol * 2.0**-29  # the same bound at u = 2^-53
     out = np.empty(Y.shape[0], np.int64)
     rows = int(np.clip(chunk_bytes // (4 * max(1, X.shape[0])), 16, 8192))
     buf = np.empty((min(rows, Y.shape[0]), X.shape[0]), np.float32)  # reused: no page faults per block
     for s in range(0, Y.shape[0], rows):
-        D = np.matmul(Ya32[s:s + rows], Xa32, out=buf[:min(rows, Y.shape[0] - s)])
-        j, _, tie = _nearest_and_ties(D, tol[s:s + rows].astype(np.float32))  # near-ties: in float64
+        D = np.matmul(Ya32[s : s + rows], Xa32, out=buf[: min(rows, Y.shape[0] - s)])
+        j, _, tie = _nearest_and_ties(D, tol[s : s + rows].astype(np.float32))  # near-ties: in float64
         if len(tie):
             j[tie] = _argmin_settled(X, Y, s + tie, Ya[s + tie] @ Xa, tol64[s + tie])
-        out[s:s + rows] = j
+        out[s : s + rows] = j
     return out
 
 
@@ -128,7 +128,7 @@ def _pruned(X, Y, max_work=0.3):
     yy = np.einsum("ij,ij->i", Y, Y)
     best = np.full(n, np.inf)  # squared distance minus |y|^2
     arg = np.full(n, m, np.int64)
-    tol = _tolerance(xx, Y, 2.0 ** -53)
+    tol = _tolerance(xx, Y, 2.0**-53)
     tied = np.zeros(n, bool)  # queries with a second point within tol of their best
 
     def distances(P, q):
@@ -200,7 +200,7 @@ def _groups(labels, items, count):
     labels, items = labels[by], items[by]
     bounds = np.searchsorted(labels, np.arange(count + 1))
     for P in np.flatnonzero(np.diff(bounds)):
-        yield P, items[bounds[P]:bounds[P + 1]].astype(np.int64)
+        yield P, items[bounds[P] : bounds[P + 1]].astype(np.int64)
 
 
 def _candidate_pairs(Y, yy, u, C, radius, own, sizes, max_work):
@@ -216,12 +216,12 @@ def _candidate_pairs(Y, yy, u, C, radius, own, sizes, max_work):
     pairs_q, pairs_P, work = [], [], 0
     rows = int(np.clip((32 << 20) // (8 * nc), 16, 4096))
     for s in range(0, len(Y), rows):
-        Yb = Y[s:s + rows]
-        d2 = yy[s:s + rows, None] - 2.0 * (Yb @ C.T) + cc[None, :]
-        lim = (u[s:s + rows, None] + radius[None, :]) ** 2
-        lim += 1e-9 * (yy[s:s + rows, None] + cc[None, :]) + 1e-12
+        Yb = Y[s : s + rows]
+        d2 = yy[s : s + rows, None] - 2.0 * (Yb @ C.T) + cc[None, :]
+        lim = (u[s : s + rows, None] + radius[None, :]) ** 2
+        lim += 1e-9 * (yy[s : s + rows, None] + cc[None, :]) + 1e-12
         keep = d2 <= lim
-        keep[np.arange(len(Yb)), own[s:s + rows]] = False
+        keep[np.arange(len(Yb)), own[s : s + rows]] = False
         qi, Pi = np.nonzero(keep)
         work += int(sizes[Pi].sum())
         if work > max_work:
@@ -247,8 +247,11 @@ def p2p_from_fmap(C, Phi_M, Phi_N):
             raise InputError(name, "holds NaN or infinite values")
     kN, kM = C.shape
     if kM > Phi_M.shape[1] or kN > Phi_N.shape[1]:
-        raise InputError("C", f"shape {C.shape} (k_N, k_M) needs at least {kM} atoms on M and {kN} on N; "
-                              f"the bases have {Phi_M.shape[1]} and {Phi_N.shape[1]}")
+        raise InputError(
+            "C",
+            f"shape {C.shape} (k_N, k_M) needs at least {kM} atoms on M and {kN} on N; "
+            f"the bases have {Phi_M.shape[1]} and {Phi_N.shape[1]}",
+        )
     return nearest_neighbors(Phi_M[:, :kM] @ C.T, Phi_N[:, :kN])
 
 

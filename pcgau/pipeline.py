@@ -59,9 +59,23 @@ def basis(shape, kind=_D["basis"], k=_D["k"], workers=None, **params):
     return spec.compute(shape, k, **own)
 
 
-def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=_D["k"], k0=_D["k0"], icp=_D["icp"],
-          n_lb_descr=_D["n_lb_descr"], descriptors=None, upsample=_D["upsample"], final_iters=_D["final_iters"],
-          alt=None):
+def match(
+    M,
+    N,
+    Phi_M,
+    Phi_N,
+    method,
+    corr=None,
+    landmarks=(),
+    k=_D["k"],
+    k0=_D["k0"],
+    icp=_D["icp"],
+    n_lb_descr=_D["n_lb_descr"],
+    descriptors=None,
+    upsample=_D["upsample"],
+    final_iters=_D["final_iters"],
+    alt=None,
+):
     """Estimate C (k, k) and the point-wise map N -> M with ``method``.
 
     Parameters
@@ -90,13 +104,28 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=_D["k"], k0=_D[
 
     Returns C (k, k), p2p (n_N,) int64.
     """
-    return match_sizes(M, N, Phi_M, Phi_N, method, [k], corr, landmarks, k0, icp, n_lb_descr, descriptors, upsample,
-                       final_iters, alt)[0]
+    return match_sizes(
+        M, N, Phi_M, Phi_N, method, [k], corr, landmarks, k0, icp, n_lb_descr, descriptors, upsample, final_iters, alt
+    )[0]
 
 
-def match_sizes(M, N, Phi_M, Phi_N, method, ks, corr=None, landmarks=(), k0=_D["k0"], icp=_D["icp"],
-                n_lb_descr=_D["n_lb_descr"], descriptors=None, upsample=_D["upsample"], final_iters=_D["final_iters"],
-                alt=None):
+def match_sizes(
+    M,
+    N,
+    Phi_M,
+    Phi_N,
+    method,
+    ks,
+    corr=None,
+    landmarks=(),
+    k0=_D["k0"],
+    icp=_D["icp"],
+    n_lb_descr=_D["n_lb_descr"],
+    descriptors=None,
+    upsample=_D["upsample"],
+    final_iters=_D["final_iters"],
+    alt=None,
+):
     """:func:`match` at each basis size of ``ks``: ``[(C, p2p) for k in ks]``, the same maps.
 
     A method that can share work between sizes declares ``run_sizes`` in the registry (ZoomOut:
@@ -142,23 +171,53 @@ def _no17_at(M, N, UM, UN, kk, descriptors, icp):
     return fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN), icp=icp)
 
 
-def run_no17(M, N, PM, PN, k, corr=None, landmarks=(), descriptors=None, alt=None, icp=_D["icp"],
-             n_lb_descr=_D["n_lb_descr"]):
+def run_no17(
+    M, N, PM, PN, k, corr=None, landmarks=(), descriptors=None, alt=None, icp=_D["icp"], n_lb_descr=_D["n_lb_descr"]
+):
     """Method ``no17``: Nogneng & Ovsjanikov 2017 at k (see :func:`match`)."""
     _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb_descr)
     C = _no17_at(M, N, PM, PN, k, descriptors, icp)
     return C, p2p_from_fmap(C, PM, PN)
 
 
-def run_zoomout(M, N, PM, PN, k, corr=None, landmarks=(), descriptors=None, alt=None, k0=_D["k0"], icp=_D["icp"],
-                n_lb_descr=_D["n_lb_descr"], upsample=_D["upsample"], final_iters=_D["final_iters"]):
+def run_zoomout(
+    M,
+    N,
+    PM,
+    PN,
+    k,
+    corr=None,
+    landmarks=(),
+    descriptors=None,
+    alt=None,
+    k0=_D["k0"],
+    icp=_D["icp"],
+    n_lb_descr=_D["n_lb_descr"],
+    upsample=_D["upsample"],
+    final_iters=_D["final_iters"],
+):
     """Method ``zoomout``: NO17 at k0, then ZoomOut to k, upsampled as ``upsample`` says (see :func:`match`)."""
-    return run_zoomout_sizes(M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb_descr, upsample,
-                             final_iters)[0]
+    return run_zoomout_sizes(
+        M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb_descr, upsample, final_iters
+    )[0]
 
 
-def run_zoomout_sizes(M, N, PM, PN, ks, corr=None, landmarks=(), descriptors=None, alt=None, k0=_D["k0"],
-                      icp=_D["icp"], n_lb_descr=_D["n_lb_descr"], upsample=_D["upsample"], final_iters=_D["final_iters"]):
+def run_zoomout_sizes(
+    M,
+    N,
+    PM,
+    PN,
+    ks,
+    corr=None,
+    landmarks=(),
+    descriptors=None,
+    alt=None,
+    k0=_D["k0"],
+    icp=_D["icp"],
+    n_lb_descr=_D["n_lb_descr"],
+    upsample=_D["upsample"],
+    final_iters=_D["final_iters"],
+):
     """:func:`run_zoomout` at each k of ``ks`` (bases with at least max(ks) atoms): one NO17 map
     at k0 and one ZoomOut run per path, taken at every size on the way."""
     kmax = max(ks)
@@ -182,7 +241,7 @@ def run_zoomout_sizes(M, N, PM, PN, ks, corr=None, landmarks=(), descriptors=Non
     LM, LN = M.lb(kmax)[1], N.lb(kmax)[1]
     out = []
     for k, candidates in zip(ks, zip(own, polished)):
-        cost = [metrics.spectral_leak(p2p, LM[:, :max(1, k // 2)], LN[:, :k], N.mass) for _, p2p in candidates]
+        cost = [metrics.spectral_leak(p2p, LM[:, : max(1, k // 2)], LN[:, :k], N.mass) for _, p2p in candidates]
         out.append(candidates[int(np.argmin(cost))])
     return out
 
@@ -205,7 +264,9 @@ def zoomout_map(M, N, C0, Phi_M, Phi_N, k=_D["k"], upsample="own", final_iters=_
     """
     PM, PN = Phi_M[:, :k], Phi_N[:, :k]
     if upsample not in ("own", registry.LB):
-        raise InputError("upsample", f"zoomout_map upsamples in the bases themselves (own) or in LB (lb), not {upsample!r}")
+        raise InputError(
+            "upsample", f"zoomout_map upsamples in the bases themselves (own) or in LB (lb), not {upsample!r}"
+        )
     check_positive_int("final_iters", final_iters, 1000, "1000")
     if upsample == "own":
         return fmaps.zoomout(C0, PM, PN, N.mass, k)

@@ -37,13 +37,27 @@ from .sampling import METHODS as SAMPLINGS
 # The paper's parameters: basis size k; PC-GAU's q Gaussians of amplitude sigma (unit area),
 # normalized, centred by Euclidean farthest point sampling; NO17 from 200 LB eigenpairs with 5
 # ICP passes; ZoomOut from NO17 at k0=20, upsampled in the basis itself.
-DEFAULTS = {"k": 60, "q": 1000, "sigma": 0.05, "normalize": True, "sampling": "euclidean",
-            "k0": 20, "icp": 5, "n_lb_descr": 200, "upsample": "own", "final_iters": 10,
-            "basis": "pcgau", "reference": "lb",
-            # the variants of pcgau.variants: the multi-amplitude dictionary, the LB + PC-GAU hybrid
-            "sigmas": (0.02, 0.05, 0.1), "k_lb": 30,
-            # pcgau_auto (pcgau.auto): the amplitudes it tries, geometric from sigma_min to sigma_max
-            "sigma_min": 0.005, "sigma_max": 0.16, "steps": 11}
+DEFAULTS = {
+    "k": 60,
+    "q": 1000,
+    "sigma": 0.05,
+    "normalize": True,
+    "sampling": "euclidean",
+    "k0": 20,
+    "icp": 5,
+    "n_lb_descr": 200,
+    "upsample": "own",
+    "final_iters": 10,
+    "basis": "pcgau",
+    "reference": "lb",
+    # the variants of pcgau.variants: the multi-amplitude dictionary, the LB + PC-GAU hybrid
+    "sigmas": (0.02, 0.05, 0.1),
+    "k_lb": 30,
+    # pcgau_auto (pcgau.auto): the amplitudes it tries, geometric from sigma_min to sigma_max
+    "sigma_min": 0.005,
+    "sigma_max": 0.16,
+    "steps": 11,
+}
 """Besides the parameters: ``basis``, the basis of the command line and the library when none is
 named, and ``reference``, the basis that the workflow's relative errors are computed against."""
 
@@ -89,7 +103,11 @@ class Param:
             if value not in self.choices:
                 problem = f"must be one of {', '.join(map(str, self.choices))}, got {value!r}"
         elif isinstance(self.default, tuple):
-            if isinstance(value, (list, tuple)) and value and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+            if (
+                isinstance(value, (list, tuple))
+                and value
+                and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+            ):
                 value = tuple(float(v) for v in value)
             else:
                 problem = f"must be a non-empty list of numbers, got {value!r}"
@@ -97,7 +115,12 @@ class Param:
             if not isinstance(value, bool):
                 problem = f"must be true or false, got {value!r}"
         elif isinstance(self.default, int):
-            ok = not isinstance(value, bool) and isinstance(value, (int, float)) and math.isfinite(value) and float(value).is_integer()
+            ok = (
+                not isinstance(value, bool)
+                and isinstance(value, (int, float))
+                and math.isfinite(value)
+                and float(value).is_integer()
+            )
             problem = None if ok else f"must be an integer, got {value!r}"
             value = int(value) if ok else value
         elif isinstance(self.default, float):
@@ -342,16 +365,25 @@ def param_names():
 MB = 8e-6  # one float64 in MB
 
 
-def _pcgau(shape, k, q=DEFAULTS["q"], sigma=DEFAULTS["sigma"], normalize=DEFAULTS["normalize"],
-           sampling=DEFAULTS["sampling"], workers=None):
+def _pcgau(
+    shape,
+    k,
+    q=DEFAULTS["q"],
+    sigma=DEFAULTS["sigma"],
+    normalize=DEFAULTS["normalize"],
+    sampling=DEFAULTS["sampling"],
+    workers=None,
+):
     from .bases import pc_gau_basis
 
-    return pc_gau_basis(shape.V, shape.F, shape.mass, q=q, sigma=sigma, k=k, normalize=normalize,
-                        sampling=sampling, workers=workers)
+    return pc_gau_basis(
+        shape.V, shape.F, shape.mass, q=q, sigma=sigma, k=k, normalize=normalize, sampling=sampling, workers=workers
+    )
 
 
-def _pcgau_from_geodesics(shape, D, centers, k, q=DEFAULTS["q"], sigma=DEFAULTS["sigma"],
-                          normalize=DEFAULTS["normalize"], **_):
+def _pcgau_from_geodesics(
+    shape, D, centers, k, q=DEFAULTS["q"], sigma=DEFAULTS["sigma"], normalize=DEFAULTS["normalize"], **_
+):
     from .bases import pc_gau_from_geodesics
 
     return pc_gau_from_geodesics(D, shape.mass, sigma, k, normalize, centers)
@@ -384,31 +416,59 @@ def _pcgau_parse(slug):
     return {"q": int(m.group(1)), "sigma": float(m.group(2)), "normalize": m.group(3) == "1"} if m else None
 
 
-register_basis(Basis(
-    "pcgau", "PC-GAU", "tab:red", _pcgau,
-    params=(Param("q", DEFAULTS["q"], "number of Gaussians, 1 <= k <= q <= n", ("bases", "pcgau", "q"),
-                  check=positive_int),
-            Param("sigma", DEFAULTS["sigma"], "Gaussian amplitude, > 0, for unit area", ("bases", "pcgau", "sigma"),
-                  check=positive_finite),
+register_basis(
+    Basis(
+        "pcgau",
+        "PC-GAU",
+        "tab:red",
+        _pcgau,
+        params=(
+            Param(
+                "q", DEFAULTS["q"], "number of Gaussians, 1 <= k <= q <= n", ("bases", "pcgau", "q"), check=positive_int
+            ),
+            Param(
+                "sigma",
+                DEFAULTS["sigma"],
+                "Gaussian amplitude, > 0, for unit area",
+                ("bases", "pcgau", "sigma"),
+                check=positive_finite,
+            ),
             _param("normalize", "normalize the Gaussians in the mesh inner product", ("bases", "pcgau", "normalize")),
-            _param("sampling", "how the q centres are chosen", None, SAMPLINGS)),
-    slug=_pcgau_slug, parse_slug=_pcgau_parse, slug_re=r"pcgau_q\d+_s[0-9][0-9.e+-]*_n[01]",
-    check=_pcgau_check, needs_geodesics=True, from_geodesics=_pcgau_from_geodesics, summary=("q", "sigma"),
-    k_limit=lambda p: (p["q"], f"q={p['q']}: a PC-GAU basis has at most q atoms"),
-    n_limit=lambda k, p: ("q", p["q"]), threads=2,
-    # float32 D, the float64 Gaussians; the Gram matrix
-    memory=lambda n, k, q=DEFAULTS["q"], **_: 2 * n * q * MB + 3 * q * q * MB))
+            _param("sampling", "how the q centres are chosen", None, SAMPLINGS),
+        ),
+        slug=_pcgau_slug,
+        parse_slug=_pcgau_parse,
+        slug_re=r"pcgau_q\d+_s[0-9][0-9.e+-]*_n[01]",
+        check=_pcgau_check,
+        needs_geodesics=True,
+        from_geodesics=_pcgau_from_geodesics,
+        summary=("q", "sigma"),
+        k_limit=lambda p: (p["q"], f"q={p['q']}: a PC-GAU basis has at most q atoms"),
+        n_limit=lambda k, p: ("q", p["q"]),
+        threads=2,
+        # float32 D, the float64 Gaussians; the Gram matrix
+        memory=lambda n, k, q=DEFAULTS["q"], **_: 2 * n * q * MB + 3 * q * q * MB,
+    )
+)
 
-register_basis(Basis(
-    LB, "LB", "tab:blue", lambda shape, k: shape.lb(k)[1],
-    extras=lambda shape, k: {"evals": shape.lb(k)[0]},
-    memory=lambda n, k, **_: 30 * n * k * MB))  # shift-invert factorization and Lanczos vectors
+register_basis(
+    Basis(
+        LB,
+        "LB",
+        "tab:blue",
+        lambda shape, k: shape.lb(k)[1],
+        extras=lambda shape, k: {"evals": shape.lb(k)[0]},
+        memory=lambda n, k, **_: 30 * n * k * MB,
+    )
+)  # shift-invert factorization and Lanczos vectors
 
 
 # ----- matching methods --------------------------------------------------------------------------
 
+
 def _in_pipeline(name):
     """``pcgau.pipeline.<name>``, imported when first called (the pipeline imports this module)."""
+
     def run(*args, **kwargs):
         from . import pipeline
 
@@ -424,11 +484,22 @@ _NLB = _param("n_lb_descr", "LB eigenpairs behind the WKS and heat-kernel descri
 
 register_method(Method("gt", "GT", _in_pipeline("run_gt"), needs_gt=True))
 register_method(Method("no17", "NO17", _in_pipeline("run_no17"), params=(_ICP, _NLB), needs_descriptors=True))
-register_method(Method(
-    "zoomout", "ZoomOut", _in_pipeline("run_zoomout"), needs_descriptors=True, run_sizes=_in_pipeline("run_zoomout_sizes"),
-    params=(_param("k0", "size of the initial NO17 map", ("zoomout", "k0")), _ICP, _NLB,
+register_method(
+    Method(
+        "zoomout",
+        "ZoomOut",
+        _in_pipeline("run_zoomout"),
+        needs_descriptors=True,
+        run_sizes=_in_pipeline("run_zoomout_sizes"),
+        params=(
+            _param("k0", "size of the initial NO17 map", ("zoomout", "k0")),
+            _ICP,
+            _NLB,
             _param("upsample", "where NO17 and the upsampling from k0 to k run", ("zoomout", "upsample"), UPSAMPLE),
-            _param("final_iters", "fixed-size iterations in the basis after the LB upsampling"))))
+            _param("final_iters", "fixed-size iterations in the basis after the LB upsampling"),
+        ),
+    )
+)
 
 
 # ----- bases built on PC-GAU (their own module, registered like a plug-in) ------------------------

@@ -157,6 +157,7 @@ def environment():
 
 # ----- atomic writing ---------------------------------------------------------------------------
 
+
 def _temp_parts(path):
     folder, name = os.path.split(os.path.abspath(os.fspath(path)))
     stem, ext = os.path.splitext(name)
@@ -275,7 +276,9 @@ def write_artifact(path, datasets, params=None, inputs=(), compression=None):
     try:
         _write_h5(path, datasets, params, inputs, compression)
     except OSError as exc:
-        raise InputError(path, f"cannot write ({exc.strerror or _h5_reason(exc)}); the file previously there, if any, is unchanged") from None
+        raise InputError(
+            path, f"cannot write ({exc.strerror or _h5_reason(exc)}); the file previously there, if any, is unchanged"
+        ) from None
 
 
 def _write_h5(path, datasets, params, inputs, compression):
@@ -308,6 +311,7 @@ def _jsonable(value):
 
 # ----- reading ------------------------------------------------------------------------------------
 
+
 def _h5_reason(exc):
     """The short reason of an h5py error: "Unable to ... (the reason)" -> "the reason"."""
     reason = " ".join(str(exc).split())
@@ -329,8 +333,11 @@ def _check_digests(path, f, data):
     bad = [name for name, value in data.items() if name in stored and array_digest(value) != stored[name]]
     gone = [name for name in stored if name not in f]
     if bad or gone:
-        what = (f"data of dataset(s) {', '.join(bad)} differ from the digests stored when it was written" if bad
-                else f"dataset(s) {', '.join(gone)} written with it are missing")
+        what = (
+            f"data of dataset(s) {', '.join(bad)} differ from the digests stored when it was written"
+            if bad
+            else f"dataset(s) {', '.join(gone)} written with it are missing"
+        )
         raise InputError(path, f"corrupted artifact: {what}; {rebuild_hint(path)}")
 
 
@@ -351,7 +358,9 @@ def read_artifact(path, required=(), verify=True):
             stage = "read its contents"
             missing = [r for r in required if r not in f]
             if missing:
-                raise InputError(path, f"incomplete artifact: lacks dataset(s) {', '.join(missing)}; {rebuild_hint(path)}")
+                raise InputError(
+                    path, f"incomplete artifact: lacks dataset(s) {', '.join(missing)}; {rebuild_hint(path)}"
+                )
             data = {name: f[name][()] for name in f.keys() if isinstance(f[name], h5py.Dataset)}
             if verify:
                 _check_digests(path, f, data)
@@ -383,7 +392,11 @@ def describe_artifact(path):
     try:
         with h5py.File(path, "r") as f:
             lines.append("datasets:")
-            f.visititems(lambda name, obj: lines.append(f"  {name}  {obj.shape}  {obj.dtype}") if isinstance(obj, h5py.Dataset) else None)
+            f.visititems(
+                lambda name, obj: (
+                    lines.append(f"  {name}  {obj.shape}  {obj.dtype}") if isinstance(obj, h5py.Dataset) else None
+                )
+            )
             lines.append("attributes:")
             for key in sorted(f.attrs):
                 val = f.attrs[key]

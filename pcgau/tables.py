@@ -123,7 +123,11 @@ def pair_rows(records, bases=None):
     """One row per dataset, source, target, basis setting, method and k (``age`` may be None
     when the dataset has no ground truth); columns :func:`pair_columns`."""
     bases = bases or bases_of(records)
-    return _rows(records, pair_columns(bases), ("dataset", "source", "target", "basis", "method", "k") + tuple(param_names(bases)))
+    return _rows(
+        records,
+        pair_columns(bases),
+        ("dataset", "source", "target", "basis", "method", "k") + tuple(param_names(bases)),
+    )
 
 
 def shape_rows(records, bases=None):
@@ -145,8 +149,11 @@ def per_pair_rows(rows, pairs, settings, k, methods=None):
     drawn). ``methods``: their order (default: the registry's, those found in ``rows``)."""
     found = {r["method"] for r in rows}
     methods = list(methods) if methods is not None else [m for m in registry.method_names() if m in found]
-    age = {(r["dataset"], r["source"], r["target"], r["basis"], r["method"]): r["age"] for r in rows
-           if r["k"] == k and r["setting"] == settings.get(r["basis"])}
+    age = {
+        (r["dataset"], r["source"], r["target"], r["basis"], r["method"]): r["age"]
+        for r in rows
+        if r["k"] == k and r["setting"] == settings.get(r["basis"])
+    }
     out = []
     for dataset, source, target, figure in pairs:
         row = {"dataset": dataset, "source": source, "target": target, "figure1": figure}
@@ -166,7 +173,10 @@ def _combinations(rows, keys, bases):
     out = []
     for key in sorted(found, key=lambda k: _sort_key(dict(zip(keys, k)), keys)):
         per = found[key]
-        choices = [sorted(per[b], key=lambda st: _sort_key(per[b][st], list(per[b][st]))) if b in per else [None] for b in bases]
+        choices = [
+            sorted(per[b], key=lambda st: _sort_key(per[b][st], list(per[b][st]))) if b in per else [None]
+            for b in bases
+        ]
         for combo in itertools.product(*choices):
             out.append((key, dict(zip(bases, combo)), {b: per.get(b, {}).get(st, {}) for b, st in zip(bases, combo)}))
     return out
@@ -180,8 +190,12 @@ def _with_params(row, params, bases):
 
 def table1_columns(bases):
     """Columns of Table 1 for ``bases``."""
-    return (("dataset", "k") + tuple(c for c, _, _ in param_columns(bases)) + ("shapes",)
-            + tuple(f"{m}_{b}" for m in ("egdc", "mgd", "dis") for b in bases))
+    return (
+        ("dataset", "k")
+        + tuple(c for c, _, _ in param_columns(bases))
+        + ("shapes",)
+        + tuple(f"{m}_{b}" for m in ("egdc", "mgd", "dis") for b in bases)
+    )
 
 
 def table1(rows, bases=None):
@@ -230,7 +244,9 @@ def error_ratio(age, age_reference):
     return 1.0 if hi == 0 else math.inf
 
 
-def failed_basis(age, age_reference, ratio=FAIL_RATIO, names=(registry.DEFAULTS["basis"], registry.DEFAULTS["reference"])):
+def failed_basis(
+    age, age_reference, ratio=FAIL_RATIO, names=(registry.DEFAULTS["basis"], registry.DEFAULTS["reference"])
+):
     """Which map of a pair failed: ``names[0]`` (the compared basis) when ``AGE > ratio *
     AGE_reference``, ``names[1]`` (the reference) when ``AGE_reference > ratio * AGE``, else None
     (with ``ratio >= 1`` at most one holds; two exact maps, both AGE 0, never fail; one exact
@@ -249,8 +265,11 @@ def _aged(rows):
 
 def comparison_columns(bases):
     """Columns of :func:`pair_comparisons` (and the failed-maps table) for ``bases``."""
-    return (("dataset", "method", "k", "basis", "setting") + tuple(param_names(bases[:-1]))
-            + ("source", "target", "reference", "reference_setting", "age", "age_reference", "re", "ratio", "failed"))
+    return (
+        ("dataset", "method", "k", "basis", "setting")
+        + tuple(param_names(bases[:-1]))
+        + ("source", "target", "reference", "reference_setting", "age", "age_reference", "re", "ratio", "failed")
+    )
 
 
 def pair_comparisons(rows, bases=None):
@@ -276,10 +295,23 @@ def pair_comparisons(rows, bases=None):
             continue
         for st, b in sorted(ref.get((r["dataset"], r["method"], r["k"], r["source"], r["target"]), {}).items()):
             a = r["age"]
-            row = dict(r, reference=reference, reference_setting=st, age=a, age_reference=b, re=relative_error(a, b),
-                       ratio=error_ratio(a, b), failed=failed_basis(a, b, names=(r["basis"], reference)))
+            row = dict(
+                r,
+                reference=reference,
+                reference_setting=st,
+                age=a,
+                age_reference=b,
+                re=relative_error(a, b),
+                ratio=error_ratio(a, b),
+                failed=failed_basis(a, b, names=(r["basis"], reference)),
+            )
             out.append(_pick(row, comparison_columns(bases)))
-    return sorted(out, key=lambda r: _sort_key(r, ("dataset", "method", "k", "basis", "setting", "reference_setting", "source", "target")))
+    return sorted(
+        out,
+        key=lambda r: _sort_key(
+            r, ("dataset", "method", "k", "basis", "setting", "reference_setting", "source", "target")
+        ),
+    )
 
 
 def failed_rows(rows, bases=None):
@@ -298,15 +330,19 @@ def failed_summary(rows, bases=None):
     bases = bases or bases_of(_aged(rows))
     comparisons = pair_comparisons(rows, bases)
     failed = [r for r in comparisons if r["failed"]]
-    rule = (f"a map is failed when its AGE exceeds {FAIL_RATIO:g} x the other basis's AGE on the same pair "
-            "(same dataset, method and k)")
+    rule = (
+        f"a map is failed when its AGE exceeds {FAIL_RATIO:g} x the other basis's AGE on the same pair "
+        "(same dataset, method and k)"
+    )
     if not comparisons:
         return f"No pair has an AGE for a basis and the reference (no ground truth, or one basis): nothing to compare; {rule}."
     if not failed:
         return f"No failed map among the {len(comparisons)} pairs compared; {rule}."
     counts = ", ".join(f"{_label(b)} {sum(r['failed'] == b for r in failed)}" for b in bases)
-    return (f"{len(failed)} failed map{'s' if len(failed) != 1 else ''} among the {len(comparisons)} pairs compared "
-            f"({counts}); {rule}.")
+    return (
+        f"{len(failed)} failed map{'s' if len(failed) != 1 else ''} among the {len(comparisons)} pairs compared "
+        f"({counts}); {rule}."
+    )
 
 
 def _re_columns(bases):
@@ -318,9 +354,14 @@ def _re_columns(bases):
 
 def table2_columns(bases):
     """Columns of Table 2 for ``bases`` (the reference last)."""
-    return (("dataset", "method", "k") + tuple(c for c, _, _ in param_columns(bases)) + ("pairs",)
-            + tuple(f"age_{b}" for b in bases) + tuple(c for _, _, c in _re_columns(bases))
-            + tuple(f"failed_{b}" for b in bases))
+    return (
+        ("dataset", "method", "k")
+        + tuple(c for c, _, _ in param_columns(bases))
+        + ("pairs",)
+        + tuple(f"age_{b}" for b in bases)
+        + tuple(c for _, _, c in _re_columns(bases))
+        + tuple(f"failed_{b}" for b in bases)
+    )
 
 
 def table2(rows, bases=None):
@@ -353,19 +394,24 @@ def table2(rows, bases=None):
         for b, stat, column in _re_columns(bases):
             both = [(per[b][p], per[reference][p]) for p in pairs]
             re = [relative_error(a, r) for a, r in both]
-            row[column] = {"mre": lambda: _mean(re),
-                           "median_re": lambda: statistics.median(re) if re else None,
-                           "min_re": lambda: min(re) if re else None,
-                           "max_re": lambda: max(re) if re else None}[stat]()
+            row[column] = {
+                "mre": lambda: _mean(re),
+                "median_re": lambda: statistics.median(re) if re else None,
+                "min_re": lambda: min(re) if re else None,
+                "max_re": lambda: max(re) if re else None,
+            }[stat]()
         for b in bases[:-1]:
             row[f"failed_{b}"] = sum(per[b][p] > FAIL_RATIO * per[reference][p] for p in pairs)
         if len(bases) > 1:
-            row[f"failed_{reference}"] = sum(per[reference][p] > FAIL_RATIO * min(per[b][p] for b in bases[:-1]) for p in pairs)
+            row[f"failed_{reference}"] = sum(
+                per[reference][p] > FAIL_RATIO * min(per[b][p] for b in bases[:-1]) for p in pairs
+            )
         out.append(_pick(row, table2_columns(bases)))
     return out
 
 
 # ----- output ---------------------------------------------------------------------------------
+
 
 def _cell(value, digits=4):
     if value is None or (isinstance(value, float) and math.isnan(value)):
@@ -389,6 +435,7 @@ def write_csv(rows, columns, path):
 
 def read_csv(path):
     """Rows of a CSV written by :func:`write_csv`, numbers parsed, empty cells as None."""
+
     def parse(v):
         if v == "":
             return None
@@ -416,14 +463,16 @@ def _html_cell(value, digits, link=None):
     text = html.escape(_cell(value, digits))
     if link is None or value is None:
         return text
-    return f"<a href=\"{html.escape(link(value))}\">{html.escape(os.path.basename(str(value)))}</a>"
+    return f'<a href="{html.escape(link(value))}">{html.escape(os.path.basename(str(value)))}</a>'
 
 
 def _html_table(rows, columns, digits=4, links=None):
     links = links or {}
     head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
-    body = "\n".join("<tr>" + "".join(f"<td>{_html_cell(r.get(c), digits, links.get(c))}</td>" for c in columns) + "</tr>"
-                     for r in rows)
+    body = "\n".join(
+        "<tr>" + "".join(f"<td>{_html_cell(r.get(c), digits, links.get(c))}</td>" for c in columns) + "</tr>"
+        for r in rows
+    )
     return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
 
 
@@ -432,16 +481,20 @@ def to_html(rows, columns, title, description="", digits=4, summary="", extra=()
     is a bold paragraph above the table and replaces the "no rows" mark of an empty one;
     ``extra``: further ``(heading, rows, columns)`` tables below it; ``links``: column -> a
     function of a cell's value giving the href of a link on its file name (a path)."""
-    style = ("body{font-family:sans-serif;font-size:13px;margin:12px}table{border-collapse:collapse}"
-             "th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
-             "td:first-child,th:first-child{text-align:left}")
+    style = (
+        "body{font-family:sans-serif;font-size:13px;margin:12px}table{border-collapse:collapse}"
+        "th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
+        "td:first-child,th:first-child{text-align:left}"
+    )
     desc = f"<p>{html.escape(description)}</p>" if description else ""
     desc += f"<p><strong>{html.escape(summary)}</strong></p>" if summary else ""
     empty = "" if rows or summary else "<p><em>no rows</em></p>"
     more = "".join(f"<h4>{html.escape(h)}</h4>{_html_table(r, c, digits)}" for h, r, c in extra)
-    return (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-            f"<style>{style}</style></head><body><h3>{html.escape(title)}</h3>{desc}"
-            f"{_html_table(rows, columns, digits, links)}{empty}{more}</body></html>\n")
+    return (
+        f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+        f"<style>{style}</style></head><body><h3>{html.escape(title)}</h3>{desc}"
+        f"{_html_table(rows, columns, digits, links)}{empty}{more}</body></html>\n"
+    )
 
 
 def markdown_table(text):
@@ -468,10 +521,17 @@ def write_table(rows, columns, stem, title=None, description="", summary="", ext
     ``links``: see :func:`to_html`."""
     write_csv(rows, columns, stem + ".csv")
     with open(stem + ".md", "w") as fh:
-        fh.write((summary + "\n\n" if summary else "") + to_markdown(rows, columns)
-                 + "".join(f"\n## {h}\n\n" + to_markdown(r, c) for h, r, c in extra))
+        fh.write(
+            (summary + "\n\n" if summary else "")
+            + to_markdown(rows, columns)
+            + "".join(f"\n## {h}\n\n" + to_markdown(r, c) for h, r, c in extra)
+        )
     with open(stem + ".html", "w") as fh:
-        fh.write(to_html(rows, columns, title or os.path.basename(stem), description, summary=summary, extra=extra, links=links))
+        fh.write(
+            to_html(
+                rows, columns, title or os.path.basename(stem), description, summary=summary, extra=extra, links=links
+            )
+        )
 
 
 def write_notes(notes, stem):
@@ -480,9 +540,12 @@ def write_notes(notes, stem):
     with open(stem + ".md", "w") as fh:
         fh.write("# Notes\n\n" + "".join(f"- {n}\n" for n in items))
     with open(stem + ".html", "w") as fh:
-        fh.write("<!doctype html><html><head><meta charset='utf-8'><title>Notes</title></head>"
-                 "<body style='font-family:sans-serif'><h3>Notes</h3><ul>"
-                 + "".join(f"<li>{html.escape(n)}</li>" for n in items) + "</ul></body></html>\n")
+        fh.write(
+            "<!doctype html><html><head><meta charset='utf-8'><title>Notes</title></head>"
+            "<body style='font-family:sans-serif'><h3>Notes</h3><ul>"
+            + "".join(f"<li>{html.escape(n)}</li>" for n in items)
+            + "</ul></body></html>\n"
+        )
 
 
 BENCHMARK_COLUMNS = ("rule", "jobs", "total_s", "median_s", "max_s", "max_rss_mb")
@@ -523,6 +586,14 @@ def benchmark_rows(records):
     for rule, rs in by.items():
         s = [r["s"] for r in rs]
         rss = [r["max_rss_mb"] for r in rs if r["max_rss_mb"] is not None]
-        rows.append({"rule": rule, "jobs": len(rs), "total_s": round(sum(s), 3), "median_s": round(statistics.median(s), 3),
-                     "max_s": round(max(s), 3), "max_rss_mb": round(max(rss), 1) if rss else None})
+        rows.append(
+            {
+                "rule": rule,
+                "jobs": len(rs),
+                "total_s": round(sum(s), 3),
+                "median_s": round(statistics.median(s), 3),
+                "max_s": round(max(s), 3),
+                "max_rss_mb": round(max(rss), 1) if rss else None,
+            }
+        )
     return sorted(rows, key=lambda r: (-r["total_s"], r["rule"]))

@@ -85,6 +85,7 @@ def _centre_geodesics(shape, q, workers):
 
 # ----- the registry entries ---------------------------------------------------------------------
 
+
 def _multi(shape, k, q=DEFAULTS["q"], sigmas=SIGMAS, normalize=DEFAULTS["normalize"], workers=None):
     D, _ = _centre_geodesics(shape, q, workers)
     return pc_gau_multi_from_geodesics(D, shape.mass, sigmas, k, normalize)
@@ -107,12 +108,16 @@ def _multi_parse(slug):
     return {"q": int(m.group(1)), "sigmas": sigmas, "normalize": m.group(3) == "1"}
 
 
-def _hybrid(shape, k, k_lb=K_LB, q=DEFAULTS["q"], sigma=DEFAULTS["sigma"], normalize=DEFAULTS["normalize"], workers=None):
+def _hybrid(
+    shape, k, k_lb=K_LB, q=DEFAULTS["q"], sigma=DEFAULTS["sigma"], normalize=DEFAULTS["normalize"], workers=None
+):
     D, _ = _centre_geodesics(shape, q, workers)
     return hybrid_from_geodesics(D, shape.mass, shape.lb(min(k_lb, k))[1], k, sigma, normalize)
 
 
-def _hybrid_from_geodesics(shape, D, centers, k, k_lb=K_LB, sigma=DEFAULTS["sigma"], normalize=DEFAULTS["normalize"], **_):
+def _hybrid_from_geodesics(
+    shape, D, centers, k, k_lb=K_LB, sigma=DEFAULTS["sigma"], normalize=DEFAULTS["normalize"], **_
+):
     return hybrid_from_geodesics(D, shape.mass, shape.lb(min(k_lb, k))[1], k, sigma, normalize)
 
 
@@ -124,42 +129,102 @@ def _hybrid_parse(slug):
     import re
 
     m = re.fullmatch(r"hybrid_l(\d+)_q(\d+)_s([0-9][0-9.e+-]*)_n([01])", slug)
-    return {"k_lb": int(m.group(1)), "q": int(m.group(2)), "sigma": float(m.group(3)), "normalize": m.group(4) == "1"} if m else None
+    return (
+        {"k_lb": int(m.group(1)), "q": int(m.group(2)), "sigma": float(m.group(3)), "normalize": m.group(4) == "1"}
+        if m
+        else None
+    )
 
 
 def _q(name):
-    return Param("q", DEFAULTS["q"], "number of Gaussian centres, <= n", ("bases", name, "q"),
-                 check=registry.positive_int)
+    return Param(
+        "q", DEFAULTS["q"], "number of Gaussian centres, <= n", ("bases", name, "q"), check=registry.positive_int
+    )
 
 
 def _normalize(name):
-    return Param("normalize", DEFAULTS["normalize"], "normalize the Gaussians in the mesh inner product", ("bases", name, "normalize"))
+    return Param(
+        "normalize",
+        DEFAULTS["normalize"],
+        "normalize the Gaussians in the mesh inner product",
+        ("bases", name, "normalize"),
+    )
 
 
-registry.register_basis(Basis(
-    "pcgau_multi", "PC-GAU multi", "tab:purple", _multi,
-    params=(_q("pcgau_multi"),
-            Param("sigmas", SIGMAS, "Gaussian amplitudes of the dictionary (unit area), each > 0", ("bases", "pcgau_multi", "sigmas"),
-                  check=_sigmas_check),
-            _normalize("pcgau_multi")),
-    slug=_multi_slug, parse_slug=_multi_parse, slug_re=r"pcgau_multi_q\d+_s[0-9.e+-]+?_n[01]",
-    needs_geodesics=True, summary=("q", "sigmas"), threads=2,
-    from_geodesics=lambda shape, D, centers, k, q=DEFAULTS["q"], sigmas=SIGMAS, normalize=True, **_:
-        pc_gau_multi_from_geodesics(D, shape.mass, sigmas, k, normalize),
-    k_limit=lambda p: (p["q"] * len(p["sigmas"]), f"q x {len(p['sigmas'])} sigmas = {p['q'] * len(p['sigmas'])} Gaussians"),
-    n_limit=lambda k, p: ("q", p["q"]),
-    memory=lambda n, k, q=DEFAULTS["q"], sigmas=SIGMAS, **_: 2 * n * q * len(sigmas) * MB + 3 * (q * len(sigmas)) ** 2 * MB))
+registry.register_basis(
+    Basis(
+        "pcgau_multi",
+        "PC-GAU multi",
+        "tab:purple",
+        _multi,
+        params=(
+            _q("pcgau_multi"),
+            Param(
+                "sigmas",
+                SIGMAS,
+                "Gaussian amplitudes of the dictionary (unit area), each > 0",
+                ("bases", "pcgau_multi", "sigmas"),
+                check=_sigmas_check,
+            ),
+            _normalize("pcgau_multi"),
+        ),
+        slug=_multi_slug,
+        parse_slug=_multi_parse,
+        slug_re=r"pcgau_multi_q\d+_s[0-9.e+-]+?_n[01]",
+        needs_geodesics=True,
+        summary=("q", "sigmas"),
+        threads=2,
+        from_geodesics=lambda shape, D, centers, k, q=DEFAULTS["q"], sigmas=SIGMAS, normalize=True, **_: (
+            pc_gau_multi_from_geodesics(D, shape.mass, sigmas, k, normalize)
+        ),
+        k_limit=lambda p: (
+            p["q"] * len(p["sigmas"]),
+            f"q x {len(p['sigmas'])} sigmas = {p['q'] * len(p['sigmas'])} Gaussians",
+        ),
+        n_limit=lambda k, p: ("q", p["q"]),
+        memory=lambda n, k, q=DEFAULTS["q"], sigmas=SIGMAS, **_: (
+            2 * n * q * len(sigmas) * MB + 3 * (q * len(sigmas)) ** 2 * MB
+        ),
+    )
+)
 
-registry.register_basis(Basis(
-    "hybrid", "LB+PC-GAU", "tab:orange", _hybrid,
-    params=(Param("k_lb", K_LB, "LB eigenfunctions first; the other k - k_lb atoms are PC-GAU's", ("bases", "hybrid", "k_lb"),
-                  check=lambda v: None if v >= 0 else f"must be >= 0, got {v}"),
+registry.register_basis(
+    Basis(
+        "hybrid",
+        "LB+PC-GAU",
+        "tab:orange",
+        _hybrid,
+        params=(
+            Param(
+                "k_lb",
+                K_LB,
+                "LB eigenfunctions first; the other k - k_lb atoms are PC-GAU's",
+                ("bases", "hybrid", "k_lb"),
+                check=lambda v: None if v >= 0 else f"must be >= 0, got {v}",
+            ),
             _q("hybrid"),
-            Param("sigma", DEFAULTS["sigma"], "Gaussian amplitude of the PC-GAU atoms, > 0, for unit area", ("bases", "hybrid", "sigma"),
-                  check=registry.positive_finite),
-            _normalize("hybrid")),
-    slug=_hybrid_slug, parse_slug=_hybrid_parse, slug_re=r"hybrid_l\d+_q\d+_s[0-9][0-9.e+-]*_n[01]",
-    needs_geodesics=True, needs_lb=True, from_geodesics=_hybrid_from_geodesics, summary=("k_lb", "q", "sigma"), threads=2,
-    k_limit=lambda p: (p["q"] + p["k_lb"], f"k_lb + q = {p['k_lb'] + p['q']}: a hybrid basis has at most k_lb + q atoms"),
-    n_limit=lambda k, p: ("q", max(p["q"], p["k_lb"])),
-    memory=lambda n, k, q=DEFAULTS["q"], **_: 2 * n * q * MB + 3 * q * q * MB + 30 * n * k * MB))
+            Param(
+                "sigma",
+                DEFAULTS["sigma"],
+                "Gaussian amplitude of the PC-GAU atoms, > 0, for unit area",
+                ("bases", "hybrid", "sigma"),
+                check=registry.positive_finite,
+            ),
+            _normalize("hybrid"),
+        ),
+        slug=_hybrid_slug,
+        parse_slug=_hybrid_parse,
+        slug_re=r"hybrid_l\d+_q\d+_s[0-9][0-9.e+-]*_n[01]",
+        needs_geodesics=True,
+        needs_lb=True,
+        from_geodesics=_hybrid_from_geodesics,
+        summary=("k_lb", "q", "sigma"),
+        threads=2,
+        k_limit=lambda p: (
+            p["q"] + p["k_lb"],
+            f"k_lb + q = {p['k_lb'] + p['q']}: a hybrid basis has at most k_lb + q atoms",
+        ),
+        n_limit=lambda k, p: ("q", max(p["q"], p["k_lb"])),
+        memory=lambda n, k, q=DEFAULTS["q"], **_: 2 * n * q * MB + 3 * q * q * MB + 30 * n * k * MB,
+    )
+)

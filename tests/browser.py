@@ -24,13 +24,24 @@ import subprocess
 import tempfile
 import time
 
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         # without these, the closed network of a sandbox makes Chromium's own requests fail
-         "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         # WebGL without a GPU: ANGLE on SwiftShader, asked for (Chromium 156 still falls back to it
-         # by itself, a fallback that Chromium deprecates)
-         "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-         "--hide-scrollbars", "--mute-audio", "--remote-debugging-pipe"]
+FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    # without these, the closed network of a sandbox makes Chromium's own requests fail
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    # WebGL without a GPU: ANGLE on SwiftShader, asked for (Chromium 156 still falls back to it
+    # by itself, a fallback that Chromium deprecates)
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--hide-scrollbars",
+    "--mute-audio",
+    "--remote-debugging-pipe",
+]
 
 
 def find_chromium():
@@ -63,7 +74,9 @@ class Page:
             frames = self.send("Page.getFrameTree")["frameTree"].get("childFrames", [])
             if len(frames) <= frame:
                 raise BrowserError(f"the page has {len(frames)} child frames, not {frame + 1}")
-            params["contextId"] = self.send("Page.createIsolatedWorld", {"frameId": frames[frame]["frame"]["id"]})["executionContextId"]
+            params["contextId"] = self.send("Page.createIsolatedWorld", {"frameId": frames[frame]["frame"]["id"]})[
+                "executionContextId"
+            ]
         r = self.send("Runtime.evaluate", params, timeout=timeout)
         if "exceptionDetails" in r:
             raise BrowserError(f"{expression[:80]!r} threw: {_exception_text(r['exceptionDetails'])}")
@@ -83,8 +96,10 @@ class Page:
                 value, error = None, exc
             if value or time.monotonic() > end:
                 if not value:
-                    raise BrowserError(f"timed out after {timeout} s waiting for {expression[:80]!r}"
-                                       + (f" (last: {error})" if error else ""))
+                    raise BrowserError(
+                        f"timed out after {timeout} s waiting for {expression[:80]!r}"
+                        + (f" (last: {error})" if error else "")
+                    )
                 return value
             time.sleep(interval)
 
@@ -141,10 +156,20 @@ class Chromium:
             os.dup2(b, 4)
 
         self.stderr = open(os.path.join(self.profile, "stderr.txt"), "w")
-        self.proc = subprocess.Popen([self.executable, *FLAGS, f"--user-data-dir={self.profile}",
-                                      f"--window-size={width},{height}", "about:blank"],
-                                     stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=self.stderr,
-                                     close_fds=False, preexec_fn=descriptors)
+        self.proc = subprocess.Popen(
+            [
+                self.executable,
+                *FLAGS,
+                f"--user-data-dir={self.profile}",
+                f"--window-size={width},{height}",
+                "about:blank",
+            ],
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=self.stderr,
+            close_fds=False,
+            preexec_fn=descriptors,
+        )
         os.close(to_chrome)
         os.close(from_chrome)
         self._buf, self._id, self._pages = b"", 0, {}
@@ -213,8 +238,10 @@ class Chromium:
         page.target = target
         for domain in ("Runtime", "Log", "Page", "Network"):
             page.send(domain + ".enable")
-        page.send("Emulation.setDeviceMetricsOverride", {"width": self.width, "height": self.height,
-                                                         "deviceScaleFactor": 1, "mobile": False})
+        page.send(
+            "Emulation.setDeviceMetricsOverride",
+            {"width": self.width, "height": self.height, "deviceScaleFactor": 1, "mobile": False},
+        )
         page.send("Page.navigate", {"url": url})
         page.wait_for("document.readyState === 'complete'", timeout=timeout)
         if ready:

@@ -78,8 +78,10 @@ def torus_with_hole(nu=25, nv=20, bend=0.0, length=6):
 def write_ply(path, V, F):
     """Write an ASCII PLY file; return the path."""
     with open(path, "w") as fh:
-        fh.write(f"ply\nformat ascii 1.0\nelement vertex {len(V)}\nproperty float x\nproperty float y\n"
-                 f"property float z\nelement face {len(F)}\nproperty list uchar int vertex_indices\nend_header\n")
+        fh.write(
+            f"ply\nformat ascii 1.0\nelement vertex {len(V)}\nproperty float x\nproperty float y\n"
+            f"property float z\nelement face {len(F)}\nproperty list uchar int vertex_indices\nend_header\n"
+        )
         np.savetxt(fh, V)
         np.savetxt(fh, np.column_stack([np.full(len(F), 3), F]), fmt="%d")
     return path
@@ -98,11 +100,13 @@ def write_obj(path, V, F):
 # is the case) and returns its path; PROBLEMS[case] is what the one-line message must contain.
 # All start from the 500-vertex grid torus.
 
+
 def _torus_with(edit, writer=write_off, ext="off"):
     def make(folder, case):
         V, F = torus()
         V, F = edit(V.copy(), F.copy())
         return writer(folder / f"{case}.{ext}", V, F)
+
     return make
 
 
@@ -111,6 +115,7 @@ def _raw(data, ext="off"):
         path = folder / f"{case}.{ext}"
         path.write_bytes(data)
         return path
+
     return make
 
 
@@ -189,6 +194,7 @@ PROBLEMS = {
 # ----- odd meshes the method can use: accepted, with one warning or none ---------------------------
 # Made like the bad ones (from the 500-vertex grid torus); WARNINGS[case] is the whole warning
 # text after "<file>: ", or None when the mesh is accepted silently.
+
 
 def _self_contact(V, F):
     """Two interior vertices on opposite sides of the hole, (0, 10) and (12, 10), pulled to the

@@ -25,8 +25,13 @@ HINT = "; delete it or rerun snakemake with --forcerun "
 
 
 def write_example(path, inputs=()):
-    data = {"Phi": np.arange(600, dtype=np.float64).reshape(100, 6) / 7, "centers": np.arange(6, dtype=np.int64),
-            "flags": np.array([True, False]), "n": np.int64(100), "D": np.linspace(0, 1, 50, dtype=np.float32)}
+    data = {
+        "Phi": np.arange(600, dtype=np.float64).reshape(100, 6) / 7,
+        "centers": np.arange(6, dtype=np.int64),
+        "flags": np.array([True, False]),
+        "n": np.int64(100),
+        "D": np.linspace(0, 1, 50, dtype=np.float32),
+    }
     store.write_artifact(path, data, {"q": 6, "sigma": 0.05, "normalize": True, "stage": "example"}, inputs)
     return data
 
@@ -45,8 +50,9 @@ def test_a_job_hashes_each_input_once_and_a_rewritten_one_again(tmp_path, monkey
     src.write_bytes(b"a" * 5000)
     reads = []
     real_open = open
-    monkeypatch.setattr(store, "open", lambda p, *a, **k: reads.append(os.fspath(p)) or real_open(p, *a, **k),
-                        raising=False)
+    monkeypatch.setattr(
+        store, "open", lambda p, *a, **k: reads.append(os.fspath(p)) or real_open(p, *a, **k), raising=False
+    )
     with store.remember_digests():
         first = [store.file_digest(src) for _ in range(3)]
         assert first == [hashlib.sha256(b"a" * 5000).hexdigest()] * 3 and len(reads) == 1
@@ -90,8 +96,10 @@ def test_the_version_is_read_without_importing_the_package(tmp_path, monkeypatch
     from importlib import metadata
 
     assert store.VERSION == pcgau.__version__ == store.package_version()
-    (tmp_path / "pyproject.toml").write_text('[build-system]\nrequires = ["x"]\n\n[project]\nname = "pcgau"\nversion = "9.8.7"\n'
-                                             'dependencies = ["numpy"]\n\n[tool.x]\nversion = "0"\n')
+    (tmp_path / "pyproject.toml").write_text(
+        '[build-system]\nrequires = ["x"]\n\n[project]\nname = "pcgau"\nversion = "9.8.7"\n'
+        'dependencies = ["numpy"]\n\n[tool.x]\nversion = "0"\n'
+    )
     assert store.package_version(tmp_path) == "9.8.7"
     monkeypatch.setattr(store, "tomllib", None)
     assert store.package_version(tmp_path) == "9.8.7"
@@ -147,7 +155,10 @@ def test_a_full_disk_is_one_line_and_keeps_the_previous_file(tmp_path, monkeypat
     monkeypatch.setattr(store.h5py, "File", FullDisk)
     with pytest.raises(InputError) as exc:
         write_example(path)
-    assert str(exc.value) == f"{path}: cannot write (No space left on device); the file previously there, if any, is unchanged"
+    assert (
+        str(exc.value)
+        == f"{path}: cannot write (No space left on device); the file previously there, if any, is unchanged"
+    )
     assert path.read_bytes() == before and leftovers(tmp_path) == []
     with pytest.raises(InputError, match="cannot write"):
         store.write_artifact(tmp_path, {"x": np.zeros(2)})  # a folder is in the way
@@ -215,14 +226,17 @@ def _delete_dataset(path):
         del f["centers"]
 
 
-@pytest.mark.parametrize("damage, problem", [
-    (_truncate, "unreadable or corrupted HDF5 artifact (cannot open as HDF5: truncated file"),
-    (_garbage, "unreadable or corrupted HDF5 artifact (cannot open as HDF5: file signature not found)"),
-    (_empty, "unreadable or corrupted HDF5 artifact (cannot open as HDF5: file signature not found)"),
-    (_text, "unreadable or corrupted HDF5 artifact (cannot open as HDF5: file signature not found)"),
-    (_flip, "corrupted artifact: data of dataset(s) Phi differ from the digests stored when it was written"),
-    (_delete_dataset, "corrupted artifact: dataset(s) centers written with it are missing"),
-])
+@pytest.mark.parametrize(
+    "damage, problem",
+    [
+        (_truncate, "unreadable or corrupted HDF5 artifact (cannot open as HDF5: truncated file"),
+        (_garbage, "unreadable or corrupted HDF5 artifact (cannot open as HDF5: file signature not found)"),
+        (_empty, "unreadable or corrupted HDF5 artifact (cannot open as HDF5: file signature not found)"),
+        (_text, "unreadable or corrupted HDF5 artifact (cannot open as HDF5: file signature not found)"),
+        (_flip, "corrupted artifact: data of dataset(s) Phi differ from the digests stored when it was written"),
+        (_delete_dataset, "corrupted artifact: dataset(s) centers written with it are missing"),
+    ],
+)
 def test_a_corrupted_artifact_is_one_line_naming_it_and_how_to_rebuild_it(tmp_path, damage, problem):
     path = tmp_path / "results" / "a.h5"
     write_example(path)
@@ -266,9 +280,15 @@ def test_typed_views_and_inspect_report_corruption(tmp_path, capsys):
         read_basis(tmp_path / "basis.h5")
     assert main(["inspect", str(tmp_path / "shape.h5")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith(f"pcgau: error: {tmp_path / 'shape.h5'}: unreadable or corrupted HDF5 artifact")
+    assert len(err) == 1 and err[0].startswith(
+        f"pcgau: error: {tmp_path / 'shape.h5'}: unreadable or corrupted HDF5 artifact"
+    )
     assert main(["inspect", str(tmp_path / "basis.h5")]) == 0  # opens: shown, with the problem
-    assert capsys.readouterr().out.splitlines()[-1].startswith("integrity: corrupted artifact: data of dataset(s) Phi differ")
+    assert (
+        capsys.readouterr()
+        .out.splitlines()[-1]
+        .startswith("integrity: corrupted artifact: data of dataset(s) Phi differ")
+    )
 
 
 def test_atomic_path_and_atomic_dir(tmp_path):
@@ -310,6 +330,7 @@ def test_atomic_path_and_atomic_dir(tmp_path):
 
 
 # ----- determinism of what the artifacts hold --------------------------------------------------
+
 
 def test_lb_basis_by_lanczos_is_bitwise_repeatable():
     """Meshes above 1500 vertices use ARPACK (eigsh), whose random start vector is fixed."""

@@ -71,7 +71,9 @@ def test_on_remeshed_faust_the_criterion_lands_near_the_ground_truth_optimum(dat
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MeshWarning)  # tr_reg_007 has a self-contact: accepted
         M, N = (load_shape(data_dir / f"faust_remeshed/{n}.off") for n in ("tr_reg_000", "tr_reg_020"))
-    corr = Correspondence.from_vts(data_dir / "faust_remeshed/tr_reg_000.vts", data_dir / "faust_remeshed/tr_reg_020.vts", M.n, N.n)
+    corr = Correspondence.from_vts(
+        data_dir / "faust_remeshed/tr_reg_000.vts", data_dir / "faust_remeshed/tr_reg_020.vts", M.n, N.n
+    )
     age = {}
     for name in ("pcgau_auto", "pcgau", "lb"):
         PM, PN = pipeline.basis(M, name), pipeline.basis(N, name)
@@ -89,7 +91,10 @@ def test_the_cli_prints_and_stores_the_chosen_sigma(tmp_path, capsys):
 
     V, F = torus()
     mesh, out = write_off(tmp_path / "t.off", V, F), tmp_path / "auto.h5"
-    assert main(["basis", str(mesh), "--kind", "pcgau_auto", "--q", "100", "--k", "20", "--steps", "5", "-o", str(out)]) == 0
+    assert (
+        main(["basis", str(mesh), "--kind", "pcgau_auto", "--q", "100", "--k", "20", "--steps", "5", "-o", str(out)])
+        == 0
+    )
     data, params = read_artifact(out)
     line = capsys.readouterr().out
     assert f"sigma={float(data['sigma']):.4g}," in line and params["steps"] == 5

@@ -14,8 +14,22 @@ import h5py
 import numpy as np
 import pytest
 
-from meshes import (BAD_MESHES, ODD_MESHES, PROBLEMS, WARNINGS, grid, torus, torus_renumbered, torus_with_hole, write_bad_mesh, write_ints,
-                    write_obj, write_odd_mesh, write_off, write_ply)
+from meshes import (
+    BAD_MESHES,
+    ODD_MESHES,
+    PROBLEMS,
+    WARNINGS,
+    grid,
+    torus,
+    torus_renumbered,
+    torus_with_hole,
+    write_bad_mesh,
+    write_ints,
+    write_obj,
+    write_odd_mesh,
+    write_off,
+    write_ply,
+)
 from test_cli import FAST_BASIS, cli, pair, run_subprocess  # noqa: F401 (fixtures)
 
 N_VERTS = 500
@@ -60,6 +74,7 @@ def out(tmp_path):
 
 # --- mesh files -----------------------------------------------------------------------------
 
+
 def test_missing_mesh(cli, tmp_path, out):
     mesh = tmp_path / "nope.off"
     check_error(cli(*basis_args(mesh, out)), mesh, "no such file")
@@ -84,8 +99,9 @@ def test_empty_mesh(cli, tmp_path, out):
     check_error(cli(*basis_args(mesh, out)), mesh, "empty file")
 
 
-@pytest.mark.parametrize("ext, problem", [(".off", "cannot read mesh"), (".ply", "cannot read mesh"),
-                                          (".mat", "cannot read MATLAB file")])
+@pytest.mark.parametrize(
+    "ext, problem", [(".off", "cannot read mesh"), (".ply", "cannot read mesh"), (".mat", "cannot read MATLAB file")]
+)
 def test_binary_garbage(cli, tmp_path, out, ext, problem):
     mesh = tmp_path / f"garbage{ext}"
     mesh.write_bytes(np.random.default_rng(0).bytes(4096))
@@ -105,7 +121,9 @@ def test_faces_indexing_missing_vertices(cli, tmp_path, out):
     V, F = torus()
     F[3, 2] = N_VERTS + 7
     mesh = write_off(tmp_path / "holes.off", V, F)
-    check_error(cli(*basis_args(mesh, out)), mesh, f"a face refers to vertex {N_VERTS + 7}, but the file has {N_VERTS} vertices")
+    check_error(
+        cli(*basis_args(mesh, out)), mesh, f"a face refers to vertex {N_VERTS + 7}, but the file has {N_VERTS} vertices"
+    )
 
 
 def test_zero_area_triangles(cli, tmp_path, out):
@@ -200,19 +218,27 @@ def test_valid_quad_mesh_is_not_mistaken_for_dropped_faces(cli, tmp_path):
 
 # --- basis parameters -----------------------------------------------------------------------
 
+
 def test_q_larger_than_n(cli, pair, out):
-    check_error(cli("basis", pair[0], "--q", "600", "--k", "20", "-o", out), "q",
-                f"q=600 exceeds the number of vertices of {pair[0]} ({N_VERTS})")
+    check_error(
+        cli("basis", pair[0], "--q", "600", "--k", "20", "-o", out),
+        "q",
+        f"q=600 exceeds the number of vertices of {pair[0]} ({N_VERTS})",
+    )
 
 
 def test_k_larger_than_q(cli, pair, out):
-    check_error(cli("basis", pair[0], "--q", "50", "--k", "60", "-o", out), "k",
-                "k=60 exceeds q, the number of Gaussians (50)")
+    check_error(
+        cli("basis", pair[0], "--q", "50", "--k", "60", "-o", out), "k", "k=60 exceeds q, the number of Gaussians (50)"
+    )
 
 
 def test_lb_k_larger_than_n(cli, pair, out):
-    check_error(cli("basis", pair[0], "--kind", "lb", "--k", "500", "-o", out), "k",
-                f"k=500 exceeds the number of vertices of {pair[0]} minus one ({N_VERTS - 1})")
+    check_error(
+        cli("basis", pair[0], "--kind", "lb", "--k", "500", "-o", out),
+        "k",
+        f"k=500 exceeds the number of vertices of {pair[0]} minus one ({N_VERTS - 1})",
+    )
 
 
 @pytest.mark.parametrize("sigma", ["0", "-0.05", "nan"])
@@ -225,6 +251,7 @@ def test_q_not_positive(cli, pair, out):
 
 
 # --- match: correspondences and landmarks ---------------------------------------------------
+
 
 def match_args(pair, *extra, method="gt"):
     return ["match", *pair, "--method", method, *FAST_BASIS, *extra]
@@ -244,53 +271,74 @@ def test_gt_without_correspondence(cli, pair, map_out):
 
 @pytest.mark.parametrize("landmarks, problem", [("0,600", "[600]"), ("-1,3", "[-1]")])
 def test_identity_landmarks_out_of_range(cli, pair, map_out, landmarks, problem):
-    check_error(cli(*match_args(pair, "--correspondence", "identity", "identity", f"--landmarks={landmarks}",
-                                "-o", map_out)),
-                "landmarks", f"vertex ids out of range or without correspondence: {problem}")
+    check_error(
+        cli(*match_args(pair, "--correspondence", "identity", "identity", f"--landmarks={landmarks}", "-o", map_out)),
+        "landmarks",
+        f"vertex ids out of range or without correspondence: {problem}",
+    )
 
 
 def test_vts_landmarks_out_of_range(cli, pair, tmp_path, map_out):
     vts = [write_ints(tmp_path / f"{n}.vts", np.arange(1, 101)) for n in ("src", "tgt")]
-    check_error(cli(*match_args(pair, "--correspondence", *vts, "--landmarks", "5,100", "-o", map_out)),
-                "landmarks", "vts rows must be in 0..99, got 5..100")
+    check_error(
+        cli(*match_args(pair, "--correspondence", *vts, "--landmarks", "5,100", "-o", map_out)),
+        "landmarks",
+        "vts rows must be in 0..99, got 5..100",
+    )
 
 
 def test_landmarks_without_correspondence(cli, pair, map_out):
-    check_error(cli(*match_args(pair, "--landmarks", "1,2", "-o", map_out, method="no17")),
-                "landmarks", "landmarks index the correspondence")
+    check_error(
+        cli(*match_args(pair, "--landmarks", "1,2", "-o", map_out, method="no17")),
+        "landmarks",
+        "landmarks index the correspondence",
+    )
 
 
 def test_vts_files_of_different_lengths(cli, pair, tmp_path, map_out):
     a = write_ints(tmp_path / "src.vts", np.arange(1, 101))
     b = write_ints(tmp_path / "tgt.vts", np.arange(1, 100))
-    check_error(cli(*match_args(pair, "--correspondence", a, b, "-o", map_out)), b,
-                f"has 99 rows but {a} has 100")
+    check_error(cli(*match_args(pair, "--correspondence", a, b, "-o", map_out)), b, f"has 99 rows but {a} has 100")
 
 
 @pytest.mark.parametrize("bad", [0, N_VERTS + 1])
 def test_vts_index_out_of_range(cli, pair, tmp_path, map_out, bad):
     a = write_ints(tmp_path / "src.vts", np.arange(1, 101))
     b = write_ints(tmp_path / "tgt.vts", np.r_[np.arange(1, 100), bad])
-    check_error(cli(*match_args(pair, "--correspondence", a, b, "-o", map_out)), b,
-                f"vts indices must be 1-based vertex ids in 1..{N_VERTS}")
+    check_error(
+        cli(*match_args(pair, "--correspondence", a, b, "-o", map_out)),
+        b,
+        f"vts indices must be 1-based vertex ids in 1..{N_VERTS}",
+    )
 
 
 def test_map_file_of_wrong_length(cli, pair, tmp_path, map_out):
     m = write_ints(tmp_path / "gt.map", np.arange(N_VERTS - 1))
-    check_error(cli(*match_args(pair, "--correspondence", "map", m, "-o", map_out)), m,
-                f"map has {N_VERTS - 1} entries but the target mesh has {N_VERTS} vertices")
+    check_error(
+        cli(*match_args(pair, "--correspondence", "map", m, "-o", map_out)),
+        m,
+        f"map has {N_VERTS - 1} entries but the target mesh has {N_VERTS} vertices",
+    )
 
 
 @pytest.mark.parametrize("bad", [-1, N_VERTS])
 def test_map_index_out_of_range(cli, pair, tmp_path, map_out, bad):
     m = write_ints(tmp_path / "gt.map", np.r_[np.arange(N_VERTS - 1), bad])
-    check_error(cli(*match_args(pair, "--correspondence", "map", m, "-o", map_out)), m,
-                f"map indices must be 0-based source vertex ids in 0..{N_VERTS - 1}")
+    check_error(
+        cli(*match_args(pair, "--correspondence", "map", m, "-o", map_out)),
+        m,
+        f"map indices must be 0-based source vertex ids in 0..{N_VERTS - 1}",
+    )
 
 
-@pytest.mark.parametrize("content, problem", [(b"1\n2\nthree\n", "expected integers only"),
-                                              (b"1\n2.5\n", "expected integers only"),
-                                              (b"\x80\xff\x00garbage", "not a text file of integers")])
+@pytest.mark.parametrize(
+    "content, problem",
+    [
+        (b"1\n2\nthree\n", "expected integers only"),
+        (b"1\n2.5\n", "expected integers only"),
+        (b"\x80\xff\x00garbage", "not a text file of integers"),
+    ],
+)
 def test_map_file_not_integers(cli, pair, tmp_path, map_out, content, problem):
     m = tmp_path / "gt.map"
     m.write_bytes(content)
@@ -303,36 +351,81 @@ def test_missing_correspondence_file(cli, pair, tmp_path, map_out):
 
 
 def test_unsupported_correspondence_specs(cli, pair, tmp_path, map_out):
-    check_error(cli(*match_args(pair, "--correspondence", "identity", tmp_path / "t.vts", "-o", map_out)),
-                "correspondence", "unsupported pair of specs")
+    check_error(
+        cli(*match_args(pair, "--correspondence", "identity", tmp_path / "t.vts", "-o", map_out)),
+        "correspondence",
+        "unsupported pair of specs",
+    )
 
 
 def test_identity_between_different_vertex_counts(cli, pair, tmp_path, map_out):
     small = write_off(tmp_path / "small.off", *torus(20, 15))
-    check_error(cli("match", pair[0], small, "--method", "gt", *FAST_BASIS, "--correspondence", "identity",
-                    "identity", "-o", map_out),
-                f"{pair[0]}, {small}", "identity needs the same vertices: 500 and 300")
+    check_error(
+        cli(
+            "match",
+            pair[0],
+            small,
+            "--method",
+            "gt",
+            *FAST_BASIS,
+            "--correspondence",
+            "identity",
+            "identity",
+            "-o",
+            map_out,
+        ),
+        f"{pair[0]}, {small}",
+        "identity needs the same vertices: 500 and 300",
+    )
 
 
 def test_identity_between_meshes_of_another_connectivity(cli, pair, tmp_path, map_out):
     """Equal vertex counts, other triangles: identity is no ground truth (it gave an AGE of
     about 0.26 with no warning); the faces' order and the corners' order may differ."""
     other = write_off(tmp_path / "flipped.off", *torus_renumbered())
-    check_error(cli("match", pair[0], other, "--method", "gt", *FAST_BASIS, "--correspondence", "identity",
-                    "identity", "-o", map_out),
-                f"{pair[0]}, {other}", "identity needs one connectivity: 500 vertices each but 0% of the triangles in common")
+    check_error(
+        cli(
+            "match",
+            pair[0],
+            other,
+            "--method",
+            "gt",
+            *FAST_BASIS,
+            "--correspondence",
+            "identity",
+            "identity",
+            "-o",
+            map_out,
+        ),
+        f"{pair[0]}, {other}",
+        "identity needs one connectivity: 500 vertices each but 0% of the triangles in common",
+    )
     assert not os.path.exists(map_out)
     V, F = torus(bend=0.15)
     shuffled = write_off(tmp_path / "shuffled.off", V, np.roll(F[::-1], 1, axis=1))  # faces and corners reordered
-    code, _, err = cli("match", pair[0], shuffled, "--method", "gt", *FAST_BASIS, "--correspondence", "identity", "identity",
-                       "-o", tmp_path / "accepted.txt")
+    code, _, err = cli(
+        "match",
+        pair[0],
+        shuffled,
+        "--method",
+        "gt",
+        *FAST_BASIS,
+        "--correspondence",
+        "identity",
+        "identity",
+        "-o",
+        tmp_path / "accepted.txt",
+    )
     assert code == 0, err
 
 
 def test_q_larger_than_the_smaller_mesh(cli, pair, tmp_path, map_out):
     small = write_off(tmp_path / "small.off", *torus(20, 15))
-    check_error(cli("match", pair[0], small, "--method", "no17", "--q", "400", "--k", "20", "-o", map_out), "q",
-                f"q=400 exceeds the number of vertices of {small} (300)")
+    check_error(
+        cli("match", pair[0], small, "--method", "no17", "--q", "400", "--k", "20", "-o", map_out),
+        "q",
+        f"q=400 exceeds the number of vertices of {small} (300)",
+    )
 
 
 def test_k0_larger_than_k(cli, pair, map_out):
@@ -340,19 +433,24 @@ def test_k0_larger_than_k(cli, pair, map_out):
 
 
 def test_too_many_lb_descriptors(cli, pair, map_out):
-    check_error(cli(*match_args(pair, "--lb-descriptors", "600", "-o", map_out, method="no17")), "lb-descriptors",
-                f"lb-descriptors=600 exceeds the number of vertices of {pair[0]} minus one ({N_VERTS - 1})")
+    check_error(
+        cli(*match_args(pair, "--lb-descriptors", "600", "-o", map_out, method="no17")),
+        "lb-descriptors",
+        f"lb-descriptors=600 exceeds the number of vertices of {pair[0]} minus one ({N_VERTS - 1})",
+    )
 
 
 def test_unwritable_map_leaves_nothing_behind(cli, pair, tmp_path):
     target = tmp_path / "taken"
     target.mkdir()
-    check_error(cli(*match_args(pair, "--correspondence", "identity", "identity", "-o", target)), target,
-                "cannot write")
+    check_error(
+        cli(*match_args(pair, "--correspondence", "identity", "identity", "-o", target)), target, "cannot write"
+    )
     assert not list(tmp_path.glob(".*tmp")) and os.listdir(target) == []
 
 
 # --- inspect and usage ----------------------------------------------------------------------
+
 
 def test_inspect_missing_or_not_hdf5(cli, pair, tmp_path):
     check_error(cli("inspect", tmp_path / "none.h5"), tmp_path / "none.h5", "no such file")
@@ -366,12 +464,18 @@ def test_inspect_missing_or_not_hdf5(cli, pair, tmp_path):
     check_error(cli("inspect", broken), broken, "unreadable or corrupted HDF5 artifact")
 
 
-@pytest.mark.parametrize("argv, what, problem", [
-    (["basis", "m.off", "--q", "many", "-o", "x.h5"], "--q", "invalid int value: 'many'"),
-    (["basis", "m.off", "--kind", "fourier", "-o", "x.h5"], "--kind", "invalid choice: 'fourier'"),
-    (["match", "a.off", "b.off", "--method", "gt", "--landmarks", "1;2"], "--landmarks",
-     "expected comma-separated integers"),
-])
+@pytest.mark.parametrize(
+    "argv, what, problem",
+    [
+        (["basis", "m.off", "--q", "many", "-o", "x.h5"], "--q", "invalid int value: 'many'"),
+        (["basis", "m.off", "--kind", "fourier", "-o", "x.h5"], "--kind", "invalid choice: 'fourier'"),
+        (
+            ["match", "a.off", "b.off", "--method", "gt", "--landmarks", "1;2"],
+            "--landmarks",
+            "expected comma-separated integers",
+        ),
+    ],
+)
 def test_usage_errors(cli, argv, what, problem):
     check_error(cli(*argv), what, problem)
 
@@ -387,13 +491,18 @@ def test_missing_required_arguments(cli):
 def test_subprocess_prints_one_line_and_no_traceback(tmp_path, case):
     V, F = torus()
     V[0, 0] = np.nan
-    mesh = {"missing": tmp_path / "none.off", "nan": write_off(tmp_path / "nan.off", V, F),
-            "usage": tmp_path / "none.off"}[case]
+    mesh = {
+        "missing": tmp_path / "none.off",
+        "nan": write_off(tmp_path / "nan.off", V, F),
+        "usage": tmp_path / "none.off",
+    }[case]
     extra = ["--sigma", "wide"] if case == "usage" else []
     proc = run_subprocess("basis", mesh, *extra, "-o", tmp_path / "out.h5")
-    expected = {"missing": f"pcgau: error: {mesh}: no such file",
-                "nan": f"pcgau: error: {mesh}: 1 of {N_VERTS} vertices have NaN or infinite coordinates",
-                "usage": "pcgau: error: --sigma: invalid float value: 'wide' (see pcgau basis --help)"}[case]
+    expected = {
+        "missing": f"pcgau: error: {mesh}: no such file",
+        "nan": f"pcgau: error: {mesh}: 1 of {N_VERTS} vertices have NaN or infinite coordinates",
+        "usage": "pcgau: error: --sigma: invalid float value: 'wide' (see pcgau basis --help)",
+    }[case]
     assert proc.returncode == 2
     assert proc.stdout == ""
     assert proc.stderr.strip().splitlines()[-1] == expected
@@ -402,6 +511,7 @@ def test_subprocess_prints_one_line_and_no_traceback(tmp_path, case):
 
 
 # --- every bad mesh of issue 5, through the library and the CLI -------------------------------
+
 
 @pytest.mark.parametrize("case", sorted(BAD_MESHES))
 def test_library_refuses_bad_mesh(tmp_path, case):
@@ -472,12 +582,19 @@ def test_subprocess_warning_is_one_line(tmp_path):
     assert proc.returncode == 0, proc.stderr
     check_one_warning(proc.stderr, mesh, WARNINGS["selfcontact"])
     fins = write_odd_mesh(tmp_path, "fins")
-    proc = run_subprocess("match", mesh, fins, *FAST_BASIS, "--method", "gt", "--correspondence", "identity", "identity")
+    proc = run_subprocess(
+        "match", mesh, fins, *FAST_BASIS, "--method", "gt", "--correspondence", "identity", "identity"
+    )
     assert proc.returncode == 0, proc.stderr
-    assert warning_lines(proc.stderr)[:2] == [f"pcgau: warning: {mesh}: {WARNINGS['selfcontact']}", f"pcgau: warning: {fins}: {WARNINGS['fins']}"]
+    assert warning_lines(proc.stderr)[:2] == [
+        f"pcgau: warning: {mesh}: {WARNINGS['selfcontact']}",
+        f"pcgau: warning: {fins}: {WARNINGS['fins']}",
+    ]
     # the fins are triangles the other mesh lacks: identity still holds by vertex order, with a warning
-    assert warning_lines(proc.stderr)[2:] == [f"pcgau: warning: {mesh}, {fins}: identity: 99.7% of the triangles in common; "
-                                              "the vertex order is taken as the correspondence"]
+    assert warning_lines(proc.stderr)[2:] == [
+        f"pcgau: warning: {mesh}, {fins}: identity: 99.7% of the triangles in common; "
+        "the vertex order is taken as the correspondence"
+    ]
 
 
 @pytest.mark.slow
@@ -498,8 +615,10 @@ def test_seam_is_refused_because_it_cuts_the_surface():
     assert PROBLEMS["seam"] in str(exc.value) and "merge" not in exc.value.problem.lower().replace("merges nothing", "")
     d = geodesics_from(Vc, Fc, np.array([N_VERTS + 2]))[:, 0]  # from the copy of vertex (3, 0), mid-seam
     assert d[60] > 0.4  # its original, at the same position
-    evals = [la.eigh(cotmatrix(W, G).toarray(), massmatrix(W, G).toarray(), eigvals_only=True, subset_by_index=[1, 20])
-             for W, G in ((V, F), (Vc, Fc))]
+    evals = [
+        la.eigh(cotmatrix(W, G).toarray(), massmatrix(W, G).toarray(), eigvals_only=True, subset_by_index=[1, 20])
+        for W, G in ((V, F), (Vc, Fc))
+    ]
     assert np.abs(evals[1] / evals[0] - 1).max() > 0.02
 
 
@@ -524,14 +643,21 @@ def test_failed_load_keeps_the_working_directory(tmp_path, monkeypatch):
     assert os.getcwd() == str(tmp_path)
 
 
-@pytest.mark.parametrize("name, content, problem", [
-    ("mesh.txt", "off", "unsupported extension '.txt' (pcgau reads .off .ply .obj .stl .mat); its content looks like OFF: rename it to .off"),
-    ("mesh", "off", "no file extension (pcgau reads .off .ply .obj .stl .mat); its content looks like OFF"),
-    ("mesh.xyz", "garbage", "unsupported extension '.xyz' (pcgau reads .off .ply .obj .stl .mat)"),
-    ("mesh.obj", "off", "named .obj but its content is OFF: rename it to .off"),
-    ("mesh.off", "ply", "named .off but its content is PLY: rename it to .ply"),
-    ("mesh.ply", "obj", "named .ply but its content is OBJ: rename it to .obj"),
-])
+@pytest.mark.parametrize(
+    "name, content, problem",
+    [
+        (
+            "mesh.txt",
+            "off",
+            "unsupported extension '.txt' (pcgau reads .off .ply .obj .stl .mat); its content looks like OFF: rename it to .off",
+        ),
+        ("mesh", "off", "no file extension (pcgau reads .off .ply .obj .stl .mat); its content looks like OFF"),
+        ("mesh.xyz", "garbage", "unsupported extension '.xyz' (pcgau reads .off .ply .obj .stl .mat)"),
+        ("mesh.obj", "off", "named .obj but its content is OFF: rename it to .off"),
+        ("mesh.off", "ply", "named .off but its content is PLY: rename it to .ply"),
+        ("mesh.ply", "obj", "named .ply but its content is OBJ: rename it to .obj"),
+    ],
+)
 def test_wrong_extension(cli, tmp_path, out, name, content, problem):
     mesh = tmp_path / name
     if content == "garbage":
@@ -560,21 +686,26 @@ def test_stl_facet_with_nan_corner(cli, tmp_path, out, binary):
     assert code == 0 and f"n={N_VERTS}" in stdout  # the clean STL is fine (corners merged)
     data = bytearray(mesh.read_bytes())
     if binary:
-        data[84 + 12:84 + 16] = struct.pack("<f", float("nan"))  # first corner of the first facet
+        data[84 + 12 : 84 + 16] = struct.pack("<f", float("nan"))  # first corner of the first facet
     else:
         text = data.decode()
         line = next(ln for ln in text.splitlines() if ln.strip().startswith("vertex"))
         data = text.replace(line, "vertex nan 0 0", 1).encode()
     mesh.write_bytes(bytes(data))
-    check_error(cli(*basis_args(mesh, out)), mesh, "1 of 1000 facets have NaN or infinite coordinates or repeat a corner")
+    check_error(
+        cli(*basis_args(mesh, out)), mesh, "1 of 1000 facets have NaN or infinite coordinates or repeat a corner"
+    )
 
 
-@pytest.mark.parametrize("arrays, problem", [
-    ({"VERT": np.zeros((3, 500)), "TRIV": np.ones((10, 3))}, "VERT must be an (n, 3) array, got shape (3, 500)"),
-    ({"VERT": np.zeros((500, 3)), "TRIV": np.full((10, 3), 1.5)}, "TRIV must hold 1-based integer vertex indices"),
-    ({"VERT": np.zeros((500, 3)), "TRIV": np.zeros((10, 3))}, "TRIV must hold 1-based integer vertex indices"),
-    ({"X": np.zeros(5)}, "no struct with VERT/TRIV or X,Y,Z/TRIV found"),
-])
+@pytest.mark.parametrize(
+    "arrays, problem",
+    [
+        ({"VERT": np.zeros((3, 500)), "TRIV": np.ones((10, 3))}, "VERT must be an (n, 3) array, got shape (3, 500)"),
+        ({"VERT": np.zeros((500, 3)), "TRIV": np.full((10, 3), 1.5)}, "TRIV must hold 1-based integer vertex indices"),
+        ({"VERT": np.zeros((500, 3)), "TRIV": np.zeros((10, 3))}, "TRIV must hold 1-based integer vertex indices"),
+        ({"X": np.zeros(5)}, "no struct with VERT/TRIV or X,Y,Z/TRIV found"),
+    ],
+)
 def test_bad_mat_arrays(cli, tmp_path, out, arrays, problem):
     import scipy.io
 
@@ -593,6 +724,7 @@ def test_fewer_vertices_than_q_in_the_library(tmp_path):
 
 
 # --- a mesh with holes works ------------------------------------------------------------------
+
 
 def test_open_square_has_the_neumann_spectrum():
     """The unit square is an open surface: the cotangent Laplacian has natural (Neumann)
@@ -664,24 +796,54 @@ def plan_error(config, **kwargs):
 def test_good_user_config_makes_a_plan(user_meshes):
     from pcgau import workflow as wfc
 
-    for corr, extra in (("vts", {"landmarks": [0, 99]}), ("identity", {"landmarks": [0, 499]}),
-                        ("map", {"maps": str(user_meshes / "{source}_{target}.map"), "landmarks": [0, 499]})):
+    for corr, extra in (
+        ("vts", {"landmarks": [0, 99]}),
+        ("identity", {"landmarks": [0, 499]}),
+        ("map", {"maps": str(user_meshes / "{source}_{target}.map"), "landmarks": [0, 499]}),
+    ):
         plan = wfc.make_plan(plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": corr, **extra}))
         assert plan.datasets["mine"].n == {"s0": 500, "s1": 500, "s2": 500} and not plan.bad_meshes
 
 
-@pytest.mark.parametrize("corr, edit, message", [
-    ("vts", ("s1.vts", np.arange(1, 100)), "config datasets.mine.correspondence: {d}/s1.vts has 99 rows but {d}/s0.vts has 100: "
-                                           ".vts files must list the same template points"),
-    ("vts", ("s2.vts", np.r_[np.arange(1, 100), 501]), "config datasets.mine.correspondence: {d}/s2.vts: vts indices must be "
-                                                       "1-based vertex ids in 1..500 (found 1..501)"),
-    ("vts", ("s0.vts", np.r_[0, np.arange(1, 100)]), "{d}/s0.vts: vts indices must be 1-based vertex ids in 1..500 (found 0..99)"),
-    ("map", ("s0_s2.map", np.arange(N_VERTS - 1)), "config datasets.mine.maps: {d}/s0_s2.map: map has 499 entries but the target "
-                                                   "mesh has 500 vertices (source s0, target s2)"),
-    ("map", ("s2_s1.map", np.r_[np.arange(N_VERTS - 1), N_VERTS]), "config datasets.mine.maps: {d}/s2_s1.map: map indices must be "
-                                                                   "0-based source vertex ids in 0..499 (found 0..500)"),
-    ("map", ("s1_s0.map", np.r_[-1, np.arange(N_VERTS - 1)]), "{d}/s1_s0.map: map indices must be 0-based source vertex ids"),
-])
+@pytest.mark.parametrize(
+    "corr, edit, message",
+    [
+        (
+            "vts",
+            ("s1.vts", np.arange(1, 100)),
+            "config datasets.mine.correspondence: {d}/s1.vts has 99 rows but {d}/s0.vts has 100: "
+            ".vts files must list the same template points",
+        ),
+        (
+            "vts",
+            ("s2.vts", np.r_[np.arange(1, 100), 501]),
+            "config datasets.mine.correspondence: {d}/s2.vts: vts indices must be "
+            "1-based vertex ids in 1..500 (found 1..501)",
+        ),
+        (
+            "vts",
+            ("s0.vts", np.r_[0, np.arange(1, 100)]),
+            "{d}/s0.vts: vts indices must be 1-based vertex ids in 1..500 (found 0..99)",
+        ),
+        (
+            "map",
+            ("s0_s2.map", np.arange(N_VERTS - 1)),
+            "config datasets.mine.maps: {d}/s0_s2.map: map has 499 entries but the target "
+            "mesh has 500 vertices (source s0, target s2)",
+        ),
+        (
+            "map",
+            ("s2_s1.map", np.r_[np.arange(N_VERTS - 1), N_VERTS]),
+            "config datasets.mine.maps: {d}/s2_s1.map: map indices must be "
+            "0-based source vertex ids in 0..499 (found 0..500)",
+        ),
+        (
+            "map",
+            ("s1_s0.map", np.r_[-1, np.arange(N_VERTS - 1)]),
+            "{d}/s1_s0.map: map indices must be 0-based source vertex ids",
+        ),
+    ],
+)
 def test_bad_correspondence_files_stop_the_plan(user_meshes, corr, edit, message):
     write_ints(user_meshes / edit[0], edit[1])
     extra = {"maps": str(user_meshes / "{source}_{target}.map")} if corr == "map" else {}
@@ -696,41 +858,78 @@ def test_bad_correspondence_text_stops_the_plan(user_meshes):
     assert plan_error(cfg) == f"config datasets.mine.correspondence: {user_meshes}/s1.vts: expected integers only"
 
 
-@pytest.mark.parametrize("corr, landmarks, message", [
-    ("identity", [0, 500], "config datasets.mine.landmarks: vertex id 500 out of range for {d}/s0.off (500 vertices)"),
-    ("none", [3, 900], "config datasets.mine.landmarks: vertex id 900 out of range for {d}/s0.off (500 vertices)"),
-    ("vts", [5, 100], "config datasets.mine.landmarks: vts row 100 out of range: the .vts files have 100 rows (0-based rows 0..99)"),
-    ("map", [0, 500], "config datasets.mine.landmarks: vertex id 500 out of range for {d}/s0.off (500 vertices)"),
-    ("vts", {"fps": 101}, "config datasets.mine.landmarks: fps: 101 exceeds the 100 corresponded points"),
-    ("identity", {"fps": 501}, "config datasets.mine.landmarks: fps: 501 exceeds the 500 corresponded points"),
-])
+@pytest.mark.parametrize(
+    "corr, landmarks, message",
+    [
+        (
+            "identity",
+            [0, 500],
+            "config datasets.mine.landmarks: vertex id 500 out of range for {d}/s0.off (500 vertices)",
+        ),
+        ("none", [3, 900], "config datasets.mine.landmarks: vertex id 900 out of range for {d}/s0.off (500 vertices)"),
+        (
+            "vts",
+            [5, 100],
+            "config datasets.mine.landmarks: vts row 100 out of range: the .vts files have 100 rows (0-based rows 0..99)",
+        ),
+        ("map", [0, 500], "config datasets.mine.landmarks: vertex id 500 out of range for {d}/s0.off (500 vertices)"),
+        ("vts", {"fps": 101}, "config datasets.mine.landmarks: fps: 101 exceeds the 100 corresponded points"),
+        ("identity", {"fps": 501}, "config datasets.mine.landmarks: fps: 501 exceeds the 500 corresponded points"),
+    ],
+)
 def test_landmarks_out_of_range_stop_the_plan(user_meshes, corr, landmarks, message):
     extra = {"maps": str(user_meshes / "{source}_{target}.map")} if corr == "map" else {}
-    cfg = plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": corr, "landmarks": landmarks, **extra})
+    cfg = plan_config(
+        mine={"meshes": str(user_meshes / "*.off"), "correspondence": corr, "landmarks": landmarks, **extra}
+    )
     assert plan_error(cfg) == message.format(d=user_meshes)
 
 
-@pytest.mark.parametrize("change, message", [
-    ({"bases": {"pcgau": {"q": 50, "sigma": 0}}}, "config bases.pcgau.sigma: must be > 0 and finite, got 0.0"),
-    ({"bases": {"pcgau": {"q": 50, "sigma": -0.05}}}, "config bases.pcgau.sigma: must be > 0 and finite, got -0.05"),
-    ({"bases": {"pcgau": {"q": 50, "sigma": float("inf")}}}, "config bases.pcgau.sigma: must be > 0 and finite, got inf"),
-    ({"k": 60}, "config k: k=60 exceeds q=50: a PC-GAU basis has at most q atoms"),
-    ({"datasets": {"synthetic": {"enabled": False}, "mine": {"meshes": "nowhere/*.off", "correspondence": "none"}}},
-     "config datasets.mine.meshes: glob 'nowhere/*.off' matches no file"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"bases": {"pcgau": {"q": 50, "sigma": 0}}}, "config bases.pcgau.sigma: must be > 0 and finite, got 0.0"),
+        (
+            {"bases": {"pcgau": {"q": 50, "sigma": -0.05}}},
+            "config bases.pcgau.sigma: must be > 0 and finite, got -0.05",
+        ),
+        (
+            {"bases": {"pcgau": {"q": 50, "sigma": float("inf")}}},
+            "config bases.pcgau.sigma: must be > 0 and finite, got inf",
+        ),
+        ({"k": 60}, "config k: k=60 exceeds q=50: a PC-GAU basis has at most q atoms"),
+        (
+            {
+                "datasets": {
+                    "synthetic": {"enabled": False},
+                    "mine": {"meshes": "nowhere/*.off", "correspondence": "none"},
+                }
+            },
+            "config datasets.mine.meshes: glob 'nowhere/*.off' matches no file",
+        ),
+    ],
+)
 def test_bad_parameters_stop_the_plan(user_meshes, change, message):
     cfg = dict(plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": "none"}), **change)
     assert plan_error(cfg) == message
     assert plan_error(cfg, bad_meshes="collect") == message
 
 
-@pytest.mark.parametrize("change, message", [
-    ({"sigmaa": 0.05}, "config (top level): Additional properties are not allowed ('sigmaa' was unexpected)"),
-    ({"bases": {"pcgau": {"sgima": 0.05}}}, "config bases.pcgau: Additional properties are not allowed ('sgima' was unexpected)"),
-    ({"datasets": {"mine": {"meshes": "x/*.off", "correspondance": "vts"}}},
-     "config datasets.mine: Additional properties are not allowed ('correspondance' was unexpected)"),
-    ({"bases": {"pcgau": {"sigma": 0}}}, "config bases.pcgau.sigma: 0 is less than or equal to the minimum of 0"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"sigmaa": 0.05}, "config (top level): Additional properties are not allowed ('sigmaa' was unexpected)"),
+        (
+            {"bases": {"pcgau": {"sgima": 0.05}}},
+            "config bases.pcgau: Additional properties are not allowed ('sgima' was unexpected)",
+        ),
+        (
+            {"datasets": {"mine": {"meshes": "x/*.off", "correspondance": "vts"}}},
+            "config datasets.mine: Additional properties are not allowed ('correspondance' was unexpected)",
+        ),
+        ({"bases": {"pcgau": {"sigma": 0}}}, "config bases.pcgau.sigma: 0 is less than or equal to the minimum of 0"),
+    ],
+)
 def test_unknown_keys_and_bad_values_fail_the_schema(change, message):
     """The Snakefile validates the config against config/schema.yaml first; this is the line it prints."""
     from pathlib import Path
@@ -748,6 +947,7 @@ def test_unknown_keys_and_bad_values_fail_the_schema(change, message):
 
 # --- bad meshes in the plan: stop (default) or leave out (bad_meshes="collect") ----------------
 
+
 def test_plan_leaves_bad_meshes_out_when_collecting(user_meshes, tmp_path):
     from pcgau import InputError
     from pcgau import workflow as wfc
@@ -759,16 +959,24 @@ def test_plan_leaves_bad_meshes_out_when_collecting(user_meshes, tmp_path):
     broken.mkdir()
     write_off(broken / "only.off", *torus())
     write_bad_mesh(broken, "nan")
-    cfg = plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": "none", "pairs": [["s0", "s1"], ["s1", "empty"]]},
-                      broken={"meshes": str(broken / "*.off"), "correspondence": "none"})
+    cfg = plan_config(
+        mine={"meshes": str(user_meshes / "*.off"), "correspondence": "none", "pairs": [["s0", "s1"], ["s1", "empty"]]},
+        broken={"meshes": str(broken / "*.off"), "correspondence": "none"},
+    )
     with pytest.raises(InputError, match="empty.off: empty file"):  # the first, by name
         wfc.make_plan(cfg)
 
     cache = tmp_path / "meshes.json"
     plan = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
     assert set(plan.bad_meshes) == {("mine", "empty"), ("mine", "seam"), ("mine", "small"), ("broken", "nan")}
-    assert plan.bad_meshes[("mine", "empty")] == (str(user_meshes / "empty.off"), f"{user_meshes}/empty.off: {PROBLEMS['empty']}")
-    assert plan.bad_meshes[("mine", "small")][1] == f"config bases.pcgau.q: q=50 is not below the 30 vertices of {user_meshes}/small.off (dataset mine)"
+    assert plan.bad_meshes[("mine", "empty")] == (
+        str(user_meshes / "empty.off"),
+        f"{user_meshes}/empty.off: {PROBLEMS['empty']}",
+    )
+    assert (
+        plan.bad_meshes[("mine", "small")][1]
+        == f"config bases.pcgau.q: q=50 is not below the 30 vertices of {user_meshes}/small.off (dataset mine)"
+    )
     ds = plan.datasets["mine"]
     assert ds.shapes == ["s0", "s1", "s2"] and ds.pairs == [("s0", "s1")]  # the pair with a bad mesh is gone
     assert "broken" not in plan.datasets  # one usable mesh left: nothing to match
@@ -808,11 +1016,15 @@ def test_plan_with_no_usable_dataset_stops_even_with_keep_going(tmp_path):
 
     write_off(tmp_path / "a.off", *torus())
     write_bad_mesh(tmp_path, "garbage")
-    plan = wfc.make_plan(plan_config(mine={"meshes": str(tmp_path / "*.off"), "correspondence": "none"}), bad_meshes="collect")
+    plan = wfc.make_plan(
+        plan_config(mine={"meshes": str(tmp_path / "*.off"), "correspondence": "none"}), bad_meshes="collect"
+    )
     assert not plan.datasets
     stop, lines = plan.unusable_mesh_report(keep_going=True)
-    assert stop and lines == [f"pcgau config error: {tmp_path}/garbage.off: {PROBLEMS['garbage']} (Invalid file) "
-                              "(no dataset has two usable meshes left)"]
+    assert stop and lines == [
+        f"pcgau config error: {tmp_path}/garbage.off: {PROBLEMS['garbage']} (Invalid file) "
+        "(no dataset has two usable meshes left)"
+    ]
 
 
 def test_plan_prints_each_mesh_warning_once_also_from_the_cache(user_meshes, tmp_path, capsys):
@@ -823,8 +1035,10 @@ def test_plan_prints_each_mesh_warning_once_also_from_the_cache(user_meshes, tmp
     from pcgau import workflow as wfc
 
     fins, contact = write_odd_mesh(user_meshes, "fins"), write_odd_mesh(user_meshes, "selfcontact")
-    cfg = plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": "identity"},
-                      again={"meshes": str(user_meshes / "*.off"), "correspondence": "identity"})
+    cfg = plan_config(
+        mine={"meshes": str(user_meshes / "*.off"), "correspondence": "identity"},
+        again={"meshes": str(user_meshes / "*.off"), "correspondence": "identity"},
+    )
     expected = [f"{fins}: {WARNINGS['fins']}", f"{contact}: {WARNINGS['selfcontact']}"]
     cache = tmp_path / "meshes.json"
     plan = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")

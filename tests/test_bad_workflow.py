@@ -20,14 +20,29 @@ import numpy as np
 import pytest
 import yaml
 
-from meshes import BAD_MESHES, PROBLEMS, WARNINGS, torus, torus_with_hole, write_bad_mesh, write_ints, write_odd_mesh, write_off
+from meshes import (
+    BAD_MESHES,
+    PROBLEMS,
+    WARNINGS,
+    torus,
+    torus_with_hole,
+    write_bad_mesh,
+    write_ints,
+    write_odd_mesh,
+    write_off,
+)
 
 REPO = Path(__file__).resolve().parent.parent
 SNAKEFILE = REPO / "Snakefile"
 TINY = {"bases": {"pcgau": {"q": 50, "sigma": 0.05}}, "k": 10, "methods": ["gt"], "figures": {"atoms": [1, 2]}}
 CASES = sorted(BAD_MESHES) + ["small"]  # "small": 30 vertices, fewer than q = 50
 TWO_THREAD_RULES = ("geodesics", "evalgeo", "basis_pcgau")
-TABLES = ["results/tables/pairs.csv", "results/tables/shapes.csv", "results/tables/table2.csv", "results/tables/notes.md"]
+TABLES = [
+    "results/tables/pairs.csv",
+    "results/tables/shapes.csv",
+    "results/tables/table2.csv",
+    "results/tables/notes.md",
+]
 
 
 def expected_line(bad, case):
@@ -59,24 +74,49 @@ def make_data(root):
     write_ints(corr / "short.vts", np.arange(1, 100))
     write_ints(corr / "outside.vts", np.r_[np.arange(1, 100), 501])
 
-    both = {"datasets": {"synthetic": {"enabled": False},
-                         "good": {"meshes": str(good / "*.off"), "correspondence": "identity",
-                                  "pairs": [["ring0", "ring1"], ["ring0", "fins"]]},
-                         "bad": {"meshes": str(bad / "*"), "correspondence": "none"}}, **TINY}
+    both = {
+        "datasets": {
+            "synthetic": {"enabled": False},
+            "good": {
+                "meshes": str(good / "*.off"),
+                "correspondence": "identity",
+                "pairs": [["ring0", "ring1"], ["ring0", "fins"]],
+            },
+            "bad": {"meshes": str(bad / "*"), "correspondence": "none"},
+        },
+        **TINY,
+    }
 
     def corr_config(**entry):
-        return {"datasets": {"synthetic": {"enabled": False}, "corr": {"meshes": str(corr / "c*.off"), **entry}}, **TINY}
+        return {
+            "datasets": {"synthetic": {"enabled": False}, "corr": {"meshes": str(corr / "c*.off"), **entry}},
+            **TINY,
+        }
 
     runs = {
         "stop": (both, []),
         "dry": (both, ["--keep-going", "--dry-run", "--quiet", "rules"]),
         # the tables (not the figures) and the failing jobs; one thread per job so that two run at once
-        "keep_going": (both, ["--keep-going", *TABLES, *[f"results/bad/unusable/{c}.txt" for c in CASES],
-                              "--set-threads", *[f"{r}=1" for r in TWO_THREAD_RULES]]),
+        "keep_going": (
+            both,
+            [
+                "--keep-going",
+                *TABLES,
+                *[f"results/bad/unusable/{c}.txt" for c in CASES],
+                "--set-threads",
+                *[f"{r}=1" for r in TWO_THREAD_RULES],
+            ],
+        ),
         "vts_length": (corr_config(correspondence="vts"), ["--keep-going"]),
         "vts_range": (corr_config(correspondence="vts"), ["--keep-going"]),
-        "map_length": (corr_config(correspondence="map", maps=str(corr / "c0_c1.map"), pairs=[["c0", "c1"]]), ["--keep-going"]),
-        "map_range": (corr_config(correspondence="map", maps=str(corr / "c1_c0.map"), pairs=[["c1", "c0"]]), ["--keep-going"]),
+        "map_length": (
+            corr_config(correspondence="map", maps=str(corr / "c0_c1.map"), pairs=[["c0", "c1"]]),
+            ["--keep-going"],
+        ),
+        "map_range": (
+            corr_config(correspondence="map", maps=str(corr / "c1_c0.map"), pairs=[["c1", "c0"]]),
+            ["--keep-going"],
+        ),
         "landmarks": (corr_config(correspondence="vts", landmarks=[3, 100]), ["--keep-going"]),
         "k_above_q": (dict(corr_config(correspondence="vts"), k=60), ["--keep-going"]),
         "unknown_key": (dict(corr_config(correspondence="vts"), metric={"s": 80}), ["--keep-going"]),
@@ -96,7 +136,7 @@ def swap_vts(corr, run):
 
 CONFIG_ERRORS = {
     "vts_length": "config datasets.corr.correspondence: {corr}/c1.vts has 99 rows but {corr}/c0.vts has 100: "
-                  ".vts files must list the same template points",
+    ".vts files must list the same template points",
     "vts_range": "config datasets.corr.correspondence: {corr}/c1.vts: vts indices must be 1-based vertex ids in 1..500 (found 1..501)",
     "map_length": "config datasets.corr.maps: {corr}/c0_c1.map: map has 499 entries but the target mesh has 500 vertices (source c0, target c1)",
     "map_range": "config datasets.corr.maps: {corr}/c1_c0.map: map indices must be 0-based source vertex ids in 0..499 (found 0..500) (source c1, target c0)",
@@ -119,16 +159,33 @@ def runs(tmp_path_factory):
         work = root / f"work_{name}"
         work.mkdir()
         (work / "cfg.yaml").write_text(yaml.safe_dump(config))
-        cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(SNAKEFILE), "--directory", str(work), "--cores", "2",
-               *args, "--configfile", str(work / "cfg.yaml")]
+        cmd = [
+            sys.executable,
+            "-m",
+            "snakemake",
+            "--snakefile",
+            str(SNAKEFILE),
+            "--directory",
+            str(work),
+            "--cores",
+            "2",
+            *args,
+            "--configfile",
+            str(work / "cfg.yaml"),
+        ]
         with open(work / "stdout.txt", "w") as out, open(work / "stderr.txt", "w") as err:  # files: no pipe to fill
             procs[name] = (subprocess.Popen(cmd, cwd=work, stdout=out, stderr=err), work)
     results = {}
     try:
         for name, (proc, work) in procs.items():
             proc.wait(timeout=900)
-            results[name] = (subprocess.CompletedProcess(proc.args, proc.returncode, (work / "stdout.txt").read_text(),
-                                                         (work / "stderr.txt").read_text()), work, root)
+            results[name] = (
+                subprocess.CompletedProcess(
+                    proc.args, proc.returncode, (work / "stdout.txt").read_text(), (work / "stderr.txt").read_text()
+                ),
+                work,
+                root,
+            )
     finally:
         for proc, _ in procs.values():
             if proc.poll() is None:
@@ -189,12 +246,17 @@ def test_keep_going_the_bad_meshes_fail_and_the_good_dataset_finishes(runs):
     # nothing of the bad meshes was written; the good dataset's tables were
     assert not list((work / "results").glob("bad/**/*.*"))
     pairs = tables.read_csv(work / "results/tables/pairs.csv")
-    assert {(r["dataset"], r["source"], r["target"]) for r in pairs} == {("good", "ring0", "ring1"), ("good", "ring0", "fins")}
+    assert {(r["dataset"], r["source"], r["target"]) for r in pairs} == {
+        ("good", "ring0", "ring1"),
+        ("good", "ring0", "fins"),
+    }
     # PC-GAU and LB, on a mesh with a hole, with fins (the torus and its finned copy, the same vertices,
     # can be matched exactly: AGE 0)
     assert len(pairs) == 4 and all(0 <= r["age"] < 0.5 for r in pairs) and any(r["age"] > 0 for r in pairs)
     shapes = tables.read_csv(work / "results/tables/shapes.csv")
-    assert {r["shape"] for r in shapes} == {"ring0", "ring1", "fins"} and all(r["orthonormality"] < 1e-8 for r in shapes)
+    assert {r["shape"] for r in shapes} == {"ring0", "ring1", "fins"} and all(
+        r["orthonormality"] < 1e-8 for r in shapes
+    )
     notes = (work / "results/tables/notes.md").read_text()
     assert f"bad: dataset left out: {len(CASES)} unusable mesh(es) leave 1 shape(s) and 0 pair(s) to match" in notes
     for case in CASES:

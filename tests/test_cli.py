@@ -46,8 +46,9 @@ def cli(capsys):
 
 def run_subprocess(*argv, cwd=None):
     """Run ``python -m pcgau.cli`` in a subprocess."""
-    return subprocess.run([sys.executable, "-m", "pcgau.cli", *map(str, argv)], capture_output=True, text=True,
-                          cwd=cwd, timeout=600)
+    return subprocess.run(
+        [sys.executable, "-m", "pcgau.cli", *map(str, argv)], capture_output=True, text=True, cwd=cwd, timeout=600
+    )
 
 
 def last_json(stdout):
@@ -69,8 +70,15 @@ def test_basis_pcgau_writes_an_orthonormal_artifact_that_inspect_describes(cli, 
     assert np.abs(phi.T @ (mass[:, None] * phi) - np.eye(20)).max() <= 1e-8
     assert mass.sum() == pytest.approx(1.0)  # unit total area
     assert np.array_equal(read_basis(out)[0], phi)  # the workflow's reader takes the CLI's file
-    assert params == {"kind": "pcgau", "k": 20, "q": 50, "sigma": 0.04, "normalize": True,
-                      "sampling": "euclidean", "largest_component": False}
+    assert params == {
+        "kind": "pcgau",
+        "k": 20,
+        "q": 50,
+        "sigma": 0.04,
+        "normalize": True,
+        "sampling": "euclidean",
+        "largest_component": False,
+    }
 
     code, stdout, _ = cli("inspect", out)
     assert code == 0
@@ -106,13 +114,30 @@ def test_basis_options_change_the_basis(cli, pair, tmp_path):
 @pytest.mark.parametrize("basis", ["pcgau", "lb"])
 def test_match_gt_on_a_deformed_torus_has_a_small_error(cli, pair, tmp_path, basis):
     out = tmp_path / "maps" / "map.txt"
-    code, stdout, stderr = cli("match", *pair, "--basis", basis, "--method", "gt", *FAST_BASIS,
-                               "--correspondence", "identity", "identity", "-o", out)
+    code, stdout, stderr = cli(
+        "match",
+        *pair,
+        "--basis",
+        basis,
+        "--method",
+        "gt",
+        *FAST_BASIS,
+        "--correspondence",
+        "identity",
+        "identity",
+        "-o",
+        out,
+    )
     assert code == 0
     result = last_json(stdout)
     assert {"age", "seconds", "basis", "method", "k", "n_source", "n_target"} <= set(result)
-    assert (result["basis"], result["method"], result["k"], result["n_source"], result["n_target"]) == \
-        (basis, "gt", 20, 500, 500)
+    assert (result["basis"], result["method"], result["k"], result["n_source"], result["n_target"]) == (
+        basis,
+        "gt",
+        20,
+        500,
+        500,
+    )
     assert np.isfinite(result["age"]) and 0 <= result["age"] < 0.01
     assert result["seconds"] > 0
     p2p = np.loadtxt(out, dtype=np.int64)
@@ -138,8 +163,9 @@ def test_match_reads_map_and_vts_correspondences(cli, pair, tmp_path):
 
 def test_match_zoomout_with_landmarks_and_without_correspondence(cli, pair):
     fast = ["--basis", "lb", "--method", "zoomout", "--k", "20", "--k0", "10", "--lb-descriptors", "40"]
-    code, stdout, stderr = cli("match", *pair, *fast, "--correspondence", "identity", "identity",
-                               "--landmarks", "0,125,250,375")
+    code, stdout, stderr = cli(
+        "match", *pair, *fast, "--correspondence", "identity", "identity", "--landmarks", "0,125,250,375"
+    )
     result = last_json(stdout)
     assert code == 0
     assert (result["method"], result["k"], result["k0"], result["n_landmarks"]) == ("zoomout", 20, 10, 4)
@@ -155,8 +181,22 @@ def test_match_zoomout_with_landmarks_and_without_correspondence(cli, pair):
 
 
 def test_match_zoomout_upsampled_in_lb(cli, pair):
-    fast = ["--method", "zoomout", "--k", "20", "--k0", "10", "--lb-descriptors", "40", *FAST_BASIS,
-            "--correspondence", "identity", "identity", "--landmarks", "0,125,250,375"]
+    fast = [
+        "--method",
+        "zoomout",
+        "--k",
+        "20",
+        "--k0",
+        "10",
+        "--lb-descriptors",
+        "40",
+        *FAST_BASIS,
+        "--correspondence",
+        "identity",
+        "identity",
+        "--landmarks",
+        "0,125,250,375",
+    ]
     code, stdout, _ = cli("match", *pair, *fast, "--upsample", "lb")
     result = last_json(stdout)
     assert code == 0 and result["upsample"] == "lb"
@@ -176,15 +216,22 @@ def toyrand(shape, k, seed=0, scale=1.0):
     return Q / np.sqrt(a)[:, None]
 
 
-TOYRAND = Basis("toyrand", "ToyRand", "tab:green", toyrand, summary=("seed",),
-                params=(Param("seed", 0, "random seed"), Param("scale", 1.0, "scale")))
+TOYRAND = Basis(
+    "toyrand",
+    "ToyRand",
+    "tab:green",
+    toyrand,
+    summary=("seed",),
+    params=(Param("seed", 0, "random seed"), Param("scale", 1.0, "scale")),
+)
 
 
 def test_a_basis_registered_before_main_gets_its_options_from_the_registry(cli, capsys, pair, tmp_path):
     out = tmp_path / "toy.h5"
     with registry.registered(TOYRAND):
-        code, stdout, stderr = cli("basis", pair[0], "--kind", "toyrand", "--seed", "3", "--scale", "2", "--k", "12",
-                                   "-o", out)
+        code, stdout, stderr = cli(
+            "basis", pair[0], "--kind", "toyrand", "--seed", "3", "--scale", "2", "--k", "12", "-o", out
+        )
         assert code == 0, stderr
         assert "computing ToyRand basis" in stderr and "(seed=3, k=12)" in stderr
         assert "n=500, k=12" in stdout
@@ -204,8 +251,22 @@ def test_a_basis_registered_before_main_gets_its_options_from_the_registry(cli, 
         assert "  toyrand    ToyRand: --seed, --scale" in text  # the list of bases
 
         copy = write_off(tmp_path / "copy.off", *torus())
-        code, stdout, stderr = cli("match", pair[0], copy, "--basis", "toyrand", "--method", "gt", "--k", "12",
-                                   "--seed", "3", "--correspondence", "identity", "identity")
+        code, stdout, stderr = cli(
+            "match",
+            pair[0],
+            copy,
+            "--basis",
+            "toyrand",
+            "--method",
+            "gt",
+            "--k",
+            "12",
+            "--seed",
+            "3",
+            "--correspondence",
+            "identity",
+            "identity",
+        )
         assert code == 0, stderr
         result = last_json(stdout)
         assert result["basis"] == "toyrand" and result["seed"] == 3 and "q" not in result
@@ -219,21 +280,38 @@ def test_a_basis_registered_before_main_gets_its_options_from_the_registry(cli, 
 def test_the_pcgau_options_parse_as_before(command):
     parse = pcgau_cli.build_parser().parse_args
     args = parse(command)
-    assert args.k == 60 and pcgau_cli.params_of("pcgau", args) == registry.basis("pcgau").defaults == \
-        {"q": 1000, "sigma": 0.05, "normalize": True, "sampling": "euclidean"}
+    assert args.k == 60 and pcgau_cli.params_of("pcgau", args) == registry.basis("pcgau").defaults == {
+        "q": 1000,
+        "sigma": 0.05,
+        "normalize": True,
+        "sampling": "euclidean",
+    }
     assert pcgau_cli.params_of("lb", args) == {}
     args = parse([*command, "--q", "50", "--sigma", "0.04", "--no-normalize", "--sampling", "random", "--k", "20"])
-    assert args.k == 20 and pcgau_cli.params_of("pcgau", args) == \
-        {"q": 50, "sigma": 0.04, "normalize": False, "sampling": "random"}
+    assert args.k == 20 and pcgau_cli.params_of("pcgau", args) == {
+        "q": 50,
+        "sigma": 0.04,
+        "normalize": False,
+        "sampling": "random",
+    }
     assert type(args.q) is int and type(args.sigma) is float
     with pytest.raises(pcgau_cli.UsageError, match="invalid choice: 'nearest'"):
         parse([*command, "--sampling", "nearest"])
 
 
 def test_bases_that_share_a_parameter_get_one_option_and_their_own_defaults(capsys):
-    other = Basis("toyrand2", "ToyRand2", "tab:olive", toyrand,  # only parsed here, never computed
-                  params=(Param("seed", 5, "random seed"), Param("n_iter", 2, "iterations"),
-                          Param("center", False, "center the atoms"), Param("mode", "a", "mode", choices=("a", "b"))))
+    other = Basis(
+        "toyrand2",
+        "ToyRand2",
+        "tab:olive",
+        toyrand,  # only parsed here, never computed
+        params=(
+            Param("seed", 5, "random seed"),
+            Param("n_iter", 2, "iterations"),
+            Param("center", False, "center the atoms"),
+            Param("mode", "a", "mode", choices=("a", "b")),
+        ),
+    )
     with registry.registered(TOYRAND), registry.registered(other):
         parse = pcgau_cli.build_parser().parse_args
         args = parse(["basis", "a.off", "-o", "x.h5"])
@@ -255,16 +333,37 @@ def test_bases_that_share_a_parameter_get_one_option_and_their_own_defaults(caps
 def test_match_lb_upsampled_auto_takes_its_second_path_in_the_default_basis(cli, pair):
     assert pcgau_cli._alt_basis(pcgau_cli.LB) == pcgau_cli.DEFAULT_BASIS == "pcgau"
     assert pcgau_cli._alt_basis(pcgau_cli.DEFAULT_BASIS) is None  # its second path is LB's eigenvectors
-    code, stdout, stderr = cli("match", *pair, "--basis", "lb", "--method", "zoomout", "--upsample", "auto",
-                               "--k", "20", "--k0", "10", "--lb-descriptors", "40", "--q", "50",
-                               "--correspondence", "identity", "identity", "--landmarks", "0,125,250,375")
+    code, stdout, stderr = cli(
+        "match",
+        *pair,
+        "--basis",
+        "lb",
+        "--method",
+        "zoomout",
+        "--upsample",
+        "auto",
+        "--k",
+        "20",
+        "--k0",
+        "10",
+        "--lb-descriptors",
+        "40",
+        "--q",
+        "50",
+        "--correspondence",
+        "identity",
+        "identity",
+        "--landmarks",
+        "0,125,250,375",
+    )
     assert code == 0, stderr
     assert stderr.count("computing LB basis") == 2 and stderr.count("computing PC-GAU basis") == 2
     assert "(q=50, sigma=0.05, k=20)" in stderr
     result = last_json(stdout)
     assert result["upsample"] == "auto" and np.isfinite(result["age"]) and result["age"] < 0.1
-    code, _, stderr = cli("match", *pair, "--basis", "lb", "--method", "zoomout", "--upsample", "auto",
-                          "--k", "20", "--q", "10")  # the second path's parameters are checked up front
+    code, _, stderr = cli(
+        "match", *pair, "--basis", "lb", "--method", "zoomout", "--upsample", "auto", "--k", "20", "--q", "10"
+    )  # the second path's parameters are checked up front
     assert code == 2 and "computing" not in stderr
     assert stderr.splitlines()[-1] == "pcgau: error: k: k=20 exceeds q, the number of Gaussians (10)"
 
@@ -279,8 +378,21 @@ def test_help_of_each_subcommand_explains_defaults_and_gives_an_example(capsys):
 
 
 def test_subprocess_runs_match_and_keeps_stdout_for_results(pair, tmp_path):
-    proc = run_subprocess("match", *pair, "--basis", "lb", "--method", "gt", "--k", "20",
-                          "--correspondence", "identity", "identity", "-o", tmp_path / "m.txt")
+    proc = run_subprocess(
+        "match",
+        *pair,
+        "--basis",
+        "lb",
+        "--method",
+        "gt",
+        "--k",
+        "20",
+        "--correspondence",
+        "identity",
+        "identity",
+        "-o",
+        tmp_path / "m.txt",
+    )
     assert proc.returncode == 0, proc.stderr
     assert last_json(proc.stdout)["age"] < 0.01
     assert "loading" in proc.stderr and "loading" not in proc.stdout
@@ -289,8 +401,20 @@ def test_subprocess_runs_match_and_keeps_stdout_for_results(pair, tmp_path):
 @pytest.mark.slow
 def test_faust_gt_pcgau_reaches_the_library_accuracy(data_dir, tmp_path):
     faust = data_dir / "faust"
-    proc = run_subprocess("match", faust / "tr_reg_000.off", faust / "tr_reg_007.off", "--method", "gt",
-                          "--basis", "pcgau", "--correspondence", "identity", "identity", "-o", tmp_path / "map.txt")
+    proc = run_subprocess(
+        "match",
+        faust / "tr_reg_000.off",
+        faust / "tr_reg_007.off",
+        "--method",
+        "gt",
+        "--basis",
+        "pcgau",
+        "--correspondence",
+        "identity",
+        "identity",
+        "-o",
+        tmp_path / "map.txt",
+    )
     assert proc.returncode == 0, proc.stderr
     result = last_json(proc.stdout)
     assert (result["n_source"], result["n_target"], result["k"], result["q"]) == (6890, 6890, 60, 1000)

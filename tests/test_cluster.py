@@ -24,8 +24,13 @@ PROFILES = REPO / "profiles"
 # Two shapes, one pair, the ground truth and ZoomOut (whose NO17 start needs the descriptors
 # rule): every rule up to the tables, in as few jobs as possible.
 CONFIG = {
-    "datasets": {"synthetic": {"generate": {"seed": 0, "n_poses": 2, "n_remeshed": 0, "resolution": 1000},
-                               "landmarks": {"fps": 6}, "pairs": [["pose0", "pose1"]]}},
+    "datasets": {
+        "synthetic": {
+            "generate": {"seed": 0, "n_poses": 2, "n_remeshed": 0, "resolution": 1000},
+            "landmarks": {"fps": 6},
+            "pairs": [["pose0", "pose1"]],
+        }
+    },
     "bases": {"pcgau": {"q": 100, "sigma": 0.05, "normalize": True}},
     "k": 16,
     "methods": ["gt", "zoomout"],
@@ -69,11 +74,17 @@ def test_every_job_ran_in_a_sandbox_of_its_declared_inputs(runs):
     submitted = re.findall(r"external jobid '([^']+)'", log)
     jobs = sorted((cluster / ".snakemake" / "local-cluster").iterdir())
     benchmarks = list((cluster / "results" / "benchmarks").rglob("*.tsv"))
-    assert len(submitted) == len(jobs) == len(benchmarks) >= 10, (len(submitted), [j.name for j in jobs], len(benchmarks))
+    assert len(submitted) == len(jobs) == len(benchmarks) >= 10, (
+        len(submitted),
+        [j.name for j in jobs],
+        len(benchmarks),
+    )
     for job in jobs:
         assert (job / "status").read_text() == "success", f"{job.name}:\n{(job / 'log.txt').read_text()[-3000:]}"
         assert not (job / "sandbox").exists(), job.name  # removed after a successful job
-        assert (job / "undeclared.txt").read_text() == "", f"{job.name} touched undeclared files:\n{(job / 'undeclared.txt').read_text()}"
+        assert (job / "undeclared.txt").read_text() == "", (
+            f"{job.name} touched undeclared files:\n{(job / 'undeclared.txt').read_text()}"
+        )
     assert Counter(j.name.rsplit("-", 2)[0] for j in jobs) == rules_run(log)
 
 
@@ -84,13 +95,19 @@ def test_the_sandbox_catches_rules_that_use_undeclared_files(tmp_path):
     (tmp_path / "Snakefile").write_text(
         'rule all:\n    input: "b.txt", "c.txt"\n'
         'rule b:  # reads a.txt without declaring it\n    output: "b.txt"\n    shell: "cat a.txt > {output}"\n'
-        'rule c:  # globs a folder it does not declare\n    input: "a.txt"\n    output: "c.txt"\n    script: "c.py"\n')
+        'rule c:  # globs a folder it does not declare\n    input: "a.txt"\n    output: "c.txt"\n    script: "c.py"\n'
+    )
     (tmp_path / "c.py").write_text('import glob\nopen(snakemake.output[0], "w").write(str(glob.glob("data/*.txt")))\n')
     (tmp_path / "a.txt").write_text("a")  # in the working directory, not in rule b's sandbox
     (tmp_path / "data").mkdir()
     (tmp_path / "data" / "x.txt").write_text("x")
-    proc = subprocess.run([sys.executable, "-m", "snakemake", "--profile", str(PROFILES / "local-cluster"), "--keep-going"],
-                          cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    proc = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--profile", str(PROFILES / "local-cluster"), "--keep-going"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert proc.returncode != 0 and not (tmp_path / "b.txt").exists() and (tmp_path / "c.txt").read_text() == "[]"
     jobs = {j.name.split("-")[0]: j for j in (tmp_path / ".snakemake" / "local-cluster").iterdir()}
     assert (jobs["b"] / "status").read_text() == "failed"

@@ -31,8 +31,13 @@ from pcgau.synthetic import subdivide
 
 def fuzz(max_examples):
     """Derandomized settings: the same examples on every run, no example database."""
-    return settings(max_examples=max_examples, derandomize=True, database=None, deadline=timedelta(seconds=30),
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+    return settings(
+        max_examples=max_examples,
+        derandomize=True,
+        database=None,
+        deadline=timedelta(seconds=30),
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+    )
 
 
 TOL = 1e-8
@@ -53,6 +58,7 @@ def expect_input_error(fn, *args, **kwargs):
 
 
 # ----- random valid meshes ------------------------------------------------------------------------
+
 
 @st.composite
 def valid_meshes(draw, max_n=700):
@@ -141,8 +147,15 @@ def test_lb_basis_of_larger_meshes_is_mass_orthonormal(nu, nv, seed, k):
 
 
 @fuzz(50)
-@given(st.integers(1, 300), st.integers(1, 300), st.integers(1, 30), st.integers(1, 30), st.integers(0, 2**32 - 1),
-       st.integers(0, 5), st.integers(0, 5))
+@given(
+    st.integers(1, 300),
+    st.integers(1, 300),
+    st.integers(1, 30),
+    st.integers(1, 30),
+    st.integers(0, 2**32 - 1),
+    st.integers(0, 5),
+    st.integers(0, 5),
+)
 def test_p2p_from_fmap_maps_every_target_vertex_to_a_source_vertex(nM, nN, kM, kN, seed, extra_M, extra_N):
     rng = np.random.default_rng(seed)
     Phi_M = rng.standard_normal((nM, kM + extra_M))  # a basis may hold more atoms than C uses
@@ -171,6 +184,7 @@ def test_p2p_between_real_bases(mesh_M, mesh_N, k):
 
 
 # ----- random invalid meshes (arrays) -------------------------------------------------------------
+
 
 def _break_nonfinite(V, F, rng):
     V = V.copy()
@@ -219,8 +233,14 @@ def _break_zero_area(V, F, rng):
 
 
 def _break_shape(V, F, rng):
-    cases = [(V[:, :2], F, "(n, 3)"), (V, F[:, :2], "(m, 3)"), (V[:0], F, "(n, 3)"), (V, F[:0], "(m, 3)"),
-             (V.ravel(), F, "(n, 3)"), (V, np.hstack([F, F[:, :1]]), "(m, 3)")]
+    cases = [
+        (V[:, :2], F, "(n, 3)"),
+        (V, F[:, :2], "(m, 3)"),
+        (V[:0], F, "(n, 3)"),
+        (V, F[:0], "(m, 3)"),
+        (V.ravel(), F, "(n, 3)"),
+        (V, np.hstack([F, F[:, :1]]), "(m, 3)"),
+    ]
     return cases[rng.integers(len(cases))]
 
 
@@ -261,9 +281,10 @@ def test_non_manifold_edges_are_accepted_with_one_warning_and_orthonormal_bases(
 
 # Every broken mesh that validate_mesh refuses, the bases refuse too, with the same message
 # (they validate their mesh first).
-@pytest.mark.parametrize("basis, breaker", [
-    pytest.param(basis, b, id=f"{basis}-{b.__name__[7:]}")
-    for basis in ("pcgau", "lb") for b in BREAKERS])
+@pytest.mark.parametrize(
+    "basis, breaker",
+    [pytest.param(basis, b, id=f"{basis}-{b.__name__[7:]}") for basis in ("pcgau", "lb") for b in BREAKERS],
+)
 @pytest.mark.parametrize("seed", [0, 1])
 def test_bases_refuse_broken_meshes(basis, breaker, seed):
     """As validate_mesh does: an InputError naming the problem."""
@@ -276,8 +297,12 @@ def test_bases_refuse_broken_meshes(basis, breaker, seed):
     assert problem in msg
 
 
-BAD_NUMBERS = st.one_of(st.integers(-5, 0), st.floats(allow_nan=True, allow_infinity=True).filter(lambda x: not float(x).is_integer()),
-                        st.just(10**6), st.just(True))
+BAD_NUMBERS = st.one_of(
+    st.integers(-5, 0),
+    st.floats(allow_nan=True, allow_infinity=True).filter(lambda x: not float(x).is_integer()),
+    st.just(10**6),
+    st.just(True),
+)
 
 
 @fuzz(40)
@@ -286,7 +311,11 @@ def test_bases_refuse_bad_parameters(mesh, name, value):
     _, V, F = mesh
     V = pcgau.normalize_area(V, F)
     if name == "sigma":
-        assume(value is None or isinstance(value, str) or not (isinstance(value, (int, float)) and value > 0 and np.isfinite(value)))
+        assume(
+            value is None
+            or isinstance(value, str)
+            or not (isinstance(value, (int, float)) and value > 0 and np.isfinite(value))
+        )
     params = dict(q=20, k=5, sigma=0.05)
     params[name] = value
     expect_input_error(pcgau.pc_gau_basis, V, F, workers=1, **params)
@@ -351,16 +380,18 @@ def test_an_obj_face_beyond_the_vertices_is_an_input_error_not_a_crash(tmp_path)
     path = write_obj(str(tmp_path / "m.obj"), V, F)
     lines = open(path).read().splitlines()
     first = next(i for i, ln in enumerate(lines) if ln.startswith("v "))
-    broken = lines[:first] + ["GC.0JA3" + lines[first]] + lines[first + 1:]
+    broken = lines[:first] + ["GC.0JA3" + lines[first]] + lines[first + 1 :]
     open(path, "w").write("\n".join(broken) + "\n")
-    with pytest.raises(pcgau.InputError, match=rf"^{re.escape(path)}: line \d+: a face refers to vertex {len(V)}, "
-                                               rf"but the file has {len(V) - 1} vertices"):
+    with pytest.raises(
+        pcgau.InputError,
+        match=rf"^{re.escape(path)}: line \d+: a face refers to vertex {len(V)}, "
+        rf"but the file has {len(V) - 1} vertices",
+    ):
         pcgau.load_mesh(path)
     for face in ("f 0 1 2", "f -1 -2 -3"):
         open(path, "w").write(face + "\n" + "\n".join(lines) + "\n")
         with pytest.raises(pcgau.InputError, match="a face refers to vertex"):
             pcgau.load_mesh(path)
-
 
 
 @pytest.mark.parametrize("index", [-1, 96, 500])
@@ -372,8 +403,11 @@ def test_an_off_face_beyond_the_vertices_is_an_input_error_not_a_crash(tmp_path,
     F[5, 1] = index
     path = str(tmp_path / "m.off")
     write_off(path, V, F)
-    with pytest.raises(pcgau.InputError, match=rf"^{re.escape(path)}: line 104: a face refers to vertex {index}, "
-                                               rf"but the file has {len(V)} vertices"):
+    with pytest.raises(
+        pcgau.InputError,
+        match=rf"^{re.escape(path)}: line 104: a face refers to vertex {index}, "
+        rf"but the file has {len(V)} vertices",
+    ):
         pcgau.load_mesh(path)
     lines = open(path).read().splitlines()
     open(path, "w").write("\n".join(lines[:2] + ["# a comment", ""] + lines[2:]) + "\n")
@@ -391,8 +425,13 @@ def test_garbage_bytes_never_crash_the_loader(data, ext):
         load_or_input_error(path)
 
 
-HEADERS = {".off": b"OFF\n", ".ply": b"ply\nformat ascii 1.0\n", ".obj": b"v 0 0 0\n", ".stl": b"solid x\n facet",
-           ".mat": b"MATLAB 5.0 MAT-file"}
+HEADERS = {
+    ".off": b"OFF\n",
+    ".ply": b"ply\nformat ascii 1.0\n",
+    ".obj": b"v 0 0 0\n",
+    ".stl": b"solid x\n facet",
+    ".mat": b"MATLAB 5.0 MAT-file",
+}
 
 
 @fuzz(60)
@@ -439,10 +478,17 @@ def test_truncated_or_corrupted_files_load_correctly_or_raise_input_error(mesh, 
         if how == "truncate":
             raw = raw[:at]
         elif how == "overwrite":
-            junk = data.draw(st.binary(min_size=1, max_size=8) | st.sampled_from([b"nan", b"inf", b"-1", b"9999999", b"\x00"]), label="junk")
-            raw = raw[:at] + junk + raw[at + len(junk):]
+            junk = data.draw(
+                st.binary(min_size=1, max_size=8) | st.sampled_from([b"nan", b"inf", b"-1", b"9999999", b"\x00"]),
+                label="junk",
+            )
+            raw = raw[:at] + junk + raw[at + len(junk) :]
         else:
-            raw = raw[:at] + data.draw(st.text(string.printable, min_size=1, max_size=12), label="text").encode() + raw[at:]
+            raw = (
+                raw[:at]
+                + data.draw(st.text(string.printable, min_size=1, max_size=12), label="text").encode()
+                + raw[at:]
+            )
         with open(path, "wb") as fh:
             fh.write(raw)
         load_or_input_error(path)

@@ -62,9 +62,12 @@ def test_preprocess_keeps_the_basis_or_refuses(torus_path):
     assert np.array_equal(fm.mesh1.eigenvectors, m1.eigenvectors)
     fm.mesh1.process(4)  # pyFM's own would cut the basis to 4 atoms
     assert fm.mesh1.eigenvectors.shape == (m1.n_vertices, K)
-    with pytest.raises(InputError, match=r"^torus: pyFM asks for 200 eigenvectors but the mesh holds a basis "
-                                         r"of 10 atoms; build it with k=200, or call preprocess\(descr_type=None, "
-                                         r"k_process=10, k_descr=10\)$"):
+    with pytest.raises(
+        InputError,
+        match=r"^torus: pyFM asks for 200 eigenvectors but the mesh holds a basis "
+        r"of 10 atoms; build it with k=200, or call preprocess\(descr_type=None, "
+        r"k_process=10, k_descr=10\)$",
+    ):
         fm.preprocess(descr_type=None)  # k_process=200 by default
     assert np.array_equal(fm.mesh1.eigenvectors, m1.eigenvectors)
 
@@ -127,8 +130,18 @@ def faust(real):
     fm = FunctionalMapping(m1, m2)
     fm.preprocess(descr_type=None, k_process=real.K, k_descr=real.K)
     # as tests/test_real_matching.py runs pyFM in LB: WKS with the 6 landmarks
-    fm.add_descriptors(*lb_descriptors(m1, m2, n_descr=100, descr_type="WKS", landmarks=real.FAUST_LANDMARKS,
-                                       subsample_step=5, k_process=100, k_descr=100))
+    fm.add_descriptors(
+        *lb_descriptors(
+            m1,
+            m2,
+            n_descr=100,
+            descr_type="WKS",
+            landmarks=real.FAUST_LANDMARKS,
+            subsample_step=5,
+            k_process=100,
+            k_descr=100,
+        )
+    )
     corr = Correspondence.identity(M.n, N.n)
     return fm, M, N, PM, PN, corr
 
@@ -184,7 +197,9 @@ def test_faust_zoomout_pyfm_equals_pcgau(faust):
     _, age0 = pipeline.evaluate(M, fm.get_p2p(FM=C0), corr)
     _, age_pyfm = pipeline.evaluate(M, p2p_pyfm, corr)
     _, age_ours = pipeline.evaluate(M, p2p_ours, corr)
-    print(f"fit k=20 AGE {age0:.6f}; ZoomOut 20->60 AGE: pyFM {age_pyfm:.6f}, pcgau {age_ours:.6f}; "
-          f"same map on {np.mean(p2p_pyfm == p2p_ours):.2%}, max |C_pyFM - C_pcgau| {np.abs(C_pyfm - C_ours).max():.1g}")
+    print(
+        f"fit k=20 AGE {age0:.6f}; ZoomOut 20->60 AGE: pyFM {age_pyfm:.6f}, pcgau {age_ours:.6f}; "
+        f"same map on {np.mean(p2p_pyfm == p2p_ours):.2%}, max |C_pyFM - C_pcgau| {np.abs(C_pyfm - C_ours).max():.1g}"
+    )
     assert age_ours < 0.5 * age0  # ZoomOut improves the start
     assert abs(age_pyfm - age_ours) <= 1e-2 * age_ours

@@ -36,8 +36,10 @@ def test_loaders_preserve_vertex_order(tmp_path, mesh):
     off = write_off(tmp_path / "m.off", V, F)
     V1, F1 = pcgau.load_mesh(off)
     assert np.allclose(V1, V) and np.array_equal(F1, F)
-    for name, data in [("vert.mat", {"S": {"VERT": V, "TRIV": F + 1}}),
-                       ("xyz.mat", {"surface": {"X": V[:, 0], "Y": V[:, 1], "Z": V[:, 2], "TRIV": F + 1}})]:
+    for name, data in [
+        ("vert.mat", {"S": {"VERT": V, "TRIV": F + 1}}),
+        ("xyz.mat", {"surface": {"X": V[:, 0], "Y": V[:, 1], "Z": V[:, 2], "TRIV": F + 1}}),
+    ]:
         scipy.io.savemat(tmp_path / name, data)
         V2, F2 = pcgau.load_mesh(tmp_path / name)
         assert np.allclose(V2, V) and np.array_equal(F2, F)
@@ -63,9 +65,14 @@ def test_plain_off_is_read_without_pymeshlab_to_the_same_arrays(tmp_path, mesh):
     V2, F2 = _load_pymeshlab(str(plain), ".off")
     assert np.array_equal(V1, V2) and np.array_equal(F1, F2) and F1.dtype == F2.dtype == np.int64
     text = plain.read_text().splitlines()
-    others = {"comment": ["OFF", "# made by hand"] + text[1:], "counts_on_off_line": [f"OFF {text[1]}"] + text[2:],
-              "colour": text[:-1] + [text[-1] + " 255 0 0"], "quad": text[:-1] + ["4 0 1 2 3"],
-              "repeated_vertex": text[:-1] + ["3 0 0 1"], "coff": ["COFF"] + text[1:]}
+    others = {
+        "comment": ["OFF", "# made by hand"] + text[1:],
+        "counts_on_off_line": [f"OFF {text[1]}"] + text[2:],
+        "colour": text[:-1] + [text[-1] + " 255 0 0"],
+        "quad": text[:-1] + ["4 0 1 2 3"],
+        "repeated_vertex": text[:-1] + ["3 0 0 1"],
+        "coff": ["COFF"] + text[1:],
+    }
     for name, lines in others.items():
         path = tmp_path / f"{name}.off"
         path.write_text("\n".join(lines) + "\n")
@@ -168,7 +175,7 @@ def test_pcgau_basis_is_orthonormal_deterministic_and_matches_svd(mesh):
     # the same subspace as the area-weighted SVD of the (normalized) Gaussians
     a = A.diagonal()
     D = geodesics.geodesics_from(V, F, centers)
-    G = np.exp(-D**2 / 0.05)
+    G = np.exp(-(D**2) / 0.05)
     G /= np.sqrt(a @ G**2)
     U = np.linalg.svd(np.sqrt(a)[:, None] * G, full_matrices=False)[0][:, :30] / np.sqrt(a)[:, None]
     overlap = np.abs(Phi.T @ (a[:, None] * U))

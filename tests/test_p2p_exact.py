@@ -11,7 +11,7 @@ from pcgau import bases, mesh, p2p, synthetic
 def reference(X, Y):
     """The float64 brute force: ``argmin_j |x_j|^2 - 2 x_j.y`` over every point."""
     xx = (X * X).sum(1)
-    return np.concatenate([np.argmin(xx - 2.0 * Y[s:s + 512] @ X.T, axis=1) for s in range(0, len(Y), 512)])
+    return np.concatenate([np.argmin(xx - 2.0 * Y[s : s + 512] @ X.T, axis=1) for s in range(0, len(Y), 512)])
 
 
 def sheet(n, d, seed, noise=0.0):

@@ -102,13 +102,23 @@ def test_mesh_figures_draw_every_basis(tmp_path, toy):
     check_png(tmp_path / "dirichlet.png", LOW)
     ax = fig.axes[0]
     assert legend_texts(ax) == labels + ["mystery"]
-    assert [rgba(line.get_color()) for line in ax.lines] == [rgba(c) for c in ("tab:red", "tab:green", "tab:blue", "black")]
+    assert [rgba(line.get_color()) for line in ax.lines] == [
+        rgba(c) for c in ("tab:red", "tab:green", "tab:blue", "black")
+    ]
 
     values = {lb: rng.random(n) for lb in labels}
-    fig = plots.plot_metric_maps((V, F, "auto"), [("EGDC", values, "magma"), ("MGD", dict(values, Toy=None), "magma_r")],
-                                 tmp_path / "maps.png", "maps", dpi=LOW)
+    fig = plots.plot_metric_maps(
+        (V, F, "auto"),
+        [("EGDC", values, "magma"), ("MGD", dict(values, Toy=None), "magma_r")],
+        tmp_path / "maps.png",
+        "maps",
+        dpi=LOW,
+    )
     check_png(tmp_path / "maps.png", LOW)
-    assert [t.split(" (mean")[0] for t in titles(fig) if t] == [f"EGDC: {lb}" for lb in labels] + ["MGD: PC-GAU", "MGD: LB"]
+    assert [t.split(" (mean")[0] for t in titles(fig) if t] == [f"EGDC: {lb}" for lb in labels] + [
+        "MGD: PC-GAU",
+        "MGD: LB",
+    ]
     assert "MGD\nToy: not available" in texts(fig)
 
     p2p = {lb: rng.integers(0, n, n) for lb in labels}
@@ -117,31 +127,58 @@ def test_mesh_figures_draw_every_basis(tmp_path, toy):
     check_png(tmp_path / "transfer.png", LOW)
     shown = [t for t in titles(fig) if t]
     assert shown[:4] == ["source"] + [f"target, {lb}" for lb in labels]
-    assert [t.split(" (mean")[0] for t in shown[4:]] == ["error, PC-GAU", "error, LB"] and "Toy: no ground truth" in texts(fig)
+    assert [t.split(" (mean")[0] for t in shown[4:]] == [
+        "error, PC-GAU",
+        "error, LB",
+    ] and "Toy: no ground truth" in texts(fig)
     assert plots.grid_geometry(fig) == (2, 4)  # one column per basis + the source
     # with the maps' AGE (the mean over the ground-truth points, as stored): that number, not the
     # mean over the coloured vertices (they differ under vts, where a vertex holds several points or none)
-    fig = plots.plot_transfer((V, F), (V, F), p2p, errors, tmp_path / "transfer.png", "transfer", dpi=LOW,
-                              ages={"PC-GAU": 0.01620, "LB": 0.01991})
+    fig = plots.plot_transfer(
+        (V, F),
+        (V, F),
+        p2p,
+        errors,
+        tmp_path / "transfer.png",
+        "transfer",
+        dpi=LOW,
+        ages={"PC-GAU": 0.01620, "LB": 0.01991},
+    )
     assert [t for t in titles(fig) if t][4:] == ["error, PC-GAU (AGE 0.0162)", "error, LB (AGE 0.0199)"]
 
 
 def comparison(basis, setting, source, age, age_ref, failed=None, method="zoomout", k=60, **params):
     """A :func:`pcgau.tables.pair_comparisons` row against LB."""
     re = (age - age_ref) / age_ref if age_ref > 0 else (np.inf if age > 0 else 0.0)
-    return dict(dataset="d", method=method, k=k, basis=basis, setting=setting, source=source, target="t", reference="lb",
-                age=age, age_reference=age_ref, re=re, ratio=age / age_ref if age_ref else np.inf, failed=failed, **params)
+    return dict(
+        dataset="d",
+        method=method,
+        k=k,
+        basis=basis,
+        setting=setting,
+        source=source,
+        target="t",
+        reference="lb",
+        age=age,
+        age_reference=age_ref,
+        re=re,
+        ratio=age / age_ref if age_ref else np.inf,
+        failed=failed,
+        **params,
+    )
 
 
 def test_relative_errors_of_three_bases(tmp_path, toy):
     pc1 = dict(q=1000, sigma=0.05, normalize=True)
     pc2 = dict(q=1000, sigma=0.08, normalize=True)
-    rows = [comparison("pcgau", "pcgau_q1000_s0.05_n1", "a", 0.10, 0.12, **pc1),
-            comparison("pcgau", "pcgau_q1000_s0.05_n1", "b", 0.40, 0.10, "pcgau", **pc1),  # PC-GAU failed
-            comparison("pcgau", "pcgau_q1000_s0.08_n1", "a", 0.05, 0.12, "lb", **pc2),     # LB failed
-            comparison("toy", "toy", "a", 0.30, 0.0, "toy"),                                   # RE = inf
-            comparison("toy", "toy", "b", 0.11, 0.10),
-            comparison("mystery", "mystery", "a", 0.5, 0.1, "mystery")]                      # not registered
+    rows = [
+        comparison("pcgau", "pcgau_q1000_s0.05_n1", "a", 0.10, 0.12, **pc1),
+        comparison("pcgau", "pcgau_q1000_s0.05_n1", "b", 0.40, 0.10, "pcgau", **pc1),  # PC-GAU failed
+        comparison("pcgau", "pcgau_q1000_s0.08_n1", "a", 0.05, 0.12, "lb", **pc2),  # LB failed
+        comparison("toy", "toy", "a", 0.30, 0.0, "toy"),  # RE = inf
+        comparison("toy", "toy", "b", 0.11, 0.10),
+        comparison("mystery", "mystery", "a", 0.5, 0.1, "mystery"),
+    ]  # not registered
     fig = plots.plot_relative_errors(rows, tmp_path / "re.png", "RE", 1.5)
     check_png(tmp_path / "re.png")
     ax = fig.axes[0]
@@ -153,9 +190,16 @@ def test_relative_errors_of_three_bases(tmp_path, toy):
     assert ticks[3] == "zoomout\nmystery\n1 pairs\nfailed: mystery 1, LB 0"
     assert "AGE_ref" in ax.get_ylabel() and "LB" in ax.get_ylabel() and "PC-GAU" not in ax.get_ylabel()
     legend = legend_texts(ax)
-    assert "basis failed above:\nAGE > 1.5 AGE_ref" in legend and "reference (LB) failed below:\nAGE_ref > 1.5 AGE" in legend
+    assert (
+        "basis failed above:\nAGE > 1.5 AGE_ref" in legend
+        and "reference (LB) failed below:\nAGE_ref > 1.5 AGE" in legend
+    )
     assert [t for t in legend if t.startswith("failed map")] == [
-        "failed map (PC-GAU)", "failed map (Toy)", "failed map (mystery)", "failed map (LB)"]
+        "failed map (PC-GAU)",
+        "failed map (Toy)",
+        "failed map (mystery)",
+        "failed map (LB)",
+    ]
     # the threshold lines are neutral; every failed point has the failed basis's colour
     dashed = [line for line in ax.lines if line.get_label().startswith(("basis failed", "reference"))]
     assert len(dashed) == 2 and all(rgba(line.get_color()) == rgba("0.45") for line in dashed)
@@ -169,13 +213,28 @@ def test_relative_errors_of_three_bases(tmp_path, toy):
     # several k: k is shown; no rows: a figure that says so
     fig = plots.plot_relative_errors(rows[:1] + [dict(rows[0], k=30)], tmp_path / "re_k.png", "RE", 1.5)
     assert [t.get_text().split("\n")[:3] for t in fig.axes[0].get_xticklabels()] == [
-        ["zoomout", "PC-GAU", "k=60"], ["zoomout", "PC-GAU", "k=30"]]
+        ["zoomout", "PC-GAU", "k=60"],
+        ["zoomout", "PC-GAU", "k=30"],
+    ]
     fig = plots.plot_relative_errors([], tmp_path / "empty.png", "RE", 1.5, reference="lb")
     check_png(tmp_path / "empty.png")
     assert texts(fig) == ["no pair with an AGE for a basis and the reference (LB)"]
 
 
-SWEEP_COLUMNS = ("dataset", "source", "target", "basis", "setting", "method", "age", "k", "q", "sigma", "normalize", "seed")
+SWEEP_COLUMNS = (
+    "dataset",
+    "source",
+    "target",
+    "basis",
+    "setting",
+    "method",
+    "age",
+    "k",
+    "q",
+    "sigma",
+    "normalize",
+    "seed",
+)
 
 
 def write_pairs(path, rows):
@@ -185,8 +244,14 @@ def write_pairs(path, rows):
         w.writerow(SWEEP_COLUMNS)
         for r in rows:
             cells = [r.get(c) for c in SWEEP_COLUMNS]
-            w.writerow(["" if v is None else ("true" if v is True else "false" if v is False else repr(v) if isinstance(v, float) else v)
-                        for v in cells])
+            w.writerow(
+                [
+                    ""
+                    if v is None
+                    else ("true" if v is True else "false" if v is False else repr(v) if isinstance(v, float) else v)
+                    for v in cells
+                ]
+            )
     return path
 
 
@@ -197,61 +262,103 @@ def pair_rows(tmp_path, rows):
 
 def row(basis, age, k=60, method="gt", dataset="d", **params):
     """A pairs.csv row (``params``: the parameter columns, or a ``setting`` other than the name)."""
-    return dict(dataset=dataset, source="a", target="b", basis=basis, setting=basis, method=method, age=age, k=k) | params
+    return (
+        dict(dataset=dataset, source="a", target="b", basis=basis, setting=basis, method=method, age=age, k=k) | params
+    )
 
 
 def test_sweep_selection(tmp_path, toy):
     pc = dict(q=1000, normalize=True)
-    rows = pair_rows(tmp_path, [
-        row("pcgau", 1.0, sigma=0.05, **pc),                     # 0: the reference setting
-        row("pcgau", 2.0, sigma=0.08, **pc),                     # 1
-        row("pcgau", 3.0, sigma=0.05, q=500, normalize=True),     # 2: other q
-        row("pcgau", 4.0, sigma=0.08, q=1000, normalize=False),   # 3: other normalize
-        row("pcgau", 5.0, k=30, sigma=0.05, **pc),               # 4: other k
-        row("pcgau", 6.0, sigma=0.05 + 1e-13, **pc),             # 5: sigma within the tolerance of 0.05
-        row("pcgau", 7.0, sigma=0.0500001, **pc),                # 6: sigma off the reference
-        row("lb", 8.0),                                          # 7
-        row("lb", 9.0, k=30),                                    # 8
-        row("toy", 10.0, seed=0),                                # 9: toy's reference
-        row("toy", 11.0, seed=1),                                # 10
-        row("toy", 12.0, k=30, seed=0),                          # 11
-        row("gone", 13.0),                                       # 12: a basis the sweep does not name
-    ])
+    rows = pair_rows(
+        tmp_path,
+        [
+            row("pcgau", 1.0, sigma=0.05, **pc),  # 0: the reference setting
+            row("pcgau", 2.0, sigma=0.08, **pc),  # 1
+            row("pcgau", 3.0, sigma=0.05, q=500, normalize=True),  # 2: other q
+            row("pcgau", 4.0, sigma=0.08, q=1000, normalize=False),  # 3: other normalize
+            row("pcgau", 5.0, k=30, sigma=0.05, **pc),  # 4: other k
+            row("pcgau", 6.0, sigma=0.05 + 1e-13, **pc),  # 5: sigma within the tolerance of 0.05
+            row("pcgau", 7.0, sigma=0.0500001, **pc),  # 6: sigma off the reference
+            row("lb", 8.0),  # 7
+            row("lb", 9.0, k=30),  # 8
+            row("toy", 10.0, seed=0),  # 9: toy's reference
+            row("toy", 11.0, seed=1),  # 10
+            row("toy", 12.0, k=30, seed=0),  # 11
+            row("gone", 13.0),  # 12: a basis the sweep does not name
+        ],
+    )
     assert rows[0]["normalize"] is True and rows[3]["normalize"] is False  # CSV true/false read as bools
     reference = {"pcgau": {"q": 1000, "sigma": 0.05, "normalize": True}, "toy": {"seed": 0}, "lb": {}}
     picked = lambda sweep: [r["age"] for r in plots.sweep_rows(rows, sweep)]
-    assert picked({"basis": "pcgau", "param": "sigma", "reference": reference, "k": 60}) == [1.0, 2.0, 6.0, 7.0, 8.0, 10.0]
+    assert picked({"basis": "pcgau", "param": "sigma", "reference": reference, "k": 60}) == [
+        1.0,
+        2.0,
+        6.0,
+        7.0,
+        8.0,
+        10.0,
+    ]
     assert picked({"basis": "pcgau", "param": "q", "reference": reference, "k": 60}) == [1.0, 3.0, 6.0, 8.0, 10.0]
     assert picked({"basis": "pcgau", "param": "normalize", "reference": reference, "k": 60}) == [1.0, 6.0, 8.0, 10.0]
     assert picked({"basis": "toy", "param": "seed", "reference": reference, "k": 60}) == [1.0, 6.0, 8.0, 10.0, 11.0]
-    assert picked({"basis": None, "param": "k", "reference": reference, "k": 60}) == [1.0, 5.0, 6.0, 8.0, 9.0, 10.0, 12.0]
+    assert picked({"basis": None, "param": "k", "reference": reference, "k": 60}) == [
+        1.0,
+        5.0,
+        6.0,
+        8.0,
+        9.0,
+        10.0,
+        12.0,
+    ]
 
     assert plots.same_value(True, True) and plots.same_value(1, True) and not plots.same_value(False, True)
     assert not plots.same_value(None, True) and not plots.same_value(None, 0.05) and plots.same_value(None, None)
-    assert plots.same_value(1000, 1000.0) and not plots.same_value(0.05, 0.05 * (1 + 1e-6)) and plots.same_value("fps", "fps")
+    assert (
+        plots.same_value(1000, 1000.0)
+        and not plots.same_value(0.05, 0.05 * (1 + 1e-6))
+        and plots.same_value("fps", "fps")
+    )
 
 
 def test_sweep_figures(tmp_path, toy):
     pc = dict(q=1000, normalize=True)
     rows = [row("pcgau", a, sigma=s, method=m, **pc) for m in ("gt", "zoomout") for s, a in ((0.05, 1.0), (0.08, 2.0))]
-    rows += [row("lb", 1.5, method=m) for m in ("gt", "zoomout")] + [row("toy", 1.2, seed=0), row("lb", None, method="no17")]
+    rows += [row("lb", 1.5, method=m) for m in ("gt", "zoomout")] + [
+        row("toy", 1.2, seed=0),
+        row("lb", None, method="no17"),
+    ]
     reference = {"pcgau": {"q": 1000, "sigma": 0.05, "normalize": True}, "toy": {"seed": 0}, "lb": {}}
     sweep = {"basis": "pcgau", "param": "sigma", "reference": reference, "k": 60}
     fig = plots.plot_sweep(plots.sweep_rows(rows, sweep), sweep, tmp_path / "sweep.png")
     check_png(tmp_path / "sweep.png")
     ax = fig.axes[0]
-    assert legend_texts(ax) == ["d gt PC-GAU", "d zoomout PC-GAU", "d gt Toy (does not depend on sigma)",
-                                "d gt LB (does not depend on sigma)", "d zoomout LB (does not depend on sigma)"]
+    assert legend_texts(ax) == [
+        "d gt PC-GAU",
+        "d zoomout PC-GAU",
+        "d gt Toy (does not depend on sigma)",
+        "d gt LB (does not depend on sigma)",
+        "d zoomout LB (does not depend on sigma)",
+    ]
     lines = {line.get_label(): line for line in ax.lines}
-    assert list(lines["d gt PC-GAU"].get_xdata()) == [0.05, 0.08] and list(lines["d gt PC-GAU"].get_ydata()) == [1.0, 2.0]
+    assert list(lines["d gt PC-GAU"].get_xdata()) == [0.05, 0.08] and list(lines["d gt PC-GAU"].get_ydata()) == [
+        1.0,
+        2.0,
+    ]
     assert rgba(lines["d gt PC-GAU"].get_color()) == rgba("tab:red")
     flat = lines["d gt LB (does not depend on sigma)"]
-    assert list(flat.get_ydata()) == [1.5, 1.5] and rgba(flat.get_color()) == rgba("tab:blue") and flat.get_linestyle() == "--"
+    assert (
+        list(flat.get_ydata()) == [1.5, 1.5]
+        and rgba(flat.get_color()) == rgba("tab:blue")
+        and flat.get_linestyle() == "--"
+    )
     assert rgba(lines["d gt Toy (does not depend on sigma)"].get_color()) == rgba("tab:green")
     assert ax.get_xlabel() == "PC-GAU sigma"
 
-    rows = [row(b, a, k=k, **p) for b, p in (("pcgau", dict(sigma=0.05, **pc)), ("toy", {"seed": 0}), ("lb", {}))
-            for k, a in ((30, 2.0), (60, 1.0))]
+    rows = [
+        row(b, a, k=k, **p)
+        for b, p in (("pcgau", dict(sigma=0.05, **pc)), ("toy", {"seed": 0}), ("lb", {}))
+        for k, a in ((30, 2.0), (60, 1.0))
+    ]
     sweep = {"basis": None, "param": "k", "reference": reference, "k": 30}
     fig = plots.plot_sweep(plots.sweep_rows(rows, sweep), sweep, tmp_path / "sweep_k.png")
     check_png(tmp_path / "sweep_k.png")
@@ -277,8 +384,13 @@ def run_adapter(name, output, inputs, params, wildcards=None, dpi=plots.DPI, che
     from snakemake.iocontainers import Namedlist
 
     outputs = [str(output)] if check else [str(output), str(Path(output).with_suffix(".pdf"))]
-    smk = types.SimpleNamespace(input=Namedlist(fromdict=inputs), output=Namedlist(outputs),
-                                params=Namedlist(fromdict=params), wildcards=Namedlist(fromdict=wildcards or {}), log=Namedlist())
+    smk = types.SimpleNamespace(
+        input=Namedlist(fromdict=inputs),
+        output=Namedlist(outputs),
+        params=Namedlist(fromdict=params),
+        wildcards=Namedlist(fromdict=wildcards or {}),
+        log=Namedlist(),
+    )
     runpy.run_path(str(SCRIPTS / f"{name}.py"), init_globals={"snakemake": smk}, run_name="__main__")
     if check:
         check(output)
@@ -303,52 +415,102 @@ def artifacts(tmp_path, toy):
         shapes[s] = str(tmp_path / f"{s}.h5")
         write_shape(shapes[s], load_shape(write_off(tmp_path / f"{s}.off", V, F)))
     n = 140
-    bases = [{"name": "pcgau", "label": "PC-GAU", "color": "tab:red", "slug": "pcgau_q100_s0.05_n1",
-              "params": {"q": 100, "sigma": 0.05, "normalize": True}},
-             {"name": "toy", "label": "Toy", "color": "tab:green", "slug": "toy", "params": {}},
-             {"name": "lb", "label": "LB", "color": "tab:blue", "slug": "lb", "params": {}}]
+    bases = [
+        {
+            "name": "pcgau",
+            "label": "PC-GAU",
+            "color": "tab:red",
+            "slug": "pcgau_q100_s0.05_n1",
+            "params": {"q": 100, "sigma": 0.05, "normalize": True},
+        },
+        {"name": "toy", "label": "Toy", "color": "tab:green", "slug": "toy", "params": {}},
+        {"name": "lb", "label": "LB", "color": "tab:blue", "slug": "lb", "params": {}},
+    ]
     files = {}
     for b in bases:
         name = b["name"]
         files[f"basis_{name}"] = str(tmp_path / f"basis_{name}.h5")
         write_artifact(files[f"basis_{name}"], {"Phi": rng.standard_normal((n, 8))})
         for s in shapes:
-            write_artifact(tmp_path / f"metrics_{name}_{s}.h5", {"dirichlet": np.sort(rng.random(8)), "egdc": rng.random(n),
-                                                                 "mgd": rng.random(n), "dis": rng.random(n)})
+            write_artifact(
+                tmp_path / f"metrics_{name}_{s}.h5",
+                {
+                    "dirichlet": np.sort(rng.random(8)),
+                    "egdc": rng.random(n),
+                    "mgd": rng.random(n),
+                    "dis": rng.random(n),
+                },
+            )
         files[f"metrics_{name}"] = [str(tmp_path / f"metrics_{name}_{s}.h5") for s in shapes]
         files[f"map_{name}"] = str(tmp_path / f"map_{name}.h5")
         write_artifact(files[f"map_{name}"], {"p2p": rng.integers(0, n, n)})
         files[f"err_{name}"] = [str(tmp_path / f"err_{name}_{p}.h5") for p in ("ab", "ba")]
         for path in files[f"err_{name}"]:
             write_artifact(path, {"error": rng.random(n), "corr_N": np.arange(n)}, {"age": 0.0123})
-    fig = {"dataset": "d", "up": "auto", "atoms": [1, 2, 3], "correspondence": "identity", "method": "zoomout", "k": 8,
-           "bases": bases, "reference_basis": "lb", "shapes": ["a", "b"], "pairs": [["a", "b"], ["b", "a"]], "reference": "a",
-           "formats": ["png", "pdf"], "dpi": LOW}
+    fig = {
+        "dataset": "d",
+        "up": "auto",
+        "atoms": [1, 2, 3],
+        "correspondence": "identity",
+        "method": "zoomout",
+        "k": 8,
+        "bases": bases,
+        "reference_basis": "lb",
+        "shapes": ["a", "b"],
+        "pairs": [["a", "b"], ["b", "a"]],
+        "reference": "a",
+        "formats": ["png", "pdf"],
+        "dpi": LOW,
+    }
     return types.SimpleNamespace(shapes=shapes, files=files, fig=fig, names=[b["name"] for b in bases])
 
 
 def per_basis(artifacts, prefix, first=False):
-    return {f"{prefix}_{b}": artifacts.files[f"{prefix}_{b}"][0] if first else artifacts.files[f"{prefix}_{b}"]
-            for b in artifacts.names}
+    return {
+        f"{prefix}_{b}": artifacts.files[f"{prefix}_{b}"][0] if first else artifacts.files[f"{prefix}_{b}"]
+        for b in artifacts.names
+    }
 
 
 def test_mesh_figure_adapters(tmp_path, artifacts):
     a, fig, dpi = artifacts, {"fig": artifacts.fig}, artifacts.fig["dpi"]
     run_adapter("fig_atoms", tmp_path / "fig2.png", dict(shape=a.shapes["a"], **per_basis(a, "basis")), fig, dpi=dpi)
-    run_adapter("fig_dirichlet", tmp_path / "fig4.png", dict(shape=a.shapes["a"], **per_basis(a, "metrics", first=True)), fig,
-                dpi=dpi)
-    run_adapter("fig_locality", tmp_path / "locality.png", dict(shape=a.shapes["a"], **per_basis(a, "metrics", first=True)),
-                fig, dpi=dpi)
+    run_adapter(
+        "fig_dirichlet",
+        tmp_path / "fig4.png",
+        dict(shape=a.shapes["a"], **per_basis(a, "metrics", first=True)),
+        fig,
+        dpi=dpi,
+    )
+    run_adapter(
+        "fig_locality",
+        tmp_path / "locality.png",
+        dict(shape=a.shapes["a"], **per_basis(a, "metrics", first=True)),
+        fig,
+        dpi=dpi,
+    )
     transfer = dict(source=a.shapes["a"], target=a.shapes["b"], **per_basis(a, "map"))
     run_adapter("fig_transfer", tmp_path / "fig1.png", dict(transfer, **per_basis(a, "err", first=True)), fig, dpi=dpi)
     run_adapter("fig_transfer", tmp_path / "fig1_no_gt.png", transfer, fig, dpi=dpi)
-    run_adapter("fig_transfer", tmp_path / "fig1_no_method.png", {"source": a.shapes["a"], "target": a.shapes["b"]},
-                {"fig": dict(a.fig, method=None)}, dpi=dpi)
+    run_adapter(
+        "fig_transfer",
+        tmp_path / "fig1_no_method.png",
+        {"source": a.shapes["a"], "target": a.shapes["b"]},
+        {"fig": dict(a.fig, method=None)},
+        dpi=dpi,
+    )
     spatial = dict(shape=a.shapes["a"], templates=[], **per_basis(a, "metrics"))
-    run_adapter("fig_spatial", tmp_path / "fig5.png", dict(spatial, target=a.shapes["b"], **per_basis(a, "err")), fig, dpi=dpi)
+    run_adapter(
+        "fig_spatial", tmp_path / "fig5.png", dict(spatial, target=a.shapes["b"], **per_basis(a, "err")), fig, dpi=dpi
+    )
     run_adapter("fig_spatial", tmp_path / "fig5_no_gt.png", spatial, fig, dpi=dpi)
-    run_adapter("fig_spatial", tmp_path / "fig5_other.png", dict(spatial, target=a.shapes["b"], **per_basis(a, "err")),
-                {"fig": dict(a.fig, correspondence="none")}, dpi=dpi)
+    run_adapter(
+        "fig_spatial",
+        tmp_path / "fig5_other.png",
+        dict(spatial, target=a.shapes["b"], **per_basis(a, "err")),
+        {"fig": dict(a.fig, correspondence="none")},
+        dpi=dpi,
+    )
 
 
 def test_dataset_figure_job_draws_figure_1_per_pair_in_one_frame(tmp_path, artifacts, monkeypatch):
@@ -365,30 +527,48 @@ def test_dataset_figure_job_draws_figure_1_per_pair_in_one_frame(tmp_path, artif
         return real(meshes, *args)
 
     monkeypatch.setattr(plots.meshes, "upright_axis", counted)  # what resolve_view calls for "auto"
-    monkeypatch.setattr(plots.meshes, "_save", lambda fig, *args, **kw: figures.append(fig) or real_save(fig, *args, **kw))
-    items = [["fig1_transfer_0", "fig1_transfer", ["a", "b"]], ["fig1_transfer_1", "fig1_transfer", ["b", "a"]],
-             ["fig2_atoms", "fig2_atoms", None], ["fig4_dirichlet", "fig4_dirichlet", None]]
+    monkeypatch.setattr(
+        plots.meshes, "_save", lambda fig, *args, **kw: figures.append(fig) or real_save(fig, *args, **kw)
+    )
+    items = [
+        ["fig1_transfer_0", "fig1_transfer", ["a", "b"]],
+        ["fig1_transfer_1", "fig1_transfer", ["b", "a"]],
+        ["fig2_atoms", "fig2_atoms", None],
+        ["fig4_dirichlet", "fig4_dirichlet", None],
+    ]
     inputs = {}
     for i, (s, t) in enumerate((("a", "b"), ("b", "a"))):
         inputs.update({f"fig1_transfer_{i}__source": a.shapes[s], f"fig1_transfer_{i}__target": a.shapes[t]})
         inputs.update({f"fig1_transfer_{i}__{k}": v for k, v in per_basis(a, "map").items()})
         inputs.update({f"fig1_transfer_{i}__{k}": v[i] for k, v in per_basis(a, "err").items()})
     inputs.update({f"fig2_atoms__{k}": v for k, v in dict(shape=a.shapes["a"], **per_basis(a, "basis")).items()})
-    inputs.update({f"fig4_dirichlet__{k}": v for k, v in dict(shape=a.shapes["a"], **per_basis(a, "metrics", first=True)).items()})
+    inputs.update(
+        {f"fig4_dirichlet__{k}": v for k, v in dict(shape=a.shapes["a"], **per_basis(a, "metrics", first=True)).items()}
+    )
     outputs = {}
     for key, *_ in items:
         outputs.update({key: str(tmp_path / f"{key}.png"), f"{key}_pdf": str(tmp_path / f"{key}.pdf")})
-    smk = types.SimpleNamespace(input=Namedlist(fromdict=inputs), output=Namedlist(fromdict=outputs),
-                                params=types.SimpleNamespace(fig=dict(a.fig, items=items)), wildcards=Namedlist(), threads=1,
-                                log=Namedlist())
+    smk = types.SimpleNamespace(
+        input=Namedlist(fromdict=inputs),
+        output=Namedlist(fromdict=outputs),
+        params=types.SimpleNamespace(fig=dict(a.fig, items=items)),
+        wildcards=Namedlist(),
+        threads=1,
+        log=Namedlist(),
+    )
     runpy.run_path(str(SCRIPTS / "fig_dataset.py"), init_globals={"snakemake": smk}, run_name="__main__")
     assert calls == [2]  # once, for the two shapes of the job
     for key, *_ in items:
         check_png(outputs[key], LOW)
         check_pdf(outputs[f"{key}_pdf"])
-    assert [f.get_suptitle().split(",")[:2] for f in figures[:2]] == [["d: source a", " target b"], ["d: source b", " target a"]]
+    assert [f.get_suptitle().split(",")[:2] for f in figures[:2]] == [
+        ["d: source a", " target b"],
+        ["d: source b", " target a"],
+    ]
     # the error panels print each map's stored AGE (as Table 2 and the 3D view), not a mean of the drawn vertices
-    assert [t for t in titles(figures[0]) if t.startswith("error")] == [f"error, {b} (AGE 0.0123)" for b in ("PC-GAU", "Toy", "LB")]
+    assert [t for t in titles(figures[0]) if t.startswith("error")] == [
+        f"error, {b} (AGE 0.0123)" for b in ("PC-GAU", "Toy", "LB")
+    ]
 
 
 def view3d_page_data(path):
@@ -398,7 +578,9 @@ def view3d_page_data(path):
 
     page = open(path, encoding="utf-8").read()
     assert page.startswith("<!DOCTYPE html>") and "Plotly" in page
-    return json.loads(re.search(r'<script type="application/json" id="view3d-data">(.*?)</script>', page, re.S).group(1))
+    return json.loads(
+        re.search(r'<script type="application/json" id="view3d-data">(.*?)</script>', page, re.S).group(1)
+    )
 
 
 def test_view3d_adapter(tmp_path, artifacts):
@@ -413,35 +595,69 @@ def test_view3d_adapter(tmp_path, artifacts):
     inputs = dict(shapes=[a.shapes["a"], a.shapes["b"]], **maps, **per_basis(a, "err"))
     run_adapter("view3d", tmp_path / "v.html", inputs, {"view": view}, check=view3d_page_data)
     d = view3d_page_data(tmp_path / "v.html")
-    assert d["bases"] == ["PC-GAU", "Toy", "LB"] and d["colors"] == {"PC-GAU": "#d62728", "Toy": "#2ca02c", "LB": "#1f77b4"}
-    assert [[p["source"], p["target"]] for p in d["pairs"]] == [["a", "b"], ["b", "a"]] and sorted(d["shapes"]) == ["a", "b"]
-    assert d["pairs"][1]["age"]["LB"] == 0.5 and 0 < d["pairs"][0]["age"]["LB"] < 1  # stored, else the mean of the errors
+    assert d["bases"] == ["PC-GAU", "Toy", "LB"] and d["colors"] == {
+        "PC-GAU": "#d62728",
+        "Toy": "#2ca02c",
+        "LB": "#1f77b4",
+    }
+    assert [[p["source"], p["target"]] for p in d["pairs"]] == [["a", "b"], ["b", "a"]] and sorted(d["shapes"]) == [
+        "a",
+        "b",
+    ]
+    assert (
+        d["pairs"][1]["age"]["LB"] == 0.5 and 0 < d["pairs"][0]["age"]["LB"] < 1
+    )  # stored, else the mean of the errors
     assert "zoomout, k=8" in d["note"] and "geodesic error" in d["note"]
-    run_adapter("view3d", tmp_path / "no_gt.html", dict(shapes=inputs["shapes"], **maps), {"view": view}, check=view3d_page_data)
+    run_adapter(
+        "view3d", tmp_path / "no_gt.html", dict(shapes=inputs["shapes"], **maps), {"view": view}, check=view3d_page_data
+    )
     assert all("errors" not in p for p in view3d_page_data(tmp_path / "no_gt.html")["pairs"])
-    run_adapter("view3d", tmp_path / "no_method.html", {"shapes": inputs["shapes"]}, {"view": dict(view, method=None)},
-                check=view3d_page_data)
+    run_adapter(
+        "view3d",
+        tmp_path / "no_method.html",
+        {"shapes": inputs["shapes"]},
+        {"view": dict(view, method=None)},
+        check=view3d_page_data,
+    )
     d = view3d_page_data(tmp_path / "no_method.html")
     assert d["bases"] == [] and d["note"].startswith("No matching method ran")
 
 
 def test_table_figure_adapters(tmp_path, toy):
     pc = dict(q=1000, normalize=True)
-    rows = [row("pcgau", age, sigma=s, setting=f"pcgau_q1000_s{s}_n1", method="zoomout", **pc) | {"source": src}
-            for src, s, age in (("a", 0.05, 0.1), ("b", 0.05, 0.5), ("a", 0.08, 0.2), ("b", 0.08, 0.3))]
+    rows = [
+        row("pcgau", age, sigma=s, setting=f"pcgau_q1000_s{s}_n1", method="zoomout", **pc) | {"source": src}
+        for src, s, age in (("a", 0.05, 0.1), ("b", 0.05, 0.5), ("a", 0.08, 0.2), ("b", 0.08, 0.3))
+    ]
     rows += [row("toy", 0.3, method="zoomout") | {"source": src} for src in ("a", "b")]
     rows += [row("lb", 0.2, method="zoomout") | {"source": src} for src in ("a", "b")]
     pairs = write_pairs(tmp_path / "pairs.csv", rows)
-    run_adapter("fig_relative_error", tmp_path / "re.png", {"pairs": str(pairs)},
-                {"fail_ratio": tables.FAIL_RATIO, "reference_basis": "lb", "bases": ["pcgau", "toy", "lb"], "dpi": 150},
-                {"dataset": "d"}, dpi=150)
-    sweep = {"basis": "pcgau", "param": "sigma", "k": 60,
-             "reference": {"pcgau": {"q": 1000, "sigma": 0.05, "normalize": True}, "toy": {}, "lb": {}}}
-    run_adapter("fig_sweep", tmp_path / "sweep.png", {"pairs": str(pairs)}, {"sweep": sweep, "dpi": 250}, {"param": "sigma"},
-                dpi=250)
+    run_adapter(
+        "fig_relative_error",
+        tmp_path / "re.png",
+        {"pairs": str(pairs)},
+        {"fail_ratio": tables.FAIL_RATIO, "reference_basis": "lb", "bases": ["pcgau", "toy", "lb"], "dpi": 150},
+        {"dataset": "d"},
+        dpi=150,
+    )
+    sweep = {
+        "basis": "pcgau",
+        "param": "sigma",
+        "k": 60,
+        "reference": {"pcgau": {"q": 1000, "sigma": 0.05, "normalize": True}, "toy": {}, "lb": {}},
+    }
+    run_adapter(
+        "fig_sweep",
+        tmp_path / "sweep.png",
+        {"pairs": str(pairs)},
+        {"sweep": sweep, "dpi": 250},
+        {"param": "sigma"},
+        dpi=250,
+    )
 
 
 # ----- files, colour bars, layout ----------------------------------------------------------------
+
 
 def colorbar_labels(fig):
     """The labels of a figure's colour bars, their lines joined."""
@@ -459,7 +675,7 @@ def check_layout(fig):
     for b in boxes:
         assert 0 <= b.x0 < b.x1 <= 1 and 0 <= b.y0 < b.y1 <= 1, b
     for i, b in enumerate(boxes):
-        for c in boxes[i + 1:]:
+        for c in boxes[i + 1 :]:
             assert min(b.x1, c.x1) <= max(b.x0, c.x0) + 1e-9 or min(b.y1, c.y1) <= max(b.y0, c.y0) + 1e-9, (b, c)
     for ax in mesh_axes(fig):
         xy = np.concatenate([p.vertices for p in ax.collections[0].get_paths()])
@@ -531,17 +747,27 @@ def test_colour_bars_name_their_quantity_and_unit(tmp_path, quadruped):
     n = len(V)
     rng = np.random.default_rng(0)
     labels = ["PC-GAU", "LB"]
-    fig = plots.plot_atoms(V, F, {lb: rng.standard_normal((n, 4)) for lb in labels}, [1, 2, 3], tmp_path / "atoms.png", dpi=LOW)
-    assert colorbar_labels(fig) == ["atom value / its largest |value|"]  # one for the figure: every atom scaled to [-1, 1]
+    fig = plots.plot_atoms(
+        V, F, {lb: rng.standard_normal((n, 4)) for lb in labels}, [1, 2, 3], tmp_path / "atoms.png", dpi=LOW
+    )
+    assert colorbar_labels(fig) == [
+        "atom value / its largest |value|"
+    ]  # one for the figure: every atom scaled to [-1, 1]
     assert [ax.get_ylim() for ax in fig.axes if ax.get_label() == "colorbar"] == [(-1.0, 1.0)]
     errors = {lb: rng.random(n) for lb in labels}
-    fig = plots.plot_transfer((V, F), (V, F), {lb: rng.integers(0, n, n) for lb in labels}, errors, tmp_path / "t.png", "t",
-                              dpi=LOW)
+    fig = plots.plot_transfer(
+        (V, F), (V, F), {lb: rng.integers(0, n, n) for lb in labels}, errors, tmp_path / "t.png", "t", dpi=LOW
+    )
     assert colorbar_labels(fig) == ["geodesic error on the source (unit-area mesh)"]  # the error row's
-    rows = [("EGDC", errors, "magma", plots.METRIC_LABELS["egdc"]), ("MGD", errors, "magma_r", plots.METRIC_LABELS["mgd"])]
+    rows = [
+        ("EGDC", errors, "magma", plots.METRIC_LABELS["egdc"]),
+        ("MGD", errors, "magma_r", plots.METRIC_LABELS["mgd"]),
+    ]
     fig = plots.plot_metric_maps((V, F, "auto"), rows, tmp_path / "m.png", "maps", dpi=LOW)
     assert colorbar_labels(fig) == [
-        "EGDC: correlation of embedding and geodesic distances (1 is ideal)", "MGD: ratio of mean geodesic distances (1 is ideal)"]
+        "EGDC: correlation of embedding and geodesic distances (1 is ideal)",
+        "MGD: ratio of mean geodesic distances (1 is ideal)",
+    ]
     fig = plots.plot_metric_maps((V, F, "auto"), [("Dis", errors, "magma")], tmp_path / "m1.png", "maps", dpi=LOW)
     assert colorbar_labels(fig) == ["Dis"]  # without a unit given: the metric's name
     ax = plots.plot_dirichlet({"LB": np.arange(5.0)}, tmp_path / "d.png", dpi=LOW).axes[0]
@@ -559,24 +785,35 @@ def test_layout_fills_the_grid_and_clips_nothing(tmp_path, quadruped, shape):
     n = len(V)
     rng = np.random.default_rng(0)
     labels = ["PC-GAU", "Toy", "LB"]
-    fig = plots.plot_transfer((V, F), (V, F), {lb: rng.integers(0, n, n) for lb in labels},
-                              {lb: rng.random(n) for lb in labels}, tmp_path / "t.png", "a title " * 12, up="z", dpi=LOW)
+    fig = plots.plot_transfer(
+        (V, F),
+        (V, F),
+        {lb: rng.integers(0, n, n) for lb in labels},
+        {lb: rng.random(n) for lb in labels},
+        tmp_path / "t.png",
+        "a title " * 12,
+        up="z",
+        dpi=LOW,
+    )
     assert plots.grid_geometry(fig) == (2, 4) and len(mesh_axes(fig)) == 1 + 2 * len(labels)
     check_layout(fig)
     rows, cols = blank_bands(tmp_path / "t.png")
     assert rows < 0.12 and cols < 0.12, (rows, cols)
-    fig = plots.plot_transfer((V, F), (V, F), {lb: rng.integers(0, n, n) for lb in labels}, None, tmp_path / "u.png", "t", up="z",
-                              dpi=LOW)
+    fig = plots.plot_transfer(
+        (V, F), (V, F), {lb: rng.integers(0, n, n) for lb in labels}, None, tmp_path / "u.png", "t", up="z", dpi=LOW
+    )
     assert plots.grid_geometry(fig) == (1, 4) and not colorbar_labels(fig)  # no ground truth: one row, no colour bar
     check_layout(fig)
-    fig = plots.plot_atoms(V, F, {lb: rng.standard_normal((n, 12)) for lb in labels}, [1, 2, 3, 5, 10], tmp_path / "a.png",
-                           up="z", dpi=LOW)
+    fig = plots.plot_atoms(
+        V, F, {lb: rng.standard_normal((n, 12)) for lb in labels}, [1, 2, 3, 5, 10], tmp_path / "a.png", up="z", dpi=LOW
+    )
     assert plots.grid_geometry(fig) == (3, 5)
     check_layout(fig)
     assert max(blank_bands(tmp_path / "a.png")) < 0.12
 
 
 # ----- which way is up -------------------------------------------------------------------------
+
 
 def rotation(axis, degrees):
     a = np.radians(degrees)
@@ -631,7 +868,12 @@ def test_up_must_be_an_axis(quadruped):
 
 # the stored up axis of each real set (data README: FAUST y-up, TOSCA z-up; cat and lion y-up)
 REAL_UP = {"faust": "y", "faust_remeshed": "y", "tosca": "z", "cat_lion": "y"}
-REAL_DEPTH = {"faust": "z", "faust_remeshed": "z", "tosca": "x", "cat_lion": "x"}  # humans from the front, animals from the side
+REAL_DEPTH = {
+    "faust": "z",
+    "faust_remeshed": "z",
+    "tosca": "x",
+    "cat_lion": "x",
+}  # humans from the front, animals from the side
 # the one real shape the rule turns on its side (pcgau/plots/upright.py, "Limits")
 REAL_EXCEPTIONS = {"tosca/centaur3"}
 
@@ -671,7 +913,8 @@ def test_real_meshes_stand_upright(real_meshes):
         sets.setdefault(name.rstrip("0123456789"), []).append(mesh)  # tosca/wolf, tosca/centaur, faust/tr_reg_, ...
     assert {s: plots.upright_axis(m) for s, m in sets.items()} == {s: REAL_UP[s.split("/")[0]] for s in sets}
     assert {s: plots.view_depth(m, REAL_UP[s.split("/")[0]]) for s, m in sets.items()} == {
-        s: REAL_DEPTH[s.split("/")[0]] for s in sets}
+        s: REAL_DEPTH[s.split("/")[0]] for s in sets
+    }
 
 
 @pytest.mark.slow
@@ -680,7 +923,8 @@ def test_synthetic_dataset_stands_upright():
     from pcgau.synthetic import make_dataset
 
     assert {name: plots.upright_axis((V, F)) for name, (V, F, _) in make_dataset(seed=0).items()} == {
-        name: "z" for name in ("pose0", "pose1", "pose2", "pose3", "remesh0")}
+        name: "z" for name in ("pose0", "pose1", "pose2", "pose3", "remesh0")
+    }
 
 
 def test_real_figures_are_upright_and_unclipped(tmp_path, real_meshes):

@@ -48,10 +48,19 @@ registry.register_basis(registry.Basis(
 '''
 
 CONFIG = {
-    "datasets": {"synthetic": {"generate": {"seed": 0, "n_poses": 2, "n_remeshed": 0, "resolution": 1000},
-                               "pairs": [["pose0", "pose1"]], "landmarks": {"fps": 6}}},
-    "bases": {"pcgau": {"q": 100}, "toyplug": {"seed": [1, 2]},
-              "pcgau_multi": {"q": 100, "sigmas": [0.02, 0.05]}, "hybrid": {"k_lb": 4, "q": 100}},
+    "datasets": {
+        "synthetic": {
+            "generate": {"seed": 0, "n_poses": 2, "n_remeshed": 0, "resolution": 1000},
+            "pairs": [["pose0", "pose1"]],
+            "landmarks": {"fps": 6},
+        }
+    },
+    "bases": {
+        "pcgau": {"q": 100},
+        "toyplug": {"seed": [1, 2]},
+        "pcgau_multi": {"q": 100, "sigmas": [0.02, 0.05]},
+        "hybrid": {"k_lb": 4, "q": 100},
+    },
     "k": 10,
     "methods": ["gt"],
     "figures": {"atoms": [1, 2]},
@@ -83,39 +92,80 @@ def test_the_plugin_basis_in_the_library_and_the_cli(plugin, tmp_path):
 
     cli = [sys.executable, "-m", "pcgau.cli"]
     out = tmp_path / "toy.h5"
-    proc = subprocess.run(cli + ["basis", str(src), "--kind", "toyplug", "--seed", "3", "--k", "12", "-o", str(out)],
-                          capture_output=True, text=True, env=env_with(plugin), timeout=120)
+    proc = subprocess.run(
+        cli + ["basis", str(src), "--kind", "toyplug", "--seed", "3", "--k", "12", "-o", str(out)],
+        capture_output=True,
+        text=True,
+        env=env_with(plugin),
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     d, p = read_artifact(out)
     assert p["kind"] == "toyplug" and p["seed"] == 3 and np.allclose(d["Phi"], Phi)
-    proc = subprocess.run(cli + ["match", str(src), str(tgt), "--basis", "toyplug", "--method", "gt", "--k", "12",
-                                 "--correspondence", "identity", "identity"],
-                          capture_output=True, text=True, env=env_with(plugin), timeout=120)
+    proc = subprocess.run(
+        cli
+        + [
+            "match",
+            str(src),
+            str(tgt),
+            "--basis",
+            "toyplug",
+            "--method",
+            "gt",
+            "--k",
+            "12",
+            "--correspondence",
+            "identity",
+            "identity",
+        ],
+        capture_output=True,
+        text=True,
+        env=env_with(plugin),
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     result = json.loads(proc.stdout.splitlines()[-1])
     assert result["basis"] == "toyplug" and result["age"] >= 0
     # without the plug-in the name is unknown, in one line
     env = dict(os.environ)
     env.pop("PCGAU_PLUGINS", None)
-    proc = subprocess.run(cli + ["basis", str(src), "--kind", "toyplug", "-o", str(tmp_path / "x.h5")],
-                          capture_output=True, text=True, env=env, timeout=120)
+    proc = subprocess.run(
+        cli + ["basis", str(src), "--kind", "toyplug", "-o", str(tmp_path / "x.h5")],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+    )
     assert proc.returncode == 2 and "invalid choice: 'toyplug'" in proc.stderr and not (tmp_path / "x.h5").exists()
 
 
 def test_a_plugin_that_fails_to_import_is_one_line(tmp_path):
     bad = tmp_path / "broken.py"
     bad.write_text("raise RuntimeError('half-written plug-in')\n")
-    proc = subprocess.run([sys.executable, "-m", "pcgau.cli", "basis", "--help"], capture_output=True, text=True,
-                          env=dict(os.environ, PCGAU_PLUGINS=str(bad)), timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "pcgau.cli", "basis", "--help"],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, PCGAU_PLUGINS=str(bad)),
+        timeout=120,
+    )
     assert proc.returncode == 2
-    assert proc.stderr.strip() == f"pcgau: error: PCGAU_PLUGINS: cannot import {bad}: RuntimeError: half-written plug-in"
+    assert (
+        proc.stderr.strip() == f"pcgau: error: PCGAU_PLUGINS: cannot import {bad}: RuntimeError: half-written plug-in"
+    )
 
 
 def test_the_plan_of_a_plugin_basis(plugin):
     plan = wfc.make_plan(merged(CONFIG), check_meshes=False)
     assert plan.display_order == ["pcgau", "pcgau_multi", "hybrid", "toyplug", "lb"]  # the merged config's order
-    assert plan.basis_slugs() == ["pcgau_q100_s0.05_n1", "lb", "pcgau_multi_q100_s0.02-0.05_n1", "hybrid_l4_q100_s0.05_n1",
-                                  "toyplug_seed1", "toyplug_seed2"]
+    assert plan.basis_slugs() == [
+        "pcgau_q100_s0.05_n1",
+        "lb",
+        "pcgau_multi_q100_s0.02-0.05_n1",
+        "hybrid_l4_q100_s0.05_n1",
+        "toyplug_seed1",
+        "toyplug_seed2",
+    ]
     assert plan.swept() == ["seed"] and plan.sweep_params("seed")["basis"] == "toyplug"
     assert plan.basis_inputs("synthetic", "pose0", "toyplug_seed1") == {"shape": "results/synthetic/shapes/pose0.h5"}
     with pytest.raises(wfc.ConfigError, match=r"^config bases.toyplug: unknown parameter 'sed'; ToyPlug takes seed$"):
@@ -124,7 +174,9 @@ def test_the_plan_of_a_plugin_basis(plugin):
         wfc.make_plan(merged(dict(CONFIG, bases={"toyplug": {"seed": 0.5}})), check_meshes=False)
     with pytest.raises(wfc.ConfigError, match=r"^config reference: the reference basis 'lb' is left out"):
         wfc.make_plan(merged(dict(CONFIG, bases={"lb": False})), check_meshes=False)
-    plan = wfc.make_plan(merged(dict(CONFIG, reference="pcgau", bases={"lb": False, "toyplug": {}})), check_meshes=False)
+    plan = wfc.make_plan(
+        merged(dict(CONFIG, reference="pcgau", bases={"lb": False, "toyplug": {}})), check_meshes=False
+    )
     assert plan.display_order == ["toyplug", "pcgau"] and plan.reference_basis == "pcgau"
 
 
@@ -150,7 +202,10 @@ def test_the_workflow_compares_five_bases_with_a_plugin(plugin, tmp_path):
     for row in t2:
         toy = age[f"toyplug_seed{row['seed']}"]
         assert (row["age_pcgau"], row["age_toyplug"], row["age_lb"]) == (age["pcgau_q100_s0.05_n1"], toy, age["lb"])
-        assert (row["age_pcgau_multi"], row["age_hybrid"]) == (age["pcgau_multi_q100_s0.02-0.05_n1"], age["hybrid_l4_q100_s0.05_n1"])
+        assert (row["age_pcgau_multi"], row["age_hybrid"]) == (
+            age["pcgau_multi_q100_s0.02-0.05_n1"],
+            age["hybrid_l4_q100_s0.05_n1"],
+        )
         assert np.isclose(row["mre_toyplug"], (toy - age["lb"]) / age["lb"])
         assert row["failed_toyplug"] == int(toy > tables.FAIL_RATIO * age["lb"])
     # the hybrid's first k_lb atoms are the LB file's eigenfunctions

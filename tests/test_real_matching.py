@@ -15,8 +15,12 @@ from pcgau.descriptors import no17_descriptors
 
 # same person (000/007, 020/023) and across persons; all 12 ordered pairs are in
 # benchmarks/paper_numbers.py (NO17 -28.6%, ZoomOut -23.4% mean RE), four keep CI's time
-PAIRS = [("tr_reg_000", "tr_reg_007"), ("tr_reg_000", "tr_reg_020"), ("tr_reg_007", "tr_reg_023"),
-         ("tr_reg_023", "tr_reg_020")]
+PAIRS = [
+    ("tr_reg_000", "tr_reg_007"),
+    ("tr_reg_000", "tr_reg_020"),
+    ("tr_reg_007", "tr_reg_023"),
+    ("tr_reg_023", "tr_reg_020"),
+]
 
 
 @functools.lru_cache(maxsize=None)
@@ -33,14 +37,18 @@ def our_age(real, a, b, kind, method):
     M, N = real.shape(ra), real.shape(rb)
     basis = real.pcgau_basis if kind == "pcgau" else real.lb_basis
     lm, descriptors = landmarks_and_descriptors(real, a, b)
-    _, p2p = pipeline.match(M, N, basis(ra), basis(rb), method, Correspondence.identity(M.n, N.n), lm,
-                            descriptors=descriptors, k=60, k0=20)
+    _, p2p = pipeline.match(
+        M, N, basis(ra), basis(rb), method, Correspondence.identity(M.n, N.n), lm, descriptors=descriptors, k=60, k0=20
+    )
     return real.age_identity(ra, p2p)
 
 
 def test_faust_zoomout_pcgau_beats_lb(real):
-    ages = {(kind, method): np.mean([our_age(real, a, b, kind, method) for a, b in PAIRS])
-            for kind in ("pcgau", "lb") for method in ("no17", "zoomout")}
+    ages = {
+        (kind, method): np.mean([our_age(real, a, b, kind, method) for a, b in PAIRS])
+        for kind in ("pcgau", "lb")
+        for method in ("no17", "zoomout")
+    }
     print({k: round(v, 5) for k, v in ages.items()})
     assert ages["pcgau", "zoomout"] < ages["lb", "zoomout"], ages
     assert ages["pcgau", "no17"] < ages["lb", "no17"], ages

@@ -34,8 +34,16 @@ def toy_basis():
         m = re.fullmatch(r"toy_seed(\d+)", slug)
         return {"seed": int(m.group(1))} if m else None
 
-    return registry.Basis("toy", "Toy", "tab:green", toy_compute, params=(registry.Param("seed", 0, "random seed"),),
-                          slug=lambda p: f"toy_seed{p['seed']}", parse_slug=parse, slug_re=r"toy_seed\d+")
+    return registry.Basis(
+        "toy",
+        "Toy",
+        "tab:green",
+        toy_compute,
+        params=(registry.Param("seed", 0, "random seed"),),
+        slug=lambda p: f"toy_seed{p['seed']}",
+        parse_slug=parse,
+        slug_re=r"toy_seed\d+",
+    )
 
 
 @pytest.fixture
@@ -64,7 +72,9 @@ def test_every_entry_is_complete():
 
 
 def test_unknown_names_are_one_line_input_errors():
-    with pytest.raises(InputError, match=r"^basis: unknown basis 'x'; choose one of pcgau, lb, pcgau_multi, hybrid, pcgau_auto$"):
+    with pytest.raises(
+        InputError, match=r"^basis: unknown basis 'x'; choose one of pcgau, lb, pcgau_multi, hybrid, pcgau_auto$"
+    ):
         registry.basis("x")
     with pytest.raises(InputError, match=r"^method: unknown method 'x'; choose one of gt, no17, zoomout$"):
         registry.method("x")
@@ -77,7 +87,8 @@ def test_the_python_defaults_are_the_registry():
     assert pipeline.UPSAMPLE == ("own", "lb", "auto")
     args = cli.build_parser().parse_args(["match", "a.off", "b.off", "--method", "gt"])
     assert (args.k, args.q, args.sigma, args.k0, args.lb_descriptors, args.upsample) == tuple(
-        registry.DEFAULTS[k] for k in ("k", "q", "sigma", "k0", "n_lb_descr", "upsample"))
+        registry.DEFAULTS[k] for k in ("k", "q", "sigma", "k0", "n_lb_descr", "upsample")
+    )
     assert cli.build_parser().parse_args(["basis", "a.off", "-o", "x.h5"]).sampling == registry.DEFAULTS["sampling"]
 
 
@@ -132,8 +143,25 @@ def test_a_toy_basis_runs_through_the_pipeline_and_the_cli(toy, tmp_path, capsys
     assert cli.main(["basis", str(src), "--kind", "toy", "--k", "12", "-o", str(tmp_path / "toy.h5")]) == 0
     out, err = capsys.readouterr()
     assert "computing Toy basis" in err and "(k=12)" in err and "Toy basis of" in out
-    assert cli.main(["match", str(src), str(tgt), "--basis", "toy", "--method", "gt", "--k", "12",
-                     "--correspondence", "identity", "identity"]) == 0
+    assert (
+        cli.main(
+            [
+                "match",
+                str(src),
+                str(tgt),
+                "--basis",
+                "toy",
+                "--method",
+                "gt",
+                "--k",
+                "12",
+                "--correspondence",
+                "identity",
+                "identity",
+            ]
+        )
+        == 0
+    )
     out, _ = capsys.readouterr()
     assert '"basis": "toy"' in out and '"q"' not in out
     assert cli.main(["basis", str(src), "--kind", "toy", "--k", "600", "-o", str(tmp_path / "big.h5")]) == 2

@@ -88,7 +88,16 @@ def test_a_seam_on_a_real_mesh_breaks_the_numbers_so_it_is_refused(data_dir):
     Measured: the first 60 LB eigenvalues move by 9.8% on average (21% at most); a vertex in
     the middle of the seam is 0.43 away from its copy (0 on the real surface); the GT AGE of LB
     to tr_reg_007 grows from 0.0107 to 0.0121 (+13%), evaluated on the uncut surface."""
-    from pcgau import InputError, fmap_from_p2p, geodesic_pairs, geodesics_from, load_mesh, normalize_area, p2p_from_fmap, validate_mesh
+    from pcgau import (
+        InputError,
+        fmap_from_p2p,
+        geodesic_pairs,
+        geodesics_from,
+        load_mesh,
+        normalize_area,
+        p2p_from_fmap,
+        validate_mesh,
+    )
     from pcgau.geodesics import edge_graph
 
     V, F = load_mesh(data_dir / "faust" / "tr_reg_000.off", normalize=True)
@@ -99,7 +108,9 @@ def test_a_seam_on_a_real_mesh_breaks_the_numbers_so_it_is_refused(data_dir):
         path.append(int(pred[path[-1]]))
     Vc, Fc = cut_along(V, F, path[::-1])
     assert len(path) - 1 == 53 and len(Vc) == n + 52
-    with pytest.raises(InputError, match="the surface is cut along a seam: 106 boundary edges lie on other boundary edges"):
+    with pytest.raises(
+        InputError, match="the surface is cut along a seam: 106 boundary edges lie on other boundary edges"
+    ):
         validate_mesh(Vc, Fc, "seamed")
 
     mid = len(path) // 2  # path[mid] is cut; its copy is vertex n + mid - 1 (copies follow the path from 4221)
@@ -134,11 +145,21 @@ def test_workflow_on_remeshed_faust_as_a_user_dataset(data_dir, tmp_path):
     from pcgau import tables
 
     folder = data_dir / "faust_remeshed"
-    cfg = {"datasets": {"synthetic": {"enabled": False},
-                        "remeshed": {"meshes": str(folder / "*.off"), "correspondence": "vts",
-                                     "landmarks": [400, 1200, 2000, 2800, 3600, 4400],
-                                     "pairs": [["tr_reg_007", "tr_reg_020"], ["tr_reg_000", "tr_reg_023"]]}},
-           "bases": {"pcgau": {"q": 300}}, "k": 30, "no17": {"n_lb": 40, "icp": 2}, "zoomout": {"k0": 10}}
+    cfg = {
+        "datasets": {
+            "synthetic": {"enabled": False},
+            "remeshed": {
+                "meshes": str(folder / "*.off"),
+                "correspondence": "vts",
+                "landmarks": [400, 1200, 2000, 2800, 3600, 4400],
+                "pairs": [["tr_reg_007", "tr_reg_020"], ["tr_reg_000", "tr_reg_023"]],
+            },
+        },
+        "bases": {"pcgau": {"q": 300}},
+        "k": 30,
+        "no17": {"n_lb": 40, "icp": 2},
+        "zoomout": {"k0": 10},
+    }
     proc = check_ok(run_snakemake(tmp_path, cfg, *TABLES))
     expected = [f"pcgau warning: {expected_warning(folder / f'{s}.off', s)}" for s in REMESHED if SELF_CONTACT[s]]
     assert [ln for ln in proc.stderr.splitlines() if "pcgau warning" in ln] == expected

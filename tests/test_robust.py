@@ -41,18 +41,32 @@ REPO = Path(__file__).resolve().parent.parent
 
 # The smallest config that runs every stage: 2 shapes (one with its own connectivity), 1 pair.
 SMALL = {
-    "datasets": {"synthetic": {"generate": {"seed": 0, "n_poses": 1, "n_remeshed": 1, "resolution": 1000},
-                               "landmarks": {"fps": 6}, "pairs": [["pose0", "remesh0"]]}},
+    "datasets": {
+        "synthetic": {
+            "generate": {"seed": 0, "n_poses": 1, "n_remeshed": 1, "resolution": 1000},
+            "landmarks": {"fps": 6},
+            "pairs": [["pose0", "remesh0"]],
+        }
+    },
     "bases": {"pcgau": {"q": 100, "sigma": 0.05, "normalize": True}},
     "k": 20,
     "no17": {"n_lb": 30, "icp": 2},
     "zoomout": {"k0": 10},
     "figures": {"atoms": [1, 2]},
 }
-N_ARTIFACTS = 2 * 4 + 2 * 2 + 1 + 6 + 6 + 2 * 2  # shapes, fps, geodesics, evalgeo; bases; descriptors; maps; pair and shape metrics
-VARYING = {"results/figures/times.png", "results/figures/times.pdf", "results/tables/benchmarks.csv", "results/tables/benchmarks.md",
-           "results/tables/benchmarks.html"}
-TABLES = [f"results/tables/{t}.csv" for t in ("pairs", "shapes", "table1", "table2")]  # wall-clock times drawn: differs between any two runs
+N_ARTIFACTS = (
+    2 * 4 + 2 * 2 + 1 + 6 + 6 + 2 * 2
+)  # shapes, fps, geodesics, evalgeo; bases; descriptors; maps; pair and shape metrics
+VARYING = {
+    "results/figures/times.png",
+    "results/figures/times.pdf",
+    "results/tables/benchmarks.csv",
+    "results/tables/benchmarks.md",
+    "results/tables/benchmarks.html",
+}
+TABLES = [
+    f"results/tables/{t}.csv" for t in ("pairs", "shapes", "table1", "table2")
+]  # wall-clock times drawn: differs between any two runs
 
 
 def snakemake(workdir, *args):
@@ -60,8 +74,20 @@ def snakemake(workdir, *args):
     cfg = Path(workdir) / "cfg.yaml"
     if not cfg.exists():
         cfg.write_text(yaml.safe_dump(SMALL))
-    return [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"), "--directory", str(workdir),
-            "--cores", "2", *args, "--configfile", str(cfg)]  # --configfile last: it takes every following word
+    return [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "--snakefile",
+        str(REPO / "Snakefile"),
+        "--directory",
+        str(workdir),
+        "--cores",
+        "2",
+        *args,
+        "--configfile",
+        str(cfg),
+    ]  # --configfile last: it takes every following word
 
 
 def run(workdir, *args, timeout=900):
@@ -76,8 +102,11 @@ def check_ok(proc):
 def result_files(workdir):
     """Relative paths of every file under results/ except the benchmark timings."""
     root = Path(workdir)
-    return sorted(str(p.relative_to(root)) for p in (root / "results").rglob("*")
-                  if p.is_file() and "benchmarks" not in p.relative_to(root).parts)
+    return sorted(
+        str(p.relative_to(root))
+        for p in (root / "results").rglob("*")
+        if p.is_file() and "benchmarks" not in p.relative_to(root).parts
+    )
 
 
 def temporary_files(workdir):
@@ -98,10 +127,12 @@ def h5_contents(path):
     """{dataset name: (dtype, shape, bytes)} and {attribute: value} of an HDF5 file."""
     datasets, attrs = {}, {}
     with h5py.File(path, "r") as f:
+
         def visit(name, obj):
             if isinstance(obj, h5py.Dataset):
                 a = np.asarray(obj[()])
                 datasets[name] = (a.dtype.str, a.shape, a.tobytes())
+
         f.visititems(visit)
         for key, val in f.attrs.items():
             attrs[key] = val.item() if isinstance(val, np.generic) else val
@@ -142,11 +173,13 @@ def clean(tmp_path_factory):
 
 # ----- kill -9 in the middle, then the README's rerun command -------------------------------------
 
+
 def kill_in_the_middle(work):
     """Start the workflow, SIGKILL its whole process group once some but not all artifacts
     exist (preferably while one is being written), and return what existed then."""
-    proc = subprocess.Popen(snakemake(work), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            cwd=work, start_new_session=True)
+    proc = subprocess.Popen(
+        snakemake(work), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=work, start_new_session=True
+    )
     try:
         deadline, ready_at = time.monotonic() + 600, None
         while time.monotonic() < deadline and proc.poll() is None:
@@ -155,7 +188,9 @@ def kill_in_the_middle(work):
                 ready_at = time.monotonic()
             # once a third of the artifacts exist, kill at the first sight of a file being
             # written, or after 3 s at the latest
-            if ready_at is not None and (temporary_files(work) or time.monotonic() - ready_at > 3 or n >= N_ARTIFACTS - 4):
+            if ready_at is not None and (
+                temporary_files(work) or time.monotonic() - ready_at > 3 or n >= N_ARTIFACTS - 4
+            ):
                 break
             time.sleep(0.02)
         assert proc.poll() is None, "the run ended before it could be killed"
@@ -213,9 +248,19 @@ def test_killed_run_left_only_complete_artifacts(resumed):
 def test_rerun_after_kill_gives_the_clean_tables(resumed, clean):
     work = resumed["work"]
     tables = sorted(p.name for p in (clean / "results" / "tables").glob("*.csv"))
-    assert tables == ["benchmarks.csv", "failed.csv", "pairs.csv", "per_pair.csv", "shapes.csv", "table1.csv", "table2.csv"]
+    assert tables == [
+        "benchmarks.csv",
+        "failed.csv",
+        "pairs.csv",
+        "per_pair.csv",
+        "shapes.csv",
+        "table1.csv",
+        "table2.csv",
+    ]
     for name in tables[1:]:  # benchmarks.csv: the jobs' measured times (VARYING)
-        assert (work / "results" / "tables" / name).read_bytes() == (clean / "results" / "tables" / name).read_bytes(), name
+        assert (work / "results" / "tables" / name).read_bytes() == (
+            clean / "results" / "tables" / name
+        ).read_bytes(), name
     # and everything else too, datasets bit for bit
     assert_same_results(clean, work)
     assert temporary_files(work) == []  # what the killed writers left was removed by the rerun
@@ -226,6 +271,7 @@ def test_rerun_after_kill_gives_the_clean_tables(resumed, clean):
 
 
 # ----- determinism ------------------------------------------------------------------------------
+
 
 def test_no_artifact_records_a_time_a_date_or_a_host(clean):
     """Two runs give bit-identical artifacts: test_rerun_after_kill_gives_the_clean_tables
@@ -239,6 +285,7 @@ def test_no_artifact_records_a_time_a_date_or_a_host(clean):
 
 
 # ----- provenance ---------------------------------------------------------------------------------
+
 
 def test_every_artifact_records_its_parameters_version_and_input_digests(clean):
     artifacts = sorted((clean / "results").rglob("*.h5"))
@@ -262,7 +309,15 @@ def test_every_artifact_records_its_parameters_version_and_input_digests(clean):
     p = read_artifact(r / "bases/pose0/pcgau_q100_s0.05_n1_k20.h5")[1]
     assert (p["q"], p["sigma"], p["normalize"], p["kmax"], p["basis"]) == (100, 0.05, True, 20, "pcgau")
     p = read_artifact(r / "maps/pose0__remesh0/pcgau_q100_s0.05_n1_zoomout_k20.h5")[1]
-    assert (p["method"], p["k"], p["k0"], p["icp"], p["sigma"], p["source"], p["target"]) == ("zoomout", 20, 10, 2, 0.05, "pose0", "remesh0")
+    assert (p["method"], p["k"], p["k0"], p["icp"], p["sigma"], p["source"], p["target"]) == (
+        "zoomout",
+        20,
+        10,
+        2,
+        0.05,
+        "pose0",
+        "remesh0",
+    )
     with h5py.File(r / "bases/pose0/lb_k30.h5") as f:
         assert sorted(json.loads(f.attrs["inputs"])) == ["results/synthetic/shapes/pose0.h5"]
     with h5py.File(r / "shapes/pose0.h5") as f:
@@ -281,12 +336,15 @@ def test_inspect_prints_the_provenance(clean, monkeypatch, capsys):
     assert attrs["pcgau_version"] == pcgau.__version__
     assert json.loads(attrs["params"])["method"] == "no17" and attrs["param.k"] == "20"
     inputs = json.loads(attrs["inputs"])
-    assert inputs["results/synthetic/descriptors/pose0__remesh0_lb30.h5"] == file_digest(clean / "results/synthetic/descriptors/pose0__remesh0_lb30.h5")
+    assert inputs["results/synthetic/descriptors/pose0__remesh0_lb30.h5"] == file_digest(
+        clean / "results/synthetic/descriptors/pose0__remesh0_lb30.h5"
+    )
     assert "numpy" in json.loads(attrs["environment"]) and "C" in json.loads(attrs["datasets_sha256"])
     assert lines[-1] == "integrity: every dataset matches its stored SHA-256"
 
 
 # ----- a corrupted cached artifact, read by a workflow job -----------------------------------------
+
 
 def test_corrupted_cached_artifacts_stop_the_jobs_that_read_them(clean, tmp_path):
     work = tmp_path / "work"
@@ -315,8 +373,10 @@ def test_corrupted_cached_artifacts_stop_the_jobs_that_read_them(clean, tmp_path
     assert proc.returncode != 0
     err = proc.stderr
     assert "Traceback" not in err
-    for path, rule, problem in ((truncated, "tables", "unreadable or corrupted HDF5 artifact (cannot open as HDF5: truncated file"),
-                                (flipped, "fig_dirichlet", "corrupted artifact: data of dataset(s) dirichlet differ from the digests")):
+    for path, rule, problem in (
+        (truncated, "tables", "unreadable or corrupted HDF5 artifact (cannot open as HDF5: truncated file"),
+        (flipped, "fig_dirichlet", "corrupted artifact: data of dataset(s) dirichlet differ from the digests"),
+    ):
         lines = [ln for ln in err.splitlines() if ln.startswith(f"pcgau {rule}: ")]
         assert len(lines) == 1, err[-3000:]
         assert lines[0].startswith(f"pcgau {rule}: {path}: {problem}"), lines[0]

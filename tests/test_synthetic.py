@@ -56,10 +56,10 @@ def test_seed_changes_the_body():
 
 
 def test_every_shape_is_a_valid_connected_well_shaped_mesh(meshes):
-    for name, (V, F) in meshes.items():       # load_mesh validates (manifold, no degenerate...)
+    for name, (V, F) in meshes.items():  # load_mesh validates (manifold, no degenerate...)
         check_connected(V, F, name)
         assert 2000 <= V.shape[0] <= 4000, (name, V.shape[0])
-        assert len(V) - len(unique_edges(F)) + len(F) == 2, name      # closed, genus 0
+        assert len(V) - len(unique_edges(F)) + len(F) == 2, name  # closed, genus 0
         assert syn.min_angles(V, F).min() > 15.0, name
     assert meshes["remesh0"][0].shape[0] != meshes["pose0"][0].shape[0]
 
@@ -75,7 +75,7 @@ def test_vts_files_are_consistent(folder, meshes):
     R = len(rows["pose0"])
     assert all(len(r) == R for r in rows.values())
     for n in ("pose0", "pose1", "pose2", "pose3"):
-        assert np.array_equal(rows[n], np.arange(R))           # identity on template ids
+        assert np.array_equal(rows[n], np.arange(R))  # identity on template ids
     assert rows["remesh0"].max() < meshes["remesh0"][0].shape[0]
     # every pair reads through the library
     corr = Correspondence.from_vts(folder / "pose0.vts", folder / "remesh0.vts", R, meshes["remesh0"][0].shape[0])
@@ -84,12 +84,12 @@ def test_vts_files_are_consistent(folder, meshes):
 
 def test_remeshed_ground_truth_is_the_nearest_vertex(template, meshes, folder):
     V, F = template
-    X, _ = syn.make_pose(V, F, pose=4, seed=0)                 # remesh0 is pose 4 remeshed
+    X, _ = syn.make_pose(V, F, pose=4, seed=0)  # remesh0 is pose 4 remeshed
     V2 = meshes["remesh0"][0]
     vts = read_vts(folder / "remesh0.vts", len(V2))
     gap = np.linalg.norm(X - V2[vts], axis=1)
     edge = syn.edge_length_for(V, F, len(V))
-    assert gap.max() < edge                                   # within one edge everywhere
+    assert gap.max() < edge  # within one edge everywhere
     assert np.median(gap) < 0.5 * edge
 
 
@@ -132,7 +132,7 @@ def test_marching_tetrahedra_gives_a_closed_outward_surface():
     V, F = syn.marching_tetrahedra(values, np.full(3, g[0]), h)
     assert len(V) - len(unique_edges(F)) + len(F) == 2
     volume = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum() / 6.0
-    assert volume == pytest.approx(4.0 / 3.0 * np.pi * 1.01**3, rel=0.03)   # > 0: outwards
+    assert volume == pytest.approx(4.0 / 3.0 * np.pi * 1.01**3, rel=0.03)  # > 0: outwards
 
 
 def test_bad_parameters_are_rejected(tmp_path):
@@ -151,8 +151,11 @@ def gt_errors(shapes, folder):
 
     M = shapes["pose0"]
     D = geodesic_matrix(M.V, M.F)
-    bases = {(n, kind): basis(shapes[n], kind, k=30, q=500)
-             for n in ("pose0", "pose1", "remesh0") for kind in ("pcgau", "lb")}
+    bases = {
+        (n, kind): basis(shapes[n], kind, k=30, q=500)
+        for n in ("pose0", "pose1", "remesh0")
+        for kind in ("pcgau", "lb")
+    }
     out = {}
     for target in ("pose1", "remesh0"):
         N = shapes[target]
@@ -168,10 +171,10 @@ def test_pcgau_beats_lb_with_the_ground_truth_map(gt_errors, template):
     pose0->pose1 AGE 0.0035 vs 0.0061, pose0->remesh0 0.0114 vs 0.0164), with LB's error
     on the thin limbs."""
     chain, _ = syn.rig(template[0], syn.make_body(0))
-    limbs = chain > 0                                      # rows of the vts = template vertices
+    limbs = chain > 0  # rows of the vts = template vertices
     (err_pc, age_pc), (err_lb, age_lb) = gt_errors["pose1", "pcgau"], gt_errors["pose1", "lb"]
     assert age_pc < 0.8 * age_lb, (age_pc, age_lb)
-    assert err_lb[limbs].mean() > 3 * err_lb[~limbs].mean()      # LB fails on the extremities
+    assert err_lb[limbs].mean() > 3 * err_lb[~limbs].mean()  # LB fails on the extremities
     assert err_pc[limbs].mean() < err_lb[limbs].mean()
     (_, age_pc), (_, age_lb) = gt_errors["remesh0", "pcgau"], gt_errors["remesh0", "lb"]
     assert age_pc < 0.9 * age_lb, (age_pc, age_lb)
@@ -185,7 +188,7 @@ def test_subdivide_keeps_ids_area_and_shared_connectivity():
     V1, F1 = syn.subdivide(V, F, 1)
     n_edges = len(np.unique(np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1), axis=0))
     assert V1.shape[0] == V.shape[0] + n_edges and F1.shape[0] == 4 * F.shape[0]
-    assert np.array_equal(V1[:len(V)], V)
+    assert np.array_equal(V1[: len(V)], V)
     assert np.isclose(face_areas(V1, F1).sum(), face_areas(V, F).sum())
     validate_mesh(V1, F1)
     check_connected(V1, F1)

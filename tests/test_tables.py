@@ -14,12 +14,12 @@ LB = {"dataset": "d", "method": "gt", "basis": "lb", "k": 20, "q": None, "sigma"
 
 # (source, target, AGE PC-GAU, AGE LB, RE, ratio, failed basis)
 CASES = [
-    ("a", "b", 1.0, 2.0, -0.5, 2.0, "lb"),        # LB's AGE is 2 x PC-GAU's
-    ("b", "a", 3.0, 2.0, 0.5, 1.5, None),         # exactly 1.5 x: not above the threshold
-    ("c", "d", 4.0, 1.0, 3.0, 4.0, "pcgau"),      # PC-GAU at 4 x LB's error
-    ("d", "c", 0.0, 0.0, 0.0, 1.0, None),         # two exact maps: RE 0, nothing failed
+    ("a", "b", 1.0, 2.0, -0.5, 2.0, "lb"),  # LB's AGE is 2 x PC-GAU's
+    ("b", "a", 3.0, 2.0, 0.5, 1.5, None),  # exactly 1.5 x: not above the threshold
+    ("c", "d", 4.0, 1.0, 3.0, 4.0, "pcgau"),  # PC-GAU at 4 x LB's error
+    ("d", "c", 0.0, 0.0, 0.0, 1.0, None),  # two exact maps: RE 0, nothing failed
     ("e", "f", 0.5, 0.0, math.inf, math.inf, "pcgau"),  # LB exact, PC-GAU not
-    ("f", "e", 0.0, 0.5, -1.0, math.inf, "lb"),   # PC-GAU exact, LB not
+    ("f", "e", 0.0, 0.5, -1.0, math.inf, "lb"),  # PC-GAU exact, LB not
 ]
 
 
@@ -27,10 +27,14 @@ def records():
     out = []
     for s, t, a, b, *_ in CASES:
         out += [dict(PC, source=s, target=t, age=a), dict(LB, source=s, target=t, age=b)]
-    out += [dict(PC, source="g", target="h", age=9.0),  # no LB map of this pair: not compared
-            dict(PC, source="h", target="g", age=None), dict(LB, source="h", target="g", age=1.0),  # no ground truth
-            dict(PC, source="i", target="j", age=math.nan), dict(LB, source="i", target="j", age=1.0),
-            dict(PC, sigma=0.1, source="a", target="b", age=10.0)]  # another setting, LB's AGE 2.0: failed
+    out += [
+        dict(PC, source="g", target="h", age=9.0),  # no LB map of this pair: not compared
+        dict(PC, source="h", target="g", age=None),
+        dict(LB, source="h", target="g", age=1.0),  # no ground truth
+        dict(PC, source="i", target="j", age=math.nan),
+        dict(LB, source="i", target="j", age=1.0),
+        dict(PC, sigma=0.1, source="a", target="b", age=10.0),
+    ]  # another setting, LB's AGE 2.0: failed
     return tables.pair_rows(out)
 
 
@@ -58,10 +62,13 @@ def test_pair_comparisons_one_row_per_pair_of_both_bases():
     assert all(r["basis"] == "pcgau" and r["reference"] == r["reference_setting"] == "lb" for r in rows)
     main = [r for r in rows if r["sigma"] == 0.05]
     assert {r["setting"] for r in main} == {"pcgau_q100_s0.05_n1"}
-    assert [(r["source"], r["target"], r["age"], r["age_reference"], r["re"], r["ratio"], r["failed"]) for r in main] == \
-        sorted(CASES)
+    assert [
+        (r["source"], r["target"], r["age"], r["age_reference"], r["re"], r["ratio"], r["failed"]) for r in main
+    ] == sorted(CASES)
     other = [r for r in rows if r["sigma"] == 0.1]
-    assert [(r["source"], r["target"], r["re"], r["ratio"], r["failed"]) for r in other] == [("a", "b", 4.0, 5.0, "pcgau")]
+    assert [(r["source"], r["target"], r["re"], r["ratio"], r["failed"]) for r in other] == [
+        ("a", "b", 4.0, 5.0, "pcgau")
+    ]
 
 
 def test_table2_distribution_columns():
@@ -88,41 +95,75 @@ def test_table2_distribution_columns():
 
 def test_table2_without_pairs_of_both_bases():
     t2 = tables.table2(tables.pair_rows([dict(PC, source="a", target="b", age=1.0)]), BASES)
-    assert t2 == [dict(dataset="d", method="gt", k=20, q=100, sigma=0.05, normalize=True, pairs=0, age_pcgau=None,
-                       age_lb=None, mre=None, median_re=None, min_re=None, max_re=None, failed_pcgau=0, failed_lb=0)]
+    assert t2 == [
+        dict(
+            dataset="d",
+            method="gt",
+            k=20,
+            q=100,
+            sigma=0.05,
+            normalize=True,
+            pairs=0,
+            age_pcgau=None,
+            age_lb=None,
+            mre=None,
+            median_re=None,
+            min_re=None,
+            max_re=None,
+            failed_pcgau=0,
+            failed_lb=0,
+        )
+    ]
 
 
 def test_failed_rows_name_each_failed_pair():
     failed = tables.failed_rows(records())
     assert [(r["sigma"], r["source"], r["target"], r["failed"]) for r in failed] == [
-        (0.05, "a", "b", "lb"), (0.05, "c", "d", "pcgau"), (0.05, "e", "f", "pcgau"), (0.05, "f", "e", "lb"),
-        (0.1, "a", "b", "pcgau")]
+        (0.05, "a", "b", "lb"),
+        (0.05, "c", "d", "pcgau"),
+        (0.05, "e", "f", "pcgau"),
+        (0.05, "f", "e", "lb"),
+        (0.1, "a", "b", "pcgau"),
+    ]
     assert all(r["ratio"] > tables.FAIL_RATIO for r in failed)
     assert tables.failed_summary(records()).startswith("5 failed maps among the 7 pairs compared (PC-GAU 3, LB 2)")
 
 
 def test_failed_table_written_with_and_without_failures(tmp_path):
     rows = records()
-    tables.write_table(tables.failed_rows(rows), tables.comparison_columns(BASES), str(tmp_path / "some"), summary=tables.failed_summary(rows))
+    tables.write_table(
+        tables.failed_rows(rows),
+        tables.comparison_columns(BASES),
+        str(tmp_path / "some"),
+        summary=tables.failed_summary(rows),
+    )
     back = tables.read_csv(tmp_path / "some.csv")
-    assert len(back) == 5 and back[2]["re"] == math.inf and back[2]["ratio"] == math.inf and back[2]["failed"] == "pcgau"
+    assert (
+        len(back) == 5 and back[2]["re"] == math.inf and back[2]["ratio"] == math.inf and back[2]["failed"] == "pcgau"
+    )
     assert back == tables.failed_rows(rows)
     assert "| e | f |" in (tmp_path / "some.md").read_text()
 
     fine = tables.pair_rows([dict(PC, source="a", target="b", age=1.0), dict(LB, source="a", target="b", age=1.2)])
     summary = tables.failed_summary(fine)
     assert summary.startswith("No failed map among the 1 pairs compared") and "1.5 x the other basis's AGE" in summary
-    tables.write_table(tables.failed_rows(fine), tables.comparison_columns(BASES), str(tmp_path / "none"), summary=summary)
+    tables.write_table(
+        tables.failed_rows(fine), tables.comparison_columns(BASES), str(tmp_path / "none"), summary=summary
+    )
     assert (tmp_path / "none.csv").read_text().splitlines() == [",".join(tables.comparison_columns(BASES))]
     md = (tmp_path / "none.md").read_text()
     assert md.startswith("No failed map among the 1 pairs compared") and "| dataset | method |" in md
     page = (tmp_path / "none.html").read_text()
     assert "No failed map among the 1 pairs compared" in page and "no rows" not in page
-    assert tables.failed_summary([dict(LB, source="a", target="b", age=None)]).startswith("No pair has an AGE for a basis and the reference")
+    assert tables.failed_summary([dict(LB, source="a", target="b", age=None)]).startswith(
+        "No pair has an AGE for a basis and the reference"
+    )
 
 
 def test_relative_error_figure(tmp_path):
-    plots.plot_relative_errors(tables.pair_comparisons(records()), tmp_path / "re.png", "RE per pair", tables.FAIL_RATIO)
+    plots.plot_relative_errors(
+        tables.pair_comparisons(records()), tmp_path / "re.png", "RE per pair", tables.FAIL_RATIO
+    )
     plots.plot_relative_errors([], tmp_path / "empty.png", "RE per pair", tables.FAIL_RATIO)
     assert (tmp_path / "re.png").stat().st_size > 10_000 and (tmp_path / "empty.png").stat().st_size > 1000
 
@@ -133,20 +174,33 @@ def test_three_bases_one_column_group_each_against_the_reference():
     name is prefixed by the basis."""
     from pcgau import registry
 
-    toy = registry.Basis("toy3", "Toy", "tab:green", lambda shape, k, q=5: None,
-                         params=(registry.Param("q", 5, "a parameter named like PC-GAU's", config=("bases", "toy3", "q")),),
-                         slug=lambda p: f"toy3_q{p['q']}")
+    toy = registry.Basis(
+        "toy3",
+        "Toy",
+        "tab:green",
+        lambda shape, k, q=5: None,
+        params=(registry.Param("q", 5, "a parameter named like PC-GAU's", config=("bases", "toy3", "q")),),
+        slug=lambda p: f"toy3_q{p['q']}",
+    )
     TOY = {"dataset": "d", "method": "gt", "basis": "toy3", "k": 20, "q": 7}
     ages = {("a", "b"): (1.0, 2.0, 4.0), ("b", "a"): (2.0, 2.0, 1.0)}  # PC-GAU, LB, toy
     with registry.registered(toy):
         out = []
         for (s, t), (a, b, c) in ages.items():
-            out += [dict(PC, source=s, target=t, age=a), dict(LB, source=s, target=t, age=b), dict(TOY, source=s, target=t, age=c)]
+            out += [
+                dict(PC, source=s, target=t, age=a),
+                dict(LB, source=s, target=t, age=b),
+                dict(TOY, source=s, target=t, age=c),
+            ]
         bases = ["pcgau", "toy3", "lb"]
         rows = tables.pair_rows(out, bases)
         assert {r["setting"] for r in rows} == {"pcgau_q100_s0.05_n1", "lb", "toy3_q7"}
-        assert tables.param_columns(bases) == [("pcgau_q", "pcgau", "q"), ("sigma", "pcgau", "sigma"),
-                                               ("normalize", "pcgau", "normalize"), ("toy3_q", "toy3", "q")]
+        assert tables.param_columns(bases) == [
+            ("pcgau_q", "pcgau", "q"),
+            ("sigma", "pcgau", "sigma"),
+            ("normalize", "pcgau", "normalize"),
+            ("toy3_q", "toy3", "q"),
+        ]
         [row] = tables.table2(rows, bases)
         assert tuple(row) == tables.table2_columns(bases)
         assert (row["pcgau_q"], row["toy3_q"], row["pairs"]) == (100, 7, 2)
@@ -158,10 +212,23 @@ def test_three_bases_one_column_group_each_against_the_reference():
         assert (row["failed_pcgau"], row["failed_toy3"], row["failed_lb"]) == (0, 1, 2)
         comparisons = tables.pair_comparisons(rows, bases)
         assert [(r["basis"], r["source"], r["re"], r["failed"]) for r in comparisons] == [
-            ("pcgau", "a", -0.5, "lb"), ("pcgau", "b", 0.0, None), ("toy3", "a", 1.0, "toy3"), ("toy3", "b", -0.5, "lb")]
+            ("pcgau", "a", -0.5, "lb"),
+            ("pcgau", "b", 0.0, None),
+            ("toy3", "a", 1.0, "toy3"),
+            ("toy3", "b", -0.5, "lb"),
+        ]
         assert "(PC-GAU 0, Toy 1, LB 2)" in tables.failed_summary(rows, bases)
-        shapes = [dict(PC, shape="a", egdc=0.8, mgd=1.1, dis=9.0), dict(LB, shape="a", egdc=0.7, mgd=1.4, dis=5.0),
-                  dict(TOY, shape="a", egdc=0.5, mgd=2.0, dis=1.0)]
+        shapes = [
+            dict(PC, shape="a", egdc=0.8, mgd=1.1, dis=9.0),
+            dict(LB, shape="a", egdc=0.7, mgd=1.4, dis=5.0),
+            dict(TOY, shape="a", egdc=0.5, mgd=2.0, dis=1.0),
+        ]
         [t1] = tables.table1(tables.shape_rows(shapes, bases), bases)
         assert tuple(t1) == tables.table1_columns(bases)
-        assert (t1["shapes"], t1["egdc_pcgau"], t1["egdc_toy3"], t1["egdc_lb"], t1["mgd_toy3"]) == (1, 0.8, 0.5, 0.7, 2.0)
+        assert (t1["shapes"], t1["egdc_pcgau"], t1["egdc_toy3"], t1["egdc_lb"], t1["mgd_toy3"]) == (
+            1,
+            0.8,
+            0.5,
+            0.7,
+            2.0,
+        )

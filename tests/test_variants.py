@@ -53,8 +53,10 @@ def test_hybrid_keeps_lb_first_and_adds_orthogonal_pcgau_atoms(torus_centres):
     # than in the span of 40 LB eigenfunctions
     pc = bases.pc_gau_from_geodesics(D, S.mass, 0.05, 40)
     lb40 = S.lb(40)[1]
+
     def residual(P, B):
         return np.linalg.norm(P - B @ (B.T @ (S.mass @ P))) / np.linalg.norm(P)
+
     assert residual(pc, Phi) < 0.5 * residual(pc, lb40)
     assert np.array_equal(variants.hybrid_from_geodesics(D, S.mass, lb, 10), lb[:, :10])
 
@@ -69,18 +71,30 @@ def test_registry_entries_and_their_config(torus_centres):
     assert registry.basis("hybrid").needs_lb and not registry.basis("pcgau_multi").needs_lb
     assert registry.basis("pcgau_multi").file_slug() == "pcgau_multi_q1000_s0.02-0.05-0.1_n1"
     assert registry.basis("hybrid").file_slug({"k_lb": 20}) == "hybrid_l20_q1000_s0.05_n1"
-    cfg = {"datasets": {"synthetic": {"generate": {"seed": 0}, "landmarks": {"fps": 6}}},
-           "bases": {"pcgau_multi": {"q": 200, "sigmas": [[0.02, 0.05], [0.05, 0.1]]}, "hybrid": {"k_lb": [10, 20], "q": 200}},
-           "k": 40}
+    cfg = {
+        "datasets": {"synthetic": {"generate": {"seed": 0}, "landmarks": {"fps": 6}}},
+        "bases": {
+            "pcgau_multi": {"q": 200, "sigmas": [[0.02, 0.05], [0.05, 0.1]]},
+            "hybrid": {"k_lb": [10, 20], "q": 200},
+        },
+        "k": 40,
+    }
     plan = wfc.make_plan(cfg, check_meshes=False)
-    assert plan.basis_slugs() == ["pcgau_multi_q200_s0.02-0.05_n1", "pcgau_multi_q200_s0.05-0.1_n1",
-                                  "hybrid_l10_q200_s0.05_n1", "hybrid_l20_q200_s0.05_n1", "lb"]
+    assert plan.basis_slugs() == [
+        "pcgau_multi_q200_s0.02-0.05_n1",
+        "pcgau_multi_q200_s0.05-0.1_n1",
+        "hybrid_l10_q200_s0.05_n1",
+        "hybrid_l20_q200_s0.05_n1",
+        "lb",
+    ]
     assert set(plan.swept()) == {"sigmas", "k_lb"}
     # the memory model counts the amplitudes of each setting: a dictionary of two needs more than one of one
     mem = {s: plan.basis_mem_mb("synthetic", "pose0", s) for s in plan.basis_slugs()}
     one = wfc.make_plan(dict(cfg, bases={"pcgau_multi": {"q": 200, "sigmas": [0.05]}}), check_meshes=False)
     assert mem["pcgau_multi_q200_s0.02-0.05_n1"] > one.basis_mem_mb("synthetic", "pose0", "pcgau_multi_q200_s0.05_n1")
-    assert plan.basis_inputs("synthetic", "pose0", "hybrid_l10_q200_s0.05_n1")["eigen"] == plan.lb_file("synthetic", "pose0")
+    assert plan.basis_inputs("synthetic", "pose0", "hybrid_l10_q200_s0.05_n1")["eigen"] == plan.lb_file(
+        "synthetic", "pose0"
+    )
     with pytest.raises(wfc.ConfigError, match=r"^config bases.pcgau_multi.sigmas: must be a list of amplitudes > 0"):
         wfc.make_plan(dict(cfg, bases={"pcgau_multi": {"sigmas": [0.05, 0]}}), check_meshes=False)
     with pytest.raises(wfc.ConfigError, match=r"^config k: k=40 exceeds k_lb \+ q = 30"):

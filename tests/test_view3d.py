@@ -35,9 +35,20 @@ def two_tori():
     err_shift = np.linalg.norm(V - V[shifted], axis=1)
     err_shift[:40] = np.nan
     shapes = {"a": (V, F), "b": (W, G), "unused": torus(8, 6)}
-    pairs = [{"source": "a", "target": "b", "maps": {"PC-GAU": exact, "LB": shifted},
-              "errors": {"PC-GAU": np.zeros(n), "LB": err_shift}},
-             {"source": "b", "target": "a", "maps": {"PC-GAU": exact, "LB": shifted}, "errors": {"PC-GAU": np.zeros(n), "LB": None}}]
+    pairs = [
+        {
+            "source": "a",
+            "target": "b",
+            "maps": {"PC-GAU": exact, "LB": shifted},
+            "errors": {"PC-GAU": np.zeros(n), "LB": err_shift},
+        },
+        {
+            "source": "b",
+            "target": "a",
+            "maps": {"PC-GAU": exact, "LB": shifted},
+            "errors": {"PC-GAU": np.zeros(n), "LB": None},
+        },
+    ]
     return shapes, pairs
 
 
@@ -57,8 +68,10 @@ def test_each_mesh_is_sent_once_and_each_pair_its_maps():
     auto = view3d_data(shapes, pairs, up="auto")  # the figures' upright rule (pcgau.plots.upright), for both together
     up, depth = resolve_view("auto", [shapes[s] for s in "ab"])
     for name in "ab":
-        assert np.array_equal(decode(auto["shapes"][name]["V"], "f4").reshape(-1, 3),
-                              view_frame(shapes[name][0], up, depth=depth).astype(np.float32))
+        assert np.array_equal(
+            decode(auto["shapes"][name]["V"], "f4").reshape(-1, 3),
+            view_frame(shapes[name][0], up, depth=depth).astype(np.float32),
+        )
     first, second = d["pairs"]
     assert np.array_equal(decode(first["maps"]["LB"]["data"], "u2"), pairs[0]["maps"]["LB"])
     lb = decode(first["errors"]["LB"], "f4")
@@ -71,23 +84,39 @@ def test_each_mesh_is_sent_once_and_each_pair_its_maps():
     one = view3d_data(shapes, [{"source": "a", "target": "b", "maps": pairs[0]["maps"]}])
     assert "rgb" not in one["shapes"]["b"] and "errors" not in one["pairs"][0]
     # more than 65536 vertices: 32-bit indices
-    big = view3d_data({"g": (np.random.default_rng(0).random((70000, 3)), np.array([[0, 1, 69999]]))},
-                      [{"source": "g", "target": "g", "maps": {"X": np.arange(70000)}}])
+    big = view3d_data(
+        {"g": (np.random.default_rng(0).random((70000, 3)), np.array([[0, 1, 69999]]))},
+        [{"source": "g", "target": "g", "maps": {"X": np.arange(70000)}}],
+    )
     assert big["shapes"]["g"]["F"]["dtype"] == "u4" and big["pairs"][0]["maps"]["X"]["dtype"] == "u4"
 
 
-@pytest.mark.parametrize("change, message", [
-    (lambda s, p: p[0].update(source="nope"), "pair 0: source 'nope' is not among the shapes"),
-    (lambda s, p: p[1]["maps"].pop("LB"), "pair 1 (b -> a): maps of ['PC-GAU'], the first pair has ['PC-GAU', 'LB']"),
-    (lambda s, p: p[0]["maps"].update(LB=np.arange(10)), "pair 0 (a -> b), LB: the map must hold one source vertex"),
-    (lambda s, p: p[0]["maps"].update(LB=np.full(540, 540)), "pair 0 (a -> b), LB: the map must hold one source vertex (0..539)"),
-    (lambda s, p: p[0]["errors"].update(LB=np.zeros(3)), "pair 0 (a -> b), LB: errors must be (540,)"),
-    (lambda s, p: p[0]["errors"].update(ZO=np.zeros(540)), "pair 0 (a -> b): errors of 'ZO', which has no map"),
-    (lambda s, p: s.update(a=(s["a"][0], s["a"][1] + 1000)), "shape 'a': F indexes vertices outside 0..539"),
-    (lambda s, p: p.clear(), "no pair to show"),
-    (lambda s, p: [q.update(maps={f"B{i}": np.arange(540) for i in range(15)}, errors=None) for q in p],
-     "15 bases: at most 14 fit in one view"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (lambda s, p: p[0].update(source="nope"), "pair 0: source 'nope' is not among the shapes"),
+        (
+            lambda s, p: p[1]["maps"].pop("LB"),
+            "pair 1 (b -> a): maps of ['PC-GAU'], the first pair has ['PC-GAU', 'LB']",
+        ),
+        (
+            lambda s, p: p[0]["maps"].update(LB=np.arange(10)),
+            "pair 0 (a -> b), LB: the map must hold one source vertex",
+        ),
+        (
+            lambda s, p: p[0]["maps"].update(LB=np.full(540, 540)),
+            "pair 0 (a -> b), LB: the map must hold one source vertex (0..539)",
+        ),
+        (lambda s, p: p[0]["errors"].update(LB=np.zeros(3)), "pair 0 (a -> b), LB: errors must be (540,)"),
+        (lambda s, p: p[0]["errors"].update(ZO=np.zeros(540)), "pair 0 (a -> b): errors of 'ZO', which has no map"),
+        (lambda s, p: s.update(a=(s["a"][0], s["a"][1] + 1000)), "shape 'a': F indexes vertices outside 0..539"),
+        (lambda s, p: p.clear(), "no pair to show"),
+        (
+            lambda s, p: [q.update(maps={f"B{i}": np.arange(540) for i in range(15)}, errors=None) for q in p],
+            "15 bases: at most 14 fit in one view",
+        ),
+    ],
+)
 def test_bad_input_is_refused_with_one_line(change, message):
     shapes, pairs = two_tori()
     change(shapes, pairs)
@@ -124,7 +153,7 @@ SCENE_BOXES = """(() => {  // each scene's box in page pixels, as [name, left, t
 def panels(png, boxes):
     """{scene: (h, w, 3) RGB floats} cut out of a screenshot."""
     img = mimage.imread(io.BytesIO(png), format="png")[..., :3]
-    return {name: img[int(round(t)):int(round(b)), int(round(lft)):int(round(r))] for name, lft, t, r, b in boxes}
+    return {name: img[int(round(t)) : int(round(b)), int(round(lft)) : int(round(r))] for name, lft, t, r, b in boxes}
 
 
 def drawn(panel):
@@ -134,14 +163,19 @@ def drawn(panel):
 
 def test_the_view_in_headless_chromium(tmp_path, chromium):
     shapes, pairs = two_tori()
-    path = write_view3d(tmp_path / "view3d.html", shapes, pairs, title="tori", up="z", colors={"PC-GAU": "tab:red", "LB": "tab:blue"})
+    path = write_view3d(
+        tmp_path / "view3d.html", shapes, pairs, title="tori", up="z", colors={"PC-GAU": "tab:red", "LB": "tab:blue"}
+    )
     page = chromium.open(path.as_uri(), ready=READY)
     try:
         assert page.errors == []
         assert all(u.split(":", 1)[0] in ("file", "data", "blob", "about") for u in page.requests), page.requests
         # one WebGL scene per panel: the source, the target through each map, each map's errors
         scenes = ["scene", "scene2", "scene3", "scene5", "scene6"]
-        assert page.evaluate("Array.from(document.querySelectorAll('.gl-container canvas'), c => c.parentElement.id)") == scenes
+        assert (
+            page.evaluate("Array.from(document.querySelectorAll('.gl-container canvas'), c => c.parentElement.id)")
+            == scenes
+        )
         boxes = page.evaluate(SCENE_BOXES)
         assert [b[0] for b in boxes] == scenes
         cut = panels(page.screenshot(full_page=True), boxes)
@@ -150,35 +184,53 @@ def test_the_view_in_headless_chromium(tmp_path, chromium):
             assert mask.mean() > 0.05, (name, mask.mean())  # a torus covers a good part of its panel
             rows, cols = np.nonzero(mask)
             # whole: nothing drawn on the panel's edges (a clipped mesh would touch them)
-            assert rows.min() > 2 and cols.min() > 2 and rows.max() < mask.shape[0] - 3 and cols.max() < mask.shape[1] - 3, name
+            assert (
+                rows.min() > 2 and cols.min() > 2 and rows.max() < mask.shape[0] - 3 and cols.max() < mask.shape[1] - 3
+            ), name
         source = cut["scene"][drawn(cut["scene"])]
         assert len({tuple(c) for c in np.round(source * 16)}) > 100  # coloured by the coordinates, not flat
         # errors: the exact map's (zero everywhere: the palest colour) against the shifted one's
         dark = {s: 1 - cut[s][drawn(cut[s])].mean() for s in ("scene5", "scene6")}
         assert dark["scene6"] > dark["scene5"] + 0.15, dark
         titles = page.evaluate("document.getElementById('view').layout.annotations.map(a => a.text)")
-        assert titles[:3] == ["source a", "target b, PC-GAU", "target b, LB"] and titles[3].startswith("error, PC-GAU (AGE 0.00")
+        assert titles[:3] == ["source a", "target b, PC-GAU", "target b, LB"] and titles[3].startswith(
+            "error, PC-GAU (AGE 0.00"
+        )
         # the pair selector
         options = page.evaluate("Array.from(document.getElementById('pair').options, o => o.text)")
         assert options == ["a \u2192 b", "b \u2192 a"]
-        page.evaluate("(() => { const s = document.getElementById('pair'); s.value = '1'; s.dispatchEvent(new Event('change'));"
-                      " return window.view3dReady.then(() => true); })()")
+        page.evaluate(
+            "(() => { const s = document.getElementById('pair'); s.value = '1'; s.dispatchEvent(new Event('change'));"
+            " return window.view3dReady.then(() => true); })()"
+        )
         titles = page.evaluate("document.getElementById('view').layout.annotations.map(a => a.text)")
         assert titles[0] == "source b" and "LB: no ground truth" in titles
         # linked cameras: a drag on the source turns every panel
         x0, top, x1, bottom = boxes[0][1:]
         x, y = (x0 + x1) / 2, (top + bottom) / 2 - page.evaluate("window.scrollY")
-        eye = "(() => { const gd = document.getElementById('view'), F = gd._fullLayout; return Object.keys(F)" \
-              ".filter(k => /^scene\\d*$/.test(k) && F[k]._scene).map(k => gd.layout[k].camera.eye); })()"  # the drawn scenes
+        eye = (
+            "(() => { const gd = document.getElementById('view'), F = gd._fullLayout; return Object.keys(F)"
+            ".filter(k => /^scene\\d*$/.test(k) && F[k]._scene).map(k => gd.layout[k].camera.eye); })()"
+        )  # the drawn scenes
         before = page.evaluate(f"(() => {{ const e = {eye}; window.xBefore = e[0].x; return e; }})()")
-        turned = f"(() => {{ const e = {eye}; return e.every(v => JSON.stringify(v) === JSON.stringify(e[0])) " \
-                 "&& Math.abs(e[0].x - window.xBefore) > 0.05; })()"  # every panel turned, the same way
+        turned = (
+            f"(() => {{ const e = {eye}; return e.every(v => JSON.stringify(v) === JSON.stringify(e[0])) "
+            "&& Math.abs(e[0].x - window.xBefore) > 0.05; })()"
+        )  # every panel turned, the same way
         for attempt in range(4):  # plotly drops a drag made in the first ~0.2 s after a redraw
             page.send("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": x, "y": y})
-            page.send("Input.dispatchMouseEvent", {"type": "mousePressed", "x": x, "y": y, "button": "left", "clickCount": 1})
+            page.send(
+                "Input.dispatchMouseEvent", {"type": "mousePressed", "x": x, "y": y, "button": "left", "clickCount": 1}
+            )
             for i in range(1, 9):
-                page.send("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": x + 20 * i, "y": y + 4 * i, "button": "left", "buttons": 1})
-            page.send("Input.dispatchMouseEvent", {"type": "mouseReleased", "x": x + 160, "y": y + 32, "button": "left", "clickCount": 1})
+                page.send(
+                    "Input.dispatchMouseEvent",
+                    {"type": "mouseMoved", "x": x + 20 * i, "y": y + 4 * i, "button": "left", "buttons": 1},
+                )
+            page.send(
+                "Input.dispatchMouseEvent",
+                {"type": "mouseReleased", "x": x + 160, "y": y + 32, "button": "left", "clickCount": 1},
+            )
             try:
                 page.wait_for(turned, timeout=5)
                 break
@@ -196,13 +248,18 @@ def test_more_bases_than_two_rows_fit_share_one_row(tmp_path, chromium):
     loses the first), so one row of targets shows the maps or, as chosen, their errors."""
     shapes, pairs = two_tori()
     labels = [f"B{i}" for i in range(8)]
-    pairs = [dict(p, maps={b: p["maps"]["LB"] for b in labels}, errors={b: pairs[0]["errors"]["LB"] for b in labels}) for p in pairs]
+    pairs = [
+        dict(p, maps={b: p["maps"]["LB"] for b in labels}, errors={b: pairs[0]["errors"]["LB"] for b in labels})
+        for p in pairs
+    ]
     page = chromium.open(write_view3d(tmp_path / "v.html", shapes, pairs).as_uri(), ready=READY)
     try:
         canvases = "document.querySelectorAll('.gl-container canvas').length"
         assert page.evaluate(canvases) == 9 and page.evaluate("document.getElementById('rows').hidden") is False
-        page.evaluate("(() => { const s = document.getElementById('row'); s.value = 'error'; s.dispatchEvent(new Event('change'));"
-                      " return window.view3dReady.then(() => true); })()")
+        page.evaluate(
+            "(() => { const s = document.getElementById('row'); s.value = 'error'; s.dispatchEvent(new Event('change'));"
+            " return window.view3dReady.then(() => true); })()"
+        )
         titles = page.evaluate("document.getElementById('view').layout.annotations.map(a => a.text)")
         assert titles[1].startswith("error, B0 (AGE ") and len(titles) == 9
         cut = panels(page.screenshot(full_page=True), page.evaluate(SCENE_BOXES))

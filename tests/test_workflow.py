@@ -32,8 +32,13 @@ DEFAULT_CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
 
 # A tiny synthetic experiment: 3 shapes of ~1000 vertices, 2 pairs, all three methods.
 TINY = {
-    "datasets": {"synthetic": {"generate": {"seed": 0, "n_poses": 2, "n_remeshed": 1, "resolution": 1000},
-                               "landmarks": {"fps": 6}, "pairs": [["pose0", "pose1"], ["pose1", "remesh0"]]}},
+    "datasets": {
+        "synthetic": {
+            "generate": {"seed": 0, "n_poses": 2, "n_remeshed": 1, "resolution": 1000},
+            "landmarks": {"fps": 6},
+            "pairs": [["pose0", "pose1"], ["pose1", "remesh0"]],
+        }
+    },
     "bases": {"pcgau": {"q": 150, "sigma": 0.05, "normalize": True}},
     "k": 20,
     "no17": {"n_lb": 40, "icp": 2},
@@ -47,7 +52,17 @@ def run_snakemake(workdir, config=None, *args, timeout=1800, env=None):
     default (and the environment ``env``, default this process's)."""
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
-    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(SNAKEFILE), "--directory", str(workdir), "--cores", "2"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "--snakefile",
+        str(SNAKEFILE),
+        "--directory",
+        str(workdir),
+        "--cores",
+        "2",
+    ]
     cmd += list(args)  # before --configfile, which takes every following word as a file
     if config is not None:
         (workdir / "cfg.yaml").write_text(yaml.safe_dump(config))
@@ -66,7 +81,12 @@ def planned_jobs(workdir, config):
     return job_stats(proc.stdout + proc.stderr)
 
 
-TABLES = ["results/tables/table1.csv", "results/tables/table2.csv", "results/tables/pairs.csv", "results/tables/shapes.csv"]
+TABLES = [
+    "results/tables/table1.csv",
+    "results/tables/table2.csv",
+    "results/tables/pairs.csv",
+    "results/tables/shapes.csv",
+]
 
 
 def with_datasets(base, **datasets):
@@ -78,13 +98,16 @@ def with_datasets(base, **datasets):
 
 # ----- the plan, without Snakemake ---------------------------------------------------------------
 
+
 def merged(config):
     """What Snakemake's recursive merge makes of the default config and ``config``."""
+
     def merge(a, b):
         out = dict(a)
         for k, v in b.items():
             out[k] = merge(a[k], v) if isinstance(v, dict) and isinstance(a.get(k), dict) else v
         return out
+
     return merge(DEFAULT_CONFIG, config)
 
 
@@ -105,19 +128,30 @@ def test_default_plan_is_the_synthetic_experiment():
     assert ds.kind == "synthetic" and ds.correspondence == "vts"
     assert ds.methods == ["gt", "no17", "zoomout"]
     assert any(t.startswith("remesh") for _, t in ds.pairs) and any(s.startswith("remesh") for s, _ in ds.pairs)
-    assert [st.slug for st in plan.bases["pcgau"]] == ["pcgau_q1000_s0.05_n1"] and plan.ks == [60] and plan.lb_k("synthetic") == 200
+    assert (
+        [st.slug for st in plan.bases["pcgau"]] == ["pcgau_q1000_s0.05_n1"]
+        and plan.ks == [60]
+        and plan.lb_k("synthetic") == 200
+    )
     assert plan.basis_slugs() == ["pcgau_q1000_s0.05_n1", "lb"] and plan.display_order == ["pcgau", "lb"]
-    assert plan.reference_basis == "lb" and plan.basis_file("synthetic", "pose0", "lb") == "results/synthetic/bases/pose0/lb_k200.h5"
+    assert (
+        plan.reference_basis == "lb"
+        and plan.basis_file("synthetic", "pose0", "lb") == "results/synthetic/bases/pose0/lb_k200.h5"
+    )
     assert "results/tables/table2.csv" in plan.targets()
 
 
 def test_sigma_only_config_changes_sigma_only():
     a, b = wfc.make_plan(DEFAULT_CONFIG), wfc.make_plan(merged({"bases": {"pcgau": {"sigma": 0.07}}}))
-    assert [p.params["sigma"] for p in b.bases["pcgau"]] == [0.07] and [p.params["q"] for p in b.bases["pcgau"]] == [1000]
+    assert [p.params["sigma"] for p in b.bases["pcgau"]] == [0.07] and [p.params["q"] for p in b.bases["pcgau"]] == [
+        1000
+    ]
     assert a.ks == b.ks and a.datasets["synthetic"].pairs == b.datasets["synthetic"].pairs
     # the files of every stage upstream of PC-GAU keep their paths
     assert a.basis_file("synthetic", "pose0", "lb") == b.basis_file("synthetic", "pose0", "lb")
-    assert a.basis_file("synthetic", "pose0", a.bases["pcgau"][0].slug) != b.basis_file("synthetic", "pose0", b.bases["pcgau"][0].slug)
+    assert a.basis_file("synthetic", "pose0", a.bases["pcgau"][0].slug) != b.basis_file(
+        "synthetic", "pose0", b.bases["pcgau"][0].slug
+    )
 
 
 def test_figure_files_formats_and_pairs():
@@ -128,12 +162,21 @@ def test_figure_files_formats_and_pairs():
     assert plan.figure_formats == ["png", "pdf"] and plan.figure_dpi == 200 and plan.figure_pairs("synthetic") == pairs
     files = plan.figure_files()
     fig1 = [f for f in files if "/fig1_transfer" in f]
-    assert fig1 == [f"results/figures/synthetic/fig1_transfer_{a}__{t}.{ext}" for a, t in pairs for ext in ("png", "pdf")]
-    assert all(f[:-4] + ".pdf" in files for f in files if f.endswith(".png")) and len(files) == 2 * (len(pairs) + 4 + 1 + 1) + 1
+    assert fig1 == [
+        f"results/figures/synthetic/fig1_transfer_{a}__{t}.{ext}" for a, t in pairs for ext in ("png", "pdf")
+    ]
+    assert (
+        all(f[:-4] + ".pdf" in files for f in files if f.endswith(".png"))
+        and len(files) == 2 * (len(pairs) + 4 + 1 + 1) + 1
+    )
     assert files[-1] == "results/figures/synthetic/view3d.html"  # the 3D view: one HTML file, no other format
-    outputs = plan.dataset_figure_outputs("synthetic")  # the rule's: the PNG under the item's key, the PDF under <key>_pdf
-    assert [(k, p) for k, p, *_ in outputs][:2] == [("fig1_transfer_0", "results/figures/{dataset}/fig1_transfer_pose0__pose1.png"),
-                                                  ("fig1_transfer_0_pdf", "results/figures/{dataset}/fig1_transfer_pose0__pose1.pdf")]
+    outputs = plan.dataset_figure_outputs(
+        "synthetic"
+    )  # the rule's: the PNG under the item's key, the PDF under <key>_pdf
+    assert [(k, p) for k, p, *_ in outputs][:2] == [
+        ("fig1_transfer_0", "results/figures/{dataset}/fig1_transfer_pose0__pose1.png"),
+        ("fig1_transfer_0_pdf", "results/figures/{dataset}/fig1_transfer_pose0__pose1.pdf"),
+    ]
     params = plan.figure_params("synthetic")
     assert params["items"][0] == ["fig1_transfer_0", "fig1_transfer", list(pairs[0])] and params["dpi"] == 200
     inputs = plan.dataset_figure_inputs("synthetic")
@@ -141,7 +184,8 @@ def test_figure_files_formats_and_pairs():
     two = wfc.make_plan(merged({"figures": {"pairs": 2, "format": "svg", "dpi": 300}}))
     assert two.figure_pairs("synthetic") == pairs[:2] and two.figure_formats == ["png", "svg"] and two.figure_dpi == 300
     assert [f for f in two.figure_files() if "/fig1_transfer" in f] == [
-        f"results/figures/synthetic/fig1_transfer_{a}__{t}.{ext}" for a, t in pairs[:2] for ext in ("png", "svg")]
+        f"results/figures/synthetic/fig1_transfer_{a}__{t}.{ext}" for a, t in pairs[:2] for ext in ("png", "svg")
+    ]
     png_only = wfc.make_plan(merged({"figures": {"format": ["png"], "pairs": "all"}}))
     assert [f for f in png_only.figure_files() if not f.endswith(".png")] == ["results/figures/synthetic/view3d.html"]
     assert png_only.figure_pairs("synthetic") == pairs
@@ -160,23 +204,38 @@ def test_figures_are_named_as_their_captions_name_them():
 
 @pytest.mark.slow
 def test_grid_and_pairs(tiny_meshes):
-    cfg = with_datasets({"bases": {"pcgau": {"q": [100, 200], "sigma": [0.03, 0.05], "normalize": True}}, "k": [10, 20]},
-                        mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts", "pairs": {"random": 3, "seed": 1}})
+    cfg = with_datasets(
+        {"bases": {"pcgau": {"q": [100, 200], "sigma": [0.03, 0.05], "normalize": True}}, "k": [10, 20]},
+        mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts", "pairs": {"random": 3, "seed": 1}},
+    )
     plan = wfc.make_plan(cfg)
     assert len(plan.bases["pcgau"]) == 4 and plan.kmax == 20 and set(plan.swept()) == {"q", "sigma", "k"}
-    assert plan.sweep_params("sigma") == {"basis": "pcgau", "param": "sigma", "k": 10,
-                                          "reference": {"pcgau": {"q": 100, "sigma": 0.03, "normalize": True}, "lb": {}}}
+    assert plan.sweep_params("sigma") == {
+        "basis": "pcgau",
+        "param": "sigma",
+        "k": 10,
+        "reference": {"pcgau": {"q": 100, "sigma": 0.03, "normalize": True}, "lb": {}},
+    }
     ds = plan.datasets["mine"]
     assert len(ds.pairs) == 3 and len(set(ds.pairs)) == 3 and all(a != b for a, b in ds.pairs)
     assert ds.n["pose0"] > 200 and ds.methods == ["gt"]  # no landmarks: NO17 and ZoomOut skipped, with a note
     assert any("NO17 and ZoomOut skipped" in n for n in ds.notes)
     assert len(plan.map_files("mine")) == 3 * 5 * 1 * 2
-    all_pairs = wfc.make_plan(with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20}, mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts"}))
+    all_pairs = wfc.make_plan(
+        with_datasets(
+            {"bases": {"pcgau": {"q": 100}}, "k": 20},
+            mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts"},
+        )
+    )
     assert len(all_pairs.datasets["mine"].pairs) == 6
     # a shape in no pair gets no basis, no per-shape metrics and no place in the figures
     shapes = all_pairs.datasets["mine"].shapes
-    one = wfc.make_plan(with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20},
-                                      mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts", "pairs": [[shapes[2], shapes[1]]]}))
+    one = wfc.make_plan(
+        with_datasets(
+            {"bases": {"pcgau": {"q": 100}}, "k": 20},
+            mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts", "pairs": [[shapes[2], shapes[1]]]},
+        )
+    )
     metric_shapes = {Path(p).parent.name for p in one.shape_metric_files("mine")}
     assert metric_shapes == {shapes[1], shapes[2]} and len(one.shape_metric_files("mine")) == 2 * 2
     assert one.reference_shape("mine") == shapes[1]
@@ -184,18 +243,40 @@ def test_grid_and_pairs(tiny_meshes):
     assert not any(f"/{shapes[0]}/" in str(v) for v in one.dataset_figure_inputs("mine").values())
 
 
-@pytest.mark.parametrize("change, message", [
-    ({"k": 200, "bases": {"pcgau": {"q": 100}}}, "config k: k=200 exceeds q=100"),
-    ({"zoomout": {"k0": 90}}, "config zoomout.k0"),
-    ({"datasets": {"mine": {"meshes": "/nonexistent/*.off", "correspondence": "identity"}}}, "matches no file"),
-    ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "identity"}}}, "identity needs the same vertices on every shape"),
-    ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "vts", "pairs": [["pose0", "nope"]]}}}, "unknown shape 'nope'"),
-    ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "map", "maps": "/nonexistent/{source}_{target}"}}}, "no map file"),
-    ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "none", "landmarks": {"fps": 4}}}}, "needs a correspondence"),
-    ({"datasets": {"mine": {"meshes": "MESHES", "correspondence": "none", "landmarks": [5, 100000]}}}, "out of range"),
-    ({"datasets": {"mine": {"meshes": "MESHES"}}}, "correspondence: missing"),
-    ({"datasets": {"synthetic": {"enabled": False}}}, "no dataset enabled"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"k": 200, "bases": {"pcgau": {"q": 100}}}, "config k: k=200 exceeds q=100"),
+        ({"zoomout": {"k0": 90}}, "config zoomout.k0"),
+        ({"datasets": {"mine": {"meshes": "/nonexistent/*.off", "correspondence": "identity"}}}, "matches no file"),
+        (
+            {"datasets": {"mine": {"meshes": "MESHES", "correspondence": "identity"}}},
+            "identity needs the same vertices on every shape",
+        ),
+        (
+            {"datasets": {"mine": {"meshes": "MESHES", "correspondence": "vts", "pairs": [["pose0", "nope"]]}}},
+            "unknown shape 'nope'",
+        ),
+        (
+            {
+                "datasets": {
+                    "mine": {"meshes": "MESHES", "correspondence": "map", "maps": "/nonexistent/{source}_{target}"}
+                }
+            },
+            "no map file",
+        ),
+        (
+            {"datasets": {"mine": {"meshes": "MESHES", "correspondence": "none", "landmarks": {"fps": 4}}}},
+            "needs a correspondence",
+        ),
+        (
+            {"datasets": {"mine": {"meshes": "MESHES", "correspondence": "none", "landmarks": [5, 100000]}}},
+            "out of range",
+        ),
+        ({"datasets": {"mine": {"meshes": "MESHES"}}}, "correspondence: missing"),
+        ({"datasets": {"synthetic": {"enabled": False}}}, "no dataset enabled"),
+    ],
+)
 def test_bad_configs_raise_one_line(tiny_meshes, change, message):
     change = yaml.safe_load(yaml.safe_dump(change).replace("MESHES", str(tiny_meshes / "*.off")))
     with pytest.raises(wfc.ConfigError) as exc:
@@ -211,22 +292,34 @@ def test_identity_needs_one_connectivity(tmp_path):
     V, F = torus()
     a = write_off(tmp_path / "a.off", V, F)
     write_off(tmp_path / "b.off", torus(bend=0.1)[0], np.roll(F[::-1], 1, axis=1))
-    cfg = with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20}, mine={"meshes": str(tmp_path / "*.off"), "correspondence": "identity"})
+    cfg = with_datasets(
+        {"bases": {"pcgau": {"q": 100}}, "k": 20},
+        mine={"meshes": str(tmp_path / "*.off"), "correspondence": "identity"},
+    )
     assert wfc.make_plan(cfg, cache_file=tmp_path / "cache.json").datasets["mine"].pairs == [("a", "b"), ("b", "a")]
     c = write_off(tmp_path / "c.off", *torus_renumbered())
     with pytest.raises(wfc.ConfigError) as exc:
         wfc.make_plan(cfg, cache_file=tmp_path / "cache.json")
-    assert str(exc.value) == (f"config datasets.mine.correspondence: identity needs one connectivity: {a} and {c} have "
-                              "500 vertices each but share 0% of their triangles; give vts or map files instead")
+    assert str(exc.value) == (
+        f"config datasets.mine.correspondence: identity needs one connectivity: {a} and {c} have "
+        "500 vertices each but share 0% of their triangles; give vts or map files instead"
+    )
     # a few triangles more (non-manifold fins) on the same vertices: accepted, with a note
     from meshes import write_odd_mesh
 
     (tmp_path / "c.off").unlink()
     fins = write_odd_mesh(tmp_path, "fins")
-    plan = wfc.make_plan(with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20},
-                                       mine={"meshes": str(tmp_path / "*.off"), "correspondence": "identity"}),
-                         cache_file=tmp_path / "cache.json", warn=False)
-    assert any(note.startswith(f"identity: {fins} shares 99.") for note in plan.datasets["mine"].notes), plan.datasets["mine"].notes
+    plan = wfc.make_plan(
+        with_datasets(
+            {"bases": {"pcgau": {"q": 100}}, "k": 20},
+            mine={"meshes": str(tmp_path / "*.off"), "correspondence": "identity"},
+        ),
+        cache_file=tmp_path / "cache.json",
+        warn=False,
+    )
+    assert any(note.startswith(f"identity: {fins} shares 99.") for note in plan.datasets["mine"].notes), plan.datasets[
+        "mine"
+    ].notes
     fins.unlink()
     # unequal counts name the files too
     write_off(tmp_path / "c.off", *torus(20, 15))
@@ -241,7 +334,10 @@ def test_mesh_names_all_bad_ones_in_one_line_and_any_alphabet(tmp_path):
 
     for name in ("a b", "x__y", "_lead", "löwe", "кот", "ok"):
         write_off(tmp_path / f"{name}.off", *torus())
-    cfg = with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20}, mine={"meshes": str(tmp_path / "*.off"), "correspondence": "identity"})
+    cfg = with_datasets(
+        {"bases": {"pcgau": {"q": 100}}, "k": 20},
+        mine={"meshes": str(tmp_path / "*.off"), "correspondence": "identity"},
+    )
     with pytest.raises(wfc.ConfigError) as exc:
         wfc.make_plan(cfg, check_meshes=False)
     msg = str(exc.value)
@@ -265,8 +361,10 @@ def test_random_pairs_are_drawn_among_the_usable_meshes(tmp_path):
     for i in range(3):
         write_off(tmp_path / f"t{i}.off", *torus(bend=0.05 * i))
     (tmp_path / "broken.off").write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n")  # truncated
-    cfg = with_datasets({"bases": {"pcgau": {"q": 100}}, "k": 20},
-                        mine={"meshes": str(tmp_path / "*.off"), "correspondence": "none", "pairs": {"random": 6, "seed": 0}})
+    cfg = with_datasets(
+        {"bases": {"pcgau": {"q": 100}}, "k": 20},
+        mine={"meshes": str(tmp_path / "*.off"), "correspondence": "none", "pairs": {"random": 6, "seed": 0}},
+    )
     ds = wfc.make_plan(cfg, bad_meshes="collect").datasets["mine"]
     assert sorted(ds.pairs) == sorted((a, b) for a in ("t0", "t1", "t2") for b in ("t0", "t1", "t2") if a != b)
     cfg["datasets"]["mine"]["pairs"]["random"] = 9  # more than the 6 left: all of them
@@ -283,10 +381,15 @@ def test_broken_mesh_is_reported_at_parse_time(tmp_path, tiny_meshes):
 
 
 def test_schema_error_line():
-    text = ("Error validating config file.\nValidationError: Additional properties are not allowed ('b' was unexpected)\n\n"
-            "Failed validating 'additionalProperties' in schema['properties']['sub']:\n    {'type': 'object'}\n\n"
-            "On instance['datasets']['mine']:\n    {'b': 2}")
-    assert wfc.schema_error_line(text) == "config datasets.mine: Additional properties are not allowed ('b' was unexpected)"
+    text = (
+        "Error validating config file.\nValidationError: Additional properties are not allowed ('b' was unexpected)\n\n"
+        "Failed validating 'additionalProperties' in schema['properties']['sub']:\n    {'type': 'object'}\n\n"
+        "On instance['datasets']['mine']:\n    {'b': 2}"
+    )
+    assert (
+        wfc.schema_error_line(text)
+        == "config datasets.mine: Additional properties are not allowed ('b' was unexpected)"
+    )
 
 
 def test_a_job_prints_to_its_log_and_its_error_also_to_the_terminal(tmp_path):
@@ -301,11 +404,14 @@ def test_a_job_prints_to_its_log_and_its_error_also_to_the_terminal(tmp_path):
         "with one_line_errors('demo', [sys.argv[1]]):\n"
         "    print('to stdout'); print('to stderr', file=sys.stderr); os.write(2, b'from C\\n')\n"
         "    if sys.argv[2] == 'fail':\n"
-        "        raise InputError('x.h5', 'broken')\n")
+        "        raise InputError('x.h5', 'broken')\n"
+    )
     for outcome in ("ok", "fail"):
         log = tmp_path / outcome / "job.log"
         env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # stdout to a pipe: block-buffered
-        proc = subprocess.run([sys.executable, str(script), str(log), outcome], capture_output=True, text=True, timeout=120, env=env)
+        proc = subprocess.run(
+            [sys.executable, str(script), str(log), outcome], capture_output=True, text=True, timeout=120, env=env
+        )
         printed = ["to stdout", "to stderr", "from C"]
         if outcome == "ok":
             assert (proc.returncode, proc.stdout, proc.stderr) == (0, "", "")
@@ -337,12 +443,17 @@ def test_evaluation_geodesics_above_the_threshold_are_computed_on_demand(tmp_pat
 
 # ----- tables ----------------------------------------------------------------------------------
 
+
 def test_tables_compare_each_pcgau_setting_with_lb():
     pc = {"basis": "pcgau", "q": 100, "sigma": 0.05, "normalize": True, "k": 20, "dataset": "d", "method": "gt"}
     lb = {"basis": "lb", "k": 20, "dataset": "d", "method": "gt"}
-    pairs = [dict(pc, source="a", target="b", age=1.0), dict(lb, source="a", target="b", age=2.0),
-             dict(pc, source="b", target="a", age=3.0), dict(lb, source="b", target="a", age=3.0),
-             dict(pc, sigma=0.1, source="a", target="b", age=4.0)]
+    pairs = [
+        dict(pc, source="a", target="b", age=1.0),
+        dict(lb, source="a", target="b", age=2.0),
+        dict(pc, source="b", target="a", age=3.0),
+        dict(lb, source="b", target="a", age=3.0),
+        dict(pc, sigma=0.1, source="a", target="b", age=4.0),
+    ]
     t2 = tables.table2(tables.pair_rows(pairs))
     row = [r for r in t2 if r["sigma"] == 0.05][0]
     assert row["pairs"] == 2 and row["age_pcgau"] == 2.0 and row["age_lb"] == 2.5
@@ -350,8 +461,22 @@ def test_tables_compare_each_pcgau_setting_with_lb():
     assert [r for r in t2 if r["sigma"] == 0.1][0]["pairs"] == 1
     shapes = [dict(pc, shape="a", egdc=0.8, mgd=1.1, dis=9.0), dict(lb, shape="a", egdc=0.7, mgd=1.4, dis=5.0)]
     t1 = tables.table1(tables.shape_rows(shapes))
-    assert t1 == [{"dataset": "d", "k": 20, "q": 100, "sigma": 0.05, "normalize": True, "shapes": 1, "egdc_pcgau": 0.8,
-                   "egdc_lb": 0.7, "mgd_pcgau": 1.1, "mgd_lb": 1.4, "dis_pcgau": 9.0, "dis_lb": 5.0}]
+    assert t1 == [
+        {
+            "dataset": "d",
+            "k": 20,
+            "q": 100,
+            "sigma": 0.05,
+            "normalize": True,
+            "shapes": 1,
+            "egdc_pcgau": 0.8,
+            "egdc_lb": 0.7,
+            "mgd_pcgau": 1.1,
+            "mgd_lb": 1.4,
+            "dis_pcgau": 9.0,
+            "dis_lb": 5.0,
+        }
+    ]
 
 
 def test_per_pair_rows():
@@ -359,24 +484,78 @@ def test_per_pair_rows():
     method at k, None where missing; the Figure 1 file or None."""
     pc = {"dataset": "d", "basis": "pcgau", "setting": "pcgau_a", "k": 20}
     ab = dict(pc, source="a", target="b")
-    rows = [dict(ab, method="gt", age=1.0), dict(ab, method="zoomout", age=2.0),
-            dict(ab, method="gt", age=9.0, setting="pcgau_other"), dict(ab, method="gt", age=8.0, k=30),  # not the figures'
-            {"dataset": "d", "basis": "lb", "setting": "lb", "k": 20, "source": "b", "target": "a", "method": "gt", "age": 3.0}]
+    rows = [
+        dict(ab, method="gt", age=1.0),
+        dict(ab, method="zoomout", age=2.0),
+        dict(ab, method="gt", age=9.0, setting="pcgau_other"),
+        dict(ab, method="gt", age=8.0, k=30),  # not the figures'
+        {
+            "dataset": "d",
+            "basis": "lb",
+            "setting": "lb",
+            "k": 20,
+            "source": "b",
+            "target": "a",
+            "method": "gt",
+            "age": 3.0,
+        },
+    ]
     pairs = [("d", "b", "a", None), ("d", "a", "b", "fig.png")]
     out, columns = tables.per_pair_rows(rows, pairs, {"pcgau": "pcgau_a", "lb": "lb"}, 20)
-    assert columns == ("dataset", "source", "target", "age_pcgau_gt", "age_pcgau_zoomout", "age_lb_gt", "age_lb_zoomout", "figure1")
-    assert out == [{"dataset": "d", "source": "b", "target": "a", "figure1": None, "age_pcgau_gt": None, "age_pcgau_zoomout": None,
-                    "age_lb_gt": 3.0, "age_lb_zoomout": None},
-                   {"dataset": "d", "source": "a", "target": "b", "figure1": "fig.png", "age_pcgau_gt": 1.0, "age_pcgau_zoomout": 2.0,
-                    "age_lb_gt": None, "age_lb_zoomout": None}]
+    assert columns == (
+        "dataset",
+        "source",
+        "target",
+        "age_pcgau_gt",
+        "age_pcgau_zoomout",
+        "age_lb_gt",
+        "age_lb_zoomout",
+        "figure1",
+    )
+    assert out == [
+        {
+            "dataset": "d",
+            "source": "b",
+            "target": "a",
+            "figure1": None,
+            "age_pcgau_gt": None,
+            "age_pcgau_zoomout": None,
+            "age_lb_gt": 3.0,
+            "age_lb_zoomout": None,
+        },
+        {
+            "dataset": "d",
+            "source": "a",
+            "target": "b",
+            "figure1": "fig.png",
+            "age_pcgau_gt": 1.0,
+            "age_pcgau_zoomout": 2.0,
+            "age_lb_gt": None,
+            "age_lb_zoomout": None,
+        },
+    ]
     plan = wfc.make_plan(merged({"figures": {"pairs": 1}}), check_meshes=False)
-    assert plan.per_pair() == [["synthetic", "pose0", "pose1", "results/figures/synthetic/fig1_transfer_pose0__pose1.png"]] + [
-        ["synthetic", a, t, None] for a, t in plan.datasets["synthetic"].pairs[1:]]
+    assert plan.per_pair() == [
+        ["synthetic", "pose0", "pose1", "results/figures/synthetic/fig1_transfer_pose0__pose1.png"]
+    ] + [["synthetic", a, t, None] for a, t in plan.datasets["synthetic"].pairs[1:]]
 
 
 def test_csv_round_trip(tmp_path):
-    rows = [{"dataset": "d", "source": "a", "target": "b", "basis": "lb", "setting": "lb", "method": "gt", "age": 0.25, "k": 20,
-             "q": None, "sigma": None, "normalize": None}]
+    rows = [
+        {
+            "dataset": "d",
+            "source": "a",
+            "target": "b",
+            "basis": "lb",
+            "setting": "lb",
+            "method": "gt",
+            "age": 0.25,
+            "k": 20,
+            "q": None,
+            "sigma": None,
+            "normalize": None,
+        }
+    ]
     tables.write_table(rows, tables.pair_columns(["pcgau", "lb"]), str(tmp_path / "pairs"))
     assert tables.read_csv(tmp_path / "pairs.csv") == rows
     assert (tmp_path / "pairs.md").read_text().startswith("| dataset | source |")
@@ -384,6 +563,7 @@ def test_csv_round_trip(tmp_path):
 
 
 # ----- the workflow end to end ------------------------------------------------------------------
+
 
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
@@ -412,8 +592,9 @@ def test_tiny_run_makes_every_table_and_figure(tiny_run):
     # the per-pair table: TINY's pairs in order, every basis and method's AGE from pairs.csv, Figure 1's file linked
     per_pair = tables.read_csv(tiny_run / "results/tables/per_pair.csv")
     assert [[r["source"], r["target"]] for r in per_pair] == TINY["datasets"]["synthetic"]["pairs"]
-    assert list(per_pair[0]) == ["dataset", "source", "target"] + [f"age_{b}_{m}" for b in ("pcgau", "lb")
-                                                                  for m in ("gt", "no17", "zoomout")] + ["figure1"]
+    assert list(per_pair[0]) == ["dataset", "source", "target"] + [
+        f"age_{b}_{m}" for b in ("pcgau", "lb") for m in ("gt", "no17", "zoomout")
+    ] + ["figure1"]
     for r in per_pair:
         for p in pairs:
             if (p["source"], p["target"]) == (r["source"], r["target"]):
@@ -421,7 +602,9 @@ def test_tiny_run_makes_every_table_and_figure(tiny_run):
         assert r["figure1"] == f"results/figures/synthetic/fig1_transfer_{r['source']}__{r['target']}.png"
         assert (tiny_run / r["figure1"]).is_file()
     page = (tiny_run / "results/tables/per_pair.html").read_text()
-    assert '<a href="../figures/synthetic/fig1_transfer_pose1__remesh0.png">fig1_transfer_pose1__remesh0.png</a>' in page
+    assert (
+        '<a href="../figures/synthetic/fig1_transfer_pose1__remesh0.png">fig1_transfer_pose1__remesh0.png</a>' in page
+    )
 
 
 def test_tiny_run_figures_are_png_at_200_dpi_with_a_pdf_and_figure_1_per_pair(tiny_run):
@@ -471,8 +654,14 @@ def test_tiny_run_table2_distribution_and_failed_maps_agree_with_pairs(tiny_run)
     lb = {(r["method"], r["k"], r["source"], r["target"]): r["age"] for r in pairs if r["basis"] == "lb"}
     expected_failed = set()
     for row in t2:
-        both = [(r["age"], lb[(r["method"], r["k"], r["source"], r["target"])], r) for r in pairs
-                if r["basis"] == "pcgau" and r["method"] == row["method"] and r["k"] == row["k"] and r["sigma"] == row["sigma"]]
+        both = [
+            (r["age"], lb[(r["method"], r["k"], r["source"], r["target"])], r)
+            for r in pairs
+            if r["basis"] == "pcgau"
+            and r["method"] == row["method"]
+            and r["k"] == row["k"]
+            and r["sigma"] == row["sigma"]
+        ]
         assert len(both) == row["pairs"] == 2 and all(b > 0 for _, b, _ in both)
         re = sorted((a - b) / b for a, b, _ in both)
         assert math.isclose(row["mre"], float(np.mean(re)), rel_tol=1e-12)
@@ -481,7 +670,9 @@ def test_tiny_run_table2_distribution_and_failed_maps_agree_with_pairs(tiny_run)
         pc_failed = [(r["source"], r["target"]) for a, b, r in both if a > tables.FAIL_RATIO * b]
         lb_failed = [(r["source"], r["target"]) for a, b, r in both if b > tables.FAIL_RATIO * a]
         assert (row["failed_pcgau"], row["failed_lb"]) == (len(pc_failed), len(lb_failed))
-        expected_failed |= {(row["method"], s, t, "pcgau") for s, t in pc_failed} | {(row["method"], s, t, "lb") for s, t in lb_failed}
+        expected_failed |= {(row["method"], s, t, "pcgau") for s, t in pc_failed} | {
+            (row["method"], s, t, "lb") for s, t in lb_failed
+        }
     failed = tables.read_csv(tiny_run / "results/tables/failed.csv")
     assert {(r["method"], r["source"], r["target"], r["failed"]) for r in failed} == expected_failed
     csv_head = (tiny_run / "results/tables/failed.csv").read_text().splitlines()[0]
@@ -505,8 +696,13 @@ def test_workflow_maps_equal_pipeline_match(tiny_run, method):
     lm = read_artifact(r / "descriptors/pose1__remesh0_lb40.h5")[0]
     for basis in ("lb", "pcgau_q150_s0.05_n1"):
         kmax = 40 if basis == "lb" else 20
-        PM, PN = read_basis(r / f"bases/pose1/{basis}_k{kmax}.h5")[0], read_basis(r / f"bases/remesh0/{basis}_k{kmax}.h5")[0]
-        C, p2p = pipeline.match(M, N, PM, PN, method, landmarks=(lm["landmarks_M"], lm["landmarks_N"]), k=20, k0=10, icp=2, n_lb_descr=40)
+        PM, PN = (
+            read_basis(r / f"bases/pose1/{basis}_k{kmax}.h5")[0],
+            read_basis(r / f"bases/remesh0/{basis}_k{kmax}.h5")[0],
+        )
+        C, p2p = pipeline.match(
+            M, N, PM, PN, method, landmarks=(lm["landmarks_M"], lm["landmarks_N"]), k=20, k0=10, icp=2, n_lb_descr=40
+        )
         stored = read_artifact(r / f"maps/pose1__remesh0/{basis}_{method}_k20.h5")[0]
         assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p)
 
@@ -521,7 +717,8 @@ def test_sigma_change_reruns_only_pcgau_and_downstream(tiny_run):
     # the maps and metrics of PC-GAU only (one job each): 2 pairs x 3 methods
     assert jobs["pair"] == 6
     assert set(jobs) <= {"basis_pcgau", "pair", "shape_metrics", "tables", "view3d", "benchmark_table", "all"} | {
-        r for r in jobs if r.startswith("fig_")}
+        r for r in jobs if r.startswith("fig_")
+    }
 
 
 def test_k0_change_reruns_only_zoomout_maps(tiny_run):
@@ -549,11 +746,24 @@ def test_zoomout_upsample_auto_reruns_only_zoomout_maps_and_equals_pipeline_matc
     with_lb(M, r / "bases/pose1/lb_k40.h5")
     with_lb(N, r / "bases/remesh0/lb_k40.h5")
     lm = read_artifact(r / "descriptors/pose1__remesh0_lb40.h5")[0]
-    bases = {b: tuple(read_basis(r / f"bases/{s}/{b}_k{40 if b == 'lb' else 20}.h5")[0] for s in ("pose1", "remesh0"))
-             for b in ("lb", "pcgau_q150_s0.05_n1")}
+    bases = {
+        b: tuple(read_basis(r / f"bases/{s}/{b}_k{40 if b == 'lb' else 20}.h5")[0] for s in ("pose1", "remesh0"))
+        for b in ("lb", "pcgau_q150_s0.05_n1")
+    }
     for basis, other in (("lb", "pcgau_q150_s0.05_n1"), ("pcgau_q150_s0.05_n1", "lb")):
-        C, p2p = pipeline.match(M, N, *bases[basis], "zoomout", landmarks=(lm["landmarks_M"], lm["landmarks_N"]), k=20,
-                                k0=10, icp=2, n_lb_descr=40, upsample="auto", alt=bases[other] if basis == "lb" else None)
+        C, p2p = pipeline.match(
+            M,
+            N,
+            *bases[basis],
+            "zoomout",
+            landmarks=(lm["landmarks_M"], lm["landmarks_N"]),
+            k=20,
+            k0=10,
+            icp=2,
+            n_lb_descr=40,
+            upsample="auto",
+            alt=bases[other] if basis == "lb" else None,
+        )
         stored, params = read_artifact(r / f"maps/pose1__remesh0/{basis}_zoomout_k20.h5")
         assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p) and params["upsample"] == "auto"
 
@@ -568,8 +778,12 @@ def tiny_report(tiny_run):
 def test_report_is_one_html_file(tiny_report):
     html = tiny_report.read_text()
     assert len(html) > 100_000 and "fig5_spatial.png" in html and "table2.html" in html
-    assert "fig1_transfer_pose0__pose1.png" in html and '"pair": "pose1 \\u2192 remesh0"' in html  # Figure 1 per pair, labelled
-    assert '"figure": "Figure 1: colour transfer"' in html and '"figure": "fig1_transfer"' not in html  # named by its caption
+    assert (
+        "fig1_transfer_pose0__pose1.png" in html and '"pair": "pose1 \\u2192 remesh0"' in html
+    )  # Figure 1 per pair, labelled
+    assert (
+        '"figure": "Figure 1: colour transfer"' in html and '"figure": "fig1_transfer"' not in html
+    )  # named by its caption
     assert "failed.html" in html and "relative_error.png" in html  # the failed maps and the RE of every pair
     assert "benchmarks.html" in html and "per_pair.html" in html  # this run's benchmarks; the per-pair table
     assert "view3d.html" in html  # the interactive 3D view
@@ -581,14 +795,20 @@ def test_tiny_run_view3d_holds_every_pair(tiny_run):
     from pcgau.store import read_artifact
 
     page = (tiny_run / "results/figures/synthetic/view3d.html").read_text(encoding="utf-8")
-    data = json.loads(re.search(r'<script type="application/json" id="view3d-data">(.*?)</script>', page, re.S).group(1))
+    data = json.loads(
+        re.search(r'<script type="application/json" id="view3d-data">(.*?)</script>', page, re.S).group(1)
+    )
     assert sorted(data["shapes"]) == ["pose0", "pose1", "remesh0"] and data["bases"] == ["PC-GAU", "LB"]
     assert [[p["source"], p["target"]] for p in data["pairs"]] == TINY["datasets"]["synthetic"]["pairs"]
     for p in data["pairs"]:
         for basis, slug in (("PC-GAU", "pcgau_q150_s0.05_n1"), ("LB", "lb")):
-            stored = read_artifact(tiny_run / f"results/synthetic/maps/{p['source']}__{p['target']}/{slug}_gt_k20.h5")[0]["p2p"]
+            stored = read_artifact(tiny_run / f"results/synthetic/maps/{p['source']}__{p['target']}/{slug}_gt_k20.h5")[
+                0
+            ]["p2p"]
             assert np.array_equal(np.frombuffer(base64.b64decode(p["maps"][basis]["data"]), "<u2"), stored)
-            age = read_artifact(tiny_run / f"results/synthetic/metrics/pairs/{p['source']}__{p['target']}/{slug}_gt_k20.h5")[1]
+            age = read_artifact(
+                tiny_run / f"results/synthetic/metrics/pairs/{p['source']}__{p['target']}/{slug}_gt_k20.h5"
+            )[1]
             assert p["age"][basis] == pytest.approx(age["age"], rel=1e-6)  # the mean over the ground-truth points
 
 
@@ -604,37 +824,74 @@ def test_report_in_headless_chromium(tiny_run, tiny_report, chromium):
     try:
         assert page.errors == []
         results = page.evaluate("Object.keys(results)")
-        assert {"results/tables/table1.html", "results/tables/table2.html",
-                "results/figures/synthetic/fig1_transfer_pose0__pose1.png", "results/figures/synthetic/view3d.html"} <= set(results)
+        assert {
+            "results/tables/table1.html",
+            "results/tables/table2.html",
+            "results/figures/synthetic/fig1_transfer_pose0__pose1.png",
+            "results/figures/synthetic/view3d.html",
+        } <= set(results)
         page.evaluate("app.showCategory('Tables'), true")
         text = page.wait_for("document.body.innerText.includes('Table 2') && document.body.innerText")
-        for label in ("Table 1", "Table 2", "failed maps", "pairs.csv", "shapes.csv", "notes", "benchmarks", "per pair: AGE and Figure 1"):
+        for label in (
+            "Table 1",
+            "Table 2",
+            "failed maps",
+            "pairs.csv",
+            "shapes.csv",
+            "notes",
+            "benchmarks",
+            "per pair: AGE and Figure 1",
+        ):
             assert label in text
         # every result's caption, as its information panel renders it
         for path in results:
-            caption = page.evaluate(f"(() => {{ const d = document.createElement('div'); d.innerHTML = results[{json.dumps(path)}].caption;"
-                                    " return d.textContent.replace(/\\s+/g, ' ').trim(); })()")
+            caption = page.evaluate(
+                f"(() => {{ const d = document.createElement('div'); d.innerHTML = results[{json.dumps(path)}].caption;"
+                " return d.textContent.replace(/\\s+/g, ' ').trim(); })()"
+            )
             assert len(caption) > 50, path
             page.evaluate(f"app.showResultInfo({json.dumps(path)}), true")
-            page.wait_for(f"document.body.innerText.replace(/\\s+/g, ' ').includes({json.dumps(caption[:60])})", timeout=20)
-        for path, start in (("results/figures/synthetic/view3d.html", "Interactive 3D view of dataset synthetic"),
-                            ("results/figures/synthetic/fig1_transfer_pose0__pose1.png", "Figure 1 — a correspondence shown by colour transfer")):
+            page.wait_for(
+                f"document.body.innerText.replace(/\\s+/g, ' ').includes({json.dumps(caption[:60])})", timeout=20
+            )
+        for path, start in (
+            ("results/figures/synthetic/view3d.html", "Interactive 3D view of dataset synthetic"),
+            (
+                "results/figures/synthetic/fig1_transfer_pose0__pose1.png",
+                "Figure 1 — a correspondence shown by colour transfer",
+            ),
+        ):
             page.evaluate(f"app.showResultInfo({json.dumps(path)}), true")
             page.wait_for(f"document.body.innerText.replace(/\\s+/g, ' ').includes({json.dumps(start)})", timeout=20)
         # the figures of a dataset, listed by what their captions call them (and Figure 1 by its pair), not by file
         page.evaluate("app.showCategory('Figures'), true")
         page.wait_for("Array.from(document.querySelectorAll('a')).some(a => a.textContent.trim() === 'synthetic')")
-        page.evaluate("Array.from(document.querySelectorAll('a')).find(a => a.textContent.trim() === 'synthetic').click(), true")
-        listing = page.wait_for("document.body.innerText.includes('Figure 2: the first atoms') && document.body.innerText")
-        for title in ("Figure 1: colour transfer\tpose0 \u2192 pose1", "Figure 1: colour transfer\tpose1 \u2192 remesh0",
-                      "Figure 4: Dirichlet energy", "Figure 5:", "Locality: EGDC and MGD maps", "Relative error per pair",
-                      "Interactive 3D view"):
+        page.evaluate(
+            "Array.from(document.querySelectorAll('a')).find(a => a.textContent.trim() === 'synthetic').click(), true"
+        )
+        listing = page.wait_for(
+            "document.body.innerText.includes('Figure 2: the first atoms') && document.body.innerText"
+        )
+        for title in (
+            "Figure 1: colour transfer\tpose0 \u2192 pose1",
+            "Figure 1: colour transfer\tpose1 \u2192 remesh0",
+            "Figure 4: Dirichlet energy",
+            "Figure 5:",
+            "Locality: EGDC and MGD maps",
+            "Relative error per pair",
+            "Interactive 3D view",
+        ):
             assert title in listing, title
         assert "fig1_transfer" not in listing and "fig2_atoms" not in listing
         # a table, in the report's frame
-        page.evaluate("app.setView({content: 'html', contentPath: results['results/tables/table2.html'].data_uri,"
-                      " resultPath: 'results/tables/table2.html'}), true")
-        head = page.wait_for("document.querySelector('table th') && Array.from(document.querySelectorAll('th'), h => h.textContent)", frame=0)
+        page.evaluate(
+            "app.setView({content: 'html', contentPath: results['results/tables/table2.html'].data_uri,"
+            " resultPath: 'results/tables/table2.html'}), true"
+        )
+        head = page.wait_for(
+            "document.querySelector('table th') && Array.from(document.querySelectorAll('th'), h => h.textContent)",
+            frame=0,
+        )
         assert "age_pcgau" in head and "mre" in head
         assert page.errors == []
     finally:
@@ -648,7 +905,9 @@ def test_report_in_headless_chromium(tiny_run, tiny_report, chromium):
     page = chromium.open((unzipped / "report" / "report.html").as_uri(), ready=REPORT_READY)
     try:
         view = "results/figures/synthetic/view3d.html"
-        page.evaluate(f"app.setView({{content: 'html', contentPath: results['{view}'].data_uri, resultPath: '{view}'}}), true")
+        page.evaluate(
+            f"app.setView({{content: 'html', contentPath: results['{view}'].data_uri, resultPath: '{view}'}}), true"
+        )
         assert page.wait_for("document.querySelectorAll('.gl-container canvas').length", frame=0, timeout=90) == 5
         assert page.frame_urls()[0].endswith("/view3d.html") and page.errors == []
     finally:
@@ -682,9 +941,17 @@ def test_benchmark_table_is_this_runs_jobs(tiny_run, tmp_path):
     assert list(rows[0]) == list(tables.BENCHMARK_COLUMNS)
     by = {r["rule"]: r for r in rows}
     # 3 shapes; 2 pairs x 2 bases x 3 methods; both bases' jobs; no job of its own or after it
-    assert by["shape"]["jobs"] == 3 and by["pair"]["jobs"] == 12 and by["basis_pcgau"]["jobs"] == 3 and by["tables"]["jobs"] == 1
+    assert (
+        by["shape"]["jobs"] == 3
+        and by["pair"]["jobs"] == 12
+        and by["basis_pcgau"]["jobs"] == 3
+        and by["tables"]["jobs"] == 1
+    )
     assert not {"benchmark_table", "fig_times"} & set(by) and {"fig_dataset", "view3d", "descriptors"} <= set(by)
-    on_disk, rss = {}, {}  # rule -> the seconds, the peak RSS of each of its benchmark files (all: the tiny run's only run)
+    on_disk, rss = (
+        {},
+        {},
+    )  # rule -> the seconds, the peak RSS of each of its benchmark files (all: the tiny run's only run)
     for f in (tiny_run / "results/benchmarks").rglob("*.tsv"):
         head, values = (line.split("\t") for line in f.read_text().split("\n")[:2])
         rule = f.relative_to(tiny_run / "results/benchmarks").parts[0]
@@ -698,7 +965,11 @@ def test_benchmark_table_is_this_runs_jobs(tiny_run, tmp_path):
     assert by["pair"]["max_rss_mb"] > 50, by["pair"]
     page = (tiny_run / "results/tables/benchmarks.html").read_text()
     assert f"{sum(r['jobs'] for r in rows)} jobs" in page and "Parameters of each dataset" in page
-    for text in ("q=150 sigma=0.05 normalize=True", "eigenpairs=40", "gt, no17 (icp=2 n_lb=40), zoomout (k0=10 icp=2 n_lb=40 upsample=own)"):
+    for text in (
+        "q=150 sigma=0.05 normalize=True",
+        "eigenpairs=40",
+        "gt, no17 (icp=2 n_lb=40), zoomout (k0=10 icp=2 n_lb=40 upsample=own)",
+    ):
         assert html.escape(text) in page, text
     # Snakemake's summary names the jobs of this DAG, not a leftover of an earlier run (another sigma)
     work = tmp_path / "run"
@@ -715,25 +986,39 @@ def test_benchmark_rows_from_a_summary():
     each once, by their log's benchmark file; per rule, count, total, median, largest, peak memory."""
     from pcgau.workflow.report import summary_benchmarks
 
-    text = "\n".join(["Building DAG of jobs...", "output_file\tdate\trule\tlog-file(s)\tstatus\tplan",
-                      "results/a.h5\tWed\tshape\tresults/logs/shape/d/a.log\tok\tno update",
-                      "results/a2.h5\tWed\tshape\tresults/logs/shape/d/a.log\tok\tno update",  # the same job's other output
-                      "results/b.h5\tWed\tshape\tresults/logs/shape/d/b.log\tok\tupdate pending",
-                      "results/c.h5\t-\tpair\t-\tmissing\tupdate pending",
-                      "results/t.csv\tWed\ttables\tresults/logs/tables/tables.log\tok\tno update"])
-    assert summary_benchmarks(text) == [("shape", "results/benchmarks/shape/d/a.tsv"), ("tables", "results/benchmarks/tables/tables.tsv")]
+    text = "\n".join(
+        [
+            "Building DAG of jobs...",
+            "output_file\tdate\trule\tlog-file(s)\tstatus\tplan",
+            "results/a.h5\tWed\tshape\tresults/logs/shape/d/a.log\tok\tno update",
+            "results/a2.h5\tWed\tshape\tresults/logs/shape/d/a.log\tok\tno update",  # the same job's other output
+            "results/b.h5\tWed\tshape\tresults/logs/shape/d/b.log\tok\tupdate pending",
+            "results/c.h5\t-\tpair\t-\tmissing\tupdate pending",
+            "results/t.csv\tWed\ttables\tresults/logs/tables/tables.log\tok\tno update",
+        ]
+    )
+    assert summary_benchmarks(text) == [
+        ("shape", "results/benchmarks/shape/d/a.tsv"),
+        ("tables", "results/benchmarks/tables/tables.tsv"),
+    ]
     assert summary_benchmarks("nothing") == [] and wfc.paths.benchmark_of_log("results/other.log") is None
     records = [{"rule": "pair", "s": s, "max_rss_mb": m} for s, m in ((1.0, 100.0), (3.0, None), (8.0, 50.0))]
     assert tables.benchmark_rows(records + [{"rule": "shape", "s": 0.5, "max_rss_mb": None}]) == [
         {"rule": "pair", "jobs": 3, "total_s": 12.0, "median_s": 3.0, "max_s": 8.0, "max_rss_mb": 100.0},
-        {"rule": "shape", "jobs": 1, "total_s": 0.5, "median_s": 0.5, "max_s": 0.5, "max_rss_mb": None}]
+        {"rule": "shape", "jobs": 1, "total_s": 0.5, "median_s": 0.5, "max_s": 0.5, "max_rss_mb": None},
+    ]
 
 
 @pytest.mark.slow
 def test_user_meshes_without_correspondence(tmp_path, tiny_meshes):
-    cfg = with_datasets({"bases": {"pcgau": {"q": 120}}, "k": 16, "methods": ["gt", "no17"], "no17": {"n_lb": 30, "icp": 1}},
-                        mine={"meshes": str(tiny_meshes / "pose*.off"), "correspondence": "none",
-                              "landmarks": {"pose0": [0, 100, 200, 300], "pose1": [0, 100, 200, 300]}})
+    cfg = with_datasets(
+        {"bases": {"pcgau": {"q": 120}}, "k": 16, "methods": ["gt", "no17"], "no17": {"n_lb": 30, "icp": 1}},
+        mine={
+            "meshes": str(tiny_meshes / "pose*.off"),
+            "correspondence": "none",
+            "landmarks": {"pose0": [0, 100, 200, 300], "pose1": [0, 100, 200, 300]},
+        },
+    )
     check_ok(run_snakemake(tmp_path, cfg))
     pairs = tables.read_csv(tmp_path / "results/tables/pairs.csv")
     assert len(pairs) == 2 * 2 and {r["method"] for r in pairs} == {"no17"} and all(r["age"] is None for r in pairs)
@@ -742,16 +1027,27 @@ def test_user_meshes_without_correspondence(tmp_path, tiny_meshes):
     assert tables.read_csv(tmp_path / "results/tables/table2.csv") == []
 
 
-@pytest.mark.parametrize("name, change, message", [
-    ("unknown_key", {"sigmaa": 0.05}, "config (top level): Additional properties are not allowed ('sigmaa' was unexpected)"),
-    ("unknown_nested", {"bases": {"pcgau": {"sgima": 0.05}}}, "config bases.pcgau: Additional properties"),
-    ("sigma_zero", {"bases": {"pcgau": {"sigma": 0}}}, "config bases.pcgau.sigma"),
-    ("sigma_negative", {"bases": {"pcgau": {"sigma": [0.05, -0.1]}}}, "config bases.pcgau.sigma"),
-    ("glob", {"datasets": {"mine": {"meshes": "/nonexistent/*.ply", "correspondence": "identity"}}}, "matches no file"),
-    ("bad_mesh", {"datasets": {"mine": {"meshes": "BAD/*.off", "correspondence": "none"}}}, "bad.off"),
-    ("figure_format", {"figures": {"format": ["png", "jpg"]}}, "config figures.format"),
-    ("figure_dpi", {"figures": {"dpi": 20}}, "config figures.dpi"),
-])
+@pytest.mark.parametrize(
+    "name, change, message",
+    [
+        (
+            "unknown_key",
+            {"sigmaa": 0.05},
+            "config (top level): Additional properties are not allowed ('sigmaa' was unexpected)",
+        ),
+        ("unknown_nested", {"bases": {"pcgau": {"sgima": 0.05}}}, "config bases.pcgau: Additional properties"),
+        ("sigma_zero", {"bases": {"pcgau": {"sigma": 0}}}, "config bases.pcgau.sigma"),
+        ("sigma_negative", {"bases": {"pcgau": {"sigma": [0.05, -0.1]}}}, "config bases.pcgau.sigma"),
+        (
+            "glob",
+            {"datasets": {"mine": {"meshes": "/nonexistent/*.ply", "correspondence": "identity"}}},
+            "matches no file",
+        ),
+        ("bad_mesh", {"datasets": {"mine": {"meshes": "BAD/*.off", "correspondence": "none"}}}, "bad.off"),
+        ("figure_format", {"figures": {"format": ["png", "jpg"]}}, "config figures.format"),
+        ("figure_dpi", {"figures": {"dpi": 20}}, "config figures.dpi"),
+    ],
+)
 @pytest.mark.slow
 def test_bad_config_stops_before_any_job(tmp_path, tiny_meshes, name, change, message):
     bad = tmp_path / "bad"
@@ -772,10 +1068,16 @@ def test_faust_user_dataset_reproduces_the_paper(tmp_path, data_dir):
     """FAUST, identity correspondence, the reference landmarks: PC-GAU beats LB on the GT C
     (Table 2) and on locality (Table 1)."""
     faust = data_dir / "faust"
-    cfg = with_datasets({"methods": ["gt"]}, faust={
-        "meshes": str(faust / "*.off"), "correspondence": "identity",
-        "landmarks": [500, 1500, 2500, 3500, 4500, 5500], "up": "y",
-        "pairs": [["tr_reg_000", "tr_reg_007"], ["tr_reg_020", "tr_reg_023"], ["tr_reg_007", "tr_reg_020"]]})
+    cfg = with_datasets(
+        {"methods": ["gt"]},
+        faust={
+            "meshes": str(faust / "*.off"),
+            "correspondence": "identity",
+            "landmarks": [500, 1500, 2500, 3500, 4500, 5500],
+            "up": "y",
+            "pairs": [["tr_reg_000", "tr_reg_007"], ["tr_reg_020", "tr_reg_023"], ["tr_reg_007", "tr_reg_020"]],
+        },
+    )
     check_ok(run_snakemake(tmp_path, cfg, *TABLES))
     t1 = tables.read_csv(tmp_path / "results/tables/table1.csv")
     t2 = tables.read_csv(tmp_path / "results/tables/table2.csv")
@@ -791,9 +1093,16 @@ def test_cat_lion_with_a_map_file(tmp_path, data_dir):
     landmarks given as lion (target) vertex ids."""
     cl = data_dir / "cat_lion"
     lion_ids = [int(line.split()[1]) for line in (cl / "landmarks.txt").read_text().split("\n") if line.strip()][:6]
-    cfg = with_datasets({"bases": {"pcgau": {"q": 300}}, "k": 30, "methods": ["gt", "no17"], "no17": {"n_lb": 100, "icp": 2}},
-                        catlion={"meshes": str(cl / "*-00.off"), "correspondence": "map", "maps": str(cl / "lion2cat"),
-                                 "landmarks": lion_ids, "pairs": [["cat-00", "lion-00"]]})
+    cfg = with_datasets(
+        {"bases": {"pcgau": {"q": 300}}, "k": 30, "methods": ["gt", "no17"], "no17": {"n_lb": 100, "icp": 2}},
+        catlion={
+            "meshes": str(cl / "*-00.off"),
+            "correspondence": "map",
+            "maps": str(cl / "lion2cat"),
+            "landmarks": lion_ids,
+            "pairs": [["cat-00", "lion-00"]],
+        },
+    )
     check_ok(run_snakemake(tmp_path, cfg, *TABLES))
     pairs = tables.read_csv(tmp_path / "results/tables/pairs.csv")
     assert len(pairs) == 4 and all(0 < r["age"] < 0.5 for r in pairs)
@@ -804,20 +1113,58 @@ def test_cat_lion_with_a_map_file(tmp_path, data_dir):
 def test_sweep_rows_and_plots(tmp_path):
     from pcgau import plots
 
-    plan = wfc.make_plan(merged({"bases": {"pcgau": {"q": 100, "sigma": [0.05, 0.08]}}, "k": [20, 10], "zoomout": {"k0": 5}}),
-                         check_meshes=False)
+    plan = wfc.make_plan(
+        merged({"bases": {"pcgau": {"q": 100, "sigma": [0.05, 0.08]}}, "k": [20, 10], "zoomout": {"k0": 5}}),
+        check_meshes=False,
+    )
     assert plan.swept() == ["sigma", "k"]
-    rows = [{"dataset": "d", "method": "gt", "basis": "pcgau", "age": a, "k": 20, "q": 100, "sigma": s, "normalize": True}
-            for s, a in ((0.05, 1.0), (0.08, 2.0))]
-    rows += [{"dataset": "d", "method": "gt", "basis": "pcgau", "age": 9.0, "k": 20, "q": 200, "sigma": 0.08, "normalize": True},
-             {"dataset": "d", "method": "gt", "basis": "lb", "age": 1.5, "k": 20, "q": None, "sigma": None, "normalize": None},
-             {"dataset": "d", "method": "gt", "basis": "lb", "age": 7.0, "k": 10, "q": None, "sigma": None, "normalize": None}]
+    rows = [
+        {"dataset": "d", "method": "gt", "basis": "pcgau", "age": a, "k": 20, "q": 100, "sigma": s, "normalize": True}
+        for s, a in ((0.05, 1.0), (0.08, 2.0))
+    ]
+    rows += [
+        {
+            "dataset": "d",
+            "method": "gt",
+            "basis": "pcgau",
+            "age": 9.0,
+            "k": 20,
+            "q": 200,
+            "sigma": 0.08,
+            "normalize": True,
+        },
+        {
+            "dataset": "d",
+            "method": "gt",
+            "basis": "lb",
+            "age": 1.5,
+            "k": 20,
+            "q": None,
+            "sigma": None,
+            "normalize": None,
+        },
+        {
+            "dataset": "d",
+            "method": "gt",
+            "basis": "lb",
+            "age": 7.0,
+            "k": 10,
+            "q": None,
+            "sigma": None,
+            "normalize": None,
+        },
+    ]
     sel = plots.sweep_rows(rows, plan.sweep_params("sigma"))
     assert sorted(r["age"] for r in sel) == [1.0, 1.5, 2.0]
     assert sorted(r["age"] for r in plots.sweep_rows(rows, plan.sweep_params("k"))) == [1.0, 1.5, 7.0]
     plots.plot_sweep(sel, plan.sweep_params("sigma"), tmp_path / "sweep.png")
-    plots.plot_times([{"rule": "fmap", "jobs": 2, "total_s": 3.0, "median_s": 1.5}, {"rule": "shape", "jobs": 1, "total_s": 0.5,
-                      "median_s": 0.5}], tmp_path / "times.png")
+    plots.plot_times(
+        [
+            {"rule": "fmap", "jobs": 2, "total_s": 3.0, "median_s": 1.5},
+            {"rule": "shape", "jobs": 1, "total_s": 0.5, "median_s": 0.5},
+        ],
+        tmp_path / "times.png",
+    )
     assert (tmp_path / "sweep.png").stat().st_size > 1000 and (tmp_path / "times.png").stat().st_size > 1000
 
 
@@ -830,5 +1177,7 @@ def test_template_averaging():
     values = [np.array([1.0, 5.0, 3.0]), np.array([7.0, 5.0])]
     on_template = plots.template_mean(values, rows)
     assert np.allclose(on_template, [(1 + 5) / 2, (3 + 7) / 2])
-    assert np.allclose(plots.template_to_vertices(on_template, rows[0], V_ref), [3.0, 3.0, 5.0])  # vertex 1: nearest has 3
+    assert np.allclose(
+        plots.template_to_vertices(on_template, rows[0], V_ref), [3.0, 3.0, 5.0]
+    )  # vertex 1: nearest has 3
     assert np.allclose(plots.on_vertices(np.array([2.0]), np.array([1]), 3), [np.nan, 2.0, np.nan], equal_nan=True)

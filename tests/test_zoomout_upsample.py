@@ -94,7 +94,10 @@ def test_spectral_leak_is_zero_for_the_truth_and_grows_with_a_torn_map(pair):
 def test_upsample_auto_keeps_the_path_with_the_lower_spectral_leak(pair):
     M, N, corr = pair
     kw = dict(k=30, k0=10, n_lb_descr=40)
-    PM, PN = pc_gau_basis(M.V, M.F, M.mass, q=150, sigma=0.1, k=30), pc_gau_basis(N.V, N.F, N.mass, q=150, sigma=0.1, k=30)
+    PM, PN = (
+        pc_gau_basis(M.V, M.F, M.mass, q=150, sigma=0.1, k=30),
+        pc_gau_basis(N.V, N.F, N.mass, q=150, sigma=0.1, k=30),
+    )
     for rows in ([0, 100, 200, 300, 400, 500], []):
         lm = corr.landmarks(rows) if rows else ()
         own = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, **kw)
@@ -141,7 +144,7 @@ def test_remeshed_tree_pose_refinement_lb_upsampling(tree_pair):
                 p2p = fmaps.refine_fixed(p2p, PM, PN, N.mass, 10)[1]
             ages[kind, upsample] = pipeline.evaluate(M, p2p, corr)[1]
     print({k: round(v, 5) for k, v in ages.items()})
-    assert ages["pcgau", "own"] > 1.1 * ages["lb", "own"]      # the drift documented in docs/remeshed.md
+    assert ages["pcgau", "own"] > 1.1 * ages["lb", "own"]  # the drift documented in docs/remeshed.md
     assert ages["pcgau", "lb"] < ages["lb", "lb"]
     assert ages["pcgau", "lb"] < ages["lb", "own"]
 
@@ -159,12 +162,20 @@ def test_remeshed_auto_keeps_the_better_path_where_one_fails(tree_pair):
     M, N, corr, bases = tree_pair
     lm = landmark_pairs({"fps": 6}, corr, M)
     descr = no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
-    own = {kind: pipeline.match(M, N, *bases[kind], "zoomout", corr, lm, descriptors=descr)[1] for kind in ("pcgau", "lb")}
+    own = {
+        kind: pipeline.match(M, N, *bases[kind], "zoomout", corr, lm, descriptors=descr)[1] for kind in ("pcgau", "lb")
+    }
     candidates = [own["pcgau"], fmaps.refine_fixed(own["lb"], *bases["pcgau"], N.mass, 10)[1]]
     LM, LN = bases["lb"]
     cost = [metrics.spectral_leak(p2p, LM[:, :30], LN, N.mass) for p2p in candidates]
-    age = {name: pipeline.evaluate(M, p2p, corr)[1] for name, p2p in
-           (("pcgau own", own["pcgau"]), ("lb own", own["lb"]), ("pcgau auto", candidates[int(np.argmin(cost))]))}
+    age = {
+        name: pipeline.evaluate(M, p2p, corr)[1]
+        for name, p2p in (
+            ("pcgau own", own["pcgau"]),
+            ("lb own", own["lb"]),
+            ("pcgau auto", candidates[int(np.argmin(cost))]),
+        )
+    }
     print({k: round(v, 5) for k, v in age.items()}, cost)
     assert age["pcgau own"] > 1.5 * age["lb own"]
     assert age["pcgau auto"] < 1.1 * age["lb own"]

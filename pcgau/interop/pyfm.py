@@ -106,13 +106,18 @@ def _basis_trimesh_class():
             and cut a larger one to k (a later ZoomOut beyond k would then fail).
             """
             if self.eigenvectors is None:
-                raise InputError(self.name or "mesh", "the basis was dropped when the vertices changed; "
-                                                      "build a new mesh with pcgau.interop.pyfm.trimesh")
+                raise InputError(
+                    self.name or "mesh",
+                    "the basis was dropped when the vertices changed; build a new mesh with pcgau.interop.pyfm.trimesh",
+                )
             held = self.eigenvectors.shape[1]
             if k > held:
-                raise InputError(self.name or "mesh", f"pyFM asks for {k} eigenvectors but the mesh holds a basis of "
-                                                      f"{held} atoms; build it with k={k}, or call preprocess("
-                                                      f"descr_type=None, k_process={held}, k_descr={held})")
+                raise InputError(
+                    self.name or "mesh",
+                    f"pyFM asks for {k} eigenvectors but the mesh holds a basis of "
+                    f"{held} atoms; build it with k={k}, or call preprocess("
+                    f"descr_type=None, k_process={held}, k_descr={held})",
+                )
             if not skip_normals:
                 _ = self.face_normals
             return self
@@ -176,11 +181,15 @@ def _atoms(shape, basis, k, workers, params):
         k = DEFAULTS["k"] if k is None else k
         return np.ascontiguousarray(compute(shape, basis, k=k, workers=workers, **params), dtype=np.float64)
     if params:
-        raise InputError("basis", f"parameters ({', '.join(sorted(params))}) are for a basis given by name, "
-                                  "not for an array of atoms")
+        raise InputError(
+            "basis",
+            f"parameters ({', '.join(sorted(params))}) are for a basis given by name, not for an array of atoms",
+        )
     Phi = np.asarray(basis, dtype=np.float64)
     if Phi.ndim != 2 or Phi.shape[0] != shape.n:
-        raise InputError("basis", f"expected an array ({shape.n}, k) for a mesh of {shape.n} vertices, got shape {Phi.shape}")
+        raise InputError(
+            "basis", f"expected an array ({shape.n}, k) for a mesh of {shape.n} vertices, got shape {Phi.shape}"
+        )
     if not np.isfinite(Phi).all():
         raise InputError("basis", "holds NaN or infinite values")
     k = Phi.shape[1] if k is None else check_positive_int("k", k, Phi.shape[1], "the basis's columns")
@@ -190,8 +199,9 @@ def _atoms(shape, basis, k, workers, params):
 def _check_orthonormal(Phi, mass, what):
     err = np.abs(Phi.T @ (mass @ Phi) - np.eye(Phi.shape[1])).max()
     if not err <= ORTHONORMAL_TOL:
-        raise InputError(what, f"not orthonormal in the mesh's mass: max |Phi^T A Phi - I| = {err:.2g} "
-                               f"(at most {ORTHONORMAL_TOL:g})")
+        raise InputError(
+            what, f"not orthonormal in the mesh's mass: max |Phi^T A Phi - I| = {err:.2g} (at most {ORTHONORMAL_TOL:g})"
+        )
 
 
 def _values(Phi, stiffness, values):

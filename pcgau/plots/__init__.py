@@ -26,16 +26,59 @@ every public name is importable from ``pcgau.plots``.
 from .common import DPI, FORMATS, basis_colors, basis_label, label_colors  # first: it selects the Agg backend
 from .charts import plot_dirichlet, plot_times
 from .layout import grid_geometry
-from .meshes import (AXES, METRIC_LABELS, coordinate_colors, draw_mesh, mesh_figure, on_vertices, plot_atoms,
-                     plot_metric_maps, plot_transfer, project, resolve_view, robust_range, template_mean,
-                     template_to_vertices, view_frame)
+from .meshes import (
+    AXES,
+    METRIC_LABELS,
+    coordinate_colors,
+    draw_mesh,
+    mesh_figure,
+    on_vertices,
+    plot_atoms,
+    plot_metric_maps,
+    plot_transfer,
+    project,
+    resolve_view,
+    robust_range,
+    template_mean,
+    template_to_vertices,
+    view_frame,
+)
 from .relative_error import plot_relative_errors
 from .sweep import plot_sweep, same_value, sweep_rows
 from .upright import upright_axis, view_depth
 from .view3d import view3d_data, view3d_html, write_view3d
 
-__all__ = ["DPI", "FORMATS", "basis_colors", "basis_label", "label_colors", "plot_dirichlet", "plot_times",
-           "grid_geometry", "AXES", "METRIC_LABELS", "coordinate_colors", "draw_mesh", "mesh_figure", "on_vertices",
-           "plot_atoms", "plot_metric_maps", "plot_transfer", "project", "resolve_view", "robust_range",
-           "template_mean", "template_to_vertices", "view_frame", "plot_relative_errors", "plot_sweep", "same_value",
-           "sweep_rows", "upright_axis", "view_depth", "view3d_data", "view3d_html", "write_view3d"]
+__all__ = [
+    "DPI",
+    "FORMATS",
+    "basis_colors",
+    "basis_label",
+    "label_colors",
+    "plot_dirichlet",
+    "plot_times",
+    "grid_geometry",
+    "AXES",
+    "METRIC_LABELS",
+    "coordinate_colors",
+    "draw_mesh",
+    "mesh_figure",
+    "on_vertices",
+    "plot_atoms",
+    "plot_metric_maps",
+    "plot_transfer",
+    "project",
+    "resolve_view",
+    "robust_range",
+    "template_mean",
+    "template_to_vertices",
+    "view_frame",
+    "plot_relative_errors",
+    "plot_sweep",
+    "same_value",
+    "sweep_rows",
+    "upright_axis",
+    "view_depth",
+    "view3d_data",
+    "view3d_html",
+    "write_view3d",
+]

@@ -38,8 +38,13 @@ def plot_times(rows, path, dpi=None):
     ax.barh(rules, tot, color="tab:gray")
     for i, r in enumerate(rows):
         n = int(r["jobs"])
-        ax.text(tot[i], i, f"  {tot[i]:.1f} s, {n} job{'s' if n > 1 else ''}, median {float(r['median_s']):.2f} s",
-                va="center", fontsize=7)
+        ax.text(
+            tot[i],
+            i,
+            f"  {tot[i]:.1f} s, {n} job{'s' if n > 1 else ''}, median {float(r['median_s']):.2f} s",
+            va="center",
+            fontsize=7,
+        )
     ax.set_xlabel("total wall-clock seconds (sum over the rule's jobs)")
     ax.set_xlim(0, 1.6 * max(tot) if tot else 1)
     ax.set_title("Time per stage (this run's jobs, from their benchmark files)", fontsize=10)

@@ -66,7 +66,9 @@ def figure_format(path):
     """The format of a figure file by its extension (one of :data:`FORMATS`)."""
     ext = os.path.splitext(os.fspath(path))[1].lstrip(".").lower()
     if ext not in FORMATS:
-        raise ValueError(f"{os.fspath(path)}: a figure is written as {', '.join(FORMATS)} (by the extension), not {ext!r}")
+        raise ValueError(
+            f"{os.fspath(path)}: a figure is written as {', '.join(FORMATS)} (by the extension), not {ext!r}"
+        )
     return ext
 
 

@@ -102,8 +102,9 @@ def _shade(P, F):
     return 0.55 + 0.45 * np.abs(n @ light)
 
 
-def draw_mesh(ax, V, F, values=None, rgb=None, cmap="viridis", vmin=None, vmax=None, norm=None, up="auto", title=None,
-              depth=None):
+def draw_mesh(
+    ax, V, F, values=None, rgb=None, cmap="viridis", vmin=None, vmax=None, norm=None, up="auto", title=None, depth=None
+):
     """Draw a mesh on a 2-D axis, coloured by per-vertex ``values`` (NaN: grey) or ``rgb``.
 
     The axis's limits are the projected extent plus :data:`MARGIN` on every side, widened to the
@@ -130,8 +131,9 @@ def draw_mesh(ax, V, F, values=None, rgb=None, cmap="viridis", vmin=None, vmax=N
     fc[:, :3] *= _shade(P, F)[:, None]
     order = np.argsort(-distance[F].mean(axis=1), kind="stable")  # painter's order: far faces first
     # edges in the face colour hide the hairline seams between antialiased triangles
-    ax.add_collection(PolyCollection(xy[F[order]], facecolors=fc[order], edgecolors=fc[order], linewidths=0.15,
-                                     rasterized=True))
+    ax.add_collection(
+        PolyCollection(xy[F[order]], facecolors=fc[order], edgecolors=fc[order], linewidths=0.15, rasterized=True)
+    )
     _fit(ax, xy)
     ax.set_axis_off()
     if title:
@@ -170,8 +172,11 @@ def mesh_figure(panels, path, ncols=None, title=None, panel_size=2.6, colorbar="
     """
     ncols = ncols or len(panels)
     grid = MeshGrid(panels, ncols)
-    aspects = [projected_aspect(p["V"], p["F"], p.get("up", "auto"), p.get("depth")) for p in panels
-               if p is not None and "V" in p]
+    aspects = [
+        projected_aspect(p["V"], p["F"], p.get("up", "auto"), p.get("depth"))
+        for p in panels
+        if p is not None and "V" in p
+    ]
     aspect = float(np.clip(np.median(aspects), 0.4, 2.5)) if aspects else 1.0
     # cells of the same area whatever the shape: a standing human narrower and taller than a wolf
     fig = grid.figure(panel_size / np.sqrt(aspect), panel_size * np.sqrt(aspect), title, colorbar)
@@ -181,8 +186,20 @@ def mesh_figure(panels, path, ncols=None, title=None, panel_size=2.6, colorbar="
             ax.set_axis_off()
             ax.text(0.5, 0.5, p["text"], ha="center", va="center", transform=ax.transAxes, fontsize=8, wrap=True)
             continue
-        sm = draw_mesh(ax, p["V"], p["F"], p.get("values"), p.get("rgb"), p.get("cmap", "viridis"), p.get("vmin"),
-                       p.get("vmax"), p.get("norm"), p.get("up", "auto"), grid.title(p), p.get("depth"))
+        sm = draw_mesh(
+            ax,
+            p["V"],
+            p["F"],
+            p.get("values"),
+            p.get("rgb"),
+            p.get("cmap", "viridis"),
+            p.get("vmin"),
+            p.get("vmax"),
+            p.get("norm"),
+            p.get("up", "auto"),
+            grid.title(p),
+            p.get("depth"),
+        )
         if colorbar and sm is not None and p.get("colorbar", True):
             mappables.setdefault(row if colorbar == "row" else 0, (sm, p.get("label", "")))
     grid.colorbars(fig, mappables, colorbar)
@@ -218,11 +235,29 @@ def plot_atoms(V, F, bases, atoms, path, up="auto", dpi=None, depth=None):
                 panels.append({"text": f"{label}: atom {j} > k"})
                 continue
             f = Phi[:, j]
-            panels.append({"V": V, "F": F, "values": f / (np.abs(f).max() or 1.0), "cmap": "RdBu_r", "vmin": -1.0,
-                           "vmax": 1.0, "up": up, "depth": depth, "title": f"{label} atom {j}",
-                           "label": METRIC_LABELS["atom"]})
-    return mesh_figure(panels, path, ncols=max(len(atoms), 1), title=f"First atoms of {_and(bases)}", panel_size=2.0,
-                       colorbar="figure", dpi=dpi)
+            panels.append(
+                {
+                    "V": V,
+                    "F": F,
+                    "values": f / (np.abs(f).max() or 1.0),
+                    "cmap": "RdBu_r",
+                    "vmin": -1.0,
+                    "vmax": 1.0,
+                    "up": up,
+                    "depth": depth,
+                    "title": f"{label} atom {j}",
+                    "label": METRIC_LABELS["atom"],
+                }
+            )
+    return mesh_figure(
+        panels,
+        path,
+        ncols=max(len(atoms), 1),
+        title=f"First atoms of {_and(bases)}",
+        panel_size=2.0,
+        colorbar="figure",
+        dpi=dpi,
+    )
 
 
 def plot_metric_maps(meshes, metrics, path, title, dpi=None):
@@ -249,9 +284,20 @@ def plot_metric_maps(meshes, metrics, path, title, dpi=None):
             if v is None:
                 panels.append({"text": f"{label}\n{basis}: not available"})
             else:
-                panels.append({"V": V, "F": F, "values": v, "cmap": cmap, "vmin": vmin, "vmax": vmax, "up": up,
-                               "depth": depth, "title": f"{label}: {basis} (mean {np.nanmean(v):.3g})",
-                               "label": unit[0] if unit else label})
+                panels.append(
+                    {
+                        "V": V,
+                        "F": F,
+                        "values": v,
+                        "cmap": cmap,
+                        "vmin": vmin,
+                        "vmax": vmax,
+                        "up": up,
+                        "depth": depth,
+                        "title": f"{label}: {basis} (mean {np.nanmean(v):.3g})",
+                        "label": unit[0] if unit else label,
+                    }
+                )
         panels += [None] * (ncols - len(values))
     return mesh_figure(panels, path, ncols=ncols, title=title, panel_size=2.6, dpi=dpi)
 
@@ -280,10 +326,23 @@ def plot_transfer(source, target, p2p, errors, path, title, up="auto", dpi=None,
         vmax = robust_range(*errs, lo=0, hi=99)[1]
         for b in labels:
             e = errors.get(b)
-            panels.append({"text": f"{b}: no ground truth"} if e is None else
-                          {"V": VN, "F": FN, "values": e, "cmap": "magma_r", "vmin": 0, "vmax": vmax, **view,
-                           "title": f"error, {b} (AGE {ages[b]:.3g})" if ages and b in ages else
-                           f"error, {b} (mean {np.nanmean(e):.3g})", "label": METRIC_LABELS["error"]})
+            panels.append(
+                {"text": f"{b}: no ground truth"}
+                if e is None
+                else {
+                    "V": VN,
+                    "F": FN,
+                    "values": e,
+                    "cmap": "magma_r",
+                    "vmin": 0,
+                    "vmax": vmax,
+                    **view,
+                    "title": f"error, {b} (AGE {ages[b]:.3g})"
+                    if ages and b in ages
+                    else f"error, {b} (mean {np.nanmean(e):.3g})",
+                    "label": METRIC_LABELS["error"],
+                }
+            )
     return mesh_figure(panels, path, ncols=len(labels) + 1, title=title, panel_size=2.4, dpi=dpi)
 
 

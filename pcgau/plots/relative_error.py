@@ -48,7 +48,9 @@ def plot_relative_errors(comparisons, path, title, fail_ratio, reference=None, d
     if reference is None:
         reference = comparisons[0]["reference"] if comparisons else "reference"
     columns = _columns(comparisons)
-    names = list(dict.fromkeys([g[2] for g in columns] + [reference] + [r["failed"] for r in comparisons if r["failed"]]))
+    names = list(
+        dict.fromkeys([g[2] for g in columns] + [reference] + [r["failed"] for r in comparisons if r["failed"]])
+    )
     col = basis_colors(names)
     ref_label = basis_label(reference)
     column_label = _column_labeller(list(columns), names, reference)
@@ -61,7 +63,9 @@ def plot_relative_errors(comparisons, path, title, fail_ratio, reference=None, d
         _draw_column(ax, i, sel, col, top, labelled)
         n_b = sum(r["failed"] == g[2] for r in sel)
         n_ref = sum(r["failed"] == reference for r in sel)
-        ticks.append(f"{column_label(g, sel)}\n{len(sel)} pairs\nfailed: {basis_label(g[2])} {n_b}, {ref_label} {n_ref}")
+        ticks.append(
+            f"{column_label(g, sel)}\n{len(sel)} pairs\nfailed: {basis_label(g[2])} {n_b}, {ref_label} {n_ref}"
+        )
     ax.set_xticks(range(len(ticks)), ticks, fontsize=8)
     ax.set_xlim(-0.75, len(ticks) - 0.25)
     ax.set_ylim(bottom, top + 0.04 * (top - bottom))
@@ -72,8 +76,13 @@ def plot_relative_errors(comparisons, path, title, fail_ratio, reference=None, d
         _legend(ax, names, col, labelled)
     else:
         ax.set_xticks([])
-        ax.text(0.5, 0.5, f"no pair with an AGE for a basis and the reference ({ref_label})", ha="center",
-                transform=ax.transAxes)
+        ax.text(
+            0.5,
+            0.5,
+            f"no pair with an AGE for a basis and the reference ({ref_label})",
+            ha="center",
+            transform=ax.transAxes,
+        )
     ax.set_title(title, fontsize=10)
     fig.tight_layout()
     return _save(fig, path, dpi)
@@ -121,9 +130,16 @@ def _re_range(comparisons, fail_ratio):
 def _draw_thresholds(ax, fail_ratio, ref_label):
     """The line at RE = 0 and the neutral dashed lines of the two failure thresholds."""
     ax.axhline(0.0, color="0.3", lw=1)
-    ax.axhline(fail_ratio - 1.0, color="0.45", lw=1, ls="--", label=f"basis failed above:\nAGE > {fail_ratio:g} AGE_ref")
-    ax.axhline(1.0 / fail_ratio - 1.0, color="0.45", lw=1, ls=(0, (2, 2)),
-               label=f"reference ({ref_label}) failed below:\nAGE_ref > {fail_ratio:g} AGE")
+    ax.axhline(
+        fail_ratio - 1.0, color="0.45", lw=1, ls="--", label=f"basis failed above:\nAGE > {fail_ratio:g} AGE_ref"
+    )
+    ax.axhline(
+        1.0 / fail_ratio - 1.0,
+        color="0.45",
+        lw=1,
+        ls=(0, (2, 2)),
+        label=f"reference ({ref_label}) failed below:\nAGE_ref > {fail_ratio:g} AGE",
+    )
 
 
 def _draw_column(ax, i, sel, col, top, labelled):
@@ -133,12 +149,29 @@ def _draw_column(ax, i, sel, col, top, labelled):
     legend)."""
     vals = [r["re"] for r in sel if np.isfinite(r["re"])]
     if vals:
-        ax.boxplot(vals, positions=[i], widths=0.5, whis=(0, 100), showfliers=False, patch_artist=True, manage_ticks=False,
-                   boxprops={"facecolor": "0.92", "edgecolor": "0.6"}, medianprops={"color": "0.3"},
-                   whiskerprops={"color": "0.6"}, capprops={"color": "0.6"})
+        ax.boxplot(
+            vals,
+            positions=[i],
+            widths=0.5,
+            whis=(0, 100),
+            showfliers=False,
+            patch_artist=True,
+            manage_ticks=False,
+            boxprops={"facecolor": "0.92", "edgecolor": "0.6"},
+            medianprops={"color": "0.3"},
+            whiskerprops={"color": "0.6"},
+            capprops={"color": "0.6"},
+        )
     mean = [r["re"] for r in sel if r["age_reference"] > 0]
     if mean:
-        ax.plot([i + 0.3], [np.mean(mean)], "D", color="0.2", ms=5, label=None if "mean" in labelled else "mean (Table 2 mre)")
+        ax.plot(
+            [i + 0.3],
+            [np.mean(mean)],
+            "D",
+            color="0.2",
+            ms=5,
+            label=None if "mean" in labelled else "mean (Table 2 mre)",
+        )
         labelled.add("mean")
     offsets = np.linspace(-0.18, 0.18, len(sel)) if len(sel) > 1 else [0.0]
     n_labels = 0
@@ -146,13 +179,21 @@ def _draw_column(ax, i, sel, col, top, labelled):
         y = r["re"] if np.isfinite(r["re"]) else top
         if r["failed"]:
             c = col[r["failed"]]
-            ax.plot([i + dx], [y], "^" if not np.isfinite(r["re"]) else "o", ms=8, color=c,
-                    mec="black", mew=0.8, zorder=4)
+            ax.plot(
+                [i + dx], [y], "^" if not np.isfinite(r["re"]) else "o", ms=8, color=c, mec="black", mew=0.8, zorder=4
+            )
             labelled.add(("failed", r["failed"]))
             txt = f"{r['source']} \u2192 {r['target']}" + ("" if np.isfinite(r["re"]) else " (RE = inf)")
             n_labels += 1  # labels beside the point, away from the column's centre, alternately above and below
-            ax.annotate(txt, (i + dx, y), xytext=(6 if dx >= 0 else -6, (-3 if y >= top else 4) if n_labels % 2 else -10),
-                        textcoords="offset points", ha="left" if dx >= 0 else "right", fontsize=7, color=c)
+            ax.annotate(
+                txt,
+                (i + dx, y),
+                xytext=(6 if dx >= 0 else -6, (-3 if y >= top else 4) if n_labels % 2 else -10),
+                textcoords="offset points",
+                ha="left" if dx >= 0 else "right",
+                fontsize=7,
+                color=c,
+            )
         else:
             ax.plot([i + dx], [y], "o", ms=4.5, color="0.15", alpha=0.8, zorder=3)
             labelled.add("pair")
@@ -163,8 +204,20 @@ def _legend(ax, names, col, labelled):
     (``labelled``: a pair, a failed map of each basis of ``names``)."""
     handles = ax.get_legend_handles_labels()
     marks = [("pair", Line2D([], [], ls="", marker="o", ms=4.5, color="0.15"), "pair")]
-    marks += [(("failed", b), Line2D([], [], ls="", marker="o", ms=8, color=col[b], mec="black", mew=0.8),
-               f"failed map ({basis_label(b)})") for b in names]
+    marks += [
+        (
+            ("failed", b),
+            Line2D([], [], ls="", marker="o", ms=8, color=col[b], mec="black", mew=0.8),
+            f"failed map ({basis_label(b)})",
+        )
+        for b in names
+    ]
     marks = [(h, t) for k, h, t in marks if k in labelled]
-    ax.legend(handles[0] + [h for h, _ in marks], handles[1] + [t for _, t in marks],
-              fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    ax.legend(
+        handles[0] + [h for h, _ in marks],
+        handles[1] + [t for _, t in marks],
+        fontsize=7,
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        borderaxespad=0.0,
+    )

@@ -82,14 +82,26 @@ def plot_sweep(rows, sweep, path, dpi=None):
                 continue
             text = f"{d} {m} {basis_label(b)}"
             if swept is not None and b != swept:
-                ax.axhline(np.mean([r["age"] for r in sel]), color=col[b], lw=1.2,
-                           ls=_GROUP_DASHES[i % len(_GROUP_DASHES)], label=f"{text} (does not depend on {param})")
+                ax.axhline(
+                    np.mean([r["age"] for r in sel]),
+                    color=col[b],
+                    lw=1.2,
+                    ls=_GROUP_DASHES[i % len(_GROUP_DASHES)],
+                    label=f"{text} (does not depend on {param})",
+                )
                 continue
             xs = sorted({_num(r[param]) for r in sel})
             ys = [np.mean([r["age"] for r in sel if _num(r[param]) == x]) for x in xs]
             xs_all += [r[param] for r in sel]
-            ax.plot(xs, ys, color=col[b], marker=_GROUP_MARKERS[i % len(_GROUP_MARKERS)],
-                    ls=_GROUP_LINES[i % len(_GROUP_LINES)], ms=4, label=text)
+            ax.plot(
+                xs,
+                ys,
+                color=col[b],
+                marker=_GROUP_MARKERS[i % len(_GROUP_MARKERS)],
+                ls=_GROUP_LINES[i % len(_GROUP_LINES)],
+                ms=4,
+                label=text,
+            )
     if xs_all and all(isinstance(x, bool) for x in xs_all):
         ax.set_xticks([0, 1], ["false", "true"])
     what = param if swept is None else f"{basis_label(swept)} {param}"

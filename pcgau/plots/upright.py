@@ -37,10 +37,10 @@ principal axes would tilt every posed body, by 35 degrees on ``centaur0``). An e
 
 import numpy as np
 
-SLABS = 30            # slabs across each axis
-SKIP = 0.13           # a run may start this fraction of the slabs above the end (a lone foot lowest)
-MASS_MARGIN = 0.05    # area fraction by which the upper third must outweigh the lower one
-MIN_PART = 0.002      # a part of a slab counts when it holds this fraction of the vertices (and 3)
+SLABS = 30  # slabs across each axis
+SKIP = 0.13  # a run may start this fraction of the slabs above the end (a lone foot lowest)
+MASS_MARGIN = 0.05  # area fraction by which the upper third must outweigh the lower one
+MIN_PART = 0.002  # a part of a slab counts when it holds this fraction of the vertices (and 3)
 
 DIRECTIONS = ("x", "y", "z", "-x", "-y", "-z")
 
@@ -134,7 +134,11 @@ def up_scores(V, F, slabs=SLABS):
         parts = slab_parts(V, F, axis, slabs)
         step = extent / slabs / scale
         t = (h - h.min()) / max(extent, 1e-300)
-        out[name] = (legs_run(parts) * step, legs_run(parts[::-1]) * step, float(a[t > 2 / 3].sum() - a[t < 1 / 3].sum()))
+        out[name] = (
+            legs_run(parts) * step,
+            legs_run(parts[::-1]) * step,
+            float(a[t > 2 / 3].sum() - a[t < 1 / 3].sum()),
+        )
     return out
 
 

@@ -75,8 +75,10 @@ def _check_pair(i, pair, n, labels):
     for label, p2p in maps.items():
         p2p = np.asarray(p2p)
         if p2p.shape != (n[t],) or not np.issubdtype(p2p.dtype, np.integer) or p2p.min() < 0 or p2p.max() >= n[a]:
-            raise ValueError(f"pair {i} ({a} -> {t}), {label}: the map must hold one source vertex (0..{n[a] - 1}) "
-                             f"per target vertex ({n[t]})")
+            raise ValueError(
+                f"pair {i} ({a} -> {t}), {label}: the map must hold one source vertex (0..{n[a] - 1}) "
+                f"per target vertex ({n[t]})"
+            )
         maps[label] = p2p
     if errors is not None:
         errors = dict(errors)
@@ -86,8 +88,10 @@ def _check_pair(i, pair, n, labels):
             if e is not None:
                 errors[label] = np.asarray(e, dtype=np.float64)
                 if errors[label].shape != (n[t],):
-                    raise ValueError(f"pair {i} ({a} -> {t}), {label}: errors must be ({n[t]},), one per target vertex "
-                                     f"(NaN where unknown), got {errors[label].shape}")
+                    raise ValueError(
+                        f"pair {i} ({a} -> {t}), {label}: errors must be ({n[t]},), one per target vertex "
+                        f"(NaN where unknown), got {errors[label].shape}"
+                    )
     return a, t, maps, errors
 
 
@@ -102,10 +106,14 @@ def view3d_data(shapes, pairs, title="", up="auto", note=None, colors=None):
         raise ValueError("no pair to show")
     labels = list((pairs[0].get("maps") or {}))
     if len(labels) > 14:
-        raise ValueError(f"{len(labels)} bases: at most 14 fit in one view (a browser keeps 16 WebGL contexts, one per panel)")
+        raise ValueError(
+            f"{len(labels)} bases: at most 14 fit in one view (a browser keeps 16 WebGL contexts, one per panel)"
+        )
     checked = [_check_pair(i, p, n, labels) for i, p in enumerate(pairs)]
     sources = {a for a, _, _, _ in checked}
-    shown = [name for name in meshes if name in sources or name in {t for _, t, _, _ in checked}]  # the others: not sent
+    shown = [
+        name for name in meshes if name in sources or name in {t for _, t, _, _ in checked}
+    ]  # the others: not sent
     # one frame for all (a camera turned in one panel shows the others from the same side): the
     # up and depth axes of the figures (resolve_view) for the shapes shown, together
     up, depth = resolve_view(up, [meshes[name] for name in shown])
@@ -126,15 +134,28 @@ def view3d_data(shapes, pairs, title="", up="auto", note=None, colors=None):
             entry["vmax"] = entry["vmax"] if entry["vmax"] > 0 else 1.0
             entry["errors"] = {b: None if errors.get(b) is None else _b64(errors[b], "<f4") for b in maps}
             given = pair_ages.get(i) or {}
-            entry["age"] = {b: float(given[b]) if given.get(b) is not None else
-                            None if errors.get(b) is None or not np.isfinite(errors[b]).any() else float(np.nanmean(errors[b]))
-                            for b in maps}
+            entry["age"] = {
+                b: float(given[b])
+                if given.get(b) is not None
+                else None
+                if errors.get(b) is None or not np.isfinite(errors[b]).any()
+                else float(np.nanmean(errors[b]))
+                for b in maps
+            }
         out_pairs.append(entry)
     from matplotlib import colors as mcolors
 
     colors = {b: mcolors.to_hex(c) for b, c in (colors or {}).items()}
-    return {"title": str(title), "note": note, "bases": labels, "colors": colors, "shapes": out_shapes,
-            "pairs": out_pairs, "lut": _lut(ERROR_CMAP), "nan_color": NAN_COLOR}
+    return {
+        "title": str(title),
+        "note": note,
+        "bases": labels,
+        "colors": colors,
+        "shapes": out_shapes,
+        "pairs": out_pairs,
+        "lut": _lut(ERROR_CMAP),
+        "nan_color": NAN_COLOR,
+    }
 
 
 def view3d_html(shapes, pairs, title="", up="auto", note=None, colors=None):
@@ -174,8 +195,9 @@ def view3d_html(shapes, pairs, title="", up="auto", note=None, colors=None):
 
     data = view3d_data(shapes, pairs, title, up, note, colors)
     payload = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
-    return _PAGE.format(title=html.escape(str(title) or "3D view"), plotly=plotly.offline.get_plotlyjs(),
-                        data=payload, script=_SCRIPT)
+    return _PAGE.format(
+        title=html.escape(str(title) or "3D view"), plotly=plotly.offline.get_plotlyjs(), data=payload, script=_SCRIPT
+    )
 
 
 def write_view3d(path, shapes, pairs, **kwargs):

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-BLEND = 0.08                # smooth-union radius between the primitives
+BLEND = 0.08  # smooth-union radius between the primitives
 
 
 @dataclass
@@ -73,19 +73,52 @@ def make_body(seed=0):
             root = np.array([0.6 * side_x * jit(0.04), 0.22 * side_y, -0.15])
             axis = _unit([0.08 * side_x * jit(0.5), 0.22 * side_y * jit(0.3), -1.0])
             length = 1.25 * jit(0.05)
-            limbs.append(Limb(f"{xname}_{yname}_leg", root, axis, length, 0.075 * jit(0.05), 0.06 * jit(0.05),
-                              joints=(0.32, 0.78 * length - 0.2), bend_len=0.4,
-                              forward=_orthogonal([1.0, 0.0, 0.0], axis)))
+            limbs.append(
+                Limb(
+                    f"{xname}_{yname}_leg",
+                    root,
+                    axis,
+                    length,
+                    0.075 * jit(0.05),
+                    0.06 * jit(0.05),
+                    joints=(0.32, 0.78 * length - 0.2),
+                    bend_len=0.4,
+                    forward=_orthogonal([1.0, 0.0, 0.0], axis),
+                )
+            )
     axis = _unit([-1.0, 0.0, 0.35 * jit(0.2)])
-    limbs.append(Limb("tail", np.array([-0.75 * radii[0], 0.0, 0.05]), axis, 1.35 * jit(), 0.065 * jit(0.05), 0.045,
-                      joints=(0.45, 0.95), bend_len=0.4, forward=_orthogonal([0.0, 0.0, 1.0], axis)))
+    limbs.append(
+        Limb(
+            "tail",
+            np.array([-0.75 * radii[0], 0.0, 0.05]),
+            axis,
+            1.35 * jit(),
+            0.065 * jit(0.05),
+            0.045,
+            joints=(0.45, 0.95),
+            bend_len=0.4,
+            forward=_orthogonal([0.0, 0.0, 1.0], axis),
+        )
+    )
     axis = _unit([1.0, 0.0, 0.9 * jit(0.1)])
     root = np.array([0.75 * radii[0], 0.0, 0.1])
     length = 0.85 * jit()
     head_center = root + (length + 0.12) * axis + np.array([0.06, 0.0, 0.0])
     head = ("ellipsoid", head_center, np.array([0.26, 0.15, 0.16]) * jit(0.04))
-    limbs.append(Limb("neck", root, axis, length, 0.09 * jit(0.05), 0.08, joints=(0.35,), bend_len=0.35,
-                      forward=_orthogonal([0.0, 0.0, 1.0], axis), extra=(head,)))
+    limbs.append(
+        Limb(
+            "neck",
+            root,
+            axis,
+            length,
+            0.09 * jit(0.05),
+            0.08,
+            joints=(0.35,),
+            bend_len=0.35,
+            forward=_orthogonal([0.0, 0.0, 1.0], axis),
+            extra=(head,),
+        )
+    )
     return Body(np.zeros(3), radii, limbs)
 
 

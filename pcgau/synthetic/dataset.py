@@ -13,7 +13,7 @@ from .body import make_body
 from .meshing import grid_spacing, implicit_mesh, remesh_to_count
 from .poses import deform, draw_pose
 
-DEFAULT_RESOLUTION = 3000   # vertices of the template (approximately)
+DEFAULT_RESOLUTION = 3000  # vertices of the template (approximately)
 REMESH_RATIOS = (0.75, 1.25, 0.6, 1.35)  # vertex count of remesh j relative to the template
 MIN_RESOLUTION = 1000
 
@@ -21,8 +21,9 @@ MIN_RESOLUTION = 1000
 def _check_resolution(resolution):
     resolution = check_positive_int("resolution", resolution)
     if resolution < MIN_RESOLUTION:
-        raise InputError("resolution", f"must be at least {MIN_RESOLUTION} vertices to resolve the thin limbs, "
-                                       f"got {resolution}")
+        raise InputError(
+            "resolution", f"must be at least {MIN_RESOLUTION} vertices to resolve the thin limbs, got {resolution}"
+        )
     return resolution
 
 
@@ -84,8 +85,9 @@ def make_dataset(seed=0, n_poses=4, n_remeshed=1, resolution=DEFAULT_RESOLUTION)
         p = n_poses + j
         angles = draw_pose(V, body, p, seed)
         X = deform(V, body, angles, p, seed)
-        V2, F2 = remesh_to_count(deform(V0, body, angles, p, seed), F0,
-                                 round(REMESH_RATIOS[j % len(REMESH_RATIOS)] * V.shape[0]))
+        V2, F2 = remesh_to_count(
+            deform(V0, body, angles, p, seed), F0, round(REMESH_RATIOS[j % len(REMESH_RATIOS)] * V.shape[0])
+        )
         validate_mesh(V2, F2, f"remesh{j}")
         shapes[f"remesh{j}"] = (V2, F2, nearest_vertices(X, V2))
     return shapes

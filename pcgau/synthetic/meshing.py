@@ -8,8 +8,8 @@ import numpy as np
 from ..mesh import face_areas, largest_component
 from .body import BLEND, body_box, body_field
 
-SURFACE_TOLERANCE = 0.3     # remeshing may move the surface by this many edge lengths
-MIN_ANGLE = 18.0            # degrees: the remesher's extra passes aim at no smaller angle
+SURFACE_TOLERANCE = 0.3  # remeshing may move the surface by this many edge lengths
+MIN_ANGLE = 18.0  # degrees: the remesher's extra passes aim at no smaller angle
 
 
 # Kuhn decomposition of the unit cube into 6 tetrahedra around the diagonal 000-111: it is
@@ -44,21 +44,24 @@ def marching_tetrahedra(values, origin, h):
     flat = values.ravel()
     inside = flat < 0
     ins3 = values < 0
-    count = sum(ins3[i:shape[0] - 1 + i, j:shape[1] - 1 + j, k:shape[2] - 1 + k].astype(np.int8)
-                for i, j, k in _CUBE)                             # inside corners per cube
+    count = sum(
+        ins3[i : shape[0] - 1 + i, j : shape[1] - 1 + j, k : shape[2] - 1 + k].astype(np.int8) for i, j, k in _CUBE
+    )  # inside corners per cube
     strides = np.array([shape[1] * shape[2], shape[2], 1])
-    base = np.argwhere((count > 0) & (count < 8)) @ strides      # crossed cubes' first corner
-    cubes = base[:, None] + (_CUBE @ strides)[None, :]            # (cubes, 8) grid ids
-    tets = cubes[:, _TETS].reshape(-1, 4)                         # (tets, 4) grid ids
+    base = np.argwhere((count > 0) & (count < 8)) @ strides  # crossed cubes' first corner
+    cubes = base[:, None] + (_CUBE @ strides)[None, :]  # (cubes, 8) grid ids
+    tets = cubes[:, _TETS].reshape(-1, 4)  # (tets, 4) grid ids
     n_in = inside[tets].sum(axis=1)
     keep = (n_in > 0) & (n_in < 4)
     tets, n_in = tets[keep], n_in[keep]
     # inside corners first, so that the crossed edges depend on the count only
     tets = np.take_along_axis(tets, np.argsort(~inside[tets], axis=1, kind="stable"), axis=1)
-    cases = ((1, [(0, 1), (0, 2), (0, 3)]),
-             (3, [(0, 3), (1, 3), (2, 3)]),
-             (2, [(0, 2), (0, 3), (1, 3)]),      # the quad of a 2-2 tet, split in two
-             (2, [(0, 2), (1, 3), (1, 2)]))
+    cases = (
+        (1, [(0, 1), (0, 2), (0, 3)]),
+        (3, [(0, 3), (1, 3), (2, 3)]),
+        (2, [(0, 2), (0, 3), (1, 3)]),  # the quad of a 2-2 tet, split in two
+        (2, [(0, 2), (1, 3), (1, 2)]),
+    )
     edges, direction = [], []
     pos = lambda g: origin + h * np.column_stack(np.unravel_index(g, shape)).astype(np.float64)
     for c, pattern in cases:
@@ -67,8 +70,8 @@ def marching_tetrahedra(values, origin, h):
         p_in = pos(T[:, :c].ravel()).reshape(len(T), c, 3).mean(axis=1)
         p_out = pos(T[:, c:].ravel()).reshape(len(T), 4 - c, 3).mean(axis=1)
         direction.append(p_out - p_in)
-    edges = np.concatenate(edges)                                 # (m, 3, 2) crossed edges
-    direction = np.concatenate(direction)                         # (m, 3) outwards
+    edges = np.concatenate(edges)  # (m, 3, 2) crossed edges
+    direction = np.concatenate(direction)  # (m, 3) outwards
     uniq, F = np.unique(edges[..., 0] * flat.size + edges[..., 1], return_inverse=True)
     F = F.reshape(-1, 3).astype(np.int64)
     a, b = uniq // flat.size, uniq % flat.size
@@ -98,9 +101,13 @@ def _isotropic_pass(V, F, edge_length, iterations):
     value = getattr(pymeshlab, "AbsoluteValue", None) or pymeshlab.PureValue
     ms = pymeshlab.MeshSet()
     ms.add_mesh(pymeshlab.Mesh(np.asarray(V, np.float64), np.asarray(F, np.int32)))
-    ms.meshing_isotropic_explicit_remeshing(iterations=int(iterations), targetlen=value(float(edge_length)),
-                                            featuredeg=180.0, checksurfdist=True,
-                                            maxsurfdist=value(SURFACE_TOLERANCE * float(edge_length)))
+    ms.meshing_isotropic_explicit_remeshing(
+        iterations=int(iterations),
+        targetlen=value(float(edge_length)),
+        featuredeg=180.0,
+        checksurfdist=True,
+        maxsurfdist=value(SURFACE_TOLERANCE * float(edge_length)),
+    )
     ms.meshing_remove_unreferenced_vertices()
     m = ms.current_mesh()
     V2 = np.ascontiguousarray(m.vertex_matrix(), dtype=np.float64)
@@ -140,7 +147,7 @@ def edge_length_for(V, F, n_vertices):
 def grid_spacing(resolution):
     """Marching-tetrahedra grid spacing for a template of ``resolution`` vertices: well
     below the edge length, and fine enough for the thinnest tip (radius 0.045)."""
-    edge = np.sqrt(7.4 / (0.95 * resolution))      # 7.4: about the body's area
+    edge = np.sqrt(7.4 / (0.95 * resolution))  # 7.4: about the body's area
     return float(np.clip(0.6 * edge, 0.012, 0.03))
 
 
@@ -154,11 +161,11 @@ def implicit_mesh(body, h):
     shape = np.ceil((hi + 3 * h + BLEND - lo) / h).astype(int) + 1
     axes = [lo[i] + h * np.arange(shape[i]) for i in range(3)]
     values = np.empty(tuple(shape))
-    for i, x in enumerate(axes[0]):                               # one slab at a time
+    for i, x in enumerate(axes[0]):  # one slab at a time
         Y, Z = np.meshgrid(axes[1], axes[2], indexing="ij")
         P = np.column_stack([np.full(Y.size, x), Y.ravel(), Z.ravel()])
         values[i] = body_field(P, body).reshape(Y.shape)
-    values[values == 0.0] = 1e-12          # marching tetrahedra needs no zero at grid points
+    values[values == 0.0] = 1e-12  # marching tetrahedra needs no zero at grid points
     V, F = marching_tetrahedra(values, lo, h)
     V, F, _ = largest_component(V, F)
     return V, F
@@ -173,12 +180,15 @@ def decimate(V, F, n_faces):
 
     ms = pymeshlab.MeshSet()
     ms.add_mesh(pymeshlab.Mesh(np.asarray(V, np.float64), np.asarray(F, np.int32)))
-    ms.meshing_decimation_quadric_edge_collapse(targetfacenum=int(n_faces), qualitythr=0.5,
-                                                preservenormal=True, optimalplacement=True)
+    ms.meshing_decimation_quadric_edge_collapse(
+        targetfacenum=int(n_faces), qualitythr=0.5, preservenormal=True, optimalplacement=True
+    )
     ms.meshing_remove_unreferenced_vertices()
     m = ms.current_mesh()
-    return (np.ascontiguousarray(m.vertex_matrix(), dtype=np.float64),
-            np.ascontiguousarray(m.face_matrix(), dtype=np.int64))
+    return (
+        np.ascontiguousarray(m.vertex_matrix(), dtype=np.float64),
+        np.ascontiguousarray(m.face_matrix(), dtype=np.int64),
+    )
 
 
 def remesh_to_count(V, F, n_vertices):
@@ -191,7 +201,7 @@ def remesh_to_count(V, F, n_vertices):
         V, F = decimate(V, F, 5 * n_vertices)
     edge = edge_length_for(V, F, n_vertices)
     V2, F2 = remesh(V, F, edge)
-    if abs(V2.shape[0] / n_vertices - 1.0) > 0.05:     # thin parts made the count drift
+    if abs(V2.shape[0] / n_vertices - 1.0) > 0.05:  # thin parts made the count drift
         V2, F2 = remesh(V, F, edge * np.sqrt(V2.shape[0] / n_vertices))
     return V2, F2
 

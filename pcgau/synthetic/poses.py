@@ -8,8 +8,8 @@ import numpy as np
 
 from .body import body_box, make_body, primitive_fields
 
-CLEARANCE = 0.06            # minimal distance between moved limbs and the rest of the body
-WARP_AMPLITUDE = 0.004      # soft-tissue variation of the poses (see soft_warp)
+CLEARANCE = 0.06  # minimal distance between moved limbs and the rest of the body
+WARP_AMPLITUDE = 0.004  # soft-tissue variation of the poses (see soft_warp)
 WARP_SCALE = 0.5
 
 
@@ -75,8 +75,7 @@ def pose_angles(body, pose, seed=0, amplitude=1.0, attempt=0):
     angles = []
     for limb in body.limbs:
         if limb.name.endswith("leg"):
-            a = [[rng.uniform(-0.5, 0.5), rng.uniform(-0.15, 0.15)],
-                 [rng.uniform(-0.8, 0.3), rng.uniform(-0.1, 0.1)]]
+            a = [[rng.uniform(-0.5, 0.5), rng.uniform(-0.15, 0.15)], [rng.uniform(-0.8, 0.3), rng.uniform(-0.1, 0.1)]]
         elif limb.name == "tail":
             a = [[rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6)] for _ in limb.joints]
         else:
@@ -92,7 +91,7 @@ def apply_pose(V, body, chain, s, angles):
         on = chain == i + 1
         side = np.cross(limb.axis, limb.forward)
         Y, t = X[on], s[on]
-        for (s0, (sag, lat)) in reversed(list(zip(limb.joints, ang))):   # distal joints first
+        for s0, (sag, lat) in reversed(list(zip(limb.joints, ang))):  # distal joints first
             theta = float(np.hypot(sag, lat))
             if theta < 1e-9:
                 continue

@@ -23,5 +23,14 @@ from .plan import Plan, make_plan
 from .resources import resources_mb
 from .settings import Setting
 
-__all__ = ["ConfigError", "Dataset", "PATHS", "Plan", "Setting", "make_plan", "parse_basis_slug", "resources_mb",
-           "schema_error_line"]
+__all__ = [
+    "ConfigError",
+    "Dataset",
+    "PATHS",
+    "Plan",
+    "Setting",
+    "make_plan",
+    "parse_basis_slug",
+    "resources_mb",
+    "schema_error_line",
+]

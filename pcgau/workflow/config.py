@@ -12,8 +12,10 @@ from ..errors import InputError
 CORRESPONDENCES = ("identity", "vts", "map", "none")
 RESERVED = ("tables", "figures", "benchmarks", "logs")  # folders of results/ beside the datasets'
 NAME_RE = re.compile(r"^[^\W_][\w.+-]*$")  # letters of any alphabet, digits, _ . + -; a letter or digit first
-NAME_RULE = ("letters (of any alphabet), digits, '_', '.', '+' and '-', starting with a letter or digit, "
-             "with no '__' (it joins the two shapes of a pair in file names)")
+NAME_RULE = (
+    "letters (of any alphabet), digits, '_', '.', '+' and '-', starting with a letter or digit, "
+    "with no '__' (it joins the two shapes of a pair in file names)"
+)
 
 
 class ConfigError(InputError):
@@ -34,9 +36,12 @@ def check_mesh_names(key, files):
     ``files``: name -> path."""
     bad = [f"{name!r} ({path})" for name, path in files.items() if not _good_name(name)]
     if bad:
-        raise ConfigError(key, f"mesh name{'s' if len(bad) > 1 else ''} {', '.join(bad)}: a mesh's name (its file name "
-                               f"without the extension) names its results, so it must be {NAME_RULE}; rename the "
-                               f"file{'s' if len(bad) > 1 else ''}")
+        raise ConfigError(
+            key,
+            f"mesh name{'s' if len(bad) > 1 else ''} {', '.join(bad)}: a mesh's name (its file name "
+            f"without the extension) names its results, so it must be {NAME_RULE}; rename the "
+            f"file{'s' if len(bad) > 1 else ''}",
+        )
 
 
 def _good_name(name):

@@ -82,8 +82,6 @@ class Dataset:
         return {"indices": list(lm)}
 
 
-
-
 def synthetic_names(n_poses=4, n_remeshed=1):
     """Shape names of the synthetic dataset (as :func:`pcgau.synthetic.write_dataset` names them)."""
     return [f"pose{i}" for i in range(n_poses)] + [f"remesh{i}" for i in range(n_remeshed)]
@@ -111,8 +109,20 @@ def parse_dataset(name, entry, methods, cache, collect=False):
     if len(shapes) < 2:
         raise ConfigError(key, f"needs at least two shapes to match, found {len(shapes)}")
     pairs = _pairs(f"{key}.pairs", entry.get("pairs", "all"), shapes)
-    ds = Dataset(name, kind, meshes, corr, pairs, [], entry.get("landmarks"), generate=gen or {}, n=n, up=entry.get("up", "auto"),
-                 bad=bad, pair_spec=entry.get("pairs", "all"))
+    ds = Dataset(
+        name,
+        kind,
+        meshes,
+        corr,
+        pairs,
+        [],
+        entry.get("landmarks"),
+        generate=gen or {},
+        n=n,
+        up=entry.get("up", "auto"),
+        bad=bad,
+        pair_spec=entry.get("pairs", "all"),
+    )
     _check_correspondence(key, ds, entry, cache)
     ds.methods = _methods(key, ds, list(entry.get("methods", methods)))
     return ds
@@ -184,18 +194,26 @@ def _check_identity(key, ds, cache):
     for s in usable[1:]:
         a, b = ds.meshes[first], ds.meshes[s]
         if ds.n[s] != ds.n[first]:
-            raise ConfigError(key, f"identity needs the same vertices on every shape: {a} has {ds.n[first]}, "
-                                   f"{b} has {ds.n[s]}; give vts or map files instead")
+            raise ConfigError(
+                key,
+                f"identity needs the same vertices on every shape: {a} has {ds.n[first]}, "
+                f"{b} has {ds.n[s]}; give vts or map files instead",
+            )
         if cache.faces(b) == cache.faces(a):
             continue
         from ..mesh import IDENTITY_MIN_SHARED  # only here: the Snakefile's start stays without scipy
 
         shared = cache.shared_triangles(a, b)
         if shared < IDENTITY_MIN_SHARED:
-            raise ConfigError(key, f"identity needs one connectivity: {a} and {b} have {ds.n[s]} vertices each but share "
-                                   f"{100 * shared:.0f}% of their triangles; give vts or map files instead")
-        ds.notes.append(f"identity: {b} shares {100 * shared:.1f}% of its triangles with {a}; "
-                        "the vertex order is taken as the correspondence")
+            raise ConfigError(
+                key,
+                f"identity needs one connectivity: {a} and {b} have {ds.n[s]} vertices each but share "
+                f"{100 * shared:.0f}% of their triangles; give vts or map files instead",
+            )
+        ds.notes.append(
+            f"identity: {b} shares {100 * shared:.1f}% of its triangles with {a}; "
+            "the vertex order is taken as the correspondence"
+        )
 
 
 def _check_correspondence(key, ds, entry, cache):
@@ -227,11 +245,15 @@ def _methods(key, ds, methods):
     ground truth, no landmarks)."""
     for m in methods:
         if m not in registry.method_names():
-            raise ConfigError(f"{key}.methods", f"unknown method {m!r}; choose from {', '.join(registry.method_names())}")
+            raise ConfigError(
+                f"{key}.methods", f"unknown method {m!r}; choose from {', '.join(registry.method_names())}"
+            )
     skipped = [m for m in methods if registry.method(m).needs_gt] if ds.correspondence == "none" else []
     if skipped:
         methods = [m for m in methods if m not in skipped]
-        ds.notes.append(f"{_labels(skipped)} skipped: no ground-truth correspondence (correspondence: none); no errors are computed")
+        ds.notes.append(
+            f"{_labels(skipped)} skipped: no ground-truth correspondence (correspondence: none); no errors are computed"
+        )
     skipped = [m for m in methods if registry.method(m).needs_descriptors] if ds.landmarks is None else []
     if skipped:  # the workflow's NO17 descriptors need landmarks
         methods = [m for m in methods if m not in skipped]
@@ -278,7 +300,10 @@ def _pairs(key, spec, shapes):
             a, b = str(p[0]), str(p[1])
             for s in (a, b):
                 if s not in shapes:
-                    raise ConfigError(key, f"unknown shape {s!r}; shapes are {', '.join(shapes[:8])}{'...' if len(shapes) > 8 else ''}")
+                    raise ConfigError(
+                        key,
+                        f"unknown shape {s!r}; shapes are {', '.join(shapes[:8])}{'...' if len(shapes) > 8 else ''}",
+                    )
             if a == b:
                 raise ConfigError(key, f"a pair needs two different shapes, got [{a}, {b}]")
             if (a, b) not in out:
@@ -295,7 +320,10 @@ def _maps(key, pattern, pairs):
     pattern = os.path.expanduser(str(pattern))
     templated = "{source}" in pattern or "{target}" in pattern
     if not templated and len(pairs) > 1:
-        raise ConfigError(key, f"a single map file serves one pair, but {len(pairs)} pairs are selected; use {{source}} and {{target}} in the pattern or list the pair")
+        raise ConfigError(
+            key,
+            f"a single map file serves one pair, but {len(pairs)} pairs are selected; use {{source}} and {{target}} in the pattern or list the pair",
+        )
     out = {}
     for a, b in pairs:
         try:
@@ -320,7 +348,13 @@ def _check_landmarks(key, ds, rows=None):
             raise ConfigError(key, "a farthest-point selection is {fps: N} with N >= 1")
         if ds.correspondence == "none":
             raise ConfigError(key, "{fps: N} picks corresponding points: it needs a correspondence (not none)")
-        counts = [rows] if rows is not None else [ds.n[t] for _, t in ds.pairs if t in ds.n] if ds.correspondence == "map" else []
+        counts = (
+            [rows]
+            if rows is not None
+            else [ds.n[t] for _, t in ds.pairs if t in ds.n]
+            if ds.correspondence == "map"
+            else []
+        )
         if counts and lm["fps"] > min(counts):
             raise ConfigError(key, f"fps: {lm['fps']} exceeds the {min(counts)} corresponded points")
         return
@@ -341,7 +375,10 @@ def _check_landmarks(key, ds, rows=None):
         if ds.correspondence == "map":
             values = [(t, ds.landmarks) for t in sorted({t for _, t in ds.pairs})]
         if ds.correspondence == "vts" and rows is not None and max(ds.landmarks) >= rows:
-            raise ConfigError(key, f"vts row {max(ds.landmarks)} out of range: the .vts files have {rows} rows (0-based rows 0..{rows - 1})")
+            raise ConfigError(
+                key,
+                f"vts row {max(ds.landmarks)} out of range: the .vts files have {rows} rows (0-based rows 0..{rows - 1})",
+            )
     for s, v in values:
         n = ds.n.get(s)
         if n is not None and max(v) >= n:
@@ -363,7 +400,10 @@ def _check_vts(key, ds):
     if len(counts) > 1:
         a = min(rows, key=lambda s: (rows[s] != counts[-1], s))
         b = min(rows, key=lambda s: (rows[s] == counts[-1], s))
-        raise ConfigError(key, f"{ds.vts(b)} has {rows[b]} rows but {ds.vts(a)} has {rows[a]}: .vts files must list the same template points")
+        raise ConfigError(
+            key,
+            f"{ds.vts(b)} has {rows[b]} rows but {ds.vts(a)} has {rows[a]}: .vts files must list the same template points",
+        )
     return counts[0]
 
 
@@ -387,4 +427,3 @@ def _landmark_list(key, value):
             raise ConfigError(key, f"must hold 0-based non-negative integers, got {v!r}")
         out.append(int(v))
     return out
-

@@ -63,7 +63,7 @@ class FigureWiring:
         pairs, in the order of its pairs, or all of them."""
         cap = self.figures.get("pairs", PAIRS)
         pairs = [tuple(p) for p in self.datasets[dataset].pairs]
-        return pairs if cap == "all" else pairs[:int(cap)]
+        return pairs if cap == "all" else pairs[: int(cap)]
 
     def per_pair(self):
         """Every pair of the run for the per-pair table: ``[dataset, source, target, Figure 1's
@@ -71,7 +71,10 @@ class FigureWiring:
         out = []
         for d, ds in self.datasets.items():
             drawn = set(self.figure_pairs(d))
-            out += [[d, a, t, self._figure_png("fig1_transfer", (a, t), d) if (a, t) in drawn else None] for a, t in ds.pairs]
+            out += [
+                [d, a, t, self._figure_png("fig1_transfer", (a, t), d) if (a, t) in drawn else None]
+                for a, t in ds.pairs
+            ]
         return out
 
     def figure_items(self, dataset):
@@ -96,7 +99,9 @@ class FigureWiring:
         ``<item>_<format>``). The paths keep the ``{dataset}`` wildcard (the captions use it)."""
         out = []
         for key, figure, pair in self.figure_items(dataset):
-            for fmt, path in zip(self.figure_formats, format_files(self._figure_png(figure, pair), self.figure_formats)):
+            for fmt, path in zip(
+                self.figure_formats, format_files(self._figure_png(figure, pair), self.figure_formats)
+            ):
                 out.append((key if fmt == "png" else f"{key}_{fmt}", path, figure, pair, fmt))
         return out
 
@@ -105,7 +110,9 @@ class FigureWiring:
         view and the relative errors (with ground truth), one per sweep, and the time per stage;
         each PNG with its other formats."""
         pngs = [self._figure_png(f, pair, d) for d in self.datasets for _, f, pair in self.figure_items(d)]
-        pngs += [PATHS["figure"].format(dataset=d, figure="relative_error") for d, ds in self.datasets.items() if ds.has_gt]
+        pngs += [
+            PATHS["figure"].format(dataset=d, figure="relative_error") for d, ds in self.datasets.items() if ds.has_gt
+        ]
         pngs += [PATHS["sweep_figure"].format(param=p) for p in self.swept()]
         views = [PATHS["view3d"].format(dataset=d) for d in self.datasets]
         return [f for png in pngs + [PATHS["times_figure"]] for f in format_files(png, self.figure_formats)] + views
@@ -124,10 +131,13 @@ class FigureWiring:
         k: ``basis_<b>`` (Figure 2), ``metrics_<b>`` (Figures 4, 5 and locality; a list per
         shape in Figure 5), ``map_<b>`` and ``err_<b>`` (Figure 1, of its first pair;
         ``err_<b>`` a list per pair in Figure 5) for each basis name ``<b>``."""
-        inputs = {"fig1_transfer": lambda d: self._transfer_inputs(d, self.figure_pairs(d)[0]),
-                  "fig2_atoms": self._atoms_inputs,
-                  "fig4_dirichlet": self._metrics_inputs, "locality": self._metrics_inputs,
-                  "fig5_spatial": self._spatial_inputs}
+        inputs = {
+            "fig1_transfer": lambda d: self._transfer_inputs(d, self.figure_pairs(d)[0]),
+            "fig2_atoms": self._atoms_inputs,
+            "fig4_dirichlet": self._metrics_inputs,
+            "locality": self._metrics_inputs,
+            "fig5_spatial": self._spatial_inputs,
+        }
         if figure not in inputs:
             raise KeyError(figure)
         return inputs[figure](dataset)
@@ -146,12 +156,22 @@ class FigureWiring:
         written (``formats``, ``dpi``); ``items``: ``[key, figure, pair or None]`` of each
         figure (:meth:`figure_items`)."""
         ds = self.datasets[dataset]
-        return {"dataset": dataset, "up": ds.up, "atoms": [a for a in self.figures.get("atoms", ATOMS) if a < self.kmax][:8],
-                "correspondence": ds.correspondence, "method": self.figure_method(dataset), "k": self.ks[0],
-                "bases": [st.describe() for st in self.first_settings().values()], "reference_basis": self.reference_basis,
-                "shapes": ds.shapes, "pairs": [list(p) for p in ds.pairs], "reference": self.reference_shape(dataset),
-                "formats": self.figure_formats, "dpi": self.figure_dpi,
-                "items": [[key, figure, list(pair) if pair else None] for key, figure, pair in self.figure_items(dataset)]}
+        return {
+            "dataset": dataset,
+            "up": ds.up,
+            "atoms": [a for a in self.figures.get("atoms", ATOMS) if a < self.kmax][:8],
+            "correspondence": ds.correspondence,
+            "method": self.figure_method(dataset),
+            "k": self.ks[0],
+            "bases": [st.describe() for st in self.first_settings().values()],
+            "reference_basis": self.reference_basis,
+            "shapes": ds.shapes,
+            "pairs": [list(p) for p in ds.pairs],
+            "reference": self.reference_shape(dataset),
+            "formats": self.figure_formats,
+            "dpi": self.figure_dpi,
+            "items": [[key, figure, list(pair) if pair else None] for key, figure, pair in self.figure_items(dataset)],
+        }
 
     def view3d_inputs(self, dataset):
         """Named inputs of the 3D view of a dataset: ``shapes``, one file per shape of
@@ -166,15 +186,23 @@ class FigureWiring:
         """What the 3D view is told: Figure 1's parameters (the method, k, the bases at their first
         setting, the vertical axis), every paired shape and every pair, in its inputs' order."""
         ds = self.datasets[dataset]
-        return {"dataset": dataset, "up": ds.up, "method": self.figure_method(dataset), "k": self.ks[0],
-                "bases": [st.describe() for st in self.first_settings().values()],
-                "shapes": list(ds.paired_shapes), "pairs": [list(p) for p in ds.pairs]}
+        return {
+            "dataset": dataset,
+            "up": ds.up,
+            "method": self.figure_method(dataset),
+            "k": self.ks[0],
+            "bases": [st.describe() for st in self.first_settings().values()],
+            "shapes": list(ds.paired_shapes),
+            "pairs": [list(p) for p in ds.pairs],
+        }
 
     def view3d_mem_mb(self, dataset):
         """``mem_mb`` of the 3D view's job (:func:`~pcgau.workflow.resources.view3d_mb`)."""
         ds = self.datasets[dataset]
         n = {s: self.vertex_count(dataset, s) or 20000 for s in ds.paired_shapes}
-        return view3d_mb(list(n.values()), [n[t] for _, t in ds.pairs], len(self.bases) if self.figure_method(dataset) else 0)
+        return view3d_mb(
+            list(n.values()), [n[t] for _, t in ds.pairs], len(self.bases) if self.figure_method(dataset) else 0
+        )
 
     # ----- the inputs of each figure ----------------------------------------------------------
     def _per_basis(self, prefix, files):
@@ -189,24 +217,44 @@ class FigureWiring:
 
     def _map_file(self, kind, dataset, setting, source, target):
         """The map (``fmap``) or its errors (``pair_metrics``) of a pair, by the figure's method."""
-        return self.path(kind, dataset=dataset, source=source, target=target, basis=setting.slug,
-                         method=self.figure_method(dataset), k=self.ks[0])
+        return self.path(
+            kind,
+            dataset=dataset,
+            source=source,
+            target=target,
+            basis=setting.slug,
+            method=self.figure_method(dataset),
+            k=self.ks[0],
+        )
 
     def _atoms_inputs(self, dataset):  # Figure 2
         ref = self.reference_shape(dataset)
-        return dict(shape=self._shape_file(dataset, ref), **self._per_basis("basis", lambda st: self.basis_file(dataset, ref, st.slug)))
+        return dict(
+            shape=self._shape_file(dataset, ref),
+            **self._per_basis("basis", lambda st: self.basis_file(dataset, ref, st.slug)),
+        )
 
     def _metrics_inputs(self, dataset):  # Figure 4, locality
         ref = self.reference_shape(dataset)
-        return dict(shape=self._shape_file(dataset, ref), **self._per_basis("metrics", lambda st: self._shape_metrics(dataset, st, [ref])[0]))
+        return dict(
+            shape=self._shape_file(dataset, ref),
+            **self._per_basis("metrics", lambda st: self._shape_metrics(dataset, st, [ref])[0]),
+        )
 
     def _spatial_inputs(self, dataset):  # Figure 5
         ds = self.datasets[dataset]
-        out = dict(shape=self._shape_file(dataset, self.reference_shape(dataset)), templates=ds.template_files(),
-                   **self._per_basis("metrics", lambda st: self._shape_metrics(dataset, st, ds.paired_shapes)))
+        out = dict(
+            shape=self._shape_file(dataset, self.reference_shape(dataset)),
+            templates=ds.template_files(),
+            **self._per_basis("metrics", lambda st: self._shape_metrics(dataset, st, ds.paired_shapes)),
+        )
         if ds.has_gt and self.figure_method(dataset):
-            out.update(self._per_basis("err", lambda st: [self._map_file("pair_metrics", dataset, st, a, t) for a, t in ds.pairs]),
-                       target=self._shape_file(dataset, ds.pairs[0][1]))
+            out.update(
+                self._per_basis(
+                    "err", lambda st: [self._map_file("pair_metrics", dataset, st, a, t) for a, t in ds.pairs]
+                ),
+                target=self._shape_file(dataset, ds.pairs[0][1]),
+            )
         return out
 
     def _pair_inputs(self, dataset, pairs, pick):
@@ -218,7 +266,11 @@ class FigureWiring:
         if self.figure_method(dataset):
             kinds = {"map": "fmap", "err": "pair_metrics"} if ds.has_gt else {"map": "fmap"}
             for prefix, kind in kinds.items():
-                out.update(self._per_basis(prefix, lambda st: pick([self._map_file(kind, dataset, st, a, t) for a, t in pairs])))
+                out.update(
+                    self._per_basis(
+                        prefix, lambda st: pick([self._map_file(kind, dataset, st, a, t) for a, t in pairs])
+                    )
+                )
         return out
 
     def _transfer_inputs(self, dataset, pair):  # Figure 1 of a pair

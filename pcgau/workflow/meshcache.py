@@ -36,7 +36,11 @@ class MeshCache:
         st = os.stat(mesh)
         key = os.path.abspath(mesh)
         rec = self.data.get(key)
-        if rec and (rec.get("size"), rec.get("mtime_ns"), rec.get("checks")) == (st.st_size, st.st_mtime_ns, MESH_CHECKS):
+        if rec and (rec.get("size"), rec.get("mtime_ns"), rec.get("checks")) == (
+            st.st_size,
+            st.st_mtime_ns,
+            MESH_CHECKS,
+        ):
             if "error" in rec:
                 raise InputError(mesh, rec["error"])
             if rec.get("warning"):

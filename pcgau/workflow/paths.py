@@ -101,7 +101,7 @@ def per_size(kind, ks):
 def sizes_of(outputs, kind):
     """The sizes k of a job's ``kind`` outputs named by :func:`per_size`, in their order."""
     head = f"{kind}_k"
-    return [int(name[len(head):]) for name in outputs.keys() if name.startswith(head)]
+    return [int(name[len(head) :]) for name in outputs.keys() if name.startswith(head)]
 
 
 def benchmark_file(rule, stage=None, **fixed):
@@ -124,9 +124,9 @@ def benchmark_of_log(log):
     benchmark and its log by the same rule and job: :func:`benchmark_file`, :func:`log_file`),
     or None for a path that is not a job's log."""
     head, tail = PATHS["log"].split("{rule}/{job}")
-    if not (log.startswith(head) and log.endswith(tail)) or "/" not in log[len(head):-len(tail)]:
+    if not (log.startswith(head) and log.endswith(tail)) or "/" not in log[len(head) : -len(tail)]:
         return None
-    rule, job = log[len(head):-len(tail)].split("/", 1)
+    rule, job = log[len(head) : -len(tail)].split("/", 1)
     return rule, PATHS["benchmark"].format(rule=rule, job=job)
 
 

@@ -120,8 +120,12 @@ class Plan(FigureWiring):
         """What the sweep figure of ``sweep_id`` needs: the swept basis (None for k) and
         parameter, every basis's first setting and the first k."""
         basis, param = self.sweeps()[sweep_id]
-        return {"basis": basis, "param": param, "k": self.ks[0],
-                "reference": {b: st.as_dict() for b, st in self.first_settings().items()}}
+        return {
+            "basis": basis,
+            "param": param,
+            "k": self.ks[0],
+            "reference": {b: st.as_dict() for b, st in self.first_settings().items()},
+        }
 
     # ----- artifact paths -----------------------------------------------------------------
     def path(self, stage, **wc):
@@ -154,8 +158,11 @@ class Plan(FigureWiring):
             return False, []
         if not keep_going or not self.datasets:
             lines = [f"pcgau config error: {m}" for m in messages]
-            lines[-1] += (" (no dataset has two usable meshes left)" if keep_going
-                          else " (snakemake --keep-going runs the other meshes and leaves these out)")
+            lines[-1] += (
+                " (no dataset has two usable meshes left)"
+                if keep_going
+                else " (snakemake --keep-going runs the other meshes and leaves these out)"
+            )
             return True, lines
         return False, [f"pcgau warning: {m} (left out of the tables: --keep-going)" for m in messages]
 
@@ -195,16 +202,25 @@ class Plan(FigureWiring):
     def map_files(self, dataset, kind="fmap"):
         """The maps of every pair, basis setting, method and k (or their errors: ``pair_metrics``)."""
         ds = self.datasets[dataset]
-        return [self.path(kind, dataset=dataset, source=s, target=t, basis=b, method=m, k=k)
-                for (s, t) in ds.pairs for b in self.basis_slugs() for m in ds.methods for k in self.ks]
+        return [
+            self.path(kind, dataset=dataset, source=s, target=t, basis=b, method=m, k=k)
+            for (s, t) in ds.pairs
+            for b in self.basis_slugs()
+            for m in ds.methods
+            for k in self.ks
+        ]
 
     def pair_metric_files(self, dataset):
         return self.map_files(dataset, "pair_metrics") if self.datasets[dataset].has_gt else []
 
     def shape_metric_files(self, dataset, shapes=None, bases=None, ks=None):
         ds = self.datasets[dataset]
-        return [self.path("shape_metrics", dataset=dataset, shape=sh, basis=b, k=k, s=self.s, t=self.t)
-                for sh in (shapes or ds.paired_shapes) for b in (bases or self.basis_slugs()) for k in (ks or self.ks)]
+        return [
+            self.path("shape_metrics", dataset=dataset, shape=sh, basis=b, k=k, s=self.s, t=self.t)
+            for sh in (shapes or ds.paired_shapes)
+            for b in (bases or self.basis_slugs())
+            for k in (ks or self.ks)
+        ]
 
     def table_inputs(self):
         """Files the tables read: pair metrics (or maps, without ground truth) and shape metrics."""
@@ -227,8 +243,12 @@ class Plan(FigureWiring):
 
     def method_params(self, method):
         """The run's parameters that ``method`` uses, by their config names (``k0``, ``n_lb``, ...)."""
-        given = {"n_lb_descr": ("n_lb", self.n_lb), "icp": ("icp", self.icp), "k0": ("k0", self.k0),
-                 "upsample": ("upsample", self.upsample)}
+        given = {
+            "n_lb_descr": ("n_lb", self.n_lb),
+            "icp": ("icp", self.icp),
+            "k0": ("k0", self.k0),
+            "upsample": ("upsample", self.upsample),
+        }
         return dict(given[p] for p in registry.method(method).defaults if p in given)
 
     def run_parameters(self):
@@ -240,16 +260,26 @@ class Plan(FigureWiring):
         rows = []
         for name, ds in self.datasets.items():
             methods = [m + (f" ({text(self.method_params(m))})" if self.method_params(m) else "") for m in ds.methods]
-            row = {"dataset": name, "shapes": len(ds.paired_shapes), "pairs": len(ds.pairs), "correspondence": ds.correspondence,
-                   "methods": ", ".join(methods) or "none", "k": ", ".join(str(k) for k in self.ks)}
+            row = {
+                "dataset": name,
+                "shapes": len(ds.paired_shapes),
+                "pairs": len(ds.pairs),
+                "correspondence": ds.correspondence,
+                "methods": ", ".join(methods) or "none",
+                "k": ", ".join(str(k) for k in self.ks),
+            }
             for b in self.display_order:
                 extra = {"eigenpairs": self.lb_k(name)} if b == registry.LB else {}
-                row[registry.basis(b).label] = "; ".join(text(dict(st.as_dict(), **extra)) or "-" for st in self.bases[b])
+                row[registry.basis(b).label] = "; ".join(
+                    text(dict(st.as_dict(), **extra)) or "-" for st in self.bases[b]
+                )
             rows.append(row)
         return rows
 
     def run_parameter_columns(self):
-        return ["dataset", "shapes", "pairs", "correspondence", "methods", "k"] + [registry.basis(b).label for b in self.display_order]
+        return ["dataset", "shapes", "pairs", "correspondence", "methods", "k"] + [
+            registry.basis(b).label for b in self.display_order
+        ]
 
     def vertex_count(self, dataset, shape):
         """The vertex count of a shape when known at parse time (a user mesh's; a synthetic
@@ -262,7 +292,9 @@ class Plan(FigureWiring):
         ds = self.datasets[dataset]
         n = self.vertex_count(dataset, shape)
         k = self.kmax if stage in ("fmap", "pair") else max(self.kmax, self.lb_k(dataset))
-        return resources_mb(stage, n, q or max(self.qs, default=registry.DEFAULTS["q"]), k, self.full_geodesics_max_n, params)
+        return resources_mb(
+            stage, n, q or max(self.qs, default=registry.DEFAULTS["q"]), k, self.full_geodesics_max_n, params
+        )
 
     def dataset_regex(self, has_gt):
         """Regex of the datasets with (or without) ground truth; one that matches nothing if none."""
@@ -275,15 +307,19 @@ class Plan(FigureWiring):
         shape_re = "|".join(re.escape(s) for s in shapes) or "(?!)"
         datasets = list(self.datasets) + sorted({d for d, _ in self.bad_meshes} - set(self.datasets))
         out = dict(WILDCARDS)  # and the names of the registry now (plug-ins too)
-        out.update(basis="|".join(b.wildcard() for b in registry.bases()), method="|".join(registry.method_names()),
-                   param="|".join(re.escape(p) for p in self.swept()) or "(?!)")
-        out.update(dataset="|".join(re.escape(d) for d in datasets) or "(?!)",
-                   shape=shape_re, source=shape_re, target=shape_re)
+        out.update(
+            basis="|".join(b.wildcard() for b in registry.bases()),
+            method="|".join(registry.method_names()),
+            param="|".join(re.escape(p) for p in self.swept()) or "(?!)",
+        )
+        out.update(
+            dataset="|".join(re.escape(d) for d in datasets) or "(?!)", shape=shape_re, source=shape_re, target=shape_re
+        )
         return out
 
 
-
 # ----- building the plan ----------------------------------------------------------------------
+
 
 def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise", warn=True):
     """Check ``config`` (already validated against the schema) and expand it into a :class:`Plan`.
@@ -353,10 +389,20 @@ def _parameters(config, grids, reference, ks):
     D = registry.DEFAULTS
     no17, zo = config.get("no17") or {}, config.get("zoomout") or {}
     mt, ev = config.get("metrics") or {}, config.get("evaluation") or {}
-    return Plan(datasets={}, bases=grids, reference_basis=reference, ks=unique(ks), n_lb=int(no17.get("n_lb", D["n_lb_descr"])),
-                k0=int(zo.get("k0", D["k0"])), icp=int(no17.get("icp", D["icp"])), s=int(mt.get("s", 80)), t=int(mt.get("t", 10)),
-                full_geodesics_max_n=int(ev.get("full_geodesics_max_n", 12000)),
-                figures=dict(config.get("figures") or {}), upsample=zo.get("upsample", D["upsample"]))
+    return Plan(
+        datasets={},
+        bases=grids,
+        reference_basis=reference,
+        ks=unique(ks),
+        n_lb=int(no17.get("n_lb", D["n_lb_descr"])),
+        k0=int(zo.get("k0", D["k0"])),
+        icp=int(no17.get("icp", D["icp"])),
+        s=int(mt.get("s", 80)),
+        t=int(mt.get("t", 10)),
+        full_geodesics_max_n=int(ev.get("full_geodesics_max_n", 12000)),
+        figures=dict(config.get("figures") or {}),
+        upsample=zo.get("upsample", D["upsample"]),
+    )
 
 
 def _add_datasets(plan, config, methods, cache, collect, warn):
@@ -388,9 +434,13 @@ def _check_vertex_counts(plan, collect):
             error = None
             over = [b for b in bounds if n is not None and n <= b[0]]
             if over:
-                error = ConfigError(over[0][1], f"{over[0][2]} is not below the {n} vertices of {ds.meshes[shape]} (dataset {ds.name})")
+                error = ConfigError(
+                    over[0][1], f"{over[0][2]} is not below the {n} vertices of {ds.meshes[shape]} (dataset {ds.name})"
+                )
             elif n is not None and n <= plan.lb_k(ds.name):
-                error = ConfigError("k", f"{plan.lb_k(ds.name)} LB eigenpairs need more than the {n} vertices of {ds.meshes[shape]}")
+                error = ConfigError(
+                    "k", f"{plan.lb_k(ds.name)} LB eigenpairs need more than the {n} vertices of {ds.meshes[shape]}"
+                )
             if error is not None and not collect:
                 raise error
             if error is not None:
@@ -411,5 +461,7 @@ def _leave_out_bad_meshes(plan, ds):
     if len(ds.meshes) < 2 or not ds.pairs:
         del plan.datasets[ds.name]
         plan.left_out += [f"{ds.name}: {note}" for note in ds.notes]
-        plan.left_out.append(f"{ds.name}: dataset left out: {len(ds.bad)} unusable mesh(es) leave "
-                             f"{len(ds.meshes)} shape(s) and {len(ds.pairs)} pair(s) to match")
+        plan.left_out.append(
+            f"{ds.name}: dataset left out: {len(ds.bad)} unusable mesh(es) leave "
+            f"{len(ds.meshes)} shape(s) and {len(ds.pairs)} pair(s) to match"
+        )

@@ -54,8 +54,20 @@ def _snakemake(snakefile, workdir, config, *args):
         cfg = os.path.join(tmp, "config.json")  # JSON is YAML: one file holds every value given
         with open(cfg, "w") as fh:
             json.dump(config, fh, default=str)
-        cmd = [sys.executable, "-m", "snakemake", *args, "--nolock", "--keep-going",
-               "--snakefile", os.fspath(snakefile), "--directory", os.fspath(workdir), "--configfile", cfg]
+        cmd = [
+            sys.executable,
+            "-m",
+            "snakemake",
+            *args,
+            "--nolock",
+            "--keep-going",
+            "--snakefile",
+            os.fspath(snakefile),
+            "--directory",
+            os.fspath(workdir),
+            "--configfile",
+            cfg,
+        ]
         proc = subprocess.run(cmd, capture_output=True, text=True, cwd=workdir)
     if proc.returncode != 0:
         lines = [line for line in (proc.stderr + proc.stdout).splitlines() if line.strip()]
@@ -83,7 +95,7 @@ def summary_benchmarks(text):
     columns = lines[header].split("\t")
     log_col, plan_col = columns.index("log-file(s)"), columns.index("plan")
     out = set()
-    for line in lines[header + 1:]:
+    for line in lines[header + 1 :]:
         cells = line.split("\t")
         if len(cells) != len(columns) or cells[plan_col] != "no update":
             continue
@@ -99,8 +111,9 @@ def run_benchmarks(snakefile, workdir, config):
     ``snakefile`` in ``workdir`` with ``config`` whose benchmark file exists (paths relative to
     ``workdir``), from Snakemake's ``--summary``. Raises RuntimeError as :func:`pending_jobs`."""
     proc = _snakemake(snakefile, workdir, config, "--summary")
-    return [(rule, path) for rule, path in summary_benchmarks(proc.stdout)
-            if os.path.isfile(os.path.join(workdir, path))]
+    return [
+        (rule, path) for rule, path in summary_benchmarks(proc.stdout) if os.path.isfile(os.path.join(workdir, path))
+    ]
 
 
 def stale_report_line(pending, configfiles=(), overrides=False):
@@ -109,6 +122,8 @@ def stale_report_line(pending, configfiles=(), overrides=False):
     rules = sorted(pending, key=lambda r: (-pending[r], r))
     listed = ", ".join(f"{r} {pending[r]}" for r in rules[:6]) + (", ..." if len(rules) > 6 else "")
     cmd = "snakemake -c2" + "".join(f" --configfile {f}" for f in configfiles) + (" --config ..." if overrides else "")
-    return (f"pcgau report: results/ are not this config's run: {total} job{'s' if total != 1 else ''} of it "
-            f"{'have' if total != 1 else 'has'} not run or {'are' if total != 1 else 'is'} out of date ({listed}); "
-            f"run `{cmd}` first (the same config and options), then the report")
+    return (
+        f"pcgau report: results/ are not this config's run: {total} job{'s' if total != 1 else ''} of it "
+        f"{'have' if total != 1 else 'has'} not run or {'are' if total != 1 else 'is'} out of date ({listed}); "
+        f"run `{cmd}` first (the same config and options), then the report"
+    )

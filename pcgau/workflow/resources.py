@@ -37,7 +37,11 @@ def resources_mb(stage, n=None, q=registry.DEFAULTS["q"], k=200, max_full=12000,
     # map, then AGE: the full matrix, or exact bounded searches in ~200 MB blocks
     est["pair"] = est["fmap"] + ((n * n * 4e-6) if full else 200 + 10 * n * MB)
     # a basis job: the basis's own memory model (pcgau.registry.Basis.memory)
-    est = registry.basis(stage).memory_mb(n, k, **{**(params or {}), "q": q}) if stage in registry.basis_names() else est[stage]
+    est = (
+        registry.basis(stage).memory_mb(n, k, **{**(params or {}), "q": q})
+        if stage in registry.basis_names()
+        else est[stage]
+    )
     return int(min(300 + est, 512000))
 
 

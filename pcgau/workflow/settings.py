@@ -40,7 +40,13 @@ class Setting:
     def describe(self):
         """The basis's name, label, colour, file slug and parameters (the figures' ``fig["bases"]``)."""
         spec = self.spec
-        return {"name": self.basis, "label": spec.label, "color": spec.color, "slug": self.slug, "params": self.as_dict()}
+        return {
+            "name": self.basis,
+            "label": spec.label,
+            "color": spec.color,
+            "slug": self.slug,
+            "params": self.as_dict(),
+        }
 
 
 def basis_grids(config):
@@ -52,10 +58,15 @@ def basis_grids(config):
         if spec is False:
             continue
         if name not in registry.basis_names():
-            raise ConfigError("bases", f"unknown basis {name!r}; the registered bases are {', '.join(registry.basis_names())}"
-                              f" (a basis of your own: see {registry.PLUGINS_ENV} in README.md)")
+            raise ConfigError(
+                "bases",
+                f"unknown basis {name!r}; the registered bases are {', '.join(registry.basis_names())}"
+                f" (a basis of your own: see {registry.PLUGINS_ENV} in README.md)",
+            )
         if spec is not None and not isinstance(spec, dict):
-            raise ConfigError(f"bases.{name}", f"must be a mapping of parameters (or false to leave it out), got {spec!r}")
+            raise ConfigError(
+                f"bases.{name}", f"must be a mapping of parameters (or false to leave it out), got {spec!r}"
+            )
         grids[name] = _grid(name, spec or {})
     if not grids:
         raise ConfigError("bases", "no basis left to run")
@@ -73,7 +84,9 @@ def _grid(name, spec):
     values = [_values(name, p, spec.get(p.name, p.default)) for p in params]
     grid = [Setting(name, tuple(zip([p.name for p in params], combo))) for combo in itertools.product(*values)]
     if len({st.slug for st in grid}) < len(grid):
-        raise ConfigError(f"bases.{name}", "two settings have the same file name (values equal to 6 significant digits)")
+        raise ConfigError(
+            f"bases.{name}", "two settings have the same file name (values equal to 6 significant digits)"
+        )
     return grid
 
 
@@ -82,7 +95,11 @@ def _values(name, param, raw):
 
     A list-valued parameter (``sigmas: [0.02, 0.05]``) is one value; a list of lists, a grid."""
     listed = isinstance(param.default, tuple)
-    raw = [raw] if listed and not (isinstance(raw, (list, tuple)) and raw and isinstance(raw[0], (list, tuple))) else as_list(raw)
+    raw = (
+        [raw]
+        if listed and not (isinstance(raw, (list, tuple)) and raw and isinstance(raw[0], (list, tuple)))
+        else as_list(raw)
+    )
     if not raw:
         raise ConfigError(f"bases.{name}.{param.name}", "empty list")
     try:

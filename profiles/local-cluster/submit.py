@@ -36,7 +36,7 @@ def properties(jobscript_text):
     """The job's properties (rule, input, output, log, ...) from the ``# properties = {...}`` line."""
     for line in jobscript_text.splitlines():
         if line.startswith("# properties = "):
-            return json.loads(line[len("# properties = "):])
+            return json.loads(line[len("# properties = ") :])
     raise SystemExit("local-cluster: no '# properties' line in the jobscript")
 
 
@@ -50,8 +50,13 @@ def submit(jobscript):
     with open(os.path.join(jobdir, "jobscript.sh"), "w") as fh:
         fh.write(text)
     with open(os.path.join(jobdir, "log.txt"), "w") as log:
-        proc = subprocess.Popen([sys.executable, os.path.abspath(__file__), "--run", jobdir], stdin=subprocess.DEVNULL,
-                                stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        proc = subprocess.Popen(
+            [sys.executable, os.path.abspath(__file__), "--run", jobdir],
+            stdin=subprocess.DEVNULL,
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )
     with open(os.path.join(jobdir, "pid"), "w") as fh:
         fh.write(str(proc.pid))
     print(jobdir)  # the job id given to status.py and cancel.py
@@ -114,8 +119,11 @@ def undeclared(props, made, audit_lines, benchmarks, sandbox, workdir):
             rel = os.path.relpath(path, sandbox)
             if rel == ".snakemake" or rel.startswith(".snakemake" + os.sep):
                 continue
-            ok = {"open": _under(rel, inputs + outputs) or rel in _ancestors(outputs), "write": _under(rel, outputs),
-                  "list": rel in _ancestors(inputs + declared) or _under(rel, inputs + declared)}.get(kind, False)
+            ok = {
+                "open": _under(rel, inputs + outputs) or rel in _ancestors(outputs),
+                "write": _under(rel, outputs),
+                "list": rel in _ancestors(inputs + declared) or _under(rel, inputs + declared),
+            }.get(kind, False)
             if not (ok or _temporary_of(rel, outputs)):
                 out.add(f"{kind} {rel}")
         else:
@@ -139,10 +147,14 @@ def run(jobdir):
     before = _files(sandbox)
     script = os.path.join(jobdir, "jobscript.sandbox.sh")
     with open(script, "w") as fh:
-        fh.write(text[:m.start()] + f"cd {shlex.quote(sandbox)} && " + text[m.end():])
+        fh.write(text[: m.start()] + f"cd {shlex.quote(sandbox)} && " + text[m.end() :])
     audit = os.path.join(jobdir, "audit.log")
-    env = dict(os.environ, LOCAL_CLUSTER_AUDIT=audit, LOCAL_CLUSTER_WORKDIR=workdir,
-               PYTHONPATH=os.pathsep.join(filter(None, [AUDIT, os.environ.get("PYTHONPATH")])))
+    env = dict(
+        os.environ,
+        LOCAL_CLUSTER_AUDIT=audit,
+        LOCAL_CLUSTER_WORKDIR=workdir,
+        PYTHONPATH=os.pathsep.join(filter(None, [AUDIT, os.environ.get("PYTHONPATH")])),
+    )
     rc = subprocess.call(["sh", script], cwd=sandbox, env=env)
     sys.stdout.flush()
     made = sorted(_files(sandbox) - before)

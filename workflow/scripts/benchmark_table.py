@@ -17,10 +17,16 @@ with one_line_errors("benchmark_table", snakemake.log), atomic_dir(os.path.dirna
     rows = tables.benchmark_rows(records)
     total = sum(r["s"] for r in records)
     tables.write_table(
-        rows, list(tables.BENCHMARK_COLUMNS), os.path.join(tmp, "benchmarks"), "Benchmarks: this run's jobs, per rule",
+        rows,
+        list(tables.BENCHMARK_COLUMNS),
+        os.path.join(tmp, "benchmarks"),
+        "Benchmarks: this run's jobs, per rule",
         "Wall-clock seconds (total, median and largest over the rule's jobs) and the largest peak resident memory (MB) of "
         "the jobs of this config's run, from their Snakemake benchmark files; a job that an earlier run of the same "
         "config made and this one did not rerun counts with its time then. Not counted: this table's job and the time "
         "figure's, which run after it.",
         summary=f"{len(records)} jobs, {total:.1f} s of job wall-clock time in all.",
-        extra=[("Parameters of each dataset", list(snakemake.params.parameters), list(snakemake.params.parameter_columns))])
+        extra=[
+            ("Parameters of each dataset", list(snakemake.params.parameters), list(snakemake.params.parameter_columns))
+        ],
+    )

@@ -13,5 +13,9 @@ with one_line_errors("descriptors", snakemake.log):
     corr = correspondence(snakemake.params.correspondence, snakemake.input.corr, M.n, N.n)
     lm_M, lm_N = landmark_pairs(snakemake.params.landmarks, corr, M)
     desc_M, desc_N = no17_descriptors((ev_M, Phi_M), (ev_N, Phi_N), M.mass, lm_M, lm_N)
-    write_artifact(snakemake.output[0], {"desc_M": desc_M, "desc_N": desc_N, "landmarks_M": lm_M, "landmarks_N": lm_N},
-                   provenance(snakemake.wildcards, stage="descriptors"), snakemake.input)
+    write_artifact(
+        snakemake.output[0],
+        {"desc_M": desc_M, "desc_N": desc_N, "landmarks_M": lm_M, "landmarks_N": lm_N},
+        provenance(snakemake.wildcards, stage="descriptors"),
+        snakemake.input,
+    )

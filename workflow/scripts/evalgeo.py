@@ -5,5 +5,11 @@ from pcgau.workflow.job import one_line_errors, provenance
 
 with one_line_errors("evalgeo", snakemake.log):
     shape = read_shape(snakemake.input.shape)
-    write_evalgeo(snakemake.output[0], shape, snakemake.params.max_n, workers=snakemake.threads,
-                  params=provenance(snakemake.wildcards, stage="evalgeo"), inputs=snakemake.input)
+    write_evalgeo(
+        snakemake.output[0],
+        shape,
+        snakemake.params.max_n,
+        workers=snakemake.threads,
+        params=provenance(snakemake.wildcards, stage="evalgeo"),
+        inputs=snakemake.input,
+    )

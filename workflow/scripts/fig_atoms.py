@@ -10,5 +10,4 @@ with one_line_errors("fig_atoms", snakemake.log), atomic_paths(snakemake.output)
     f, inp = snakemake.params.fig, snakemake.input
     shape = read_shape(inp.shape)
     bases = {b["label"]: read_basis(inp[f"basis_{b['name']}"])[0] for b in f["bases"]}
-    plots.plot_atoms(shape.V, shape.F, bases, f["atoms"], out, up=f["up"], dpi=f.get("dpi"),
-                     depth=f.get("depth"))
+    plots.plot_atoms(shape.V, shape.F, bases, f["atoms"], out, up=f["up"], dpi=f.get("dpi"), depth=f.get("depth"))

@@ -18,8 +18,13 @@ from snakemake.iocontainers import Namedlist
 
 from pcgau.workflow.job import one_line_errors
 
-ADAPTERS = {"fig1_transfer": "fig_transfer.py", "fig2_atoms": "fig_atoms.py", "fig4_dirichlet": "fig_dirichlet.py",
-            "fig5_spatial": "fig_spatial.py", "locality": "fig_locality.py"}
+ADAPTERS = {
+    "fig1_transfer": "fig_transfer.py",
+    "fig2_atoms": "fig_atoms.py",
+    "fig4_dirichlet": "fig_dirichlet.py",
+    "fig5_spatial": "fig_spatial.py",
+    "locality": "fig_locality.py",
+}
 VIEW_SHAPES = 12  # at most this many of the shapes drawn decide the view (their scores summed)
 here = os.path.dirname(os.path.abspath(__file__))
 fig = dict(snakemake.params.fig)
@@ -34,9 +39,15 @@ failed = []
 for key, figure, pair in fig["items"]:
     inputs = {k.split("__", 1)[1]: value for k, value in snakemake.input.items() if k.startswith(f"{key}__")}
     files = [snakemake.output[key]] + [snakemake.output[f"{key}_{fmt}"] for fmt in fig["formats"][1:]]
-    job = types.SimpleNamespace(input=Namedlist(fromdict=inputs), output=Namedlist(files),
-                                params=types.SimpleNamespace(fig=dict(fig, pair=pair)), wildcards=snakemake.wildcards,
-                                threads=snakemake.threads, log=snakemake.log, rule=f"fig_dataset ({key})")
+    job = types.SimpleNamespace(
+        input=Namedlist(fromdict=inputs),
+        output=Namedlist(files),
+        params=types.SimpleNamespace(fig=dict(fig, pair=pair)),
+        wildcards=snakemake.wildcards,
+        threads=snakemake.threads,
+        log=snakemake.log,
+        rule=f"fig_dataset ({key})",
+    )
     try:
         runpy.run_path(os.path.join(here, ADAPTERS[figure]), init_globals={"snakemake": job}, run_name="__main__")
     except SystemExit as exc:  # the adapter's one_line_errors has printed the message

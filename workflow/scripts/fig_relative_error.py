@@ -10,6 +10,11 @@ with one_line_errors("fig_relative_error", snakemake.log), atomic_paths(snakemak
     dataset, reference = snakemake.wildcards.dataset, snakemake.params.reference_basis
     rows = [r for r in tables.read_csv(snakemake.input.pairs) if r["dataset"] == dataset]
     comparisons = tables.pair_comparisons(rows, list(snakemake.params.bases))  # the reference last
-    plots.plot_relative_errors(comparisons, out,
-                               f"Relative error against {plots.basis_label(reference)} per pair ({dataset})",
-                               tables.FAIL_RATIO, reference=reference, dpi=snakemake.params.dpi)
+    plots.plot_relative_errors(
+        comparisons,
+        out,
+        f"Relative error against {plots.basis_label(reference)} per pair ({dataset})",
+        tables.FAIL_RATIO,
+        reference=reference,
+        dpi=snakemake.params.dpi,
+    )

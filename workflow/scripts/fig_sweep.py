@@ -7,4 +7,6 @@ from pcgau.workflow.job import one_line_errors
 
 with one_line_errors("fig_sweep", snakemake.log), atomic_paths(snakemake.output) as out:
     sweep = snakemake.params.sweep
-    plots.plot_sweep(plots.sweep_rows(tables.read_csv(snakemake.input.pairs), sweep), sweep, out, dpi=snakemake.params.dpi)
+    plots.plot_sweep(
+        plots.sweep_rows(tables.read_csv(snakemake.input.pairs), sweep), sweep, out, dpi=snakemake.params.dpi
+    )

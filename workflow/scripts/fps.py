@@ -8,5 +8,9 @@ from pcgau.workflow.job import one_line_errors, provenance
 with one_line_errors("fps", snakemake.log):
     shape = read_shape(snakemake.input.shape)
     centers = sample_vertices(shape.V, shape.F, int(snakemake.wildcards.q), "euclidean")
-    write_artifact(snakemake.output[0], {"centers": centers},
-                   provenance(snakemake.wildcards, stage="fps", sampling="euclidean"), snakemake.input)
+    write_artifact(
+        snakemake.output[0],
+        {"centers": centers},
+        provenance(snakemake.wildcards, stage="fps", sampling="euclidean"),
+        snakemake.input,
+    )

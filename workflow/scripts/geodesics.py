@@ -14,5 +14,9 @@ with one_line_errors("geodesics", snakemake.log):
     centers = read_artifact(snakemake.input.fps, required=("centers",))[0]["centers"]
     D = geodesics_from(shape.V, shape.F, centers, dtype=np.float32, workers=snakemake.threads)
     require_finite(D, shape.name)
-    write_artifact(snakemake.output[0], {"D": D, "centers": centers},
-                   provenance(snakemake.wildcards, stage="geodesics"), snakemake.input)
+    write_artifact(
+        snakemake.output[0],
+        {"D": D, "centers": centers},
+        provenance(snakemake.wildcards, stage="geodesics"),
+        snakemake.input,
+    )

@@ -25,7 +25,9 @@ with one_line_errors(snakemake.rule, snakemake.log):
     PN, _, _ = read_basis(inp.basis_target, kmax)
     corr = correspondence(p.correspondence, inp.corr, M.n, N.n)
     method = registry.method(wc.method)
-    given = {name: getattr(p, name) for name in ("k0", "icp", "upsample") if getattr(p, name, None) is not None}  # what the method takes
+    given = {
+        name: getattr(p, name) for name in ("k0", "icp", "upsample") if getattr(p, name, None) is not None
+    }  # what the method takes
     descriptors = None
     if method.needs_descriptors:
         d = read_artifact(inp.descriptors, required=("desc_M", "desc_N"))[0]
@@ -33,9 +35,14 @@ with one_line_errors(snakemake.rule, snakemake.log):
     if "eigen_source" in inp.keys():  # LB eigenpairs from the LB stage instead of a new solve
         with_lb(M, inp.eigen_source)
         with_lb(N, inp.eigen_target)
-    alt = (read_basis(inp.alt_source, kmax)[0], read_basis(inp.alt_target, kmax)[0]) if "alt_source" in inp.keys() else None
-    maps = pipeline.match_sizes(M, N, PM, PN, wc.method, ks, corr if method.needs_gt else None, descriptors=descriptors,
-                                alt=alt, **given)
+    alt = (
+        (read_basis(inp.alt_source, kmax)[0], read_basis(inp.alt_target, kmax)[0])
+        if "alt_source" in inp.keys()
+        else None
+    )
+    maps = pipeline.match_sizes(
+        M, N, PM, PN, wc.method, ks, corr if method.needs_gt else None, descriptors=descriptors, alt=alt, **given
+    )
     kind, bparams = parse_basis_slug(wc.basis)
     map_inputs = [f for f in inp if "evalgeo" not in inp.keys() or f != inp.evalgeo]
     D = evaluation_geodesics(inp.evalgeo, M) if "evalgeo" in inp.keys() else None  # read once for every k
@@ -48,7 +55,11 @@ with one_line_errors(snakemake.rule, snakemake.log):
         if f"pair_metrics_k{k}" in out.keys():
             err, age = pipeline.evaluate(M, p2p, corr, D)
             params.update(stage="pair_metrics", age=age, points=len(err))
-            write_artifact(out[f"pair_metrics_k{k}"], {"error": err, "corr_M": corr.corr_M, "corr_N": corr.corr_N}, params,
-                           [fmap, inp.source, inp.target, inp.evalgeo, *inp.corr])
+            write_artifact(
+                out[f"pair_metrics_k{k}"],
+                {"error": err, "corr_M": corr.corr_M, "corr_N": corr.corr_N},
+                params,
+                [fmap, inp.source, inp.target, inp.evalgeo, *inp.corr],
+            )
             line += f", AGE {age:.5f}"
         print(line, flush=True)  # the job's log: its progress

@@ -26,7 +26,12 @@ with one_line_errors("shape_metrics", snakemake.log):
         approx = metrics.approximation_error(Phi, shape.mass, funcs)
         params = provenance(wc, stage="shape_metrics", basis=kind, slug=wc.basis, k=k, **bparams)
         params.update({m: float(np.mean(v)) for m, v in emb.items()})
-        params.update(orthonormality=metrics.orthonormality_error(Phi, shape.mass),
-                      approximation_error=float(np.mean(approx)), dirichlet_mean=float(np.mean(energy)))
-        write_artifact(out[f"shape_metrics_k{k}"], dict(emb, dirichlet=energy, approximation=approx), params, snakemake.input)
+        params.update(
+            orthonormality=metrics.orthonormality_error(Phi, shape.mass),
+            approximation_error=float(np.mean(approx)),
+            dirichlet_mean=float(np.mean(energy)),
+        )
+        write_artifact(
+            out[f"shape_metrics_k{k}"], dict(emb, dirichlet=energy, approximation=approx), params, snakemake.input
+        )
         print(f"{wc.shape}, {wc.basis} k={k}: " + ", ".join(f"{m} {params[m]:.4g}" for m in emb), flush=True)

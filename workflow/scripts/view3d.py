@@ -24,7 +24,11 @@ with one_line_errors("view3d", snakemake.log), atomic_path(snakemake.output[0]) 
     errs = {b["label"]: files(inp[f"err_{b['name']}"]) for b in bases if f"err_{b['name']}" in inp.keys()}
     pairs = []
     for i, (a, t) in enumerate(f["pairs"]):
-        pair = {"source": a, "target": t, "maps": {b: read_artifact(p[i], required=("p2p",))[0]["p2p"] for b, p in maps.items()}}
+        pair = {
+            "source": a,
+            "target": t,
+            "maps": {b: read_artifact(p[i], required=("p2p",))[0]["p2p"] for b, p in maps.items()},
+        }
         if errs:
             pair["errors"], pair["age"] = {}, {}
             for b, p in errs.items():
@@ -33,11 +37,21 @@ with one_line_errors("view3d", snakemake.log), atomic_path(snakemake.output[0]) 
                 pair["age"][b] = params.get("age")  # the mean over the ground-truth points
         pairs.append(pair)
     if f["method"]:
-        note = (f"{f['method']}, k={f['k']}: each target vertex takes the colour of the source vertex its map sends it to"
-                + ("; below, the geodesic error of each map at the target's ground-truth points" if errs else "")
-                + ". Drag to turn (all panels turn together), scroll to zoom.")
+        note = (
+            f"{f['method']}, k={f['k']}: each target vertex takes the colour of the source vertex its map sends it to"
+            + ("; below, the geodesic error of each map at the target's ground-truth points" if errs else "")
+            + ". Drag to turn (all panels turn together), scroll to zoom."
+        )
     else:
         note = "No matching method ran (see the notes): the shapes alone."
     with open(out, "w", encoding="utf-8") as fh:
-        fh.write(view3d_html(shapes, pairs, title=f"{f['dataset']}: every pair's maps in 3D", up=f["up"], note=note,
-                             colors={b["label"]: b["color"] for b in bases}))
+        fh.write(
+            view3d_html(
+                shapes,
+                pairs,
+                title=f"{f['dataset']}: every pair's maps in 3D",
+                up=f["up"],
+                note=note,
+                colors={b["label"]: b["color"] for b in bases},
+            )
+        )

@@ -28,15 +28,17 @@ def _install():
         if kind == "open" and len(args) > 2:
             mode, flags = args[1], args[2]
             if (isinstance(mode, str) and any(c in mode for c in "wax+")) or (
-                    mode is None and isinstance(flags, int) and flags & (os.O_WRONLY | os.O_RDWR | os.O_CREAT)):
+                mode is None and isinstance(flags, int) and flags & (os.O_WRONLY | os.O_RDWR | os.O_CREAT)
+            ):
                 kind = "write"
         path = os.path.abspath(path or ".")
         if not (path == _ROOT or path.startswith(_ROOT + os.sep)):
             return
         if kind == "open" and path.endswith((".py", ".pyc", ".so")):
             return  # code (the workflow's folder may be the working directory)
-        if event == "os.listdir" and (path in {os.path.abspath(p or ".") for p in sys.path}
-                                      or os.path.isfile(os.path.join(path, "__init__.py"))):
+        if event == "os.listdir" and (
+            path in {os.path.abspath(p or ".") for p in sys.path} or os.path.isfile(os.path.join(path, "__init__.py"))
+        ):
             return  # the import system looking for modules
         busy.append(1)
         try:
