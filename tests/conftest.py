@@ -5,8 +5,8 @@ repository). They skip when it is missing, except when ``PCGAU_REQUIRE_DATA=1`` 
 a missing folder fails them. The same holds for the tests in headless Chromium (the
 ``chromium`` fixture, :mod:`browser`) when the ``chromium`` executable is missing.
 
-``python -m pytest -n auto --dist loadfile -m "not slow"`` is the everyday subset (about 40 s on 2 cores). A test
-is ``slow`` when it is marked so, or when it uses the real meshes or a fixture that runs the
+``python -m pytest -q -n auto --dist loadfile -m "not slow"`` is the everyday subset (in under two minutes on 2 cores).
+A test is ``slow`` when it is marked so, or when it uses the real meshes or a fixture that runs the
 whole workflow (``SLOW_FIXTURES``): CI runs them all.
 """
 
