@@ -1,4 +1,7 @@
-"""Shared fixtures: where the real meshes are, and small generated meshes.
+"""Shared fixtures: where the real meshes are, small generated meshes, and the in-process
+command line (``cli``). Shared helpers are modules beside this file: :mod:`harness` (running
+Snakemake and the command line, checking their outputs), :mod:`meshes`, :mod:`realdata`,
+:mod:`browser`.
 
 Tests that need the real meshes read ``PCGAU_DATA`` (default ``../shared/data`` beside the
 repository). They skip when it is missing, except when ``PCGAU_REQUIRE_DATA=1`` (CI), where
@@ -71,14 +74,36 @@ def chromium():
         yield b
 
 
+@pytest.fixture
+def pair(tmp_path):
+    """Paths of a 500-vertex torus and a deformed copy with the same connectivity
+    (:func:`harness.write_pair`)."""
+    from harness import write_pair
+
+    return write_pair(tmp_path)
+
+
+@pytest.fixture
+def cli(capsys):
+    """Run ``pcgau.cli.main(argv)`` in-process: returns (exit code, stdout, stderr)."""
+    from pcgau.cli import main
+
+    def run(*argv):
+        code = main([str(a) for a in argv])
+        out, err = capsys.readouterr()
+        return code, out, err
+
+    return run
+
+
 @pytest.fixture(scope="module")
 def torus_centres(tmp_path_factory):
     """``(shape, D, centres)``: a small torus as a :class:`pcgau.shape.Shape`, 100 centres by
     farthest point sampling and the (n, 100) float32 geodesics from them (the inputs of the
     bases built on PC-GAU)."""
     import numpy as np
-
     from meshes import torus, write_off
+
     from pcgau.geodesics import geodesics_from
     from pcgau.sampling import sample_vertices
     from pcgau.shape import load_shape

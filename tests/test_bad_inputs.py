@@ -1,6 +1,6 @@
 """Bad input ends with exit code 2, one line ``pcgau: error: <what>: <problem>`` and no output.
 
-Every bad file is generated in ``tmp_path`` from a 500-vertex grid torus (see ``test_cli``).
+Every bad file is generated in ``tmp_path`` from a 500-vertex grid torus (:mod:`meshes`).
 Most cases run :func:`pcgau.cli.main` in-process; ``test_subprocess_...`` runs a few through
 ``python -m pcgau.cli`` to prove that the real process prints no traceback. Each bad mesh of
 ``meshes.BAD_MESHES`` is also checked through the library (``pcgau.load_shape``), and the
@@ -13,7 +13,7 @@ import os
 import h5py
 import numpy as np
 import pytest
-
+from harness import FAST_BASIS, run_pcgau, warning_lines
 from meshes import (
     BAD_MESHES,
     ODD_MESHES,
@@ -30,7 +30,6 @@ from meshes import (
     write_off,
     write_ply,
 )
-from test_cli import FAST_BASIS, cli, pair, run_subprocess  # noqa: F401 (fixtures)
 
 N_VERTS = 500
 
@@ -52,11 +51,6 @@ def check_one_warning(stderr, mesh, text):
     Python warning (``...py:NN: MeshWarning: ...`` and its source line)."""
     assert warning_lines(stderr) == [f"pcgau: warning: {mesh}: {text}"], stderr
     assert "MeshWarning" not in stderr and "Traceback" not in stderr
-
-
-def warning_lines(stderr):
-    """The lines of ``stderr`` that are warnings: pcgau's, or Python's (``...: SomeWarning: ...``)."""
-    return [ln for ln in stderr.splitlines() if ln.startswith("pcgau: warning:") or "Warning: " in ln]
 
 
 def basis_args(mesh, out, *extra):
@@ -497,7 +491,7 @@ def test_subprocess_prints_one_line_and_no_traceback(tmp_path, case):
         "usage": tmp_path / "none.off",
     }[case]
     extra = ["--sigma", "wide"] if case == "usage" else []
-    proc = run_subprocess("basis", mesh, *extra, "-o", tmp_path / "out.h5")
+    proc = run_pcgau("basis", mesh, *extra, "-o", tmp_path / "out.h5")
     expected = {
         "missing": f"pcgau: error: {mesh}: no such file",
         "nan": f"pcgau: error: {mesh}: 1 of {N_VERTS} vertices have NaN or infinite coordinates",
@@ -578,13 +572,11 @@ def test_subprocess_warning_is_one_line(tmp_path):
     """The real process: exit 0, one ``pcgau: warning:`` line, no Python warning lines; also
     for ``match``, which loads two meshes (one warning each) and computes both bases."""
     mesh = write_odd_mesh(tmp_path, "selfcontact")
-    proc = run_subprocess("basis", mesh, *FAST_BASIS, "--kind", "lb", "-o", tmp_path / "out.h5")
+    proc = run_pcgau("basis", mesh, *FAST_BASIS, "--kind", "lb", "-o", tmp_path / "out.h5")
     assert proc.returncode == 0, proc.stderr
     check_one_warning(proc.stderr, mesh, WARNINGS["selfcontact"])
     fins = write_odd_mesh(tmp_path, "fins")
-    proc = run_subprocess(
-        "match", mesh, fins, *FAST_BASIS, "--method", "gt", "--correspondence", "identity", "identity"
-    )
+    proc = run_pcgau("match", mesh, fins, *FAST_BASIS, "--method", "gt", "--correspondence", "identity", "identity")
     assert proc.returncode == 0, proc.stderr
     assert warning_lines(proc.stderr)[:2] == [
         f"pcgau: warning: {mesh}: {WARNINGS['selfcontact']}",
@@ -604,9 +596,9 @@ def test_seam_is_refused_because_it_cuts_the_surface():
     torus, a copy is 0.4 away from its original (its true distance is 0) and the LB spectrum
     moves; nothing in the message advises merging (ground truth indexes the vertices)."""
     import scipy.linalg as la
+    from meshes import _seam
 
     from pcgau import InputError, cotmatrix, geodesics_from, massmatrix, validate_mesh
-    from meshes import _seam
 
     V, F = torus()
     Vc, Fc = _seam(V, F)
@@ -625,7 +617,7 @@ def test_seam_is_refused_because_it_cuts_the_surface():
 @pytest.mark.parametrize("case", ["seam", "objnamedoff"])
 def test_subprocess_bad_mesh_is_one_line(tmp_path, case):
     mesh = write_bad_mesh(tmp_path, case)
-    proc = run_subprocess("basis", mesh, *FAST_BASIS, "-o", tmp_path / "out.h5")
+    proc = run_pcgau("basis", mesh, *FAST_BASIS, "-o", tmp_path / "out.h5")
     assert proc.returncode == 2 and proc.stdout == "" and "Traceback" not in proc.stderr
     assert proc.stderr.strip().splitlines()[-1].startswith(f"pcgau: error: {mesh}: {PROBLEMS[case]}")
     assert not (tmp_path / "out.h5").exists()

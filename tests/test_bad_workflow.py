@@ -12,14 +12,10 @@ Every Snakemake run of this module is started at once by the ``runs`` fixture (t
 overlap the one real run), in its own working directory under ``tmp_path``.
 """
 
-import subprocess
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 import yaml
-
+from harness import run_snakemake, stop, wait_for
 from meshes import (
     BAD_MESHES,
     PROBLEMS,
@@ -32,8 +28,6 @@ from meshes import (
     write_off,
 )
 
-REPO = Path(__file__).resolve().parent.parent
-SNAKEFILE = REPO / "Snakefile"
 TINY = {"bases": {"pcgau": {"q": 50, "sigma": 0.05}}, "k": 10, "methods": ["gt"], "figures": {"atoms": [1, 2]}}
 CASES = sorted(BAD_MESHES) + ["small"]  # "small": 30 vertices, fewer than q = 50
 TWO_THREAD_RULES = ("geodesics", "evalgeo", "basis_pcgau")
@@ -158,38 +152,14 @@ def runs(tmp_path_factory):
             config = yaml.safe_load(yaml.safe_dump(config).replace(str(root / "corr"), str(copy)))
         work = root / f"work_{name}"
         work.mkdir()
-        (work / "cfg.yaml").write_text(yaml.safe_dump(config))
-        cmd = [
-            sys.executable,
-            "-m",
-            "snakemake",
-            "--snakefile",
-            str(SNAKEFILE),
-            "--directory",
-            str(work),
-            "--cores",
-            "2",
-            *args,
-            "--configfile",
-            str(work / "cfg.yaml"),
-        ]
-        with open(work / "stdout.txt", "w") as out, open(work / "stderr.txt", "w") as err:  # files: no pipe to fill
-            procs[name] = (subprocess.Popen(cmd, cwd=work, stdout=out, stderr=err), work)
+        procs[name] = run_snakemake(work, config, *args, background=True)
     results = {}
     try:
-        for name, (proc, work) in procs.items():
-            proc.wait(timeout=900)
-            results[name] = (
-                subprocess.CompletedProcess(
-                    proc.args, proc.returncode, (work / "stdout.txt").read_text(), (work / "stderr.txt").read_text()
-                ),
-                work,
-                root,
-            )
+        for name, proc in procs.items():
+            results[name] = (wait_for(proc, timeout=900), proc.workdir, root)
     finally:
-        for proc, _ in procs.values():
-            if proc.poll() is None:
-                proc.kill()
+        for proc in procs.values():
+            stop(proc)
     return results
 
 

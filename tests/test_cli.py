@@ -1,54 +1,25 @@
 """The ``pcgau`` command line on small generated meshes and on two real FAUST shapes.
 
 Most runs call :func:`pcgau.cli.main` in-process (fast); a few run ``python -m pcgau.cli``
-in a subprocess to check the real exit code and output streams. The helpers here (a grid
-torus, an OFF writer, the in-process runner) are shared with ``test_bad_inputs.py``.
+in a subprocess to check the real exit code and output streams (``cli`` and ``pair`` are
+fixtures of ``conftest.py``; ``run_pcgau`` and ``FAST_BASIS`` come from :mod:`harness`).
 """
 
 import json
 import os
-import subprocess
-import sys
 
 import h5py
 import numpy as np
 import pytest
-
+from harness import FAST_BASIS, run_pcgau
 from meshes import torus, write_ints, write_off
+
 from pcgau import cli as pcgau_cli
 from pcgau import registry
 from pcgau.artifacts import read_basis
 from pcgau.cli import main
-from pcgau.shape import load_shape
 from pcgau.registry import Basis, Param
-
-FAST_BASIS = ["--q", "50", "--k", "20"]
-
-
-@pytest.fixture
-def pair(tmp_path):
-    """Paths of a 500-vertex torus and a deformed copy with the same connectivity."""
-    V, F = torus()
-    return write_off(tmp_path / "src.off", V, F), write_off(tmp_path / "tgt.off", torus(bend=0.15)[0], F)
-
-
-@pytest.fixture
-def cli(capsys):
-    """Run ``main(argv)`` in-process: returns (exit code, stdout, stderr)."""
-
-    def run(*argv):
-        code = main([str(a) for a in argv])
-        out, err = capsys.readouterr()
-        return code, out, err
-
-    return run
-
-
-def run_subprocess(*argv, cwd=None):
-    """Run ``python -m pcgau.cli`` in a subprocess."""
-    return subprocess.run(
-        [sys.executable, "-m", "pcgau.cli", *map(str, argv)], capture_output=True, text=True, cwd=cwd, timeout=600
-    )
+from pcgau.shape import load_shape
 
 
 def last_json(stdout):
@@ -378,7 +349,7 @@ def test_help_of_each_subcommand_explains_defaults_and_gives_an_example(capsys):
 
 
 def test_subprocess_runs_match_and_keeps_stdout_for_results(pair, tmp_path):
-    proc = run_subprocess(
+    proc = run_pcgau(
         "match",
         *pair,
         "--basis",
@@ -401,7 +372,7 @@ def test_subprocess_runs_match_and_keeps_stdout_for_results(pair, tmp_path):
 @pytest.mark.slow
 def test_faust_gt_pcgau_reaches_the_library_accuracy(data_dir, tmp_path):
     faust = data_dir / "faust"
-    proc = run_subprocess(
+    proc = run_pcgau(
         "match",
         faust / "tr_reg_000.off",
         faust / "tr_reg_007.off",

@@ -9,15 +9,13 @@ submitted).
 """
 
 import re
-import subprocess
-import sys
 from collections import Counter
 from concurrent.futures import ThreadPoolExecutor
 
 import pytest
+from harness import REPO, TABLES, check_ok, merged, run_snakemake
 
 from pcgau import workflow as wfc
-from test_workflow import REPO, TABLES, check_ok, merged, run_snakemake
 
 PROFILES = REPO / "profiles"
 
@@ -101,12 +99,9 @@ def test_the_sandbox_catches_rules_that_use_undeclared_files(tmp_path):
     (tmp_path / "a.txt").write_text("a")  # in the working directory, not in rule b's sandbox
     (tmp_path / "data").mkdir()
     (tmp_path / "data" / "x.txt").write_text("x")
-    proc = subprocess.run(
-        [sys.executable, "-m", "snakemake", "--profile", str(PROFILES / "local-cluster"), "--keep-going"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=600,
+    # the folder's own Snakefile, and the profile's jobs (no --cores)
+    proc = run_snakemake(
+        tmp_path, None, "--profile", PROFILES / "local-cluster", "--keep-going", snakefile=None, cores=None, timeout=600
     )
     assert proc.returncode != 0 and not (tmp_path / "b.txt").exists() and (tmp_path / "c.txt").read_text() == "[]"
     jobs = {j.name.split("-")[0]: j for j in (tmp_path / ".snakemake" / "local-cluster").iterdir()}

@@ -7,18 +7,15 @@ parameter)."""
 import importlib.util
 import json
 import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from harness import check_ok, merged, run_pcgau, run_snakemake, write_pair
 
-from meshes import torus, write_off
 from pcgau import metrics, pipeline, registry, tables
-from pcgau.shape import load_shape
 from pcgau import workflow as wfc
+from pcgau.shape import load_shape
 from pcgau.store import read_artifact
-from test_workflow import check_ok, merged, run_snakemake
 
 PLUGIN = '''
 """A random basis, orthonormal in the mass inner product (a plug-in for the tests)."""
@@ -83,43 +80,31 @@ def env_with(plugin):
 
 
 def test_the_plugin_basis_in_the_library_and_the_cli(plugin, tmp_path):
-    V, F = torus()
-    src = write_off(tmp_path / "src.off", V, F)
-    tgt = write_off(tmp_path / "tgt.off", torus(bend=0.15)[0], F)
+    src, tgt = write_pair(tmp_path)  # a 500-vertex torus and a deformed copy
     M = load_shape(src)
     Phi = pipeline.basis(M, "toyplug", k=12, seed=3)
     assert Phi.shape == (M.n, 12) and metrics.orthonormality_error(Phi, M.mass) < 1e-10
 
-    cli = [sys.executable, "-m", "pcgau.cli"]
     out = tmp_path / "toy.h5"
-    proc = subprocess.run(
-        cli + ["basis", str(src), "--kind", "toyplug", "--seed", "3", "--k", "12", "-o", str(out)],
-        capture_output=True,
-        text=True,
-        env=env_with(plugin),
-        timeout=120,
+    proc = run_pcgau(
+        "basis", src, "--kind", "toyplug", "--seed", "3", "--k", "12", "-o", out, env=env_with(plugin), timeout=120
     )
     assert proc.returncode == 0, proc.stderr
     d, p = read_artifact(out)
     assert p["kind"] == "toyplug" and p["seed"] == 3 and np.allclose(d["Phi"], Phi)
-    proc = subprocess.run(
-        cli
-        + [
-            "match",
-            str(src),
-            str(tgt),
-            "--basis",
-            "toyplug",
-            "--method",
-            "gt",
-            "--k",
-            "12",
-            "--correspondence",
-            "identity",
-            "identity",
-        ],
-        capture_output=True,
-        text=True,
+    proc = run_pcgau(
+        "match",
+        src,
+        tgt,
+        "--basis",
+        "toyplug",
+        "--method",
+        "gt",
+        "--k",
+        "12",
+        "--correspondence",
+        "identity",
+        "identity",
         env=env_with(plugin),
         timeout=120,
     )
@@ -129,26 +114,14 @@ def test_the_plugin_basis_in_the_library_and_the_cli(plugin, tmp_path):
     # without the plug-in the name is unknown, in one line
     env = dict(os.environ)
     env.pop("PCGAU_PLUGINS", None)
-    proc = subprocess.run(
-        cli + ["basis", str(src), "--kind", "toyplug", "-o", str(tmp_path / "x.h5")],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=120,
-    )
+    proc = run_pcgau("basis", src, "--kind", "toyplug", "-o", tmp_path / "x.h5", env=env, timeout=120)
     assert proc.returncode == 2 and "invalid choice: 'toyplug'" in proc.stderr and not (tmp_path / "x.h5").exists()
 
 
 def test_a_plugin_that_fails_to_import_is_one_line(tmp_path):
     bad = tmp_path / "broken.py"
     bad.write_text("raise RuntimeError('half-written plug-in')\n")
-    proc = subprocess.run(
-        [sys.executable, "-m", "pcgau.cli", "basis", "--help"],
-        capture_output=True,
-        text=True,
-        env=dict(os.environ, PCGAU_PLUGINS=str(bad)),
-        timeout=120,
-    )
+    proc = run_pcgau("basis", "--help", env=dict(os.environ, PCGAU_PLUGINS=str(bad)), timeout=120)
     assert proc.returncode == 2
     assert (
         proc.stderr.strip() == f"pcgau: error: PCGAU_PLUGINS: cannot import {bad}: RuntimeError: half-written plug-in"

@@ -14,12 +14,9 @@ import warnings
 import numpy as np
 import pytest
 import scipy.sparse.linalg as sla
-from scipy.sparse.csgraph import dijkstra
-
+from harness import TABLES, check_ok, run_pcgau, run_snakemake, warning_lines
 from meshes import cut_along
-from test_bad_inputs import warning_lines
-from test_cli import run_subprocess
-from test_workflow import TABLES, check_ok, run_snakemake
+from scipy.sparse.csgraph import dijkstra
 
 REMESHED = ("tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023")
 # what each file's warning says after "<file>: " (None: no warning)
@@ -60,7 +57,7 @@ def test_cli_basis_of_tr_reg_007_warns_once(data_dir, tmp_path):
 
     mesh = data_dir / "faust_remeshed" / "tr_reg_007.off"
     out = tmp_path / "007.h5"
-    proc = run_subprocess("basis", mesh, "--kind", "pcgau", "--q", "300", "--k", "30", "-o", out)
+    proc = run_pcgau("basis", mesh, "--kind", "pcgau", "--q", "300", "--k", "30", "-o", out)
     assert proc.returncode == 0, proc.stderr
     assert warning_lines(proc.stderr) == [f"pcgau: warning: {expected_warning(mesh, 'tr_reg_007')}"], proc.stderr
     assert "MeshWarning" not in proc.stderr and "Traceback" not in proc.stderr

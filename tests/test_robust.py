@@ -24,8 +24,6 @@ import json
 import os
 import shutil
 import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -33,11 +31,10 @@ import h5py
 import numpy as np
 import pytest
 import yaml
+from harness import TABLES, check_ok, run_snakemake
 
 import pcgau
 from pcgau.store import file_digest, read_artifact
-
-REPO = Path(__file__).resolve().parent.parent
 
 # The smallest config that runs every stage: 2 shapes (one with its own connectivity), 1 pair.
 SMALL = {
@@ -54,9 +51,9 @@ SMALL = {
     "zoomout": {"k0": 10},
     "figures": {"atoms": [1, 2]},
 }
-N_ARTIFACTS = (
-    2 * 4 + 2 * 2 + 1 + 6 + 6 + 2 * 2
-)  # shapes, fps, geodesics, evalgeo; bases; descriptors; maps; pair and shape metrics
+# shapes, fps, geodesics, evalgeo; bases; descriptors; maps; pair and shape metrics
+N_ARTIFACTS = 2 * 4 + 2 * 2 + 1 + 6 + 6 + 2 * 2
+# wall-clock times drawn or listed: differ between any two runs
 VARYING = {
     "results/figures/times.png",
     "results/figures/times.pdf",
@@ -64,39 +61,11 @@ VARYING = {
     "results/tables/benchmarks.md",
     "results/tables/benchmarks.html",
 }
-TABLES = [
-    f"results/tables/{t}.csv" for t in ("pairs", "shapes", "table1", "table2")
-]  # wall-clock times drawn: differs between any two runs
 
 
-def snakemake(workdir, *args):
-    """The command line of the workflow in ``workdir`` with the SMALL config."""
-    cfg = Path(workdir) / "cfg.yaml"
-    if not cfg.exists():
-        cfg.write_text(yaml.safe_dump(SMALL))
-    return [
-        sys.executable,
-        "-m",
-        "snakemake",
-        "--snakefile",
-        str(REPO / "Snakefile"),
-        "--directory",
-        str(workdir),
-        "--cores",
-        "2",
-        *args,
-        "--configfile",
-        str(cfg),
-    ]  # --configfile last: it takes every following word
-
-
-def run(workdir, *args, timeout=900):
-    return subprocess.run(snakemake(workdir, *args), capture_output=True, text=True, timeout=timeout, cwd=workdir)
-
-
-def check_ok(proc):
-    assert proc.returncode == 0, f"snakemake failed ({proc.returncode}):\n{proc.stderr[-4000:]}"
-    return proc
+def run(workdir, *args, timeout=900, background=False):
+    """The workflow in ``workdir`` with the SMALL config (:func:`harness.run_snakemake`)."""
+    return run_snakemake(workdir, SMALL, *args, timeout=timeout, background=background)
 
 
 def result_files(workdir):
@@ -177,9 +146,7 @@ def clean(tmp_path_factory):
 def kill_in_the_middle(work):
     """Start the workflow, SIGKILL its whole process group once some but not all artifacts
     exist (preferably while one is being written), and return what existed then."""
-    proc = subprocess.Popen(
-        snakemake(work), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=work, start_new_session=True
-    )
+    proc = run(work, background=True)  # in a session of its own: its process group is the run and its jobs
     try:
         deadline, ready_at = time.monotonic() + 600, None
         while time.monotonic() < deadline and proc.poll() is None:

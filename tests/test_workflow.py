@@ -1,8 +1,9 @@
 """The Snakemake workflow: config checks, tables, and end-to-end runs in temporary folders.
 
 Each run calls ``python -m snakemake --snakefile <repo>/Snakefile --directory <tmp>`` with a
-small config, so the repository itself is never written to. Runs on the real meshes use the
-``data_dir`` fixture (``PCGAU_DATA``; skipped when missing unless ``PCGAU_REQUIRE_DATA=1``).
+small config (:func:`harness.run_snakemake`), so the repository itself is never written to.
+Runs on the real meshes use the ``data_dir`` fixture (``PCGAU_DATA``; skipped when missing
+unless ``PCGAU_REQUIRE_DATA=1``).
 """
 
 import base64
@@ -20,15 +21,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from harness import DEFAULT_CONFIG, REPO, SNAKEFILE, TABLES, check_ok, merged, run_snakemake
 
 from pcgau import tables
 from pcgau import workflow as wfc
 from pcgau.errors import InputError
 from pcgau.workflow.report import job_stats
-
-REPO = Path(__file__).resolve().parent.parent
-SNAKEFILE = REPO / "Snakefile"
-DEFAULT_CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
 
 # A tiny synthetic experiment: 3 shapes of ~1000 vertices, 2 pairs, all three methods.
 TINY = {
@@ -47,46 +45,10 @@ TINY = {
 }
 
 
-def run_snakemake(workdir, config=None, *args, timeout=1800, env=None):
-    """Run the workflow in ``workdir`` with ``config`` (written to cfg.yaml) merged over the
-    default (and the environment ``env``, default this process's)."""
-    workdir = Path(workdir)
-    workdir.mkdir(parents=True, exist_ok=True)
-    cmd = [
-        sys.executable,
-        "-m",
-        "snakemake",
-        "--snakefile",
-        str(SNAKEFILE),
-        "--directory",
-        str(workdir),
-        "--cores",
-        "2",
-    ]
-    cmd += list(args)  # before --configfile, which takes every following word as a file
-    if config is not None:
-        (workdir / "cfg.yaml").write_text(yaml.safe_dump(config))
-        cmd += ["--configfile", str(workdir / "cfg.yaml")]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=workdir, env=env)
-
-
-def check_ok(proc):
-    assert proc.returncode == 0, f"snakemake failed ({proc.returncode}):\n{proc.stderr[-4000:]}"
-    return proc
-
-
 def planned_jobs(workdir, config):
     """Rule -> job count of a dry run (the "Job stats" table), {} when nothing is to be done."""
     proc = check_ok(run_snakemake(workdir, config, "--dry-run", "--quiet", "rules"))
     return job_stats(proc.stdout + proc.stderr)
-
-
-TABLES = [
-    "results/tables/table1.csv",
-    "results/tables/table2.csv",
-    "results/tables/pairs.csv",
-    "results/tables/shapes.csv",
-]
 
 
 def with_datasets(base, **datasets):
@@ -97,18 +59,6 @@ def with_datasets(base, **datasets):
 
 
 # ----- the plan, without Snakemake ---------------------------------------------------------------
-
-
-def merged(config):
-    """What Snakemake's recursive merge makes of the default config and ``config``."""
-
-    def merge(a, b):
-        out = dict(a)
-        for k, v in b.items():
-            out[k] = merge(a[k], v) if isinstance(v, dict) and isinstance(a.get(k), dict) else v
-        return out
-
-    return merge(DEFAULT_CONFIG, config)
 
 
 @pytest.fixture(scope="module")
