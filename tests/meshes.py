@@ -185,7 +185,8 @@ PROBLEMS = {
     "inf": "1 of 500 vertices have NaN or infinite coordinates",
     "missingvertex": "line 506: a face refers to vertex 507, but the file has 500 vertices",
     "zeroarea": "2 degenerate (zero-area) triangles (first: ",
-    "seam": "the surface is cut along a seam: 12 boundary edges lie on other boundary edges (e.g. edge 0-20 on edge 0-500)",
+    "seam": "the surface is cut along a seam: 12 boundary edges lie on other boundary edges "
+    "(e.g. edge 0-20 on edge 0-500)",
     "disconnected": "mesh is disconnected (2 components of 500, 80 vertices)",
     "isolated": "1 vertices belong to no triangle (first: 500)",
 }
@@ -235,7 +236,8 @@ ODD_MESHES = {
     "slivers": _torus_with(_slivers),
 }
 WARNINGS = {
-    "selfcontact": "2 vertices share a position with another vertex (self-contact, e.g. 10 and 250); accepted, nothing merged",
+    "selfcontact": "2 vertices share a position with another vertex (self-contact, e.g. 10 and 250); "
+    "accepted, nothing merged",
     "fins": "3 non-manifold edges (shared by more than two triangles, e.g. 0-20); accepted, nothing removed",
     "bowtie": None,
     "slivers": None,

@@ -21,13 +21,13 @@ def set_root(path):
     _ROOT["data"] = path
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def shape(rel):
     """A :class:`pcgau.shape.Shape` from a path relative to the data folder."""
     return load_shape(_ROOT["data"] / rel)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def pcgau_basis(rel, k=K, q=Q, sigma=SIGMA):
     return pipeline.basis(shape(rel), "pcgau", k=k, q=q, sigma=sigma)
 

@@ -14,9 +14,9 @@ import time
 import h5py
 import numpy as np
 import pytest
+from meshes import torus
 
 import pcgau
-from meshes import torus
 from pcgau import store
 from pcgau.artifacts import read_basis, read_shape, write_shape
 from pcgau.errors import InputError
@@ -264,7 +264,6 @@ def test_a_missing_dataset_is_reported_as_incomplete(tmp_path):
 
 def test_typed_views_and_inspect_report_corruption(tmp_path, capsys):
     from pcgau.cli import main
-
     from pcgau.shape import Shape
 
     V, F = torus()

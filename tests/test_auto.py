@@ -5,8 +5,8 @@ import warnings
 
 import numpy as np
 import pytest
-
 from meshes import torus, write_off
+
 from pcgau import auto, bases, pipeline, registry
 from pcgau.correspondence import Correspondence
 from pcgau.errors import InputError, MeshWarning

@@ -47,7 +47,7 @@ def check_error(result, what, problem):
 
 
 def check_one_warning(stderr, mesh, text):
-    """stderr holds exactly one warning, the line ``pcgau: warning: <mesh>: <text>``, and no
+    """``stderr`` holds exactly one warning, the line ``pcgau: warning: <mesh>: <text>``, and no
     Python warning (``...py:NN: MeshWarning: ...`` and its source line)."""
     assert warning_lines(stderr) == [f"pcgau: warning: {mesh}: {text}"], stderr
     assert "MeshWarning" not in stderr and "Traceback" not in stderr
@@ -624,7 +624,7 @@ def test_subprocess_bad_mesh_is_one_line(tmp_path, case):
 
 
 def test_failed_load_keeps_the_working_directory(tmp_path, monkeypatch):
-    """pymeshlab moves into the file's folder and stays there when reading fails."""
+    """``pymeshlab`` moves into the file's folder and stays there when reading fails."""
     from pcgau import InputError, load_mesh
 
     (tmp_path / "data").mkdir()
@@ -641,7 +641,8 @@ def test_failed_load_keeps_the_working_directory(tmp_path, monkeypatch):
         (
             "mesh.txt",
             "off",
-            "unsupported extension '.txt' (pcgau reads .off .ply .obj .stl .mat); its content looks like OFF: rename it to .off",
+            "unsupported extension '.txt' (pcgau reads .off .ply .obj .stl .mat); "
+            "its content looks like OFF: rename it to .off",
         ),
         ("mesh", "off", "no file extension (pcgau reads .off .ply .obj .stl .mat); its content looks like OFF"),
         ("mesh.xyz", "garbage", "unsupported extension '.xyz' (pcgau reads .off .ply .obj .stl .mat)"),
@@ -670,7 +671,7 @@ def _stl(path, binary, V, F):
 
 @pytest.mark.parametrize("binary", [True, False])
 def test_stl_facet_with_nan_corner(cli, tmp_path, out, binary):
-    """pymeshlab drops STL facets with a NaN corner; the file declares how many there were."""
+    """``pymeshlab`` drops STL facets with a NaN corner; the file declares how many there were."""
     import struct
 
     mesh = _stl(tmp_path / "nan.stl", binary, *torus())
@@ -862,7 +863,8 @@ def test_bad_correspondence_text_stops_the_plan(user_meshes):
         (
             "vts",
             [5, 100],
-            "config datasets.mine.landmarks: vts row 100 out of range: the .vts files have 100 rows (0-based rows 0..99)",
+            "config datasets.mine.landmarks: vts row 100 out of range: "
+            "the .vts files have 100 rows (0-based rows 0..99)",
         ),
         ("map", [0, 500], "config datasets.mine.landmarks: vertex id 500 out of range for {d}/s0.off (500 vertices)"),
         ("vts", {"fps": 101}, "config datasets.mine.landmarks: fps: 101 exceeds the 100 corresponded points"),

@@ -2,11 +2,12 @@
 
 Two user datasets: ``good`` (a closed torus, a torus with a hole and a torus with three
 non-manifold edges, accepted with a warning; identity correspondence) and ``bad`` (one usable
-torus, every bad mesh of ``meshes.BAD_MESHES`` and one with fewer vertices than q). Without ``--keep-going`` the run stops before any job with one line per bad
-mesh; with it, each bad mesh's ``unusable_mesh`` job fails with that mesh's one-line message,
-the ``bad`` dataset (one usable mesh left: nothing to match) is left out with a note, and the
-``good`` dataset goes on to the tables. Bad correspondences and configs stop every run, with
-``--keep-going`` too, before any job.
+torus, every bad mesh of ``meshes.BAD_MESHES`` and one with fewer vertices than q). Without
+``--keep-going`` the run stops before any job with one line per bad mesh; with it, each bad
+mesh's ``unusable_mesh`` job fails with that mesh's one-line message, the ``bad`` dataset (one
+usable mesh left: nothing to match) is left out with a note, and the ``good`` dataset goes on
+to the tables. Bad correspondences and configs stop every run, with ``--keep-going`` too,
+before any job.
 
 Every Snakemake run of this module is started at once by the ``runs`` fixture (the parses
 overlap the one real run), in its own working directory under ``tmp_path``.
@@ -131,10 +132,14 @@ def swap_vts(corr, run):
 CONFIG_ERRORS = {
     "vts_length": "config datasets.corr.correspondence: {corr}/c1.vts has 99 rows but {corr}/c0.vts has 100: "
     ".vts files must list the same template points",
-    "vts_range": "config datasets.corr.correspondence: {corr}/c1.vts: vts indices must be 1-based vertex ids in 1..500 (found 1..501)",
-    "map_length": "config datasets.corr.maps: {corr}/c0_c1.map: map has 499 entries but the target mesh has 500 vertices (source c0, target c1)",
-    "map_range": "config datasets.corr.maps: {corr}/c1_c0.map: map indices must be 0-based source vertex ids in 0..499 (found 0..500) (source c1, target c0)",
-    "landmarks": "config datasets.corr.landmarks: vts row 100 out of range: the .vts files have 100 rows (0-based rows 0..99)",
+    "vts_range": "config datasets.corr.correspondence: {corr}/c1.vts: "
+    "vts indices must be 1-based vertex ids in 1..500 (found 1..501)",
+    "map_length": "config datasets.corr.maps: {corr}/c0_c1.map: "
+    "map has 499 entries but the target mesh has 500 vertices (source c0, target c1)",
+    "map_range": "config datasets.corr.maps: {corr}/c1_c0.map: "
+    "map indices must be 0-based source vertex ids in 0..499 (found 0..500) (source c1, target c0)",
+    "landmarks": "config datasets.corr.landmarks: "
+    "vts row 100 out of range: the .vts files have 100 rows (0-based rows 0..99)",
     "k_above_q": "config k: k=60 exceeds q=50: a PC-GAU basis has at most q atoms",
     "unknown_key": "config (top level): Additional properties are not allowed ('metric' was unexpected)",
 }

@@ -144,7 +144,7 @@ def test_match_zoomout_with_landmarks_and_without_correspondence(cli, pair):
     # the matching stage reports its progress (it was silent for 46 s on a 19k-vertex pair)
     lines = stderr.splitlines()
     assert "  NO17: descriptors from 40 LB eigenpairs of each shape" in lines and "  ZoomOut: 10 to 20 atoms" in lines
-    assert lines.index("  ZoomOut: 10 to 20 atoms") > next(i for i, l in enumerate(lines) if l.startswith("matching"))
+    assert lines.index("  ZoomOut: 10 to 20 atoms") > next(i for i, ln in enumerate(lines) if ln.startswith("matching"))
 
     code, stdout, _ = cli("match", *pair, *fast)
     result = last_json(stdout)
@@ -180,7 +180,7 @@ def test_match_zoomout_upsampled_in_lb(cli, pair):
 
 
 def toyrand(shape, k, seed=0, scale=1.0):
-    """k random atoms (``scale`` times Gaussian noise), orthonormalized in the mass inner product."""
+    """``k`` random atoms (``scale`` times Gaussian noise), orthonormalized in the mass inner product."""
     a = shape.mass.diagonal()
     R = scale * np.random.default_rng(seed).standard_normal((shape.n, k))
     Q, _ = np.linalg.qr(np.sqrt(a)[:, None] * R)

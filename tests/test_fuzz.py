@@ -23,9 +23,9 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+from meshes import grid, torus, torus_with_hole, write_obj, write_off, write_ply
 
 import pcgau
-from meshes import grid, torus, torus_with_hole, write_obj, write_off, write_ply
 from pcgau.synthetic import subdivide
 
 
@@ -396,7 +396,7 @@ def test_an_obj_face_beyond_the_vertices_is_an_input_error_not_a_crash(tmp_path)
 
 @pytest.mark.parametrize("index", [-1, 96, 500])
 def test_an_off_face_beyond_the_vertices_is_an_input_error_not_a_crash(tmp_path, index):
-    """pymeshlab's OFF reader corrupts memory on a face index outside the vertices: the test
+    """``pymeshlab``'s OFF reader corrupts memory on a face index outside the vertices: the test
     suite's 500-vertex file with index 507 killed a pytest worker once on 2026-12-16. Checked
     before pymeshlab reads the file, with comments and blank lines in it too."""
     V, F = torus(12, 8)

@@ -12,8 +12,8 @@ import sys
 
 import numpy as np
 import pytest
-
 from meshes import torus, write_off
+
 from pcgau import pipeline
 from pcgau.correspondence import Correspondence
 from pcgau.errors import InputError
@@ -120,7 +120,7 @@ SRC, TGT = "faust/tr_reg_000.off", "faust/tr_reg_020.off"
 
 @pytest.fixture(scope="module")
 def faust(real):
-    """pyFM's FunctionalMapping on the pair with pcgau's PC-GAU bases (the realdata cache's), after
+    """``pyFM``'s FunctionalMapping on the pair with pcgau's PC-GAU bases (the realdata cache's), after
     pyFM's preprocess (keeping the basis) and with pyFM's LB WKS descriptors."""
     from pyFM.functional import FunctionalMapping
 
@@ -178,7 +178,7 @@ def test_faust_gt_map_pyfm_equals_pcgau(faust):
 
 
 def test_faust_zoomout_pyfm_equals_pcgau(faust):
-    """pyFM's fit at 20 atoms (its LB WKS descriptors), then ZoomOut 20 -> 60 from that one C0
+    """``pyFM``'s fit at 20 atoms (its LB WKS descriptors), then ZoomOut 20 -> 60 from that one C0
     by pyFM (zoomout_refine, 40 steps of 1) and by pcgau (pipeline.zoomout_map, as match runs it
     after NO17). Both iterate the same projection and nearest-neighbour step (measured: identical
     final maps, AGE 0.00978 on both sides); a near-tie settled otherwise in one of the 41 searches

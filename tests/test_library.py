@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 import scipy.io
 import scipy.sparse.csgraph as csgraph
+from meshes import lumpy_torus, torus, write_off
 from scipy.spatial import cKDTree
 
 import pcgau
 from pcgau import bases, descriptors, geodesics, metrics
-from meshes import lumpy_torus, torus, write_off
 
 
 @pytest.fixture(scope="module")

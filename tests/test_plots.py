@@ -289,7 +289,10 @@ def test_sweep_selection(tmp_path, toy):
     )
     assert rows[0]["normalize"] is True and rows[3]["normalize"] is False  # CSV true/false read as bools
     reference = {"pcgau": {"q": 1000, "sigma": 0.05, "normalize": True}, "toy": {"seed": 0}, "lb": {}}
-    picked = lambda sweep: [r["age"] for r in plots.sweep_rows(rows, sweep)]
+
+    def picked(sweep):
+        return [r["age"] for r in plots.sweep_rows(rows, sweep)]
+
     assert picked({"basis": "pcgau", "param": "sigma", "reference": reference, "k": 60}) == [
         1.0,
         2.0,
@@ -403,10 +406,11 @@ def run_adapter(name, output, inputs, params, wildcards=None, dpi=plots.DPI, che
 def artifacts(tmp_path, toy):
     """Shape, basis, metrics, map and pair-metrics files of three bases on two small tori, and
     the figure parameters of the workflow's plan."""
+    from meshes import write_off
+
     from pcgau.artifacts import write_shape
     from pcgau.shape import load_shape
     from pcgau.store import write_artifact
-    from meshes import write_off
 
     rng = np.random.default_rng(1)
     shapes = {}

@@ -8,10 +8,10 @@ import functools
 import numpy as np
 import pytest
 
-from pcgau import metrics, pipeline
-from pcgau.shape import load_shape
+from pcgau import pipeline
 from pcgau.correspondence import Correspondence
 from pcgau.descriptors import no17_descriptors
+from pcgau.shape import load_shape
 
 # same person (000/007, 020/023) and across persons; all 12 ordered pairs are in
 # benchmarks/paper_numbers.py (NO17 -28.6%, ZoomOut -23.4% mean RE), four keep CI's time
@@ -23,7 +23,7 @@ PAIRS = [
 ]
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def landmarks_and_descriptors(real, a, b):
     """The pair's landmarks and NO17 descriptors (from LB, so shared by both bases and methods)."""
     M, N = real.shape(f"faust/{a}.off"), real.shape(f"faust/{b}.off")
@@ -31,7 +31,7 @@ def landmarks_and_descriptors(real, a, b):
     return lm, no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def our_age(real, a, b, kind, method):
     ra, rb = f"faust/{a}.off", f"faust/{b}.off"
     M, N = real.shape(ra), real.shape(rb)
@@ -57,7 +57,7 @@ def test_faust_zoomout_pcgau_beats_lb(real):
 
 
 def pyfm_ages(real, a, b):
-    """pyFM's own pipeline on the same unit-area meshes: NO17-like fit at k=60, and fit at
+    """``pyFM``'s own pipeline on the same unit-area meshes: NO17-like fit at k=60, and fit at
     k=20 followed by its ZoomOut to 60. Returns (age_fit60, age_zoomout)."""
     from pyFM.functional import FunctionalMapping
     from pyFM.mesh import TriMesh

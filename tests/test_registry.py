@@ -9,12 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-
 from meshes import torus, write_off
+
 from pcgau import cli, metrics, pipeline, registry
-from pcgau.shape import load_shape
 from pcgau import workflow as wfc
 from pcgau.errors import InputError
+from pcgau.shape import load_shape
 
 REPO = Path(__file__).resolve().parent.parent
 CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
@@ -22,7 +22,7 @@ SCHEMA = yaml.safe_load((REPO / "config" / "schema.yaml").read_text())
 
 
 def toy_compute(shape, k, seed=0):
-    """k random functions, orthonormalized in the mass inner product."""
+    """``k`` random functions, orthonormalized in the mass inner product."""
     a = shape.mass.diagonal()
     X = np.random.default_rng(seed).standard_normal((shape.n, k))
     Q, _ = np.linalg.qr(np.sqrt(a)[:, None] * X)

@@ -91,7 +91,6 @@ def test_a_seam_on_a_real_mesh_breaks_the_numbers_so_it_is_refused(data_dir):
         geodesic_pairs,
         geodesics_from,
         load_mesh,
-        normalize_area,
         p2p_from_fmap,
         validate_mesh,
     )

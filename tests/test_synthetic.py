@@ -52,7 +52,7 @@ def test_same_seed_gives_identical_bytes(folder, tmp_path):
 def test_seed_changes_the_body():
     a, b = syn.make_body(0), syn.make_body(1)
     assert not np.allclose(a.radii, b.radii)
-    assert not np.allclose([l.length for l in a.limbs], [l.length for l in b.limbs])
+    assert not np.allclose([limb.length for limb in a.limbs], [limb.length for limb in b.limbs])
 
 
 def test_every_shape_is_a_valid_connected_well_shaped_mesh(meshes):

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from pcgau import bases, pipeline, registry, variants
-from pcgau.shape import load_shape
 from pcgau import workflow as wfc
 from pcgau.correspondence import Correspondence
+from pcgau.shape import load_shape
 
 
 def a_orthonormality(Phi, S):

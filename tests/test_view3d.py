@@ -10,8 +10,8 @@ import re
 
 import numpy as np
 import pytest
-from matplotlib import image as mimage
 from browser import BrowserError
+from matplotlib import image as mimage
 from meshes import lumpy_torus, torus
 
 from pcgau.plots import coordinate_colors, resolve_view, view_frame
@@ -257,8 +257,8 @@ def test_more_bases_than_two_rows_fit_share_one_row(tmp_path, chromium):
         canvases = "document.querySelectorAll('.gl-container canvas').length"
         assert page.evaluate(canvases) == 9 and page.evaluate("document.getElementById('rows').hidden") is False
         page.evaluate(
-            "(() => { const s = document.getElementById('row'); s.value = 'error'; s.dispatchEvent(new Event('change'));"
-            " return window.view3dReady.then(() => true); })()"
+            "(() => { const s = document.getElementById('row'); s.value = 'error';"
+            " s.dispatchEvent(new Event('change')); return window.view3dReady.then(() => true); })()"
         )
         titles = page.evaluate("document.getElementById('view').layout.annotations.map(a => a.text)")
         assert titles[1].startswith("error, B0 (AGE ") and len(titles) == 9

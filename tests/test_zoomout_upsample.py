@@ -7,15 +7,15 @@ import warnings
 
 import numpy as np
 import pytest
+from meshes import lumpy_torus
 
 from pcgau import fmaps, mesh, metrics, pipeline
-from pcgau.shape import Shape, load_shape
 from pcgau.bases import pc_gau_basis
 from pcgau.correspondence import Correspondence
 from pcgau.descriptors import no17_descriptors
 from pcgau.errors import InputError
 from pcgau.p2p import fmap_from_p2p, p2p_from_fmap
-from tests.meshes import lumpy_torus
+from pcgau.shape import Shape, load_shape
 
 
 def _shape(V, F, name):
