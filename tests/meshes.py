@@ -2,6 +2,8 @@
 
 import numpy as np
 
+N_VERTS = 500  # vertices of torus() at its default size
+
 
 def torus(nu=25, nv=20, bend=0.0):
     """A closed grid torus: V (nu*nv, 3), F (2*nu*nv, 3).

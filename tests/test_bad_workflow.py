@@ -1,24 +1,27 @@
-"""Bad meshes, correspondences and configs through Snakemake (issue 5, items 1 and 2).
+"""Bad meshes, correspondences and configs in the workflow (issue 5, items 1 and 2): checked by
+the plan (``pcgau.workflow.make_plan``) before any job, and through Snakemake.
 
-Two user datasets: ``good`` (a closed torus, a torus with a hole and a torus with three
-non-manifold edges, accepted with a warning; identity correspondence) and ``bad`` (one usable
-torus, every bad mesh of ``meshes.BAD_MESHES`` and one with fewer vertices than q). Without
-``--keep-going`` the run stops before any job with one line per bad mesh; with it, each bad
-mesh's ``unusable_mesh`` job fails with that mesh's one-line message, the ``bad`` dataset (one
-usable mesh left: nothing to match) is left out with a note, and the ``good`` dataset goes on
-to the tables. Bad correspondences and configs stop every run, with ``--keep-going`` too,
-before any job.
+Through Snakemake, two user datasets: ``good`` (a closed torus, a torus with a hole and a torus
+with three non-manifold edges, accepted with a warning; identity correspondence) and ``bad`` (one
+usable torus, every bad mesh of ``meshes.BAD_MESHES`` and one with fewer vertices than q).
+Without ``--keep-going`` the run stops before any job with one line per bad mesh; with it, each
+bad mesh's ``unusable_mesh`` job fails with that mesh's one-line message, the ``bad`` dataset (one
+usable mesh left: nothing to match) is left out with a note, and the ``good`` dataset goes on to
+the tables. Bad correspondences and configs stop every run, with ``--keep-going`` too, before any
+job.
 
 Every Snakemake run of this module is started at once by the ``runs`` fixture (the parses
-overlap the one real run), in its own working directory under ``tmp_path``.
+overlap the one real run), in its own working directory under ``tmp_path``. The same bad files
+through the library and the command line are in ``test_bad_library.py`` and ``test_bad_cli.py``.
 """
 
 import numpy as np
 import pytest
 import yaml
-from harness import run_snakemake, stop, wait_for
+from harness import REPO, run_snakemake, stop, wait_for
 from meshes import (
     BAD_MESHES,
+    N_VERTS,
     PROBLEMS,
     WARNINGS,
     torus,
@@ -248,3 +251,300 @@ def test_bad_correspondence_or_config_stops_before_any_job_even_with_keep_going(
     assert lines == [expected], proc.stderr[-3000:]
     assert "Traceback" not in proc.stderr
     assert not (work / "results").exists()
+
+
+# --- the workflow's correspondences and config, checked by the plan before any job -------------
+
+PLAN_BASE = {"bases": {"pcgau": {"q": 50, "sigma": 0.05}}, "k": 10, "methods": ["gt"]}
+
+
+def plan_config(**datasets):
+    return dict(PLAN_BASE, datasets={"synthetic": {"enabled": False}, **datasets})
+
+
+@pytest.fixture
+def user_meshes(tmp_path):
+    """Three 500-vertex tori (same connectivity) with .vts files of 100 rows, and 0-based maps."""
+    folder = tmp_path / "user"
+    folder.mkdir()
+    for i, bend in enumerate((0.0, 0.1, 0.2)):
+        write_off(folder / f"s{i}.off", torus(bend=bend)[0], torus()[1])
+        write_ints(folder / f"s{i}.vts", np.arange(1, 101) * 5)
+    for a in range(3):
+        for b in range(3):
+            if a != b:
+                write_ints(folder / f"s{a}_s{b}.map", np.arange(N_VERTS))
+    return folder
+
+
+def plan_error(config, **kwargs):
+    from pcgau import workflow as wfc
+
+    with pytest.raises(wfc.ConfigError) as exc:
+        wfc.make_plan(config, **kwargs)
+    assert "\n" not in str(exc.value)
+    return str(exc.value)
+
+
+def test_good_user_config_makes_a_plan(user_meshes):
+    from pcgau import workflow as wfc
+
+    for corr, extra in (
+        ("vts", {"landmarks": [0, 99]}),
+        ("identity", {"landmarks": [0, 499]}),
+        ("map", {"maps": str(user_meshes / "{source}_{target}.map"), "landmarks": [0, 499]}),
+    ):
+        plan = wfc.make_plan(plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": corr, **extra}))
+        assert plan.datasets["mine"].n == {"s0": 500, "s1": 500, "s2": 500} and not plan.bad_meshes
+
+
+@pytest.mark.parametrize(
+    "corr, edit, message",
+    [
+        (
+            "vts",
+            ("s1.vts", np.arange(1, 100)),
+            "config datasets.mine.correspondence: {d}/s1.vts has 99 rows but {d}/s0.vts has 100: "
+            ".vts files must list the same template points",
+        ),
+        (
+            "vts",
+            ("s2.vts", np.r_[np.arange(1, 100), 501]),
+            "config datasets.mine.correspondence: {d}/s2.vts: vts indices must be "
+            "1-based vertex ids in 1..500 (found 1..501)",
+        ),
+        (
+            "vts",
+            ("s0.vts", np.r_[0, np.arange(1, 100)]),
+            "{d}/s0.vts: vts indices must be 1-based vertex ids in 1..500 (found 0..99)",
+        ),
+        (
+            "map",
+            ("s0_s2.map", np.arange(N_VERTS - 1)),
+            "config datasets.mine.maps: {d}/s0_s2.map: map has 499 entries but the target "
+            "mesh has 500 vertices (source s0, target s2)",
+        ),
+        (
+            "map",
+            ("s2_s1.map", np.r_[np.arange(N_VERTS - 1), N_VERTS]),
+            "config datasets.mine.maps: {d}/s2_s1.map: map indices must be "
+            "0-based source vertex ids in 0..499 (found 0..500)",
+        ),
+        (
+            "map",
+            ("s1_s0.map", np.r_[-1, np.arange(N_VERTS - 1)]),
+            "{d}/s1_s0.map: map indices must be 0-based source vertex ids",
+        ),
+    ],
+)
+def test_bad_correspondence_files_stop_the_plan(user_meshes, corr, edit, message):
+    write_ints(user_meshes / edit[0], edit[1])
+    extra = {"maps": str(user_meshes / "{source}_{target}.map")} if corr == "map" else {}
+    cfg = plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": corr, **extra})
+    assert message.format(d=user_meshes) in plan_error(cfg)
+    assert message.format(d=user_meshes) in plan_error(cfg, bad_meshes="collect")  # not a mesh problem: always stops
+
+
+def test_bad_correspondence_text_stops_the_plan(user_meshes):
+    (user_meshes / "s1.vts").write_text("1\n2\nthree\n")
+    cfg = plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": "vts"})
+    assert plan_error(cfg) == f"config datasets.mine.correspondence: {user_meshes}/s1.vts: expected integers only"
+
+
+@pytest.mark.parametrize(
+    "corr, landmarks, message",
+    [
+        (
+            "identity",
+            [0, 500],
+            "config datasets.mine.landmarks: vertex id 500 out of range for {d}/s0.off (500 vertices)",
+        ),
+        ("none", [3, 900], "config datasets.mine.landmarks: vertex id 900 out of range for {d}/s0.off (500 vertices)"),
+        (
+            "vts",
+            [5, 100],
+            "config datasets.mine.landmarks: vts row 100 out of range: "
+            "the .vts files have 100 rows (0-based rows 0..99)",
+        ),
+        ("map", [0, 500], "config datasets.mine.landmarks: vertex id 500 out of range for {d}/s0.off (500 vertices)"),
+        ("vts", {"fps": 101}, "config datasets.mine.landmarks: fps: 101 exceeds the 100 corresponded points"),
+        ("identity", {"fps": 501}, "config datasets.mine.landmarks: fps: 501 exceeds the 500 corresponded points"),
+    ],
+)
+def test_landmarks_out_of_range_stop_the_plan(user_meshes, corr, landmarks, message):
+    extra = {"maps": str(user_meshes / "{source}_{target}.map")} if corr == "map" else {}
+    cfg = plan_config(
+        mine={"meshes": str(user_meshes / "*.off"), "correspondence": corr, "landmarks": landmarks, **extra}
+    )
+    assert plan_error(cfg) == message.format(d=user_meshes)
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"bases": {"pcgau": {"q": 50, "sigma": 0}}}, "config bases.pcgau.sigma: must be > 0 and finite, got 0.0"),
+        (
+            {"bases": {"pcgau": {"q": 50, "sigma": -0.05}}},
+            "config bases.pcgau.sigma: must be > 0 and finite, got -0.05",
+        ),
+        (
+            {"bases": {"pcgau": {"q": 50, "sigma": float("inf")}}},
+            "config bases.pcgau.sigma: must be > 0 and finite, got inf",
+        ),
+        ({"k": 60}, "config k: k=60 exceeds q=50: a PC-GAU basis has at most q atoms"),
+        (
+            {
+                "datasets": {
+                    "synthetic": {"enabled": False},
+                    "mine": {"meshes": "nowhere/*.off", "correspondence": "none"},
+                }
+            },
+            "config datasets.mine.meshes: glob 'nowhere/*.off' matches no file",
+        ),
+    ],
+)
+def test_bad_parameters_stop_the_plan(user_meshes, change, message):
+    cfg = dict(plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": "none"}), **change)
+    assert plan_error(cfg) == message
+    assert plan_error(cfg, bad_meshes="collect") == message
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"sigmaa": 0.05}, "config (top level): Additional properties are not allowed ('sigmaa' was unexpected)"),
+        (
+            {"bases": {"pcgau": {"sgima": 0.05}}},
+            "config bases.pcgau: Additional properties are not allowed ('sgima' was unexpected)",
+        ),
+        (
+            {"datasets": {"mine": {"meshes": "x/*.off", "correspondance": "vts"}}},
+            "config datasets.mine: Additional properties are not allowed ('correspondance' was unexpected)",
+        ),
+        ({"bases": {"pcgau": {"sigma": 0}}}, "config bases.pcgau.sigma: 0 is less than or equal to the minimum of 0"),
+    ],
+)
+def test_unknown_keys_and_bad_values_fail_the_schema(change, message):
+    """The Snakefile validates the config against config/schema.yaml first; this is the line it prints."""
+    from snakemake.exceptions import WorkflowError
+    from snakemake.utils import validate
+
+    from pcgau import workflow as wfc
+
+    schema = REPO / "config" / "schema.yaml"
+    with pytest.raises(WorkflowError) as exc:
+        validate(change, str(schema))
+    assert wfc.schema_error_line(str(exc.value)) == message
+
+
+# --- bad meshes in the plan: stop (default) or leave out (bad_meshes="collect") ----------------
+
+
+def test_plan_leaves_bad_meshes_out_when_collecting(user_meshes, tmp_path):
+    from pcgau import InputError
+    from pcgau import workflow as wfc
+
+    for case in ("empty", "seam"):
+        write_bad_mesh(user_meshes, case)
+    write_off(user_meshes / "small.off", *torus(6, 5))
+    broken = tmp_path / "broken"
+    broken.mkdir()
+    write_off(broken / "only.off", *torus())
+    write_bad_mesh(broken, "nan")
+    cfg = plan_config(
+        mine={"meshes": str(user_meshes / "*.off"), "correspondence": "none", "pairs": [["s0", "s1"], ["s1", "empty"]]},
+        broken={"meshes": str(broken / "*.off"), "correspondence": "none"},
+    )
+    with pytest.raises(InputError, match="empty.off: empty file"):  # the first, by name
+        wfc.make_plan(cfg)
+
+    cache = tmp_path / "meshes.json"
+    plan = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
+    assert set(plan.bad_meshes) == {("mine", "empty"), ("mine", "seam"), ("mine", "small"), ("broken", "nan")}
+    assert plan.bad_meshes[("mine", "empty")] == (
+        str(user_meshes / "empty.off"),
+        f"{user_meshes}/empty.off: {PROBLEMS['empty']}",
+    )
+    assert (
+        plan.bad_meshes[("mine", "small")][1]
+        == f"config bases.pcgau.q: q=50 is not below the 30 vertices of {user_meshes}/small.off (dataset mine)"
+    )
+    ds = plan.datasets["mine"]
+    assert ds.shapes == ["s0", "s1", "s2"] and ds.pairs == [("s0", "s1")]  # the pair with a bad mesh is gone
+    assert "broken" not in plan.datasets  # one usable mesh left: nothing to match
+    assert plan.mesh_file("broken", "nan") == str(broken / "nan.off")
+    assert sorted(plan.unusable_files()) == sorted(f"results/{d}/unusable/{s}.txt" for d, s in plan.bad_meshes)
+    assert plan.unusable_message("mine", "empty") == f"{user_meshes}/empty.off: empty file"
+    notes = plan.notes()
+    assert any(n.startswith("mine: shape seam left out (") for n in notes)
+    assert any(n.startswith("broken: dataset left out: 1 unusable mesh(es) leave 1 shape(s)") for n in notes)
+    assert not any("/empty.off" in f or "/nan.off" in f for f in plan.targets() if "unusable" not in f)
+    constraints = plan.wildcard_constraints()
+    assert "broken" in constraints["dataset"] and "nan" in constraints["shape"]
+
+    stop, lines = plan.unusable_mesh_report(keep_going=False)
+    assert stop and len(lines) == 4 and all(ln.startswith("pcgau config error: ") for ln in lines)
+    assert lines[-1].endswith("(snakemake --keep-going runs the other meshes and leaves these out)")
+    stop, lines = plan.unusable_mesh_report(keep_going=True)
+    assert not stop and len(lines) == 4 and all(ln.startswith("pcgau warning: ") for ln in lines)
+
+    # the verdicts are cached with the file's size and time: a second plan reads no mesh
+    import pcgau.mesh
+
+    def no_load(*args, **kwargs):
+        raise AssertionError("mesh loaded again")
+
+    original = pcgau.mesh.load_mesh
+    pcgau.mesh.load_mesh = no_load
+    try:
+        again = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
+    finally:
+        pcgau.mesh.load_mesh = original
+    assert again.bad_meshes == plan.bad_meshes
+
+
+def test_plan_with_no_usable_dataset_stops_even_with_keep_going(tmp_path):
+    from pcgau import workflow as wfc
+
+    write_off(tmp_path / "a.off", *torus())
+    write_bad_mesh(tmp_path, "garbage")
+    plan = wfc.make_plan(
+        plan_config(mine={"meshes": str(tmp_path / "*.off"), "correspondence": "none"}), bad_meshes="collect"
+    )
+    assert not plan.datasets
+    stop, lines = plan.unusable_mesh_report(keep_going=True)
+    assert stop and lines == [
+        f"pcgau config error: {tmp_path}/garbage.off: {PROBLEMS['garbage']} (Invalid file) "
+        "(no dataset has two usable meshes left)"
+    ]
+
+
+def test_plan_prints_each_mesh_warning_once_also_from_the_cache(user_meshes, tmp_path, capsys):
+    """The plan loads every mesh once when the workflow starts and prints one line per mesh
+    accepted with a warning; the verdict cached in meshes.json prints it again (next run)
+    without loading the mesh, and a mesh in two datasets is named once."""
+    import pcgau.mesh
+    from pcgau import workflow as wfc
+
+    fins, contact = write_odd_mesh(user_meshes, "fins"), write_odd_mesh(user_meshes, "selfcontact")
+    cfg = plan_config(
+        mine={"meshes": str(user_meshes / "*.off"), "correspondence": "identity"},
+        again={"meshes": str(user_meshes / "*.off"), "correspondence": "identity"},
+    )
+    expected = [f"{fins}: {WARNINGS['fins']}", f"{contact}: {WARNINGS['selfcontact']}"]
+    cache = tmp_path / "meshes.json"
+    plan = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
+    assert plan.mesh_warnings == expected and not plan.bad_meshes
+    assert sorted(plan.datasets["mine"].shapes) == ["fins", "s0", "s1", "s2", "selfcontact"]
+    assert capsys.readouterr().err.splitlines() == [f"pcgau warning: {line}" for line in expected]
+
+    original = pcgau.mesh.load_mesh
+    pcgau.mesh.load_mesh = lambda *args, **kwargs: pytest.fail("mesh loaded again")
+    try:
+        again = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
+    finally:
+        pcgau.mesh.load_mesh = original
+    assert again.mesh_warnings == expected
+    assert capsys.readouterr().err.splitlines() == [f"pcgau warning: {line}" for line in expected]
+    wfc.make_plan(cfg, cache_file=cache, warn=False)
+    assert capsys.readouterr().err == ""

@@ -1,11 +1,12 @@
-"""Bad input ends with exit code 2, one line ``pcgau: error: <what>: <problem>`` and no output.
+"""Bad input to the ``pcgau`` command line ends with exit code 2, one line
+``pcgau: error: <what>: <problem>`` and no output.
 
-Every bad file is generated in ``tmp_path`` from a 500-vertex grid torus (:mod:`meshes`).
-Most cases run :func:`pcgau.cli.main` in-process; ``test_subprocess_...`` runs a few through
-``python -m pcgau.cli`` to prove that the real process prints no traceback. Each bad mesh of
-``meshes.BAD_MESHES`` is also checked through the library (``pcgau.load_shape``), and the
-workflow's checks of correspondences and configs through ``pcgau.workflow.make_plan``;
-``test_bad_workflow.py`` runs the same cases through Snakemake.
+Every bad file is generated in ``tmp_path`` from a 500-vertex grid torus (:mod:`meshes`). Most
+cases run :func:`pcgau.cli.main` in-process (the ``cli`` fixture); ``test_subprocess_...`` runs a
+few through ``python -m pcgau.cli`` to prove that the real process prints no traceback. The same
+bad meshes through the library are in ``test_bad_library.py``; the workflow's checks of
+correspondences and configs (by ``pcgau.workflow.make_plan`` and through Snakemake) in
+``test_bad_workflow.py``.
 """
 
 import os
@@ -16,10 +17,10 @@ import pytest
 from harness import FAST_BASIS, run_pcgau, warning_lines
 from meshes import (
     BAD_MESHES,
+    N_VERTS,
     ODD_MESHES,
     PROBLEMS,
     WARNINGS,
-    grid,
     torus,
     torus_renumbered,
     torus_with_hole,
@@ -30,8 +31,6 @@ from meshes import (
     write_off,
     write_ply,
 )
-
-N_VERTS = 500
 
 
 def check_error(result, what, problem):
@@ -125,48 +124,6 @@ def test_zero_area_triangles(cli, tmp_path, out):
     V[1] = V[0]  # collapse an edge: the two triangles on it have zero area
     mesh = write_off(tmp_path / "flat.off", V, F)
     check_error(cli(*basis_args(mesh, out)), mesh, "2 degenerate (zero-area) triangles")
-
-
-def test_zero_area_triangles_would_break_the_laplacian():
-    """Why they are refused: without the check, their cotangent weights are NaN or infinite and
-    no LB eigenpair can be computed; near-degenerate ones (area 1e-9 of the median) are fine."""
-    import scipy.linalg as la
-
-    from pcgau import cotmatrix, massmatrix
-
-    V, F = torus()
-    V[1] = V[0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        S, A = cotmatrix(V, F), massmatrix(V, F)
-    assert not np.isfinite(S.data).all()
-    with pytest.raises(ValueError, match="infs or NaNs"):
-        la.eigh(S.toarray(), A.toarray(), subset_by_index=[0, 9])
-
-    V, F = torus()
-    clean = la.eigh(cotmatrix(V, F).toarray(), massmatrix(V, F).toarray(), eigvals_only=True, subset_by_index=[0, 9])
-    V[1] = V[0] + 1e-9 * (V[1] - V[0])  # almost collapsed: needles of area ~1e-9 of the median, accepted
-    from pcgau import validate_mesh
-
-    assert validate_mesh(V, F, "needles", warn=False) is None
-    S = cotmatrix(V, F)
-    assert np.isfinite(S.data).all() and np.abs(S.data).max() > 1e8  # huge, finite weights on the short edge
-    evals = la.eigh(S.toarray(), massmatrix(V, F).toarray(), eigvals_only=True, subset_by_index=[0, 9])
-    assert abs(evals[0]) < 1e-4 and np.allclose(evals[1:], clean[1:], rtol=0.05)  # 0 to rounding of 1e9 weights
-
-
-def test_isolated_vertex_would_make_the_mass_singular():
-    """Why isolated vertices are refused: zero lumped mass, so the generalized eigenproblem of
-    the LB basis (and the A-inner product of both bases) is not defined."""
-    import scipy.linalg as la
-
-    from pcgau import cotmatrix, massmatrix
-
-    V, F = torus()
-    V = np.vstack([V, [5.0, 5.0, 5.0]])
-    A = massmatrix(V, F)
-    assert A.diagonal()[N_VERTS] == 0
-    with pytest.raises(la.LinAlgError):
-        la.eigh(cotmatrix(V, F).toarray(), A.toarray(), subset_by_index=[0, 9])
 
 
 def test_non_manifold_edges_are_accepted_with_one_warning(cli, tmp_path):
@@ -504,56 +461,13 @@ def test_subprocess_prints_one_line_and_no_traceback(tmp_path, case):
     assert not (tmp_path / "out.h5").exists()
 
 
-# --- every bad mesh of issue 5, through the library and the CLI -------------------------------
-
-
-@pytest.mark.parametrize("case", sorted(BAD_MESHES))
-def test_library_refuses_bad_mesh(tmp_path, case):
-    from pcgau import InputError
-    from pcgau.shape import load_shape
-
-    mesh = write_bad_mesh(tmp_path, case)
-    with pytest.raises(InputError) as exc:
-        load_shape(mesh)
-    assert exc.value.what == str(mesh) and PROBLEMS[case] in exc.value.problem
-    assert "\n" not in str(exc.value)
+# --- every bad mesh of issue 5, through the CLI (the library: test_bad_library.py) -----------
 
 
 @pytest.mark.parametrize("case", sorted(BAD_MESHES))
 def test_cli_refuses_bad_mesh(cli, tmp_path, out, case):
     mesh = write_bad_mesh(tmp_path, case)
     check_error(cli(*basis_args(mesh, out)), mesh, PROBLEMS[case])
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("case", sorted(ODD_MESHES))
-def test_library_accepts_odd_mesh_with_at_most_one_warning(tmp_path, case):
-    """Self-contact and non-manifold edges: one MeshWarning naming the file (not repeated by the
-    bases, which validate their arrays again); bow-tie vertices and slivers: none. Both bases
-    are A-orthonormal, LB eigenvalues start at 0 and grow, geodesics are finite."""
-    import warnings
-
-    from pcgau import geodesic_matrix
-    from pcgau.errors import MeshWarning
-    from pcgau.pipeline import basis
-    from pcgau.shape import load_shape
-
-    mesh = write_odd_mesh(tmp_path, case)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        shape = load_shape(mesh)
-        atoms = {kind: basis(shape, kind, k=20, q=50) for kind in ("pcgau", "lb")}
-    texts = [(w.category, str(w.message)) for w in caught]
-    assert texts == ([(MeshWarning, f"{mesh}: {WARNINGS[case]}")] if WARNINGS[case] else [])
-    if WARNINGS[case]:
-        assert caught[0].message.what == str(mesh) and caught[0].filename == __file__  # points at the caller
-    a = shape.mass.diagonal()
-    for kind, Phi in atoms.items():
-        assert np.isfinite(Phi).all() and np.abs(Phi.T @ (a[:, None] * Phi) - np.eye(20)).max() < 1e-10, kind
-    evals = shape.lb(20)[0]
-    assert abs(evals[0]) < 1e-4 * evals[1] and (np.diff(evals) > -1e-8).all() and evals[1] > 1  # slivers: rounding
-    D = geodesic_matrix(shape.V, shape.F)
-    assert np.isfinite(D).all() and (D[~np.eye(shape.n, dtype=bool)] > 0).all()
 
 
 @pytest.mark.parametrize("case", sorted(ODD_MESHES))
@@ -589,31 +503,6 @@ def test_subprocess_warning_is_one_line(tmp_path):
     ]
 
 
-@pytest.mark.slow
-def test_seam_is_refused_because_it_cuts_the_surface():
-    """A seam (both copies of each vertex on the boundary) is not a self-contact: geodesics go
-    around it, so two points at the same position are far apart. On the 6-edge seam of the
-    torus, a copy is 0.4 away from its original (its true distance is 0) and the LB spectrum
-    moves; nothing in the message advises merging (ground truth indexes the vertices)."""
-    import scipy.linalg as la
-    from meshes import _seam
-
-    from pcgau import InputError, cotmatrix, geodesics_from, massmatrix, validate_mesh
-
-    V, F = torus()
-    Vc, Fc = _seam(V, F)
-    with pytest.raises(InputError) as exc:
-        validate_mesh(Vc, Fc, "seam")
-    assert PROBLEMS["seam"] in str(exc.value) and "merge" not in exc.value.problem.lower().replace("merges nothing", "")
-    d = geodesics_from(Vc, Fc, np.array([N_VERTS + 2]))[:, 0]  # from the copy of vertex (3, 0), mid-seam
-    assert d[60] > 0.4  # its original, at the same position
-    evals = [
-        la.eigh(cotmatrix(W, G).toarray(), massmatrix(W, G).toarray(), eigvals_only=True, subset_by_index=[1, 20])
-        for W, G in ((V, F), (Vc, Fc))
-    ]
-    assert np.abs(evals[1] / evals[0] - 1).max() > 0.02
-
-
 @pytest.mark.parametrize("case", ["seam", "objnamedoff"])
 def test_subprocess_bad_mesh_is_one_line(tmp_path, case):
     mesh = write_bad_mesh(tmp_path, case)
@@ -621,18 +510,6 @@ def test_subprocess_bad_mesh_is_one_line(tmp_path, case):
     assert proc.returncode == 2 and proc.stdout == "" and "Traceback" not in proc.stderr
     assert proc.stderr.strip().splitlines()[-1].startswith(f"pcgau: error: {mesh}: {PROBLEMS[case]}")
     assert not (tmp_path / "out.h5").exists()
-
-
-def test_failed_load_keeps_the_working_directory(tmp_path, monkeypatch):
-    """``pymeshlab`` moves into the file's folder and stays there when reading fails."""
-    from pcgau import InputError, load_mesh
-
-    (tmp_path / "data").mkdir()
-    mesh = write_bad_mesh(tmp_path / "data", "garbage")
-    monkeypatch.chdir(tmp_path)
-    with pytest.raises(InputError):
-        load_mesh(mesh)
-    assert os.getcwd() == str(tmp_path)
 
 
 @pytest.mark.parametrize(
@@ -707,34 +584,7 @@ def test_bad_mat_arrays(cli, tmp_path, out, arrays, problem):
     check_error(cli(*basis_args(mesh, out)), mesh, problem)
 
 
-def test_fewer_vertices_than_q_in_the_library(tmp_path):
-    from pcgau import InputError, pc_gau_basis
-    from pcgau.shape import load_shape
-
-    shape = load_shape(write_off(tmp_path / "small.off", *torus(6, 5)))
-    with pytest.raises(InputError, match=r"^q: q=50 exceeds the number of vertices \(30\)$"):
-        pc_gau_basis(shape.V, shape.F, shape.mass, q=50, sigma=0.05, k=10)
-
-
 # --- a mesh with holes works ------------------------------------------------------------------
-
-
-def test_open_square_has_the_neumann_spectrum():
-    """The unit square is an open surface: the cotangent Laplacian has natural (Neumann)
-    boundary conditions, whose eigenvalues are pi^2 (a^2 + b^2): 0, 1, 1, 2, 4, 4 times pi^2
-    (Dirichlet would start at 2 pi^2), with a constant first eigenfunction."""
-    from pcgau import lb_basis, massmatrix, normalize_area, validate_mesh
-    from pcgau.mesh import boundary_edges
-
-    V, F = grid(21, 21)
-    validate_mesh(V, F)
-    assert len(boundary_edges(F)) == 80
-    V = normalize_area(V, F)
-    evals, Phi = lb_basis(V, F, 6)
-    assert np.allclose(evals / np.pi**2, [0, 1, 1, 2, 4, 4], atol=0.05)
-    assert np.ptp(Phi[:, 0]) < 1e-8
-    A = massmatrix(V, F)
-    assert np.abs(Phi.T @ A @ Phi - np.eye(6)).max() < 1e-8
 
 
 @pytest.mark.parametrize("kind", ["pcgau", "lb"])
@@ -751,302 +601,3 @@ def test_mesh_with_holes_gives_an_orthonormal_basis(cli, tmp_path, kind):
         phi, mass = f["Phi"][()], f["mass"][()]
     assert np.abs(phi.T @ (mass[:, None] * phi) - np.eye(20)).max() < 1e-8
     assert np.isfinite(phi).all()
-
-
-# --- the workflow's correspondences and config, checked by the plan before any job -------------
-
-PLAN_BASE = {"bases": {"pcgau": {"q": 50, "sigma": 0.05}}, "k": 10, "methods": ["gt"]}
-
-
-def plan_config(**datasets):
-    return dict(PLAN_BASE, datasets={"synthetic": {"enabled": False}, **datasets})
-
-
-@pytest.fixture
-def user_meshes(tmp_path):
-    """Three 500-vertex tori (same connectivity) with .vts files of 100 rows, and 0-based maps."""
-    folder = tmp_path / "user"
-    folder.mkdir()
-    for i, bend in enumerate((0.0, 0.1, 0.2)):
-        write_off(folder / f"s{i}.off", torus(bend=bend)[0], torus()[1])
-        write_ints(folder / f"s{i}.vts", np.arange(1, 101) * 5)
-    for a in range(3):
-        for b in range(3):
-            if a != b:
-                write_ints(folder / f"s{a}_s{b}.map", np.arange(N_VERTS))
-    return folder
-
-
-def plan_error(config, **kwargs):
-    from pcgau import workflow as wfc
-
-    with pytest.raises(wfc.ConfigError) as exc:
-        wfc.make_plan(config, **kwargs)
-    assert "\n" not in str(exc.value)
-    return str(exc.value)
-
-
-def test_good_user_config_makes_a_plan(user_meshes):
-    from pcgau import workflow as wfc
-
-    for corr, extra in (
-        ("vts", {"landmarks": [0, 99]}),
-        ("identity", {"landmarks": [0, 499]}),
-        ("map", {"maps": str(user_meshes / "{source}_{target}.map"), "landmarks": [0, 499]}),
-    ):
-        plan = wfc.make_plan(plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": corr, **extra}))
-        assert plan.datasets["mine"].n == {"s0": 500, "s1": 500, "s2": 500} and not plan.bad_meshes
-
-
-@pytest.mark.parametrize(
-    "corr, edit, message",
-    [
-        (
-            "vts",
-            ("s1.vts", np.arange(1, 100)),
-            "config datasets.mine.correspondence: {d}/s1.vts has 99 rows but {d}/s0.vts has 100: "
-            ".vts files must list the same template points",
-        ),
-        (
-            "vts",
-            ("s2.vts", np.r_[np.arange(1, 100), 501]),
-            "config datasets.mine.correspondence: {d}/s2.vts: vts indices must be "
-            "1-based vertex ids in 1..500 (found 1..501)",
-        ),
-        (
-            "vts",
-            ("s0.vts", np.r_[0, np.arange(1, 100)]),
-            "{d}/s0.vts: vts indices must be 1-based vertex ids in 1..500 (found 0..99)",
-        ),
-        (
-            "map",
-            ("s0_s2.map", np.arange(N_VERTS - 1)),
-            "config datasets.mine.maps: {d}/s0_s2.map: map has 499 entries but the target "
-            "mesh has 500 vertices (source s0, target s2)",
-        ),
-        (
-            "map",
-            ("s2_s1.map", np.r_[np.arange(N_VERTS - 1), N_VERTS]),
-            "config datasets.mine.maps: {d}/s2_s1.map: map indices must be "
-            "0-based source vertex ids in 0..499 (found 0..500)",
-        ),
-        (
-            "map",
-            ("s1_s0.map", np.r_[-1, np.arange(N_VERTS - 1)]),
-            "{d}/s1_s0.map: map indices must be 0-based source vertex ids",
-        ),
-    ],
-)
-def test_bad_correspondence_files_stop_the_plan(user_meshes, corr, edit, message):
-    write_ints(user_meshes / edit[0], edit[1])
-    extra = {"maps": str(user_meshes / "{source}_{target}.map")} if corr == "map" else {}
-    cfg = plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": corr, **extra})
-    assert message.format(d=user_meshes) in plan_error(cfg)
-    assert message.format(d=user_meshes) in plan_error(cfg, bad_meshes="collect")  # not a mesh problem: always stops
-
-
-def test_bad_correspondence_text_stops_the_plan(user_meshes):
-    (user_meshes / "s1.vts").write_text("1\n2\nthree\n")
-    cfg = plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": "vts"})
-    assert plan_error(cfg) == f"config datasets.mine.correspondence: {user_meshes}/s1.vts: expected integers only"
-
-
-@pytest.mark.parametrize(
-    "corr, landmarks, message",
-    [
-        (
-            "identity",
-            [0, 500],
-            "config datasets.mine.landmarks: vertex id 500 out of range for {d}/s0.off (500 vertices)",
-        ),
-        ("none", [3, 900], "config datasets.mine.landmarks: vertex id 900 out of range for {d}/s0.off (500 vertices)"),
-        (
-            "vts",
-            [5, 100],
-            "config datasets.mine.landmarks: vts row 100 out of range: "
-            "the .vts files have 100 rows (0-based rows 0..99)",
-        ),
-        ("map", [0, 500], "config datasets.mine.landmarks: vertex id 500 out of range for {d}/s0.off (500 vertices)"),
-        ("vts", {"fps": 101}, "config datasets.mine.landmarks: fps: 101 exceeds the 100 corresponded points"),
-        ("identity", {"fps": 501}, "config datasets.mine.landmarks: fps: 501 exceeds the 500 corresponded points"),
-    ],
-)
-def test_landmarks_out_of_range_stop_the_plan(user_meshes, corr, landmarks, message):
-    extra = {"maps": str(user_meshes / "{source}_{target}.map")} if corr == "map" else {}
-    cfg = plan_config(
-        mine={"meshes": str(user_meshes / "*.off"), "correspondence": corr, "landmarks": landmarks, **extra}
-    )
-    assert plan_error(cfg) == message.format(d=user_meshes)
-
-
-@pytest.mark.parametrize(
-    "change, message",
-    [
-        ({"bases": {"pcgau": {"q": 50, "sigma": 0}}}, "config bases.pcgau.sigma: must be > 0 and finite, got 0.0"),
-        (
-            {"bases": {"pcgau": {"q": 50, "sigma": -0.05}}},
-            "config bases.pcgau.sigma: must be > 0 and finite, got -0.05",
-        ),
-        (
-            {"bases": {"pcgau": {"q": 50, "sigma": float("inf")}}},
-            "config bases.pcgau.sigma: must be > 0 and finite, got inf",
-        ),
-        ({"k": 60}, "config k: k=60 exceeds q=50: a PC-GAU basis has at most q atoms"),
-        (
-            {
-                "datasets": {
-                    "synthetic": {"enabled": False},
-                    "mine": {"meshes": "nowhere/*.off", "correspondence": "none"},
-                }
-            },
-            "config datasets.mine.meshes: glob 'nowhere/*.off' matches no file",
-        ),
-    ],
-)
-def test_bad_parameters_stop_the_plan(user_meshes, change, message):
-    cfg = dict(plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": "none"}), **change)
-    assert plan_error(cfg) == message
-    assert plan_error(cfg, bad_meshes="collect") == message
-
-
-@pytest.mark.parametrize(
-    "change, message",
-    [
-        ({"sigmaa": 0.05}, "config (top level): Additional properties are not allowed ('sigmaa' was unexpected)"),
-        (
-            {"bases": {"pcgau": {"sgima": 0.05}}},
-            "config bases.pcgau: Additional properties are not allowed ('sgima' was unexpected)",
-        ),
-        (
-            {"datasets": {"mine": {"meshes": "x/*.off", "correspondance": "vts"}}},
-            "config datasets.mine: Additional properties are not allowed ('correspondance' was unexpected)",
-        ),
-        ({"bases": {"pcgau": {"sigma": 0}}}, "config bases.pcgau.sigma: 0 is less than or equal to the minimum of 0"),
-    ],
-)
-def test_unknown_keys_and_bad_values_fail_the_schema(change, message):
-    """The Snakefile validates the config against config/schema.yaml first; this is the line it prints."""
-    from pathlib import Path
-
-    from snakemake.exceptions import WorkflowError
-    from snakemake.utils import validate
-
-    from pcgau import workflow as wfc
-
-    schema = Path(__file__).resolve().parent.parent / "config" / "schema.yaml"
-    with pytest.raises(WorkflowError) as exc:
-        validate(change, str(schema))
-    assert wfc.schema_error_line(str(exc.value)) == message
-
-
-# --- bad meshes in the plan: stop (default) or leave out (bad_meshes="collect") ----------------
-
-
-def test_plan_leaves_bad_meshes_out_when_collecting(user_meshes, tmp_path):
-    from pcgau import InputError
-    from pcgau import workflow as wfc
-
-    for case in ("empty", "seam"):
-        write_bad_mesh(user_meshes, case)
-    write_off(user_meshes / "small.off", *torus(6, 5))
-    broken = tmp_path / "broken"
-    broken.mkdir()
-    write_off(broken / "only.off", *torus())
-    write_bad_mesh(broken, "nan")
-    cfg = plan_config(
-        mine={"meshes": str(user_meshes / "*.off"), "correspondence": "none", "pairs": [["s0", "s1"], ["s1", "empty"]]},
-        broken={"meshes": str(broken / "*.off"), "correspondence": "none"},
-    )
-    with pytest.raises(InputError, match="empty.off: empty file"):  # the first, by name
-        wfc.make_plan(cfg)
-
-    cache = tmp_path / "meshes.json"
-    plan = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
-    assert set(plan.bad_meshes) == {("mine", "empty"), ("mine", "seam"), ("mine", "small"), ("broken", "nan")}
-    assert plan.bad_meshes[("mine", "empty")] == (
-        str(user_meshes / "empty.off"),
-        f"{user_meshes}/empty.off: {PROBLEMS['empty']}",
-    )
-    assert (
-        plan.bad_meshes[("mine", "small")][1]
-        == f"config bases.pcgau.q: q=50 is not below the 30 vertices of {user_meshes}/small.off (dataset mine)"
-    )
-    ds = plan.datasets["mine"]
-    assert ds.shapes == ["s0", "s1", "s2"] and ds.pairs == [("s0", "s1")]  # the pair with a bad mesh is gone
-    assert "broken" not in plan.datasets  # one usable mesh left: nothing to match
-    assert plan.mesh_file("broken", "nan") == str(broken / "nan.off")
-    assert sorted(plan.unusable_files()) == sorted(f"results/{d}/unusable/{s}.txt" for d, s in plan.bad_meshes)
-    assert plan.unusable_message("mine", "empty") == f"{user_meshes}/empty.off: empty file"
-    notes = plan.notes()
-    assert any(n.startswith("mine: shape seam left out (") for n in notes)
-    assert any(n.startswith("broken: dataset left out: 1 unusable mesh(es) leave 1 shape(s)") for n in notes)
-    assert not any("/empty.off" in f or "/nan.off" in f for f in plan.targets() if "unusable" not in f)
-    constraints = plan.wildcard_constraints()
-    assert "broken" in constraints["dataset"] and "nan" in constraints["shape"]
-
-    stop, lines = plan.unusable_mesh_report(keep_going=False)
-    assert stop and len(lines) == 4 and all(ln.startswith("pcgau config error: ") for ln in lines)
-    assert lines[-1].endswith("(snakemake --keep-going runs the other meshes and leaves these out)")
-    stop, lines = plan.unusable_mesh_report(keep_going=True)
-    assert not stop and len(lines) == 4 and all(ln.startswith("pcgau warning: ") for ln in lines)
-
-    # the verdicts are cached with the file's size and time: a second plan reads no mesh
-    import pcgau.mesh
-
-    def no_load(*args, **kwargs):
-        raise AssertionError("mesh loaded again")
-
-    original = pcgau.mesh.load_mesh
-    pcgau.mesh.load_mesh = no_load
-    try:
-        again = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
-    finally:
-        pcgau.mesh.load_mesh = original
-    assert again.bad_meshes == plan.bad_meshes
-
-
-def test_plan_with_no_usable_dataset_stops_even_with_keep_going(tmp_path):
-    from pcgau import workflow as wfc
-
-    write_off(tmp_path / "a.off", *torus())
-    write_bad_mesh(tmp_path, "garbage")
-    plan = wfc.make_plan(
-        plan_config(mine={"meshes": str(tmp_path / "*.off"), "correspondence": "none"}), bad_meshes="collect"
-    )
-    assert not plan.datasets
-    stop, lines = plan.unusable_mesh_report(keep_going=True)
-    assert stop and lines == [
-        f"pcgau config error: {tmp_path}/garbage.off: {PROBLEMS['garbage']} (Invalid file) "
-        "(no dataset has two usable meshes left)"
-    ]
-
-
-def test_plan_prints_each_mesh_warning_once_also_from_the_cache(user_meshes, tmp_path, capsys):
-    """The plan loads every mesh once when the workflow starts and prints one line per mesh
-    accepted with a warning; the verdict cached in meshes.json prints it again (next run)
-    without loading the mesh, and a mesh in two datasets is named once."""
-    import pcgau.mesh
-    from pcgau import workflow as wfc
-
-    fins, contact = write_odd_mesh(user_meshes, "fins"), write_odd_mesh(user_meshes, "selfcontact")
-    cfg = plan_config(
-        mine={"meshes": str(user_meshes / "*.off"), "correspondence": "identity"},
-        again={"meshes": str(user_meshes / "*.off"), "correspondence": "identity"},
-    )
-    expected = [f"{fins}: {WARNINGS['fins']}", f"{contact}: {WARNINGS['selfcontact']}"]
-    cache = tmp_path / "meshes.json"
-    plan = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
-    assert plan.mesh_warnings == expected and not plan.bad_meshes
-    assert sorted(plan.datasets["mine"].shapes) == ["fins", "s0", "s1", "s2", "selfcontact"]
-    assert capsys.readouterr().err.splitlines() == [f"pcgau warning: {line}" for line in expected]
-
-    original = pcgau.mesh.load_mesh
-    pcgau.mesh.load_mesh = lambda *args, **kwargs: pytest.fail("mesh loaded again")
-    try:
-        again = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
-    finally:
-        pcgau.mesh.load_mesh = original
-    assert again.mesh_warnings == expected
-    assert capsys.readouterr().err.splitlines() == [f"pcgau warning: {line}" for line in expected]
-    wfc.make_plan(cfg, cache_file=cache, warn=False)
-    assert capsys.readouterr().err == ""
