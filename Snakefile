@@ -18,8 +18,9 @@ from snakemake.utils import min_version, validate
 
 import pcgau
 from pcgau.workflow.config import schema_error_line
-from pcgau.workflow.paths import FIGURES, PATHS, TABLE_FILES, benchmark_file, log_file, pattern, per_size
-from pcgau.workflow.plan import make_plan
+from pcgau.workflow.schema import write_schema
+from pcgau.workflow.paths import PATHS, TABLE_FILES, benchmark_file, log_file, pattern, per_size
+from pcgau.workflow.build import make_plan
 from pcgau.workflow.report import pending_jobs, report_requested, stale_report_line
 from pcgau.workflow.resources import resources_mb
 
@@ -29,7 +30,9 @@ configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
 try:
-    validate(config, os.path.join(workflow.basedir, "config", "schema.yaml"))
+    # config/schema.yaml with the registry's blocks (each basis's, method's and metric's parameters)
+    _schema = write_schema(os.path.join(workflow.basedir, "config", "schema.yaml"), os.path.join(".snakemake", pcgau.__name__, "schema.json"))
+    validate(config, _schema, set_default=True)
     # unusable meshes stop the run, or are left out under --keep-going: see workflow/rules/shapes.smk
     plan = make_plan(config, cache_file=os.path.join(".snakemake", pcgau.__name__, "meshes.json"), bad_meshes="collect")
 except WorkflowError as exc:

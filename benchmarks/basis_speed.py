@@ -6,7 +6,7 @@
 Each measurement is the wall time of one fresh process, from start to exit (imports, reading
 the file, the basis, writing it for ours), the two commands alternating (benchmarks/procs.py):
 
-    A  pcgau basis MESH --kind pcgau --q 1000 --sigma 0.05 --k 200 -o OUT.h5
+    A  pcgau basis MESH --basis pcgau --q 1000 --sigma 0.05 --k 200 -o OUT.h5
     B  python -c "from pyFM.mesh import TriMesh; TriMesh(MESH, area_normalize=True).process(k=200, intrinsic=False, verbose=False)"
 
 B is pyFM's own call, as its README shows it (it computes the LB eigenpairs and keeps them in
@@ -39,10 +39,10 @@ import procs
 CASES = ("faust", "s51k")
 
 
-# the early stops of `pcgau basis --kind pcgau --q 1000 --k 200` (same imports, same calls)
+# the early stops of `pcgau basis --basis pcgau --q 1000 --k 200` (same imports, same calls)
 SEARCHES = (
     "import sys; import numpy as np, scipy.linalg as la; import pcgau.cli; "
-    "from pcgau.shape import load_shape; from pcgau.bases import centre_geodesics, weighted_gaussians; "
+    "from pcgau.geometry.shape import load_shape; from pcgau.bases import centre_geodesics, weighted_gaussians; "
     "s = load_shape(sys.argv[1]); D, _ = centre_geodesics(s.V, s.F, 1000)"
 )
 FLOORS = {
@@ -106,7 +106,7 @@ def main():
                     pcgau,
                     "basis",
                     str(mesh),
-                    "--kind",
+                    "--basis",
                     "pcgau",
                     "--q",
                     "1000",

@@ -1,4 +1,4 @@
-"""The q geodesic searches of PC-GAU: ``pcgau.geodesics.geodesics_from`` against one scipy call.
+"""The q geodesic searches of PC-GAU: ``pcgau.geometry.geodesics.geodesics_from`` against one scipy call.
 
     python benchmarks/geodesics_scipy.py                 # FAUST and TOSCA centaur, q=1000, 5 reps
     python benchmarks/geodesics_scipy.py --cases faust --reps 7
@@ -23,7 +23,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 import procs
 
 CASES = {"faust": "faust/tr_reg_000.off", "centaur": "tosca/centaur0.off"}
@@ -32,9 +31,9 @@ Q = 1000
 
 def child(impl, mesh, out):
     """One measurement in this fresh process: JSON with the seconds; the distances go to ``out``."""
-    from pcgau.geodesics import edge_graph, geodesics_from
-    from pcgau.sampling import sample_vertices
-    from pcgau.shape import load_shape
+    from pcgau.geometry.geodesics import edge_graph, geodesics_from
+    from pcgau.geometry.sampling import sample_vertices
+    from pcgau.geometry.shape import load_shape
 
     shape = load_shape(mesh)
     G = edge_graph(shape.V, shape.F)

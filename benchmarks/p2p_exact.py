@@ -26,7 +26,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 import procs
 
 CASES = ("faust", "centaur", "c63k", "zcentaur", "z63k", "s204k")
@@ -47,7 +46,7 @@ def brute_force_f64(X, Y, chunk_bytes=32 << 20):
 def pair(case):
     """(M vertices, faces, N vertices) of a case, unit area, sharing connectivity."""
     from pcgau import mesh, synthetic
-    from pcgau.shape import load_shape
+    from pcgau.geometry.shape import load_shape
 
     if case == "s204k":
         V0, F0 = synthetic.make_template(resolution=3125)
@@ -66,7 +65,8 @@ def pair(case):
 
 def prepare(case, path):
     """Write the case's inputs: the embedding pair (X, Y), or for z63k the bases and C0."""
-    from pcgau import bases, mesh, p2p
+    from pcgau import bases, mesh
+    from pcgau.matching import p2p
 
     V, F, P = pair(case)
     k = 60
@@ -86,7 +86,7 @@ def prepare(case, path):
 
 def child(case, impl, path):
     """One measurement in this fresh process: print JSON with seconds and a hash of the map."""
-    from pcgau import fmaps, p2p
+    from pcgau.matching import fmaps, p2p
 
     if impl == "brute64":
         p2p.nearest_neighbors = brute_force_f64  # p2p_from_fmap looks it up at call time

@@ -30,13 +30,15 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-
-from pcgau import geodesics, metrics, pipeline, registry
-from pcgau.shape import load_shape
-from pcgau.artifacts import landmark_pairs
-from pcgau.correspondence import Correspondence
-from pcgau.tables import FAIL_RATIO  # a map whose AGE exceeds 1.5 x the other basis's has failed
 from procs import data_dir  # the real meshes (PCGAU_DATA), as every benchmark finds them
+
+from pcgau import pipeline, registry
+from pcgau.evaluation import metrics
+from pcgau.evaluation.tables import FAIL_RATIO
+from pcgau.geometry import geodesics
+from pcgau.geometry.correspondence import Correspondence
+from pcgau.geometry.shape import load_shape
+from pcgau.io.artifacts import landmark_pairs
 
 FAUST = ["tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023"]
 LANDMARKS = [500, 1500, 2500, 3500, 4500, 5500]  # vertex ids (FAUST registrations)

@@ -21,7 +21,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 import procs
 
 REPO = Path(__file__).resolve().parent.parent
@@ -48,7 +47,7 @@ def row(task, ours, ref, ref_name, note=""):
 
 
 def faust_shape(name="tr_reg_000"):
-    from pcgau.shape import load_shape
+    from pcgau.geometry.shape import load_shape
 
     return load_shape(procs.data_dir() / "faust" / f"{name}.off")
 
@@ -57,7 +56,7 @@ def bench_basis(reps):
     from pyFM.mesh import TriMesh
 
     from pcgau import pipeline
-    from pcgau.bases import lb_basis
+    from pcgau.geometry.laplacian import lb_basis
 
     M = faust_shape()
     t_pc, _ = median_time(lambda: pipeline.basis(M, "pcgau", k=200, q=1000, sigma=0.05), reps)
@@ -72,7 +71,7 @@ def bench_basis(reps):
 def bench_geodesics(reps):
     from scipy.sparse.csgraph import dijkstra
 
-    from pcgau import geodesics, sampling
+    from pcgau.geometry import geodesics, sampling
 
     M = faust_shape()
     G = geodesics.edge_graph(M.V, M.F)
@@ -82,7 +81,7 @@ def bench_geodesics(reps):
     t_n, _ = median_time(lambda: geodesics.geodesic_matrix(M.V, M.F), reps)
     t_ns, _ = median_time(lambda: dijkstra(G, directed=False), reps)
     return [
-        row(f"geodesics n x q (q=1000), FAUST", t_q, t_qs, "one scipy dijkstra call"),
+        row("geodesics n x q (q=1000), FAUST", t_q, t_qs, "one scipy dijkstra call"),
         row(f"geodesics n x n, FAUST n={M.n}", t_n, t_ns, "one scipy dijkstra call"),
     ]
 
@@ -90,8 +89,11 @@ def bench_geodesics(reps):
 def bench_zoomout(reps):
     from pyFM.refine.zoomout import zoomout_refine
 
-    from pcgau import fmaps, geodesics, metrics, pipeline
-    from pcgau.correspondence import Correspondence
+    from pcgau import pipeline
+    from pcgau.evaluation import metrics
+    from pcgau.geometry import geodesics
+    from pcgau.geometry.correspondence import Correspondence
+    from pcgau.matching import fmaps
 
     M, N = faust_shape("tr_reg_000"), faust_shape("tr_reg_020")
     PM, PN = M.lb(60)[1], N.lb(60)[1]
@@ -117,7 +119,7 @@ def bench_zoomout(reps):
 def bench_p2p(reps):
     from scipy.spatial import cKDTree
 
-    from pcgau import p2p
+    from pcgau.matching import p2p
 
     M, N = faust_shape("tr_reg_000"), faust_shape("tr_reg_020")
     PM, PN = M.lb(60)[1], N.lb(60)[1]
@@ -137,8 +139,10 @@ def bench_p2p(reps):
 
 def child_scaling(kind, n):
     """Run one scaling measurement (in a subprocess); print JSON with seconds and peak RSS."""
-    from pcgau import bases, geodesics, metrics, mesh, synthetic
-    from pcgau.p2p import fmap_from_p2p, p2p_from_fmap
+    from pcgau import bases, mesh, synthetic
+    from pcgau.evaluation import metrics
+    from pcgau.geometry import geodesics
+    from pcgau.matching.p2p import fmap_from_p2p, p2p_from_fmap
 
     levels = max(0, int(np.floor(np.log(n / 1000) / np.log(4))))  # a template of >= 1000 vertices
     base = int(round(n / 4**levels))
@@ -164,7 +168,7 @@ def child_scaling(kind, n):
             t_p2p = time.perf_counter() - t
             age = metrics.age(geodesics.geodesic_pairs(V, F, p2p, idx))
         else:  # from the GT C at k = 20 to 60, as the workflow's ZoomOut jobs refine
-            from pcgau import fmaps
+            from pcgau.matching import fmaps
 
             fmaps.zoomout(fmap_from_p2p(idx, PhiM[:, :20], PhiN[:, :20], AN), PhiM, PhiN, AN.diagonal(), k=60)
     elif kind == "metrics":  # a shape_metrics job's work without a stored matrix: bounded searches

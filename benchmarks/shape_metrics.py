@@ -7,7 +7,7 @@ What is timed is the work of the ``shape_metrics`` job on a mesh above
 ``evaluation.full_geodesics_max_n`` (no stored matrix): Dis, EGDC and MGD (s=80, t=10), the
 Dirichlet energies, the orthonormality and the approximation errors of the test functions.
 ``rows`` is the way before this change: every row of the geodesic matrix by a full Dijkstra,
-on the cores the job had (2); ``bounded`` is :func:`pcgau.metrics.embedding_metrics` with
+on the cores the job had (2); ``bounded`` is :func:`pcgau.evaluation.metrics.embedding_metrics` with
 ``mesh=`` (bounded searches, one process). Procedure: benchmarks/procs.py (fresh processes,
 interleaved, median and range, the load of other processes). Both must give the same values.
 """
@@ -20,14 +20,13 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 import procs
 
 
 def child(how, mesh, basis_file):
-    from pcgau import metrics
-    from pcgau.geodesics import edge_graph, geodesics_from
-    from pcgau.shape import load_shape
+    from pcgau.evaluation import metrics
+    from pcgau.geometry.geodesics import edge_graph, geodesics_from
+    from pcgau.geometry.shape import load_shape
 
     shape = load_shape(mesh)
     Phi = np.load(basis_file)
@@ -54,7 +53,7 @@ def main():
     if args.child:
         return child(*args.child)
     from pcgau import pipeline
-    from pcgau.shape import load_shape
+    from pcgau.geometry.shape import load_shape
 
     mesh = procs.data_dir() / "tosca" / f"{args.shape}.off"
     shape = load_shape(mesh)

@@ -2,7 +2,7 @@
 
 For each sigma of a grid, on every shape of a FAUST set: the PC-GAU basis (q=1000, k=60,
 normalized), the mean MGD (t=10) and EGDC (s=80) of its embedding over the q centres (the
-criterion of :mod:`pcgau.auto`, computed on each mesh alone), and the AGE of the ground-truth
+criterion of :mod:`pcgau.bases.auto`, computed on each mesh alone), and the AGE of the ground-truth
 map (C by least squares on the correspondence) over all ordered pairs. Then the sigma that
 pcgau_auto chooses on each shape. Prints a Markdown table::
 
@@ -18,20 +18,21 @@ import sys
 import warnings
 
 import numpy as np
-
 from paper_numbers import FAUST, data_dir
-from pcgau import auto, pipeline
-from pcgau.bases import centre_geodesics, pc_gau_from_geodesics
-from pcgau.correspondence import Correspondence
+
+from pcgau import pipeline
+from pcgau.bases import auto
+from pcgau.bases.pcgau import centre_geodesics, pc_gau_from_geodesics
 from pcgau.errors import MeshWarning
-from pcgau.shape import load_shape
+from pcgau.geometry.correspondence import Correspondence
+from pcgau.geometry.shape import load_shape
 
 SETS = {"faust": ("faust", "identity"), "remeshed": ("faust_remeshed", "vts")}
 SIGMAS = (0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2)
 
 
 def centre_metrics(Phi, D, centers, s=80, t=10):
-    """Mean MGD (t) and EGDC (s) over the centres (:func:`pcgau.auto.centre_metrics`)."""
+    """Mean MGD (t) and EGDC (s) over the centres (:func:`pcgau.bases.auto.centre_metrics`)."""
     m = auto.centre_metrics(Phi, D, centers, s, t)
     return float(np.mean(m["mgd"])), float(np.mean(m["egdc"]))
 

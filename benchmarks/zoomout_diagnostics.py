@@ -28,10 +28,10 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from pcgau import pipeline
-from pcgau.mesh import mass_vector
-from pcgau.shape import load_shape
-from pcgau.correspondence import Correspondence
-from pcgau.p2p import fmap_from_p2p, p2p_from_fmap
+from pcgau.geometry.correspondence import Correspondence
+from pcgau.geometry.laplacian import mass_vector
+from pcgau.geometry.shape import load_shape
+from pcgau.matching.p2p import fmap_from_p2p, p2p_from_fmap
 
 sys.path.insert(0, __import__("os").path.dirname(__file__))
 from paper_numbers import FAUST, data_dir  # noqa: E402
@@ -87,7 +87,7 @@ def main(argv=None):
         help="source:target names in faust_remeshed",
     )
     args = ap.parse_args(argv)
-    from pcgau.geodesics import geodesic_matrix
+    from pcgau.geometry.geodesics import geodesic_matrix
 
     root = data_dir() / "faust_remeshed"
     names = sorted({n for p in args.pairs for n in p.split(":")} & set(FAUST)) or FAUST

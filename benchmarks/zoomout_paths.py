@@ -31,11 +31,13 @@ import warnings
 
 import numpy as np
 
-from pcgau import fmaps, metrics, pipeline
-from pcgau.shape import load_shape
-from pcgau.artifacts import landmark_pairs
-from pcgau.descriptors import no17_descriptors
-from pcgau.tables import FAIL_RATIO
+from pcgau import pipeline
+from pcgau.evaluation import metrics
+from pcgau.evaluation.tables import FAIL_RATIO
+from pcgau.geometry.shape import load_shape
+from pcgau.io.artifacts import landmark_pairs
+from pcgau.matching import fmaps
+from pcgau.matching.descriptors import no17_descriptors
 
 sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parent))
 from paper_numbers import FAUST, LANDMARK_ROWS, correspondence, data_dir  # noqa: E402

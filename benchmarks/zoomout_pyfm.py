@@ -9,7 +9,7 @@ implementations alternate (A B, B A, ...); a row gives the median and range of `
 runs, the cores other processes kept busy, and whether the two gave the same final map.
 
 Both sides get the same inputs: the LB eigenfunctions (k = 60) of the two unit-area meshes
-and C0, the ground-truth functional map at 20 atoms. pcgau: ``pcgau.fmaps.zoomout(C0, PM, PN,
+and C0, the ground-truth functional map at 20 atoms. pcgau: ``pcgau.matching.fmaps.zoomout(C0, PM, PN,
 mass_N, k=60)``, which returns C and the final point-wise map. pyFM, as its users call it: a
 ``FunctionalMapping`` of the two meshes (carrying that basis, ``pcgau.interop.pyfm.trimesh``),
 then ``fm.zoomout_refine(C0, nit=40, step=1)`` and ``fm.get_p2p(FM=C)`` for the final map.
@@ -26,7 +26,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 import procs
 
 CASES = {
@@ -38,8 +37,9 @@ K0, K = 20, 60
 
 def prepare(case, path):
     """Write the case's inputs (meshes, LB bases, C0); returns the vertex count."""
-    from pcgau import bases, p2p
-    from pcgau.shape import load_shape
+    from pcgau import bases
+    from pcgau.geometry.shape import load_shape
+    from pcgau.matching import p2p
 
     M, N = (load_shape(procs.data_dir() / name) for name in CASES[case])
     PM, PN = bases.lb_basis(M.V, M.F, K)[1], bases.lb_basis(N.V, N.F, K)[1]
@@ -59,7 +59,7 @@ def child(impl, path):
     """One measurement in this fresh process: JSON with the seconds and a hash of the final map."""
     d = np.load(path)
     if impl == "pcgau":
-        from pcgau import fmaps
+        from pcgau.matching import fmaps
 
         t = time.perf_counter()
         _, out = fmaps.zoomout(d["C0"], d["PM"], d["PN"], d["massN"], k=K)

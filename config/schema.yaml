@@ -1,5 +1,5 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: Configuration of the PC-GAU workflow (see README.md, "Configuration").
+description: Configuration of the PC-GAU workflow (see README.md, "Configuration"); the blocks of the registered bases, methods and metrics are added by pcgau.workflow.schema.
 type: object
 additionalProperties: false
 $defs:
@@ -55,54 +55,8 @@ properties:
     additionalProperties: {$ref: "#/$defs/dataset"}
   bases:
     type: object
-    description: "the bases to compare: registered names (pcgau.registry, plug-ins too), each a mapping of parameters (a value or a list: a grid), or false to leave it out"
+    description: "the bases to compare: registered names (pcgau.registry, plug-ins too), each a mapping of parameters (a value or a list: a grid), or false to leave it out; each basis's block is generated from its registry entry (pcgau.workflow.schema)"
     additionalProperties: {type: [object, boolean, "null"]}
-    properties:
-      pcgau:
-        type: [object, boolean, "null"]
-        additionalProperties: false
-        properties:
-          q: {$ref: "#/$defs/posints"}
-          sigma:
-            type: [number, array]
-            exclusiveMinimum: 0
-            items: {type: number, exclusiveMinimum: 0}
-            minItems: 1
-            uniqueItems: true
-          normalize:
-            type: [boolean, array]
-            items: {type: boolean}
-            minItems: 1
-            uniqueItems: true
-      lb: {type: [object, boolean, "null"], additionalProperties: false, properties: {}}
-      pcgau_multi:
-        type: [object, boolean, "null"]
-        additionalProperties: false
-        properties:
-          q: {$ref: "#/$defs/posints"}
-          sigmas:
-            description: "the amplitudes of one dictionary, or a list of such lists (a sweep)"
-            type: array
-            minItems: 1
-            items: {type: [number, array], exclusiveMinimum: 0, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
-          normalize: {type: [boolean, array], items: {type: boolean}, minItems: 1, uniqueItems: true}
-      hybrid:
-        type: [object, boolean, "null"]
-        additionalProperties: false
-        properties:
-          k_lb: {type: [integer, array], minimum: 0, items: {type: integer, minimum: 0}, minItems: 1, uniqueItems: true}
-          q: {$ref: "#/$defs/posints"}
-          sigma: {type: [number, array], exclusiveMinimum: 0, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true}
-          normalize: {type: [boolean, array], items: {type: boolean}, minItems: 1, uniqueItems: true}
-      pcgau_auto:
-        type: [object, boolean, "null"]
-        additionalProperties: false
-        properties:
-          q: {$ref: "#/$defs/posints"}
-          sigma_min: {type: [number, array], exclusiveMinimum: 0, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true}
-          sigma_max: {type: [number, array], exclusiveMinimum: 0, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true}
-          steps: {$ref: "#/$defs/posints"}
-          normalize: {type: [boolean, array], items: {type: boolean}, minItems: 1, uniqueItems: true}
   reference: {type: string, description: "the basis that RE and MRE are computed against (default lb)"}
   k: {$ref: "#/$defs/posints"}
   methods:
@@ -111,24 +65,8 @@ properties:
     uniqueItems: true
     description: "registered methods (pcgau.registry: gt, no17, zoomout, and plug-ins); the plan checks the names"
     items: {type: string}
-  no17:
-    type: object
-    additionalProperties: false
-    properties:
-      n_lb: {type: integer, minimum: 2}
-      icp: {type: integer, minimum: 0}
-  zoomout:
-    type: object
-    additionalProperties: false
-    properties:
-      k0: {$ref: "#/$defs/posint"}
-      upsample: {enum: [own, lb, auto]}
-  metrics:
-    type: object
-    additionalProperties: false
-    properties:
-      s: {type: integer, minimum: 2}
-      t: {type: integer, minimum: 1}
+  # no17:, zoomout:, metrics: the methods' and metrics' parameters, generated from their registry
+  # entries (pcgau.workflow.schema), like each basis's block of bases:
   evaluation:
     type: object
     additionalProperties: false

@@ -21,26 +21,22 @@ __version__ = "0.1.0"
 # where NO17 runs).
 _EXPORTS = {
     "errors": ["InputError"],
-    "mesh": [
-        "load_mesh",
-        "normalize_area",
-        "massmatrix",
-        "cotmatrix",
-        "face_areas",
-        "validate_mesh",
-        "connected_components",
-        "largest_component",
-    ],
-    "sampling": ["fps_euclidean", "fps_geodesic", "random_sample", "sample_vertices"],
-    "geodesics": ["edge_graph", "geodesics_from", "geodesic_matrix", "geodesic_pairs"],
-    "bases": ["pc_gau_basis", "pc_gau_from_geodesics", "lb_basis", "sign_convention"],
-    "p2p": ["p2p_from_fmap", "fmap_from_p2p", "nearest_neighbors"],
-    "fmaps": ["fmap_from_pairs", "zoomout", "no17", "icp_refine"],
-    "descriptors": ["wks", "heat_kernel_maps", "project"],
-    "correspondence": ["Correspondence", "read_vts", "read_map"],
+    "geometry.load": ["load_mesh"],
+    "geometry.mesh": ["normalize_area", "face_areas", "validate_mesh", "connected_components", "largest_component"],
+    "geometry.laplacian": ["massmatrix", "cotmatrix", "lb_basis", "sign_convention"],
+    "geometry.sampling": ["fps_euclidean", "fps_geodesic", "random_sample", "sample_vertices"],
+    "geometry.geodesics": ["edge_graph", "geodesics_from", "geodesic_matrix", "geodesic_pairs"],
+    "geometry.shape": ["Shape", "load_shape"],
+    "geometry.correspondence": ["Correspondence", "read_vts", "read_map"],
+    "bases.pcgau": ["pc_gau_basis", "pc_gau_from_geodesics"],
+    "matching.p2p": ["p2p_from_fmap", "fmap_from_p2p", "nearest_neighbors"],
+    "matching.fmaps": ["fmap_from_pairs", "zoomout", "no17", "icp_refine"],
+    "matching.descriptors": ["wks", "heat_kernel_maps", "project"],
+    "evaluation.metrics": ["geodesic_errors", "embedding_metrics"],
+    "pipeline": ["basis", "match", "evaluate"],
 }
 _WHERE = {name: module for module, names in _EXPORTS.items() for name in names}
-__all__ = [name for names in _EXPORTS.values() for name in names] + ["metrics"]
+__all__ = [name for names in _EXPORTS.values() for name in names] + ["metrics", "registry"]
 
 
 def __getattr__(name):
@@ -48,8 +44,10 @@ def __getattr__(name):
 
     if name in _WHERE:
         value = getattr(importlib.import_module(f".{_WHERE[name]}", __name__), name)
-    elif name == "metrics":
-        value = importlib.import_module(".metrics", __name__)
+    elif name == "metrics":  # the paper's metrics, as pcgau.evaluation.metrics
+        value = importlib.import_module(".evaluation.metrics", __name__)
+    elif name == "registry":
+        value = importlib.import_module(".registry", __name__)
     else:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
     globals()[name] = value

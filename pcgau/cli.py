@@ -1,18 +1,17 @@
 """The ``pcgau`` command line: a basis of one mesh, a match between two, an artifact's contents.
 
-    pcgau basis shape.off --kind pcgau -o shape_pcgau.h5
+    pcgau basis shape.off --basis pcgau -o shape_pcgau.h5
     pcgau match source.off target.off --basis pcgau --method zoomout \\
         --correspondence identity identity --landmarks 500,1500,2500 -o map.txt
     pcgau inspect shape_pcgau.h5
 
-A thin layer over :mod:`pcgau.pipeline`, :mod:`pcgau.store` and
-:mod:`pcgau.correspondence`: progress goes to stderr, results to stdout. Bad input ends with
+A thin layer over :mod:`pcgau.pipeline`, :mod:`pcgau.io.store` and
+:mod:`pcgau.geometry.correspondence` (its parser, derived from the registry: :mod:`pcgau.cliparser`): progress goes to stderr, results to stdout. Bad input ends with
 exit code 2 and one line ``pcgau: error: <file or parameter>: <problem>`` on stderr, and
 leaves no output file behind. A mesh accepted although it is unusual (a self-contact,
 non-manifold edges) gives one line ``pcgau: warning: <file>: <what>`` on stderr.
 """
 
-import argparse
 import contextlib
 import json
 import os
@@ -22,52 +21,23 @@ import warnings
 
 import numpy as np
 
-from . import __version__, metrics, pipeline, registry, store
+from . import pipeline, registry
 from . import progress as progress_module
-from .correspondence import Correspondence
+from . import cliparser
+from .cliparser import UsageError, values_of
+from .defaults import DEFAULTS, LB
 from .errors import InputError, MeshWarning, check_positive_int
-from .shape import load_shape
+from .evaluation import metrics
+from .geometry.correspondence import Correspondence, identity_problem
+from .geometry.shape import load_shape
+from .io import store
 
 EXIT_BAD_INPUT = 2
-DEFAULTS = registry.DEFAULTS
-DEFAULT_BASIS = DEFAULTS["basis"]  # --kind and --basis when not given
-LB = registry.LB  # the basis of ZoomOut's LB path (pcgau.pipeline.run_zoomout)
-
-
-class UsageError(Exception):
-    """A command-line usage error, reported like an :class:`InputError`."""
-
-
-class _Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose usage errors are one line, like the library's errors."""
-
-    def error(self, message):
-        raise UsageError(f"{message.removeprefix('argument ')} (see {self.prog} --help)")
 
 
 def progress(message):
     """Write a progress message to stderr."""
     print(message, file=sys.stderr, flush=True)
-
-
-def number_list(text):
-    """Parse ``X,Y,...`` into a tuple of floats (argparse type of a list-valued parameter)."""
-    try:
-        return tuple(float(t) for t in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected comma-separated numbers such as 0.02,0.05,0.1, got {text!r}"
-        ) from None
-
-
-def landmark_list(text):
-    """Parse ``I,J,...`` into a list of ints (argparse type)."""
-    try:
-        return [int(t) for t in text.split(",")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected comma-separated integers such as 500,1500,2500, got {text!r}"
-        ) from None
 
 
 @contextlib.contextmanager
@@ -96,20 +66,9 @@ def write_map(path, p2p):
 
 
 def load(path, largest=False):
-    """A :class:`~pcgau.shape.Shape` scaled to unit area, with a progress message."""
+    """A :class:`~pcgau.geometry.shape.Shape` scaled to unit area, with a progress message."""
     progress(f"loading {path}...")
     return load_shape(path, largest=largest)
-
-
-def params_of(kind, args):
-    """The parsed values of the parameters the basis ``kind`` declares, by name.
-
-    A parameter without a value on the command line (``None``: its bases disagree on the
-    default, or ``kind`` was registered after the parser was built) takes ``kind``'s default.
-    """
-    spec = registry.basis(kind)
-    values = {p.name: getattr(args, p.name, None) for p in spec.params}
-    return {name: spec.defaults[name] if value is None else value for name, value in values.items()}
 
 
 def check_basis_params(kind, k, params, shapes, paths):
@@ -124,11 +83,12 @@ def check_basis_params(kind, k, params, shapes, paths):
 
 
 def compute_basis(shape, path, kind, k, params):
-    """Atoms (n, k) of ``kind`` with ``params`` on ``shape``, with a progress message."""
+    """The :class:`~pcgau.registry.Built` basis ``kind`` with ``params`` on ``shape``, with a
+    progress message."""
     spec = registry.basis(kind)
     detail = ", ".join([f"{name}={params[name]}" for name in spec.summary] + [f"k={k}"])
     progress(f"computing {spec.label} basis of {path} ({detail})...")
-    return pipeline.basis(shape, kind, k=k, **params)
+    return pipeline.build_basis(shape, kind, k=k, **params)
 
 
 def _alt_basis(name):
@@ -136,32 +96,30 @@ def _alt_basis(name):
 
     That second path runs NO17 and the upsampling in LB (:data:`LB`), so a basis other than LB
     needs nothing more (None: LB's eigenvectors). For LB itself the LB path is its own path, so
-    its second path runs in the default basis instead (:data:`DEFAULT_BASIS`): every basis
+    its second path runs in the default basis instead (``DEFAULTS["basis"]``): every basis
     gets two different starts.
     """
-    return DEFAULT_BASIS if name == LB else None
+    return DEFAULTS["basis"] if name == LB else None
 
 
 def cmd_basis(args):
     """``pcgau basis``: compute a basis and store it as an HDF5 artifact."""
     shape = load(args.mesh, args.largest_component)
-    basis_params = params_of(args.kind, args)
-    check_basis_params(args.kind, args.k, basis_params, [shape], [args.mesh])
+    spec = registry.basis(args.basis)
+    basis_params = values_of(spec, args)
+    check_basis_params(args.basis, args.k, basis_params, [shape], [args.mesh])
     t0 = time.perf_counter()
-    Phi = compute_basis(shape, args.mesh, args.kind, args.k, basis_params)
+    built = compute_basis(shape, args.mesh, args.basis, args.k, basis_params)
     seconds = time.perf_counter() - t0
-    spec = registry.basis(args.kind)
-    datasets = {"Phi": Phi, "mass": shape.mass.diagonal()}
-    params = {"kind": args.kind, "k": args.k, "largest_component": args.largest_component}
-    extras = spec.extras(shape, args.k) if spec.extras else {}
-    datasets.update(extras)
-    params.update(basis_params)
+    Phi = built.atoms
+    datasets = {"Phi": Phi, "mass": shape.mass.diagonal(), **built.extras}
+    params = {"basis": args.basis, "k": args.k, "largest_component": args.largest_component, **basis_params}
     if shape.kept is not None:
         datasets["kept"] = shape.kept
     with writing(args.output):
         store.write_artifact(args.output, datasets, params, inputs=[args.mesh])
     err = metrics.orthonormality_error(Phi, shape.mass)
-    chosen = "".join(f", {name}={float(v):.4g}" for name, v in extras.items() if np.ndim(v) == 0)  # pcgau_auto's sigma
+    chosen = "".join(f", {name}={float(v):.4g}" for name, v in built.extras.items() if np.ndim(v) == 0)  # auto's sigma
     print(
         f"{args.output}: {spec.label} basis of {args.mesh}, n={shape.n}, k={Phi.shape[1]}{chosen}, "
         f"orthonormality error {err:.1e}, {seconds:.1f} s"
@@ -176,28 +134,13 @@ def correspondence(specs, M, N, paths):
     if specs is None:
         return None
     if tuple(specs) == ("identity", "identity"):
-        from .mesh import IDENTITY_MIN_SHARED, shared_triangles
+        from .geometry.mesh import shared_triangles
 
-        both = f"{paths[0]}, {paths[1]}"
-        if M.n != N.n:
-            raise InputError(
-                both, f"identity needs the same vertices: {M.n} and {N.n}; give two .vts files or a map instead"
-            )
-        shared = shared_triangles(M.F, N.F)
-        if shared < IDENTITY_MIN_SHARED:
-            raise InputError(
-                both,
-                f"identity needs one connectivity: {M.n} vertices each but {100 * shared:.0f}% of the "
-                "triangles in common; give two .vts files or a map instead",
-            )
-        if shared < 1:
-            warnings.warn(
-                MeshWarning(
-                    both,
-                    f"identity: {100 * shared:.1f}% of the triangles in common; the vertex order "
-                    "is taken as the correspondence",
-                )
-            )
+        problem, note = identity_problem(*paths, M.n, N.n, lambda: shared_triangles(M.F, N.F))
+        if problem:
+            raise InputError("correspondence", f"{problem}; give two .vts files or a map instead")
+        if note:
+            warnings.warn(MeshWarning("correspondence", note))
     return Correspondence.from_specs(specs[0], specs[1], M.n, N.n)
 
 
@@ -210,10 +153,19 @@ def landmark_pairs(indices, corr):
     return corr.landmarks(indices)
 
 
+def check_match(args, method, params, M, N, landmarks):
+    """The method's limits against the two meshes, before any long computation."""
+    if "k0" in params:
+        check_positive_int("k0", params["k0"], args.k, "k")
+    for shape, path in ((M, args.source), (N, args.target)) if method.needs_descriptors else ():
+        check_positive_int("n_lb", params["n_lb"], shape.n - 1, f"the number of vertices of {path} minus one")
+
+
 def cmd_match(args):
     """``pcgau match``: match two shapes, write the map, print a JSON summary."""
     M, N = load(args.source), load(args.target)
-    corr = correspondence(args.correspondence, M, N, (args.source, args.target))
+    paths = (args.source, args.target)
+    corr = correspondence(args.correspondence, M, N, paths)
     method = registry.method(args.method)
     if method.needs_gt and corr is None:
         raise InputError(
@@ -222,43 +174,21 @@ def cmd_match(args):
             "(--correspondence identity identity, two .vts files, or map MAPFILE)",
         )
     landmarks = landmark_pairs(args.landmarks, corr)
-    basis_params = params_of(args.basis, args)
-    check_basis_params(args.basis, args.k, basis_params, [M, N], [args.source, args.target])
-    alt_kind = _alt_basis(args.basis) if "upsample" in method.defaults and args.upsample == "auto" else None
-    alt_params = params_of(alt_kind, args) if alt_kind else None
+    params = pipeline.method_params(args.method, values_of(method, args))
+    basis_params = values_of(registry.basis(args.basis), args)
+    check_basis_params(args.basis, args.k, basis_params, [M, N], paths)
+    alt_kind = _alt_basis(args.basis) if params.get("upsample") == "auto" else None
+    alt_params = values_of(registry.basis(alt_kind), args) if alt_kind else None
     if alt_kind:
-        check_basis_params(alt_kind, args.k, alt_params, [M, N], [args.source, args.target])
-    if "k0" in method.defaults:
-        check_positive_int("k0", args.k0, args.k, "k")
-    for shape, path in ((M, args.source), (N, args.target)) if method.needs_descriptors else ():
-        check_positive_int(
-            "lb-descriptors", args.lb_descriptors, shape.n - 1, f"the number of vertices of {path} minus one"
-        )
+        check_basis_params(alt_kind, args.k, alt_params, [M, N], paths)
+    check_match(args, method, params, M, N, landmarks)
     t0 = time.perf_counter()
-    Phi_M = compute_basis(M, args.source, args.basis, args.k, basis_params)
-    Phi_N = compute_basis(N, args.target, args.basis, args.k, basis_params)
-    alt = (
-        None
-        if alt_kind is None
-        else tuple(
-            compute_basis(S, path, alt_kind, args.k, alt_params) for S, path in ((M, args.source), (N, args.target))
-        )
-    )
+    Phi_M, Phi_N = (compute_basis(S, p, args.basis, args.k, basis_params).atoms for S, p in zip((M, N), paths))
+    alt = None if alt_kind is None else tuple(
+        compute_basis(S, p, alt_kind, args.k, alt_params).atoms for S, p in zip((M, N), paths)
+    )  # fmt: skip
     progress(f"matching {args.target} to {args.source} with {args.method} (k={args.k})...")
-    _, p2p = pipeline.match(
-        M,
-        N,
-        Phi_M,
-        Phi_N,
-        args.method,
-        corr,
-        landmarks,
-        k=args.k,
-        k0=args.k0,
-        n_lb_descr=args.lb_descriptors,
-        upsample=args.upsample,
-        alt=alt,
-    )
+    _, p2p = pipeline.match(M, N, Phi_M, Phi_N, args.method, corr, landmarks, k=args.k, alt=alt, **params)
     seconds = time.perf_counter() - t0
     age = None
     if corr is not None:
@@ -266,6 +196,12 @@ def cmd_match(args):
         age = pipeline.evaluate(M, p2p, corr)[1]
     if args.output:
         write_map(args.output, p2p)
+    print(json.dumps(summary(args, M, N, corr, age, seconds, basis_params, params)))
+    return 0
+
+
+def summary(args, M, N, corr, age, seconds, basis_params, params):
+    """The JSON object ``pcgau match`` prints: the AGE, the time, what was matched and how."""
     result = {
         "age": age,
         "seconds": round(seconds, 3),
@@ -279,12 +215,8 @@ def cmd_match(args):
         "map": args.output,
     }
     result.update({name: basis_params[name] for name in registry.basis(args.basis).summary})
-    if method.needs_descriptors:
-        result["lb_descriptors"] = args.lb_descriptors
-    if "k0" in method.defaults:
-        result.update(k0=args.k0, upsample=args.upsample)
-    print(json.dumps(result))
-    return 0
+    result.update(params)  # the method's parameters, by name
+    return result
 
 
 def cmd_inspect(args):
@@ -304,205 +236,9 @@ def cmd_inspect(args):
     return 0
 
 
-def basis_options():
-    """Each parameter of the registered bases once, by name: ``{name: [(Basis, Param), ...]}``."""
-    options = {}
-    for spec in registry.bases():
-        for param in spec.params:
-            options.setdefault(param.name, []).append((spec, param))
-    return options
-
-
-def _flag(name, default):
-    """The option of a basis parameter: ``--name``, or ``--no-name`` for a bool that is on by default."""
-    return f"--no-{name.replace('_', '-')}" if default is True else f"--{name.replace('_', '-')}"
-
-
-def _shown(value):
-    return ("on" if value else "off") if isinstance(value, bool) else value
-
-
-def basis_help():
-    """The description of ``pcgau basis``, listing the registered bases and their options."""
-    first = {name: declared[0][1].default for name, declared in basis_options().items()}
-    lines = []
-    for spec in registry.bases():
-        flags = ", ".join(_flag(p.name, first[p.name]) for p in spec.params)
-        lines.append(f"  {spec.name:<10} {spec.label}" + (f": {flags}" if flags else ""))
-    bases = "\n".join(lines)
-    return f"""\
-Compute a basis of a mesh (--kind, see below) and store it in an HDF5 artifact.
-
-The mesh is scaled to unit total area first. The artifact holds the atoms `Phi` (n, k),
-orthonormal in the lumped mass (the same key as the workflow's bases), the mass diagonal `mass` (n,),
-the basis's own extra datasets (the eigenvalues `evals` (k,) for LB), `kept` (original vertex ids)
-with --largest-component, and as attributes the parameters, the pcgau version and the SHA-256 of
-the mesh. The defaults are the paper's: k={DEFAULTS["k"]} atoms, and for each basis the options below.
-
-bases (--kind) and their options:
-{bases}
-
-example:
-  pcgau basis tr_reg_000.off --kind {DEFAULT_BASIS} --q 1000 --sigma 0.05 --k 60 -o tr_reg_000_pcgau.h5
-"""
-
-
-MATCH_HELP = f"""\
-Match TARGET to SOURCE: point-wise map from TARGET vertices to SOURCE vertices.
-
-Both meshes are scaled to unit total area. Methods: gt (C from the ground-truth
-correspondence), no17 (Nogneng & Ovsjanikov 2017: WKS and landmark heat-kernel
-descriptors), zoomout (NO17 at k0, refined by ZoomOut up to k). The correspondence is two
-specs: `identity identity` (same vertex order), two .vts files (1-based, one per mesh; row r
-is the same template point), or `map MAPFILE` (one 0-based SOURCE index per TARGET vertex).
-Omit it when there is none: gt is then impossible and age is null. Landmarks index the
-correspondence: vertex ids for identity and map (TARGET ids), rows (0-based) for vts.
-
--o writes the map, one 0-based SOURCE index per TARGET vertex per line. The last line on
-stdout is one JSON object: age (mean geodesic error on SOURCE at the corresponded points,
-unit area), seconds (bases and matching), basis, method, k, n_source, n_target, ...
-
-example:
-  pcgau match tr_reg_000.off tr_reg_007.off --basis pcgau --method zoomout \\
-      --correspondence identity identity --landmarks 500,1500,2500,3500,4500,5500 -o map.txt
-"""
-
-INSPECT_HELP = """\
-Print the datasets (shape, dtype) of an HDF5 artifact and its attributes: the parameters
-that made it, the pcgau version and its inputs' digests.
-
-example:
-  pcgau inspect tr_reg_000_pcgau.h5
-"""
-
-
-def add_basis_parameters(p):
-    """The basis parameters shared by ``basis`` and ``match``: ``--k``, then one option per
-    parameter name of the registered bases (:func:`basis_options`).
-
-    The first basis that declares a name decides its option's form and type: a bool is a flag
-    (``--no-name`` when on by default), an int or float is typed, ``choices`` are kept. When
-    the bases disagree on the default, the option's default is None and each basis takes its
-    own (:func:`params_of`).
-    """
-    p.add_argument("--k", type=int, default=DEFAULTS["k"], help="number of atoms (default: %(default)s)")
-    for name, declared in basis_options().items():
-        first = declared[0][1]
-        defaults = [(spec.label, param.default) for spec, param in declared]
-        agree = all(type(d) is type(first.default) and d == first.default for _, d in defaults)
-        shown = _shown(first.default) if agree else ", ".join(f"{label} {_shown(d)}" for label, d in defaults)
-        labels = ", ".join(spec.label for spec, _ in declared)
-        if isinstance(first.default, bool):  # the help says what the parameter does when on
-            kind = dict(action="store_false" if first.default else "store_true")
-            text = f"{labels}: do not {first.help}" if first.default else f"{labels}: {first.help}"
-            shown = f"{name} {shown}"
-        else:
-            typed = (
-                number_list
-                if isinstance(first.default, tuple)
-                else type(first.default)
-                if isinstance(first.default, (int, float))
-                else str
-            )
-            kind = dict(type=typed, choices=first.choices)
-            text = f"{labels}: {first.help}"
-        p.add_argument(
-            _flag(name, first.default),
-            dest=name,
-            default=first.default if agree else None,
-            help=f"{text} (default: {shown})".replace("%", "%%"),
-            **kind,
-        )
-
-
 def build_parser():
-    """The argument parser of ``pcgau`` and its subcommands."""
-    parser = _Parser(
-        prog=__package__,  # the command is named after the package: pcgau
-        description="PC-GAU: functional bases and shape matching with functional maps.",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    parser.add_argument("--version", action="version", version=f"pcgau {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
-
-    p = sub.add_parser(
-        "basis",
-        help="compute a basis of a mesh into an HDF5 artifact",
-        description=basis_help(),
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument("mesh", metavar="MESH", help="mesh file (.off .ply .obj .stl .mat)")
-    p.add_argument(
-        "--kind", choices=registry.basis_names(), default=DEFAULT_BASIS, help="which basis (default: %(default)s)"
-    )
-    add_basis_parameters(p)
-    p.add_argument(
-        "--largest-component",
-        action="store_true",
-        help="keep only the largest connected component (otherwise a disconnected mesh is an error)",
-    )
-    p.add_argument("-o", "--output", required=True, metavar="OUT.h5", help="artifact to write")
-    p.set_defaults(run=cmd_basis)
-
-    p = sub.add_parser(
-        "match",
-        help="match two shapes, write the map, print a JSON summary",
-        description=MATCH_HELP,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument("source", metavar="SOURCE", help="source mesh M (the map's values are its vertex ids)")
-    p.add_argument("target", metavar="TARGET", help="target mesh N (the map has one entry per vertex)")
-    p.add_argument(
-        "--basis", choices=registry.basis_names(), default=DEFAULT_BASIS, help="which basis (default: %(default)s)"
-    )
-    add_basis_parameters(p)
-    p.add_argument("--method", choices=registry.method_names(), required=True, help="how C is estimated")
-    p.add_argument(
-        "--correspondence",
-        nargs=2,
-        metavar=("SPEC_SOURCE", "SPEC_TARGET"),
-        default=None,
-        help="ground truth: 'identity identity', SOURCE.vts TARGET.vts, or 'map MAPFILE' (default: none)",
-    )
-    p.add_argument(
-        "--landmarks",
-        type=landmark_list,
-        default=None,
-        metavar="I,J,...",
-        help="NO17/ZoomOut landmarks, indices into the correspondence (default: none, WKS only)",
-    )
-    p.add_argument(
-        "--k0", type=int, default=DEFAULTS["k0"], help="zoomout: size of the initial NO17 map (default: %(default)s)"
-    )
-    p.add_argument(
-        "--upsample",
-        choices=pipeline.UPSAMPLE,
-        default=DEFAULTS["upsample"],
-        help="zoomout: run NO17 and the upsampling from k0 to k in the basis itself (own, the paper) or in "
-        "LB, then 10 fixed-size iterations in the basis (lb); auto runs both (for --basis "
-        f"{LB} the second path is {registry.basis(_alt_basis(LB)).label}'s) and keeps the map "
-        "that sends low LB frequencies to low frequencies best (see docs/remeshed.md) "
-        "(default: %(default)s)",
-    )
-    p.add_argument(
-        "--lb-descriptors",
-        type=int,
-        default=DEFAULTS["n_lb_descr"],
-        metavar="N",
-        help="no17/zoomout: LB eigenpairs behind the WKS and heat-kernel descriptors (default: %(default)s)",
-    )
-    p.add_argument("-o", "--output", default=None, metavar="MAP.txt", help="write the map here")
-    p.set_defaults(run=cmd_match)
-
-    p = sub.add_parser(
-        "inspect",
-        help="print what an HDF5 artifact holds and its parameters",
-        description=INSPECT_HELP,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument("file", metavar="FILE.h5", help="artifact written by pcgau or the workflow")
-    p.set_defaults(run=cmd_inspect)
-    return parser
+    """The parser of ``pcgau`` (:func:`pcgau.cliparser.build_parser`) with this module's commands."""
+    return cliparser.build_parser({"basis": cmd_basis, "match": cmd_match, "inspect": cmd_inspect})
 
 
 @contextlib.contextmanager

@@ -98,15 +98,15 @@ def cli(capsys):
 
 @pytest.fixture(scope="module")
 def torus_centres(tmp_path_factory):
-    """``(shape, D, centres)``: a small torus as a :class:`pcgau.shape.Shape`, 100 centres by
+    """``(shape, D, centres)``: a small torus as a :class:`pcgau.geometry.shape.Shape`, 100 centres by
     farthest point sampling and the (n, 100) float32 geodesics from them (the inputs of the
     bases built on PC-GAU)."""
     import numpy as np
     from meshes import torus, write_off
 
-    from pcgau.geodesics import geodesics_from
-    from pcgau.sampling import sample_vertices
-    from pcgau.shape import load_shape
+    from pcgau.geometry.geodesics import geodesics_from
+    from pcgau.geometry.sampling import sample_vertices
+    from pcgau.geometry.shape import load_shape
 
     V, F = torus()
     S = load_shape(write_off(tmp_path_factory.mktemp("torus") / "t.off", V, F))

@@ -8,8 +8,9 @@ import functools
 
 import numpy as np
 
-from pcgau import geodesics, pipeline
-from pcgau.shape import load_shape
+from pcgau import pipeline
+from pcgau.geometry import geodesics
+from pcgau.geometry.shape import load_shape
 
 K, Q, SIGMA = 60, 1000, 0.05
 FAUST = ("tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023")
@@ -23,7 +24,7 @@ def set_root(path):
 
 @functools.cache
 def shape(rel):
-    """A :class:`pcgau.shape.Shape` from a path relative to the data folder."""
+    """A :class:`pcgau.geometry.shape.Shape` from a path relative to the data folder."""
     return load_shape(_ROOT["data"] / rel)
 
 

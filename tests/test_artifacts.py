@@ -17,9 +17,9 @@ import pytest
 from meshes import torus
 
 import pcgau
-from pcgau import store
-from pcgau.artifacts import read_basis, read_shape, write_shape
 from pcgau.errors import InputError
+from pcgau.io import atomic, store
+from pcgau.io.artifacts import read_basis, read_shape, write_shape
 
 HINT = "; delete it or rerun snakemake with --forcerun "
 
@@ -173,7 +173,7 @@ def test_sigkill_while_writing_leaves_the_previous_file_whole(tmp_path):
     before = path.read_bytes()
     writer = textwrap.dedent(f"""
         import numpy as np
-        from pcgau.store import write_artifact
+        from pcgau.io.store import write_artifact
         write_artifact({str(path)!r}, {{f"d{{i}}": np.full(2000, i) for i in range(100000)}})
     """)
     proc = subprocess.Popen([sys.executable, "-c", writer])
@@ -264,7 +264,7 @@ def test_a_missing_dataset_is_reported_as_incomplete(tmp_path):
 
 def test_typed_views_and_inspect_report_corruption(tmp_path, capsys):
     from pcgau.cli import main
-    from pcgau.shape import Shape
+    from pcgau.geometry.shape import Shape
 
     V, F = torus()
     shape = Shape("x", V, F, pcgau.massmatrix(V, F), pcgau.cotmatrix(V, F))
@@ -297,7 +297,7 @@ def test_atomic_path_and_atomic_dir(tmp_path):
     import matplotlib.pyplot as plt
 
     target = tmp_path / "fig.png"
-    with store.atomic_path(target) as tmp:
+    with atomic.atomic_path(target) as tmp:
         assert tmp.endswith(".png") and os.path.dirname(tmp) == str(tmp_path)
         fig = plt.figure()
         fig.savefig(tmp)  # matplotlib picks the format from the extension
@@ -305,25 +305,25 @@ def test_atomic_path_and_atomic_dir(tmp_path):
         assert not target.exists()
     assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and leftovers(tmp_path) == []
     with pytest.raises(RuntimeError):
-        with store.atomic_path(tmp_path / "t.csv") as tmp:
+        with atomic.atomic_path(tmp_path / "t.csv") as tmp:
             open(tmp, "w").write("a,b\n1,")
             raise RuntimeError("killed half-way")
     assert not (tmp_path / "t.csv").exists() and leftovers(tmp_path) == []
 
     out = tmp_path / "tables"
     out.mkdir()
-    with store.atomic_dir(out, "tables") as tmp:
+    with atomic.atomic_dir(out, "tables") as tmp:
         for name in ("a.csv", "a.md"):
             open(os.path.join(tmp, name), "w").write(name)
         assert os.listdir(out) == [os.path.basename(tmp)]
     assert sorted(os.listdir(out)) == ["a.csv", "a.md"]
     with pytest.raises(RuntimeError):
-        with store.atomic_dir(out, "tables") as tmp:
+        with atomic.atomic_dir(out, "tables") as tmp:
             open(os.path.join(tmp, "b.csv"), "w").write("x")
             raise RuntimeError
     assert sorted(os.listdir(out)) == ["a.csv", "a.md"]
     os.mkdir(out / ".tables.tmp-deadbeef")  # left by a killed writer: removed by the next one
-    with store.atomic_dir(out, "tables"):
+    with atomic.atomic_dir(out, "tables"):
         pass
     assert sorted(os.listdir(out)) == ["a.csv", "a.md"]
 

@@ -1,4 +1,4 @@
-"""pcgau_auto (pcgau.auto): sigma chosen on each mesh by the least mean MGD of its own basis,
+"""pcgau_auto (pcgau.bases.auto): sigma chosen on each mesh by the least mean MGD of its own basis,
 on a small torus and on the remeshed FAUST."""
 
 import warnings
@@ -7,10 +7,12 @@ import numpy as np
 import pytest
 from meshes import torus, write_off
 
-from pcgau import auto, bases, pipeline, registry
-from pcgau.correspondence import Correspondence
+from pcgau import pipeline, registry
+from pcgau.bases import auto
+from pcgau.bases import pcgau as bases
 from pcgau.errors import InputError, MeshWarning
-from pcgau.shape import load_shape
+from pcgau.geometry.correspondence import Correspondence
+from pcgau.geometry.shape import load_shape
 
 
 def test_parabola_minimum_is_exact_and_stays_in_its_bracket():
@@ -54,8 +56,9 @@ def test_registry_entry_slug_and_stored_curve(torus_centres, tmp_path):
     b = registry.basis("pcgau_auto")
     assert b.file_slug() == "pcgau_auto_q1000_s0.005-0.16x11_n1" and b.from_slug(b.file_slug()) == b.defaults
     assert b.from_slug(b.file_slug({"sigma_min": 1e-5})) == dict(b.defaults, sigma_min=1e-5)
-    Phi = pipeline.basis(S, "pcgau_auto", k=20, q=100, steps=5)
-    extras = b.extras(S, 20)
+    built = pipeline.build_basis(S, "pcgau_auto", k=20, q=100, steps=5)
+    Phi, extras = built.atoms, built.extras  # the chosen sigma and its curve come with the atoms
+    assert np.array_equal(Phi, pipeline.basis(S, "pcgau_auto", k=20, q=100, steps=5))
     assert Phi.shape == (S.n, 20) and set(extras) == {"sigma", "candidates", "mgd"}
     assert len(extras["candidates"]) == 5 and extras["sigma"] == extras["candidates"][-1]  # 0.005 < cover
     with pytest.raises(InputError, match="sigma_min: must be > 0 and <= sigma_max"):
@@ -74,25 +77,25 @@ def test_on_remeshed_faust_the_criterion_lands_near_the_ground_truth_optimum(dat
     corr = Correspondence.from_vts(
         data_dir / "faust_remeshed/tr_reg_000.vts", data_dir / "faust_remeshed/tr_reg_020.vts", M.n, N.n
     )
-    age = {}
+    age, s = {}, []
     for name in ("pcgau_auto", "pcgau", "lb"):
-        PM, PN = pipeline.basis(M, name), pipeline.basis(N, name)
-        age[name] = pipeline.evaluate(M, pipeline.match(M, N, PM, PN, "gt", corr)[1], corr)[1]
+        BM, BN = pipeline.build_basis(M, name), pipeline.build_basis(N, name)
+        age[name] = pipeline.evaluate(M, pipeline.match(M, N, BM.atoms, BN.atoms, "gt", corr)[1], corr)[1]
+        s += [BM.extras["sigma"], BN.extras["sigma"]] if name == "pcgau_auto" else []
     R = load_shape(data_dir / "faust/tr_reg_000.off")
-    pipeline.basis(R, "pcgau_auto")
-    s = [S.cache["pcgau_auto"]["sigma"] for S in (M, N, R)]
+    s.append(pipeline.build_basis(R, "pcgau_auto").extras["sigma"])
     assert 0.015 <= min(s) and max(s) <= 0.04 and max(s) / min(s) < 1.25, s
     assert age["pcgau_auto"] < age["pcgau"] < age["lb"], age
 
 
 def test_the_cli_prints_and_stores_the_chosen_sigma(tmp_path, capsys):
     from pcgau.cli import main
-    from pcgau.store import read_artifact
+    from pcgau.io.store import read_artifact
 
     V, F = torus()
     mesh, out = write_off(tmp_path / "t.off", V, F), tmp_path / "auto.h5"
     assert (
-        main(["basis", str(mesh), "--kind", "pcgau_auto", "--q", "100", "--k", "20", "--steps", "5", "-o", str(out)])
+        main(["basis", str(mesh), "--basis", "pcgau_auto", "--q", "100", "--k", "20", "--steps", "5", "-o", str(out)])
         == 0
     )
     data, params = read_artifact(out)

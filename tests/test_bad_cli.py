@@ -186,7 +186,7 @@ def test_k_larger_than_q(cli, pair, out):
 
 def test_lb_k_larger_than_n(cli, pair, out):
     check_error(
-        cli("basis", pair[0], "--kind", "lb", "--k", "500", "-o", out),
+        cli("basis", pair[0], "--basis", "lb", "--k", "500", "-o", out),
         "k",
         f"k=500 exceeds the number of vertices of {pair[0]} minus one ({N_VERTS - 1})",
     )
@@ -325,8 +325,8 @@ def test_identity_between_different_vertex_counts(cli, pair, tmp_path, map_out):
             "-o",
             map_out,
         ),
-        f"{pair[0]}, {small}",
-        "identity needs the same vertices: 500 and 300",
+        "correspondence",
+        f"identity needs the same vertices on every shape: {pair[0]} has 500, {small} has 300",
     )
 
 
@@ -348,8 +348,9 @@ def test_identity_between_meshes_of_another_connectivity(cli, pair, tmp_path, ma
             "-o",
             map_out,
         ),
-        f"{pair[0]}, {other}",
-        "identity needs one connectivity: 500 vertices each but 0% of the triangles in common",
+        "correspondence",
+        f"identity needs one connectivity: {pair[0]} and {other} have 500 vertices each "
+        "but share 0% of their triangles",
     )
     assert not os.path.exists(map_out)
     V, F = torus(bend=0.15)
@@ -385,9 +386,9 @@ def test_k0_larger_than_k(cli, pair, map_out):
 
 def test_too_many_lb_descriptors(cli, pair, map_out):
     check_error(
-        cli(*match_args(pair, "--lb-descriptors", "600", "-o", map_out, method="no17")),
-        "lb-descriptors",
-        f"lb-descriptors=600 exceeds the number of vertices of {pair[0]} minus one ({N_VERTS - 1})",
+        cli(*match_args(pair, "--n-lb", "600", "-o", map_out, method="no17")),
+        "n_lb",
+        f"n_lb=600 exceeds the number of vertices of {pair[0]} minus one ({N_VERTS - 1})",
     )
 
 
@@ -419,7 +420,7 @@ def test_inspect_missing_or_not_hdf5(cli, pair, tmp_path):
     "argv, what, problem",
     [
         (["basis", "m.off", "--q", "many", "-o", "x.h5"], "--q", "invalid int value: 'many'"),
-        (["basis", "m.off", "--kind", "fourier", "-o", "x.h5"], "--kind", "invalid choice: 'fourier'"),
+        (["basis", "m.off", "--basis", "fourier", "-o", "x.h5"], "--basis", "invalid choice: 'fourier'"),
         (
             ["match", "a.off", "b.off", "--method", "gt", "--landmarks", "1;2"],
             "--landmarks",
@@ -486,7 +487,7 @@ def test_subprocess_warning_is_one_line(tmp_path):
     """The real process: exit 0, one ``pcgau: warning:`` line, no Python warning lines; also
     for ``match``, which loads two meshes (one warning each) and computes both bases."""
     mesh = write_odd_mesh(tmp_path, "selfcontact")
-    proc = run_pcgau("basis", mesh, *FAST_BASIS, "--kind", "lb", "-o", tmp_path / "out.h5")
+    proc = run_pcgau("basis", mesh, *FAST_BASIS, "--basis", "lb", "-o", tmp_path / "out.h5")
     assert proc.returncode == 0, proc.stderr
     check_one_warning(proc.stderr, mesh, WARNINGS["selfcontact"])
     fins = write_odd_mesh(tmp_path, "fins")
@@ -498,7 +499,7 @@ def test_subprocess_warning_is_one_line(tmp_path):
     ]
     # the fins are triangles the other mesh lacks: identity still holds by vertex order, with a warning
     assert warning_lines(proc.stderr)[2:] == [
-        f"pcgau: warning: {mesh}, {fins}: identity: 99.7% of the triangles in common; "
+        f"pcgau: warning: correspondence: identity: {fins} shares 99.7% of its triangles with {mesh}; "
         "the vertex order is taken as the correspondence"
     ]
 
@@ -589,13 +590,13 @@ def test_bad_mat_arrays(cli, tmp_path, out, arrays, problem):
 
 @pytest.mark.parametrize("kind", ["pcgau", "lb"])
 def test_mesh_with_holes_gives_an_orthonormal_basis(cli, tmp_path, kind):
-    from pcgau.mesh import boundary_edges
+    from pcgau.geometry.mesh import boundary_edges
 
     V, F = torus_with_hole()
     assert len(boundary_edges(F)) == 14  # one slit hole, no vertex lost
     mesh = write_off(tmp_path / "holed.off", V, F)
     out = tmp_path / "holed.h5"
-    code, stdout, _ = cli("basis", mesh, "--kind", kind, *FAST_BASIS, "-o", out)
+    code, stdout, _ = cli("basis", mesh, "--basis", kind, *FAST_BASIS, "-o", out)
     assert code == 0 and f"n={N_VERTS}, k=20" in stdout
     with h5py.File(out) as f:
         phi, mass = f["Phi"][()], f["mass"][()]

@@ -71,7 +71,7 @@ def test_isolated_vertex_would_make_the_mass_singular():
 @pytest.mark.parametrize("case", sorted(BAD_MESHES))
 def test_library_refuses_bad_mesh(tmp_path, case):
     from pcgau import InputError
-    from pcgau.shape import load_shape
+    from pcgau.geometry.shape import load_shape
 
     mesh = write_bad_mesh(tmp_path, case)
     with pytest.raises(InputError) as exc:
@@ -90,8 +90,8 @@ def test_library_accepts_odd_mesh_with_at_most_one_warning(tmp_path, case):
 
     from pcgau import geodesic_matrix
     from pcgau.errors import MeshWarning
+    from pcgau.geometry.shape import load_shape
     from pcgau.pipeline import basis
-    from pcgau.shape import load_shape
 
     mesh = write_odd_mesh(tmp_path, case)
     with warnings.catch_warnings(record=True) as caught:
@@ -150,7 +150,7 @@ def test_failed_load_keeps_the_working_directory(tmp_path, monkeypatch):
 
 def test_fewer_vertices_than_q_in_the_library(tmp_path):
     from pcgau import InputError, pc_gau_basis
-    from pcgau.shape import load_shape
+    from pcgau.geometry.shape import load_shape
 
     shape = load_shape(write_off(tmp_path / "small.off", *torus(6, 5)))
     with pytest.raises(InputError, match=r"^q: q=50 exceeds the number of vertices \(30\)$"):
@@ -165,7 +165,7 @@ def test_open_square_has_the_neumann_spectrum():
     boundary conditions, whose eigenvalues are pi^2 (a^2 + b^2): 0, 1, 1, 2, 4, 4 times pi^2
     (Dirichlet would start at 2 pi^2), with a constant first eigenfunction."""
     from pcgau import lb_basis, massmatrix, normalize_area, validate_mesh
-    from pcgau.mesh import boundary_edges
+    from pcgau.geometry.mesh import boundary_edges
 
     V, F = grid(21, 21)
     validate_mesh(V, F)

@@ -32,6 +32,8 @@ from meshes import (
     write_off,
 )
 
+from pcgau.io import tablefiles
+
 TINY = {"bases": {"pcgau": {"q": 50, "sigma": 0.05}}, "k": 10, "methods": ["gt"], "figures": {"atoms": [1, 2]}}
 CASES = sorted(BAD_MESHES) + ["small"]  # "small": 30 vertices, fewer than q = 50
 TWO_THREAD_RULES = ("geodesics", "evalgeo", "basis_pcgau")
@@ -208,7 +210,6 @@ def test_keep_going_plans_the_good_dataset_and_one_failing_job_per_bad_mesh(runs
 
 
 def test_keep_going_the_bad_meshes_fail_and_the_good_dataset_finishes(runs):
-    from pcgau import tables
 
     proc, work, root = runs["keep_going"]
     assert proc.returncode == 1  # the run reports its failed jobs
@@ -223,7 +224,7 @@ def test_keep_going_the_bad_meshes_fail_and_the_good_dataset_finishes(runs):
     assert accepted_warnings(err, root) == [fins_warning(root)]
     # nothing of the bad meshes was written; the good dataset's tables were
     assert not list((work / "results").glob("bad/**/*.*"))
-    pairs = tables.read_csv(work / "results/tables/pairs.csv")
+    pairs = tablefiles.read_csv(work / "results/tables/pairs.csv")
     assert {(r["dataset"], r["source"], r["target"]) for r in pairs} == {
         ("good", "ring0", "ring1"),
         ("good", "ring0", "fins"),
@@ -231,7 +232,7 @@ def test_keep_going_the_bad_meshes_fail_and_the_good_dataset_finishes(runs):
     # PC-GAU and LB, on a mesh with a hole, with fins (the torus and its finned copy, the same vertices,
     # can be matched exactly: AGE 0)
     assert len(pairs) == 4 and all(0 <= r["age"] < 0.5 for r in pairs) and any(r["age"] > 0 for r in pairs)
-    shapes = tables.read_csv(work / "results/tables/shapes.csv")
+    shapes = tablefiles.read_csv(work / "results/tables/shapes.csv")
     assert {r["shape"] for r in shapes} == {"ring0", "ring1", "fins"} and all(
         r["orthonormality"] < 1e-8 for r in shapes
     )
@@ -421,19 +422,28 @@ def test_bad_parameters_stop_the_plan(user_meshes, change, message):
             {"datasets": {"mine": {"meshes": "x/*.off", "correspondance": "vts"}}},
             "config datasets.mine: Additional properties are not allowed ('correspondance' was unexpected)",
         ),
-        ({"bases": {"pcgau": {"sigma": 0}}}, "config bases.pcgau.sigma: 0 is less than or equal to the minimum of 0"),
+        (
+            {"zoomout": {"k00": 10}},  # a method's block, generated from its registry entry
+            "config zoomout: Additional properties are not allowed ('k00' was unexpected)",
+        ),
+        ({"no17": {"icp": "five"}}, "config no17.icp: 'five' is not of type 'integer'"),
+        ({"zoomout": {"upsample": "pcgau"}}, "config zoomout.upsample: 'pcgau' is not one of ['own', 'lb', 'auto']"),
+        ({"metrics": {"t": 2.5}}, "config metrics.t: 2.5 is not of type 'integer'"),
     ],
 )
-def test_unknown_keys_and_bad_values_fail_the_schema(change, message):
-    """The Snakefile validates the config against config/schema.yaml first; this is the line it prints."""
+def test_unknown_keys_and_bad_values_fail_the_schema(change, message, tmp_path):
+    """The Snakefile validates the config against config/schema.yaml, completed from the registry
+    (pcgau.workflow.schema), first; this is the line it prints. (Values of the right type that a
+    parameter's own check refuses, such as sigma 0, are the plan's: test_bad_parameters_stop_the_plan.)"""
     from snakemake.exceptions import WorkflowError
     from snakemake.utils import validate
 
     from pcgau import workflow as wfc
+    from pcgau.workflow.schema import write_schema
 
-    schema = REPO / "config" / "schema.yaml"
+    schema = write_schema(REPO / "config" / "schema.yaml", tmp_path / "schema.json")
     with pytest.raises(WorkflowError) as exc:
-        validate(change, str(schema))
+        validate(change, schema)
     assert wfc.schema_error_line(str(exc.value)) == message
 
 
@@ -489,17 +499,17 @@ def test_plan_leaves_bad_meshes_out_when_collecting(user_meshes, tmp_path):
     assert not stop and len(lines) == 4 and all(ln.startswith("pcgau warning: ") for ln in lines)
 
     # the verdicts are cached with the file's size and time: a second plan reads no mesh
-    import pcgau.mesh
+    import pcgau.geometry.load
 
     def no_load(*args, **kwargs):
         raise AssertionError("mesh loaded again")
 
-    original = pcgau.mesh.load_mesh
-    pcgau.mesh.load_mesh = no_load
+    original = pcgau.geometry.load.load_mesh
+    pcgau.geometry.load.load_mesh = no_load
     try:
         again = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
     finally:
-        pcgau.mesh.load_mesh = original
+        pcgau.geometry.load.load_mesh = original
     assert again.bad_meshes == plan.bad_meshes
 
 
@@ -523,7 +533,7 @@ def test_plan_prints_each_mesh_warning_once_also_from_the_cache(user_meshes, tmp
     """The plan loads every mesh once when the workflow starts and prints one line per mesh
     accepted with a warning; the verdict cached in meshes.json prints it again (next run)
     without loading the mesh, and a mesh in two datasets is named once."""
-    import pcgau.mesh
+    import pcgau.geometry.load
     from pcgau import workflow as wfc
 
     fins, contact = write_odd_mesh(user_meshes, "fins"), write_odd_mesh(user_meshes, "selfcontact")
@@ -538,12 +548,12 @@ def test_plan_prints_each_mesh_warning_once_also_from_the_cache(user_meshes, tmp
     assert sorted(plan.datasets["mine"].shapes) == ["fins", "s0", "s1", "s2", "selfcontact"]
     assert capsys.readouterr().err.splitlines() == [f"pcgau warning: {line}" for line in expected]
 
-    original = pcgau.mesh.load_mesh
-    pcgau.mesh.load_mesh = lambda *args, **kwargs: pytest.fail("mesh loaded again")
+    original = pcgau.geometry.load.load_mesh
+    pcgau.geometry.load.load_mesh = lambda *args, **kwargs: pytest.fail("mesh loaded again")
     try:
         again = wfc.make_plan(cfg, cache_file=cache, bad_meshes="collect")
     finally:
-        pcgau.mesh.load_mesh = original
+        pcgau.geometry.load.load_mesh = original
     assert again.mesh_warnings == expected
     assert capsys.readouterr().err.splitlines() == [f"pcgau warning: {line}" for line in expected]
     wfc.make_plan(cfg, cache_file=cache, warn=False)

@@ -16,10 +16,12 @@ from meshes import torus, write_ints, write_off
 
 from pcgau import cli as pcgau_cli
 from pcgau import registry
-from pcgau.artifacts import read_basis
 from pcgau.cli import main
-from pcgau.registry import Basis, Param
-from pcgau.shape import load_shape
+from pcgau.cliparser import values_of
+from pcgau.geometry.shape import load_shape
+from pcgau.io.artifacts import read_basis
+from pcgau.params import Param
+from pcgau.registry import Basis
 
 
 def last_json(stdout):
@@ -29,7 +31,7 @@ def last_json(stdout):
 
 def test_basis_pcgau_writes_an_orthonormal_artifact_that_inspect_describes(cli, pair, tmp_path):
     out = tmp_path / "res" / "src_pcgau.h5"
-    code, stdout, stderr = cli("basis", pair[0], "--kind", "pcgau", *FAST_BASIS, "--sigma", "0.04", "-o", out)
+    code, stdout, stderr = cli("basis", pair[0], "--basis", "pcgau", *FAST_BASIS, "--sigma", "0.04", "-o", out)
     assert code == 0
     assert "computing PC-GAU basis" in stderr and "q=50" in stderr
     assert "n=500, k=20" in stdout
@@ -42,7 +44,7 @@ def test_basis_pcgau_writes_an_orthonormal_artifact_that_inspect_describes(cli, 
     assert mass.sum() == pytest.approx(1.0)  # unit total area
     assert np.array_equal(read_basis(out)[0], phi)  # the workflow's reader takes the CLI's file
     assert params == {
-        "kind": "pcgau",
+        "basis": "pcgau",
         "k": 20,
         "q": 50,
         "sigma": 0.04,
@@ -55,13 +57,13 @@ def test_basis_pcgau_writes_an_orthonormal_artifact_that_inspect_describes(cli, 
     assert code == 0
     lines = stdout.splitlines()
     assert "  Phi  (500, 20)  float64" in lines
-    assert "  param.q = 50" in lines and "  param.sigma = 0.04" in lines and "  param.kind = pcgau" in lines
+    assert "  param.q = 50" in lines and "  param.sigma = 0.04" in lines and "  param.basis = pcgau" in lines
     assert any(line.startswith("  inputs = ") and "src.off" in line for line in lines)
 
 
 def test_basis_lb_stores_ascending_eigenvalues(cli, pair, tmp_path):
     out = tmp_path / "src_lb.h5"
-    code, stdout, _ = cli("basis", pair[0], "--kind", "lb", "--k", "12", "-o", out)
+    code, stdout, _ = cli("basis", pair[0], "--basis", "lb", "--k", "12", "-o", out)
     assert code == 0
     with h5py.File(out) as f:
         phi, mass, evals = f["Phi"][()], f["mass"][()], f["evals"][()]
@@ -69,7 +71,7 @@ def test_basis_lb_stores_ascending_eigenvalues(cli, pair, tmp_path):
     assert phi.shape == (500, 12) and evals.shape == (12,)
     assert np.abs(phi.T @ (mass[:, None] * phi) - np.eye(12)).max() <= 1e-8
     assert abs(evals[0]) < 1e-8 and np.all(np.diff(evals) > -1e-10)
-    assert params == {"kind": "lb", "k": 12, "largest_component": False}
+    assert params == {"basis": "lb", "k": 12, "largest_component": False}
 
 
 def test_basis_options_change_the_basis(cli, pair, tmp_path):
@@ -133,7 +135,7 @@ def test_match_reads_map_and_vts_correspondences(cli, pair, tmp_path):
 
 
 def test_match_zoomout_with_landmarks_and_without_correspondence(cli, pair):
-    fast = ["--basis", "lb", "--method", "zoomout", "--k", "20", "--k0", "10", "--lb-descriptors", "40"]
+    fast = ["--basis", "lb", "--method", "zoomout", "--k", "20", "--k0", "10", "--n-lb", "40"]
     code, stdout, stderr = cli(
         "match", *pair, *fast, "--correspondence", "identity", "identity", "--landmarks", "0,125,250,375"
     )
@@ -159,7 +161,7 @@ def test_match_zoomout_upsampled_in_lb(cli, pair):
         "20",
         "--k0",
         "10",
-        "--lb-descriptors",
+        "--n-lb",
         "40",
         *FAST_BASIS,
         "--correspondence",
@@ -201,7 +203,7 @@ def test_a_basis_registered_before_main_gets_its_options_from_the_registry(cli, 
     out = tmp_path / "toy.h5"
     with registry.registered(TOYRAND):
         code, stdout, stderr = cli(
-            "basis", pair[0], "--kind", "toyrand", "--seed", "3", "--scale", "2", "--k", "12", "-o", out
+            "basis", pair[0], "--basis", "toyrand", "--seed", "3", "--scale", "2", "--k", "12", "-o", out
         )
         assert code == 0, stderr
         assert "computing ToyRand basis" in stderr and "(seed=3, k=12)" in stderr
@@ -209,7 +211,7 @@ def test_a_basis_registered_before_main_gets_its_options_from_the_registry(cli, 
         with h5py.File(out) as f:
             phi, mass = f["Phi"][()], f["mass"][()]
             params = json.loads(f.attrs["params"])
-        assert params == {"kind": "toyrand", "k": 12, "seed": 3, "scale": 2.0, "largest_component": False}
+        assert params == {"basis": "toyrand", "k": 12, "seed": 3, "scale": 2.0, "largest_component": False}
         assert phi.shape == (500, 12) and np.abs(phi.T @ (mass[:, None] * phi) - np.eye(12)).max() <= 1e-10
         assert np.allclose(phi, toyrand(load_shape(pair[0]), 12, seed=3))  # the seed reached the basis
 
@@ -243,7 +245,7 @@ def test_a_basis_registered_before_main_gets_its_options_from_the_registry(cli, 
         assert result["basis"] == "toyrand" and result["seed"] == 3 and "q" not in result
         assert result["age"] == pytest.approx(0.0, abs=1e-9)  # same mesh, same atoms: C = I, the identity map
 
-    code, _, stderr = cli("basis", pair[0], "--kind", "toyrand", "--seed", "3", "-o", tmp_path / "gone.h5")
+    code, _, stderr = cli("basis", pair[0], "--basis", "toyrand", "--seed", "3", "-o", tmp_path / "gone.h5")
     assert code == 2 and "invalid choice: 'toyrand'" in stderr  # read from the registry when the parser is built
 
 
@@ -251,15 +253,15 @@ def test_a_basis_registered_before_main_gets_its_options_from_the_registry(cli, 
 def test_the_pcgau_options_parse_as_before(command):
     parse = pcgau_cli.build_parser().parse_args
     args = parse(command)
-    assert args.k == 60 and pcgau_cli.params_of("pcgau", args) == registry.basis("pcgau").defaults == {
+    assert args.k == 60 and values_of(registry.basis("pcgau"), args) == registry.basis("pcgau").defaults == {
         "q": 1000,
         "sigma": 0.05,
         "normalize": True,
         "sampling": "euclidean",
     }
-    assert pcgau_cli.params_of("lb", args) == {}
+    assert values_of(registry.basis("lb"), args) == {}
     args = parse([*command, "--q", "50", "--sigma", "0.04", "--no-normalize", "--sampling", "random", "--k", "20"])
-    assert args.k == 20 and pcgau_cli.params_of("pcgau", args) == {
+    assert args.k == 20 and values_of(registry.basis("pcgau"), args) == {
         "q": 50,
         "sigma": 0.04,
         "normalize": False,
@@ -286,11 +288,11 @@ def test_bases_that_share_a_parameter_get_one_option_and_their_own_defaults(caps
     with registry.registered(TOYRAND), registry.registered(other):
         parse = pcgau_cli.build_parser().parse_args
         args = parse(["basis", "a.off", "-o", "x.h5"])
-        assert pcgau_cli.params_of("toyrand", args) == {"seed": 0, "scale": 1.0}
-        assert pcgau_cli.params_of("toyrand2", args) == {"seed": 5, "n_iter": 2, "center": False, "mode": "a"}
+        assert values_of(registry.basis("toyrand"), args) == {"seed": 0, "scale": 1.0}
+        assert values_of(registry.basis("toyrand2"), args) == {"seed": 5, "n_iter": 2, "center": False, "mode": "a"}
         args = parse(["basis", "a.off", "-o", "x.h5", "--seed", "7", "--n-iter", "4", "--center", "--mode", "b"])
-        assert pcgau_cli.params_of("toyrand", args) == {"seed": 7, "scale": 1.0}
-        assert pcgau_cli.params_of("toyrand2", args) == {"seed": 7, "n_iter": 4, "center": True, "mode": "b"}
+        assert values_of(registry.basis("toyrand"), args) == {"seed": 7, "scale": 1.0}
+        assert values_of(registry.basis("toyrand2"), args) == {"seed": 7, "n_iter": 4, "center": True, "mode": "b"}
         with pytest.raises(SystemExit):
             main(["match", "--help"])
         text = " ".join(capsys.readouterr().out.split())  # argparse wraps the help
@@ -302,8 +304,8 @@ def test_bases_that_share_a_parameter_get_one_option_and_their_own_defaults(caps
 
 
 def test_match_lb_upsampled_auto_takes_its_second_path_in_the_default_basis(cli, pair):
-    assert pcgau_cli._alt_basis(pcgau_cli.LB) == pcgau_cli.DEFAULT_BASIS == "pcgau"
-    assert pcgau_cli._alt_basis(pcgau_cli.DEFAULT_BASIS) is None  # its second path is LB's eigenvectors
+    assert pcgau_cli._alt_basis(pcgau_cli.LB) == pcgau_cli.DEFAULTS["basis"] == "pcgau"
+    assert pcgau_cli._alt_basis(pcgau_cli.DEFAULTS["basis"]) is None  # its second path is LB's eigenvectors
     code, stdout, stderr = cli(
         "match",
         *pair,
@@ -317,7 +319,7 @@ def test_match_lb_upsampled_auto_takes_its_second_path_in_the_default_basis(cli,
         "20",
         "--k0",
         "10",
-        "--lb-descriptors",
+        "--n-lb",
         "40",
         "--q",
         "50",

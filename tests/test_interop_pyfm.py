@@ -15,10 +15,10 @@ import pytest
 from meshes import torus, write_off
 
 from pcgau import pipeline
-from pcgau.correspondence import Correspondence
 from pcgau.errors import InputError
+from pcgau.geometry.correspondence import Correspondence
+from pcgau.geometry.shape import load_shape
 from pcgau.interop.pyfm import lb_descriptors, trimesh
-from pcgau.shape import load_shape
 
 Q, K = 100, 10  # torus: 500 vertices
 

@@ -8,7 +8,10 @@ from meshes import lumpy_torus, torus, write_off
 from scipy.spatial import cKDTree
 
 import pcgau
-from pcgau import bases, descriptors, geodesics, metrics
+from pcgau.bases import pcgau as bases
+from pcgau.evaluation import metrics
+from pcgau.geometry import geodesics
+from pcgau.matching import descriptors, fmaps
 
 
 @pytest.fixture(scope="module")
@@ -56,8 +59,8 @@ def test_loaders_preserve_vertex_order(tmp_path, mesh):
 def test_plain_off_is_read_without_pymeshlab_to_the_same_arrays(tmp_path, mesh):
     """A plain OFF file is parsed here; anything else (comments, colours, quads, counts on the
     OFF line, a face pymeshlab would drop) goes to pymeshlab as before."""
-    from pcgau import meshfile
-    from pcgau.mesh import _load_pymeshlab
+    from pcgau.geometry import meshfile
+    from pcgau.geometry.load import _load_pymeshlab
 
     V, F = mesh
     plain = write_off(tmp_path / "plain.off", V, F)
@@ -213,7 +216,7 @@ def test_sign_convention_is_intrinsic(mesh):
     V, F = mesh
     A = pcgau.massmatrix(V, F)
     Phi = pcgau.pc_gau_basis(V, F, A, q=80, k=15)
-    flipped = bases.sign_convention(-Phi, A)
+    flipped = pcgau.sign_convention(-Phi, A)
     assert np.array_equal(flipped, Phi)
 
 
@@ -247,7 +250,7 @@ def test_zoomout_sizes_are_the_runs_to_each_size(mesh):
     C0 = np.linalg.qr(np.random.default_rng(1).standard_normal((8, 8)))[0]  # a wrong start: maps change on the way
     ks = [40, 8, 25, 13]
     for step in (1, 4):
-        runs = pcgau.fmaps.zoomout_sizes(C0, Phi, Phi, A, ks, step=step)
+        runs = fmaps.zoomout_sizes(C0, Phi, Phi, A, ks, step=step)
         for k, (C, p2p) in zip(ks, runs):
             C1, p1 = pcgau.zoomout(C0, Phi, Phi, A, k=k, step=step)
             assert C.shape == (k, k) and np.array_equal(C, C1) and np.array_equal(p2p, p1), (step, k)
@@ -258,8 +261,8 @@ def test_zoomout_sizes_are_the_runs_to_each_size(mesh):
 def test_no17_and_zoomout_on_a_deformed_pair():
     """NO17 with landmarks finds a good map between an asymmetric torus and a stretched copy
     (non-isometric, same connectivity, ground truth = identity), for both bases."""
+    from pcgau.geometry.shape import Shape
     from pcgau.pipeline import match
-    from pcgau.shape import Shape
 
     def shape(stretch):
         V, F = lumpy_torus(stretch=stretch)
@@ -270,7 +273,7 @@ def test_no17_and_zoomout_on_a_deformed_pair():
     D = geodesics.geodesic_matrix(M.V, M.F)
     idx = np.arange(M.n)
     lm = pcgau.fps_euclidean(M.V, 6)
-    from pcgau.correspondence import Correspondence
+    from pcgau.geometry.correspondence import Correspondence
 
     corr = Correspondence.identity(M.n, N.n)
     scale = D.max()
@@ -279,7 +282,7 @@ def test_no17_and_zoomout_on_a_deformed_pair():
         PN = pcgau.pc_gau_basis(N.V, N.F, N.mass, q=150, k=30) if kind == "pcgau" else N.lb(30)[1]
         ages = {}
         for method in ("gt", "no17", "zoomout"):
-            _, p2p = match(M, N, PM, PN, method, corr, (lm, lm), k=30, k0=10, n_lb_descr=60)
+            _, p2p = match(M, N, PM, PN, method, corr, (lm, lm), k=30, k0=10, n_lb=60)
             ages[method] = metrics.age(D[p2p, idx])
         # measured: gt 6e-4 / 5e-5, no17 8e-3 / 1e-2, zoomout 8e-4 / 2.7e-2 (PC-GAU / LB)
         assert ages["gt"] < 0.005 * scale, (kind, ages)

@@ -1,11 +1,13 @@
-"""Exact nearest neighbours (``pcgau.p2p``): both search paths return what a float64
+"""Exact nearest neighbours (``pcgau.matching.p2p``): both search paths return what a float64
 brute-force search returns, on generated point sets and on real spectral embeddings."""
 
 import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from pcgau import bases, mesh, p2p, synthetic
+from pcgau import synthetic
+from pcgau.geometry import laplacian, mesh
+from pcgau.matching import p2p
 
 
 def reference(X, Y):
@@ -114,8 +116,8 @@ def test_a_63k_vertex_pair_equals_brute_force(real):
     P, _ = synthetic.subdivide(N.V, N.F, 1)
     V, P = mesh.normalize_area(V, F), mesh.normalize_area(P, F)
     assert len(V) > 60_000
-    _, PM = bases.lb_basis(V, F, 20)
-    _, PN = bases.lb_basis(P, F, 20)
+    _, PM = laplacian.lb_basis(V, F, 20)
+    _, PN = laplacian.lb_basis(P, F, 20)
     C = p2p.fmap_from_p2p(np.arange(len(V)), PM, PN, mesh.massmatrix(P, F))
     Y = PN[np.random.default_rng(1).choice(len(P), 4000, replace=False)]
     X = PM @ C.T

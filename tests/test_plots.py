@@ -15,7 +15,9 @@ from matplotlib import image as mimage
 from matplotlib import rcParams
 from meshes import torus
 
-from pcgau import plots, registry, tables
+from pcgau import plots, registry
+from pcgau.evaluation import tables
+from pcgau.io import tablefiles
 
 REPO = Path(__file__).resolve().parent.parent
 LOW = 72  # dpi of the figures whose pixels no test reads (their layout is in inches); the default is checked once
@@ -148,7 +150,7 @@ def test_mesh_figures_draw_every_basis(tmp_path, toy):
 
 
 def comparison(basis, setting, source, age, age_ref, failed=None, method="zoomout", k=60, **params):
-    """A :func:`pcgau.tables.pair_comparisons` row against LB."""
+    """A :func:`pcgau.evaluation.relative.pair_comparisons` row against LB."""
     re = (age - age_ref) / age_ref if age_ref > 0 else (np.inf if age > 0 else 0.0)
     return dict(
         dataset="d",
@@ -256,8 +258,8 @@ def write_pairs(path, rows):
 
 
 def pair_rows(tmp_path, rows):
-    """``rows`` written as pairs.csv and read back by tables.read_csv."""
-    return tables.read_csv(write_pairs(tmp_path / "pairs.csv", rows))
+    """``rows`` written as pairs.csv and read back by tablefiles.read_csv."""
+    return tablefiles.read_csv(write_pairs(tmp_path / "pairs.csv", rows))
 
 
 def row(basis, age, k=60, method="gt", dataset="d", **params):
@@ -375,26 +377,38 @@ def test_sweep_figures(tmp_path, toy):
     assert texts(fig) == ["no pair with ground truth"]
 
 
-# ----- the workflow's adapters (workflow/scripts/fig_*.py) with a stand-in for ``snakemake`` ------
+# ----- the workflow's figures (pcgau.figures) and adapters (workflow/scripts/fig_*.py) ------
 
 SCRIPTS = REPO / "workflow" / "scripts"
 
 
 def run_adapter(name, output, inputs, params, wildcards=None, dpi=plots.DPI, check=None):
-    """Run ``workflow/scripts/<name>.py`` as Snakemake would, with these named inputs and params,
-    its outputs the PNG ``output`` and the PDF beside it; both are checked (the PNG at ``dpi``).
-    With ``check``, the one output ``output`` (another kind of file), checked by ``check(output)``."""
+    """Draw a figure as the workflow does, with these named inputs and params, its outputs the PNG
+    ``output`` and the PDF beside it; both are checked (the PNG at ``dpi``). ``fig_<figure>``: the
+    registered figure's ``draw`` (pcgau.figures: ``fig_transfer`` is Figure 1, ``fig_atoms``
+    Figure 2, ...), as the dataset's figure job calls it; any other name runs
+    ``workflow/scripts/<name>.py`` with a stand-in for ``snakemake``. With ``check``, the one
+    output ``output`` (another kind of file), checked by ``check(output)``."""
     from snakemake.iocontainers import Namedlist
 
+    from pcgau import registry
+    from pcgau.io.atomic import atomic_paths
+
     outputs = [str(output)] if check else [str(output), str(Path(output).with_suffix(".pdf"))]
-    smk = types.SimpleNamespace(
-        input=Namedlist(fromdict=inputs),
-        output=Namedlist(outputs),
-        params=Namedlist(fromdict=params),
-        wildcards=Namedlist(fromdict=wildcards or {}),
-        log=Namedlist(),
-    )
-    runpy.run_path(str(SCRIPTS / f"{name}.py"), init_globals={"snakemake": smk}, run_name="__main__")
+    figures = {"fig_transfer": "fig1_transfer", "fig_atoms": "fig2_atoms", "fig_dirichlet": "fig4_dirichlet",
+               "fig_spatial": "fig5_spatial", "fig_locality": "locality"}  # fmt: skip
+    if name in figures:
+        with atomic_paths(outputs) as out:
+            registry.figure(figures[name]).draw(dict(inputs), out, params["fig"])
+    else:
+        smk = types.SimpleNamespace(
+            input=Namedlist(fromdict=inputs),
+            output=Namedlist(outputs),
+            params=Namedlist(fromdict=params),
+            wildcards=Namedlist(fromdict=wildcards or {}),
+            log=Namedlist(),
+        )
+        runpy.run_path(str(SCRIPTS / f"{name}.py"), init_globals={"snakemake": smk}, run_name="__main__")
     if check:
         check(output)
         return
@@ -408,9 +422,9 @@ def artifacts(tmp_path, toy):
     the figure parameters of the workflow's plan."""
     from meshes import write_off
 
-    from pcgau.artifacts import write_shape
-    from pcgau.shape import load_shape
-    from pcgau.store import write_artifact
+    from pcgau.geometry.shape import load_shape
+    from pcgau.io.artifacts import write_shape
+    from pcgau.io.store import write_artifact
 
     rng = np.random.default_rng(1)
     shapes = {}
@@ -590,7 +604,7 @@ def view3d_page_data(path):
 def test_view3d_adapter(tmp_path, artifacts):
     """workflow/scripts/view3d.py: every pair, every basis in order with its registry colour; the
     errors and the stored AGE with ground truth; the shapes alone without a method."""
-    from pcgau.store import write_artifact
+    from pcgau.io.store import write_artifact
 
     a = artifacts
     view = {k: a.fig[k] for k in ("dataset", "up", "method", "k", "bases", "pairs")} | {"shapes": ["a", "b"]}

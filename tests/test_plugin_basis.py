@@ -12,15 +12,15 @@ import numpy as np
 import pytest
 from harness import check_ok, merged, run_pcgau, run_snakemake, write_pair
 
-from pcgau import metrics, pipeline, registry, tables
+from pcgau import pipeline, registry
 from pcgau import workflow as wfc
-from pcgau.shape import load_shape
-from pcgau.store import read_artifact
+from pcgau.evaluation import metrics, tables
+from pcgau.geometry.shape import load_shape
+from pcgau.io import tablefiles
+from pcgau.io.store import read_artifact
 
 PLUGIN = '''
 """A random basis, orthonormal in the mass inner product (a plug-in for the tests)."""
-import re
-
 import numpy as np
 
 from pcgau import registry
@@ -33,15 +33,9 @@ def compute(shape, k, seed=0):
     return Q / np.sqrt(a)[:, None]
 
 
-def parse(slug):
-    m = re.fullmatch(r"toyplug_seed(\\d+)", slug)
-    return {"seed": int(m.group(1))} if m else None
-
-
-registry.register_basis(registry.Basis(
+registry.register(registry.Basis(
     "toyplug", "ToyPlug", "tab:green", compute,
-    params=(registry.Param("seed", 0, "random seed", config=("bases", "toyplug", "seed")),),
-    slug=lambda p: f"toyplug_seed{p['seed']}", parse_slug=parse, slug_re=r"toyplug_seed\\d+"))
+    params=(registry.Param("seed", 0, "random seed", config=("bases", "toyplug", "seed")),)))
 '''
 
 CONFIG = {
@@ -87,11 +81,11 @@ def test_the_plugin_basis_in_the_library_and_the_cli(plugin, tmp_path):
 
     out = tmp_path / "toy.h5"
     proc = run_pcgau(
-        "basis", src, "--kind", "toyplug", "--seed", "3", "--k", "12", "-o", out, env=env_with(plugin), timeout=120
+        "basis", src, "--basis", "toyplug", "--seed", "3", "--k", "12", "-o", out, env=env_with(plugin), timeout=120
     )
     assert proc.returncode == 0, proc.stderr
     d, p = read_artifact(out)
-    assert p["kind"] == "toyplug" and p["seed"] == 3 and np.allclose(d["Phi"], Phi)
+    assert p["basis"] == "toyplug" and p["seed"] == 3 and np.allclose(d["Phi"], Phi)
     proc = run_pcgau(
         "match",
         src,
@@ -114,7 +108,7 @@ def test_the_plugin_basis_in_the_library_and_the_cli(plugin, tmp_path):
     # without the plug-in the name is unknown, in one line
     env = dict(os.environ)
     env.pop("PCGAU_PLUGINS", None)
-    proc = run_pcgau("basis", src, "--kind", "toyplug", "-o", tmp_path / "x.h5", env=env, timeout=120)
+    proc = run_pcgau("basis", src, "--basis", "toyplug", "-o", tmp_path / "x.h5", env=env, timeout=120)
     assert proc.returncode == 2 and "invalid choice: 'toyplug'" in proc.stderr and not (tmp_path / "x.h5").exists()
 
 
@@ -163,10 +157,10 @@ def test_the_workflow_compares_five_bases_with_a_plugin(plugin, tmp_path):
     for f in plan.targets():
         assert (tmp_path / f).is_file() and (tmp_path / f).stat().st_size > 0, f
     assert "results/figures/sweep_seed.png" in plan.targets()
-    pairs = tables.read_csv(tmp_path / "results/tables/pairs.csv")
+    pairs = tablefiles.read_csv(tmp_path / "results/tables/pairs.csv")
     assert {r["setting"] for r in pairs} == set(plan.basis_slugs())
     assert [r["seed"] for r in pairs if r["basis"] == "toyplug"] == [1, 2]
-    t2 = tables.read_csv(tmp_path / "results/tables/table2.csv")
+    t2 = tablefiles.read_csv(tmp_path / "results/tables/table2.csv")
     bases = [c.removeprefix("age_") for c in t2[0] if c.startswith("age_")]  # the run's order (its merged config's)
     assert set(bases) == set(plan.display_order) and bases[-1] == "lb"
     assert list(t2[0]) == list(tables.table2_columns(bases)) and [r["seed"] for r in t2] == [1, 2]
@@ -185,9 +179,9 @@ def test_the_workflow_compares_five_bases_with_a_plugin(plugin, tmp_path):
     hybrid = read_artifact(tmp_path / "results/synthetic/bases/pose0/hybrid_l4_q100_s0.05_n1_k10.h5")[0]["Phi"]
     lb = read_artifact(tmp_path / plan.lb_file("synthetic", "pose0"))[0]["Phi"]
     assert np.array_equal(hybrid[:, :4], lb[:, :4])
-    t1 = tables.read_csv(tmp_path / "results/tables/table1.csv")
+    t1 = tablefiles.read_csv(tmp_path / "results/tables/table1.csv")
     assert list(t1[0]) == list(tables.table1_columns(bases)) and all(r["shapes"] == 2 for r in t1)
-    shapes = tables.read_csv(tmp_path / "results/tables/shapes.csv")
+    shapes = tablefiles.read_csv(tmp_path / "results/tables/shapes.csv")
     assert all(r["orthonormality"] < 1e-8 for r in shapes) and {r["basis"] for r in shapes} == set(bases)
     # a random basis is not local: its EGDC is below PC-GAU's
     assert all(r["egdc_toyplug"] < r["egdc_pcgau"] for r in t1)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.stats import spearmanr
 
-from pcgau import metrics
+from pcgau.evaluation import metrics
 
 FAUST = ("tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023")
 
@@ -40,10 +40,10 @@ def test_lb_eigenvalues_match_pyfm(real):
 
 
 def test_every_real_off_file_reads_the_same_without_pymeshlab(data_dir):
-    """The plain-OFF reader (pcgau.meshfile) gives pymeshlab's arrays, bit for bit, on every
+    """The plain-OFF reader (pcgau.geometry.meshfile) gives pymeshlab's arrays, bit for bit, on every
     OFF file of the data folder (the paper's meshes and the remeshed FAUST)."""
-    from pcgau import meshfile
-    from pcgau.mesh import _load_pymeshlab
+    from pcgau.geometry import meshfile
+    from pcgau.geometry.load import _load_pymeshlab
 
     files = sorted(data_dir.rglob("*.off"))
     assert len(files) >= 15

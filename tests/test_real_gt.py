@@ -8,7 +8,8 @@ mean RE -20.3% on FAUST and -39.6% on TOSCA.
 import numpy as np
 import pytest
 
-from pcgau import fmap_from_p2p, metrics, p2p_from_fmap
+from pcgau import fmap_from_p2p, p2p_from_fmap
+from pcgau.evaluation import metrics
 
 FAUST = ("tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023")
 

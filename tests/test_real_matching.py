@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from pcgau import pipeline
-from pcgau.correspondence import Correspondence
-from pcgau.descriptors import no17_descriptors
-from pcgau.shape import load_shape
+from pcgau.geometry.correspondence import Correspondence
+from pcgau.geometry.shape import load_shape
+from pcgau.matching.descriptors import no17_descriptors
 
 # same person (000/007, 020/023) and across persons; all 12 ordered pairs are in
 # benchmarks/paper_numbers.py (NO17 -28.6%, ZoomOut -23.4% mean RE), four keep CI's time

@@ -9,12 +9,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from harness import merged
 from meshes import torus, write_off
 
-from pcgau import cli, metrics, pipeline, registry
+from pcgau import cli, pipeline, registry
 from pcgau import workflow as wfc
 from pcgau.errors import InputError
-from pcgau.shape import load_shape
+from pcgau.evaluation import metrics
+from pcgau.geometry.shape import load_shape
 
 REPO = Path(__file__).resolve().parent.parent
 CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
@@ -30,19 +32,12 @@ def toy_compute(shape, k, seed=0):
 
 
 def toy_basis():
-    def parse(slug):
-        m = re.fullmatch(r"toy_seed(\d+)", slug)
-        return {"seed": int(m.group(1))} if m else None
-
     return registry.Basis(
         "toy",
         "Toy",
         "tab:green",
         toy_compute,
-        params=(registry.Param("seed", 0, "random seed"),),
-        slug=lambda p: f"toy_seed{p['seed']}",
-        parse_slug=parse,
-        slug_re=r"toy_seed\d+",
+        params=(registry.Param("seed", 0, "random seed", ("bases", "toy", "seed")),),
     )
 
 
@@ -79,22 +74,21 @@ def test_unknown_names_are_one_line_input_errors():
     with pytest.raises(InputError, match=r"^method: unknown method 'x'; choose one of gt, no17, zoomout$"):
         registry.method("x")
     with pytest.raises(ValueError, match="must be new"):
-        registry.register_basis(toy_basis().__class__("lb", "LB", "tab:blue", toy_compute))
+        registry.register(toy_basis().__class__("lb", "LB", "tab:blue", toy_compute))
 
 
 def test_the_python_defaults_are_the_registry():
-    assert pipeline.DEFAULTS == {k: registry.DEFAULTS[k] for k in pipeline.DEFAULTS}
     assert pipeline.UPSAMPLE == ("own", "lb", "auto")
     args = cli.build_parser().parse_args(["match", "a.off", "b.off", "--method", "gt"])
-    assert (args.k, args.q, args.sigma, args.k0, args.lb_descriptors, args.upsample) == tuple(
-        registry.DEFAULTS[k] for k in ("k", "q", "sigma", "k0", "n_lb_descr", "upsample")
-    )
+    names = ("k", "q", "sigma", "k0", "icp", "n_lb", "upsample", "final_iters")
+    assert tuple(getattr(args, k) for k in names) == tuple(registry.DEFAULTS[k] for k in names)
     assert cli.build_parser().parse_args(["basis", "a.off", "-o", "x.h5"]).sampling == registry.DEFAULTS["sampling"]
 
 
 def config_params():
     """Every (entry, param) of the registry that the workflow config exposes."""
-    return [(e, p) for e in (*registry.bases(), *registry.methods()) for p in e.params if p.config]
+    entries = (*registry.bases(), *registry.methods(), *registry.metrics())
+    return [(e, p) for e in entries for p in e.params if p.config]
 
 
 def test_config_yaml_holds_the_registry_defaults():
@@ -113,7 +107,14 @@ def test_config_yaml_holds_the_registry_defaults():
 
 
 def test_schema_enums_and_keys_are_the_registry():
-    props = SCHEMA["properties"]
+    """The config's schema: config/schema.yaml with a block per registered basis, and each
+    method's and metric's parameters, generated from the registry (defaults and choices included)."""
+    from pcgau.workflow.schema import config_schema
+
+    props = config_schema(SCHEMA)["properties"]
+    assert "pcgau" not in SCHEMA["properties"]["bases"].get("properties", {})  # generated, not written twice
+    assert props["zoomout"]["properties"]["upsample"]["enum"] == list(registry.UPSAMPLE)
+    assert props["no17"]["properties"]["n_lb"]["default"] == registry.DEFAULTS["n_lb"]
     # method names are checked by the plan against the registry (plug-ins too), not by an enum
     assert props["methods"]["items"] == {"type": "string"}
     with pytest.raises(wfc.ConfigError, match=r"^config methods: unknown method 'x'; choose from gt, no17, zoomout$"):
@@ -140,7 +141,7 @@ def test_a_toy_basis_runs_through_the_pipeline_and_the_cli(toy, tmp_path, capsys
     with pytest.raises(InputError, match="unknown parameter 'sed'"):
         pipeline.basis(M, "toy", k=12, sed=3)
 
-    assert cli.main(["basis", str(src), "--kind", "toy", "--k", "12", "-o", str(tmp_path / "toy.h5")]) == 0
+    assert cli.main(["basis", str(src), "--basis", "toy", "--k", "12", "-o", str(tmp_path / "toy.h5")]) == 0
     out, err = capsys.readouterr()
     assert "computing Toy basis" in err and "(k=12)" in err and "Toy basis of" in out
     assert (
@@ -164,22 +165,24 @@ def test_a_toy_basis_runs_through_the_pipeline_and_the_cli(toy, tmp_path, capsys
     )
     out, _ = capsys.readouterr()
     assert '"basis": "toy"' in out and '"q"' not in out
-    assert cli.main(["basis", str(src), "--kind", "toy", "--k", "600", "-o", str(tmp_path / "big.h5")]) == 2
+    assert cli.main(["basis", str(src), "--basis", "toy", "--k", "600", "-o", str(tmp_path / "big.h5")]) == 2
     assert "k=600 exceeds the number of vertices" in capsys.readouterr().err
 
-    assert wfc.parse_basis_slug("toy_seed7") == ("toy", {"seed": 7})
-    plan = wfc.make_plan(CONFIG)
+    assert toy.file_slug({"seed": 7}) == "toy_seed7" and toy.from_slug("toy_seed7") == {"seed": 7}
+    plan = wfc.make_plan(merged({"bases": {"toy": {"seed": [7, 8]}}}), check_meshes=False)
+    assert plan.setting("toy_seed7").params == {"seed": 7}
     assert re.fullmatch(plan.wildcard_constraints()["basis"], "toy_seed7")
+    assert re.fullmatch(toy.wildcard(), "toy_seed7") and not re.fullmatch(toy.wildcard(), "toy_seedx")
     assert wfc.resources_mb("toy", 1000, k=10) == int(300 + 30 * 1000 * 10 * 8e-6)
 
 
 def test_the_cli_refuses_a_basis_once_unregistered(toy, capsys):
     registry.unregister("toy")
     try:
-        assert cli.main(["basis", "a.off", "--kind", "toy", "-o", "x.h5"]) == 2
+        assert cli.main(["basis", "a.off", "--basis", "toy", "-o", "x.h5"]) == 2
         assert "invalid choice: 'toy'" in capsys.readouterr().err
     finally:
-        registry.register_basis(toy)
+        registry.register(toy)
 
 
 def test_a_method_that_needs_descriptors_gets_lb_eigenpairs_and_landmarks():

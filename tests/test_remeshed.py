@@ -18,6 +18,8 @@ from harness import TABLES, check_ok, run_pcgau, run_snakemake, warning_lines
 from meshes import cut_along
 from scipy.sparse.csgraph import dijkstra
 
+from pcgau.io import tablefiles
+
 REMESHED = ("tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023")
 # what each file's warning says after "<file>: " (None: no warning)
 SELF_CONTACT = {
@@ -36,7 +38,7 @@ def expected_warning(path, name):
 def test_remeshed_faust_meshes_are_accepted_self_contacts_warned_once(data_dir, name):
     from pcgau import connected_components, load_mesh
     from pcgau.errors import MeshWarning
-    from pcgau.mesh import boundary_edges
+    from pcgau.geometry.mesh import boundary_edges
 
     path = data_dir / "faust_remeshed" / f"{name}.off"
     with warnings.catch_warnings(record=True) as caught:
@@ -57,7 +59,7 @@ def test_cli_basis_of_tr_reg_007_warns_once(data_dir, tmp_path):
 
     mesh = data_dir / "faust_remeshed" / "tr_reg_007.off"
     out = tmp_path / "007.h5"
-    proc = run_pcgau("basis", mesh, "--kind", "pcgau", "--q", "300", "--k", "30", "-o", out)
+    proc = run_pcgau("basis", mesh, "--basis", "pcgau", "--q", "300", "--k", "30", "-o", out)
     assert proc.returncode == 0, proc.stderr
     assert warning_lines(proc.stderr) == [f"pcgau: warning: {expected_warning(mesh, 'tr_reg_007')}"], proc.stderr
     assert "MeshWarning" not in proc.stderr and "Traceback" not in proc.stderr
@@ -94,7 +96,7 @@ def test_a_seam_on_a_real_mesh_breaks_the_numbers_so_it_is_refused(data_dir):
         p2p_from_fmap,
         validate_mesh,
     )
-    from pcgau.geodesics import edge_graph
+    from pcgau.geometry.geodesics import edge_graph
 
     V, F = load_mesh(data_dir / "faust" / "tr_reg_000.off", normalize=True)
     n = len(V)
@@ -138,8 +140,6 @@ def test_workflow_on_remeshed_faust_as_a_user_dataset(data_dir, tmp_path):
     MRE is negative; measured -0.118 at these settings, -0.139 at the paper's q=1000, k=60).
     Smaller settings than the paper's (q=300, k=30, 40 LB eigenpairs for the descriptors) keep
     the run near a minute and a half on two idle cores."""
-    from pcgau import tables
-
     folder = data_dir / "faust_remeshed"
     cfg = {
         "datasets": {
@@ -161,10 +161,10 @@ def test_workflow_on_remeshed_faust_as_a_user_dataset(data_dir, tmp_path):
     assert [ln for ln in proc.stderr.splitlines() if "pcgau warning" in ln] == expected
     assert "MeshWarning" not in proc.stderr and "share a position" not in proc.stdout
 
-    pairs = tables.read_csv(tmp_path / "results/tables/pairs.csv")
+    pairs = tablefiles.read_csv(tmp_path / "results/tables/pairs.csv")
     assert len(pairs) == 12  # 2 pairs x 2 bases x 3 methods
     assert all(np.isfinite(r["age"]) and 0 < r["age"] < 0.2 for r in pairs)
-    t2 = {r["method"]: r for r in tables.read_csv(tmp_path / "results/tables/table2.csv")}
+    t2 = {r["method"]: r for r in tablefiles.read_csv(tmp_path / "results/tables/table2.csv")}
     assert sorted(t2) == ["gt", "no17", "zoomout"]
     for row in t2.values():
         assert row["pairs"] == 2 and np.isfinite(row["age_pcgau"]) and np.isfinite(row["age_lb"])

@@ -34,7 +34,7 @@ import yaml
 from harness import TABLES, check_ok, run_snakemake
 
 import pcgau
-from pcgau.store import file_digest, read_artifact
+from pcgau.io.store import file_digest, read_artifact
 
 # The smallest config that runs every stage: 2 shapes (one with its own connectivity), 1 pair.
 SMALL = {

@@ -5,12 +5,13 @@ import numpy as np
 import pytest
 
 from pcgau import synthetic as syn
-from pcgau.correspondence import Correspondence, read_vts
 from pcgau.errors import InputError
-from pcgau.geodesics import geodesics_from
-from pcgau.mesh import check_connected, load_mesh
+from pcgau.geometry.correspondence import Correspondence, read_vts
+from pcgau.geometry.geodesics import geodesics_from
+from pcgau.geometry.load import load_mesh
+from pcgau.geometry.mesh import check_connected
+from pcgau.geometry.shape import load_shape
 from pcgau.pipeline import basis, evaluate, match
-from pcgau.shape import load_shape
 
 NAMES = ["pose0", "pose1", "pose2", "pose3", "remesh0"]
 
@@ -147,7 +148,7 @@ def test_bad_parameters_are_rejected(tmp_path):
 @pytest.fixture(scope="module")
 def gt_errors(shapes, folder):
     """GT-map errors on pose0 (k=30, q=500) for pose0 -> pose1 and pose0 -> remesh0."""
-    from pcgau.geodesics import geodesic_matrix
+    from pcgau.geometry.geodesics import geodesic_matrix
 
     M = shapes["pose0"]
     D = geodesic_matrix(M.V, M.F)
@@ -182,7 +183,7 @@ def test_pcgau_beats_lb_with_the_ground_truth_map(gt_errors, template):
 
 @pytest.mark.slow
 def test_subdivide_keeps_ids_area_and_shared_connectivity():
-    from pcgau.mesh import face_areas, validate_mesh
+    from pcgau.geometry.mesh import face_areas, validate_mesh
 
     V, F = syn.make_template(resolution=1000)
     V1, F1 = syn.subdivide(V, F, 1)

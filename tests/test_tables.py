@@ -5,7 +5,9 @@ import math
 
 import pytest
 
-from pcgau import plots, tables
+from pcgau import plots
+from pcgau.evaluation import relative, tables
+from pcgau.io import tablefiles
 
 BASES = ["pcgau", "lb"]  # the reference last
 
@@ -41,8 +43,8 @@ def records():
 @pytest.mark.parametrize("s, t, a, b, re, ratio, failed", CASES)
 def test_relative_error_ratio_and_failure_of_one_pair(s, t, a, b, re, ratio, failed):
     assert tables.relative_error(a, b) == re
-    assert tables.error_ratio(a, b) == ratio
-    assert tables.failed_basis(a, b) == failed
+    assert relative.error_ratio(a, b) == ratio
+    assert relative.failed_basis(a, b) == failed
 
 
 def test_failure_threshold_in_terms_of_re():
@@ -51,14 +53,14 @@ def test_failure_threshold_in_terms_of_re():
     for b in (0.01, 0.3, 2.0):
         for a in (b * x for x in (0.2, 0.6, 1 / r * 0.999, 1 / r * 1.001, 0.9, 1.0, 1.4, r * 0.999, r * 1.001, 4.0)):
             re = tables.relative_error(a, b)
-            assert (tables.failed_basis(a, b) == "pcgau") == (re > r - 1)
-            assert (tables.failed_basis(a, b) == "lb") == (re < 1 / r - 1)
-    assert tables.failed_basis(1.0, 1.0, ratio=1.0) is None and tables.failed_basis(1.1, 1.0, ratio=1.0) == "pcgau"
+            assert (relative.failed_basis(a, b) == "pcgau") == (re > r - 1)
+            assert (relative.failed_basis(a, b) == "lb") == (re < 1 / r - 1)
+    assert relative.failed_basis(1.0, 1.0, ratio=1.0) is None and relative.failed_basis(1.1, 1.0, ratio=1.0) == "pcgau"
 
 
 def test_pair_comparisons_one_row_per_pair_of_both_bases():
-    rows = tables.pair_comparisons(records())
-    assert all(tuple(r) == tables.comparison_columns(BASES) for r in rows)
+    rows = relative.pair_comparisons(records())
+    assert all(tuple(r) == relative.comparison_columns(BASES) for r in rows)
     assert all(r["basis"] == "pcgau" and r["reference"] == r["reference_setting"] == "lb" for r in rows)
     main = [r for r in rows if r["sigma"] == 0.05]
     assert {r["setting"] for r in main} == {"pcgau_q100_s0.05_n1"}
@@ -117,7 +119,7 @@ def test_table2_without_pairs_of_both_bases():
 
 
 def test_failed_rows_name_each_failed_pair():
-    failed = tables.failed_rows(records())
+    failed = relative.failed_rows(records())
     assert [(r["sigma"], r["source"], r["target"], r["failed"]) for r in failed] == [
         (0.05, "a", "b", "lb"),
         (0.05, "c", "d", "pcgau"),
@@ -126,43 +128,43 @@ def test_failed_rows_name_each_failed_pair():
         (0.1, "a", "b", "pcgau"),
     ]
     assert all(r["ratio"] > tables.FAIL_RATIO for r in failed)
-    assert tables.failed_summary(records()).startswith("5 failed maps among the 7 pairs compared (PC-GAU 3, LB 2)")
+    assert relative.failed_summary(records()).startswith("5 failed maps among the 7 pairs compared (PC-GAU 3, LB 2)")
 
 
 def test_failed_table_written_with_and_without_failures(tmp_path):
     rows = records()
-    tables.write_table(
-        tables.failed_rows(rows),
-        tables.comparison_columns(BASES),
+    tablefiles.write_table(
+        relative.failed_rows(rows),
+        relative.comparison_columns(BASES),
         str(tmp_path / "some"),
-        summary=tables.failed_summary(rows),
+        summary=relative.failed_summary(rows),
     )
-    back = tables.read_csv(tmp_path / "some.csv")
+    back = tablefiles.read_csv(tmp_path / "some.csv")
     assert (
         len(back) == 5 and back[2]["re"] == math.inf and back[2]["ratio"] == math.inf and back[2]["failed"] == "pcgau"
     )
-    assert back == tables.failed_rows(rows)
+    assert back == relative.failed_rows(rows)
     assert "| e | f |" in (tmp_path / "some.md").read_text()
 
     fine = tables.pair_rows([dict(PC, source="a", target="b", age=1.0), dict(LB, source="a", target="b", age=1.2)])
-    summary = tables.failed_summary(fine)
+    summary = relative.failed_summary(fine)
     assert summary.startswith("No failed map among the 1 pairs compared") and "1.5 x the other basis's AGE" in summary
-    tables.write_table(
-        tables.failed_rows(fine), tables.comparison_columns(BASES), str(tmp_path / "none"), summary=summary
+    tablefiles.write_table(
+        relative.failed_rows(fine), relative.comparison_columns(BASES), str(tmp_path / "none"), summary=summary
     )
-    assert (tmp_path / "none.csv").read_text().splitlines() == [",".join(tables.comparison_columns(BASES))]
+    assert (tmp_path / "none.csv").read_text().splitlines() == [",".join(relative.comparison_columns(BASES))]
     md = (tmp_path / "none.md").read_text()
     assert md.startswith("No failed map among the 1 pairs compared") and "| dataset | method |" in md
     page = (tmp_path / "none.html").read_text()
     assert "No failed map among the 1 pairs compared" in page and "no rows" not in page
-    assert tables.failed_summary([dict(LB, source="a", target="b", age=None)]).startswith(
+    assert relative.failed_summary([dict(LB, source="a", target="b", age=None)]).startswith(
         "No pair has an AGE for a basis and the reference"
     )
 
 
 def test_relative_error_figure(tmp_path):
     plots.plot_relative_errors(
-        tables.pair_comparisons(records()), tmp_path / "re.png", "RE per pair", tables.FAIL_RATIO
+        relative.pair_comparisons(records()), tmp_path / "re.png", "RE per pair", tables.FAIL_RATIO
     )
     plots.plot_relative_errors([], tmp_path / "empty.png", "RE per pair", tables.FAIL_RATIO)
     assert (tmp_path / "re.png").stat().st_size > 10_000 and (tmp_path / "empty.png").stat().st_size > 1000
@@ -179,8 +181,7 @@ def test_three_bases_one_column_group_each_against_the_reference():
         "Toy",
         "tab:green",
         lambda shape, k, q=5: None,
-        params=(registry.Param("q", 5, "a parameter named like PC-GAU's", config=("bases", "toy3", "q")),),
-        slug=lambda p: f"toy3_q{p['q']}",
+        params=(registry.Param("q", 5, "a parameter named like PC-GAU's", config=("bases", "toy3", "q"), slug="_q"),),
     )
     TOY = {"dataset": "d", "method": "gt", "basis": "toy3", "k": 20, "q": 7}
     ages = {("a", "b"): (1.0, 2.0, 4.0), ("b", "a"): (2.0, 2.0, 1.0)}  # PC-GAU, LB, toy
@@ -210,14 +211,14 @@ def test_three_bases_one_column_group_each_against_the_reference():
         # toy failed on (a, b) (4 > 1.5 x 2); LB against the best other basis on both: (a, b) 2 > 1.5 x 1 (PC-GAU),
         # (b, a) 2 > 1.5 x 1 (toy)
         assert (row["failed_pcgau"], row["failed_toy3"], row["failed_lb"]) == (0, 1, 2)
-        comparisons = tables.pair_comparisons(rows, bases)
+        comparisons = relative.pair_comparisons(rows, bases)
         assert [(r["basis"], r["source"], r["re"], r["failed"]) for r in comparisons] == [
             ("pcgau", "a", -0.5, "lb"),
             ("pcgau", "b", 0.0, None),
             ("toy3", "a", 1.0, "toy3"),
             ("toy3", "b", -0.5, "lb"),
         ]
-        assert "(PC-GAU 0, Toy 1, LB 2)" in tables.failed_summary(rows, bases)
+        assert "(PC-GAU 0, Toy 1, LB 2)" in relative.failed_summary(rows, bases)
         shapes = [
             dict(PC, shape="a", egdc=0.8, mgd=1.1, dis=9.0),
             dict(LB, shape="a", egdc=0.7, mgd=1.4, dis=5.0),

@@ -1,13 +1,15 @@
-"""The bases built on PC-GAU (pcgau.variants): the multi-amplitude dictionary and the LB + PC-GAU
+"""The bases built on PC-GAU (pcgau.bases.variants): the multi-amplitude dictionary and the LB + PC-GAU
 hybrid, on a small torus and on the real meshes (FAUST and TOSCA centaur)."""
 
 import numpy as np
 import pytest
 
-from pcgau import bases, pipeline, registry, variants
+from pcgau import pipeline, registry
 from pcgau import workflow as wfc
-from pcgau.correspondence import Correspondence
-from pcgau.shape import load_shape
+from pcgau.bases import pcgau as bases
+from pcgau.bases import variants
+from pcgau.geometry.correspondence import Correspondence
+from pcgau.geometry.shape import load_shape
 
 
 def a_orthonormality(Phi, S):

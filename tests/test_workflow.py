@@ -23,9 +23,10 @@ import pytest
 import yaml
 from harness import DEFAULT_CONFIG, REPO, SNAKEFILE, TABLES, check_ok, merged, run_snakemake
 
-from pcgau import tables
 from pcgau import workflow as wfc
 from pcgau.errors import InputError
+from pcgau.evaluation import relative, tables
+from pcgau.io import tablefiles
 from pcgau.workflow.report import job_stats
 
 # A tiny synthetic experiment: 3 shapes of ~1000 vertices, 2 pairs, all three methods.
@@ -142,13 +143,18 @@ def test_figure_files_formats_and_pairs():
 
 
 def test_figures_are_named_as_their_captions_name_them():
-    """Each figure's label in the report (FIGURE_TITLES) is the bold head of its caption, up to
-    its colon; every figure of the run has one."""
-    from pcgau.workflow.figures import FIGURE_TITLES
+    """Each figure's label in the report (a registered figure's title, or the workflow's
+    RULE_FIGURES) is the bold head of its caption, up to its colon; every figure of the run has one."""
+    from pcgau import registry
+    from pcgau.workflow.figures import RULE_FIGURES
 
-    assert set(wfc.paths.FIGURES) | {"relative_error", "sweep", "times", "view3d"} == set(FIGURE_TITLES)
-    for name, title in FIGURE_TITLES.items():
-        head = re.search(r"\*\*(.+?)\*\*", (REPO / "reports" / "captions" / f"{name}.rst").read_text(), re.S).group(1)
+    titles = dict(RULE_FIGURES, **{f.name: f.title for f in registry.figures()})
+    assert set(titles) == {"fig1_transfer", "fig2_atoms", "fig4_dirichlet", "fig5_spatial", "locality"} | set(
+        RULE_FIGURES
+    )
+    for name, title in titles.items():
+        caption = REPO / (registry.figure(name).caption if name not in RULE_FIGURES else f"reports/captions/{name}.rst")
+        head = re.search(r"\*\*(.+?)\*\*", caption.read_text(), re.S).group(1)
         assert re.sub(r"\s+", " ", head).startswith(title.split(":")[0].replace(" {param}", "")), (name, head)
 
 
@@ -372,8 +378,8 @@ def test_a_job_prints_to_its_log_and_its_error_also_to_the_terminal(tmp_path):
 
 
 def test_evaluation_geodesics_above_the_threshold_are_computed_on_demand(tmp_path, tiny_meshes):
-    from pcgau.artifacts import evaluation_geodesics, write_evalgeo
-    from pcgau.shape import load_shape
+    from pcgau.geometry.shape import load_shape
+    from pcgau.io.artifacts import evaluation_geodesics, write_evalgeo
 
     shape = load_shape(tiny_meshes / "remesh0.off")
     write_evalgeo(tmp_path / "full.h5", shape, max_n=shape.n)
@@ -382,8 +388,8 @@ def test_evaluation_geodesics_above_the_threshold_are_computed_on_demand(tmp_pat
     assert D.shape == (shape.n, shape.n) and D.dtype == np.float32
     assert evaluation_geodesics(tmp_path / "rows.h5", shape) is None
     # without the matrix, the per-shape metrics come from bounded searches: the same values
-    from pcgau.bases import lb_basis
-    from pcgau.metrics import embedding_metrics
+    from pcgau.evaluation.metrics import embedding_metrics
+    from pcgau.geometry.laplacian import lb_basis
 
     Phi = lb_basis(shape.V, shape.F, 20, shape.mass, shape.stiffness)[1]
     stored, searched = embedding_metrics(Phi, D), embedding_metrics(Phi, None, mesh=(shape.V, shape.F))
@@ -506,8 +512,8 @@ def test_csv_round_trip(tmp_path):
             "normalize": None,
         }
     ]
-    tables.write_table(rows, tables.pair_columns(["pcgau", "lb"]), str(tmp_path / "pairs"))
-    assert tables.read_csv(tmp_path / "pairs.csv") == rows
+    tablefiles.write_table(rows, tables.pair_columns(["pcgau", "lb"]), str(tmp_path / "pairs"))
+    assert tablefiles.read_csv(tmp_path / "pairs.csv") == rows
     assert (tmp_path / "pairs.md").read_text().startswith("| dataset | source |")
     assert "<table>" in (tmp_path / "pairs.html").read_text()
 
@@ -527,20 +533,20 @@ def test_tiny_run_makes_every_table_and_figure(tiny_run):
     plan = wfc.make_plan(merged(TINY), check_meshes=False)
     for f in plan.targets():
         assert (tiny_run / f).is_file() and (tiny_run / f).stat().st_size > 0, f
-    pairs = tables.read_csv(tiny_run / "results/tables/pairs.csv")
+    pairs = tablefiles.read_csv(tiny_run / "results/tables/pairs.csv")
     assert list(pairs[0]) == list(tables.pair_columns(["pcgau", "lb"]))
     assert len(pairs) == 2 * 2 * 3 and all(r["age"] is not None and r["age"] >= 0 for r in pairs)
     assert {r["method"] for r in pairs} == {"gt", "no17", "zoomout"} and {r["basis"] for r in pairs} == {"pcgau", "lb"}
-    t2 = tables.read_csv(tiny_run / "results/tables/table2.csv")
+    t2 = tablefiles.read_csv(tiny_run / "results/tables/table2.csv")
     assert {r["method"] for r in t2} == {"gt", "no17", "zoomout"} and all(r["pairs"] == 2 for r in t2)
-    shapes = tables.read_csv(tiny_run / "results/tables/shapes.csv")
+    shapes = tablefiles.read_csv(tiny_run / "results/tables/shapes.csv")
     assert len(shapes) == 3 * 2 and all(r["orthonormality"] < 1e-8 for r in shapes)
-    from pcgau.store import read_artifact
+    from pcgau.io.store import read_artifact
 
     d, p = read_artifact(tiny_run / "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_k20.h5")
     assert d["Phi"].shape[1] == 20 and p["sigma"] == 0.05 and p["q"] == 150 and p["normalize"] is True
     # the per-pair table: TINY's pairs in order, every basis and method's AGE from pairs.csv, Figure 1's file linked
-    per_pair = tables.read_csv(tiny_run / "results/tables/per_pair.csv")
+    per_pair = tablefiles.read_csv(tiny_run / "results/tables/per_pair.csv")
     assert [[r["source"], r["target"]] for r in per_pair] == TINY["datasets"]["synthetic"]["pairs"]
     assert list(per_pair[0]) == ["dataset", "source", "target"] + [
         f"age_{b}_{m}" for b in ("pcgau", "lb") for m in ("gt", "no17", "zoomout")
@@ -597,8 +603,8 @@ def test_every_job_has_a_log_and_no_rule_spells_a_path(tiny_run):
 def test_tiny_run_table2_distribution_and_failed_maps_agree_with_pairs(tiny_run):
     """Table 2's RE distribution and failure counts, and failed.csv, recomputed here from pairs.csv;
     the relative-error figure is drawn."""
-    pairs = tables.read_csv(tiny_run / "results/tables/pairs.csv")
-    t2 = tables.read_csv(tiny_run / "results/tables/table2.csv")
+    pairs = tablefiles.read_csv(tiny_run / "results/tables/pairs.csv")
+    t2 = tablefiles.read_csv(tiny_run / "results/tables/table2.csv")
     assert list(t2[0]) == list(tables.table2_columns(["pcgau", "lb"]))
     assert list(t2[0])[-5:] == ["median_re", "min_re", "max_re", "failed_pcgau", "failed_lb"]
     lb = {(r["method"], r["k"], r["source"], r["target"]): r["age"] for r in pairs if r["basis"] == "lb"}
@@ -623,10 +629,10 @@ def test_tiny_run_table2_distribution_and_failed_maps_agree_with_pairs(tiny_run)
         expected_failed |= {(row["method"], s, t, "pcgau") for s, t in pc_failed} | {
             (row["method"], s, t, "lb") for s, t in lb_failed
         }
-    failed = tables.read_csv(tiny_run / "results/tables/failed.csv")
+    failed = tablefiles.read_csv(tiny_run / "results/tables/failed.csv")
     assert {(r["method"], r["source"], r["target"], r["failed"]) for r in failed} == expected_failed
     csv_head = (tiny_run / "results/tables/failed.csv").read_text().splitlines()[0]
-    assert csv_head == ",".join(tables.comparison_columns(["pcgau", "lb"]))
+    assert csv_head == ",".join(relative.comparison_columns(["pcgau", "lb"]))
     md = (tiny_run / "results/tables/failed.md").read_text()
     assert md.startswith(f"{len(failed)} failed map" if failed else "No failed map among the 6 pairs compared")
     assert (tiny_run / "results/figures/synthetic/relative_error.png").stat().st_size > 10_000
@@ -636,8 +642,8 @@ def test_tiny_run_table2_distribution_and_failed_maps_agree_with_pairs(tiny_run)
 def test_workflow_maps_equal_pipeline_match(tiny_run, method):
     """The map stage (from the stored descriptors) gives what pcgau.pipeline.match gives."""
     from pcgau import pipeline
-    from pcgau.artifacts import read_basis, read_shape, with_lb
-    from pcgau.store import read_artifact
+    from pcgau.io.artifacts import read_basis, read_shape, with_lb
+    from pcgau.io.store import read_artifact
 
     r = tiny_run / "results/synthetic"
     M, N = read_shape(r / "shapes/pose1.h5"), read_shape(r / "shapes/remesh0.h5")
@@ -651,7 +657,7 @@ def test_workflow_maps_equal_pipeline_match(tiny_run, method):
             read_basis(r / f"bases/remesh0/{basis}_k{kmax}.h5")[0],
         )
         C, p2p = pipeline.match(
-            M, N, PM, PN, method, landmarks=(lm["landmarks_M"], lm["landmarks_N"]), k=20, k0=10, icp=2, n_lb_descr=40
+            M, N, PM, PN, method, landmarks=(lm["landmarks_M"], lm["landmarks_N"]), k=20, k0=10, icp=2, n_lb=40
         )
         stored = read_artifact(r / f"maps/pose1__remesh0/{basis}_{method}_k20.h5")[0]
         assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p)
@@ -681,8 +687,8 @@ def test_zoomout_upsample_auto_reruns_only_zoomout_maps_and_equals_pipeline_matc
     """``zoomout: {upsample: auto}`` reruns the ZoomOut maps only; the stored maps are
     pcgau.pipeline.match's, with LB's second path in the PC-GAU basis of the grid."""
     from pcgau import pipeline
-    from pcgau.artifacts import read_basis, read_shape, with_lb
-    from pcgau.store import read_artifact
+    from pcgau.io.artifacts import read_basis, read_shape, with_lb
+    from pcgau.io.store import read_artifact
 
     auto = dict(TINY, zoomout={"k0": 10, "upsample": "auto"})
     jobs = planned_jobs(tiny_run, auto)
@@ -710,7 +716,7 @@ def test_zoomout_upsample_auto_reruns_only_zoomout_maps_and_equals_pipeline_matc
             k=20,
             k0=10,
             icp=2,
-            n_lb_descr=40,
+            n_lb=40,
             upsample="auto",
             alt=bases[other] if basis == "lb" else None,
         )
@@ -742,7 +748,7 @@ def test_report_is_one_html_file(tiny_report):
 def test_tiny_run_view3d_holds_every_pair(tiny_run):
     """The 3D view of the run: every pair, both bases, Figure 1's maps and errors (from the
     stored artifacts), each mesh once."""
-    from pcgau.store import read_artifact
+    from pcgau.io.store import read_artifact
 
     page = (tiny_run / "results/figures/synthetic/view3d.html").read_text(encoding="utf-8")
     data = json.loads(
@@ -887,8 +893,8 @@ def test_benchmark_table_is_this_runs_jobs(tiny_run, tmp_path):
     is not counted), and each dataset's parameters; the time figure draws its CSV."""
     from pcgau.workflow.report import run_benchmarks
 
-    rows = tables.read_csv(tiny_run / "results/tables/benchmarks.csv")
-    assert list(rows[0]) == list(tables.BENCHMARK_COLUMNS)
+    rows = tablefiles.read_csv(tiny_run / "results/tables/benchmarks.csv")
+    assert list(rows[0]) == list(tablefiles.BENCHMARK_COLUMNS)
     by = {r["rule"]: r for r in rows}
     # 3 shapes; 2 pairs x 2 bases x 3 methods; both bases' jobs; no job of its own or after it
     assert (
@@ -953,7 +959,7 @@ def test_benchmark_rows_from_a_summary():
     ]
     assert summary_benchmarks("nothing") == [] and wfc.paths.benchmark_of_log("results/other.log") is None
     records = [{"rule": "pair", "s": s, "max_rss_mb": m} for s, m in ((1.0, 100.0), (3.0, None), (8.0, 50.0))]
-    assert tables.benchmark_rows(records + [{"rule": "shape", "s": 0.5, "max_rss_mb": None}]) == [
+    assert tablefiles.benchmark_rows(records + [{"rule": "shape", "s": 0.5, "max_rss_mb": None}]) == [
         {"rule": "pair", "jobs": 3, "total_s": 12.0, "median_s": 3.0, "max_s": 8.0, "max_rss_mb": 100.0},
         {"rule": "shape", "jobs": 1, "total_s": 0.5, "median_s": 0.5, "max_s": 0.5, "max_rss_mb": None},
     ]
@@ -970,11 +976,11 @@ def test_user_meshes_without_correspondence(tmp_path, tiny_meshes):
         },
     )
     check_ok(run_snakemake(tmp_path, cfg))
-    pairs = tables.read_csv(tmp_path / "results/tables/pairs.csv")
+    pairs = tablefiles.read_csv(tmp_path / "results/tables/pairs.csv")
     assert len(pairs) == 2 * 2 and {r["method"] for r in pairs} == {"no17"} and all(r["age"] is None for r in pairs)
     assert "GT skipped" in (tmp_path / "results/tables/notes.md").read_text()
-    assert len(tables.read_csv(tmp_path / "results/tables/table1.csv")) == 1
-    assert tables.read_csv(tmp_path / "results/tables/table2.csv") == []
+    assert len(tablefiles.read_csv(tmp_path / "results/tables/table1.csv")) == 1
+    assert tablefiles.read_csv(tmp_path / "results/tables/table2.csv") == []
 
 
 @pytest.mark.parametrize(
@@ -1029,8 +1035,8 @@ def test_faust_user_dataset_reproduces_the_paper(tmp_path, data_dir):
         },
     )
     check_ok(run_snakemake(tmp_path, cfg, *TABLES))
-    t1 = tables.read_csv(tmp_path / "results/tables/table1.csv")
-    t2 = tables.read_csv(tmp_path / "results/tables/table2.csv")
+    t1 = tablefiles.read_csv(tmp_path / "results/tables/table1.csv")
+    t2 = tablefiles.read_csv(tmp_path / "results/tables/table2.csv")
     (row1,), (row2,) = t1, t2
     print("FAUST table1:", row1, "\nFAUST table2:", row2)
     assert row1["shapes"] == 4 and row1["egdc_pcgau"] > row1["egdc_lb"] and row1["mgd_pcgau"] < row1["mgd_lb"]
@@ -1054,9 +1060,9 @@ def test_cat_lion_with_a_map_file(tmp_path, data_dir):
         },
     )
     check_ok(run_snakemake(tmp_path, cfg, *TABLES))
-    pairs = tables.read_csv(tmp_path / "results/tables/pairs.csv")
+    pairs = tablefiles.read_csv(tmp_path / "results/tables/pairs.csv")
     assert len(pairs) == 4 and all(0 < r["age"] < 0.5 for r in pairs)
-    shapes = tables.read_csv(tmp_path / "results/tables/shapes.csv")
+    shapes = tablefiles.read_csv(tmp_path / "results/tables/shapes.csv")
     assert len(shapes) == 4 and all(np.isfinite(r["egdc"]) for r in shapes)
 
 

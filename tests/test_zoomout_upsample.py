@@ -9,18 +9,21 @@ import numpy as np
 import pytest
 from meshes import lumpy_torus
 
-from pcgau import fmaps, mesh, metrics, pipeline
-from pcgau.bases import pc_gau_basis
-from pcgau.correspondence import Correspondence
-from pcgau.descriptors import no17_descriptors
+from pcgau import pipeline
+from pcgau.bases.pcgau import pc_gau_basis
 from pcgau.errors import InputError
-from pcgau.p2p import fmap_from_p2p, p2p_from_fmap
-from pcgau.shape import Shape, load_shape
+from pcgau.evaluation import metrics
+from pcgau.geometry import laplacian, mesh
+from pcgau.geometry.correspondence import Correspondence
+from pcgau.geometry.shape import Shape, load_shape
+from pcgau.matching import fmaps
+from pcgau.matching.descriptors import no17_descriptors
+from pcgau.matching.p2p import fmap_from_p2p, p2p_from_fmap
 
 
 def _shape(V, F, name):
     V = mesh.normalize_area(V, F)
-    return Shape(name, V, F, mesh.massmatrix(V, F), mesh.cotmatrix(V, F))
+    return Shape(name, V, F, laplacian.massmatrix(V, F), laplacian.cotmatrix(V, F))
 
 
 @pytest.fixture(scope="module")
@@ -46,11 +49,11 @@ def test_upsample_lb_on_lb_is_zoomout_then_more_lb_iterations(pair):
     M, N, corr = pair
     lm = corr.landmarks([0, 100, 200, 300, 400, 500])
     PM, PN = M.lb(30)[1], N.lb(30)[1]
-    C, p2p = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb_descr=40)
-    C3, p3 = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb_descr=40, upsample="lb", final_iters=3)
+    C, p2p = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb=40)
+    C3, p3 = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb=40, upsample="lb", final_iters=3)
     assert np.allclose(C3, fmaps.refine_fixed(p2p, PM, PN, N.mass, 3)[0])
-    with pytest.raises(InputError, match="unknown ZoomOut upsampling 'pcgau'"):
-        pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb_descr=40, upsample="pcgau")
+    with pytest.raises(InputError, match="upsample: must be one of own, lb, auto, got 'pcgau'"):
+        pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb=40, upsample="pcgau")
 
 
 def test_match_sizes_are_the_maps_of_match_at_each_k(pair):
@@ -62,12 +65,12 @@ def test_match_sizes_are_the_maps_of_match_at_each_k(pair):
     ks = [24, 12, 17]
     runs = [("gt", {}), ("no17", {})] + [("zoomout", {"upsample": u}) for u in ("own", "lb", "auto")]
     for method, kw in runs:
-        sizes = pipeline.match_sizes(M, N, PM, PN, method, ks, corr, lm, k0=10, n_lb_descr=40, **kw)
+        sizes = pipeline.match_sizes(M, N, PM, PN, method, ks, corr, lm, k0=10, n_lb=40, **kw)
         for k, (C, p2p) in zip(ks, sizes):
-            C1, p1 = pipeline.match(M, N, PM, PN, method, corr, lm, k=k, k0=10, n_lb_descr=40, **kw)
+            C1, p1 = pipeline.match(M, N, PM, PN, method, corr, lm, k=k, k0=10, n_lb=40, **kw)
             assert C.shape == (k, k) and np.array_equal(C, C1) and np.array_equal(p2p, p1), (method, kw, k)
     with pytest.raises(InputError, match="k0"):
-        pipeline.match_sizes(M, N, PM, PN, "zoomout", [24, 8], corr, lm, k0=10, n_lb_descr=40)
+        pipeline.match_sizes(M, N, PM, PN, "zoomout", [24, 8], corr, lm, k0=10, n_lb=40)
 
 
 def test_distance_distortion_is_zero_for_the_truth_and_grows_with_a_wrong_map(pair):
@@ -93,7 +96,7 @@ def test_spectral_leak_is_zero_for_the_truth_and_grows_with_a_torn_map(pair):
 
 def test_upsample_auto_keeps_the_path_with_the_lower_spectral_leak(pair):
     M, N, corr = pair
-    kw = dict(k=30, k0=10, n_lb_descr=40)
+    kw = dict(k=30, k0=10, n_lb=40)
     PM, PN = (
         pc_gau_basis(M.V, M.F, M.mass, q=150, sigma=0.1, k=30),
         pc_gau_basis(N.V, N.F, N.mass, q=150, sigma=0.1, k=30),
@@ -157,7 +160,7 @@ def test_remeshed_auto_keeps_the_better_path_where_one_fails(tree_pair):
     leak (no ground truth), keeps the LB path, and ends within 1.1 x LB.
     The candidates are built here as match builds them (checked on a small mesh above), so that
     each ZoomOut runs once."""
-    from pcgau.artifacts import landmark_pairs
+    from pcgau.io.artifacts import landmark_pairs
 
     M, N, corr, bases = tree_pair
     lm = landmark_pairs({"fps": 6}, corr, M)

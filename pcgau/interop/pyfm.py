@@ -15,7 +15,7 @@ module is called.
 
 What the mesh holds
 -------------------
-- ``vertices``: pcgau's unit-area vertices (:func:`pcgau.shape.load_shape` scales about the
+- ``vertices``: pcgau's unit-area vertices (:func:`pcgau.geometry.shape.load_shape` scales about the
   origin; pyFM's ``area_normalize`` also keeps the centre of mass in place, a translation that
   changes nothing intrinsic), the file's faces and vertex order.
 - ``mass`` and ``stiffness``: pyFM's own (``compute_operators()``: lumped one-third-area mass and
@@ -43,7 +43,7 @@ Not valid, because pyFM takes ``eigenvalues``/``eigenvectors`` to be LB eigenpai
   the energies above, and mean nothing. Call ``preprocess(descr_type=None, k_process=k,
   k_descr=k)`` or skip it (``fit`` does not need it when the mesh has a basis) and give LB
   descriptors with ``fm.add_descriptors(...)``: :func:`lb_descriptors` computes pyFM's own
-  WKS/HKS on LB copies of the two meshes; :func:`pcgau.descriptors.no17_descriptors` gives
+  WKS/HKS on LB copies of the two meshes; :func:`pcgau.matching.descriptors.no17_descriptors` gives
   pcgau's NO17 ones.
 - ``fit``'s Laplacian commutativity term (``w_lap``) compares ``eigenvalues`` entry by entry,
   that is, it treats the Laplacian as diagonal in the basis. For PC-GAU it is not
@@ -72,8 +72,8 @@ import os
 
 import numpy as np
 
+from ..defaults import DEFAULTS
 from ..errors import InputError
-from ..registry import DEFAULTS
 
 #: the largest ``|Phi^T A Phi - I|`` accepted for a basis given as an array (pcgau's: ~1e-15)
 ORTHONORMAL_TOL = 1e-6
@@ -139,8 +139,8 @@ def trimesh(shape, basis=DEFAULTS["basis"], k=None, values=None, workers=None, *
 
     Parameters
     ----------
-    shape : a :class:`pcgau.shape.Shape`, or the path of a mesh file (read, checked and scaled to
-        unit area by :func:`pcgau.shape.load_shape`)
+    shape : a :class:`pcgau.geometry.shape.Shape`, or the path of a mesh file (read, checked and scaled to
+        unit area by :func:`pcgau.geometry.shape.load_shape`)
     basis : the name of a registered basis (``pcgau``, the default, ``lb``, ``hybrid``, ...; see
         :mod:`pcgau.registry`), computed by :func:`pcgau.pipeline.basis` with ``k``, ``workers``
         and ``params``; or an (n, k) array, orthonormal in the mass of ``shape``
@@ -156,7 +156,7 @@ def trimesh(shape, basis=DEFAULTS["basis"], k=None, values=None, workers=None, *
     ``eigenvalues`` (k,), and pyFM's ``mass`` and ``stiffness``.
     """
     _pyfm()
-    from ..shape import Shape, load_shape
+    from ..geometry.shape import Shape, load_shape
 
     if not isinstance(shape, Shape):
         if not isinstance(shape, (str, os.PathLike)):

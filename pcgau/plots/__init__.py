@@ -23,8 +23,8 @@ maps, one self-contained HTML page drawn with plotly's WebGL, in the frame of :f
 every public name is importable from ``pcgau.plots``.
 """
 
-from .common import DPI, FORMATS, basis_colors, basis_label, label_colors  # first: it selects the Agg backend
 from .charts import plot_dirichlet, plot_times
+from .common import DPI, FORMATS, basis_colors, basis_label, label_colors  # first: it selects the Agg backend
 from .layout import grid_geometry
 from .meshes import (
     AXES,

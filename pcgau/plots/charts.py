@@ -28,7 +28,7 @@ def plot_times(rows, path, dpi=None):
     """Time per stage: total wall-clock seconds of each rule's jobs, with their count and median.
 
     ``rows``: one dict per rule with ``rule``, ``jobs``, ``total_s`` and ``median_s``, as
-    :func:`pcgau.tables.benchmark_rows` makes them from the rules' benchmark files (the
+    :func:`pcgau.tablefiles.benchmark_rows` makes them from the rules' benchmark files (the
     workflow's ``results/tables/benchmarks.csv``). Returns the Figure.
     """
     rows = sorted(rows, key=lambda r: (float(r["total_s"]), r["rule"]))

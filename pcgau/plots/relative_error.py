@@ -38,7 +38,7 @@ def plot_relative_errors(comparisons, path, title, fail_ratio, reference=None, d
     (:func:`basis_colors`) and labelled ``source -> target``; an infinite RE
     (AGE_ref = 0 < AGE) is drawn as a triangle at the top of the axis.
 
-    ``comparisons``: :func:`pcgau.tables.pair_comparisons` rows (of one dataset, typically):
+    ``comparisons``: :func:`pcgau.evaluation.relative.pair_comparisons` rows (of one dataset, typically):
     method, k, basis, setting, source, target, age, age_reference, re, failed (None or a basis
     name), the basis's parameters and optionally reference_setting (a column per reference
     setting when there are several); ``reference``: the reference basis's name (default: the
@@ -48,44 +48,71 @@ def plot_relative_errors(comparisons, path, title, fail_ratio, reference=None, d
     if reference is None:
         reference = comparisons[0]["reference"] if comparisons else "reference"
     columns = _columns(comparisons)
-    names = list(
-        dict.fromkeys([g[2] for g in columns] + [reference] + [r["failed"] for r in comparisons if r["failed"]])
-    )
+    names = _basis_names(comparisons, columns, reference)
     col = basis_colors(names)
     ref_label = basis_label(reference)
     column_label = _column_labeller(list(columns), names, reference)
     bottom, top = _re_range(comparisons, fail_ratio)
-    lines = max([column_label(g, sel).count("\n") - 1 for g, sel in columns.items()] + [0])
-    fig, ax = plt.subplots(figsize=(max(4.5, 1.6 * len(columns) + 1.5) + 2.6, 4.4 + 0.15 * lines))
+    fig, ax = plt.subplots(figsize=_figure_size(columns, column_label))
     _draw_thresholds(ax, fail_ratio, ref_label)
     ticks, labelled = [], set()
     for i, (g, sel) in enumerate(columns.items()):
         _draw_column(ax, i, sel, col, top, labelled)
-        n_b = sum(r["failed"] == g[2] for r in sel)
-        n_ref = sum(r["failed"] == reference for r in sel)
-        ticks.append(
-            f"{column_label(g, sel)}\n{len(sel)} pairs\nfailed: {basis_label(g[2])} {n_b}, {ref_label} {n_ref}"
-        )
+        ticks.append(_tick_label(column_label(g, sel), g[2], sel, reference, ref_label))
+    _set_axes(ax, ticks, bottom, top, ref_label)
+    if ticks:
+        _legend(ax, names, col, labelled)
+    else:
+        _say_empty(ax, ref_label)
+    ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path, dpi)
+
+
+def _basis_names(comparisons, columns, reference):
+    """The bases of the figure, in order: the columns' (``columns``: :func:`_columns`), the
+    reference, then any other basis that failed a map of ``comparisons``."""
+    return list(
+        dict.fromkeys([g[2] for g in columns] + [reference] + [r["failed"] for r in comparisons if r["failed"]])
+    )
+
+
+def _figure_size(columns, column_label):
+    """(width, height) in inches: room for the columns and the legend beside them, and for the
+    tallest column label (``column_label``: :func:`_column_labeller`)."""
+    lines = max([column_label(g, sel).count("\n") - 1 for g, sel in columns.items()] + [0])
+    return (max(4.5, 1.6 * len(columns) + 1.5) + 2.6, 4.4 + 0.15 * lines)
+
+
+def _tick_label(label, basis, sel, reference, ref_label):
+    """The tick label under a column: its ``label`` (:func:`_column_labeller`), its number of
+    pairs (rows ``sel``) and the failed maps of its ``basis`` and of the ``reference``."""
+    n_b = sum(r["failed"] == basis for r in sel)
+    n_ref = sum(r["failed"] == reference for r in sel)
+    return f"{label}\n{len(sel)} pairs\nfailed: {basis_label(basis)} {n_b}, {ref_label} {n_ref}"
+
+
+def _set_axes(ax, ticks, bottom, top, ref_label):
+    """The column ticks, the RE range (:func:`_re_range`, with room above ``top``) in percent,
+    the axis label and the grid."""
     ax.set_xticks(range(len(ticks)), ticks, fontsize=8)
     ax.set_xlim(-0.75, len(ticks) - 0.25)
     ax.set_ylim(bottom, top + 0.04 * (top - bottom))
     ax.yaxis.set_major_formatter(matplotlib.ticker.PercentFormatter(xmax=1.0))
     ax.set_ylabel(f"RE = (AGE \u2212 AGE_ref) / AGE_ref\n(ref = {ref_label})")
     ax.grid(axis="y", alpha=0.3)
-    if ticks:
-        _legend(ax, names, col, labelled)
-    else:
-        ax.set_xticks([])
-        ax.text(
-            0.5,
-            0.5,
-            f"no pair with an AGE for a basis and the reference ({ref_label})",
-            ha="center",
-            transform=ax.transAxes,
-        )
-    ax.set_title(title, fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path, dpi)
+
+
+def _say_empty(ax, ref_label):
+    """No column: no ticks, and a line in the axis that says so."""
+    ax.set_xticks([])
+    ax.text(
+        0.5,
+        0.5,
+        f"no pair with an AGE for a basis and the reference ({ref_label})",
+        ha="center",
+        transform=ax.transAxes,
+    )
 
 
 def _columns(comparisons):
@@ -147,7 +174,14 @@ def _draw_column(ax, i, sel, col, top, labelled):
     pairs with ``AGE_ref > 0``, a point per pair, failed maps in the failed basis's colour
     (``col``) with their ``source -> target`` label. Adds what it drew to ``labelled`` (for the
     legend)."""
-    vals = [r["re"] for r in sel if np.isfinite(r["re"])]
+    _draw_box(ax, i, [r["re"] for r in sel if np.isfinite(r["re"])])
+    _draw_mean(ax, i, [r["re"] for r in sel if r["age_reference"] > 0], labelled)
+    _draw_points(ax, i, sel, col, top, labelled)
+
+
+def _draw_box(ax, i, vals):
+    """The box of the quartiles of the finite REs ``vals`` of column ``i``, its whiskers at the
+    extremes (nothing if there is none)."""
     if vals:
         ax.boxplot(
             vals,
@@ -162,7 +196,11 @@ def _draw_column(ax, i, sel, col, top, labelled):
             whiskerprops={"color": "0.6"},
             capprops={"color": "0.6"},
         )
-    mean = [r["re"] for r in sel if r["age_reference"] > 0]
+
+
+def _draw_mean(ax, i, mean, labelled):
+    """The diamond beside column ``i`` at the mean of the REs ``mean`` (those with
+    ``AGE_ref > 0``: Table 2's mre), nothing if there is none; labelled for the legend once."""
     if mean:
         ax.plot(
             [i + 0.3],
@@ -173,30 +211,40 @@ def _draw_column(ax, i, sel, col, top, labelled):
             label=None if "mean" in labelled else "mean (Table 2 mre)",
         )
         labelled.add("mean")
+
+
+def _draw_points(ax, i, sel, col, top, labelled):
+    """A point per pair of column ``i`` (rows ``sel``), spread across the column; an infinite
+    RE at ``top``; a failed map in the failed basis's colour (``col``), labelled."""
     offsets = np.linspace(-0.18, 0.18, len(sel)) if len(sel) > 1 else [0.0]
     n_labels = 0
     for dx, r in zip(offsets, sel):
         y = r["re"] if np.isfinite(r["re"]) else top
         if r["failed"]:
-            c = col[r["failed"]]
-            ax.plot(
-                [i + dx], [y], "^" if not np.isfinite(r["re"]) else "o", ms=8, color=c, mec="black", mew=0.8, zorder=4
-            )
-            labelled.add(("failed", r["failed"]))
-            txt = f"{r['source']} \u2192 {r['target']}" + ("" if np.isfinite(r["re"]) else " (RE = inf)")
             n_labels += 1  # labels beside the point, away from the column's centre, alternately above and below
-            ax.annotate(
-                txt,
-                (i + dx, y),
-                xytext=(6 if dx >= 0 else -6, (-3 if y >= top else 4) if n_labels % 2 else -10),
-                textcoords="offset points",
-                ha="left" if dx >= 0 else "right",
-                fontsize=7,
-                color=c,
-            )
+            dy = (-3 if y >= top else 4) if n_labels % 2 else -10
+            _draw_failed_map(ax, i + dx, y, r, col[r["failed"]], dx >= 0, dy)
+            labelled.add(("failed", r["failed"]))
         else:
             ax.plot([i + dx], [y], "o", ms=4.5, color="0.15", alpha=0.8, zorder=3)
             labelled.add("pair")
+
+
+def _draw_failed_map(ax, x, y, r, color, right, dy):
+    """The failed map of row ``r`` at (``x``, ``y``) in ``color`` (a triangle for an infinite RE),
+    with its ``source -> target`` label beside it, on the ``right`` (or the left), ``dy`` points
+    above it (below if negative)."""
+    ax.plot([x], [y], "^" if not np.isfinite(r["re"]) else "o", ms=8, color=color, mec="black", mew=0.8, zorder=4)
+    txt = f"{r['source']} \u2192 {r['target']}" + ("" if np.isfinite(r["re"]) else " (RE = inf)")
+    ax.annotate(
+        txt,
+        (x, y),
+        xytext=(6 if right else -6, dy),
+        textcoords="offset points",
+        ha="left" if right else "right",
+        fontsize=7,
+        color=color,
+    )
 
 
 def _legend(ax, names, col, labelled):

@@ -68,9 +68,8 @@ def plot_sweep(rows, sweep, path, dpi=None):
     Returns the Figure.
     """
     swept, param = sweep.get("basis"), sweep["param"]
-    rows = [r for r in rows if r.get("age") is not None and not (isinstance(r["age"], float) and math.isnan(r["age"]))]
-    names = [b for b in sweep["reference"] if any(r["basis"] == b for r in rows)]
-    names += [b for b in dict.fromkeys(r["basis"] for r in rows) if b not in names]
+    rows = _with_age(rows)
+    names = _basis_order(rows, sweep["reference"])
     col = basis_colors(names)
     groups = sorted({(r["dataset"], r["method"]) for r in rows})
     fig, ax = plt.subplots(figsize=(6.8, 4.2))
@@ -82,39 +81,71 @@ def plot_sweep(rows, sweep, path, dpi=None):
                 continue
             text = f"{d} {m} {basis_label(b)}"
             if swept is not None and b != swept:
-                ax.axhline(
-                    np.mean([r["age"] for r in sel]),
-                    color=col[b],
-                    lw=1.2,
-                    ls=_GROUP_DASHES[i % len(_GROUP_DASHES)],
-                    label=f"{text} (does not depend on {param})",
-                )
-                continue
-            xs = sorted({_num(r[param]) for r in sel})
-            ys = [np.mean([r["age"] for r in sel if _num(r[param]) == x]) for x in xs]
-            xs_all += [r[param] for r in sel]
-            ax.plot(
-                xs,
-                ys,
-                color=col[b],
-                marker=_GROUP_MARKERS[i % len(_GROUP_MARKERS)],
-                ls=_GROUP_LINES[i % len(_GROUP_LINES)],
-                ms=4,
-                label=text,
-            )
+                _draw_flat(ax, sel, col[b], i, f"{text} (does not depend on {param})")
+            else:
+                xs_all += _draw_line(ax, sel, param, col[b], i, text)
+    _finish_axes(ax, xs_all, param if swept is None else f"{basis_label(swept)} {param}", bool(groups))
+    fig.tight_layout()
+    return _save(fig, path, dpi)
+
+
+def _with_age(rows):
+    """The rows with an AGE (neither None nor NaN), in order."""
+    return [r for r in rows if r.get("age") is not None and not (isinstance(r["age"], float) and math.isnan(r["age"]))]
+
+
+def _basis_order(rows, reference):
+    """The bases of ``rows``, in the order of ``reference`` (a sweep's ``reference``), then the
+    others in the order of the rows."""
+    names = [b for b in reference if any(r["basis"] == b for r in rows)]
+    names += [b for b in dict.fromkeys(r["basis"] for r in rows) if b not in names]
+    return names
+
+
+def _draw_flat(ax, sel, color, i, label):
+    """A basis that does not depend on the swept parameter: a horizontal line at the mean AGE of
+    its rows ``sel``, in ``color``, dashed by the (dataset, method) group ``i``."""
+    ax.axhline(
+        np.mean([r["age"] for r in sel]),
+        color=color,
+        lw=1.2,
+        ls=_GROUP_DASHES[i % len(_GROUP_DASHES)],
+        label=label,
+    )
+
+
+def _draw_line(ax, sel, param, color, i, label):
+    """The mean AGE of the rows ``sel`` at each value of ``param``, a line in ``color`` with the
+    marker and line style of the (dataset, method) group ``i``. Returns the rows' values of
+    ``param`` (list, one per row)."""
+    xs = sorted({_num(r[param]) for r in sel})
+    ys = [np.mean([r["age"] for r in sel if _num(r[param]) == x]) for x in xs]
+    ax.plot(
+        xs,
+        ys,
+        color=color,
+        marker=_GROUP_MARKERS[i % len(_GROUP_MARKERS)],
+        ls=_GROUP_LINES[i % len(_GROUP_LINES)],
+        ms=4,
+        label=label,
+    )
+    return [r[param] for r in sel]
+
+
+def _finish_axes(ax, xs_all, what, any_group):
+    """The x ticks (false/true when every swept value ``xs_all`` is a bool), the axis labels
+    (``what``: the swept parameter), the grid, the legend (or, with no line, ``any_group``
+    False, a line saying so) and the title."""
     if xs_all and all(isinstance(x, bool) for x in xs_all):
         ax.set_xticks([0, 1], ["false", "true"])
-    what = param if swept is None else f"{basis_label(swept)} {param}"
     ax.set_xlabel(what)
     ax.set_ylabel("mean AGE (geodesic error, unit-area mesh)")
     ax.grid(alpha=0.3)
-    if groups:
+    if any_group:
         ax.legend(fontsize=7)
     else:
         ax.text(0.5, 0.5, "no pair with ground truth", ha="center", transform=ax.transAxes)
     ax.set_title(f"Average geodesic error against {what}", fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path, dpi)
 
 
 def _num(v):

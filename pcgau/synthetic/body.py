@@ -55,6 +55,85 @@ def _orthogonal(v, axis):
     return _unit(v - (v @ axis) * axis)
 
 
+def _jitter(rng):
+    """The jitter of a proportion: ``jit(scale=0.06)`` is a factor ``1 + scale * u``, ``u`` drawn
+    uniformly in [-1, 1] from ``rng`` (every call draws once: the order of the calls sets the body)."""
+    return lambda scale=0.06: 1.0 + scale * rng.uniform(-1.0, 1.0)
+
+
+def _leg(jit, side_x, side_y, name):
+    """A leg under the torso, at the front (``side_x`` 1) or hind (-1), left (``side_y`` 1) or
+    right (-1): a hip and a knee joint, bending forward along x.
+
+    Returns
+    -------
+    :class:`Limb`
+    """
+    root = np.array([0.6 * side_x * jit(0.04), 0.22 * side_y, -0.15])
+    axis = _unit([0.08 * side_x * jit(0.5), 0.22 * side_y * jit(0.3), -1.0])
+    length = 1.25 * jit(0.05)
+    return Limb(
+        name,
+        root,
+        axis,
+        length,
+        0.075 * jit(0.05),
+        0.06 * jit(0.05),
+        joints=(0.32, 0.78 * length - 0.2),
+        bend_len=0.4,
+        forward=_orthogonal([1.0, 0.0, 0.0], axis),
+    )
+
+
+def _tail(jit, radii):
+    """The tail, from the back of the torso (``radii``: its semi-axes, (3,)), rising a little
+    backwards: two joints, bending up and down.
+
+    Returns
+    -------
+    :class:`Limb`
+    """
+    axis = _unit([-1.0, 0.0, 0.35 * jit(0.2)])
+    return Limb(
+        "tail",
+        np.array([-0.75 * radii[0], 0.0, 0.05]),
+        axis,
+        1.35 * jit(),
+        0.065 * jit(0.05),
+        0.045,
+        joints=(0.45, 0.95),
+        bend_len=0.4,
+        forward=_orthogonal([0.0, 0.0, 1.0], axis),
+    )
+
+
+def _neck(jit, radii):
+    """The neck, from the front of the torso (``radii``: its semi-axes, (3,)), rising forwards and
+    carrying the head (an ellipsoid beyond its tip): one joint, bending up and down.
+
+    Returns
+    -------
+    :class:`Limb`
+    """
+    axis = _unit([1.0, 0.0, 0.9 * jit(0.1)])
+    root = np.array([0.75 * radii[0], 0.0, 0.1])
+    length = 0.85 * jit()
+    head_center = root + (length + 0.12) * axis + np.array([0.06, 0.0, 0.0])
+    head = ("ellipsoid", head_center, np.array([0.26, 0.15, 0.16]) * jit(0.04))
+    return Limb(
+        "neck",
+        root,
+        axis,
+        length,
+        0.09 * jit(0.05),
+        0.08,
+        joints=(0.35,),
+        bend_len=0.35,
+        forward=_orthogonal([0.0, 0.0, 1.0], axis),
+        extra=(head,),
+    )
+
+
 def make_body(seed=0):
     """The proportions of the creature, jittered by ``seed`` (a few percent per part).
 
@@ -64,61 +143,15 @@ def make_body(seed=0):
     -------
     :class:`Body`
     """
-    rng = np.random.default_rng([int(seed), 0])
-    jit = lambda scale=0.06: 1.0 + scale * rng.uniform(-1.0, 1.0)
+    jit = _jitter(np.random.default_rng([int(seed), 0]))
     radii = np.array([1.0 * jit(), 0.42 * jit(), 0.38 * jit()])
-    limbs = []
-    for side_x, xname in ((1.0, "front"), (-1.0, "hind")):
-        for side_y, yname in ((1.0, "left"), (-1.0, "right")):
-            root = np.array([0.6 * side_x * jit(0.04), 0.22 * side_y, -0.15])
-            axis = _unit([0.08 * side_x * jit(0.5), 0.22 * side_y * jit(0.3), -1.0])
-            length = 1.25 * jit(0.05)
-            limbs.append(
-                Limb(
-                    f"{xname}_{yname}_leg",
-                    root,
-                    axis,
-                    length,
-                    0.075 * jit(0.05),
-                    0.06 * jit(0.05),
-                    joints=(0.32, 0.78 * length - 0.2),
-                    bend_len=0.4,
-                    forward=_orthogonal([1.0, 0.0, 0.0], axis),
-                )
-            )
-    axis = _unit([-1.0, 0.0, 0.35 * jit(0.2)])
-    limbs.append(
-        Limb(
-            "tail",
-            np.array([-0.75 * radii[0], 0.0, 0.05]),
-            axis,
-            1.35 * jit(),
-            0.065 * jit(0.05),
-            0.045,
-            joints=(0.45, 0.95),
-            bend_len=0.4,
-            forward=_orthogonal([0.0, 0.0, 1.0], axis),
-        )
-    )
-    axis = _unit([1.0, 0.0, 0.9 * jit(0.1)])
-    root = np.array([0.75 * radii[0], 0.0, 0.1])
-    length = 0.85 * jit()
-    head_center = root + (length + 0.12) * axis + np.array([0.06, 0.0, 0.0])
-    head = ("ellipsoid", head_center, np.array([0.26, 0.15, 0.16]) * jit(0.04))
-    limbs.append(
-        Limb(
-            "neck",
-            root,
-            axis,
-            length,
-            0.09 * jit(0.05),
-            0.08,
-            joints=(0.35,),
-            bend_len=0.35,
-            forward=_orthogonal([0.0, 0.0, 1.0], axis),
-            extra=(head,),
-        )
-    )
+    limbs = [
+        _leg(jit, side_x, side_y, f"{xname}_{yname}_leg")
+        for side_x, xname in ((1.0, "front"), (-1.0, "hind"))
+        for side_y, yname in ((1.0, "left"), (-1.0, "right"))
+    ]
+    limbs.append(_tail(jit, radii))
+    limbs.append(_neck(jit, radii))
     return Body(np.zeros(3), radii, limbs)
 
 

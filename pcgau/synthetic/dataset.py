@@ -8,7 +8,7 @@ import os
 import numpy as np
 
 from ..errors import InputError, check_positive_int
-from ..mesh import validate_mesh
+from ..geometry.mesh import validate_mesh
 from .body import make_body
 from .meshing import grid_spacing, implicit_mesh, remesh_to_count
 from .poses import deform, draw_pose

@@ -5,7 +5,7 @@ subdivision (:func:`subdivide`), which keeps shared connectivity shared.
 
 import numpy as np
 
-from ..mesh import face_areas, largest_component
+from ..geometry.mesh import face_areas, largest_component
 from .body import BLEND, body_box, body_field
 
 SURFACE_TOLERANCE = 0.3  # remeshing may move the surface by this many edge lengths
@@ -26,6 +26,99 @@ for _perm in ((0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0)):
 _TETS = np.array(_TETS)
 
 
+# The triangles of a crossed tetrahedron, by its number of inside corners (inside corners first):
+# the crossed edges of each triangle, as pairs of corners of the tetrahedron.
+_CASES = (
+    (1, [(0, 1), (0, 2), (0, 3)]),
+    (3, [(0, 3), (1, 3), (2, 3)]),
+    (2, [(0, 2), (0, 3), (1, 3)]),  # the quad of a 2-2 tet, split in two
+    (2, [(0, 2), (1, 3), (1, 2)]),
+)
+
+
+def _grid_points(g, shape, origin, h):
+    """Positions of the grid points of flat ids ``g`` (p,) in a grid of ``shape``, (p, 3) float64."""
+    return origin + h * np.column_stack(np.unravel_index(g, shape)).astype(np.float64)
+
+
+def _crossed_tets(values):
+    """The tetrahedra of the grid that the zero level set crosses.
+
+    Parameters
+    ----------
+    values : (nx, ny, nz) float64, negative inside
+
+    Returns
+    -------
+    tets : (t, 4) int64, flat grid ids of the corners, the inside corners first
+    n_in : (t,) int64, the number of inside corners of each (1, 2 or 3)
+    """
+    shape = values.shape
+    inside = values.ravel() < 0
+    ins3 = values < 0
+    count = sum(
+        ins3[i : shape[0] - 1 + i, j : shape[1] - 1 + j, k : shape[2] - 1 + k].astype(np.int8) for i, j, k in _CUBE
+    )  # inside corners per cube
+    strides = np.array([shape[1] * shape[2], shape[2], 1])
+    base = np.argwhere((count > 0) & (count < 8)) @ strides  # crossed cubes' first corner
+    cubes = base[:, None] + (_CUBE @ strides)[None, :]  # (cubes, 8) grid ids
+    tets = cubes[:, _TETS].reshape(-1, 4)  # (tets, 4) grid ids
+    n_in = inside[tets].sum(axis=1)
+    keep = (n_in > 0) & (n_in < 4)
+    tets, n_in = tets[keep], n_in[keep]
+    # inside corners first, so that the crossed edges depend on the count only
+    tets = np.take_along_axis(tets, np.argsort(~inside[tets], axis=1, kind="stable"), axis=1)
+    return tets, n_in
+
+
+def _crossed_edges(tets, n_in, shape, origin, h):
+    """The triangles of the crossed tetrahedra (:func:`_crossed_tets`), as crossed edges.
+
+    Returns
+    -------
+    edges : (m, 3, 2) int64, per triangle its three crossed edges (flat grid ids, sorted)
+    direction : (m, 3) float64, outwards: from the inside corners' centroid to the outside ones'
+    """
+    edges, direction = [], []
+    for c, pattern in _CASES:
+        T = tets[n_in == c]
+        edges.append(np.stack([np.sort(T[:, list(e)], axis=1) for e in pattern], axis=1))
+        p_in = _grid_points(T[:, :c].ravel(), shape, origin, h).reshape(len(T), c, 3).mean(axis=1)
+        p_out = _grid_points(T[:, c:].ravel(), shape, origin, h).reshape(len(T), 4 - c, 3).mean(axis=1)
+        direction.append(p_out - p_in)
+    return np.concatenate(edges), np.concatenate(direction)
+
+
+def _edge_vertices(edges, flat, shape, origin, h):
+    """One vertex per crossed edge, where the field interpolated along it vanishes.
+
+    Parameters
+    ----------
+    edges : (m, 3, 2) int64, the triangles' crossed edges (:func:`_crossed_edges`)
+    flat : (nx * ny * nz,) float64, the field at the grid points
+
+    Returns
+    -------
+    V : (n, 3) float64, F : (m, 3) int64 (not oriented yet: :func:`_orient_outwards`)
+    """
+    uniq, F = np.unique(edges[..., 0] * flat.size + edges[..., 1], return_inverse=True)
+    F = F.reshape(-1, 3).astype(np.int64)
+    a, b = uniq // flat.size, uniq % flat.size
+    t = flat[a] / (flat[a] - flat[b])
+    pa, pb = _grid_points(a, shape, origin, h), _grid_points(b, shape, origin, h)
+    V = pa + t[:, None] * (pb - pa)
+    return V, F
+
+
+def _orient_outwards(V, F, direction):
+    """``F`` (m, 3) with the triangles whose normal points against ``direction`` (m, 3) flipped
+    (in place)."""
+    normal = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    flip = np.einsum("ij,ij->i", normal, direction) < 0
+    F[flip] = F[flip][:, ::-1]
+    return F
+
+
 def marching_tetrahedra(values, origin, h):
     """Triangulate the zero level set of a sampled field by marching tetrahedra.
 
@@ -40,47 +133,10 @@ def marching_tetrahedra(values, origin, h):
     V : (n, 3) float64, F : (m, 3) int64: a closed manifold oriented outwards (triangles
     may be tiny or thin: remesh before use).
     """
-    shape = values.shape
-    flat = values.ravel()
-    inside = flat < 0
-    ins3 = values < 0
-    count = sum(
-        ins3[i : shape[0] - 1 + i, j : shape[1] - 1 + j, k : shape[2] - 1 + k].astype(np.int8) for i, j, k in _CUBE
-    )  # inside corners per cube
-    strides = np.array([shape[1] * shape[2], shape[2], 1])
-    base = np.argwhere((count > 0) & (count < 8)) @ strides  # crossed cubes' first corner
-    cubes = base[:, None] + (_CUBE @ strides)[None, :]  # (cubes, 8) grid ids
-    tets = cubes[:, _TETS].reshape(-1, 4)  # (tets, 4) grid ids
-    n_in = inside[tets].sum(axis=1)
-    keep = (n_in > 0) & (n_in < 4)
-    tets, n_in = tets[keep], n_in[keep]
-    # inside corners first, so that the crossed edges depend on the count only
-    tets = np.take_along_axis(tets, np.argsort(~inside[tets], axis=1, kind="stable"), axis=1)
-    cases = (
-        (1, [(0, 1), (0, 2), (0, 3)]),
-        (3, [(0, 3), (1, 3), (2, 3)]),
-        (2, [(0, 2), (0, 3), (1, 3)]),  # the quad of a 2-2 tet, split in two
-        (2, [(0, 2), (1, 3), (1, 2)]),
-    )
-    edges, direction = [], []
-    pos = lambda g: origin + h * np.column_stack(np.unravel_index(g, shape)).astype(np.float64)
-    for c, pattern in cases:
-        T = tets[n_in == c]
-        edges.append(np.stack([np.sort(T[:, list(e)], axis=1) for e in pattern], axis=1))
-        p_in = pos(T[:, :c].ravel()).reshape(len(T), c, 3).mean(axis=1)
-        p_out = pos(T[:, c:].ravel()).reshape(len(T), 4 - c, 3).mean(axis=1)
-        direction.append(p_out - p_in)
-    edges = np.concatenate(edges)  # (m, 3, 2) crossed edges
-    direction = np.concatenate(direction)  # (m, 3) outwards
-    uniq, F = np.unique(edges[..., 0] * flat.size + edges[..., 1], return_inverse=True)
-    F = F.reshape(-1, 3).astype(np.int64)
-    a, b = uniq // flat.size, uniq % flat.size
-    t = flat[a] / (flat[a] - flat[b])
-    V = pos(a) + t[:, None] * (pos(b) - pos(a))
-    normal = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
-    flip = np.einsum("ij,ij->i", normal, direction) < 0
-    F[flip] = F[flip][:, ::-1]
-    return V, F
+    tets, n_in = _crossed_tets(values)
+    edges, direction = _crossed_edges(tets, n_in, values.shape, origin, h)
+    V, F = _edge_vertices(edges, values.ravel(), values.shape, origin, h)
+    return V, _orient_outwards(V, F, direction)
 
 
 def min_angles(V, F):

@@ -6,9 +6,11 @@ jobs share. Pure Python (no snakemake import), so that every check can be unit-t
 - :mod:`~pcgau.workflow.settings`: the bases of a run, each a grid of :class:`Setting`;
 - :mod:`~pcgau.workflow.datasets`: each dataset's meshes, pairs, correspondence and landmarks;
 - :mod:`~pcgau.workflow.meshcache`: what loading each user mesh gave, cached between runs;
-- :mod:`~pcgau.workflow.plan`: :class:`Plan` and :func:`make_plan`, everything the rules need;
+- :mod:`~pcgau.workflow.plan`: :class:`Plan`, everything the rules need, and
+  :mod:`~pcgau.workflow.build`: :func:`make_plan`, which makes it from the config;
+- :mod:`~pcgau.workflow.schema`: the config's schema, completed from the registry;
 - :mod:`~pcgau.workflow.figures`: the figures' inputs and parameters (part of the plan);
-- :mod:`~pcgau.workflow.paths`: every path under ``results/`` (:data:`PATHS`), the slugs;
+- :mod:`~pcgau.workflow.paths`: every path under ``results/`` (:data:`PATHS`);
 - :mod:`~pcgau.workflow.resources`: the jobs' memory estimates (:func:`resources_mb`);
 - :mod:`~pcgau.workflow.job`: a job's log and one-line errors, its artifacts' parameters.
 
@@ -18,8 +20,9 @@ The Snakefile calls :func:`make_plan`; the rules (``workflow/rules/*.smk``) read
 
 from .config import ConfigError, schema_error_line
 from .datasets import Dataset
-from .paths import PATHS, parse_basis_slug
-from .plan import Plan, make_plan
+from .paths import PATHS
+from .build import make_plan
+from .plan import Plan
 from .resources import resources_mb
 from .settings import Setting
 
@@ -30,7 +33,6 @@ __all__ = [
     "Plan",
     "Setting",
     "make_plan",
-    "parse_basis_slug",
     "resources_mb",
     "schema_error_line",
 ]

@@ -14,8 +14,8 @@ import traceback
 from contextlib import contextmanager
 
 from ..errors import InputError
+from ..io.store import remember_digests
 from ..progress import show as show_progress
-from ..store import remember_digests
 
 
 @contextmanager
@@ -89,16 +89,6 @@ def _line_buffering(on):
 
 
 def provenance(wildcards, **extra):
-    """The parameters an artifact records: its wildcards (numbers parsed) and ``extra``."""
-    out = {}
-    for key, value in dict(wildcards.items()).items():
-        if key == "normalize":
-            out[key] = value == "1"
-        elif key in ("q", "k", "kmax", "nlb", "s", "t"):
-            out[key] = int(value)
-        elif key == "sigma":
-            out[key] = float(value)
-        else:
-            out[key] = value
-    out.update(extra)
-    return out
+    """The parameters an artifact records: its wildcards (the names in its path, as text) and
+    ``extra``, the values the job computed with (as the plan handed them to it)."""
+    return {**dict(wildcards.items()), **extra}

@@ -46,7 +46,8 @@ class MeshCache:
             if rec.get("warning"):
                 self.warnings[mesh] = rec["warning"]
             return rec["n"]
-        from ..mesh import check_connected, connectivity_digest, load_mesh, validate_mesh
+        from ..geometry.load import load_mesh
+        from ..geometry.mesh import check_connected, connectivity_digest, validate_mesh
 
         rec = {"size": st.st_size, "mtime_ns": st.st_mtime_ns, "checks": MESH_CHECKS}
         try:
@@ -71,14 +72,15 @@ class MeshCache:
         return self.data[os.path.abspath(mesh)]["faces"]
 
     def shared_triangles(self, a, b):
-        """:func:`pcgau.mesh.shared_triangles` of two meshes' faces (loaded once, then cached
+        """:func:`pcgau.geometry.mesh.shared_triangles` of two meshes' faces (loaded once, then cached
         with both files' size and modification time)."""
         stamp = [(os.stat(m).st_size, os.stat(m).st_mtime_ns) for m in (a, b)]
         key = f"{os.path.abspath(a)}\n{os.path.abspath(b)}"
         rec = self.data.get(key)
         if rec and rec.get("stamp") == [list(x) for x in stamp] and rec.get("checks") == MESH_CHECKS:
             return rec["shared"]
-        from ..mesh import load_mesh, shared_triangles
+        from ..geometry.load import load_mesh
+        from ..geometry.mesh import shared_triangles
 
         shared = shared_triangles(load_mesh(a, check=False)[1], load_mesh(b, check=False)[1])
         self.data[key] = {"stamp": [list(x) for x in stamp], "checks": MESH_CHECKS, "shared": shared}

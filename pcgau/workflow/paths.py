@@ -7,9 +7,6 @@ benchmark and log files from here, and the plan (:class:`~pcgau.workflow.plan.Pl
 files it asks for with the same patterns.
 """
 
-from .. import registry
-from ..errors import InputError
-
 PATHS = {
     # one artifact per unit of work; the wildcards are the parameters the stage depends on
     "mesh": "results/{dataset}/meshes/{shape}.off",  # generated (synthetic) datasets only
@@ -18,7 +15,7 @@ PATHS = {
     "geodesics": "results/{dataset}/geodesics/{shape}_q{q}.h5",
     "evalgeo": "results/{dataset}/evalgeo/{shape}.h5",
     "basis": "results/{dataset}/bases/{shape}/{slug}_k{kmax}.h5",  # slug: the basis and its parameters
-    "descriptors": "results/{dataset}/descriptors/{source}__{target}_lb{nlb}.h5",
+    "descriptors": "results/{dataset}/descriptors/{source}__{target}_lb{n_lb}.h5",
     "fmap": "results/{dataset}/maps/{source}__{target}/{basis}_{method}_k{k}.h5",
     "pair_metrics": "results/{dataset}/metrics/pairs/{source}__{target}/{basis}_{method}_k{k}.h5",
     "shape_metrics": "results/{dataset}/metrics/shapes/{shape}/{basis}_k{k}_s{s}_t{t}.h5",
@@ -38,8 +35,6 @@ PATHS = {
 TABLES = ("pairs", "shapes", "table1", "table2", "failed", "per_pair", "notes")
 TABLE_FILES = tuple((t, ext) for t in TABLES for ext in ("csv", "md", "html") if (t, ext) != ("notes", "csv"))
 """The (table, extension) of every file the tables job writes (notes have no CSV)."""
-FIGURES = ("fig1_transfer", "fig2_atoms", "fig4_dirichlet", "fig5_spatial", "locality")
-"""The figures drawn per dataset by one job (``rule fig_dataset``)."""
 
 # The name of a job among its rule's jobs: its wildcards, as its benchmark and log files are named
 # (``results/benchmarks/<rule>/<job>.tsv``, ``results/logs/<rule>/<job>.log``).
@@ -51,7 +46,7 @@ JOBS = {
     "geodesics": "{dataset}/{shape}_q{q}",
     "evalgeo": "{dataset}/{shape}",
     "basis": "{dataset}/{shape}_{slug}_k{kmax}",  # the rules basis_<name>, one per registered basis
-    "descriptors": "{dataset}/{source}__{target}_lb{nlb}",
+    "descriptors": "{dataset}/{source}__{target}_lb{n_lb}",
     "pair": "{dataset}/{source}__{target}/{basis}_{method}",  # every k of the pair in one job
     "fmap": "{dataset}/{source}__{target}/{basis}_{method}",
     "shape_metrics": "{dataset}/{shape}/{basis}_s{s}_t{t}",  # every k in one job
@@ -70,11 +65,9 @@ WILDCARDS = {
     "q": r"\d+",
     "k": r"\d+",
     "kmax": r"\d+",
-    "nlb": r"\d+",
+    "n_lb": r"\d+",
     "s": r"\d+",
     "t": r"\d+",
-    "sigma": r"[0-9][0-9.e+-]*",
-    "normalize": r"[01]",
 }
 
 
@@ -94,14 +87,9 @@ def pattern(kind, **fixed):
 
 def per_size(kind, ks):
     """The named outputs of a job that writes one ``kind`` artifact per size k (every k of the
-    run in one job): ``{"<kind>_k<k>": pattern(kind, k=k)}``, read back by :func:`sizes_of`."""
+    run in one job): ``{"<kind>_k<k>": pattern(kind, k=k)}``; the job is told the sizes
+    (``params.ks``) and picks its outputs by these names."""
     return {f"{kind}_k{k}": pattern(kind, k=k) for k in ks}
-
-
-def sizes_of(outputs, kind):
-    """The sizes k of a job's ``kind`` outputs named by :func:`per_size`, in their order."""
-    head = f"{kind}_k"
-    return [int(name[len(head) :]) for name in outputs.keys() if name.startswith(head)]
 
 
 def benchmark_file(rule, stage=None, **fixed):
@@ -128,13 +116,3 @@ def benchmark_of_log(log):
         return None
     rule, job = log[len(head) : -len(tail)].split("/", 1)
     return rule, PATHS["benchmark"].format(rule=rule, job=job)
-
-
-def parse_basis_slug(slug):
-    """A file-name slug (``lb``, ``pcgau_q{q}_s{sigma}_n{0|1}``, see :mod:`pcgau.registry`) ->
-    (basis name, params dict)."""
-    for b in registry.bases():
-        params = b.from_slug(slug)
-        if params is not None:
-            return b.name, params
-    raise InputError("basis", f"unknown basis slug {slug!r}")

@@ -2,7 +2,7 @@
 
 Pure Python (no snakemake import), so that every check can be unit-tested and reused. The
 Snakefile validates the config against ``config/schema.yaml`` first, then calls
-:func:`make_plan`, which checks what a schema cannot (see :mod:`pcgau.workflow.datasets`; also
+:func:`~pcgau.workflow.build.make_plan`, which checks what a schema cannot (see :mod:`pcgau.workflow.datasets`; also
 k against each basis's limits and the meshes' vertex counts) and raises
 :class:`~pcgau.workflow.config.ConfigError` with one line naming the key and the problem.
 
@@ -12,17 +12,13 @@ is the basis that relative errors compare the others with (:attr:`Plan.reference
 """
 
 import re
-import sys
 from dataclasses import dataclass, field
 
 from .. import registry
-from .config import ConfigError, positive_ints, unique
-from .datasets import parse_dataset, usable_pairs
+from ..defaults import DEFAULTS, LB
 from .figures import FigureWiring
-from .meshcache import MeshCache
-from .paths import PATHS, TABLE_FILES, WILDCARDS, parse_basis_slug
+from .paths import PATHS, TABLE_FILES, WILDCARDS
 from .resources import resources_mb
-from .settings import basis_grids
 
 
 @dataclass
@@ -38,11 +34,9 @@ class Plan(FigureWiring):
     datasets: dict
     bases: dict
     ks: list
-    n_lb: int
-    k0: int
-    icp: int
-    s: int
-    t: int
+    # the value of every method and metric parameter that the config sets, by its key:
+    # {("zoomout", "k0"): 20, ("metrics", "s"): 80, ...}
+    values: dict
     full_geodesics_max_n: int
     figures: dict
     # (dataset, shape) -> (mesh file, one-line message): meshes left out of the plan
@@ -51,8 +45,59 @@ class Plan(FigureWiring):
     left_out: list = field(default_factory=list)  # notes on datasets left out entirely
     # one line "<file>: <what>" per mesh accepted with a MeshWarning (see make_plan)
     mesh_warnings: list = field(default_factory=list)
-    upsample: str = "own"  # ZoomOut's path (pipeline.match): own, lb or auto
-    reference_basis: str = registry.DEFAULTS["reference"]
+    reference_basis: str = DEFAULTS["reference"]
+
+    @property
+    def n_lb(self):
+        """LB eigenpairs behind NO17's descriptors (``no17.n_lb``)."""
+        return self.values[("no17", "n_lb")]
+
+    @property
+    def s(self):
+        return self.values[("metrics", "s")]
+
+    @property
+    def t(self):
+        return self.values[("metrics", "t")]
+
+    def metric_params(self):
+        """``{metric: {param: value}}`` of the registered shape metrics, as the config sets them."""
+        return {m.name: {p.name: self.values[p.config] for p in m.params} for m in registry.metrics("shape")}
+
+    @property
+    def k0(self):
+        return self.values[("zoomout", "k0")]
+
+    @property
+    def upsample(self):
+        """ZoomOut's path (``zoomout.upsample``): own, lb or auto."""
+        return self.values[("zoomout", "upsample")]
+
+    def setting(self, slug):
+        """The :class:`~pcgau.workflow.settings.Setting` whose file-name slug is ``slug``: the
+        values a job computes with, as the plan holds them (no number is read back from a name)."""
+        for st in self.settings():
+            if st.slug == slug:
+                return st
+        raise KeyError(slug)
+
+    def slug_regex(self, basis=None):
+        """The slugs of the run's settings (of one basis), as a wildcard constraint."""
+        slugs = [st.slug for st in self.settings() if basis in (None, st.basis)]
+        return "|".join(re.escape(s) for s in sorted(slugs, key=lambda s: (-len(s), s))) or "(?!)"
+
+    def basis_job(self, dataset, slug):
+        """What a basis job is told: the basis, its parameters and the atoms to compute."""
+        st = self.setting(slug)
+        return {"basis": st.basis, "params": st.params, "k": self.basis_k(dataset, st.basis)}
+
+    def basis_k(self, dataset, basis):
+        """The atoms of a basis file: ``kmax`` (LB: as many eigenpairs as the descriptors need, :meth:`lb_k`)."""
+        return self.lb_k(dataset) if basis == LB else self.kmax
+
+    def q_value(self, text):
+        """The q of the FPS and geodesics files named ``..._q<text>``."""
+        return next(q for q in self.qs if str(q) == text)
 
     def zoomout_extra_inputs(self, dataset, shape, slug):
         """Basis files a ZoomOut job needs beyond its own basis: the LB basis under ``lb`` and
@@ -60,9 +105,9 @@ class Plan(FigureWiring):
         path is the first other basis of the run (its first setting), if there is one."""
         if self.upsample == "own":
             return {}
-        lb = registry.basis(registry.LB).file_slug()
+        lb = registry.basis(LB).file_slug()
         out = {"eigen": self.lb_file(dataset, shape)}  # LB eigenpairs (pair inputs eigen_source, eigen_target)
-        others = [grid[0].slug for name, grid in self.bases.items() if name != registry.LB]
+        others = [grid[0].slug for name, grid in self.bases.items() if name != LB]
         if self.upsample == "auto" and slug == lb and others:
             out["alt"] = self.basis_file(dataset, shape, others[0])
         return out
@@ -169,21 +214,21 @@ class Plan(FigureWiring):
     def basis_file(self, dataset, shape, slug):
         """The basis artifact of ``slug`` on a shape: ``kmax`` atoms (the LB file: as many
         eigenpairs as the descriptors need, :meth:`lb_k`)."""
-        kmax = self.lb_k(dataset) if parse_basis_slug(slug)[0] == registry.LB else self.kmax
+        kmax = self.basis_k(dataset, self.setting(slug).basis)
         return self.path("basis", dataset=dataset, shape=shape, slug=slug, kmax=kmax)
 
     def lb_file(self, dataset, shape):
         """The LB eigenpairs of a shape (NO17's descriptors, ZoomOut's LB path), whether or not
         LB is among the compared bases."""
-        return self.basis_file(dataset, shape, registry.basis(registry.LB).file_slug())
+        return self.basis_file(dataset, shape, registry.basis(LB).file_slug())
 
     def basis_inputs(self, dataset, shape, slug):
         """Named inputs of a basis job: the shape; the FPS centres and geodesics for a basis
         built from them (``Basis.needs_geodesics``, at its q); the LB eigenpairs (``eigen``) for
         a basis that uses them (``Basis.needs_lb``)."""
-        name, params = parse_basis_slug(slug)
+        st = self.setting(slug)
+        params, spec = st.params, st.spec
         out = {"shape": self.path("shape", dataset=dataset, shape=shape)}
-        spec = registry.basis(name)
         if spec.needs_geodesics:
             out["fps"] = self.path("fps", dataset=dataset, shape=shape, q=params["q"])
             out["geodesics"] = self.path("geodesics", dataset=dataset, shape=shape, q=params["q"])
@@ -193,11 +238,11 @@ class Plan(FigureWiring):
 
     def basis_mem_mb(self, dataset, shape, slug):
         """``mem_mb`` of a basis job (the basis's own memory model)."""
-        name, params = parse_basis_slug(slug)
-        return self.mem_mb(name, dataset, shape, params.get("q"), params)
+        st = self.setting(slug)
+        return self.mem_mb(st.basis, dataset, shape, st.params.get("q"), st.params)
 
     def descriptors_file(self, dataset, source, target):
-        return self.path("descriptors", dataset=dataset, source=source, target=target, nlb=self.n_lb)
+        return self.path("descriptors", dataset=dataset, source=source, target=target, n_lb=self.n_lb)
 
     def map_files(self, dataset, kind="fmap"):
         """The maps of every pair, basis setting, method and k (or their errors: ``pair_metrics``)."""
@@ -242,14 +287,10 @@ class Plan(FigureWiring):
         return [f"{name}: {note}" for name, ds in self.datasets.items() for note in ds.notes] + list(self.left_out)
 
     def method_params(self, method):
-        """The run's parameters that ``method`` uses, by their config names (``k0``, ``n_lb``, ...)."""
-        given = {
-            "n_lb_descr": ("n_lb", self.n_lb),
-            "icp": ("icp", self.icp),
-            "k0": ("k0", self.k0),
-            "upsample": ("upsample", self.upsample),
-        }
-        return dict(given[p] for p in registry.method(method).defaults if p in given)
+        """The run's values of the parameters that ``method`` declares with a config key, by name
+        (``{"k0": 20, "icp": 5, ...}``): what its pair jobs are told, so that a new k0 reruns the
+        ZoomOut maps only."""
+        return {p.name: self.values[p.config] for p in registry.method(method).params if p.config}
 
     def run_parameters(self):
         """Each dataset's parameters, one row each (the benchmarks table's second part): its
@@ -269,7 +310,7 @@ class Plan(FigureWiring):
                 "k": ", ".join(str(k) for k in self.ks),
             }
             for b in self.display_order:
-                extra = {"eigenpairs": self.lb_k(name)} if b == registry.LB else {}
+                extra = {"eigenpairs": self.lb_k(name)} if b == LB else {}
                 row[registry.basis(b).label] = "; ".join(
                     text(dict(st.as_dict(), **extra)) or "-" for st in self.bases[b]
                 )
@@ -289,12 +330,9 @@ class Plan(FigureWiring):
 
     def mem_mb(self, stage, dataset, shape=None, q=None, params=None):
         """``mem_mb`` of one job of ``stage`` (see :func:`resources_mb`; ``params``: a basis job's)."""
-        ds = self.datasets[dataset]
         n = self.vertex_count(dataset, shape)
         k = self.kmax if stage in ("fmap", "pair") else max(self.kmax, self.lb_k(dataset))
-        return resources_mb(
-            stage, n, q or max(self.qs, default=registry.DEFAULTS["q"]), k, self.full_geodesics_max_n, params
-        )
+        return resources_mb(stage, n, q or max(self.qs, default=DEFAULTS["q"]), k, self.full_geodesics_max_n, params)
 
     def dataset_regex(self, has_gt):
         """Regex of the datasets with (or without) ground truth; one that matches nothing if none."""
@@ -308,7 +346,7 @@ class Plan(FigureWiring):
         datasets = list(self.datasets) + sorted({d for d, _ in self.bad_meshes} - set(self.datasets))
         out = dict(WILDCARDS)  # and the names of the registry now (plug-ins too)
         out.update(
-            basis="|".join(b.wildcard() for b in registry.bases()),
+            basis=self.slug_regex(),
             method="|".join(registry.method_names()),
             param="|".join(re.escape(p) for p in self.swept()) or "(?!)",
         )
@@ -316,152 +354,3 @@ class Plan(FigureWiring):
             dataset="|".join(re.escape(d) for d in datasets) or "(?!)", shape=shape_re, source=shape_re, target=shape_re
         )
         return out
-
-
-# ----- building the plan ----------------------------------------------------------------------
-
-
-def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise", warn=True):
-    """Check ``config`` (already validated against the schema) and expand it into a :class:`Plan`.
-
-    Parameters
-    ----------
-    config : dict, the merged Snakemake config
-    check_meshes : load every user mesh once (cached in ``cache_file`` by path, size and
-        modification time) so that a mesh that fails to load stops the run before any job;
-        the ``.vts`` and map files and the landmarks are then checked against the meshes too
-    bad_meshes : ``"raise"`` (the first unusable mesh raises) or ``"collect"``: a mesh that
-        fails to load, is disconnected or has too few vertices for q (or the LB eigenpairs)
-        is left out of its dataset (with its pairs, and the dataset itself when fewer than
-        two shapes or no pair remain) and recorded in ``Plan.bad_meshes``; the Snakefile
-        then stops or goes on, as :meth:`Plan.unusable_mesh_report` says.
-    warn : print one line ``pcgau warning: <file>: <what>`` on stderr per mesh accepted
-        with a :class:`~pcgau.errors.MeshWarning` (a self-contact, non-manifold edges), also
-        when its verdict comes from the cache; the lines are in ``Plan.mesh_warnings`` either
-        way. The workflow's jobs load such a mesh without repeating the warning.
-
-    Raises :class:`ConfigError` (one line) on the first problem found; bad correspondences
-    and parameters always raise.
-    """
-    if bad_meshes not in ("raise", "collect"):
-        raise ValueError(f"bad_meshes must be 'raise' or 'collect', got {bad_meshes!r}")
-    collect = bad_meshes == "collect"
-    ks = positive_ints("k", config.get("k", registry.DEFAULTS["k"]))
-    reference, grids = _bases(config, ks)
-    methods = _methods(config)
-    plan = _parameters(config, grids, reference, ks)
-    _add_datasets(plan, config, methods, MeshCache(cache_file) if check_meshes else None, collect, warn)
-    grows = [m for ds in plan.datasets.values() for m in ds.methods if "k0" in registry.method(m).defaults]
-    if grows and plan.k0 > min(ks):
-        raise ConfigError("zoomout.k0", f"k0={plan.k0} exceeds k={min(ks)}: ZoomOut grows the map from k0 to k")
-    _check_vertex_counts(plan, collect)
-    return plan
-
-
-def _bases(config, ks):
-    """The reference basis and the grids of the run's bases (the reference always among
-    them), each setting's limit on k checked."""
-    reference = config.get("reference", registry.DEFAULTS["reference"])
-    bases = dict(config.get("bases") or {registry.DEFAULTS["basis"]: {}})
-    if bases.get(reference) is False:
-        raise ConfigError("reference", f"the reference basis {reference!r} is left out (bases.{reference}: false)")
-    bases.setdefault(reference, {})  # relative errors need the reference: run with its defaults when not listed
-    grids = basis_grids(bases)
-    for st in (st for grid in grids.values() for st in grid):
-        limit = st.spec.k_limit(st.params) if st.spec.k_limit else None
-        if limit is not None and max(ks) > limit[0]:
-            raise ConfigError("k", f"k={max(ks)} exceeds {limit[1]}")
-    return reference, grids
-
-
-def _methods(config):
-    """The matching methods of the run (every registered one by default)."""
-    known = registry.method_names()
-    methods = list(config.get("methods", list(known)))
-    for m in methods:
-        if m not in known:
-            raise ConfigError("methods", f"unknown method {m!r}; choose from {', '.join(known)}")
-    return methods
-
-
-def _parameters(config, grids, reference, ks):
-    """A :class:`Plan` without datasets: the bases and the parameters of the other stages."""
-    D = registry.DEFAULTS
-    no17, zo = config.get("no17") or {}, config.get("zoomout") or {}
-    mt, ev = config.get("metrics") or {}, config.get("evaluation") or {}
-    return Plan(
-        datasets={},
-        bases=grids,
-        reference_basis=reference,
-        ks=unique(ks),
-        n_lb=int(no17.get("n_lb", D["n_lb_descr"])),
-        k0=int(zo.get("k0", D["k0"])),
-        icp=int(no17.get("icp", D["icp"])),
-        s=int(mt.get("s", 80)),
-        t=int(mt.get("t", 10)),
-        full_geodesics_max_n=int(ev.get("full_geodesics_max_n", 12000)),
-        figures=dict(config.get("figures") or {}),
-        upsample=zo.get("upsample", D["upsample"]),
-    )
-
-
-def _add_datasets(plan, config, methods, cache, collect, warn):
-    """The enabled datasets of ``config``, their meshes loaded through ``cache`` (None: not
-    loaded); one warning line per mesh accepted with a MeshWarning."""
-    for name, entry in (config.get("datasets") or {}).items():
-        entry = entry or {}
-        if entry.get("enabled", True):
-            plan.datasets[name] = parse_dataset(name, entry, methods, cache, collect)
-    if cache is not None:
-        cache.save()
-        plan.mesh_warnings = [f"{mesh}: {text}" for mesh, text in cache.warnings.items()]
-        for line in plan.mesh_warnings if warn else ():
-            print(f"pcgau warning: {line}", file=sys.stderr, flush=True)
-    if not plan.datasets:
-        raise ConfigError("datasets", "no dataset enabled")
-
-
-def _check_vertex_counts(plan, collect):
-    """Every mesh against the vertices the run needs of it (each setting's bound, the LB
-    eigenpairs): a mesh with too few raises, or under ``collect`` is left out."""
-    bounds = []  # (vertices needed, config key, "name=value") of each setting, the largest first
-    for st in plan.settings():
-        name, value = st.spec.vertex_bound(plan.kmax, st.params)
-        bounds.append((value, "k" if name == "k" else f"bases.{st.basis}.{name}", f"{name}={value}"))
-    bounds.sort(key=lambda b: -b[0])
-    for ds in list(plan.datasets.values()):
-        for shape, n in ds.n.items():
-            error = None
-            over = [b for b in bounds if n is not None and n <= b[0]]
-            if over:
-                error = ConfigError(
-                    over[0][1], f"{over[0][2]} is not below the {n} vertices of {ds.meshes[shape]} (dataset {ds.name})"
-                )
-            elif n is not None and n <= plan.lb_k(ds.name):
-                error = ConfigError(
-                    "k", f"{plan.lb_k(ds.name)} LB eigenpairs need more than the {n} vertices of {ds.meshes[shape]}"
-                )
-            if error is not None and not collect:
-                raise error
-            if error is not None:
-                ds.bad.setdefault(shape, str(error))
-        if ds.bad:
-            _leave_out_bad_meshes(plan, ds)
-
-
-def _leave_out_bad_meshes(plan, ds):
-    """Move the unusable meshes of ``ds`` to ``plan.bad_meshes``, with their pairs; drop the
-    dataset when fewer than two shapes or no pair remain. Notes say what was left out."""
-    for shape, message in sorted(ds.bad.items()):
-        plan.bad_meshes[(ds.name, shape)] = (ds.meshes[shape], message)
-        ds.notes.append(f"shape {shape} left out ({message})")
-    ds.pairs = usable_pairs(ds)  # a random selection is drawn among the usable shapes
-    ds.meshes = {s: f for s, f in ds.meshes.items() if s not in ds.bad}
-    ds.n = {s: n for s, n in ds.n.items() if s not in ds.bad}
-    if len(ds.meshes) < 2 or not ds.pairs:
-        del plan.datasets[ds.name]
-        plan.left_out += [f"{ds.name}: {note}" for note in ds.notes]
-        plan.left_out.append(
-            f"{ds.name}: dataset left out: {len(ds.bad)} unusable mesh(es) leave "
-            f"{len(ds.meshes)} shape(s) and {len(ds.pairs)} pair(s) to match"
-        )

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 from .. import registry
 from ..errors import InputError
-from ..registry import fmt_number
+from ..params import fmt_number
 from .config import ConfigError, as_list, unique
 
 
@@ -36,6 +36,11 @@ class Setting:
     def as_dict(self):
         """The parameters as the figures and tables show them (floats at 6 significant digits)."""
         return {k: float(fmt_number(v)) if isinstance(v, float) else v for k, v in self.values}
+
+    def as_job(self):
+        """What a job is told of this setting: ``{"basis": name, "params": {param: value}}``, the
+        values exactly as the plan holds them."""
+        return {"basis": self.basis, "params": self.params}
 
     def describe(self):
         """The basis's name, label, colour, file slug and parameters (the figures' ``fig["bases"]``)."""

@@ -12,6 +12,7 @@ rule descriptors:
     output:
         PATHS["descriptors"],
     params:
+        n_lb=plan.n_lb,
         correspondence=lambda wc: plan.datasets[wc.dataset].correspondence,
         landmarks=lambda wc: plan.datasets[wc.dataset].landmark_spec(wc.source, wc.target),
     benchmark:

@@ -2,7 +2,7 @@
 # each other format of figures.format, the same figure beside it (.pdf, .svg): outputs of the
 # same rule, written by the same job (pcgau.workflow.figures.format_files).
 # Per dataset, drawn on its first shape with the first value of every parameter list, by one
-# job (workflow/scripts/fig_dataset.py runs each figure's adapter, fig_<name>.py); Figure 1 once
+# job (workflow/scripts/fig_dataset.py draws each registered figure, pcgau.figures); Figure 1 once
 # per pair of plan.figure_pairs (figures.pairs). One rule per dataset, as its Figure 1 files
 # depend on its pairs; each keeps the {dataset} wildcard (constrained to its dataset) for the
 # captions, the log and the benchmark file. And the dataset's interactive 3D view of every pair
@@ -10,18 +10,24 @@
 
 import re
 
-from pcgau.tables import FAIL_RATIO
-from pcgau.workflow.figures import FIGURE_TITLES, format_files, pair_label
+from pcgau.evaluation.relative import FAIL_RATIO
+from pcgau import registry
+from pcgau.workflow.figures import RULE_FIGURES, format_files, pair_label
 
 CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
 
 
 def figure_report(png, name, subcategory="{dataset}", **labels):
-    """A figure's PNG in the report: its caption, category and labels, the figure named as its
-    caption names it (FIGURE_TITLES), after the dataset and before the other labels."""
-    labels = ({} if subcategory != "{dataset}" else {"dataset": "{dataset}"}) | {"figure": FIGURE_TITLES[name]} | labels
-    return report(png, caption=os.path.join(CAPTIONS, f"{name}.rst"), category="Figures", subcategory=subcategory,
-                  labels=labels)
+    """A figure's PNG in the report: its caption, category and labels, the figure named by its
+    title (a registered figure's, pcgau.figures, or RULE_FIGURES), after the dataset and before
+    the other labels."""
+    if name in RULE_FIGURES:
+        title, caption = RULE_FIGURES[name], os.path.join(CAPTIONS, f"{name}.rst")
+    else:
+        fig = registry.figure(name)
+        title, caption = fig.title, os.path.join(workflow.basedir, fig.caption)  # an absolute caption stays
+    labels = ({} if subcategory != "{dataset}" else {"dataset": "{dataset}"}) | {"figure": title} | labels
+    return report(png, caption=caption, category="Figures", subcategory=subcategory, labels=labels)
 
 
 def figure_rule_output(png, name, **report_args):
@@ -87,7 +93,7 @@ rule fig_relative_error:  # per-pair RE of each basis against the reference, fai
         figure_rule_output(pattern("figure", figure="relative_error"), "relative_error"),
     params:
         dpi=plan.figure_dpi,
-        fail_ratio=FAIL_RATIO,  # for the caption (pcgau.tables.FAIL_RATIO, which the script uses)
+        fail_ratio=FAIL_RATIO,  # for the caption (pcgau.evaluation.relative.FAIL_RATIO, which the script uses)
         reference_basis=plan.reference_basis,
         bases=plan.display_order,  # the columns' order, the reference last
     benchmark:

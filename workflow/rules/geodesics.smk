@@ -8,13 +8,15 @@ rule geodesics:
         fps=PATHS["fps"],
     output:
         PATHS["geodesics"],
+    params:
+        q=lambda wc: plan.q_value(wc.q),
     benchmark:
         benchmark_file("geodesics")
     log:
         log_file("geodesics"),
     threads: 2
     resources:
-        mem_mb=lambda wc: plan.mem_mb("geodesics", wc.dataset, wc.shape, int(wc.q)),
+        mem_mb=lambda wc: plan.mem_mb("geodesics", wc.dataset, wc.shape, plan.q_value(wc.q)),
     script:
         "../scripts/geodesics.py"
 

@@ -30,15 +30,11 @@ def pair_inputs(wc):
     return out
 
 
-def _uses(wc, param):
-    return param in registry.method(wc.method).defaults
-
-
-PAIR_PARAMS = dict(  # only what the method uses, so that e.g. a new k0 reruns ZoomOut maps only
+PAIR_PARAMS = dict(  # the values the job computes with; only the method's own, so that a new k0 reruns ZoomOut maps only
     correspondence=lambda wc: plan.datasets[wc.dataset].correspondence,
-    k0=lambda wc: plan.k0 if _uses(wc, "k0") else None,
-    upsample=lambda wc: plan.upsample if _uses(wc, "upsample") else None,
-    icp=lambda wc: plan.icp if _uses(wc, "icp") else None,
+    method=lambda wc: plan.method_params(wc.method),
+    setting=lambda wc: plan.setting(wc.basis).as_job(),
+    ks=plan.ks,
 )
 
 
@@ -55,7 +51,7 @@ for _name, _has_gt in (("pair", True), ("fmap", False)):
             _name
         input:
             unpack(pair_inputs),
-        output:  # named by k (fmap_k20, pair_metrics_k20, ...): the script reads the sizes from them
+        output:  # named by k (fmap_k20, pair_metrics_k20, ...), the sizes of params.ks
             **per_size("fmap", plan.ks),
             **(per_size("pair_metrics", plan.ks) if _has_gt else {}),
         wildcard_constraints:

@@ -9,8 +9,12 @@ rule shape_metrics:
         basis=lambda wc: plan.basis_file(wc.dataset, wc.shape, wc.basis),
         shape=PATHS["shape"],
         evalgeo=PATHS["evalgeo"],
-    output:  # named by k (shape_metrics_k20, ...): the script reads the sizes from them
+    output:  # named by k (shape_metrics_k20, ...), the sizes of params.ks
         **per_size("shape_metrics", plan.ks),
+    params:
+        ks=plan.ks,
+        metrics=plan.metric_params(),  # {metric: {param: value}}
+        setting=lambda wc: plan.setting(wc.basis).as_job(),
     benchmark:
         benchmark_file("shape_metrics")
     log:

@@ -1,7 +1,8 @@
 # Stage 8: the tables (CSV, Markdown and an HTML copy for the report), from the metrics.
 
 
-from pcgau.tables import FAIL_RATIO
+from pcgau.evaluation.relative import FAIL_RATIO
+from pcgau.evaluation.tables import shapes_caption
 from pcgau.workflow.figures import format_files
 
 TABLE_CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
@@ -27,7 +28,8 @@ rule tables:
         notes=plan.notes(),
         bases=plan.display_order,  # the column groups of Tables 1 and 2, the reference last
         reference=plan.reference_basis,  # also for the captions
-        fail_ratio=FAIL_RATIO,  # for the captions: the threshold lives in pcgau.tables
+        fail_ratio=FAIL_RATIO,  # for the captions: the threshold lives in pcgau.evaluation.relative
+        shapes_caption=shapes_caption(),  # what the shape metrics' columns are (the registry's captions)
         per_pair=plan.per_pair(),  # every pair with its Figure 1 file, for the per-pair table
         first_settings={b: st.slug for b, st in plan.first_settings().items()},  # the figures' parameters
         k=plan.ks[0],

@@ -5,20 +5,20 @@ parameters; benchmarks.csv (the per-rule table, which the time figure draws), .m
 
 import os
 
-from pcgau import tables
-from pcgau.store import atomic_dir
+from pcgau.io import tablefiles
+from pcgau.io.atomic import atomic_dir
 from pcgau.workflow.job import one_line_errors
 from pcgau.workflow.report import run_benchmarks
 
 out = snakemake.output
 with one_line_errors("benchmark_table", snakemake.log), atomic_dir(os.path.dirname(out.csv), "benchmarks") as tmp:
     snakefile = os.path.join(snakemake.scriptdir, "..", "..", "Snakefile")
-    records = tables.benchmark_records(run_benchmarks(snakefile, os.getcwd(), dict(snakemake.config)))
-    rows = tables.benchmark_rows(records)
+    records = tablefiles.benchmark_records(run_benchmarks(snakefile, os.getcwd(), dict(snakemake.config)))
+    rows = tablefiles.benchmark_rows(records)
     total = sum(r["s"] for r in records)
-    tables.write_table(
+    tablefiles.write_table(
         rows,
-        list(tables.BENCHMARK_COLUMNS),
+        list(tablefiles.BENCHMARK_COLUMNS),
         os.path.join(tmp, "benchmarks"),
         "Benchmarks: this run's jobs, per rule",
         "Wall-clock seconds (total, median and largest over the rule's jobs) and the largest peak resident memory (MB) of "

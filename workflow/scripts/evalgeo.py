@@ -1,6 +1,6 @@
 """Stage 3 adapter: all-pairs geodesics for evaluation, (n, n) float32 (if n <= max_n)."""
 
-from pcgau.artifacts import read_shape, write_evalgeo
+from pcgau.io.artifacts import read_shape, write_evalgeo
 from pcgau.workflow.job import one_line_errors, provenance
 
 with one_line_errors("evalgeo", snakemake.log):

@@ -4,9 +4,9 @@
 import numpy as np
 
 from pcgau import geodesics_from
-from pcgau.artifacts import read_shape
-from pcgau.geodesics import require_finite
-from pcgau.store import read_artifact, write_artifact
+from pcgau.geometry.geodesics import require_finite
+from pcgau.io.artifacts import read_shape
+from pcgau.io.store import read_artifact, write_artifact
 from pcgau.workflow.job import one_line_errors, provenance
 
 with one_line_errors("geodesics", snakemake.log):
@@ -17,6 +17,6 @@ with one_line_errors("geodesics", snakemake.log):
     write_artifact(
         snakemake.output[0],
         {"D": D, "centers": centers},
-        provenance(snakemake.wildcards, stage="geodesics"),
+        provenance(snakemake.wildcards, stage="geodesics", q=len(centers)),
         snakemake.input,
     )

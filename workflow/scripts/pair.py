@@ -1,33 +1,29 @@
-"""Stages 6 and 7a adapter: at every k of the run, the functional map C (k, k) and point-wise
-map (target -> source) of a pair, then (on a dataset with ground truth) the geodesic error of
-the map at every corresponded point, on the source at unit area, and its mean (AGE). One
-artifact per k; the outputs are named ``fmap_k<k>`` and ``pair_metrics_k<k>``.
+"""Stages 6 and 7a adapter: at every k of the run (``params.ks``), the functional map C (k, k) and
+point-wise map (target -> source) of a pair, then (on a dataset with ground truth) the geodesic
+error of the map at every corresponded point, on the source at unit area, and its mean (AGE).
+One artifact per k; the outputs are named ``fmap_k<k>`` and ``pair_metrics_k<k>``.
 
 pcgau.pipeline.match_sizes with what the method declares (pcgau.registry): the ground truth
 (``needs_gt``), the descriptors stored by the descriptor stage (``needs_descriptors``), and its
-workflow parameters among k0, icp and upsample (ZoomOut under ``zoomout.upsample`` lb/auto: the
-LB eigenpairs, and LB's second path, come from the basis stage's files). Metrics:
+parameters as the plan holds them (``params.method``; ZoomOut under ``zoomout.upsample`` lb/auto:
+the LB eigenpairs, and LB's second path, come from the basis stage's files). Metrics:
 pcgau.pipeline.evaluate.
 """
 
 from pcgau import pipeline, registry
-from pcgau.artifacts import correspondence, evaluation_geodesics, read_basis, read_shape, with_lb
-from pcgau.store import read_artifact, write_artifact
+from pcgau.io.artifacts import correspondence, evaluation_geodesics, read_basis, read_shape, with_lb
+from pcgau.io.store import read_artifact, write_artifact
 from pcgau.workflow.job import one_line_errors, provenance
-from pcgau.workflow.paths import parse_basis_slug, sizes_of
 
 with one_line_errors(snakemake.rule, snakemake.log):
     wc, p, inp, out = snakemake.wildcards, snakemake.params, snakemake.input, snakemake.output
-    ks = sizes_of(out, "fmap")
+    ks, given, setting = list(p.ks), dict(p.method), dict(p.setting)
     kmax = max(ks)
     M, N = read_shape(inp.source), read_shape(inp.target)
     PM, _, _ = read_basis(inp.basis_source, kmax)
     PN, _, _ = read_basis(inp.basis_target, kmax)
     corr = correspondence(p.correspondence, inp.corr, M.n, N.n)
     method = registry.method(wc.method)
-    given = {
-        name: getattr(p, name) for name in ("k0", "icp", "upsample") if getattr(p, name, None) is not None
-    }  # what the method takes
     descriptors = None
     if method.needs_descriptors:
         d = read_artifact(inp.descriptors, required=("desc_M", "desc_N"))[0]
@@ -43,11 +39,10 @@ with one_line_errors(snakemake.rule, snakemake.log):
     maps = pipeline.match_sizes(
         M, N, PM, PN, wc.method, ks, corr if method.needs_gt else None, descriptors=descriptors, alt=alt, **given
     )
-    kind, bparams = parse_basis_slug(wc.basis)
     map_inputs = [f for f in inp if "evalgeo" not in inp.keys() or f != inp.evalgeo]
     D = evaluation_geodesics(inp.evalgeo, M) if "evalgeo" in inp.keys() else None  # read once for every k
     for k, (C, p2p) in zip(ks, maps):
-        params = provenance(wc, stage="fmap", basis=kind, slug=wc.basis, k=k, **bparams)
+        params = provenance(wc, stage="fmap", basis=setting["basis"], slug=wc.basis, k=k, **setting["params"])
         params.update(given)
         fmap = out[f"fmap_k{k}"]
         write_artifact(fmap, {"C": C, "p2p": p2p}, params, map_inputs)

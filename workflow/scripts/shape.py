@@ -1,7 +1,7 @@
 """Stage 1 adapter: load a mesh, scale it to unit area, store it with mass and stiffness."""
 
-from pcgau.artifacts import write_shape
-from pcgau.shape import load_shape
+from pcgau.geometry.shape import load_shape
+from pcgau.io.artifacts import write_shape
 from pcgau.workflow.job import one_line_errors, provenance
 
 with one_line_errors("shape", snakemake.log):

@@ -3,7 +3,7 @@
 import os
 
 from pcgau.errors import InputError
-from pcgau.store import atomic_dir
+from pcgau.io.atomic import atomic_dir
 from pcgau.workflow.job import one_line_errors
 
 with one_line_errors("synthetic", snakemake.log):

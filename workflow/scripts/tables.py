@@ -6,8 +6,11 @@ complete, so a killed job leaves no half-written table.
 
 import os
 
-from pcgau import registry, tables
-from pcgau.store import atomic_dir, read_artifact
+from pcgau import registry
+from pcgau.evaluation import relative, tables
+from pcgau.io import tablefiles
+from pcgau.io.atomic import atomic_dir
+from pcgau.io.store import read_artifact
 from pcgau.workflow.job import one_line_errors
 
 out = snakemake.output
@@ -21,7 +24,7 @@ with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as t
     stem = lambda path: os.path.join(tmp, os.path.basename(path).rsplit(".", 1)[0])
     label = {b: registry.basis(b).label for b in bases}
     compared = ", ".join(label[b] for b in bases[:-1]) or "no other basis"
-    tables.write_table(
+    tablefiles.write_table(
         pairs,
         tables.pair_columns(bases),
         stem(out.pairs_csv),
@@ -29,22 +32,22 @@ with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as t
         "AGE is the mean geodesic error on the source (unit area) at the ground-truth points; empty without ground truth. "
         "setting: the basis and its parameters, as in the file names.",
     )
-    tables.write_table(
+    tablefiles.write_table(
         shapes,
         tables.shape_columns(bases),
         stem(out.shapes_csv),
         "Shapes: locality and discrimination metrics per shape and basis",
-        "Means over vertices of EGDC, MGD and Dis; max |Phi^T A Phi - I|; mean relative approximation error of the test functions; mean Dirichlet energy of the atoms.",
+        tables.shapes_caption(),
     )
-    tables.write_table(
+    tablefiles.write_table(
         tables.table1(shapes, bases),
         tables.table1_columns(bases),
         stem(out.table1_csv),
         "Table 1: EGDC and MGD averaged over the shapes of each dataset",
         "Higher EGDC and lower MGD (1 is ideal) mean better locality preservation.",
     )
-    ratio = f"{tables.FAIL_RATIO:g}"
-    tables.write_table(
+    ratio = f"{relative.FAIL_RATIO:g}"
+    tablefiles.write_table(
         tables.table2(pairs, bases),
         tables.table2_columns(bases),
         stem(out.table2_csv),
@@ -54,18 +57,18 @@ with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as t
         f"when several are compared. failed_<basis>: pairs where that basis's AGE exceeds {ratio} x the reference's "
         f"(for {label[ref]}: {ratio} x the best other basis's); failed.csv names them.",
     )
-    tables.write_table(
-        tables.failed_rows(pairs, bases),
-        tables.comparison_columns(bases),
+    tablefiles.write_table(
+        relative.failed_rows(pairs, bases),
+        relative.comparison_columns(bases),
         stem(out.failed_csv),
         "Failed maps: pairs where one basis's AGE far exceeds the other's",
         f"One row per failed map: the AGE of the failed basis > {ratio} x the other's (a basis against {label[ref]}), same dataset, method and k. "
         f"re = (AGE - AGE_{ref}) / AGE_{ref}; ratio = the worse AGE over the better one; failed = the basis whose map failed.",
-        summary=tables.failed_summary(pairs, bases),
+        summary=relative.failed_summary(pairs, bases),
     )
     p = snakemake.params
     per_pair, columns = tables.per_pair_rows(pairs, [tuple(r) for r in p.per_pair], dict(p.first_settings), p.k)
-    tables.write_table(
+    tablefiles.write_table(
         per_pair,
         columns,
         stem(out.per_pair_csv),
@@ -75,4 +78,4 @@ with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as t
         "figure1: the pair's Figure 1 file (empty for a pair past figures.pairs), a link from results/tables/.",
         links={"figure1": lambda path: os.path.relpath(path, folder)},
     )
-    tables.write_notes(list(snakemake.params.notes), stem(out.notes_md))
+    tablefiles.write_notes(list(snakemake.params.notes), stem(out.notes_md))

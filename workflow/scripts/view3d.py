@@ -3,8 +3,9 @@ maps shown by colour transfer, with their error maps, one column per basis of th
 1's maps, for every pair)."""
 
 from pcgau import plots
+from pcgau.io.atomic import atomic_path
+from pcgau.io.store import read_artifact
 from pcgau.plots.view3d import view3d_html
-from pcgau.store import atomic_path, read_artifact
 from pcgau.workflow.job import one_line_errors
 
 

@@ -1,0 +1,55 @@
+"""Every default of the package, and the few names the layers share: one table, imported by all.
+
+A leaf module: it imports nothing of the package. The bases' and methods' parameters
+(:class:`pcgau.registry.Param`) take their defaults from :data:`DEFAULTS`; so do the metrics,
+the evaluation, the figures and the workflow's config schema (generated from the registry).
+"""
+
+# The paper's parameters: basis size k; PC-GAU's q Gaussians of amplitude sigma (unit area),
+# normalized, centred by Euclidean farthest point sampling; NO17 from 200 LB eigenpairs with 5
+# ICP passes; ZoomOut from NO17 at k0=20, upsampled in the basis itself.
+DEFAULTS = {
+    "k": 60,
+    "q": 1000,
+    "sigma": 0.05,
+    "normalize": True,
+    "sampling": "euclidean",
+    "k0": 20,
+    "icp": 5,
+    "n_lb": 200,
+    "upsample": "own",
+    "final_iters": 10,
+    # the basis of the command line and the library when none is named, and the basis that the
+    # workflow's relative errors (RE, MRE) are computed against
+    "basis": "pcgau",
+    "reference": "lb",
+    # the variants of pcgau.bases.variants: the multi-amplitude dictionary, the LB + PC-GAU hybrid
+    "sigmas": (0.02, 0.05, 0.1),
+    "k_lb": 30,
+    # pcgau_auto (pcgau.bases.auto): the amplitudes it tries, geometric from sigma_min to sigma_max
+    "sigma_min": 0.005,
+    "sigma_max": 0.16,
+    "steps": 11,
+    # the paper's locality metrics (section 3.3): EGDC over the s nearest embeddings, MGD over t
+    "s": 80,
+    "t": 10,
+    # the workflow's evaluation: above this vertex count no n x n geodesic matrix is stored
+    "full_geodesics_max_n": 12000,
+    # the figures: Figure 2's atoms (0 is the first), the files of each figure (the PNG always),
+    # the PNGs' resolution, Figure 1's pairs per dataset (a number or "all")
+    "atoms": (1, 2, 3, 5, 10, 20),
+    "format": ("png", "pdf"),
+    "dpi": 200,
+    "pairs": 6,
+}
+
+LB = "lb"
+"""The Laplace-Beltrami basis: NO17's descriptors are built from its eigenpairs, and ZoomOut's
+``upsample: lb`` path runs in it, whatever bases are compared."""
+
+UPSAMPLE = ("own", LB, "auto")
+"""ZoomOut's paths from k0 to k: in the basis itself (the paper), in LB, or both (see
+:func:`pcgau.matching.methods.run_zoomout_sizes`)."""
+
+PLUGINS_ENV = "PCGAU_PLUGINS"
+"""The environment variable naming the plug-in modules or files (see :mod:`pcgau.registry`)."""

@@ -1,0 +1,265 @@
+"""Triangle meshes as arrays: validation, unit-area normalization, connected components, the
+triangles two meshes share (files: :mod:`.load`; mass and stiffness: :mod:`.laplacian`).
+
+A mesh is a pair of arrays ``V`` (n, 3) float64 and ``F`` (m, 3) int64. Vertex count and
+order are those of the file, exactly: ground truth is given by vertex index.
+
+:func:`validate_mesh` decides what the method can use. Refused, because the method's numbers
+are not defined (or wrong) there:
+
+- fewer than one triangle, or arrays of the wrong shape;
+- NaN or infinite coordinates;
+- faces indexing vertices outside ``0..n-1``;
+- isolated vertices (used by no triangle): they have no area (zero lumped mass, so the
+  mass matrix is singular), no Laplacian row and no geodesic distance to the rest;
+- zero-area triangles: their cotangent weights are infinite or NaN (0/0);
+- a cut seam: boundary edges that coincide pairwise with other boundary edges (both
+  copies of a vertex on the boundary, as in a UV-seam export or a triangle soup). The
+  surface is cut there: geodesics cannot cross the seam, the Laplacian sees a boundary,
+  and the geodesic errors measured across it are wrong (on a FAUST shape, a 53-edge
+  seam changes the first 60 LB eigenvalues by 10% on average and makes distances
+  across it up to 30 times too long).
+
+Accepted with one :class:`MeshWarning` (a line naming the mesh and the counts):
+
+- vertices at the position of another vertex that do not make a seam: a self-contact
+  (the surface touches itself, as in the remeshed FAUST ``tr_reg_007``); every
+  copy keeps its triangles, and the mesh is the surface as it is;
+- non-manifold edges (shared by more than two triangles): the cotangent Laplacian sums
+  the cotangents of all the triangles on the edge, and the edge graph of the geodesics
+  is unchanged.
+
+Accepted silently: open boundaries (holes; the cotangent Laplacian then has natural,
+Neumann, boundary conditions), non-manifold vertices (bow-ties), near-degenerate but
+non-zero triangles. Connectivity is checked separately (:func:`check_connected`).
+"""
+
+import hashlib
+import sys
+import warnings
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..errors import InputError, MeshWarning
+
+
+def _triangle_keys(F):
+    """Each triangle as its sorted vertex ids, one opaque 24-byte key per face."""
+    T = np.ascontiguousarray(np.sort(np.asarray(F, dtype=np.int64), axis=1))
+    return T.view(np.dtype((np.void, 3 * 8))).ravel()
+
+
+def connectivity_digest(F):
+    """A digest of the set of triangles of ``F``, each as its set of vertex ids: equal for
+    meshes of one connectivity, whatever the order of the faces and of the corners in each
+    (TOSCA's centaurs list 1-2% of theirs in another order)."""
+    return hashlib.sha256(np.sort(_triangle_keys(F)).tobytes()).hexdigest()[:16]
+
+
+def shared_triangles(F1, F2):
+    """Share of the triangles (as sets of vertex ids) of the longer of two face lists that the
+    other has too: 1 for one connectivity; about 0 for two meshes whose vertex orders are
+    unrelated (then ``identity`` is no correspondence)."""
+    k1, k2 = np.unique(_triangle_keys(F1)), np.unique(_triangle_keys(F2))
+    return len(np.intersect1d(k1, k2, assume_unique=True)) / max(len(k1), len(k2))
+
+
+IDENTITY_MIN_SHARED = 0.5  # below this share of common triangles, identity is refused
+
+
+def face_areas(V, F):
+    """Area of each triangle, (m,) float64."""
+    return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
+
+
+def validate_mesh(V, F, name=None, warn=None):
+    """Raise :class:`InputError` naming ``name`` if the mesh cannot be used by the method;
+    warn once (:class:`MeshWarning`) about what it can use although it is unusual.
+
+    Nothing is repaired: correspondences index the file's vertices, so dropping or merging
+    vertices would silently shift every ground-truth index.
+
+    What is refused, what is accepted with a warning and what silently: see the module's
+    docstring.
+
+    Parameters
+    ----------
+    V : (n, 3) float, F : (m, 3) int
+    name : str, the file (or label) the messages name; ``"mesh"`` when None
+    warn : bool or None
+        Issue the :class:`MeshWarning`. None (the default) warns when ``name`` is given:
+        the bases validate their arrays without a name and stay silent, so that a mesh
+        loaded by :func:`load_mesh` is warned about once.
+
+    Returns
+    -------
+    The warning's text without the name (``"2 vertices share a position ...; accepted,
+    nothing merged"``), or None when the mesh is unremarkable.
+    """
+    label = "mesh" if name is None else name
+    V, F = np.asarray(V), np.asarray(F)
+    _check_usable(label, V, F)
+    found = _unusual(label, V, F)  # (what was found, what was not done about it); a cut seam raises
+    if not found:
+        return None
+    problem = f"{'; '.join(note for note, _ in found)}; accepted, nothing {' or '.join(done for _, done in found)}"
+    if warn or (warn is None and name is not None):
+        warnings.warn(MeshWarning(label, problem), stacklevel=_outside_pcgau())
+    return problem
+
+
+def _check_usable(label, V, F):
+    """Refuse (:class:`InputError` naming ``label``) what :func:`validate_mesh` refuses, but a cut
+    seam: arrays of the wrong shape, non-finite coordinates, faces indexing missing vertices,
+    isolated vertices and zero-area triangles."""
+    if V.ndim != 2 or V.shape[1] != 3 or V.shape[0] == 0:
+        raise InputError(label, f"vertices must be an (n, 3) array, got shape {V.shape}")
+    if F.ndim != 2 or F.shape[1] != 3 or F.shape[0] == 0:
+        raise InputError(label, f"faces must be an (m, 3) array of triangles, got shape {F.shape}")
+    bad = ~np.isfinite(V).all(axis=1)
+    if bad.any():
+        raise InputError(
+            label, f"{int(bad.sum())} vertices have NaN or infinite coordinates (first: {int(np.argmax(bad))})"
+        )
+    if F.min() < 0 or F.max() >= V.shape[0]:
+        raise InputError(
+            label, f"faces index vertices outside 0..{V.shape[0] - 1} (min {int(F.min())}, max {int(F.max())})"
+        )
+    used = np.zeros(V.shape[0], bool)
+    used[F.ravel()] = True
+    if not used.all():
+        raise InputError(
+            label,
+            f"{int((~used).sum())} vertices belong to no triangle (first: {int(np.argmax(~used))}); "
+            "they have no area (zero lumped mass: the mass matrix is singular) and no distance to "
+            "the rest, so neither basis is defined there (pcgau removes nothing: ground truth indexes "
+            "the file's vertices)",
+        )
+    areas = face_areas(V, F)
+    tol = 1e-14 * max(float(np.median(areas)), np.finfo(float).tiny)
+    if (areas <= tol).any():
+        raise InputError(
+            label,
+            f"{int((areas <= tol).sum())} degenerate (zero-area) triangles (first: {int(np.argmax(areas <= tol))}): "
+            "their cotangent weights are infinite",
+        )
+
+
+def _unusual(label, V, F):
+    """What :func:`validate_mesh` accepts with a warning, as a list of (note, what pcgau did not
+    do about it): vertices sharing a position (self-contact; refused by :func:`_check_no_seam`
+    when they make a cut seam) and non-manifold edges. Empty when the mesh is unremarkable."""
+    found = []
+    n = V.shape[0]
+    E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    keys, counts = np.unique(E[:, 0] * n + E[:, 1], return_counts=True)  # 1-D: faster than rows
+    edges = np.column_stack([keys // n, keys % n])
+    _, position, shared = np.unique(V, axis=0, return_inverse=True, return_counts=True)
+    position = position.ravel()  # vertex -> id of its position
+    coincident = np.flatnonzero(shared[position] > 1)
+    if coincident.size:
+        _check_no_seam(label, edges[counts == 1], position)
+        i = int(coincident[0])
+        j = int(coincident[(position[coincident] == position[i]) & (coincident != i)][0])
+        found.append(
+            (
+                f"{coincident.size} vertices share a position with another vertex (self-contact, e.g. {i} and {j})",
+                "merged",
+            )
+        )
+    many = counts > 2
+    if many.any():
+        a, b = edges[np.argmax(many)]
+        found.append(
+            (f"{int(many.sum())} non-manifold edges (shared by more than two triangles, e.g. {a}-{b})", "removed")
+        )
+    return found
+
+
+def _check_no_seam(name, boundary, position):
+    """Refuse boundary edges that lie on other boundary edges (a cut seam).
+
+    ``boundary``: (b, 2) vertex pairs; ``position``: (n,) position id of each vertex.
+    """
+    if not len(boundary):
+        return
+    ends = np.sort(position[boundary], axis=1)
+    _, group, size = np.unique(ends, axis=0, return_inverse=True, return_counts=True)
+    group = group.ravel()
+    on_seam = np.flatnonzero(size[group] > 1)
+    if not on_seam.size:
+        return
+    e = on_seam[0]
+    other = on_seam[(group[on_seam] == group[e]) & (on_seam != e)][0]
+    (a, b), (c, d) = boundary[e], boundary[other]
+    if position[c] != position[a]:
+        c, d = d, c
+    raise InputError(
+        name,
+        f"the surface is cut along a seam: {on_seam.size} boundary edges lie on other boundary edges "
+        f"(e.g. edge {a}-{b} on edge {c}-{d}), as in a UV-seam export or a triangle soup; geodesics "
+        "cannot cross the seam and the Laplacian sees a boundary there, so distances, bases and "
+        "errors near it are wrong (pcgau merges nothing: ground truth indexes the file's vertices)",
+    )
+
+
+def _outside_pcgau():
+    """The ``stacklevel`` that attributes a warning to the first caller outside pcgau."""
+    frame, level = sys._getframe(1), 1  # the function that calls warnings.warn
+    while frame is not None and frame.f_globals.get("__name__", "").startswith("pcgau."):
+        frame, level = frame.f_back, level + 1
+    return level
+
+
+def boundary_edges(F):
+    """Edges used by exactly one triangle (the border of holes): (b, 2) int64, sorted rows."""
+    E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    edges, counts = np.unique(E, axis=0, return_counts=True)
+    return edges[counts == 1]
+
+
+def normalize_area(V, F):
+    """Scale ``V`` (no translation) so that the total surface area is 1; (n, 3) float64."""
+    return np.asarray(V, dtype=np.float64) / np.sqrt(face_areas(V, F).sum())
+
+
+def connected_components(F, n):
+    """Label the connected components of the triangle graph: (count, labels (n,) int)."""
+    from scipy.sparse.csgraph import connected_components as cc
+
+    E = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+    G = sp.coo_matrix((np.ones(len(E)), (E[:, 0], E[:, 1])), shape=(n, n))
+    return cc(G, directed=False)
+
+
+def largest_component(V, F):
+    """Keep the largest connected component.
+
+    Returns
+    -------
+    V : (n', 3) float64, F : (m', 3) int64, kept : (n',) int64
+        ``kept[i]`` is the original index of new vertex ``i``.
+    """
+    count, labels = connected_components(F, V.shape[0])
+    if count == 1:
+        return V, F, np.arange(V.shape[0])
+    big = np.argmax(np.bincount(labels))
+    kept = np.flatnonzero(labels == big)
+    remap = -np.ones(V.shape[0], np.int64)
+    remap[kept] = np.arange(len(kept))
+    F2 = remap[F]
+    F2 = F2[(F2 >= 0).all(axis=1)]
+    return V[kept], F2, kept
+
+
+def check_connected(V, F, name="mesh"):
+    """Raise :class:`InputError` if the mesh has more than one connected component."""
+    count, labels = connected_components(F, V.shape[0])
+    if count > 1:
+        sizes = np.sort(np.bincount(labels))[::-1]
+        raise InputError(
+            name,
+            f"mesh is disconnected ({count} components of {', '.join(map(str, sizes[:4]))}{'...' if count > 4 else ''} vertices); "
+            "keep its largest component (pcgau basis --largest-component, pcgau.largest_component) or repair the file",
+        )

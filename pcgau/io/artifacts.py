@@ -1,0 +1,114 @@
+"""Typed views of the workflow's HDF5 artifacts, on top of :mod:`pcgau.io.store`.
+
+A shape artifact holds the unit-area mesh with its lumped mass and cotangent stiffness, so
+that later stages rebuild a :class:`pcgau.geometry.shape.Shape` without recomputing them; an
+evaluation-geodesics artifact holds the full (n, n) float32 matrix, or only the vertex count
+when the mesh is too large (then rows are computed on demand with bounded memory).
+"""
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..errors import InputError
+from ..geometry.correspondence import Correspondence
+from ..geometry.shape import Shape
+from .store import read_artifact, write_artifact
+
+
+def write_shape(path, shape, params=None, inputs=()):
+    """Store a :class:`~pcgau.geometry.shape.Shape`: V, F, mass diagonal and stiffness (CSR parts)."""
+    S = sp.csr_matrix(shape.stiffness)
+    data = {
+        "V": shape.V,
+        "F": shape.F,
+        "mass": np.asarray(shape.mass.diagonal()),
+        "stiffness_data": S.data,
+        "stiffness_indices": S.indices,
+        "stiffness_indptr": S.indptr,
+    }
+    write_artifact(path, data, dict(params or {}, name=shape.name, n=shape.n), inputs)
+
+
+def read_shape(path):
+    """The :class:`~pcgau.geometry.shape.Shape` stored at ``path``."""
+    d, p = read_artifact(path, required=("V", "F", "mass", "stiffness_data", "stiffness_indices", "stiffness_indptr"))
+    n = d["V"].shape[0]
+    S = sp.csr_matrix((d["stiffness_data"], d["stiffness_indices"], d["stiffness_indptr"]), shape=(n, n))
+    return Shape(p.get("name", ""), d["V"], d["F"].astype(np.int64), sp.diags(d["mass"]).tocsr(), S)
+
+
+def read_basis(path, k=None):
+    """Atoms (n, k) of a basis artifact (all of them if ``k`` is None), eigenvalues or None, params."""
+    d, p = read_artifact(path, required=("Phi",))
+    Phi = d["Phi"]
+    if k is not None:
+        if k > Phi.shape[1]:
+            raise InputError(path, f"holds {Phi.shape[1]} atoms, {k} requested")
+        Phi = Phi[:, :k]
+    evals = d.get("evals")
+    return Phi, (None if evals is None else evals[: Phi.shape[1]]), p
+
+
+def with_lb(shape, lb_path):
+    """Give ``shape`` the LB eigenpairs of an LB artifact so that :meth:`Shape.lb` does not recompute."""
+    Phi, evals, _ = read_basis(lb_path)
+    shape.set_lb(evals, Phi)
+    return shape
+
+
+def correspondence(kind, files, n_M, n_N):
+    """The ground truth of a pair: ``identity``, ``vts`` (files: the two .vts), ``map`` (the map
+    file) or ``none`` (returns None)."""
+    if kind == "none":
+        return None
+    if kind == "identity":
+        return Correspondence.identity(n_M, n_N)
+    if kind == "vts":
+        return Correspondence.from_vts(files[0], files[1], n_M, n_N)
+    if kind == "map":
+        return Correspondence.from_map(files[0], n_M, n_N)
+    raise InputError("correspondence", f"unknown kind {kind!r}")
+
+
+def landmark_pairs(spec, corr=None, source=None):
+    """Landmark vertex ids (lm_M, lm_N) of a pair, each (p,) int64, from a spec:
+
+    - None: no landmarks;
+    - ``{"indices": [...]}``: indices resolved through ``corr`` (vertex ids for identity, rows
+      for vts, target vertex ids for map; :meth:`Correspondence.landmarks`);
+    - ``{"M": [...], "N": [...]}``: vertex ids on each shape;
+    - ``{"fps": N}``: N corresponded points spread by Euclidean farthest point sampling on the
+      ``source`` Shape (deterministic).
+    """
+    from ..geometry.sampling import fps_euclidean
+
+    if not spec:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    if "M" in spec:
+        return np.asarray(spec["M"], np.int64), np.asarray(spec["N"], np.int64)
+    if corr is None:
+        raise InputError("landmarks", "landmarks given as indices or {fps: N} need a correspondence")
+    if "fps" in spec:
+        rows = fps_euclidean(source.V[corr.corr_M], spec["fps"])
+        return corr.corr_M[rows], corr.corr_N[rows]
+    return corr.landmarks(spec["indices"])
+
+
+def write_evalgeo(path, shape, max_n, workers=None, params=None, inputs=()):
+    """Full (n, n) float32 edge-graph geodesics of ``shape`` if ``n <= max_n``, else only ``n``."""
+    from ..geometry.geodesics import geodesic_matrix, require_finite
+
+    data = {"n": np.int64(shape.n)}
+    if shape.n <= max_n:
+        D = geodesic_matrix(shape.V, shape.F, dtype=np.float32, workers=workers)
+        require_finite(D, shape.name)
+        data["D"] = D
+    write_artifact(path, data, dict(params or {}, full=shape.n <= max_n, max_n=max_n), inputs)
+
+
+def evaluation_geodesics(path, shape):
+    """The full matrix of an evaluation-geodesics artifact, or None when it was too large."""
+    d, _ = read_artifact(path, required=("n",))
+    if int(d["n"]) != shape.n:
+        raise InputError(path, f"is for {int(d['n'])} vertices, the shape has {shape.n}")
+    return d.get("D")

@@ -1,0 +1,202 @@
+"""The matching methods: GT, NO17 and ZoomOut, each a run function and a registry entry.
+
+Each works for any basis orthonormal in the mass (PC-GAU, LB, a plug-in's), takes the pair's
+shapes and bases, and returns C (k, k) and the point-wise map N -> M (:func:`pcgau.pipeline.match`
+calls them through the registry):
+
+- ``gt``: C from the ground-truth correspondence (the paper's section 4.1);
+- ``no17``: Nogneng & Ovsjanikov 2017, from WKS and landmark heat-kernel descriptors of ``n_lb``
+  LB eigenpairs, with ``icp`` ICP passes (section 4.2);
+- ``zoomout``: NO17 at ``k0``, then ZoomOut to k (section 4.3). ``upsample``: ``own`` (the
+  paper) upsamples in the given bases; ``lb`` in the LB eigenfunctions of both shapes, then
+  ``final_iters`` fixed-size iterations (:func:`~pcgau.matching.fmaps.refine_fixed`) in the given
+  bases; ``auto`` runs both paths and keeps the map of the lower
+  :func:`~pcgau.evaluation.metrics.spectral_leak` of M's first k/2 LB eigenfunctions out of N's
+  first k (a map that tears or swaps parts creates high frequencies; no ground truth and no
+  landmark is used, docs/remeshed.md). ``alt`` replaces the LB eigenfunctions of the second path
+  by other bases (to give LB itself two starts under ``auto``, the PC-GAU atoms).
+"""
+
+import numpy as np
+
+from ..defaults import DEFAULTS as _D
+from ..defaults import LB, UPSAMPLE
+from ..errors import InputError, check_positive_int
+from ..evaluation.metrics import spectral_leak
+from ..params import Param, positive_int
+from ..progress import report
+from ..registry import Method, register
+from . import fmaps
+from .descriptors import no17_descriptors
+from .p2p import fmap_from_p2p, p2p_from_fmap
+
+
+def run_gt(M, N, PM, PN, k, corr, landmarks=(), descriptors=None, alt=None):
+    """Method ``gt``: C from the ground-truth correspondence, then its point-wise map."""
+    if corr is None:
+        raise InputError("gt", "the ground-truth method needs a correspondence")
+    if corr.full:
+        C = fmap_from_p2p(corr.corr_M, PM, PN, N.mass)
+    else:
+        if len(corr.corr_N) < k:
+            raise InputError("correspondence", f"{len(corr.corr_N)} corresponding points are fewer than k={k}")
+        C = fmaps.fmap_from_pairs(corr.corr_M, corr.corr_N, PM, PN)
+    return C, p2p_from_fmap(C, PM, PN)
+
+
+def _no17_setup(M, N, landmarks, descriptors, n_lb):
+    """Landmark vertex ids (lm_M, lm_N) and NO17's descriptors (given, or from the LB eigenpairs)."""
+    lm_M, lm_N = (np.asarray(landmarks[0]), np.asarray(landmarks[1])) if len(landmarks) else (np.zeros(0, int),) * 2
+    if descriptors is None:
+        report("NO17: descriptors from %d LB eigenpairs of each shape", n_lb)
+        descriptors = no17_descriptors(M.lb(n_lb), N.lb(n_lb), M.mass, lm_M, lm_N)
+    return lm_M, lm_N, descriptors
+
+
+def _no17_at(M, N, UM, UN, kk, descriptors, icp):
+    """NO17's C (kk, kk) in the first kk columns of the bases UM, UN."""
+    UM, UN = UM[:, :kk], UN[:, :kk]
+    dM, dN = descriptors
+    return fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN), icp=icp)
+
+
+def run_no17(M, N, PM, PN, k, corr=None, landmarks=(), descriptors=None, alt=None, icp=_D["icp"], n_lb=_D["n_lb"]):
+    """Method ``no17``: Nogneng & Ovsjanikov 2017 at k (see :func:`pcgau.pipeline.match`)."""
+    _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
+    C = _no17_at(M, N, PM, PN, k, descriptors, icp)
+    return C, p2p_from_fmap(C, PM, PN)
+
+
+def run_zoomout(
+    M,
+    N,
+    PM,
+    PN,
+    k,
+    corr=None,
+    landmarks=(),
+    descriptors=None,
+    alt=None,
+    k0=_D["k0"],
+    icp=_D["icp"],
+    n_lb=_D["n_lb"],
+    upsample=_D["upsample"],
+    final_iters=_D["final_iters"],
+):
+    """Method ``zoomout``: NO17 at k0, then ZoomOut to k, upsampled as ``upsample`` says (see :func:`pcgau.pipeline.match`)."""
+    return run_zoomout_sizes(
+        M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters
+    )[0]
+
+
+def run_zoomout_sizes(
+    M,
+    N,
+    PM,
+    PN,
+    ks,
+    corr=None,
+    landmarks=(),
+    descriptors=None,
+    alt=None,
+    k0=_D["k0"],
+    icp=_D["icp"],
+    n_lb=_D["n_lb"],
+    upsample=_D["upsample"],
+    final_iters=_D["final_iters"],
+):
+    """:func:`run_zoomout` at each k of ``ks`` (bases with at least max(ks) atoms): one NO17 map
+    at k0 and one ZoomOut run per path, taken at every size on the way."""
+    kmax = max(ks)
+    kk = check_positive_int("k0", k0, min(ks), "k")
+    upsample = _check_upsample(upsample, final_iters)
+    _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
+    PM, PN = PM[:, :kmax], PN[:, :kmax]
+
+    def no17_at(UM, UN):
+        return _no17_at(M, N, UM, UN, kk, descriptors, icp)
+
+    if upsample == "own":
+        return fmaps.zoomout_sizes(no17_at(PM, PN), PM, PN, N.mass, ks)
+    # the LB atoms come from the same M.lb(k) solve as zoomout_map's (not a separate k0 solve)
+    AM, AN = (M.lb(kmax)[1], N.lb(kmax)[1]) if alt is None else (alt[0][:, :kmax], alt[1][:, :kmax])
+    polished = _upsampled_in(no17_at(AM, AN), AM, AN, PM, PN, N.mass, ks, final_iters)
+    if upsample == LB:
+        return polished
+    own = fmaps.zoomout_sizes(no17_at(PM, PN), PM, PN, N.mass, ks)
+    # judged in LB for every basis: M's first k/2 eigenfunctions pulled back, against N's first k
+    LM, LN = M.lb(kmax)[1], N.lb(kmax)[1]
+    out = []
+    for k, candidates in zip(ks, zip(own, polished)):
+        cost = [spectral_leak(p2p, LM[:, : max(1, k // 2)], LN[:, :k], N.mass) for _, p2p in candidates]
+        out.append(candidates[int(np.argmin(cost))])
+    return out
+
+
+def _check_upsample(upsample, final_iters):
+    if upsample not in UPSAMPLE:
+        raise InputError("upsample", f"unknown ZoomOut upsampling {upsample!r}; choose one of {', '.join(UPSAMPLE)}")
+    check_positive_int("final_iters", final_iters, 1000, "1000")
+    return upsample
+
+
+def zoomout_map(M, N, C0, Phi_M, Phi_N, k=_D["k"], upsample="own", final_iters=_D["final_iters"]):
+    """ZoomOut from C0 (k0, k0) to (k, k), as :func:`match` runs it after NO17.
+
+    ``own``: C0 is in ``Phi_M, Phi_N`` and the upsampling runs there. ``lb``: C0 is in the first
+    k0 LB eigenfunctions of M and N, the upsampling runs in LB, then ``final_iters`` fixed-size
+    iterations (:func:`~pcgau.matching.fmaps.refine_fixed`) in ``Phi_M, Phi_N``.
+
+    Returns C (k, k), p2p (n_N,) int64.
+    """
+    PM, PN = Phi_M[:, :k], Phi_N[:, :k]
+    if upsample not in ("own", LB):
+        raise InputError(
+            "upsample", f"zoomout_map upsamples in the bases themselves (own) or in LB (lb), not {upsample!r}"
+        )
+    check_positive_int("final_iters", final_iters, 1000, "1000")
+    if upsample == "own":
+        return fmaps.zoomout(C0, PM, PN, N.mass, k)
+    return _upsampled_in(C0, M.lb(k)[1], N.lb(k)[1], PM, PN, N.mass, [k], final_iters)[0]
+
+
+def _upsampled_in(C0, AM, AN, PM, PN, mass_N, ks, final_iters):
+    """ZoomOut's second path at each k of ``ks``: the upsampling from C0 in the atoms ``AM, AN``
+    (LB's, or another basis's), then ``final_iters`` fixed-size iterations in ``PM, PN``."""
+    maps = fmaps.zoomout_sizes(C0, AM, AN, mass_N, ks)
+    return [fmaps.refine_fixed(p2p, PM[:, :k], PN[:, :k], mass_N, final_iters) for k, (_, p2p) in zip(ks, maps)]
+
+
+# ----- the registry entries ---------------------------------------------------------------------
+
+ICP = Param(
+    "icp", _D["icp"], "NO17's ICP passes", ("no17", "icp"), check=lambda v: None if v >= 0 else f"must be >= 0, got {v}"
+)
+N_LB = Param(
+    "n_lb",
+    _D["n_lb"],
+    "LB eigenpairs behind the WKS and heat-kernel descriptors",
+    ("no17", "n_lb"),
+    check=lambda v: None if v >= 2 else f"must be at least 2, got {v}",
+)
+
+register(Method("gt", "GT", run_gt, needs_gt=True))
+register(Method("no17", "NO17", run_no17, params=(ICP, N_LB), needs_descriptors=True))
+register(
+    Method(
+        "zoomout",
+        "ZoomOut",
+        run_zoomout,
+        needs_descriptors=True,
+        run_sizes=run_zoomout_sizes,
+        params=(
+            Param("k0", _D["k0"], "size of the initial NO17 map", ("zoomout", "k0"), check=positive_int),
+            ICP,
+            N_LB,
+            Param("upsample", _D["upsample"], "where NO17 and the upsampling from k0 to k run: the basis itself "
+                  "(own, the paper), LB (lb), or both, keeping the map that sends low LB frequencies to low "
+                  "frequencies best (auto; docs/remeshed.md)", ("zoomout", "upsample"), UPSAMPLE),
+            Param("final_iters", _D["final_iters"], "fixed-size iterations in the basis after the LB upsampling"),
+        ),
+    )
+)  # fmt: skip
