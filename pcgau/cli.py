@@ -1,12 +1,13 @@
-"""The ``pcgau`` command line: a basis of one mesh, a match between two, an artifact's contents.
+r"""The ``pcgau`` command line: a basis of one mesh, a match between two, an artifact's contents.
 
     pcgau basis shape.off --basis pcgau -o shape_pcgau.h5
-    pcgau match source.off target.off --basis pcgau --method zoomout \\
+    pcgau match source.off target.off --basis pcgau --method zoomout \
         --correspondence identity identity --landmarks 500,1500,2500 -o map.txt
     pcgau inspect shape_pcgau.h5
 
 A thin layer over :mod:`pcgau.pipeline`, :mod:`pcgau.io.store` and
-:mod:`pcgau.geometry.correspondence` (its parser, derived from the registry: :mod:`pcgau.cliparser`): progress goes to stderr, results to stdout. Bad input ends with
+:mod:`pcgau.geometry.correspondence` (its parser, derived from the registry:
+:mod:`pcgau.cliparser`): progress goes to stderr, results to stdout. Bad input ends with
 exit code 2 and one line ``pcgau: error: <file or parameter>: <problem>`` on stderr, and
 leaves no output file behind. A mesh accepted although it is unusual (a self-contact,
 non-manifold edges) gives one line ``pcgau: warning: <file>: <what>`` on stderr.
@@ -21,9 +22,8 @@ import warnings
 
 import numpy as np
 
-from . import pipeline, registry
+from . import cliparser, pipeline, registry
 from . import progress as progress_module
-from . import cliparser
 from .cliparser import UsageError, values_of
 from .defaults import DEFAULTS, LB
 from .errors import InputError, MeshWarning, check_positive_int
@@ -140,7 +140,7 @@ def correspondence(specs, M, N, paths):
         if problem:
             raise InputError("correspondence", f"{problem}; give two .vts files or a map instead")
         if note:
-            warnings.warn(MeshWarning("correspondence", note))
+            warnings.warn(MeshWarning("correspondence", note), stacklevel=2)
     return Correspondence.from_specs(specs[0], specs[1], M.n, N.n)
 
 
@@ -157,7 +157,7 @@ def check_match(args, method, params, M, N, landmarks):
     """The method's limits against the two meshes, before any long computation."""
     if "k0" in params:
         check_positive_int("k0", params["k0"], args.k, "k")
-    for shape, path in ((M, args.source), (N, args.target)) if method.needs_descriptors else ():
+    for shape, path in ((M, args.source), (N, args.target)) if "n_lb" in params else ():
         check_positive_int("n_lb", params["n_lb"], shape.n - 1, f"the number of vertices of {path} minus one")
 
 
