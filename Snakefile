@@ -29,14 +29,17 @@ min_version("8.0")
 configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
+config.pop("pcgau_plan", None)  # this file's own key (below), in the config a nested snakemake is given
 try:
     # config/schema.yaml with the registry's blocks (each basis's, method's and metric's parameters)
-    _schema = write_schema(os.path.join(workflow.basedir, "config", "schema.yaml"), os.path.join(".snakemake", pcgau.__name__, "schema.json"))
+    _schema = write_schema(
+        os.path.join(workflow.basedir, "config", "schema.yaml"), os.path.join(".snakemake", pcgau.__name__, "schema.json")
+    )
     validate(config, _schema, set_default=True)
-    # unusable meshes stop the run, or are left out under --keep-going: see workflow/rules/shapes.smk
+    # unusable meshes stop the run, or are left out under --keep-going: see workflow/rules/common.smk
     plan = make_plan(config, cache_file=os.path.join(".snakemake", pcgau.__name__, "meshes.json"), bad_meshes="collect")
 except WorkflowError as exc:
-    sys.exit("pcgau config error: " + schema_error_line(str(exc)))
+    sys.exit(f"pcgau config error: {schema_error_line(str(exc))}")
 except pcgau.InputError as exc:
     sys.exit(f"pcgau config error: {exc}")
 
@@ -53,6 +56,9 @@ if report_requested() and os.environ.get("PCGAU_REPORT_CHECK", "1") != "0":
 wildcard_constraints:
     **plan.wildcard_constraints(),
 
+# the report's front page reads the plan (reports/workflow.rst), never the raw config
+config["pcgau_plan"] = {"datasets": plan.report_summary()}
+
 report: os.path.join(workflow.basedir, "reports", "workflow.rst")
 
 
@@ -63,6 +69,7 @@ rule all:
     default_target: True
 
 
+include: "workflow/rules/common.smk"
 include: "workflow/rules/meshes.smk"
 include: "workflow/rules/shapes.smk"
 include: "workflow/rules/sampling.smk"

@@ -297,7 +297,10 @@ class Plan(FigureWiring):
         ``shapes`` (in pairs) and ``pairs``, ``correspondence``, ``methods`` with theirs, ``k``,
         and one column per basis (by label, in display order) with every setting of its grid
         (LB: its eigenpairs, k or the NO17 descriptors' count)."""
-        text = lambda params: " ".join(f"{k}={v}" for k, v in params.items())
+
+        def text(params):
+            return " ".join(f"{k}={v}" for k, v in params.items())
+
         rows = []
         for name, ds in self.datasets.items():
             methods = [m + (f" ({text(self.method_params(m))})" if self.method_params(m) else "") for m in ds.methods]
@@ -316,6 +319,16 @@ class Plan(FigureWiring):
                 )
             rows.append(row)
         return rows
+
+    def report_summary(self):
+        """What the report's front page says of the run, from the plan (never the raw config):
+        one entry per dataset with its meshes and its :meth:`run_parameters` row."""
+        sources = {n: ds.source for n, ds in self.datasets.items()}
+        columns = self.run_parameter_columns()
+        return [
+            {"name": row["dataset"], "meshes": sources[row["dataset"]], "row": [[c, str(row[c])] for c in columns[1:]]}
+            for row in self.run_parameters()
+        ]
 
     def run_parameter_columns(self):
         return ["dataset", "shapes", "pairs", "correspondence", "methods", "k"] + [

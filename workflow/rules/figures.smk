@@ -11,37 +11,6 @@
 import re
 
 from pcgau.evaluation.relative import FAIL_RATIO
-from pcgau import registry
-from pcgau.workflow.figures import RULE_FIGURES, format_files, pair_label
-
-CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
-
-
-def figure_report(png, name, subcategory="{dataset}", **labels):
-    """A figure's PNG in the report: its caption, category and labels, the figure named by its
-    title (a registered figure's, pcgau.figures, or RULE_FIGURES), after the dataset and before
-    the other labels."""
-    if name in RULE_FIGURES:
-        title, caption = RULE_FIGURES[name], os.path.join(CAPTIONS, f"{name}.rst")
-    else:
-        fig = registry.figure(name)
-        title, caption = fig.title, os.path.join(workflow.basedir, fig.caption)  # an absolute caption stays
-    labels = ({} if subcategory != "{dataset}" else {"dataset": "{dataset}"}) | {"figure": title} | labels
-    return report(png, caption=caption, category="Figures", subcategory=subcategory, labels=labels)
-
-
-def figure_rule_output(png, name, **report_args):
-    """A rule's output: the PNG in the report, then its other formats (figures.format)."""
-    return [figure_report(png, name, **report_args)] + format_files(png, plan.figure_formats)[1:]
-
-
-def dataset_figure_output(path, figure, pair, fmt):
-    """A file of a dataset's figure: the PNG in the report (Figure 1's labelled by its pair), or
-    another format of it."""
-    if fmt != "png":
-        return path
-    return figure_report(path, figure, **({"pair": pair_label(*pair)} if pair else {}))
-
 
 for _name in plan.datasets:
 

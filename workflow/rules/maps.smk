@@ -6,40 +6,12 @@
 # its way: pcgau.pipeline.match_sizes). The Python start and the reads, repeated per k, were
 # most of a map's time when hundreds of pairs were run. A new k reruns the pair's job.
 
-from pcgau import registry
-
-
-def pair_inputs(wc):
-    ds = plan.datasets[wc.dataset]
-    out = {
-        "source": plan.path("shape", dataset=wc.dataset, shape=wc.source),
-        "target": plan.path("shape", dataset=wc.dataset, shape=wc.target),
-        "basis_source": plan.basis_file(wc.dataset, wc.source, wc.basis),
-        "basis_target": plan.basis_file(wc.dataset, wc.target, wc.basis),
-        "corr": ds.corr_files(wc.source, wc.target),
-    }
-    method = registry.method(wc.method)
-    if method.needs_descriptors:
-        out["descriptors"] = plan.descriptors_file(wc.dataset, wc.source, wc.target)
-    if "upsample" in method.defaults:  # zoomout.upsample lb/auto: LB (and for LB under auto, another) bases
-        for side, shape in (("source", wc.source), ("target", wc.target)):
-            for key, path in plan.zoomout_extra_inputs(wc.dataset, shape, wc.basis).items():
-                out[f"{key}_{side}"] = path
-    if ds.has_gt:
-        out["evalgeo"] = plan.path("evalgeo", dataset=wc.dataset, shape=wc.source)
-    return out
-
-
 PAIR_PARAMS = dict(  # the values the job computes with; only the method's own, so that a new k0 reruns ZoomOut maps only
     correspondence=lambda wc: plan.datasets[wc.dataset].correspondence,
     method=lambda wc: plan.method_params(wc.method),
     setting=lambda wc: plan.setting(wc.basis).as_job(),
     ks=plan.ks,
 )
-
-
-def pair_mem_mb(stage):
-    return lambda wc: plan.mem_mb(stage, wc.dataset, wc.source)
 
 
 # One rule per kind of dataset, from one definition: "pair" on the datasets with ground truth

@@ -12,7 +12,7 @@ for _name, _ds in plan.datasets.items():
             vts=[_ds.vts(s) for s in _ds.shapes],
         params:
             **_ds.generate,
-            outdir=os.path.dirname(_ds.meshes[_ds.shapes[0]]),
+            outdir=lambda wc, output: os.path.dirname(output.meshes[0]),
         benchmark:
             benchmark_file("synthetic", dataset=_name)
         log:

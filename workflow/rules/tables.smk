@@ -3,20 +3,6 @@
 
 from pcgau.evaluation.relative import FAIL_RATIO
 from pcgau.evaluation.tables import shapes_caption
-from pcgau.workflow.figures import format_files
-
-TABLE_CAPTIONS = os.path.join(workflow.basedir, "reports", "captions")
-TABLE_TITLES = {"pairs": "pairs.csv", "shapes": "shapes.csv", "table1": "Table 1", "table2": "Table 2",  # their labels in the report
-                "failed": "failed maps", "per_pair": "per pair: AGE and Figure 1", "notes": "notes",
-                "benchmarks": "benchmarks of this run"}
-
-
-def table_output(name, ext):
-    """A table file; the HTML copy is in the report, with its caption."""
-    path = PATHS["table"].format(table=name, ext=ext)
-    if ext != "html":
-        return path
-    return report(path, caption=os.path.join(TABLE_CAPTIONS, f"{name}.rst"), category="Tables", labels={"table": TABLE_TITLES[name]})
 
 
 rule tables:
