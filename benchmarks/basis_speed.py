@@ -23,7 +23,7 @@ any change that keeps the bases bit for bit (floor).
 
 Cases: ``faust`` (FAUST tr_reg_000, 6890 vertices, from ``PCGAU_DATA``), ``s51k``
 (the synthetic template subdivided twice, 50994 vertices, written to a temporary OFF file).
-"""
+"""  # noqa: E501 -- keeps the pyFM command (line 10) copy-pasteable on one line
 
 import argparse
 import json

@@ -19,7 +19,8 @@ sets, and the criteria for choosing a path: ``benchmarks/zoomout_paths.py``.
 
 Parameters are the paper's (unit area, k=60, q=1000, sigma=0.05, normalized Gaussians, the
 6 reference landmarks); the other registered bases (``--bases``) run with their defaults and are
-compared with the last basis of the list, the reference (LB by default), like PC-GAU. Real meshes come from ``PCGAU_DATA`` (default ``../shared/data``).
+compared with the last basis of the list, the reference (LB by default), like PC-GAU. Real
+meshes come from ``PCGAU_DATA`` (default ``../shared/data``).
 """
 
 import argparse
@@ -204,7 +205,8 @@ def main(argv=None):
         ]
     ref = label(KINDS[-1])
     print(
-        f"| dataset | method | basis | pairs | AGE (1e-3) | AGE {ref} (1e-3) | mean RE (%) | median RE (%) | worst RE (%) | failed maps |\n"
+        f"| dataset | method | basis | pairs | AGE (1e-3) | AGE {ref} (1e-3) | "
+        "mean RE (%) | median RE (%) | worst RE (%) | failed maps |\n"
         "|---|---|---|---|---|---|---|---|---|---|"
     )
     out1 = []
@@ -215,7 +217,8 @@ def main(argv=None):
             out1.append((name, *table1(shapes, bases), times))
     for name, t1, approx, times in out1:
         print(
-            f"\n| {name} | EGDC (s=80) | MGD (t=10) | mean Dis | approximation error of test functions |\n|---|---|---|---|---|"
+            f"\n| {name} | EGDC (s=80) | MGD (t=10) | mean Dis | approximation error of test functions |\n"
+            "|---|---|---|---|---|"
         )
         for kind in KINDS:
             e, m, d = t1[kind]

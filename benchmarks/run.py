@@ -266,7 +266,8 @@ def bench_orchestration(configfile=None):
     small = ", ".join(f"{r} {len(v)} x {np.median(v):.2f} s" for r, v in sorted(per_rule.items()) if len(v) >= 10)
     name = Path(configfile).name if configfile else "default"
     return [
-        f"| `snakemake -c2` run ({name} config), {len(jobs)} jobs | {wall:.1f} | {total:.1f} (sum of the jobs' benchmark s) | "
+        f"| `snakemake -c2` run ({name} config), {len(jobs)} jobs | {wall:.1f} | "
+        f"{total:.1f} (sum of the jobs' benchmark s) | "
         f"{total / wall:.2f} cores busy | no job running {100 * (1 - busy / wall):.0f}% of the wall time; "
         f"median job: {small} |"
     ]

@@ -50,8 +50,13 @@ def span_consistency(PM, PN, full_map, aN, k):
 
 def diagnose(M, N, PM, PN, corr, D_M):
     aN = mass_vector(N.mass)
-    age = lambda p2p: 1e3 * float(np.mean(D_M[p2p[corr.corr_N], corr.corr_M]))
-    gt = lambda k: pipeline.match(M, N, PM[:, :k], PN[:, :k], "gt", corr, k=k)[0]
+
+    def age(p2p):
+        return 1e3 * float(np.mean(D_M[p2p[corr.corr_N], corr.corr_M]))
+
+    def gt(k):
+        return pipeline.match(M, N, PM[:, :k], PN[:, :k], "gt", corr, k=k)[0]
+
     energy = np.einsum("ij,ij->j", PM[:, :60], M.stiffness @ PM[:, :60])
     _, rows = cKDTree(N.V[corr.corr_N]).query(N.V)
     full = corr.corr_M[rows]
@@ -110,9 +115,13 @@ def main(argv=None):
         corr = Correspondence.from_vts(root / f"{a}.vts", root / f"{b}.vts", M.n, N.n)
         for kind in ("pcgau", "lb"):
             r = diagnose(M, N, bases[a, kind], bases[b, kind], corr, D[a])
-            f = lambda xs, fmt: " ".join(fmt % x for x in xs)
+
+            def f(xs, fmt):
+                return " ".join(fmt % x for x in xs)
+
             print(
-                f"| {a}->{b} | {kind} | {f(r['energy'], '%.0f')} | {f(r['consistency'], '%.3f')} | {f(r['gt'], '%.1f')} | "
+                f"| {a}->{b} | {kind} | {f(r['energy'], '%.0f')} | {f(r['consistency'], '%.3f')} | "
+                f"{f(r['gt'], '%.1f')} | "
                 f"{f(r['zoomout'], '%.1f')} | {f(r['fixed'], '%.1f')} |",
                 flush=True,
             )

@@ -9,8 +9,8 @@ the config key is the Python keyword, and the option is the same word with ``-``
 
 import math
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 from .errors import InputError
 
@@ -80,7 +80,7 @@ class Param:
         return f"_{self.name}" if self.slug is None else self.slug
 
     def slug_text(self, value):
-        """This parameter's part of a slug: its prefix and its value (bools 0/1, numbers at 6
+        """The parameter's part of a slug: its prefix and its value (bools 0/1, numbers at 6
         significant digits, lists joined by ``-``)."""
         return self.slug_prefix + _text(value)
 

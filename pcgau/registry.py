@@ -29,8 +29,8 @@ import importlib.util
 import os
 import re
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 from .defaults import DEFAULTS, LB, PLUGINS_ENV, UPSAMPLE
 from .errors import InputError, check_positive_int

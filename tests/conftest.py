@@ -102,8 +102,8 @@ def torus_centres(tmp_path_factory):
     farthest point sampling and the (n, 100) float32 geodesics from them (the inputs of the
     bases built on PC-GAU)."""
     import numpy as np
-    from meshes import torus, write_off
 
+    from meshes import torus, write_off
     from pcgau.geometry.geodesics import geodesics_from
     from pcgau.geometry.sampling import sample_vertices
     from pcgau.geometry.shape import load_shape

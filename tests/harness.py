@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 import yaml
+
 from meshes import torus, write_off
 
 REPO = Path(__file__).resolve().parent.parent

@@ -14,9 +14,9 @@ import time
 import h5py
 import numpy as np
 import pytest
-from meshes import torus
 
 import pcgau
+from meshes import torus
 from pcgau.errors import InputError
 from pcgau.io import atomic, store
 from pcgau.io.artifacts import read_basis, read_shape, write_shape

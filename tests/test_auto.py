@@ -5,8 +5,8 @@ import warnings
 
 import numpy as np
 import pytest
-from meshes import torus, write_off
 
+from meshes import torus, write_off
 from pcgau import pipeline, registry
 from pcgau.bases import auto
 from pcgau.bases import pcgau as bases

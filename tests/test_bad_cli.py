@@ -14,6 +14,7 @@ import os
 import h5py
 import numpy as np
 import pytest
+
 from harness import FAST_BASIS, run_pcgau, warning_lines
 from meshes import (
     BAD_MESHES,

@@ -9,6 +9,7 @@ import os
 
 import numpy as np
 import pytest
+
 from meshes import (
     BAD_MESHES,
     N_VERTS,
@@ -118,8 +119,8 @@ def test_seam_is_refused_because_it_cuts_the_surface():
     torus, a copy is 0.4 away from its original (its true distance is 0) and the LB spectrum
     moves; nothing in the message advises merging (ground truth indexes the vertices)."""
     import scipy.linalg as la
-    from meshes import _seam
 
+    from meshes import _seam
     from pcgau import InputError, cotmatrix, geodesics_from, massmatrix, validate_mesh
 
     V, F = torus()

@@ -18,6 +18,7 @@ through the library and the command line are in ``test_bad_library.py`` and ``te
 import numpy as np
 import pytest
 import yaml
+
 from harness import REPO, run_snakemake, stop, wait_for
 from meshes import (
     BAD_MESHES,
@@ -31,7 +32,6 @@ from meshes import (
     write_odd_mesh,
     write_off,
 )
-
 from pcgau.io import tablefiles
 
 TINY = {"bases": {"pcgau": {"q": 50, "sigma": 0.05}}, "k": 10, "methods": ["gt"], "figures": {"atoms": [1, 2]}}

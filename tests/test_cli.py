@@ -11,9 +11,9 @@ import os
 import h5py
 import numpy as np
 import pytest
+
 from harness import FAST_BASIS, run_pcgau
 from meshes import torus, write_ints, write_off
-
 from pcgau import cli as pcgau_cli
 from pcgau import registry
 from pcgau.cli import main

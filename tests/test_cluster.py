@@ -13,8 +13,8 @@ from collections import Counter
 from concurrent.futures import ThreadPoolExecutor
 
 import pytest
-from harness import REPO, TABLES, check_ok, merged, run_snakemake
 
+from harness import REPO, TABLES, check_ok, merged, run_snakemake
 from pcgau import workflow as wfc
 
 PROFILES = REPO / "profiles"

@@ -23,9 +23,9 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
-from meshes import grid, torus, torus_with_hole, write_obj, write_off, write_ply
 
 import pcgau
+from meshes import grid, torus, torus_with_hole, write_obj, write_off, write_ply
 from pcgau.synthetic import subdivide
 
 

@@ -12,8 +12,8 @@ import sys
 
 import numpy as np
 import pytest
-from meshes import torus, write_off
 
+from meshes import torus, write_off
 from pcgau import pipeline
 from pcgau.errors import InputError
 from pcgau.geometry.correspondence import Correspondence

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 import scipy.io
 import scipy.sparse.csgraph as csgraph
-from meshes import lumpy_torus, torus, write_off
 from scipy.spatial import cKDTree
 
 import pcgau
+from meshes import lumpy_torus, torus, write_off
 from pcgau.bases import pcgau as bases
 from pcgau.evaluation import metrics
 from pcgau.geometry import geodesics

@@ -118,7 +118,7 @@ def test_a_63k_vertex_pair_equals_brute_force(real):
     assert len(V) > 60_000
     _, PM = laplacian.lb_basis(V, F, 20)
     _, PN = laplacian.lb_basis(P, F, 20)
-    C = p2p.fmap_from_p2p(np.arange(len(V)), PM, PN, mesh.massmatrix(P, F))
+    C = p2p.fmap_from_p2p(np.arange(len(V)), PM, PN, laplacian.massmatrix(P, F))
     Y = PN[np.random.default_rng(1).choice(len(P), 4000, replace=False)]
     X = PM @ C.T
     assert len(X) * len(Y) > p2p.BRUTE_PAIRS

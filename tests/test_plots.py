@@ -13,8 +13,8 @@ import pytest
 from matplotlib import colors as mcolors
 from matplotlib import image as mimage
 from matplotlib import rcParams
-from meshes import torus
 
+from meshes import torus
 from pcgau import plots, registry
 from pcgau.evaluation import tables
 from pcgau.io import tablefiles
@@ -421,7 +421,6 @@ def artifacts(tmp_path, toy):
     """Shape, basis, metrics, map and pair-metrics files of three bases on two small tori, and
     the figure parameters of the workflow's plan."""
     from meshes import write_off
-
     from pcgau.geometry.shape import load_shape
     from pcgau.io.artifacts import write_shape
     from pcgau.io.store import write_artifact

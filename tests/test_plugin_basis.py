@@ -10,8 +10,8 @@ import os
 
 import numpy as np
 import pytest
-from harness import check_ok, merged, run_pcgau, run_snakemake, write_pair
 
+from harness import check_ok, merged, run_pcgau, run_snakemake, write_pair
 from pcgau import pipeline, registry
 from pcgau import workflow as wfc
 from pcgau.evaluation import metrics, tables

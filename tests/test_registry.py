@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+
 from harness import merged
 from meshes import torus, write_off
-
 from pcgau import cli, pipeline, registry
 from pcgau import workflow as wfc
 from pcgau.errors import InputError

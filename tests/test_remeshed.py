@@ -14,10 +14,10 @@ import warnings
 import numpy as np
 import pytest
 import scipy.sparse.linalg as sla
-from harness import TABLES, check_ok, run_pcgau, run_snakemake, warning_lines
-from meshes import cut_along
 from scipy.sparse.csgraph import dijkstra
 
+from harness import TABLES, check_ok, run_pcgau, run_snakemake, warning_lines
+from meshes import cut_along
 from pcgau.io import tablefiles
 
 REMESHED = ("tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023")

@@ -31,9 +31,9 @@ import h5py
 import numpy as np
 import pytest
 import yaml
-from harness import TABLES, check_ok, run_snakemake
 
 import pcgau
+from harness import TABLES, check_ok, run_snakemake
 from pcgau.io.store import file_digest, read_artifact
 
 # The smallest config that runs every stage: 2 shapes (one with its own connectivity), 1 pair.
@@ -320,7 +320,7 @@ def test_corrupted_cached_artifacts_stop_the_jobs_that_read_them(clean, tmp_path
     r = "results/synthetic"
     # read by the tables job (which reads the pair metrics before the shape metrics) and figures
     truncated = f"{r}/metrics/pairs/pose0__remesh0/lb_gt_k20.h5"
-    # read by fig_dirichlet (its only artifact of that kind), and by tables and other figures
+    # read by Figure 4 (its only artifact of that kind), and by tables and other figures
     flipped = f"{r}/metrics/shapes/pose0/lb_k20_s80_t10.h5"
     stat = {f: (work / f).stat() for f in (truncated, flipped)}
     data = (work / truncated).read_bytes()
@@ -342,7 +342,11 @@ def test_corrupted_cached_artifacts_stop_the_jobs_that_read_them(clean, tmp_path
     assert "Traceback" not in err
     for path, rule, problem in (
         (truncated, "tables", "unreadable or corrupted HDF5 artifact (cannot open as HDF5: truncated file"),
-        (flipped, "fig_dirichlet", "corrupted artifact: data of dataset(s) dirichlet differ from the digests"),
+        (
+            flipped,
+            "fig_dataset (fig4_dirichlet)",
+            "corrupted artifact: data of dataset(s) dirichlet differ from the digests",
+        ),
     ):
         lines = [ln for ln in err.splitlines() if ln.startswith(f"pcgau {rule}: ")]
         assert len(lines) == 1, err[-3000:]

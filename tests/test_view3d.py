@@ -10,10 +10,10 @@ import re
 
 import numpy as np
 import pytest
-from browser import BrowserError
 from matplotlib import image as mimage
-from meshes import lumpy_torus, torus
 
+from browser import BrowserError
+from meshes import lumpy_torus, torus
 from pcgau.plots import coordinate_colors, resolve_view, view_frame
 from pcgau.plots.view3d import view3d_data, view3d_html, write_view3d
 

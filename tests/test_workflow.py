@@ -21,8 +21,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from harness import DEFAULT_CONFIG, REPO, SNAKEFILE, TABLES, check_ok, merged, run_snakemake
 
+from harness import DEFAULT_CONFIG, REPO, SNAKEFILE, TABLES, check_ok, merged, run_snakemake
 from pcgau import workflow as wfc
 from pcgau.errors import InputError
 from pcgau.evaluation import relative, tables

@@ -7,8 +7,8 @@ import warnings
 
 import numpy as np
 import pytest
-from meshes import lumpy_torus
 
+from meshes import lumpy_torus
 from pcgau import pipeline
 from pcgau.bases.pcgau import pc_gau_basis
 from pcgau.errors import InputError

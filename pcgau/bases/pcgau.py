@@ -27,7 +27,7 @@ def check_sigma(sigma, n, q):
         raise InputError("sigma", f"must be a scalar or one value per vertex ({n}), got shape {s.shape}")
     if not np.isfinite(s).all() or (s <= 0).any():
         raise InputError(
-            "sigma", f"must be positive and finite, got {sigma if s.ndim == 0 else 'an array with min %g' % s.min()}"
+            "sigma", f"must be positive and finite, got {sigma if s.ndim == 0 else f'an array with min {s.min():g}'}"
         )
     return s
 

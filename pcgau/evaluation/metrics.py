@@ -8,6 +8,7 @@ that returns rows of it instead (see :func:`embedding_metrics`).
 
 import numpy as np
 
+from ..defaults import DEFAULTS as _D
 from ..geometry.laplacian import mass_vector
 
 
@@ -74,7 +75,7 @@ def relative_error(age_ours, age_lb):
     return (age_ours - age_lb) / age_lb
 
 
-def embedding_metrics(Phi, geodesics=None, s=80, t=10, chunk=512, vertices=None, mesh=None):
+def embedding_metrics(Phi, geodesics=None, s=_D["s"], t=_D["t"], chunk=512, vertices=None, mesh=None):
     """Per-vertex Dis, EGDC and MGD of the embedding ``Emb(x) = Phi[x]`` (section 3.3).
 
     As in the reference code, the neighbour lists include x itself (embedding and geodesic
@@ -105,7 +106,7 @@ def embedding_metrics(Phi, geodesics=None, s=80, t=10, chunk=512, vertices=None,
     return _embedding_metrics(Phi, geodesics, s, t, chunk, vertices, mesh, {})
 
 
-def embedding_metrics_sizes(atoms, ks, geodesics=None, s=80, t=10, chunk=512, vertices=None, mesh=None):
+def embedding_metrics_sizes(atoms, ks, geodesics=None, s=_D["s"], t=_D["t"], chunk=512, vertices=None, mesh=None):
     """:func:`embedding_metrics` of the first k atoms for each k of ``ks``: a list of its dicts,
     the values of :func:`embedding_metrics` at each k bit for bit.
 

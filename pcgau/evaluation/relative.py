@@ -129,7 +129,10 @@ def failed_summary(rows, bases=None):
         "(same dataset, method and k)"
     )
     if not comparisons:
-        return f"No pair has an AGE for a basis and the reference (no ground truth, or one basis): nothing to compare; {rule}."
+        return (
+            "No pair has an AGE for a basis and the reference (no ground truth, or one basis): "
+            f"nothing to compare; {rule}."
+        )
     if not failed:
         return f"No failed map among the {len(comparisons)} pairs compared; {rule}."
     counts = ", ".join(f"{_label(b)} {sum(r['failed'] == b for r in failed)}" for b in bases)

@@ -239,10 +239,10 @@ def table2(rows, bases=None):
             both = [(per[b][p], per[reference][p]) for p in pairs]
             re = [relative_error(a, r) for a, r in both]
             row[column] = {
-                "mre": lambda: mean(re),
-                "median_re": lambda: statistics.median(re) if re else None,
-                "min_re": lambda: min(re) if re else None,
-                "max_re": lambda: max(re) if re else None,
+                "mre": lambda re=re: mean(re),
+                "median_re": lambda re=re: statistics.median(re) if re else None,
+                "min_re": lambda re=re: min(re) if re else None,
+                "max_re": lambda re=re: max(re) if re else None,
             }[stat]()
         for b in bases[:-1]:
             row[f"failed_{b}"] = sum(per[b][p] > FAIL_RATIO * per[reference][p] for p in pairs)

@@ -44,7 +44,8 @@ def read_vts(path, n=None):
     if ids.min() < 1 or (n is not None and ids.max() > n):
         raise InputError(
             path,
-            f"vts indices must be 1-based vertex ids in 1..{n if n is not None else 'n'} (found {ids.min()}..{ids.max()})",
+            f"vts indices must be 1-based vertex ids in 1..{n if n is not None else 'n'} "
+            f"(found {ids.min()}..{ids.max()})",
         )
     return ids - 1
 
@@ -57,7 +58,8 @@ def read_map(path, n_source=None, n_target=None):
     if ids.min() < 0 or (n_source is not None and ids.max() >= n_source):
         raise InputError(
             path,
-            f"map indices must be 0-based source vertex ids in 0..{(n_source - 1) if n_source is not None else 'n-1'} (found {ids.min()}..{ids.max()})",
+            "map indices must be 0-based source vertex ids in "
+            f"0..{(n_source - 1) if n_source is not None else 'n-1'} (found {ids.min()}..{ids.max()})",
         )
     return ids
 
@@ -111,7 +113,8 @@ class Correspondence:
             return cls.from_vts(spec_M, spec_N, n_M, n_N)
         raise InputError(
             "correspondence",
-            f"unsupported pair of specs ({spec_M!r}, {spec_N!r}); use 'identity identity', two .vts paths, or 'map MAPFILE'",
+            f"unsupported pair of specs ({spec_M!r}, {spec_N!r}); "
+            "use 'identity identity', two .vts paths, or 'map MAPFILE'",
         )
 
     def landmarks(self, indices, name="landmarks"):
@@ -128,7 +131,8 @@ class Correspondence:
         if missing:
             raise InputError(
                 name,
-                f"vertex ids out of range or without correspondence: {missing[:5]} (target has {len(self.corr_N)} corresponded vertices)",
+                f"vertex ids out of range or without correspondence: {missing[:5]} "
+                f"(target has {len(self.corr_N)} corresponded vertices)",
             )
         rows = np.array([pos[int(i)] for i in idx])
         return self.corr_M[rows], self.corr_N[rows]

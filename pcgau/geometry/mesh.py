@@ -260,6 +260,7 @@ def check_connected(V, F, name="mesh"):
         sizes = np.sort(np.bincount(labels))[::-1]
         raise InputError(
             name,
-            f"mesh is disconnected ({count} components of {', '.join(map(str, sizes[:4]))}{'...' if count > 4 else ''} vertices); "
+            f"mesh is disconnected ({count} components of "
+            f"{', '.join(map(str, sizes[:4]))}{'...' if count > 4 else ''} vertices); "
             "keep its largest component (pcgau basis --largest-component, pcgau.largest_component) or repair the file",
         )

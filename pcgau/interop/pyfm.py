@@ -89,7 +89,7 @@ def _pyfm():
     return pyFM
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _basis_trimesh_class():
     TriMesh = _pyfm().mesh.TriMesh
 
@@ -215,7 +215,7 @@ def _values(Phi, stiffness, values):
 
 
 def lb_descriptors(mesh1, mesh2, **preprocess):
-    """pyFM's own descriptors (WKS or HKS, with landmarks if given) from LB eigenpairs of the two
+    """PyFM's own descriptors (WKS or HKS, with landmarks if given) from LB eigenpairs of the two
     meshes' geometry, whatever basis the meshes carry.
 
     ``preprocess`` are the keywords of pyFM's ``FunctionalMapping.preprocess`` (``n_descr``,

@@ -14,10 +14,10 @@ from .p2p import p2p_from_fmap
 
 
 def fmap_from_pairs(idx_M, idx_N, Phi_M, Phi_N):
-    """C from sparse corresponding pairs (M[idx_M[r]] ~ N[idx_N[r]]) by least squares.
+    r"""C from sparse corresponding pairs (M[idx_M[r]] ~ N[idx_N[r]]) by least squares.
 
     Solves ``min_C || Phi_N[idx_N] C - Phi_M[idx_M] ||_F`` (the reference code's
-    ``Phi_N(T,:) \\ Phi_M(T,:)``). Needs at least k_N pairs. Returns (k_N, k_M).
+    ``Phi_N(T,:) \ Phi_M(T,:)``). Needs at least k_N pairs. Returns (k_N, k_M).
     """
     C, *_ = np.linalg.lstsq(Phi_N[np.asarray(idx_N)], Phi_M[np.asarray(idx_M)], rcond=None)
     return C

@@ -83,7 +83,8 @@ def run_zoomout(
     upsample=_D["upsample"],
     final_iters=_D["final_iters"],
 ):
-    """Method ``zoomout``: NO17 at k0, then ZoomOut to k, upsampled as ``upsample`` says (see :func:`pcgau.pipeline.match`)."""
+    """Method ``zoomout``: NO17 at k0, then ZoomOut to k, upsampled as ``upsample`` says (see
+    :func:`pcgau.pipeline.match`)."""
     return run_zoomout_sizes(
         M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters
     )[0]

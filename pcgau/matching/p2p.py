@@ -25,7 +25,6 @@ def _brute(X, Y, chunk_bytes=8 << 20):
     (a few percent) are computed again in float64, and the rows still tied there go to
     :func:`_settle`.
     """
-    d = X.shape[1]
     xx = np.einsum("ij,ij->i", X, X)
     Xa = np.ascontiguousarray(np.hstack([-2.0 * X, xx[:, None]]).T)
     Ya = np.hstack([Y, np.ones((Y.shape[0], 1))])
@@ -93,15 +92,16 @@ def _settle(X, Y, q, j):
 def nearest_neighbors(X, Y):
     """For each row of ``Y``, the index of its nearest row of ``X`` (Euclidean).
 
-    Exact (ties to the lowest index): the same answer as a float64 brute-force search (a
-    float32 value decides only where its proven error bound separates the best point). Up to ``BRUTE_PAIRS`` pairs it is one blocked
-    matrix product (:func:`_brute`). Above, the search is pruned without approximation
-    (:func:`_pruned`): ``X`` is cut into about ``2 sqrt(m)`` clusters around sampled rows of
-    ``X``; a query is compared first with the members of its nearest centre's cluster,
-    which bounds its nearest distance ``u``, then only with the clusters whose ball (centre
-    ``c``, radius ``r``) may hold a closer point, ``|y - c| - r <= u`` (with a margin for
-    rounding). A spectral embedding of a surface is a two-dimensional sheet, so few clusters
-    pass; if too many would (over 30% of the pairs), the blocked product is used instead.
+    Exact (ties to the lowest index): the same answer as a float64 brute-force search (a float32
+    value decides only where its proven error bound separates the best point). Up to
+    ``BRUTE_PAIRS`` pairs it is one blocked matrix product (:func:`_brute`). Above, the search
+    is pruned without approximation (:func:`_pruned`): ``X`` is cut into about ``2 sqrt(m)``
+    clusters around sampled rows of ``X``; a query is compared first with the members of its
+    nearest centre's cluster, which bounds its nearest distance ``u``, then only with the
+    clusters whose ball (centre ``c``, radius ``r``) may hold a closer point,
+    ``|y - c| - r <= u`` (with a margin for rounding). A spectral embedding of a surface is a
+    two-dimensional sheet, so few clusters pass; if too many would (over 30% of the pairs), the
+    blocked product is used instead.
 
     Parameters
     ----------

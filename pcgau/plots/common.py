@@ -11,8 +11,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib import colors as mcolors  # noqa: E402
 
 from .. import registry  # noqa: E402
+from ..defaults import DEFAULTS  # noqa: E402
 
-DPI = 200
+DPI = DEFAULTS["dpi"]
 """Resolution of the PNG files (and of the meshes, rasterized, in the PDF and SVG files)."""
 FORMATS = ("png", "pdf", "svg")
 """The file formats a figure can be written in, by the file's extension."""

@@ -8,8 +8,9 @@ six directions ``x, y, z, -x, -y, -z``. The rule is about standing figures, huma
   side by side, so the slabs above the ground cut the mesh into two (a human) or four (a
   quadruped) separate parts, over the legs' whole length. The axis chosen is the one along which
   such a run of slabs in several parts, starting at one end (or a little above it: a foot
-  lifted), is the longest (in units of ``sqrt(area)``). A human's longest extent is head to feet, but a quadruped's is head to
-  tail; neither the longest extent nor the principal axes tell them apart, the legs do.
+  lifted), is the longest (in units of ``sqrt(area)``). A human's longest extent is head to
+  feet, but a quadruped's is head to tail; neither the longest extent nor the principal axes
+  tell them apart, the legs do.
 - **the sign: the heavy body on top of thin legs.** Along the axis, the upper third of the
   extent holds more of the area than the lower third (torso and head above the legs). When the
   two differ by less than :data:`MASS_MARGIN` of the area (a rearing animal, a galloping one),

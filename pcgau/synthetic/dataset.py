@@ -96,8 +96,8 @@ def make_dataset(seed=0, n_poses=4, n_remeshed=1, resolution=DEFAULT_RESOLUTION)
 def off_text(V, F):
     """An OFF file's text with fixed formatting (``%.9g``), so equal arrays give equal bytes."""
     lines = ["OFF", f"{len(V)} {len(F)} 0"]
-    lines += ["%.9g %.9g %.9g" % tuple(v) for v in np.asarray(V, np.float64)]
-    lines += ["3 %d %d %d" % tuple(f) for f in np.asarray(F, np.int64)]
+    lines += [f"{x:.9g} {y:.9g} {z:.9g}" for x, y, z in np.asarray(V, np.float64)]
+    lines += [f"3 {a:d} {b:d} {c:d}" for a, b, c in np.asarray(F, np.int64)]
     return "\n".join(lines) + "\n"
 
 

@@ -18,10 +18,10 @@ The Snakefile calls :func:`make_plan`; the rules (``workflow/rules/*.smk``) read
 :data:`PATHS`; the job scripts (``workflow/scripts/*.py``) use :mod:`~pcgau.workflow.job`.
 """
 
+from .build import make_plan
 from .config import ConfigError, schema_error_line
 from .datasets import Dataset
 from .paths import PATHS
-from .build import make_plan
 from .plan import Plan
 from .resources import resources_mb
 from .settings import Setting

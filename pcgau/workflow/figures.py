@@ -19,7 +19,6 @@ from ..figures.common import map_files
 from .paths import PATHS
 from .resources import view3d_mb
 
-
 RULE_FIGURES = {  # the figures drawn by a rule of their own (workflow/rules/figures.smk), by their captions' names
     "relative_error": "Relative error per pair",
     "sweep": "AGE against {param}",  # the swept parameter's wildcard

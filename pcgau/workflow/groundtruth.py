@@ -24,7 +24,7 @@ def _check_identity(key, ds, cache):
         a, b = ds.meshes[first], ds.meshes[s]
         if ds.n[s] == ds.n[first] and cache.faces(b) == cache.faces(a):
             continue
-        problem, note = identity_problem(a, b, ds.n[first], ds.n[s], lambda: cache.shared_triangles(a, b))
+        problem, note = identity_problem(a, b, ds.n[first], ds.n[s], lambda a=a, b=b: cache.shared_triangles(a, b))
         if problem:
             raise ConfigError(key, f"{problem}; give vts or map files instead")
         if note:
@@ -63,7 +63,8 @@ def _maps(key, pattern, pairs):
     if not templated and len(pairs) > 1:
         raise ConfigError(
             key,
-            f"a single map file serves one pair, but {len(pairs)} pairs are selected; use {{source}} and {{target}} in the pattern or list the pair",
+            f"a single map file serves one pair, but {len(pairs)} pairs are selected; "
+            "use {source} and {target} in the pattern or list the pair",
         )
     out = {}
     for a, b in pairs:
@@ -118,7 +119,8 @@ def _check_landmarks(key, ds, rows=None):
         if ds.correspondence == "vts" and rows is not None and max(ds.landmarks) >= rows:
             raise ConfigError(
                 key,
-                f"vts row {max(ds.landmarks)} out of range: the .vts files have {rows} rows (0-based rows 0..{rows - 1})",
+                f"vts row {max(ds.landmarks)} out of range: "
+                f"the .vts files have {rows} rows (0-based rows 0..{rows - 1})",
             )
     for s, v in values:
         n = ds.n.get(s)
@@ -143,7 +145,8 @@ def _check_vts(key, ds):
         b = min(rows, key=lambda s: (rows[s] == counts[-1], s))
         raise ConfigError(
             key,
-            f"{ds.vts(b)} has {rows[b]} rows but {ds.vts(a)} has {rows[a]}: .vts files must list the same template points",
+            f"{ds.vts(b)} has {rows[b]} rows but {ds.vts(a)} has {rows[a]}: "
+            ".vts files must list the same template points",
         )
     return counts[0]
 

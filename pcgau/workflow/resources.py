@@ -7,15 +7,19 @@ fills in a job's mesh size, q and k.
 """
 
 from .. import registry
+from ..defaults import DEFAULTS
 
 
-def resources_mb(stage, n=None, q=registry.DEFAULTS["q"], k=200, max_full=12000, params=None):
+def resources_mb(
+    stage, n=None, q=DEFAULTS["q"], k=DEFAULTS["n_lb"], max_full=DEFAULTS["full_geodesics_max_n"], params=None
+):
     """A memory estimate (MB) for one job of ``stage`` on a mesh of ``n`` vertices.
 
     ``q`` Gaussians, ``k`` atoms (or LB eigenpairs), evaluation matrices kept in full up to
-    ``max_full`` vertices; ``params``, a basis job's parameters, go to its memory model. Generous by design: Python with numpy, scipy and h5py takes about
-    300 MB before any data. Used as the rules' ``mem_mb`` so that a cluster executor (SLURM,
-    Kubernetes) can place the jobs; an unknown ``n`` is taken as 20000.
+    ``max_full`` vertices; ``params``, a basis job's parameters, go to its memory model.
+    Generous by design: Python with numpy, scipy and h5py takes about 300 MB before any data.
+    Used as the rules' ``mem_mb`` so that a cluster executor (SLURM, Kubernetes) can place the
+    jobs; an unknown ``n`` is taken as 20000.
     """
     n = int(n or 20000)
     full = n <= max_full

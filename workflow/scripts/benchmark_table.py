@@ -21,7 +21,8 @@ with one_line_errors("benchmark_table", snakemake.log), atomic_dir(os.path.dirna
         list(tablefiles.BENCHMARK_COLUMNS),
         os.path.join(tmp, "benchmarks"),
         "Benchmarks: this run's jobs, per rule",
-        "Wall-clock seconds (total, median and largest over the rule's jobs) and the largest peak resident memory (MB) of "
+        "Wall-clock seconds (total, median and largest over the rule's jobs) "
+        "and the largest peak resident memory (MB) of "
         "the jobs of this config's run, from their Snakemake benchmark files; a job that an earlier run of the same "
         "config made and this one did not rerun counts with its time then. Not counted: this table's job and the time "
         "figure's, which run after it.",

@@ -21,7 +21,10 @@ with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as t
     records = [read_artifact(f)[1] for f in snakemake.input]
     pairs = tables.pair_rows([r for r in records if r.get("stage") in ("pair_metrics", "fmap")], bases)
     shapes = tables.shape_rows([r for r in records if r.get("stage") == "shape_metrics"], bases)
-    stem = lambda path: os.path.join(tmp, os.path.basename(path).rsplit(".", 1)[0])
+
+    def stem(path):
+        return os.path.join(tmp, os.path.basename(path).rsplit(".", 1)[0])
+
     label = {b: registry.basis(b).label for b in bases}
     compared = ", ".join(label[b] for b in bases[:-1]) or "no other basis"
     tablefiles.write_table(
@@ -29,7 +32,8 @@ with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as t
         tables.pair_columns(bases),
         stem(out.pairs_csv),
         "Pairs: average geodesic error per pair, basis, method and parameters",
-        "AGE is the mean geodesic error on the source (unit area) at the ground-truth points; empty without ground truth. "
+        "AGE is the mean geodesic error on the source (unit area) at the ground-truth points; "
+        "empty without ground truth. "
         "setting: the basis and its parameters, as in the file names.",
     )
     tablefiles.write_table(
@@ -52,8 +56,10 @@ with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as t
         tables.table2_columns(bases),
         stem(out.table2_csv),
         f"Table 2: mean AGE of {', '.join(label.values())} and mean relative error against {label[ref]}",
-        f"mre = mean over pairs of RE = (AGE - AGE_{ref}) / AGE_{ref} for {compared}; negative means better than {label[ref]}. "
-        "median_re, min_re, max_re: the distribution of RE over the pairs (max_re: the basis's worst pair); suffixed by the basis "
+        f"mre = mean over pairs of RE = (AGE - AGE_{ref}) / AGE_{ref} for {compared}; "
+        f"negative means better than {label[ref]}. "
+        "median_re, min_re, max_re: the distribution of RE over the pairs (max_re: the basis's worst pair); "
+        "suffixed by the basis "
         f"when several are compared. failed_<basis>: pairs where that basis's AGE exceeds {ratio} x the reference's "
         f"(for {label[ref]}: {ratio} x the best other basis's); failed.csv names them.",
     )
@@ -62,8 +68,10 @@ with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as t
         relative.comparison_columns(bases),
         stem(out.failed_csv),
         "Failed maps: pairs where one basis's AGE far exceeds the other's",
-        f"One row per failed map: the AGE of the failed basis > {ratio} x the other's (a basis against {label[ref]}), same dataset, method and k. "
-        f"re = (AGE - AGE_{ref}) / AGE_{ref}; ratio = the worse AGE over the better one; failed = the basis whose map failed.",
+        f"One row per failed map: the AGE of the failed basis > {ratio} x the other's "
+        f"(a basis against {label[ref]}), same dataset, method and k. "
+        f"re = (AGE - AGE_{ref}) / AGE_{ref}; ratio = the worse AGE over the better one; "
+        "failed = the basis whose map failed.",
         summary=relative.failed_summary(pairs, bases),
     )
     p = snakemake.params
@@ -73,7 +81,8 @@ with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as t
         columns,
         stem(out.per_pair_csv),
         "Per pair: the AGE of each basis and method, and the pair's Figure 1",
-        f"One row per pair of each dataset, in the order of its pairs: age_<basis>_<method> at k={p.k} and each basis's "
+        f"One row per pair of each dataset, in the order of its pairs: age_<basis>_<method> at k={p.k} "
+        "and each basis's "
         "first setting (Figure 1's parameters; pairs.csv has every setting and k), empty without ground truth; "
         "figure1: the pair's Figure 1 file (empty for a pair past figures.pairs), a link from results/tables/.",
         links={"figure1": lambda path: os.path.relpath(path, folder)},
