@@ -40,7 +40,7 @@ __all__ = [
     "BUILTINS", "DEFAULTS", "LB", "PLUGINS_ENV", "UPSAMPLE", "Basis", "Built", "Figure", "Method", "Metric", "Param",
     "basis", "basis_names", "bases", "entries", "figure", "figures", "fmt_number", "load_plugins", "method",
     "method_names", "methods", "metric", "metrics", "param_names", "positive_finite", "positive_int", "register",
-    "register_basis", "register_method", "registered", "unregister",
+    "registered", "unregister",
 ]  # fmt: skip
 
 BUILTINS = (
@@ -297,9 +297,6 @@ def register(entry):
     _ORDER[(kind, entry.name)] = (rank, len(_ORDER))
     table[entry.name] = entry
     return entry
-
-
-register_basis = register_method = register  # the names of before: one function for every kind
 
 
 def unregister(entry):

@@ -97,7 +97,7 @@ class Plan(FigureWiring):
 
     def q_value(self, text):
         """The q of the FPS and geodesics files named ``..._q<text>``."""
-        return next(q for q in self.qs if str(q) == text)
+        return {str(q): q for q in self.qs}[text]
 
     def zoomout_extra_inputs(self, dataset, shape, slug):
         """Basis files a ZoomOut job needs beyond its own basis: the LB basis under ``lb`` and
