@@ -37,9 +37,8 @@ from pcgau import pipeline, registry
 from pcgau.evaluation import metrics
 from pcgau.evaluation.tables import FAIL_RATIO
 from pcgau.geometry import geodesics
-from pcgau.geometry.correspondence import Correspondence
+from pcgau.geometry.correspondence import Correspondence, landmark_pairs
 from pcgau.geometry.shape import load_shape
-from pcgau.io.artifacts import landmark_pairs
 
 FAUST = ["tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023"]
 LANDMARKS = [500, 1500, 2500, 3500, 4500, 5500]  # vertex ids (FAUST registrations)

@@ -34,8 +34,8 @@ import numpy as np
 from pcgau import pipeline
 from pcgau.evaluation import metrics
 from pcgau.evaluation.tables import FAIL_RATIO
+from pcgau.geometry.correspondence import landmark_pairs
 from pcgau.geometry.shape import load_shape
-from pcgau.io.artifacts import landmark_pairs
 from pcgau.matching import fmaps
 from pcgau.matching.descriptors import no17_descriptors
 

@@ -28,7 +28,7 @@ from .cliparser import UsageError, values_of
 from .defaults import DEFAULTS, LB
 from .errors import InputError, MeshWarning, check_positive_int
 from .evaluation import metrics
-from .geometry.correspondence import Correspondence, identity_problem
+from .geometry.correspondence import Correspondence, identity_problem, landmark_pairs
 from .geometry.shape import load_shape
 from .io import store
 
@@ -144,13 +144,14 @@ def correspondence(specs, M, N, paths):
     return Correspondence.from_specs(specs[0], specs[1], M.n, N.n)
 
 
-def landmark_pairs(indices, corr):
-    """Landmark vertex pairs (lm_M, lm_N) from indices into the correspondence, or ()."""
+def landmarks_of(indices, corr):
+    """Landmark vertex pairs (lm_M, lm_N) from ``--landmarks``, indices into the correspondence
+    (:func:`pcgau.geometry.correspondence.landmark_pairs`, as the workflow's), or ()."""
     if not indices:
         return ()
     if corr is None:
         raise InputError("landmarks", "landmarks index the correspondence: give --correspondence too")
-    return corr.landmarks(indices)
+    return landmark_pairs({"indices": indices}, corr)
 
 
 def check_match(args, method, params, M, N, landmarks):
@@ -173,7 +174,7 @@ def cmd_match(args):
             f"{args.method} needs a ground-truth correspondence "
             "(--correspondence identity identity, two .vts files, or map MAPFILE)",
         )
-    landmarks = landmark_pairs(args.landmarks, corr)
+    landmarks = landmarks_of(args.landmarks, corr)
     params = pipeline.method_params(args.method, values_of(method, args))
     basis_params = values_of(registry.basis(args.basis), args)
     check_basis_params(args.basis, args.k, basis_params, [M, N], paths)

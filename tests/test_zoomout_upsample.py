@@ -160,7 +160,7 @@ def test_remeshed_auto_keeps_the_better_path_where_one_fails(tree_pair):
     leak (no ground truth), keeps the LB path, and ends within 1.1 x LB.
     The candidates are built here as match builds them (checked on a small mesh above), so that
     each ZoomOut runs once."""
-    from pcgau.io.artifacts import landmark_pairs
+    from pcgau.geometry.correspondence import landmark_pairs
 
     M, N, corr, bases = tree_pair
     lm = landmark_pairs({"fps": 6}, corr, M)

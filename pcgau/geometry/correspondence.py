@@ -165,3 +165,43 @@ def identity_problem(a, b, n_a, n_b, shared):
             "the vertex order is taken as the correspondence"
         )
     return None, None
+
+
+def of_kind(kind, files, n_M, n_N):
+    """The ground truth of a pair as a dataset of the workflow gives it: ``identity``, ``vts``
+    (files: the two .vts), ``map`` (the map file) or ``none`` (returns None)."""
+    if kind == "none":
+        return None
+    if kind == "identity":
+        return Correspondence.identity(n_M, n_N)
+    if kind == "vts":
+        return Correspondence.from_vts(files[0], files[1], n_M, n_N)
+    if kind == "map":
+        return Correspondence.from_map(files[0], n_M, n_N)
+    raise InputError("correspondence", f"unknown kind {kind!r}")
+
+
+def landmark_pairs(spec, corr=None, source=None):
+    """Landmark vertex ids (lm_M, lm_N) of a pair, each (p,) int64, from a spec:
+
+    - None: no landmarks;
+    - ``{"indices": [...]}``: indices resolved through ``corr`` (vertex ids for identity, rows
+      for vts, target vertex ids for map; :meth:`Correspondence.landmarks`);
+    - ``{"M": [...], "N": [...]}``: vertex ids on each shape;
+    - ``{"fps": N}``: N corresponded points spread by Euclidean farthest point sampling on the
+      ``source`` Shape (deterministic).
+
+    The command line's ``--landmarks`` and the workflow's ``landmarks`` both come here.
+    """
+    from .sampling import fps_euclidean
+
+    if not spec:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    if "M" in spec:
+        return np.asarray(spec["M"], np.int64), np.asarray(spec["N"], np.int64)
+    if corr is None:
+        raise InputError("landmarks", "landmarks given as indices or {fps: N} need a correspondence")
+    if "fps" in spec:
+        rows = fps_euclidean(source.V[corr.corr_M], spec["fps"])
+        return corr.corr_M[rows], corr.corr_N[rows]
+    return corr.landmarks(spec["indices"])

@@ -10,7 +10,6 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..errors import InputError
-from ..geometry.correspondence import Correspondence
 from ..geometry.shape import Shape
 from .store import read_artifact, write_artifact
 
@@ -54,44 +53,6 @@ def with_lb(shape, lb_path):
     Phi, evals, _ = read_basis(lb_path)
     shape.set_lb(evals, Phi)
     return shape
-
-
-def correspondence(kind, files, n_M, n_N):
-    """The ground truth of a pair: ``identity``, ``vts`` (files: the two .vts), ``map`` (the map
-    file) or ``none`` (returns None)."""
-    if kind == "none":
-        return None
-    if kind == "identity":
-        return Correspondence.identity(n_M, n_N)
-    if kind == "vts":
-        return Correspondence.from_vts(files[0], files[1], n_M, n_N)
-    if kind == "map":
-        return Correspondence.from_map(files[0], n_M, n_N)
-    raise InputError("correspondence", f"unknown kind {kind!r}")
-
-
-def landmark_pairs(spec, corr=None, source=None):
-    """Landmark vertex ids (lm_M, lm_N) of a pair, each (p,) int64, from a spec:
-
-    - None: no landmarks;
-    - ``{"indices": [...]}``: indices resolved through ``corr`` (vertex ids for identity, rows
-      for vts, target vertex ids for map; :meth:`Correspondence.landmarks`);
-    - ``{"M": [...], "N": [...]}``: vertex ids on each shape;
-    - ``{"fps": N}``: N corresponded points spread by Euclidean farthest point sampling on the
-      ``source`` Shape (deterministic).
-    """
-    from ..geometry.sampling import fps_euclidean
-
-    if not spec:
-        return np.zeros(0, np.int64), np.zeros(0, np.int64)
-    if "M" in spec:
-        return np.asarray(spec["M"], np.int64), np.asarray(spec["N"], np.int64)
-    if corr is None:
-        raise InputError("landmarks", "landmarks given as indices or {fps: N} need a correspondence")
-    if "fps" in spec:
-        rows = fps_euclidean(source.V[corr.corr_M], spec["fps"])
-        return corr.corr_M[rows], corr.corr_N[rows]
-    return corr.landmarks(spec["indices"])
 
 
 def write_evalgeo(path, shape, max_n, workers=None, params=None, inputs=()):

@@ -75,7 +75,7 @@ class Dataset:
 
     def landmark_spec(self, source, target):
         """The landmarks of a pair as the descriptor stage takes them (see
-        :func:`pcgau.io.artifacts.landmark_pairs`): None, ``{"fps": N}``, ``{"indices": [...]}``
+        :func:`pcgau.geometry.correspondence.landmark_pairs`): None, ``{"fps": N}``, ``{"indices": [...]}``
         (resolved through the correspondence) or ``{"M": [...], "N": [...]}`` (vertex ids)."""
         lm = self.landmarks
         if lm is None:

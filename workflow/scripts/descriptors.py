@@ -1,6 +1,7 @@
 """Stage 5 adapter: NO17 descriptors of a pair from ``params.n_lb`` LB eigenpairs and landmarks."""
 
-from pcgau.io.artifacts import correspondence, landmark_pairs, read_basis, read_shape
+from pcgau.geometry.correspondence import landmark_pairs, of_kind
+from pcgau.io.artifacts import read_basis, read_shape
 from pcgau.io.store import write_artifact
 from pcgau.matching.descriptors import no17_descriptors
 from pcgau.workflow.job import one_line_errors, provenance
@@ -10,7 +11,7 @@ with one_line_errors("descriptors", snakemake.log):
     M, N = read_shape(inp.source), read_shape(inp.target)
     Phi_M, ev_M, _ = read_basis(inp.lb_source, p.n_lb)
     Phi_N, ev_N, _ = read_basis(inp.lb_target, p.n_lb)
-    corr = correspondence(p.correspondence, inp.corr, M.n, N.n)
+    corr = of_kind(p.correspondence, inp.corr, M.n, N.n)
     lm_M, lm_N = landmark_pairs(p.landmarks, corr, M)
     desc_M, desc_N = no17_descriptors((ev_M, Phi_M), (ev_N, Phi_N), M.mass, lm_M, lm_N)
     write_artifact(

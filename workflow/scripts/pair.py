@@ -11,7 +11,8 @@ pcgau.pipeline.evaluate.
 """
 
 from pcgau import pipeline, registry
-from pcgau.io.artifacts import correspondence, evaluation_geodesics, read_basis, read_shape, with_lb
+from pcgau.geometry.correspondence import of_kind
+from pcgau.io.artifacts import evaluation_geodesics, read_basis, read_shape, with_lb
 from pcgau.io.store import read_artifact, write_artifact
 from pcgau.workflow.job import one_line_errors, provenance
 
@@ -22,7 +23,7 @@ with one_line_errors(snakemake.rule, snakemake.log):
     M, N = read_shape(inp.source), read_shape(inp.target)
     PM, _, _ = read_basis(inp.basis_source, kmax)
     PN, _, _ = read_basis(inp.basis_target, kmax)
-    corr = correspondence(p.correspondence, inp.corr, M.n, N.n)
+    corr = of_kind(p.correspondence, inp.corr, M.n, N.n)
     method = registry.method(wc.method)
     descriptors = None
     if method.needs_descriptors:
