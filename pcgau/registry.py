@@ -50,6 +50,7 @@ BUILTINS = (
     "pcgau.bases.auto",
     "pcgau.matching.methods",
     "pcgau.evaluation.shape_metrics",
+    "pcgau.evaluation.pair_metrics",
     "pcgau.figures.transfer",
     "pcgau.figures.atoms",
     "pcgau.figures.dirichlet",
@@ -198,13 +199,16 @@ class Method:
 
 @dataclass(frozen=True)
 class Metric:
-    """A metric of a basis on one shape (``scope="shape"``), computed by the workflow's
-    ``shape_metrics`` job and tabulated in ``shapes.csv`` (and Table 1 for ``table1`` columns).
+    """A metric of a basis on one shape (``scope="shape"``: the workflow's ``shape_metrics`` job,
+    ``shapes.csv``, and Table 1 for ``table1`` columns) or of a map between a pair
+    (``scope="pair"``: the ``pair`` job, ``pairs.csv``).
 
-    compute : ``(ctx, ks, **params) -> [(arrays, values) per k]``: ``ctx`` a
+    compute : shape: ``(ctx, ks, **params) -> [(arrays, values) per k]``, ``ctx`` a
         :class:`pcgau.evaluation.shape_metrics.ShapeContext` (the shape, the atoms, the evaluation
-        geodesics); ``arrays`` are per-vertex (or per-atom) datasets of the artifact, ``values``
-        one number per column
+        geodesics); pair: ``(ctx, **params) -> (arrays, values)``, ``ctx`` a
+        :class:`pcgau.evaluation.pair_metrics.PairContext` (the shapes, the map, the ground
+        truth, the evaluation geodesics). ``arrays`` are datasets of the artifact (per vertex,
+        atom or corresponded point), ``values`` one number per column
     columns : the table columns of ``values``, in order
     caption : what the columns are, one clause of the table's description
     params : its :class:`Param` (``config`` keys under ``metrics:``)

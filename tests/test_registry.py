@@ -198,3 +198,28 @@ def test_a_method_that_needs_descriptors_gets_lb_eigenpairs_and_landmarks():
         ds = wfc.make_plan(dict(config, methods=["gt", "toydescr"])).datasets["synthetic"]
         assert ds.methods == ["gt"] and "ToyD skipped: no landmarks given" in ds.notes
     assert "toydescr" not in registry.method_names()
+
+
+def test_a_pair_metric_is_a_column_of_the_pairs_table():
+    """A pair metric registered from a test: computed beside the AGE for a map, and a column of
+    pairs.csv after it; gone with its entry."""
+    from pcgau.evaluation import pair_metrics, tables
+    from pcgau.geometry.correspondence import Correspondence
+    from pcgau.geometry.shape import Shape
+
+    def hits(ctx):
+        exact = ctx.p2p[ctx.corr.corr_N] == ctx.corr.corr_M
+        return {"hit": exact}, {"hits": float(exact.mean())}
+
+    V, F = torus()
+    M = Shape("t", V, F)
+    corr = Correspondence.identity(M.n, M.n)
+    p2p = np.arange(M.n)
+    p2p[: M.n // 4] = (p2p[: M.n // 4] + 1) % M.n  # a quarter of the points one vertex off
+    metric = registry.Metric("hits", hits, ("hits",), "share of exact hits", scope="pair")
+    with registry.registered(metric):
+        assert tables.pair_columns(["lb"])[5:8] == ("method", "age", "hits")
+        arrays, values = pair_metrics.compute_all(pair_metrics.PairContext(M, M, p2p, corr))
+        assert values["hits"] == 0.75 and values["age"] > 0 and values["points"] == M.n
+        assert set(arrays) == {"error", "corr_M", "corr_N", "hit"} and arrays["hit"].sum() == M.n - M.n // 4
+    assert tables.pair_columns(["lb"])[5:8] == ("method", "age", "k")

@@ -73,9 +73,20 @@ def _params_of(row):
     return {p.name: row.get(p.name) for p in (spec.grid_params if spec else ())}
 
 
+def pair_metric_columns():
+    """The columns of the registered pair metrics (:mod:`pcgau.evaluation.pair_metrics`): ``age``, ..."""
+    return tuple(c for m in registry.metrics("pair") for c in m.columns)
+
+
+def pairs_caption():
+    """What the pair metrics' columns are: each one's caption, in order."""
+    return "; ".join(m.caption for m in registry.metrics("pair"))
+
+
 def pair_columns(bases):
     """Columns of the pairs table for ``bases``."""
-    return ("dataset", "source", "target", "basis", "setting", "method", "age", "k") + tuple(param_names(bases))
+    head = ("dataset", "source", "target", "basis", "setting", "method")
+    return head + pair_metric_columns() + ("k",) + tuple(param_names(bases))
 
 
 def shape_columns(bases):

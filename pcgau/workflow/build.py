@@ -98,7 +98,7 @@ def config_values(config):
     """``{(section, key): value}`` of every parameter of a registered method or metric that has a
     config key (``zoomout.k0``, ``no17.icp``, ``metrics.s``; a plug-in's own), each checked by its Param."""
     values = {}
-    for m in registry.methods() + registry.metrics("shape"):
+    for m in registry.methods() + registry.metrics("shape") + registry.metrics("pair"):
         for p in m.params:
             if p.config and p.config not in values:
                 section, key = p.config

@@ -60,9 +60,10 @@ class Plan(FigureWiring):
     def t(self):
         return self.values[("metrics", "t")]
 
-    def metric_params(self):
-        """``{metric: {param: value}}`` of the registered shape metrics, as the config sets them."""
-        return {m.name: {p.name: self.values[p.config] for p in m.params} for m in registry.metrics("shape")}
+    def metric_params(self, scope="shape"):
+        """``{metric: {param: value}}`` of the registered metrics of ``scope`` (shape or pair), as
+        the config sets them."""
+        return {m.name: {p.name: self.values[p.config] for p in m.params} for m in registry.metrics(scope)}
 
     @property
     def k0(self):

@@ -26,7 +26,7 @@ def config_schema(base):
             "description": f"{b.label}: its parameters (each a value or a list: a grid), or false to leave it out",
             "properties": {p.name: p.schema(grid=True) for p in b.grid_params},
         }
-    for entry in registry.methods() + registry.metrics("shape"):
+    for entry in registry.methods() + registry.metrics("shape") + registry.metrics("pair"):
         for p in entry.params:
             if p.config:
                 section, key = p.config

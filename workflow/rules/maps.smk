@@ -11,6 +11,7 @@ PAIR_PARAMS = dict(  # the values the job computes with; only the method's own, 
     method=lambda wc: plan.method_params(wc.method),
     setting=lambda wc: plan.setting(wc.basis).as_job(),
     ks=plan.ks,
+    pair_metrics=plan.metric_params("pair"),  # {metric: {param: value}} (with ground truth)
 )
 
 

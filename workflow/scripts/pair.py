@@ -6,11 +6,13 @@ One artifact per k; the outputs are named ``fmap_k<k>`` and ``pair_metrics_k<k>`
 pcgau.pipeline.match_sizes with what the method declares (pcgau.registry): the ground truth
 (``needs_gt``), the descriptors stored by the descriptor stage (``needs_descriptors``), and its
 parameters as the plan holds them (``params.method``; ZoomOut under ``zoomout.upsample`` lb/auto:
-the LB eigenpairs, and LB's second path, come from the basis stage's files). Metrics:
-pcgau.pipeline.evaluate.
+the LB eigenpairs, and LB's second path, come from the basis stage's files). Metrics: every
+registered pair metric (pcgau.evaluation.pair_metrics: the AGE, a plug-in's own), with its
+parameters as the plan holds them (``params.pair_metrics``).
 """
 
 from pcgau import pipeline, registry
+from pcgau.evaluation.pair_metrics import PairContext, compute_all
 from pcgau.geometry.correspondence import of_kind
 from pcgau.io.artifacts import evaluation_geodesics, read_basis, read_shape, with_lb
 from pcgau.io.store import read_artifact, write_artifact
@@ -49,13 +51,10 @@ with one_line_errors(snakemake.rule, snakemake.log):
         write_artifact(fmap, {"C": C, "p2p": p2p}, params, map_inputs)
         line = f"{wc.source} -> {wc.target}, {wc.basis} {wc.method} k={k}: map written"
         if f"pair_metrics_k{k}" in out.keys():
-            err, age = pipeline.evaluate(M, p2p, corr, D)
-            params.update(stage="pair_metrics", age=age, points=len(err))
+            arrays, values = compute_all(PairContext(M, N, p2p, corr, D), dict(p.pair_metrics))
+            params.update(stage="pair_metrics", **values)
             write_artifact(
-                out[f"pair_metrics_k{k}"],
-                {"error": err, "corr_M": corr.corr_M, "corr_N": corr.corr_N},
-                params,
-                [fmap, inp.source, inp.target, inp.evalgeo, *inp.corr],
+                out[f"pair_metrics_k{k}"], arrays, params, [fmap, inp.source, inp.target, inp.evalgeo, *inp.corr]
             )
-            line += f", AGE {age:.5f}"
+            line += f", AGE {values['age']:.5f}"
         print(line, flush=True)  # the job's log: its progress

@@ -32,9 +32,8 @@ with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as t
         tables.pair_columns(bases),
         stem(out.pairs_csv),
         "Pairs: average geodesic error per pair, basis, method and parameters",
-        "AGE is the mean geodesic error on the source (unit area) at the ground-truth points; "
-        "empty without ground truth. "
-        "setting: the basis and its parameters, as in the file names.",
+        f"{tables.pairs_caption()}; empty without ground truth. setting: the basis and its parameters, as in the "
+        "file names.",
     )
     tablefiles.write_table(
         shapes,
