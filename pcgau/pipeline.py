@@ -21,7 +21,7 @@ from . import registry
 from .defaults import DEFAULTS as _D
 from .defaults import UPSAMPLE  # noqa: F401 (ZoomOut's paths, as the command line lists them)
 from .errors import InputError, check_positive_int
-from .evaluation import metrics
+from .evaluation.pair_metrics import ground_truth_errors
 from .matching.methods import zoomout_map  # noqa: F401 (ZoomOut from a given C0, public here too)
 
 
@@ -106,6 +106,6 @@ def match_sizes(M, N, Phi_M, Phi_N, method, ks, corr=None, landmarks=(), descrip
 
 
 def evaluate(M, p2p, corr, D_M=None):
-    """Per-point geodesic errors on M (unit area) at the corresponded points, and their mean."""
-    err = metrics.geodesic_errors(p2p, corr.corr_M, corr.corr_N, D_M, M.V, M.F)
-    return err, metrics.age(err)
+    """Per-point geodesic errors on M (unit area) at the corresponded points, and their mean (the
+    workflow's ``age`` pair metric computes the same)."""
+    return ground_truth_errors(M, p2p, corr, D_M)

@@ -43,10 +43,16 @@ def compute_all(ctx, values=None):
     return arrays, results
 
 
+def ground_truth_errors(M, p2p, corr, D_M=None):
+    """The geodesic error of ``p2p`` at every corresponded point, on M at unit area, and their
+    mean, the AGE: ``(errors, age)`` (:func:`pcgau.pipeline.evaluate`, and the ``age`` metric)."""
+    err = metrics.geodesic_errors(p2p, corr.corr_M, corr.corr_N, D_M, M.V, M.F)
+    return err, metrics.age(err)
+
+
 def _age(ctx):
-    corr = ctx.corr
-    err = metrics.geodesic_errors(ctx.p2p, corr.corr_M, corr.corr_N, ctx.D, ctx.M.V, ctx.M.F)
-    return {"error": err, "corr_M": corr.corr_M, "corr_N": corr.corr_N}, {"age": metrics.age(err), "points": len(err)}
+    err, age = ground_truth_errors(ctx.M, ctx.p2p, ctx.corr, ctx.D)
+    return {"error": err, "corr_M": ctx.corr.corr_M, "corr_N": ctx.corr.corr_N}, {"age": age, "points": len(err)}
 
 
 register(
