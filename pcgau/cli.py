@@ -29,7 +29,7 @@ from .defaults import DEFAULTS, LB
 from .errors import InputError, MeshWarning, check_positive_int
 from .evaluation import metrics
 from .geometry.correspondence import Correspondence, identity_problem, landmark_pairs
-from .geometry.shape import load_shape
+from .geometry.shape import load_shape, map_to_file
 from .io import store
 
 EXIT_BAD_INPUT = 2
@@ -66,9 +66,11 @@ def write_map(path, p2p):
 
 
 def load(path, largest=False):
-    """A :class:`~pcgau.geometry.shape.Shape` scaled to unit area, with a progress message."""
+    """A :class:`~pcgau.geometry.shape.Shape` scaled to unit area, with a progress message: stray
+    pieces dropped with a warning (comparable components refused), or with ``largest`` every
+    component but the largest."""
     progress(f"loading {path}...")
-    return load_shape(path, largest=largest)
+    return load_shape(path, largest=True if largest else None)
 
 
 def check_basis_params(kind, k, params, shapes, paths):
@@ -128,7 +130,8 @@ def cmd_basis(args):
 
 
 def correspondence(specs, M, N, paths):
-    """The :class:`Correspondence` of two ``--correspondence`` specs, or None without them.
+    """The :class:`Correspondence` of two ``--correspondence`` specs, or None without them, on the
+    shapes' vertices (pairs on a dropped stray piece left out: :meth:`Correspondence.on`).
     ``identity`` needs one connectivity: other vertex counts, or fewer than half of the triangles
     in common, are refused naming both mesh files; a few triangles that differ give a warning."""
     if specs is None:
@@ -136,12 +139,13 @@ def correspondence(specs, M, N, paths):
     if tuple(specs) == ("identity", "identity"):
         from .geometry.mesh import shared_triangles
 
-        problem, note = identity_problem(*paths, M.n, N.n, lambda: shared_triangles(M.F, N.F))
+        shared = lambda: shared_triangles(M.file_ids(M.F), N.file_ids(N.F))  # noqa: E731 (the files' faces)
+        problem, note = identity_problem(*paths, M.n_file, N.n_file, shared)
         if problem:
             raise InputError("correspondence", f"{problem}; give two .vts files or a map instead")
         if note:
             warnings.warn(MeshWarning("correspondence", note), stacklevel=2)
-    return Correspondence.from_specs(specs[0], specs[1], M.n, N.n)
+    return Correspondence.from_specs(specs[0], specs[1], M.n_file, N.n_file).on(M, N)
 
 
 def landmarks_of(indices, corr):
@@ -164,7 +168,7 @@ def check_match(args, method, params, M, N, landmarks):
 
 def cmd_match(args):
     """``pcgau match``: match two shapes, write the map, print a JSON summary."""
-    M, N = load(args.source), load(args.target)
+    M, N = load(args.source, args.largest_component), load(args.target, args.largest_component)
     paths = (args.source, args.target)
     corr = correspondence(args.correspondence, M, N, paths)
     method = registry.method(args.method)
@@ -196,7 +200,7 @@ def cmd_match(args):
         progress(f"evaluating the geodesic error on {args.source}...")
         age = pipeline.evaluate(M, p2p, corr)[1]
     if args.output:
-        write_map(args.output, p2p)
+        write_map(args.output, map_to_file(p2p, M, N))  # the files' ids; -1 on a dropped target vertex
     print(json.dumps(summary(args, M, N, corr, age, seconds, basis_params, params)))
     return 0
 

@@ -10,6 +10,7 @@ import argparse
 
 from . import __version__, registry
 from .defaults import DEFAULTS, LB
+from .geometry.mesh import STRAY_MAX_SHARE
 
 
 class UsageError(Exception):
@@ -111,8 +112,9 @@ Compute a basis of a mesh (--basis, see below) and store it in an HDF5 artifact.
 
 The mesh is scaled to unit total area first. The artifact holds the atoms `Phi` (n, k),
 orthonormal in the lumped mass (the same key as the workflow's bases), the mass diagonal `mass` (n,),
-the basis's own extra datasets (the eigenvalues `evals` (k,) for LB), `kept` (original vertex ids)
-with --largest-component, and as attributes the parameters, the pcgau version and the SHA-256 of
+the basis's own extra datasets (the eigenvalues `evals` (k,) for LB), `kept` (the file's id of
+each row) when components were dropped (stray pieces, or all but the largest with
+--largest-component), and as attributes the parameters, the pcgau version and the SHA-256 of
 the mesh. The defaults are the paper's: k={DEFAULTS["k"]} atoms, and for each basis the options below.
 
 bases (--basis) and their options:
@@ -145,7 +147,13 @@ Ovsjanikov 2017: WKS and landmark heat-kernel descriptors), zoomout (NO17 at k0,
 ZoomOut up to k)
 {methods}
 
--o writes the map, one 0-based SOURCE index per TARGET vertex per line. The last line on
+A mesh whose other components are stray pieces (together at most {100 * STRAY_MAX_SHARE:g}% of its
+vertices and of its area) is matched on its largest component, with one warning; ground truth
+and landmarks are still given in the files' ids (pairs on a dropped vertex are left out; a
+landmark there is an error).
+
+-o writes the map in the files' vertex ids, one 0-based SOURCE index per TARGET vertex per
+line (-1 for a TARGET vertex dropped with a stray piece). The last line on
 stdout is one JSON object: age (mean geodesic error on SOURCE at the corresponded points,
 unit area), seconds (bases and matching), basis, method, k, n_source, n_target, the
 method's parameters, ...
@@ -180,6 +188,16 @@ def _basis_options(p):
     add_param_options(p, registry.bases())
 
 
+def _largest_option(p):
+    p.add_argument(
+        "--largest-component",
+        action="store_true",
+        help="keep only the largest connected component, whatever the others (without it, stray pieces, "
+        f"other components with at most {100 * STRAY_MAX_SHARE:g}%% of the vertices and of the area, are "
+        "dropped with a warning, and larger ones are an error)",
+    )
+
+
 def build_parser(commands):
     """The argument parser of ``pcgau`` and its subcommands; ``commands`` maps ``basis``,
     ``match`` and ``inspect`` to the functions that run them (:mod:`pcgau.cli`)."""
@@ -194,11 +212,7 @@ def build_parser(commands):
     p = _subparser(sub, "basis", "compute a basis of a mesh into an HDF5 artifact", basis_help())
     p.add_argument("mesh", metavar="MESH", help="mesh file (.off .ply .obj .stl .mat)")
     _basis_options(p)
-    p.add_argument(
-        "--largest-component",
-        action="store_true",
-        help="keep only the largest connected component (otherwise a disconnected mesh is an error)",
-    )
+    _largest_option(p)
     p.add_argument("-o", "--output", required=True, metavar="OUT.h5", help="artifact to write")
     p.set_defaults(run=commands["basis"])
 
@@ -222,6 +236,7 @@ def build_parser(commands):
         metavar="I,J,...",
         help="NO17/ZoomOut landmarks, indices into the correspondence (default: none, WKS only)",
     )
+    _largest_option(p)
     p.add_argument("-o", "--output", default=None, metavar="MAP.txt", help="write the map here")
     p.set_defaults(run=commands["match"])
 

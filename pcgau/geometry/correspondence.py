@@ -6,7 +6,10 @@
 - ``map``: a text file with one 0-based source index per target vertex.
 
 A :class:`Correspondence` holds the R pairs ``(corr_M[r], corr_N[r])`` of a source M and a
-target N, and resolves landmarks given as indices into it.
+target N, and resolves landmarks given as indices into it. Every format indexes the files'
+vertices; when a mesh lost stray pieces (:func:`pcgau.geometry.shape.load_shape`,
+``Shape.kept``), :meth:`Correspondence.on` restricts the pairs to the kept vertices and renumbers
+them, and landmarks given in the files' terms (vertex ids, ``.vts`` rows) are resolved through it.
 """
 
 from dataclasses import dataclass
@@ -77,6 +80,9 @@ class Correspondence:
     corr_M: np.ndarray
     corr_N: np.ndarray
     kind: str
+    rows: np.ndarray = None  # after :meth:`on` dropped pairs: the file's row of each pair (else None)
+    n_rows: int = None  # after :meth:`on`: the file's number of pairs
+    target_ids: np.ndarray = None  # after :meth:`on`: the target's id of each vertex of its file, -1 if dropped
 
     @property
     def full(self):
@@ -117,24 +123,63 @@ class Correspondence:
             "use 'identity identity', two .vts paths, or 'map MAPFILE'",
         )
 
+    def on(self, M, N):
+        """The correspondence, read in the files' vertex ids, on the shapes M and N
+        (:class:`~pcgau.geometry.shape.Shape`), which may have lost stray pieces (``kept``): the
+        pairs whose vertices were both kept, renumbered to the shapes' ids (itself when neither
+        lost any). Landmarks are then still given in the files' terms (:meth:`landmarks`)."""
+        if M.kept is None and N.kept is None:
+            return self
+        fM, fN = M.from_file(), N.from_file()
+        a, b = fM[self.corr_M], fN[self.corr_N]
+        keep = np.flatnonzero((a >= 0) & (b >= 0))
+        rows = keep if self.rows is None else self.rows[keep]
+        n_rows = len(self.corr_M) if self.n_rows is None else self.n_rows
+        return Correspondence(a[keep], b[keep], self.kind, rows, n_rows, fN)
+
     def landmarks(self, indices, name="landmarks"):
-        """Landmark pairs (lm_M, lm_N) from indices into the correspondence (see class doc)."""
+        """Landmark pairs (lm_M, lm_N) from indices into the correspondence (see class doc), in the
+        files' terms: a landmark on a vertex dropped with a stray piece is an :class:`InputError`."""
         idx = np.asarray(indices, dtype=np.int64).ravel()
         if idx.size == 0:
             return idx, idx
         if self.kind == "vts":
-            if idx.min() < 0 or idx.max() >= len(self.corr_M):
-                raise InputError(name, f"vts rows must be in 0..{len(self.corr_M) - 1}, got {idx.min()}..{idx.max()}")
-            return self.corr_M[idx], self.corr_N[idx]
+            total = len(self.corr_M) if self.n_rows is None else self.n_rows
+            if idx.min() < 0 or idx.max() >= total:
+                raise InputError(name, f"vts rows must be in 0..{total - 1}, got {idx.min()}..{idx.max()}")
+            return self._pairs_at(self._rows_of(idx, name))
+        if self.target_ids is not None:
+            bad = [int(i) for i in idx if not 0 <= i < len(self.target_ids)]
+            if bad:
+                raise InputError(name, f"vertex id {bad[0]} out of range (the target file has {len(self.target_ids)})")
+            dropped = [int(i) for i in idx if self.target_ids[i] < 0]
+            if dropped:
+                raise InputError(name, f"target vertex {dropped[0]} lies on a stray piece dropped from its mesh")
+            idx = self.target_ids[idx]
         pos = {int(v): r for r, v in enumerate(self.corr_N)}
         missing = [int(i) for i in idx if int(i) not in pos]
         if missing:
+            if self.target_ids is not None:  # its source vertex was dropped
+                raise InputError(name, f"the source vertex of landmark {missing[0]} lies on a dropped stray piece")
             raise InputError(
                 name,
                 f"vertex ids out of range or without correspondence: {missing[:5]} "
                 f"(target has {len(self.corr_N)} corresponded vertices)",
             )
-        rows = np.array([pos[int(i)] for i in idx])
+        return self._pairs_at(np.array([pos[int(i)] for i in idx]))
+
+    def _rows_of(self, file_rows, name):
+        """Our row of each of the file's ``file_rows``; a row dropped with a stray piece raises."""
+        if self.rows is None:
+            return file_rows
+        pos = -np.ones(self.n_rows, np.int64)
+        pos[self.rows] = np.arange(len(self.rows))
+        dropped = [int(r) for r in file_rows if pos[r] < 0]
+        if dropped:
+            raise InputError(name, f"vts row {dropped[0]} lies on a stray piece dropped from the source or target mesh")
+        return pos[file_rows]
+
+    def _pairs_at(self, rows):
         return self.corr_M[rows], self.corr_N[rows]
 
 
@@ -181,13 +226,14 @@ def of_kind(kind, files, n_M, n_N):
     raise InputError("correspondence", f"unknown kind {kind!r}")
 
 
-def landmark_pairs(spec, corr=None, source=None):
+def landmark_pairs(spec, corr=None, source=None, target=None):
     """Landmark vertex ids (lm_M, lm_N) of a pair, each (p,) int64, from a spec:
 
     - None: no landmarks;
     - ``{"indices": [...]}``: indices resolved through ``corr`` (vertex ids for identity, rows
       for vts, target vertex ids for map; :meth:`Correspondence.landmarks`);
-    - ``{"M": [...], "N": [...]}``: vertex ids on each shape;
+    - ``{"M": [...], "N": [...]}``: vertex ids of each file (renumbered to the ``source`` and
+      ``target`` Shapes' ids when they lost stray pieces);
     - ``{"fps": N}``: N corresponded points spread by Euclidean farthest point sampling on the
       ``source`` Shape (deterministic).
 
@@ -198,10 +244,25 @@ def landmark_pairs(spec, corr=None, source=None):
     if not spec:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
     if "M" in spec:
-        return np.asarray(spec["M"], np.int64), np.asarray(spec["N"], np.int64)
+        return _on_shape(spec["M"], source, "source"), _on_shape(spec["N"], target, "target")
     if corr is None:
         raise InputError("landmarks", "landmarks given as indices or {fps: N} need a correspondence")
     if "fps" in spec:
         rows = fps_euclidean(source.V[corr.corr_M], spec["fps"])
         return corr.corr_M[rows], corr.corr_N[rows]
     return corr.landmarks(spec["indices"])
+
+
+def _on_shape(ids, shape, which):
+    """Vertex ids of a file as the ids of its ``shape`` (which may have lost stray pieces)."""
+    ids = np.asarray(ids, np.int64)
+    if shape is None or shape.kept is None:
+        return ids
+    own = shape.from_file()
+    if ids.size and (ids.min() < 0 or ids.max() >= len(own)):
+        raise InputError("landmarks", f"{which} vertex ids must be in 0..{len(own) - 1}")
+    out = own[ids]
+    if (out < 0).any():
+        first = int(ids[out < 0][0])
+        raise InputError("landmarks", f"{which} vertex {first} lies on a stray piece dropped from its mesh")
+    return out

@@ -31,7 +31,8 @@ Accepted with one :class:`MeshWarning` (a line naming the mesh and the counts):
 
 Accepted silently: open boundaries (holes; the cotangent Laplacian then has natural,
 Neumann, boundary conditions), non-manifold vertices (bow-ties), near-degenerate but
-non-zero triangles. Connectivity is checked separately (:func:`check_connected`).
+non-zero triangles. Connectivity is checked separately: :func:`keep_body` drops stray pieces
+(other components with at most 2% of the vertices and of the area) and refuses larger ones.
 """
 
 import hashlib
@@ -233,34 +234,77 @@ def connected_components(F, n):
     return cc(G, directed=False)
 
 
+STRAY_MAX_SHARE = 0.02  # other components holding at most this share of the vertices and of the area are stray
+
+
 def largest_component(V, F):
-    """Keep the largest connected component.
+    """Keep the largest connected component (by vertex count).
 
     Returns
     -------
     V : (n', 3) float64, F : (m', 3) int64, kept : (n',) int64
-        ``kept[i]`` is the original index of new vertex ``i``.
+        ``kept[i]`` is the original index of new vertex ``i`` (faces keep their order).
     """
     count, labels = connected_components(F, V.shape[0])
     if count == 1:
         return V, F, np.arange(V.shape[0])
-    big = np.argmax(np.bincount(labels))
-    kept = np.flatnonzero(labels == big)
+    return _restrict(V, F, labels == np.argmax(np.bincount(labels)))
+
+
+def _restrict(V, F, keep):
+    """The vertices where ``keep`` (n,) bool is true and the faces among them, with ``kept``."""
+    kept = np.flatnonzero(keep)
     remap = -np.ones(V.shape[0], np.int64)
     remap[kept] = np.arange(len(kept))
     F2 = remap[F]
-    F2 = F2[(F2 >= 0).all(axis=1)]
-    return V[kept], F2, kept
+    return V[kept], F2[(F2 >= 0).all(axis=1)], kept
+
+
+def _describe(count, labels):
+    sizes = np.sort(np.bincount(labels))[::-1]
+    return f"{count} components of {', '.join(map(str, sizes[:4]))}{'...' if count > 4 else ''} vertices"
+
+
+def keep_body(V, F, name="mesh", force=False):
+    """The mesh without its stray pieces: ``(V, F, kept, note)``.
+
+    A mesh whose components other than the largest (by vertex count) hold together at most
+    :data:`STRAY_MAX_SHARE` (2%) of its vertices *and* of its area (a few stray triangles of a
+    scan) is kept on its largest component: ``kept`` (n',) int64 the file's id of each kept
+    vertex, ``note`` one line saying what was dropped. A connected mesh gives ``(V, F, None,
+    None)``. Larger other components (two bodies, a detached limb) are an :class:`InputError`
+    naming ``name``, unless ``force`` keeps the largest component anyway.
+    """
+    n = V.shape[0]
+    count, labels = connected_components(F, n)
+    if count == 1:
+        return V, F, None, None
+    big = np.argmax(np.bincount(labels))
+    area = np.bincount(labels[F[:, 0]], weights=face_areas(V, F), minlength=count)
+    share_v = 1 - np.count_nonzero(labels == big) / n
+    share_a = 1 - area[big] / area.sum()
+    shares = f"{100 * share_v:.2g}% of the vertices and {100 * share_a:.2g}% of the area"
+    if not force and max(share_v, share_a) > STRAY_MAX_SHARE:
+        raise InputError(
+            name,
+            f"mesh is disconnected ({_describe(count, labels)}); the smaller components hold {shares}, "
+            f"more than the {100 * STRAY_MAX_SHARE:g}% dropped as stray pieces: keep its largest component "
+            "explicitly (--largest-component, load_shape(largest=True), largest_component: true) or split the file",
+        )
+    V2, F2, kept = _restrict(V, F, labels == big)
+    note = (
+        f"{count - 1} stray piece{'s' * (count > 2)} of {n - len(kept)} vertices dropped ({shares}); "
+        f"its largest component ({len(kept)} vertices) is used"
+    )
+    return V2, F2, kept, note
 
 
 def check_connected(V, F, name="mesh"):
     """Raise :class:`InputError` if the mesh has more than one connected component."""
     count, labels = connected_components(F, V.shape[0])
     if count > 1:
-        sizes = np.sort(np.bincount(labels))[::-1]
         raise InputError(
             name,
-            f"mesh is disconnected ({count} components of "
-            f"{', '.join(map(str, sizes[:4]))}{'...' if count > 4 else ''} vertices); "
-            "keep its largest component (pcgau basis --largest-component, pcgau.largest_component) or repair the file",
+            f"mesh is disconnected ({_describe(count, labels)}); "
+            "keep its largest component (--largest-component, load_shape(largest=True)) or repair the file",
         )

@@ -9,13 +9,15 @@ takes a :class:`Shape`; the workflow stores one per mesh (:func:`pcgau.io.artifa
 """
 
 import os
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import MeshWarning
 from .laplacian import cotmatrix, lb_basis, massmatrix
 from .load import load_mesh
-from .mesh import check_connected, largest_component, normalize_area
+from .mesh import _outside_pcgau, check_connected, keep_body, normalize_area
 
 
 @dataclass
@@ -27,12 +29,32 @@ class Shape:
     F: np.ndarray
     mass: object = None
     stiffness: object = None
-    kept: np.ndarray = None  # original vertex ids when only the largest component is kept
+    kept: np.ndarray = None  # (n,) the file's id of each vertex, when stray pieces were dropped (else None)
     eigen: dict = field(default_factory=dict, repr=False)  # LB eigenpairs known: {k: (evals, Phi)}
+
+    file_vertices: int = None  # the file's vertex count, when stray pieces were dropped (else None)
 
     @property
     def n(self):
         return self.V.shape[0]
+
+    @property
+    def n_file(self):
+        """The vertex count of the mesh's file (``n`` unless stray pieces were dropped)."""
+        return self.file_vertices or self.n
+
+    def file_ids(self, ids):
+        """Vertex ids of this shape as the file's ids (``kept[ids]``; the same ids when whole)."""
+        ids = np.asarray(ids, np.int64)
+        return ids if self.kept is None else self.kept[ids]
+
+    def from_file(self):
+        """(n_file,) int64: this shape's id of each vertex of the file, -1 where it was dropped."""
+        if self.kept is None:
+            return np.arange(self.n)
+        out = -np.ones(self.n_file, np.int64)
+        out[self.kept] = np.arange(self.n)
+        return out
 
     def lb(self, k):
         """LB eigenpairs (evals (k,), Phi (n, k)): the first k of the first solve known with at
@@ -49,20 +71,52 @@ class Shape:
         return self.eigen[len(evals)]
 
 
-def load_shape(path, largest=False, warn=True):
+def load_shape(path, largest=None, warn=True):
     """Load, validate and scale a mesh to unit area; build its mass and stiffness.
 
-    A disconnected mesh is an :class:`~pcgau.errors.InputError` unless ``largest`` keeps only its
-    largest component (then ``Shape.kept`` maps new vertex ids to the file's). A mesh accepted
-    with a :class:`~pcgau.errors.MeshWarning` (self-contact, non-manifold edges; see
+    A mesh in several connected components is kept on its largest one when the others are
+    stray pieces (together at most 2% of the vertices and of the area,
+    :func:`~pcgau.geometry.mesh.keep_body`), with one :class:`~pcgau.errors.MeshWarning`;
+    comparable components (two bodies) are an :class:`~pcgau.errors.InputError`. ``largest``
+    True keeps the largest component whatever the others; False refuses any disconnected mesh.
+    When vertices were dropped, ``Shape.kept`` (n,) maps the shape's vertex ids to the file's
+    and ``Shape.n_file`` the file's vertex count (ground truth and landmarks read from files
+    are restricted to them: :meth:`~pcgau.geometry.correspondence.Correspondence.on`). A mesh
+    accepted with a warning (self-contact, non-manifold edges, stray pieces; see
     :func:`~pcgau.geometry.mesh.validate_mesh`) warns once, unless ``warn`` is false.
     """
     V, F = load_mesh(path, warn=warn)
-    kept = None
-    if largest:
-        V, F, kept = largest_component(V, F)
-    else:
+    n_file, kept = V.shape[0], None
+    if largest is False:
         check_connected(V, F, path)
+    else:
+        V, F, kept, note = keep_body(V, F, path, force=bool(largest))
+        if note and warn:
+            warnings.warn(MeshWarning(path, note), stacklevel=_outside_pcgau())
     V = normalize_area(V, F)
     name = os.path.splitext(os.path.basename(os.fspath(path)))[0]
-    return Shape(name, V, F, massmatrix(V, F), cotmatrix(V, F), kept)
+    return Shape(name, V, F, massmatrix(V, F), cotmatrix(V, F), kept, file_vertices=None if kept is None else n_file)
+
+
+#: what a map in the files' vertex ids gives a target vertex dropped with a stray piece
+DROPPED = -1
+
+
+def map_to_file(p2p, M, N):
+    """A point-wise map N -> M in the shapes' vertex ids as the files' ids: (n_file_N,) int64, the
+    file's source vertex of each vertex of the target's file, :data:`DROPPED` (-1) for a target
+    vertex dropped with a stray piece. The map itself when neither shape lost any."""
+    p2p = M.file_ids(p2p)
+    if N.kept is None:
+        return p2p
+    out = np.full(N.n_file, DROPPED, np.int64)
+    out[N.kept] = p2p
+    return out
+
+
+def map_from_file(p2p, M, N):
+    """The inverse of :func:`map_to_file`: a map in the files' ids as the shapes' ids, (n_N,) int64."""
+    p2p = np.asarray(p2p, np.int64)
+    if N.kept is not None:
+        p2p = p2p[N.kept]
+    return p2p if M.kept is None else M.from_file()[p2p]
