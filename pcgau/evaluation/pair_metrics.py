@@ -52,7 +52,10 @@ def ground_truth_errors(M, p2p, corr, D_M=None):
 
 def _age(ctx):
     err, age = ground_truth_errors(ctx.M, ctx.p2p, ctx.corr, ctx.D)
-    return {"error": err, "corr_M": ctx.corr.corr_M, "corr_N": ctx.corr.corr_N}, {"age": age, "points": len(err)}
+    arrays = {"error": err, "corr_M": ctx.corr.corr_M, "corr_N": ctx.corr.corr_N}
+    if ctx.corr.rows is not None:  # pairs on stray pieces were left out: the file's row of each point
+        arrays["rows"] = ctx.corr.rows
+    return arrays, {"age": age, "points": len(err)}
 
 
 register(

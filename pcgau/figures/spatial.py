@@ -14,6 +14,8 @@ def inputs(plan, dataset):
     ds = plan.datasets[dataset]
     out = reference_metrics(plan, dataset, ds.paired_shapes)
     out["templates"] = ds.template_files()
+    if ds.dropped:  # some meshes lost stray pieces: their template points there are left out
+        out["shapes"] = [shape_file(plan, dataset, s) for s in ds.paired_shapes]
     if ds.has_gt and plan.figure_method(dataset):
         out.update({k: v for k, v in map_files(plan, dataset, ds.pairs).items() if k.startswith("err_")})
         out["target"] = shape_file(plan, dataset, ds.pairs[0][1])
@@ -25,17 +27,51 @@ def _shared(inp, f, ref, dis, errs):
     from .. import plots
 
     first = next(iter(dis.values()))
-    # rows[i][r]: the vertex of template point r on shape i
-    rows = [read_vts(p) for p in as_list(inp["templates"])] if f["correspondence"] == "vts" else [
-        np.arange(len(d)) for d in first
-    ]  # fmt: skip
-    dis_maps = {b: plots.template_to_vertices(plots.template_mean(v, rows), rows[0], ref.V) for b, v in dis.items()}
-    err_maps = {
-        b: plots.template_to_vertices(np.mean([d["error"] for d in v], axis=0), rows[0], ref.V) for b, v in errs.items()
-    }
+    if "shapes" in inp:
+        dis_maps, err_maps = _shared_with_strays(inp, f, ref, dis, errs)
+    else:
+        # rows[i][r]: the vertex of template point r on shape i
+        rows = [read_vts(p) for p in as_list(inp["templates"])] if f["correspondence"] == "vts" else [
+            np.arange(len(d)) for d in first
+        ]  # fmt: skip
+        dis_maps = {b: plots.template_to_vertices(plots.template_mean(v, rows), rows[0], ref.V) for b, v in dis.items()}
+        err_maps = {
+            b: plots.template_to_vertices(np.mean([d["error"] for d in v], axis=0), rows[0], ref.V)
+            for b, v in errs.items()
+        }
     ns, npairs = len(f["shapes"]), len(f["pairs"])
     where = f"averaged over {ns} shape{'s' * (ns != 1)} and {npairs} pair{'s' * (npairs != 1)} ({f['method']})"
     return dis_maps, err_maps, (ref.V, ref.F, f["up"], f.get("depth")), where
+
+
+def _shared_with_strays(inp, f, ref, dis, errs):
+    """:func:`_shared`'s maps when some shapes lost stray pieces: each template point (a ``.vts``
+    row, or a vertex of the files for identity) averaged over the shapes and pairs that kept it."""
+    from .. import plots
+
+    own = [read_shape(p).from_file() for p in as_list(inp["shapes"])]  # file id -> shape id, -1 dropped
+    files = [read_vts(p) for p in as_list(inp["templates"])] if f["correspondence"] == "vts" else [
+        np.arange(len(o)) for o in own
+    ]  # fmt: skip
+    rows = [o[r] for o, r in zip(own, files)]  # rows[i][r]: the vertex of template point r on shape i, or -1
+    R, ok = len(rows[0]), rows[0] >= 0
+
+    def at(values, r):
+        out = np.asarray(values, np.float64)[np.maximum(r, 0)]
+        out[r < 0] = np.nan
+        return out
+
+    def on_ref(values_R):
+        return plots.template_to_vertices(values_R[ok], rows[0][ok], ref.V)
+
+    def errors(d):
+        out = np.full(R, np.nan)
+        out[d["rows"] if "rows" in d else np.arange(len(d["error"]))] = d["error"]
+        return out
+
+    dis_maps = {b: on_ref(np.nanmean([at(x, r) for x, r in zip(v, rows)], axis=0)) for b, v in dis.items()}
+    err_maps = {b: on_ref(np.nanmean([errors(d) for d in v], axis=0)) for b, v in errs.items()}
+    return dis_maps, err_maps
 
 
 def _apart(inp, f, ref, dis, errs):

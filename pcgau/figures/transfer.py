@@ -1,7 +1,7 @@
 """Figure 1: the maps of one pair shown by colour transfer, one column per basis of the run, with
 their error maps; drawn once per pair of ``figures.pairs`` (the figure's ``fig["pair"]``)."""
 
-from ..io.artifacts import read_shape
+from ..io.artifacts import read_p2p, read_shape
 from ..io.store import read_artifact
 from ..registry import Figure, register
 from .common import caption, map_files, shape_file
@@ -45,7 +45,7 @@ def draw(inp, out, f):
             [panel, {"text": "no matching method ran\n(see the notes)"}], out, title=f"{a} -> {t}", dpi=f.get("dpi")
         )
         return
-    p2p = {b["label"]: read_artifact(inp[f"map_{b['name']}"], required=("p2p",))[0]["p2p"] for b in f["bases"]}
+    p2p = {b["label"]: read_p2p(inp[f"map_{b['name']}"], M, N) for b in f["bases"]}
     errors, ages = _errors(inp, f, N.n)
     title = (
         f"{f['dataset']}: source {a}, target {t}, {method}, k={f['k']} "

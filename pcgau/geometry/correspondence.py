@@ -226,6 +226,13 @@ def of_kind(kind, files, n_M, n_N):
     raise InputError("correspondence", f"unknown kind {kind!r}")
 
 
+def of_shapes(kind, files, M, N):
+    """:func:`of_kind` for the :class:`~pcgau.geometry.shape.Shape` s M and N, read in the files'
+    vertex ids and restricted to the shapes' vertices (:meth:`Correspondence.on`), or None."""
+    corr = of_kind(kind, files, M.n_file, N.n_file)
+    return None if corr is None else corr.on(M, N)
+
+
 def landmark_pairs(spec, corr=None, source=None, target=None):
     """Landmark vertex ids (lm_M, lm_N) of a pair, each (p,) int64, from a spec:
 

@@ -289,7 +289,7 @@ def keep_body(V, F, name="mesh", force=False):
             name,
             f"mesh is disconnected ({_describe(count, labels)}); the smaller components hold {shares}, "
             f"more than the {100 * STRAY_MAX_SHARE:g}% dropped as stray pieces: keep its largest component "
-            "explicitly (--largest-component, load_shape(largest=True), largest_component: true) or split the file",
+            "explicitly (pcgau --largest-component, load_shape(largest=True)) or split the file",
         )
     V2, F2, kept = _restrict(V, F, labels == big)
     note = (

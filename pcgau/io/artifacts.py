@@ -15,7 +15,8 @@ from .store import read_artifact, write_artifact
 
 
 def write_shape(path, shape, params=None, inputs=()):
-    """Store a :class:`~pcgau.geometry.shape.Shape`: V, F, mass diagonal and stiffness (CSR parts)."""
+    """Store a :class:`~pcgau.geometry.shape.Shape`: V, F, mass diagonal and stiffness (CSR parts);
+    for a mesh that lost stray pieces, ``kept`` (the file's id of each vertex) and ``n_file``."""
     S = sp.csr_matrix(shape.stiffness)
     data = {
         "V": shape.V,
@@ -25,7 +26,11 @@ def write_shape(path, shape, params=None, inputs=()):
         "stiffness_indices": S.indices,
         "stiffness_indptr": S.indptr,
     }
-    write_artifact(path, data, dict(params or {}, name=shape.name, n=shape.n), inputs)
+    params = dict(params or {}, name=shape.name, n=shape.n)
+    if shape.kept is not None:
+        data["kept"] = np.asarray(shape.kept, np.int64)
+        params["n_file"] = shape.n_file
+    write_artifact(path, data, params, inputs)
 
 
 def read_shape(path):
@@ -33,7 +38,24 @@ def read_shape(path):
     d, p = read_artifact(path, required=("V", "F", "mass", "stiffness_data", "stiffness_indices", "stiffness_indptr"))
     n = d["V"].shape[0]
     S = sp.csr_matrix((d["stiffness_data"], d["stiffness_indices"], d["stiffness_indptr"]), shape=(n, n))
-    return Shape(p.get("name", ""), d["V"], d["F"].astype(np.int64), sp.diags(d["mass"]).tocsr(), S)
+    kept, n_file = d.get("kept"), p.get("n_file")
+    return Shape(
+        p.get("name", ""),
+        d["V"],
+        d["F"].astype(np.int64),
+        sp.diags(d["mass"]).tocsr(),
+        S,
+        kept=None if kept is None else kept.astype(np.int64),
+        file_vertices=None if n_file is None else int(n_file),
+    )
+
+
+def read_p2p(path, M, N):
+    """The point-wise map of a map artifact (stored in the files' vertex ids) in the ids of the
+    shapes M and N (:func:`~pcgau.geometry.shape.map_from_file`), (n_N,) int64."""
+    from ..geometry.shape import map_from_file
+
+    return map_from_file(read_artifact(path, required=("p2p",))[0]["p2p"], M, N)
 
 
 def read_basis(path, k=None):

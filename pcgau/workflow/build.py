@@ -135,8 +135,8 @@ def _check_vertex_counts(plan, collect):
         bounds.append((value, "k" if name == "k" else f"bases.{st.basis}.{name}", f"{name}={value}"))
     bounds.sort(key=lambda b: -b[0])
     for ds in list(plan.datasets.values()):
-        for shape, n in ds.n.items():
-            error = None
+        for shape in ds.n:
+            n, error = ds.used(shape), None
             over = [b for b in bounds if n is not None and n <= b[0]]
             if over:
                 error = ConfigError(
@@ -163,6 +163,7 @@ def _leave_out_bad_meshes(plan, ds):
     ds.pairs = usable_pairs(ds)  # a random selection is drawn among the usable shapes
     ds.meshes = {s: f for s, f in ds.meshes.items() if s not in ds.bad}
     ds.n = {s: n for s, n in ds.n.items() if s not in ds.bad}
+    ds.dropped = {s: v for s, v in ds.dropped.items() if s not in ds.bad}
     if len(ds.meshes) < 2 or not ds.pairs:
         del plan.datasets[ds.name]
         plan.left_out += [f"{ds.name}: {note}" for note in ds.notes]

@@ -32,7 +32,8 @@ class Dataset:
     landmarks: object = None  # list of ints, dict shape -> list, or None
     maps: dict = field(default_factory=dict)  # (source, target) -> map file (correspondence: map)
     generate: dict = field(default_factory=dict)  # synthetic parameters
-    n: dict = field(default_factory=dict)  # shape -> vertex count, when known at parse time
+    n: dict = field(default_factory=dict)  # shape -> vertex count of its file, when known at parse time
+    dropped: dict = field(default_factory=dict)  # shape -> the file's ids of the vertices of its stray pieces
     up: str = "auto"  # vertical axis in the figures
     notes: list = field(default_factory=list)
     bad: dict = field(default_factory=dict)  # shape -> one-line message (make_plan(bad_meshes="collect"))
@@ -57,6 +58,10 @@ class Dataset:
     @property
     def has_gt(self):
         return self.correspondence != "none"
+
+    def used(self, shape):
+        """The vertices of a shape the method uses: its file's, but those of stray pieces."""
+        return self.n[shape] - len(self.dropped.get(shape, ()))
 
     def vts(self, shape):
         return os.path.splitext(self.meshes[shape])[0] + ".vts"
@@ -106,10 +111,11 @@ def parse_dataset(name, entry, methods, cache, collect=False):
         raise ConfigError(key, "give exactly one of 'meshes' (a glob of your files) or 'generate' (synthetic shapes)")
     if gen is not None:
         gen, meshes, corr = _synthetic(key, name, entry, dict(gen))
-        kind, n, bad = "synthetic", {}, {}  # shape -> vertex count; shape -> message of an unusable mesh
+        kind, n, bad, dropped = "synthetic", {}, {}, {}  # shape -> vertex count; -> message of an unusable mesh
     else:
         meshes, corr = _user_meshes(key, entry, pattern)
         kind, (n, bad) = "user", _vertex_counts(cache, meshes, collect)
+        dropped = {s: cache.dropped(meshes[s]) for s in n if cache.dropped(meshes[s])}
     if corr not in CORRESPONDENCES:
         raise ConfigError(f"{key}.correspondence", f"unknown {corr!r}; choose one of {', '.join(CORRESPONDENCES)}")
     shapes = sorted(meshes)
@@ -126,6 +132,7 @@ def parse_dataset(name, entry, methods, cache, collect=False):
         entry.get("landmarks"),
         generate=gen or {},
         n=n,
+        dropped=dropped,
         up=entry.get("up", "auto"),
         bad=bad,
         pair_spec=entry.get("pairs", "all"),

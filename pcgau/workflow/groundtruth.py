@@ -126,6 +126,9 @@ def _check_landmarks(key, ds, rows=None):
         n = ds.n.get(s)
         if n is not None and max(v) >= n:
             raise ConfigError(key, f"vertex id {max(v)} out of range for {ds.meshes[s]} ({n} vertices)")
+        on_stray = sorted(set(v) & set(ds.dropped.get(s, ())))
+        if on_stray:
+            raise ConfigError(key, f"vertex {on_stray[0]} lies on a stray piece dropped from {ds.meshes[s]}")
 
 
 def _check_vts(key, ds):

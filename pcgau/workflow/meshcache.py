@@ -3,7 +3,9 @@
 The plan loads every user mesh once when the workflow starts (so that a mesh that fails stops
 the run before any job); :class:`MeshCache` keeps the verdict in a JSON file (the Snakefile's
 ``.snakemake/pcgau/meshes.json``), keyed by the mesh's path, size and modification time, so
-that the next start does not load it again.
+that the next start does not load it again. A mesh whose other components are stray pieces
+(:func:`pcgau.geometry.mesh.keep_body`) is accepted: its verdict holds the warning saying what was
+dropped, the vertices used and the file's ids of the dropped ones (checked against the landmarks).
 """
 
 import json
@@ -11,12 +13,13 @@ import os
 
 from ..errors import InputError
 
-MESH_CHECKS = 4  # version of the mesh checks: a cached verdict from other checks is not reused
+MESH_CHECKS = 5  # version of the mesh checks: a cached verdict from other checks is not reused
 
 
 class MeshCache:
-    """What loading each mesh gave (its vertex count, a digest of its faces and the text of its
-    :class:`~pcgau.errors.MeshWarning`, or the one-line message of its error), keyed by
+    """What loading each mesh gave (its vertex count, a digest of its faces, the text of its
+    :class:`~pcgau.errors.MeshWarning`, the vertices dropped with stray pieces, or the one-line
+    message of its error), keyed by
     path, size, modification time and :data:`MESH_CHECKS`. ``warnings`` maps each mesh
     accepted with a warning, from the file or the cache, to that warning's text."""
 
@@ -33,37 +36,57 @@ class MeshCache:
                 self.data = {}
 
     def vertex_count(self, mesh):
+        """The vertex count of the mesh's file (loaded once, then from the cache)."""
+        return self._record(mesh)["n"]
+
+    def used_count(self, mesh):
+        """The vertices the method uses: the file's, but those dropped with stray pieces."""
+        rec = self._record(mesh)
+        return rec["n"] - len(rec.get("dropped", ()))
+
+    def dropped(self, mesh):
+        """The file's ids of the vertices dropped with stray pieces (a list, empty for most meshes)."""
+        return self._record(mesh).get("dropped", [])
+
+    def _record(self, mesh):
         st = os.stat(mesh)
         key = os.path.abspath(mesh)
         rec = self.data.get(key)
-        if rec and (rec.get("size"), rec.get("mtime_ns"), rec.get("checks")) == (
+        if not rec or (rec.get("size"), rec.get("mtime_ns"), rec.get("checks")) != (
             st.st_size,
             st.st_mtime_ns,
             MESH_CHECKS,
         ):
-            if "error" in rec:
-                raise InputError(mesh, rec["error"])
-            if rec.get("warning"):
-                self.warnings[mesh] = rec["warning"]
-            return rec["n"]
-        from ..geometry.load import load_mesh
-        from ..geometry.mesh import check_connected, connectivity_digest, validate_mesh
+            rec = self.data[key] = self._load(mesh, {"size": st.st_size, "mtime_ns": st.st_mtime_ns})
+            self.dirty = True
+        if "error" in rec:
+            raise InputError(mesh, rec["error"])
+        if rec.get("warning"):
+            self.warnings[mesh] = rec["warning"]
+        return rec
 
-        rec = {"size": st.st_size, "mtime_ns": st.st_mtime_ns, "checks": MESH_CHECKS}
+    @staticmethod
+    def _load(mesh, rec):
+        """The verdict of loading ``mesh`` as the shape job will (:func:`~pcgau.geometry.shape.load_shape`)."""
+        import numpy as np
+
+        from ..geometry.load import load_mesh
+        from ..geometry.mesh import connectivity_digest, keep_body, validate_mesh
+
+        rec = dict(rec, checks=MESH_CHECKS)
         try:
             V, F = load_mesh(mesh, check=False)  # InputError names the file and the problem
             warning = validate_mesh(V, F, mesh, warn=False)  # the plan prints it (make_plan)
-            check_connected(V, F, mesh)
+            _, _, kept, note = keep_body(V, F, mesh)
         except InputError as exc:
-            self.data[key] = dict(rec, error=exc.problem)
-            self.dirty = True
-            raise InputError(mesh, exc.problem) from None
-        faces = connectivity_digest(F)
-        self.data[key] = dict(rec, n=int(V.shape[0]), faces=faces, **({"warning": warning} if warning else {}))
-        self.dirty = True
+            return dict(rec, error=exc.problem)
+        rec.update(n=int(V.shape[0]), faces=connectivity_digest(F))
+        warning = "; ".join(w for w in (warning, note) if w)
         if warning:
-            self.warnings[mesh] = warning
-        return int(V.shape[0])
+            rec["warning"] = warning
+        if kept is not None:
+            rec["dropped"] = np.setdiff1d(np.arange(V.shape[0]), kept).tolist()
+        return rec
 
     def faces(self, mesh):
         """The mesh's :func:`connectivity_digest`, after :meth:`vertex_count` has loaded it

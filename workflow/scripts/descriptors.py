@@ -1,6 +1,6 @@
 """Stage 5 adapter: NO17 descriptors of a pair from ``params.n_lb`` LB eigenpairs and landmarks."""
 
-from pcgau.geometry.correspondence import landmark_pairs, of_kind
+from pcgau.geometry.correspondence import landmark_pairs, of_shapes
 from pcgau.io.artifacts import read_basis, read_shape
 from pcgau.io.store import write_artifact
 from pcgau.matching.descriptors import no17_descriptors
@@ -11,8 +11,8 @@ with one_line_errors("descriptors", snakemake.log):
     M, N = read_shape(inp.source), read_shape(inp.target)
     Phi_M, ev_M, _ = read_basis(inp.lb_source, p.n_lb)
     Phi_N, ev_N, _ = read_basis(inp.lb_target, p.n_lb)
-    corr = of_kind(p.correspondence, inp.corr, M.n, N.n)
-    lm_M, lm_N = landmark_pairs(p.landmarks, corr, M)
+    corr = of_shapes(p.correspondence, inp.corr, M, N)  # on the kept vertices of meshes with stray pieces
+    lm_M, lm_N = landmark_pairs(p.landmarks, corr, M, N)
     desc_M, desc_N = no17_descriptors((ev_M, Phi_M), (ev_N, Phi_N), M.mass, lm_M, lm_N)
     write_artifact(
         snakemake.output[0],

@@ -1,5 +1,6 @@
 """Stages 6 and 7a adapter: at every k of the run (``params.ks``), the functional map C (k, k) and
-point-wise map (target -> source) of a pair, then (on a dataset with ground truth) the geodesic
+point-wise map (target -> source) of a pair (stored in the files' vertex ids: -1 for a target
+vertex dropped with a stray piece), then (on a dataset with ground truth) the geodesic
 error of the map at every corresponded point, on the source at unit area, and its mean (AGE).
 One artifact per k; the outputs are named ``fmap_k<k>`` and ``pair_metrics_k<k>``.
 
@@ -13,7 +14,8 @@ parameters as the plan holds them (``params.pair_metrics``).
 
 from pcgau import pipeline, registry
 from pcgau.evaluation.pair_metrics import PairContext, compute_all
-from pcgau.geometry.correspondence import of_kind
+from pcgau.geometry.correspondence import of_shapes
+from pcgau.geometry.shape import map_to_file
 from pcgau.io.artifacts import evaluation_geodesics, read_basis, read_shape, with_lb
 from pcgau.io.store import read_artifact, write_artifact
 from pcgau.workflow.job import one_line_errors, provenance
@@ -25,7 +27,7 @@ with one_line_errors(snakemake.rule, snakemake.log):
     M, N = read_shape(inp.source), read_shape(inp.target)
     PM, _, _ = read_basis(inp.basis_source, kmax)
     PN, _, _ = read_basis(inp.basis_target, kmax)
-    corr = of_kind(p.correspondence, inp.corr, M.n, N.n)
+    corr = of_shapes(p.correspondence, inp.corr, M, N)  # on the kept vertices of meshes with stray pieces
     method = registry.method(wc.method)
     descriptors = None
     if method.needs_descriptors:
@@ -48,7 +50,7 @@ with one_line_errors(snakemake.rule, snakemake.log):
         params = provenance(wc, stage="fmap", basis=setting["basis"], slug=wc.basis, k=k, **setting["params"])
         params.update(given)
         fmap = out[f"fmap_k{k}"]
-        write_artifact(fmap, {"C": C, "p2p": p2p}, params, map_inputs)
+        write_artifact(fmap, {"C": C, "p2p": map_to_file(p2p, M, N)}, params, map_inputs)  # the files' ids
         line = f"{wc.source} -> {wc.target}, {wc.basis} {wc.method} k={k}: map written"
         if f"pair_metrics_k{k}" in out.keys():
             arrays, values = compute_all(PairContext(M, N, p2p, corr, D), dict(p.pair_metrics))

@@ -3,6 +3,7 @@ maps shown by colour transfer, with their error maps, one column per basis of th
 1's maps, for every pair)."""
 
 from pcgau import plots
+from pcgau.io.artifacts import read_p2p, read_shape
 from pcgau.io.atomic import atomic_path
 from pcgau.io.store import read_artifact
 from pcgau.plots.view3d import view3d_html
@@ -16,10 +17,8 @@ def files(value):
 
 with one_line_errors("view3d", snakemake.log), atomic_path(snakemake.output[0]) as out:
     f, inp = snakemake.params.view, snakemake.input
-    shapes = {}
-    for name, path in zip(f["shapes"], files(inp.shapes)):
-        d = read_artifact(path, required=("V", "F"))[0]
-        shapes[name] = (d["V"], d["F"])
+    loaded = {name: read_shape(path) for name, path in zip(f["shapes"], files(inp.shapes))}
+    shapes = {name: (S.V, S.F) for name, S in loaded.items()}
     bases = f["bases"] if f["method"] else []
     maps = {b["label"]: files(inp[f"map_{b['name']}"]) for b in bases}
     errs = {b["label"]: files(inp[f"err_{b['name']}"]) for b in bases if f"err_{b['name']}" in inp.keys()}
@@ -28,7 +27,7 @@ with one_line_errors("view3d", snakemake.log), atomic_path(snakemake.output[0]) 
         pair = {
             "source": a,
             "target": t,
-            "maps": {b: read_artifact(p[i], required=("p2p",))[0]["p2p"] for b, p in maps.items()},
+            "maps": {b: read_p2p(p[i], loaded[a], loaded[t]) for b, p in maps.items()},  # the shapes' ids
         }
         if errs:
             pair["errors"], pair["age"] = {}, {}
