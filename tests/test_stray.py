@@ -167,6 +167,39 @@ def test_cli_matches_through_the_kept_ids_with_one_warning(cli, tmp_path):
     assert code == 0 and f"n={N_VERTS}," in stdout, stderr
 
 
+def test_workflow_plan_accepts_a_stray_mesh_warns_once_and_checks_landmarks(tmp_path, capsys):
+    """The plan (before any job): the mesh with a stray fan at its start is accepted with one
+    warning line, also from the cache; a landmark vertex on the fan, or two bodies, stop it in one line."""
+    from pcgau import workflow as wfc
+
+    V, F = torus()
+    folder = tmp_path / "m"
+    folder.mkdir()
+    write_off(folder / "a.off", V, F)
+    mesh = write_off(folder / "b.off", *with_stray(torus(bend=0.1)[0], F, "start")[:2])
+    base = {"bases": {"pcgau": {"q": 50}}, "k": 10, "methods": ["gt"]}
+    ds = {"meshes": str(folder / "*.off"), "correspondence": "none", "landmarks": {"a": [0, 9], "b": [6, 15]}}
+    cfg = dict(base, datasets={"synthetic": {"enabled": False}, "d": ds})
+    for _ in range(2):  # loaded, then from the cache
+        plan = wfc.make_plan(cfg, cache_file=tmp_path / "meshes.json")
+        err = capsys.readouterr().err
+        assert err.splitlines() == [f"pcgau warning: {mesh}: {STRAY} (1.2% of the vertices and 0.025% of the area); "
+                                    f"its largest component ({N_VERTS} vertices) is used"]  # fmt: skip
+        d = plan.datasets["d"]
+        assert d.n == {"a": N_VERTS, "b": N_VERTS + 6} and d.used("b") == N_VERTS and d.dropped["b"] == list(range(6))
+    ds["landmarks"] = {"a": [0, 9], "b": [5, 15]}
+    with pytest.raises(wfc.ConfigError) as exc:
+        wfc.make_plan(cfg, cache_file=tmp_path / "meshes.json")
+    assert str(exc.value) == f"config datasets.d.landmarks: vertex 5 lies on a stray piece dropped from {mesh}"
+    V2, F2 = torus(10, 8)
+    write_off(folder / "c.off", np.vstack([V, V2 + [5.0, 0, 0]]), np.vstack([F, F2 + N_VERTS]))
+    ds.pop("landmarks")
+    with pytest.raises(InputError) as exc:
+        wfc.make_plan(cfg, cache_file=tmp_path / "meshes.json")
+    assert str(exc.value).startswith(f"{folder}/c.off: mesh is disconnected (2 components of 500, 80 vertices)")
+    assert "\n" not in str(exc.value)
+
+
 # ----- real meshes: the library, the command line and the workflow ----------------------------
 
 SOURCE, TARGET = "tr_reg_080", "tr_reg_088"  # two FAUST_r test shapes without self-contact
