@@ -147,14 +147,14 @@ Ovsjanikov 2017: WKS and landmark heat-kernel descriptors), zoomout (NO17 at k0,
 ZoomOut up to k)
 {methods}
 
-A mesh whose other components are stray pieces (together at most {100 * STRAY_MAX_SHARE:g}% of its
-vertices and of its area) is matched on its largest component, with one warning; ground truth
-and landmarks are still given in the files' ids (pairs on a dropped vertex are left out; a
-landmark there is an error).
+A mesh whose other components are stray pieces (together at most {100 * STRAY_MAX_SHARE:g}% of
+its vertices and of its area) is matched on its largest component, with one warning; ground
+truth and landmarks are still given in the files' ids (pairs on a dropped vertex are left
+out; a landmark there is an error). --largest-component keeps the largest whatever the others.
 
 -o writes the map in the files' vertex ids, one 0-based SOURCE index per TARGET vertex per
-line (-1 for a TARGET vertex dropped with a stray piece). The last line on
-stdout is one JSON object: age (mean geodesic error on SOURCE at the corresponded points,
+line (-1 for a TARGET vertex dropped with a stray piece). The last line on stdout is one
+JSON object: age (mean geodesic error on SOURCE at the corresponded points,
 unit area), seconds (bases and matching), basis, method, k, n_source, n_target, the
 method's parameters, ...
 

@@ -31,7 +31,6 @@ class Shape:
     stiffness: object = None
     kept: np.ndarray = None  # (n,) the file's id of each vertex, when stray pieces were dropped (else None)
     eigen: dict = field(default_factory=dict, repr=False)  # LB eigenpairs known: {k: (evals, Phi)}
-
     file_vertices: int = None  # the file's vertex count, when stray pieces were dropped (else None)
 
     @property
