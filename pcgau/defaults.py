@@ -16,6 +16,7 @@ DEFAULTS = {
     "sampling": "euclidean",
     "k0": 20,
     "icp": 5,
+    "fixed_iters": 0,
     "n_lb": 200,
     "upsample": "own",
     "final_iters": 10,

@@ -53,17 +53,35 @@ def _no17_setup(M, N, landmarks, descriptors, n_lb):
     return lm_M, lm_N, descriptors
 
 
-def _no17_at(M, N, UM, UN, kk, descriptors, icp):
-    """NO17's C (kk, kk) in the first kk columns of the bases UM, UN."""
+def _no17_at(M, N, UM, UN, kk, descriptors, icp, fixed_iters):
+    """NO17's C (kk, kk) in the first kk columns of the bases UM, UN: the optimization, ``icp``
+    orthogonal ICP passes, then ``fixed_iters`` fixed-size iterations
+    (:func:`~pcgau.matching.fmaps.refine_fixed`)."""
     UM, UN = UM[:, :kk], UN[:, :kk]
     dM, dN = descriptors
-    return fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN), icp=icp)
+    C = fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN), icp=icp)
+    if fixed_iters:
+        C, _ = fmaps.refine_fixed(p2p_from_fmap(C, UM, UN), UM, UN, N.mass, fixed_iters)
+    return C
 
 
-def run_no17(M, N, PM, PN, k, corr=None, landmarks=(), descriptors=None, alt=None, icp=_D["icp"], n_lb=_D["n_lb"]):
+def run_no17(
+    M,
+    N,
+    PM,
+    PN,
+    k,
+    corr=None,
+    landmarks=(),
+    descriptors=None,
+    alt=None,
+    icp=_D["icp"],
+    n_lb=_D["n_lb"],
+    fixed_iters=_D["fixed_iters"],
+):
     """Method ``no17``: Nogneng & Ovsjanikov 2017 at k (see :func:`pcgau.pipeline.match`)."""
     _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
-    C = _no17_at(M, N, PM, PN, k, descriptors, icp)
+    C = _no17_at(M, N, PM, PN, k, descriptors, icp, fixed_iters)
     return C, p2p_from_fmap(C, PM, PN)
 
 
@@ -82,11 +100,12 @@ def run_zoomout(
     n_lb=_D["n_lb"],
     upsample=_D["upsample"],
     final_iters=_D["final_iters"],
+    fixed_iters=_D["fixed_iters"],
 ):
     """Method ``zoomout``: NO17 at k0, then ZoomOut to k, upsampled as ``upsample`` says (see
     :func:`pcgau.pipeline.match`)."""
     return run_zoomout_sizes(
-        M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters
+        M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters, fixed_iters
     )[0]
 
 
@@ -105,6 +124,7 @@ def run_zoomout_sizes(
     n_lb=_D["n_lb"],
     upsample=_D["upsample"],
     final_iters=_D["final_iters"],
+    fixed_iters=_D["fixed_iters"],
 ):
     """:func:`run_zoomout` at each k of ``ks`` (bases with at least max(ks) atoms): one NO17 map
     at k0 and one ZoomOut run per path, taken at every size on the way."""
@@ -115,7 +135,7 @@ def run_zoomout_sizes(
     PM, PN = PM[:, :kmax], PN[:, :kmax]
 
     def no17_at(UM, UN):
-        return _no17_at(M, N, UM, UN, kk, descriptors, icp)
+        return _no17_at(M, N, UM, UN, kk, descriptors, icp, fixed_iters)
 
     if upsample == "own":
         return fmaps.zoomout_sizes(no17_at(PM, PN), PM, PN, N.mass, ks)
@@ -180,9 +200,17 @@ N_LB = Param(
     ("no17", "n_lb"),
     check=lambda v: None if v >= 2 else f"must be at least 2, got {v}",
 )
+FIXED_ITERS = Param(
+    "fixed_iters",
+    _D["fixed_iters"],
+    "NO17's fixed-size iterations after the ICP passes (C from the point-wise map, which needs no "
+    "orthogonal C; 0 is the paper's NO17)",
+    ("no17", "fixed_iters"),
+    check=lambda v: None if v >= 0 else f"must be >= 0, got {v}",
+)
 
 register(Method("gt", "GT", run_gt, needs_gt=True))
-register(Method("no17", "NO17", run_no17, params=(ICP, N_LB), needs_descriptors=True))
+register(Method("no17", "NO17", run_no17, params=(ICP, N_LB, FIXED_ITERS), needs_descriptors=True))
 register(
     Method(
         "zoomout",
@@ -194,6 +222,7 @@ register(
             Param("k0", _D["k0"], "size of the initial NO17 map", ("zoomout", "k0"), check=positive_int),
             ICP,
             N_LB,
+            FIXED_ITERS,
             Param("upsample", _D["upsample"], "where NO17 and the upsampling from k0 to k run: the basis itself "
                   "(own, the paper), LB (lb), or both, keeping the map that sends low LB frequencies to low "
                   "frequencies best (auto; docs/remeshed.md)", ("zoomout", "upsample"), UPSAMPLE),
