@@ -29,10 +29,13 @@ $defs:
       correspondence: {enum: [identity, vts, map, none]}
       maps: {type: string, minLength: 1, description: "map file (pattern with {source}, {target})"}
       landmarks:
-        description: "vertex ids (identity), .vts rows (vts), target vertex ids (map); {fps: N}; for none, one list per shape"
+        description: "vertex ids (identity), .vts rows (vts), target vertex ids (map); {fps: N} or {fps: N, seed: S}; for none, one list per shape"
         oneOf:
           - {$ref: "#/$defs/vertex_ids"}
-          - {type: object, additionalProperties: false, required: [fps], properties: {fps: {type: integer, minimum: 1}}}
+          - type: object
+            additionalProperties: false
+            required: [fps]
+            properties: {fps: {type: integer, minimum: 1}, seed: {type: integer, minimum: 0}}
           - {type: object, not: {required: [fps]}, additionalProperties: {$ref: "#/$defs/vertex_ids"}}
       pairs:
         oneOf:
@@ -46,6 +49,11 @@ $defs:
             properties:
               random: {type: integer, minimum: 1}
               seed: {type: integer, minimum: 0}
+          - type: object
+            additionalProperties: false
+            required: [file]
+            properties:
+              file: {type: string, minLength: 1, description: "a benchmark's pair list: 'source target' per line"}
       methods: {$ref: "#/properties/methods"}
       up: {enum: [auto, x, y, z, -x, -y, -z], description: "vertical axis of the mesh views"}
 properties:

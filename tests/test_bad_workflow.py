@@ -558,3 +558,38 @@ def test_plan_prints_each_mesh_warning_once_also_from_the_cache(user_meshes, tmp
     assert capsys.readouterr().err.splitlines() == [f"pcgau warning: {line}" for line in expected]
     wfc.make_plan(cfg, cache_file=cache, warn=False)
     assert capsys.readouterr().err == ""
+
+
+def test_a_benchmark_pair_list_and_seeded_landmarks_make_a_plan(user_meshes):
+    """``pairs: {file: ...}`` reads a release's pair list (tabs, comments); ``{fps: N, seed: S}``
+    starts the farthest point sampling from the row that seed draws, the same landmarks as the
+    library's ``landmark_pairs``, and other seeds give other landmarks."""
+    from pcgau import workflow as wfc
+    from pcgau.geometry.correspondence import Correspondence, landmark_pairs
+    from pcgau.geometry.shape import load_shape
+
+    (user_meshes / "pairs.txt").write_text("# source target\ns0\ts2\n\ns2 s1\n")
+    spec = {
+        "meshes": str(user_meshes / "*.off"),
+        "correspondence": "vts",
+        "pairs": {"file": str(user_meshes / "pairs.txt")},
+    }
+    plan = wfc.make_plan(plan_config(mine=dict(spec, landmarks={"fps": 4, "seed": 3})))
+    ds = plan.datasets["mine"]
+    assert ds.pairs == [("s0", "s2"), ("s2", "s1")]
+    assert ds.landmark_spec("s0", "s2") == {"fps": 4, "seed": 3}
+    M = load_shape(user_meshes / "s0.off")
+    corr = Correspondence.from_vts(user_meshes / "s0.vts", user_meshes / "s2.vts", 500, 500)
+    lm = [landmark_pairs({"fps": 4, "seed": s}, corr, M)[0] for s in (0, 3, 4)]
+    assert lm[0][0] == corr.corr_M[0] and lm[1][0] != lm[0][0] and not np.array_equal(lm[1], lm[2])
+    (user_meshes / "bad.txt").write_text("s0 s1 s2\n")
+    assert plan_error(plan_config(mine=dict(spec, pairs={"file": str(user_meshes / "bad.txt")}))) == (
+        f"config datasets.mine.pairs: {user_meshes}/bad.txt: each line is 'source target', got 's0 s1 s2'"
+    )
+    assert plan_error(plan_config(mine=dict(spec, pairs={"file": str(user_meshes / "none.txt")}))).startswith(
+        f"config datasets.mine.pairs: cannot read the pair list {user_meshes}/none.txt"
+    )
+    assert plan_error(plan_config(mine=dict(spec, landmarks={"fps": 4, "seed": -1}))) == (
+        "config datasets.mine.landmarks: a farthest-point selection is {fps: N} or {fps: N, seed: S} "
+        "with N >= 1, S >= 0"
+    )

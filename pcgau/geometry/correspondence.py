@@ -242,7 +242,9 @@ def landmark_pairs(spec, corr=None, source=None, target=None):
     - ``{"M": [...], "N": [...]}``: vertex ids of each file (renumbered to the ``source`` and
       ``target`` Shapes' ids when they lost stray pieces);
     - ``{"fps": N}``: N corresponded points spread by Euclidean farthest point sampling on the
-      ``source`` Shape (deterministic).
+      ``source`` Shape, from its first corresponded point (deterministic); ``{"fps": N, "seed": S}``
+      starts from the corresponded point ``numpy.random.default_rng(S)`` draws instead (seed 0 is
+      the first point), to repeat an experiment with other landmarks.
 
     The command line's ``--landmarks`` and the workflow's ``landmarks`` both come here.
     """
@@ -255,7 +257,9 @@ def landmark_pairs(spec, corr=None, source=None, target=None):
     if corr is None:
         raise InputError("landmarks", "landmarks given as indices or {fps: N} need a correspondence")
     if "fps" in spec:
-        rows = fps_euclidean(source.V[corr.corr_M], spec["fps"])
+        seed = int(spec.get("seed", 0))
+        start = int(np.random.default_rng(seed).integers(len(corr.corr_M))) if seed else 0
+        rows = fps_euclidean(source.V[corr.corr_M], spec["fps"], start)
         return corr.corr_M[rows], corr.corr_N[rows]
     return corr.landmarks(spec["indices"])
 

@@ -92,6 +92,9 @@ def schema_error_line(text):
 
 
 SCHEMA_HINTS = {
-    "pairs": "use all, a list of [source, target], or {random: N, seed: S}",
-    "landmarks": "use a list of vertex ids (or .vts rows), {fps: N}, or (correspondence: none) one list per shape",
+    "pairs": "use all, a list of [source, target], {random: N, seed: S} or {file: PAIRS.txt}",
+    "landmarks": (
+        "use a list of vertex ids (or .vts rows), {fps: N} or {fps: N, seed: S}, "
+        "or (correspondence: none) one list per shape"
+    ),
 }

@@ -85,8 +85,8 @@ class Dataset:
         lm = self.landmarks
         if lm is None:
             return None
-        if isinstance(lm, dict) and set(lm) == {"fps"}:
-            return {"fps": int(lm["fps"])}
+        if isinstance(lm, dict) and "fps" in lm:
+            return {"fps": int(lm["fps"]), **({"seed": int(lm["seed"])} if lm.get("seed") else {})}
         if isinstance(lm, dict):
             return {"M": list(lm[source]), "N": list(lm[target])}
         if self.correspondence == "none":
@@ -238,6 +238,8 @@ def _pairs(key, spec, shapes):
     ordered = [(a, b) for a, b in itertools.permutations(shapes, 2)]
     if spec == "all":
         return ordered
+    if isinstance(spec, dict) and set(spec) == {"file"}:
+        return _pairs(key, _pair_file(key, spec["file"]), shapes)
     if isinstance(spec, dict):
         if set(spec) - {"random", "seed"} or "random" not in spec:
             raise ConfigError(key, "a random selection is {random: N, seed: S}")
@@ -267,4 +269,22 @@ def _pairs(key, spec, shapes):
         if not out:
             raise ConfigError(key, "empty list of pairs")
         return out
-    raise ConfigError(key, f"use all, a list of [source, target], or {{random: N, seed: S}}; got {spec!r}")
+    raise ConfigError(
+        key, f"use all, a list of [source, target], {{random: N, seed: S}} or {{file: PAIRS.txt}}; got {spec!r}"
+    )
+
+
+def _pair_file(key, path):
+    """The pairs of a benchmark's pair list: one ``source target`` per line (tabs or spaces; the
+    shape names, as the meshes' file names without extension), ``#`` comments and blank lines
+    skipped."""
+    try:
+        with open(os.path.expanduser(str(path))) as fh:
+            lines = [line.split("#")[0].split() for line in fh]
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(key, f"cannot read the pair list {path} ({getattr(exc, 'strerror', None) or exc})") from None
+    pairs = [p for p in lines if p]
+    bad = next((i for i, p in enumerate(pairs) if len(p) != 2), None)
+    if bad is not None:
+        raise ConfigError(key, f"{path}: each line is 'source target', got {' '.join(pairs[bad])!r}")
+    return pairs

@@ -86,8 +86,14 @@ def _check_landmarks(key, ds, rows=None):
     if lm is None:
         return
     if isinstance(lm, dict) and "fps" in lm:
-        if set(lm) != {"fps"} or isinstance(lm["fps"], bool) or not isinstance(lm["fps"], int) or lm["fps"] < 1:
-            raise ConfigError(key, "a farthest-point selection is {fps: N} with N >= 1")
+        seed = lm.get("seed", 0)
+        if (
+            set(lm) - {"fps", "seed"}
+            or any(isinstance(v, bool) or not isinstance(v, int) for v in (lm["fps"], seed))
+            or lm["fps"] < 1
+            or seed < 0
+        ):
+            raise ConfigError(key, "a farthest-point selection is {fps: N} or {fps: N, seed: S} with N >= 1, S >= 0")
         if ds.correspondence == "none":
             raise ConfigError(key, "{fps: N} picks corresponding points: it needs a correspondence (not none)")
         counts = (
