@@ -10,6 +10,7 @@ import numpy as np
 from ..geometry.laplacian import mass_vector
 from ..progress import report
 from .descriptors import multiplication_operators, project
+from .orientation import commutation_gradient, orientation_scale
 from .p2p import p2p_from_fmap
 
 
@@ -109,7 +110,20 @@ def _sandwich_sum(X, Y):
     return lambda C: np.matmul(np.matmul(X, C), Y).sum(axis=0)
 
 
-def no17(Phi_M, Phi_N, mass_M, mass_N, desc_M, desc_N, lap_M, lap_N, weights=(1e-1, 1.0, 1e-3), maxiter=500, icp=0):
+def no17(
+    Phi_M,
+    Phi_N,
+    mass_M,
+    mass_N,
+    desc_M,
+    desc_N,
+    lap_M,
+    lap_N,
+    weights=(1e-1, 1.0, 1e-3),
+    maxiter=500,
+    icp=0,
+    orientation=None,
+):
     """NO17 (Nogneng & Ovsjanikov 2017): descriptor preservation with commutativity.
 
     Minimizes, from C = 0 with L-BFGS,
@@ -126,27 +140,16 @@ def no17(Phi_M, Phi_N, mass_M, mass_N, desc_M, desc_N, lap_M, lap_N, weights=(1e
     desc_M (n_M, d), desc_N (n_N, d) : corresponding descriptor functions
     lap_M (k_M, k_M), lap_N (k_N, k_N) : ``Phi.T @ S @ Phi``
     icp : passes of :func:`icp_refine` after the optimization (the reference code: 5)
+    orientation : None, or ``(w, O_M, O_N)``: the orientation-preserving term of Ren et al. 2018,
+        ``w'/2 sum_f |C O^M_f - O^N_f C|^2`` with the operators of
+        :func:`pcgau.matching.orientation.orientation_operators` ((d', k, k) each) and ``w' = w b s``,
+        ``s`` from :func:`~pcgau.matching.orientation.orientation_scale` (w = 1: as heavy as the
+        descriptor commutativity for a random rotation)
 
     Returns C (k_N, k_M).
     """
-    a, b, c = weights
     kN, kM = Phi_N.shape[1], Phi_M.shape[1]
-    aM, aN = mass_vector(mass_M), mass_vector(mass_N)
-    F_M, F_N = project(desc_M, Phi_M, aM), project(desc_N, Phi_N, aN)
-    X_M, X_N = multiplication_operators(Phi_M, aM, desc_M), multiplication_operators(Phi_N, aN, desc_N)
-    XX_N, XX_M = np.matmul(X_N, X_N).sum(axis=0), np.matmul(X_M, X_M).sum(axis=0)
-    cross = _sandwich_sum(X_N, X_M)
-    LL_N, LL_M = lap_N @ lap_N, lap_M @ lap_M
-
-    def energy(x):
-        C = x.reshape(kN, kM)
-        R = C @ F_M - F_N
-        # gradient of 1/2 sum |X C - C Y|^2 for symmetric X, Y: X^2 C + C Y^2 - 2 X C Y
-        G_b = XX_N @ C + C @ XX_M - 2.0 * cross(C)
-        G_c = LL_N @ C + C @ LL_M - 2.0 * lap_N @ C @ lap_M
-        f = 0.5 * a * np.sum(R * R) + 0.5 * b * np.sum(C * G_b) + 0.5 * c * np.sum(C * G_c)
-        g = a * R @ F_M.T + b * G_b + c * G_c
-        return f, g.ravel()
+    energy = _no17_energy(Phi_M, Phi_N, mass_M, mass_N, desc_M, desc_N, lap_M, lap_N, weights, orientation)
 
     from scipy.optimize import minimize  # imported here: it costs ~0.5 s and only NO17 needs it
 
@@ -159,3 +162,35 @@ def no17(Phi_M, Phi_N, mass_M, mass_N, desc_M, desc_N, lap_M, lap_N, weights=(1e
     )
     C = res.x.reshape(kN, kM)
     return icp_refine(C, Phi_M, Phi_N, icp) if icp else C
+
+
+def _no17_energy(Phi_M, Phi_N, mass_M, mass_N, desc_M, desc_N, lap_M, lap_N, weights, orientation=None):
+    """NO17's energy as a function ``x -> (f, grad f)`` of the flattened C (see :func:`no17`)."""
+    a, b, c = weights
+    kN, kM = Phi_N.shape[1], Phi_M.shape[1]
+    aM, aN = mass_vector(mass_M), mass_vector(mass_N)
+    F_M, F_N = project(desc_M, Phi_M, aM), project(desc_N, Phi_N, aN)
+    X_M, X_N = multiplication_operators(Phi_M, aM, desc_M), multiplication_operators(Phi_N, aN, desc_N)
+    XX_N, XX_M = np.matmul(X_N, X_N).sum(axis=0), np.matmul(X_M, X_M).sum(axis=0)
+    cross = _sandwich_sum(X_N, X_M)
+    LL_N, LL_M = lap_N @ lap_N, lap_M @ lap_M
+    w_o = 0.0
+    if orientation is not None and orientation[0] > 0:
+        w, O_M, O_N = orientation
+        w_o = w * b * orientation_scale(X_M, X_N, O_M, O_N)
+        G_o = commutation_gradient(O_M, O_N)  # its energy: 1/2 <C, G_o(C)>
+
+    def energy(x):
+        C = x.reshape(kN, kM)
+        R = C @ F_M - F_N
+        # gradient of 1/2 sum |X C - C Y|^2 for symmetric X, Y: X^2 C + C Y^2 - 2 X C Y
+        G_b = XX_N @ C + C @ XX_M - 2.0 * cross(C)
+        G_c = LL_N @ C + C @ LL_M - 2.0 * lap_N @ C @ lap_M
+        f = 0.5 * a * np.sum(R * R) + 0.5 * b * np.sum(C * G_b) + 0.5 * c * np.sum(C * G_c)
+        g = a * R @ F_M.T + b * G_b + c * G_c
+        if w_o:
+            g_o = G_o(C)
+            f, g = f + 0.5 * w_o * np.sum(C * g_o), g + w_o * g_o
+        return f, g.ravel()
+
+    return energy

@@ -28,6 +28,7 @@ from ..progress import report
 from ..registry import Method, register
 from . import fmaps
 from .descriptors import no17_descriptors
+from .orientation import orientation_operators
 from .p2p import fmap_from_p2p, p2p_from_fmap
 
 
@@ -53,17 +54,44 @@ def _no17_setup(M, N, landmarks, descriptors, n_lb):
     return lm_M, lm_N, descriptors
 
 
-def _no17_at(M, N, UM, UN, kk, descriptors, icp):
-    """NO17's C (kk, kk) in the first kk columns of the bases UM, UN."""
+def _no17_at(M, N, UM, UN, kk, descriptors, icp, orient=0.0):
+    """NO17's C (kk, kk) in the first kk columns of the bases UM, UN; with ``orient`` > 0, with the
+    orientation-preserving term of that weight, from the operators of every descriptor."""
     UM, UN = UM[:, :kk], UN[:, :kk]
     dM, dN = descriptors
-    return fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN), icp=icp)
+    orientation = None
+    if orient > 0:
+        orientation = (orient, orientation_operators(M.V, M.F, UM, dM), orientation_operators(N.V, N.F, UN, dN))
+    lap_M, lap_N = UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN)
+    return fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, lap_M, lap_N, icp=icp, orientation=orientation)
 
 
-def run_no17(M, N, PM, PN, k, corr=None, landmarks=(), descriptors=None, alt=None, icp=_D["icp"], n_lb=_D["n_lb"]):
-    """Method ``no17``: Nogneng & Ovsjanikov 2017 at k (see :func:`pcgau.pipeline.match`)."""
+def _orient_weight(orient, landmarks):
+    """The orientation term's weight: ``orient`` without landmarks, 0 with them (the landmarks'
+    heat-kernel descriptors already tell left from right; the paper's NO17 has no such term)."""
+    if orient < 0:
+        raise InputError("orient", f"must be >= 0, got {orient}")
+    return 0.0 if len(landmarks) and len(landmarks[0]) else float(orient)
+
+
+def run_no17(
+    M,
+    N,
+    PM,
+    PN,
+    k,
+    corr=None,
+    landmarks=(),
+    descriptors=None,
+    alt=None,
+    icp=_D["icp"],
+    n_lb=_D["n_lb"],
+    orient=_D["orient"],
+):
+    """Method ``no17``: Nogneng & Ovsjanikov 2017 at k (see :func:`pcgau.pipeline.match`); without
+    landmarks, with the orientation-preserving term of weight ``orient``."""
     _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
-    C = _no17_at(M, N, PM, PN, k, descriptors, icp)
+    C = _no17_at(M, N, PM, PN, k, descriptors, icp, _orient_weight(orient, landmarks))
     return C, p2p_from_fmap(C, PM, PN)
 
 
@@ -82,11 +110,12 @@ def run_zoomout(
     n_lb=_D["n_lb"],
     upsample=_D["upsample"],
     final_iters=_D["final_iters"],
+    orient=_D["orient"],
 ):
     """Method ``zoomout``: NO17 at k0, then ZoomOut to k, upsampled as ``upsample`` says (see
     :func:`pcgau.pipeline.match`)."""
     return run_zoomout_sizes(
-        M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters
+        M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters, orient
     )[0]
 
 
@@ -105,6 +134,7 @@ def run_zoomout_sizes(
     n_lb=_D["n_lb"],
     upsample=_D["upsample"],
     final_iters=_D["final_iters"],
+    orient=_D["orient"],
 ):
     """:func:`run_zoomout` at each k of ``ks`` (bases with at least max(ks) atoms): one NO17 map
     at k0 and one ZoomOut run per path, taken at every size on the way."""
@@ -113,9 +143,10 @@ def run_zoomout_sizes(
     upsample = _check_upsample(upsample, final_iters)
     _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
     PM, PN = PM[:, :kmax], PN[:, :kmax]
+    orient = _orient_weight(orient, landmarks)
 
     def no17_at(UM, UN):
-        return _no17_at(M, N, UM, UN, kk, descriptors, icp)
+        return _no17_at(M, N, UM, UN, kk, descriptors, icp, orient)
 
     if upsample == "own":
         return fmaps.zoomout_sizes(no17_at(PM, PN), PM, PN, N.mass, ks)
@@ -180,9 +211,17 @@ N_LB = Param(
     ("no17", "n_lb"),
     check=lambda v: None if v >= 2 else f"must be at least 2, got {v}",
 )
+ORIENT = Param(
+    "orient",
+    _D["orient"],
+    "weight of the orientation-preserving term (Ren et al. 2018) in NO17 without landmarks, relative "
+    "to the descriptor commutativity (0: none; with landmarks the term is off)",
+    ("no17", "orient"),
+    check=lambda v: None if v >= 0 else f"must be >= 0, got {v}",
+)
 
 register(Method("gt", "GT", run_gt, needs_gt=True))
-register(Method("no17", "NO17", run_no17, params=(ICP, N_LB), needs_descriptors=True))
+register(Method("no17", "NO17", run_no17, params=(ICP, N_LB, ORIENT), needs_descriptors=True))
 register(
     Method(
         "zoomout",
@@ -194,6 +233,7 @@ register(
             Param("k0", _D["k0"], "size of the initial NO17 map", ("zoomout", "k0"), check=positive_int),
             ICP,
             N_LB,
+            ORIENT,
             Param("upsample", _D["upsample"], "where NO17 and the upsampling from k0 to k run: the basis itself "
                   "(own, the paper), LB (lb), or both, keeping the map that sends low LB frequencies to low "
                   "frequencies best (auto; docs/remeshed.md)", ("zoomout", "upsample"), UPSAMPLE),
