@@ -153,6 +153,30 @@ def test_match_zoomout_with_landmarks_and_without_correspondence(cli, pair):
     assert code == 0 and result["age"] is None and result["correspondence"] is None
 
 
+@pytest.mark.parametrize("method", ["no17", "zoomout"])
+def test_match_without_landmarks_takes_orient_and_gives_the_librarys_map(cli, pair, tmp_path, method):
+    """``pcgau match`` without ``--landmarks``: NO17 (or ZoomOut) from WKS alone with the
+    orientation term, the map of pcgau.pipeline.match with the same parameters."""
+    from pcgau import pipeline
+    from pcgau.geometry.correspondence import Correspondence
+
+    fast = ["--basis", "lb", "--method", method, "--k", "20", "--k0", "10", "--n-lb", "40", "--icp", "1"]
+    out = tmp_path / "map.txt"
+    code, stdout, _ = cli("match", *pair, *fast, "--orient", "2", "--correspondence", "identity", "identity", "-o", out)
+    result = last_json(stdout)
+    assert code == 0 and result["orient"] == 2.0 and result["n_landmarks"] == 0
+    M, N = load_shape(pair[0]), load_shape(pair[1])
+    PM, PN = pipeline.basis(M, "lb", 20), pipeline.basis(N, "lb", 20)
+    params = dict(k=20, n_lb=40, icp=1, **({"k0": 10} if method == "zoomout" else {}))
+    _, p2p = pipeline.match(M, N, PM, PN, method, orient=2.0, **params)
+    assert np.array_equal(np.loadtxt(out, dtype=np.int64), p2p)
+    assert result["age"] == pytest.approx(pipeline.evaluate(M, p2p, Correspondence.identity(M.n, N.n))[1])
+    _, p2p_plain = pipeline.match(M, N, PM, PN, method, orient=0.0, **params)
+    assert not np.array_equal(p2p, p2p_plain)  # the term changes the map
+    code, _, stderr = cli("match", *pair, *fast, "--orient", "-1")
+    assert code == 2 and "orient" in stderr and "must be >= 0" in stderr and "Traceback" not in stderr
+
+
 def test_match_zoomout_upsampled_in_lb(cli, pair):
     fast = [
         "--method",

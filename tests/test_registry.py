@@ -196,7 +196,7 @@ def test_a_method_that_needs_descriptors_gets_lb_eigenpairs_and_landmarks():
         config = copy.deepcopy(CONFIG)
         del config["datasets"]["synthetic"]["landmarks"]
         ds = wfc.make_plan(dict(config, methods=["gt", "toydescr"])).datasets["synthetic"]
-        assert ds.methods == ["gt"] and "ToyD skipped: no landmarks given" in ds.notes
+        assert ds.methods == ["gt", "toydescr"] and any("ToyD without landmarks" in n for n in ds.notes)
     assert "toydescr" not in registry.method_names()
 
 

@@ -161,7 +161,11 @@ def test_figures_are_named_as_their_captions_name_them():
 @pytest.mark.slow
 def test_grid_and_pairs(tiny_meshes):
     cfg = with_datasets(
-        {"bases": {"pcgau": {"q": [100, 200], "sigma": [0.03, 0.05], "normalize": True}}, "k": [10, 20]},
+        {
+            "bases": {"pcgau": {"q": [100, 200], "sigma": [0.03, 0.05], "normalize": True}},
+            "k": [10, 20],
+            "zoomout": {"k0": 10},
+        },
         mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts", "pairs": {"random": 3, "seed": 1}},
     )
     plan = wfc.make_plan(cfg)
@@ -174,9 +178,10 @@ def test_grid_and_pairs(tiny_meshes):
     }
     ds = plan.datasets["mine"]
     assert len(ds.pairs) == 3 and len(set(ds.pairs)) == 3 and all(a != b for a, b in ds.pairs)
-    assert ds.n["pose0"] > 200 and ds.methods == ["gt"]  # no landmarks: NO17 and ZoomOut skipped, with a note
-    assert any("NO17 and ZoomOut skipped" in n for n in ds.notes)
-    assert len(plan.map_files("mine")) == 3 * 5 * 1 * 2
+    # no landmarks: NO17 and ZoomOut from WKS alone, with a note
+    assert ds.n["pose0"] > 200 and ds.methods == ["gt", "no17", "zoomout"]
+    assert any("NO17 and ZoomOut without landmarks" in n for n in ds.notes)
+    assert len(plan.map_files("mine")) == 3 * 5 * 3 * 2
     all_pairs = wfc.make_plan(
         with_datasets(
             {"bases": {"pcgau": {"q": 100}}, "k": 20},
@@ -981,6 +986,48 @@ def test_user_meshes_without_correspondence(tmp_path, tiny_meshes):
     assert "GT skipped" in (tmp_path / "results/tables/notes.md").read_text()
     assert len(tablefiles.read_csv(tmp_path / "results/tables/table1.csv")) == 1
     assert tablefiles.read_csv(tmp_path / "results/tables/table2.csv") == []
+
+
+@pytest.mark.slow
+def test_a_dataset_without_landmarks_runs_no17_and_zoomout_as_the_library(tmp_path, tiny_meshes):
+    """No landmarks: NO17 and ZoomOut from WKS alone, with the orientation term, the maps and
+    AGEs of pcgau.pipeline.match and evaluate with the same parameters."""
+    from pcgau import pipeline
+    from pcgau.geometry.correspondence import Correspondence
+    from pcgau.io.artifacts import read_basis, read_shape, with_lb
+    from pcgau.io.store import read_artifact
+
+    cfg = with_datasets(
+        {
+            "bases": {"pcgau": {"q": 120}},
+            "k": 16,
+            "methods": ["no17", "zoomout"],
+            "no17": {"n_lb": 30, "icp": 1, "orient": 2.0},
+            "zoomout": {"k0": 8},
+        },
+        mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts", "pairs": [["pose0", "remesh0"]]},
+    )
+    check_ok(run_snakemake(tmp_path, cfg, "results/tables/pairs.csv"))
+    assert "NO17 and ZoomOut without landmarks" in (tmp_path / "results/tables/notes.md").read_text()
+    r = tmp_path / "results/mine"
+    M, N = read_shape(r / "shapes/pose0.h5"), read_shape(r / "shapes/remesh0.h5")
+    with_lb(M, r / "bases/pose0/lb_k30.h5")
+    with_lb(N, r / "bases/remesh0/lb_k30.h5")
+    assert read_artifact(r / "descriptors/pose0__remesh0_lb30.h5")[0]["landmarks_M"].size == 0
+    corr = Correspondence.from_vts(tiny_meshes / "pose0.vts", tiny_meshes / "remesh0.vts", M.n, N.n)
+    ages = {(row["basis"], row["method"]): row["age"] for row in tablefiles.read_csv(r.parent / "tables/pairs.csv")}
+    for basis, name, kmax in (("lb", "lb", 30), ("pcgau", "pcgau_q120_s0.05_n1", 16)):
+        PM, PN = (
+            read_basis(r / f"bases/pose0/{name}_k{kmax}.h5")[0],
+            read_basis(r / f"bases/remesh0/{name}_k{kmax}.h5")[0],
+        )
+        for method, extra in (("no17", {}), ("zoomout", {"k0": 8})):
+            C, p2p = pipeline.match(M, N, PM, PN, method, k=16, n_lb=30, icp=1, orient=2.0, **extra)
+            stored = read_artifact(r / f"maps/pose0__remesh0/{name}_{method}_k16.h5")[0]
+            assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p)
+            assert ages[basis, method] == pytest.approx(pipeline.evaluate(M, p2p, corr)[1], rel=1e-6)
+            plain = pipeline.match(M, N, PM, PN, method, k=16, n_lb=30, icp=1, orient=0.0, **extra)[0]
+            assert not np.allclose(plain, C)  # the orientation term was on
 
 
 @pytest.mark.parametrize(

@@ -191,7 +191,7 @@ def _vertex_counts(cache, meshes, collect):
 
 def _methods(key, ds, methods):
     """The registered ``methods`` that can run on ``ds``; a note for each one left out (no
-    ground truth, no landmarks)."""
+    ground truth) and for those that run without landmarks (descriptor-only)."""
     for m in methods:
         if m not in registry.method_names():
             raise ConfigError(
@@ -203,10 +203,9 @@ def _methods(key, ds, methods):
         ds.notes.append(
             f"{_labels(skipped)} skipped: no ground-truth correspondence (correspondence: none); no errors are computed"
         )
-    skipped = [m for m in methods if registry.method(m).needs_descriptors] if ds.landmarks is None else []
-    if skipped:  # the workflow's NO17 descriptors need landmarks
-        methods = [m for m in methods if m not in skipped]
-        ds.notes.append(f"{_labels(skipped)} skipped: no landmarks given")
+    free = [m for m in methods if registry.method(m).needs_descriptors] if ds.landmarks is None else []
+    if free:  # descriptor-only: WKS, with the orientation-preserving term (no17.orient)
+        ds.notes.append(f"{_labels(free)} without landmarks: WKS descriptors only, with the orientation term")
     if not methods:
         ds.notes.append("no matching method left: only bases and their metrics are computed")
     return methods

@@ -27,10 +27,10 @@ with one_line_errors(snakemake.rule, snakemake.log):
     PN, _, _ = read_basis(inp.basis_target, kmax)
     corr = of_kind(p.correspondence, inp.corr, M.n, N.n)
     method = registry.method(wc.method)
-    descriptors = None
-    if method.needs_descriptors:
-        d = read_artifact(inp.descriptors, required=("desc_M", "desc_N"))[0]
-        descriptors = (d["desc_M"], d["desc_N"])
+    descriptors, landmarks = None, ()
+    if method.needs_descriptors:  # and the landmarks behind them (none: the orientation term applies)
+        d = read_artifact(inp.descriptors, required=("desc_M", "desc_N", "landmarks_M", "landmarks_N"))[0]
+        descriptors, landmarks = (d["desc_M"], d["desc_N"]), (d["landmarks_M"], d["landmarks_N"])
     if "eigen_source" in inp.keys():  # LB eigenpairs from the LB stage instead of a new solve
         with_lb(M, inp.eigen_source)
         with_lb(N, inp.eigen_target)
@@ -40,7 +40,7 @@ with one_line_errors(snakemake.rule, snakemake.log):
         else None
     )
     maps = pipeline.match_sizes(
-        M, N, PM, PN, wc.method, ks, corr if method.needs_gt else None, descriptors=descriptors, alt=alt, **given
+        M, N, PM, PN, wc.method, ks, corr if method.needs_gt else None, landmarks, descriptors, alt, **given
     )
     map_inputs = [f for f in inp if "evalgeo" not in inp.keys() or f != inp.evalgeo]
     D = evaluation_geodesics(inp.evalgeo, M) if "evalgeo" in inp.keys() else None  # read once for every k
