@@ -123,19 +123,28 @@ def run(pairs, weights, cache, out):
 
 
 def table(out):
-    """Per dataset, basis, method and weight: mean AGE, mean AGE up to symmetry, mirrored maps."""
+    """Per dataset, method, weight and basis: mean AGE, mean AGE up to symmetry, mirrored maps,
+    and the mean AGE at orient 0 on the same pairs (a weight may have fewer pairs done)."""
     with out.open() as fh:
         rows = list(csv.DictReader(fh))
-    groups = {}
+    groups, plain = {}, {}
     for r in rows:
         groups.setdefault((r["dataset"], r["method"], float(r["orient"]), r["basis"]), []).append(r)
-    print("| dataset | method | orient | basis | pairs | AGE ×100 | AGE up to sym. ×100 | mirrored |")
-    print("|---|---|---|---|---|---|---|---|")
+        if float(r["orient"]) == 0:
+            plain[r["dataset"], r["method"], r["basis"], r["source"], r["target"]] = float(r["age"])
+    print(
+        "| dataset | method | orient | basis | pairs | AGE ×100 | up to sym. ×100 | mirrored | AGE at orient 0 ×100 |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|")
     for (ds, method, w, kind), g in sorted(groups.items()):
         age = np.mean([float(r["age"]) for r in g])
         amin = np.mean([float(r["age_min"]) for r in g])
         mirrored = sum(float(r["age_sym"]) < float(r["age"]) / 2 for r in g)
-        print(f"| {ds} | {method} | {w:g} | {kind} | {len(g)} | {100 * age:.2f} | {100 * amin:.2f} | {mirrored} |")
+        base = [plain.get((ds, method, kind, r["source"], r["target"]), np.nan) for r in g]
+        print(
+            f"| {ds} | {method} | {w:g} | {kind} | {len(g)} | {100 * age:.2f} | {100 * amin:.2f} | {mirrored} "
+            f"| {100 * np.mean(base):.2f} |"
+        )
 
 
 def main(argv=None):

@@ -39,7 +39,7 @@ reference: lb                           # the basis that RE and MRE are computed
 k: 60                                   # basis size; may be a list
 methods: [gt, no17, zoomout]
 
-no17: {n_lb: 200, icp: 5, orient: 0.0}  # LB eigenpairs for the WKS/heat-kernel descriptors; ICP passes;
+no17: {n_lb: 200, icp: 5, orient: 10.0} # LB eigenpairs for the WKS/heat-kernel descriptors; ICP passes;
                                         # orientation term without landmarks (Ren et al. 2018)
 zoomout: {k0: 20, upsample: own}        # ZoomOut starts from NO17 at k0 atoms; upsample: own (the
                                         # paper), lb or auto (docs/remeshed.md)

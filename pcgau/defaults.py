@@ -20,7 +20,7 @@ DEFAULTS = {
     "upsample": "own",
     "final_iters": 10,
     # the weight of NO17's orientation-preserving term without landmarks (pcgau.matching.orientation)
-    "orient": 0.0,
+    "orient": 10.0,
     # the basis of the command line and the library when none is named, and the basis that the
     # workflow's relative errors (RE, MRE) are computed against
     "basis": "pcgau",

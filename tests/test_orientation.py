@@ -7,6 +7,7 @@ import pytest
 import pcgau
 from meshes import lumpy_torus, torus
 from pcgau import pipeline
+from pcgau.defaults import DEFAULTS
 from pcgau.errors import InputError
 from pcgau.geometry import operators
 from pcgau.geometry.shape import Shape
@@ -129,3 +130,25 @@ def test_orient_in_match_is_a_method_parameter(lumpy):
     assert np.array_equal(with_lm, plain)
     with pytest.raises(InputError, match="orient"):
         pipeline.match(S, N, Phi, Phi, "zoomout", k=20, descriptors=d, orient=-1.0)
+
+
+@pytest.mark.slow
+def test_the_default_orientation_term_unflips_a_mirrored_tosca_map(data_dir):
+    """TOSCA_r centaur0 -> centaur1 without landmarks: LB's ZoomOut from WKS alone ends
+    left/right mirrored (its error against the mirrored ground truth is a tenth of the plain
+    one); with the default ``orient`` it is the direct map (benchmarks/results.md)."""
+    from pcgau.geometry.correspondence import Correspondence
+    from pcgau.geometry.shape import load_shape
+
+    folder = data_dir / "tosca_r"
+    M, N = load_shape(folder / "centaur0.off"), load_shape(folder / "centaur1.off")
+    PM, PN = pipeline.basis(M, "lb"), pipeline.basis(N, "lb")
+    gt = Correspondence.from_vts(folder / "centaur0.vts", folder / "centaur1.vts", M.n, N.n)
+    sym = Correspondence.from_vts(folder / "centaur0.sym.vts", folder / "centaur1.vts", M.n, N.n)
+    ages = {}
+    for orient in (0.0, DEFAULTS["orient"]):
+        p2p = pipeline.match(M, N, PM, PN, "zoomout", orient=orient)[1]
+        ages[orient] = pipeline.evaluate(M, p2p, gt)[1], pipeline.evaluate(M, p2p, sym)[1]
+    (plain, plain_sym), (oriented, oriented_sym) = ages.values()
+    assert plain_sym < plain / 5  # mirrored
+    assert oriented < 0.05 and oriented < oriented_sym / 5 and oriented < plain / 5

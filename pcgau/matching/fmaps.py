@@ -140,11 +140,8 @@ def no17(
     desc_M (n_M, d), desc_N (n_N, d) : corresponding descriptor functions
     lap_M (k_M, k_M), lap_N (k_N, k_N) : ``Phi.T @ S @ Phi``
     icp : passes of :func:`icp_refine` after the optimization (the reference code: 5)
-    orientation : None, or ``(w, O_M, O_N)``: the orientation-preserving term of Ren et al. 2018,
-        ``w'/2 sum_f |C O^M_f - O^N_f C|^2`` with the operators of
-        :func:`pcgau.matching.orientation.orientation_operators` ((d', k, k) each) and ``w' = w b s``,
-        ``s`` from :func:`~pcgau.matching.orientation.orientation_scale` (w = 1: as heavy as the
-        descriptor commutativity for a random rotation)
+    orientation : None, or ``(w, O_M, O_N)``: adds Ren et al. 2018's ``w'/2 sum_f |C O^M_f - O^N_f C|^2``
+        (operators of :mod:`pcgau.matching.orientation`), ``w' = w b`` times its ``orientation_scale``
 
     Returns C (k_N, k_M).
     """

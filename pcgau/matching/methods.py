@@ -6,7 +6,9 @@ calls them through the registry):
 
 - ``gt``: C from the ground-truth correspondence (the paper's section 4.1);
 - ``no17``: Nogneng & Ovsjanikov 2017, from WKS and landmark heat-kernel descriptors of ``n_lb``
-  LB eigenpairs, with ``icp`` ICP passes (section 4.2);
+  LB eigenpairs, with ``icp`` ICP passes (section 4.2). Without landmarks (WKS alone), the
+  orientation-preserving term of Ren et al. 2018 (:mod:`pcgau.matching.orientation`) of weight
+  ``orient`` keeps the map from ending left/right mirrored; with landmarks it is off;
 - ``zoomout``: NO17 at ``k0``, then ZoomOut to k (section 4.3). ``upsample``: ``own`` (the
   paper) upsamples in the given bases; ``lb`` in the LB eigenfunctions of both shapes, then
   ``final_iters`` fixed-size iterations (:func:`~pcgau.matching.fmaps.refine_fixed`) in the given
