@@ -6,7 +6,9 @@ calls them through the registry):
 
 - ``gt``: C from the ground-truth correspondence (the paper's section 4.1);
 - ``no17``: Nogneng & Ovsjanikov 2017, from WKS and landmark heat-kernel descriptors of ``n_lb``
-  LB eigenpairs, with ``icp`` ICP passes (section 4.2);
+  LB eigenpairs, with ``icp`` ICP passes (section 4.2). Without landmarks (WKS alone), the
+  orientation-preserving term of Ren et al. 2018 (:mod:`pcgau.matching.orientation`) of weight
+  ``orient`` keeps the map from ending left/right mirrored; with landmarks it is off;
 - ``zoomout``: NO17 at ``k0``, then ZoomOut to k (section 4.3). ``upsample``: ``own`` (the
   paper) upsamples in the given bases; ``lb`` in the LB eigenfunctions of both shapes, then
   ``final_iters`` fixed-size iterations (:func:`~pcgau.matching.fmaps.refine_fixed`) in the given
@@ -28,6 +30,7 @@ from ..progress import report
 from ..registry import Method, register
 from . import fmaps
 from .descriptors import no17_descriptors
+from .orientation import orientation_operators
 from .p2p import fmap_from_p2p, p2p_from_fmap
 
 
@@ -53,16 +56,29 @@ def _no17_setup(M, N, landmarks, descriptors, n_lb):
     return lm_M, lm_N, descriptors
 
 
-def _no17_at(M, N, UM, UN, kk, descriptors, icp, fixed_iters):
-    """NO17's C (kk, kk) in the first kk columns of the bases UM, UN: the optimization, ``icp``
-    orthogonal ICP passes, then ``fixed_iters`` fixed-size iterations
+def _no17_at(M, N, UM, UN, kk, descriptors, icp, orient=0.0, fixed_iters=0):
+    """NO17's C (kk, kk) in the first kk columns of the bases UM, UN: the optimization (with
+    ``orient`` > 0, with the orientation-preserving term of that weight, from the operators of
+    every descriptor), ``icp`` orthogonal ICP passes, then ``fixed_iters`` fixed-size iterations
     (:func:`~pcgau.matching.fmaps.refine_fixed`)."""
     UM, UN = UM[:, :kk], UN[:, :kk]
     dM, dN = descriptors
-    C = fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN), icp=icp)
+    orientation = None
+    if orient > 0:
+        orientation = (orient, orientation_operators(M.V, M.F, UM, dM), orientation_operators(N.V, N.F, UN, dN))
+    lap_M, lap_N = UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN)
+    C = fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, lap_M, lap_N, icp=icp, orientation=orientation)
     if fixed_iters:
         C, _ = fmaps.refine_fixed(p2p_from_fmap(C, UM, UN), UM, UN, N.mass, fixed_iters)
     return C
+
+
+def _orient_weight(orient, landmarks):
+    """The orientation term's weight: ``orient`` without landmarks, 0 with them (the landmarks'
+    heat-kernel descriptors already tell left from right; the paper's NO17 has no such term)."""
+    if orient < 0:
+        raise InputError("orient", f"must be >= 0, got {orient}")
+    return 0.0 if len(landmarks) and len(landmarks[0]) else float(orient)
 
 
 def run_no17(
@@ -77,11 +93,13 @@ def run_no17(
     alt=None,
     icp=_D["icp"],
     n_lb=_D["n_lb"],
+    orient=_D["orient"],
     fixed_iters=_D["fixed_iters"],
 ):
-    """Method ``no17``: Nogneng & Ovsjanikov 2017 at k (see :func:`pcgau.pipeline.match`)."""
+    """Method ``no17``: Nogneng & Ovsjanikov 2017 at k (see :func:`pcgau.pipeline.match`); without
+    landmarks, with the orientation-preserving term of weight ``orient``."""
     _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
-    C = _no17_at(M, N, PM, PN, k, descriptors, icp, fixed_iters)
+    C = _no17_at(M, N, PM, PN, k, descriptors, icp, _orient_weight(orient, landmarks), fixed_iters)
     return C, p2p_from_fmap(C, PM, PN)
 
 
@@ -100,12 +118,13 @@ def run_zoomout(
     n_lb=_D["n_lb"],
     upsample=_D["upsample"],
     final_iters=_D["final_iters"],
+    orient=_D["orient"],
     fixed_iters=_D["fixed_iters"],
 ):
     """Method ``zoomout``: NO17 at k0, then ZoomOut to k, upsampled as ``upsample`` says (see
     :func:`pcgau.pipeline.match`)."""
     return run_zoomout_sizes(
-        M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters, fixed_iters
+        M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters, orient, fixed_iters
     )[0]
 
 
@@ -124,6 +143,7 @@ def run_zoomout_sizes(
     n_lb=_D["n_lb"],
     upsample=_D["upsample"],
     final_iters=_D["final_iters"],
+    orient=_D["orient"],
     fixed_iters=_D["fixed_iters"],
 ):
     """:func:`run_zoomout` at each k of ``ks`` (bases with at least max(ks) atoms): one NO17 map
@@ -133,9 +153,10 @@ def run_zoomout_sizes(
     upsample = _check_upsample(upsample, final_iters)
     _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
     PM, PN = PM[:, :kmax], PN[:, :kmax]
+    orient = _orient_weight(orient, landmarks)
 
     def no17_at(UM, UN):
-        return _no17_at(M, N, UM, UN, kk, descriptors, icp, fixed_iters)
+        return _no17_at(M, N, UM, UN, kk, descriptors, icp, orient, fixed_iters)
 
     if upsample == "own":
         return fmaps.zoomout_sizes(no17_at(PM, PN), PM, PN, N.mass, ks)
@@ -200,6 +221,14 @@ N_LB = Param(
     ("no17", "n_lb"),
     check=lambda v: None if v >= 2 else f"must be at least 2, got {v}",
 )
+ORIENT = Param(
+    "orient",
+    _D["orient"],
+    "weight of the orientation-preserving term (Ren et al. 2018) in NO17 without landmarks, relative "
+    "to the descriptor commutativity (0: none; with landmarks the term is off)",
+    ("no17", "orient"),
+    check=lambda v: None if v >= 0 else f"must be >= 0, got {v}",
+)
 FIXED_ITERS = Param(
     "fixed_iters",
     _D["fixed_iters"],
@@ -210,7 +239,7 @@ FIXED_ITERS = Param(
 )
 
 register(Method("gt", "GT", run_gt, needs_gt=True))
-register(Method("no17", "NO17", run_no17, params=(ICP, N_LB, FIXED_ITERS), needs_descriptors=True))
+register(Method("no17", "NO17", run_no17, params=(ICP, N_LB, ORIENT, FIXED_ITERS), needs_descriptors=True))
 register(
     Method(
         "zoomout",
@@ -222,6 +251,7 @@ register(
             Param("k0", _D["k0"], "size of the initial NO17 map", ("zoomout", "k0"), check=positive_int),
             ICP,
             N_LB,
+            ORIENT,
             FIXED_ITERS,
             Param("upsample", _D["upsample"], "where NO17 and the upsampling from k0 to k run: the basis itself "
                   "(own, the paper), LB (lb), or both, keeping the map that sends low LB frequencies to low "
