@@ -39,10 +39,10 @@ reference: lb                           # the basis that RE and MRE are computed
 k: 60                                   # basis size; may be a list
 methods: [gt, no17, zoomout]
 
-no17: {n_lb: 200, icp: 5, fixed_iters: 0, orient: 10.0}  # LB eigenpairs for the WKS/heat-kernel
+no17: {n_lb: 200, icp: 5, fixed_iters: 5, orient: 10.0}  # LB eigenpairs for the WKS/heat-kernel
                                         # descriptors; ICP passes; then fixed-size iterations (C from
                                         # the point-wise map); orientation term without landmarks
-zoomout: {k0: 20, upsample: own}        # ZoomOut starts from NO17 at k0 atoms; upsample: own (the
+zoomout: {k0: 20, upsample: auto}       # ZoomOut starts from NO17 at k0 atoms; upsample: own (the
                                         # paper), lb or auto (docs/remeshed.md)
 metrics: {s: 80, t: 10}                 # EGDC neighbourhood s, MGD neighbourhood t
 evaluation: {full_geodesics_max_n: 12000}   # above this vertex count, no n x n matrix is stored

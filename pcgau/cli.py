@@ -25,7 +25,7 @@ import numpy as np
 from . import cliparser, pipeline, registry
 from . import progress as progress_module
 from .cliparser import UsageError, values_of
-from .defaults import DEFAULTS, LB
+from .defaults import DEFAULTS, LB, PRESETS
 from .errors import InputError, MeshWarning, check_positive_int
 from .evaluation import metrics
 from .geometry.correspondence import Correspondence, identity_problem, landmark_pairs
@@ -185,7 +185,14 @@ def cmd_match(args):
     alt_kind = _alt_basis(args.basis) if params.get("upsample") == "auto" else None
     alt_params = values_of(registry.basis(alt_kind), args) if alt_kind else None
     if alt_kind:
-        check_basis_params(alt_kind, args.k, alt_params, [M, N], paths)
+        try:
+            check_basis_params(alt_kind, args.k, alt_params, [M, N], paths)
+        except InputError as exc:  # the user asked for another basis: say why this one is built
+            raise InputError(
+                exc.what,
+                f"{exc.problem} (ZoomOut's --upsample auto also builds {alt_kind} as the second path; "
+                "give it parameters that fit, or --upsample own)",
+            ) from None
     check_match(args, method, params, M, N, landmarks)
     t0 = time.perf_counter()
     Phi_M, Phi_N = (compute_basis(S, p, args.basis, args.k, basis_params).atoms for S, p in zip((M, N), paths))
@@ -270,7 +277,11 @@ def one_line_warnings():
 def main(argv=None):
     """Run ``pcgau``; return the exit code (0, or 2 for bad input, 130 when interrupted)."""
     try:
-        args = build_parser().parse_args(argv)
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        if getattr(args, "preset", None):  # the preset's values as the defaults: the options given still win
+            parser.commands[args.command].set_defaults(**PRESETS[args.preset])
+            args = parser.parse_args(argv)
         progress_module.show()  # the library's own progress (ZoomOut's sizes, NO17's descriptors) on stderr
         with one_line_warnings():
             return args.run(args)

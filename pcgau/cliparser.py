@@ -9,7 +9,7 @@ like the built-in ones. The commands themselves are in :mod:`pcgau.cli`.
 import argparse
 
 from . import __version__, registry
-from .defaults import DEFAULTS, LB
+from .defaults import DEFAULTS, LB, PRESETS
 from .geometry.mesh import STRAY_MAX_SHARE
 
 
@@ -198,6 +198,10 @@ def _largest_option(p):
     )
 
 
+def _shown_values(values):
+    return ", ".join(f"--{k.replace('_', '-')} {v}" for k, v in values.items())
+
+
 def build_parser(commands):
     """The argument parser of ``pcgau`` and its subcommands; ``commands`` maps ``basis``,
     ``match`` and ``inspect`` to the functions that run them (:mod:`pcgau.cli`)."""
@@ -223,6 +227,13 @@ def build_parser(commands):
     p.add_argument("--method", choices=registry.method_names(), required=True, help="how C is estimated")
     add_param_options(p, registry.methods())
     p.add_argument(
+        "--preset",
+        choices=sorted(PRESETS),
+        default=None,
+        help="start from a named set of parameters instead of the defaults (options given still win): "
+        + "; ".join(f"{name}: {_shown_values(values)}" for name, values in PRESETS.items()),
+    )
+    p.add_argument(
         "--correspondence",
         nargs=2,
         metavar=("SPEC_SOURCE", "SPEC_TARGET"),
@@ -239,6 +250,7 @@ def build_parser(commands):
     _largest_option(p)
     p.add_argument("-o", "--output", default=None, metavar="MAP.txt", help="write the map here")
     p.set_defaults(run=commands["match"])
+    parser.commands = {"match": p}
 
     p = _subparser(sub, "inspect", "print what an HDF5 artifact holds and its parameters", INSPECT_HELP)
     p.add_argument("file", metavar="FILE.h5", help="artifact written by pcgau or the workflow")

@@ -7,7 +7,9 @@ the evaluation, the figures and the workflow's config schema (generated from the
 
 # The paper's parameters: basis size k; PC-GAU's q Gaussians of amplitude sigma (unit area),
 # normalized, centred by Euclidean farthest point sampling; NO17 from 200 LB eigenpairs with 5
-# ICP passes; ZoomOut from NO17 at k0=20, upsampled in the basis itself.
+# ICP passes; ZoomOut from NO17 at k0=20. Two defaults are not the paper's (PRESETS["paper"]
+# restores them): NO17 adds 5 fixed-size iterations after its ICP passes, and ZoomOut runs both
+# upsampling paths and keeps the one of lower spectral leak (docs/benchmarks.md measures why).
 DEFAULTS = {
     "k": 60,
     "q": 1000,
@@ -16,9 +18,9 @@ DEFAULTS = {
     "sampling": "euclidean",
     "k0": 20,
     "icp": 5,
-    "fixed_iters": 0,
+    "fixed_iters": 5,
     "n_lb": 200,
-    "upsample": "own",
+    "upsample": "auto",
     "final_iters": 10,
     # the weight of NO17's orientation-preserving term without landmarks (pcgau.matching.orientation)
     "orient": 10.0,
@@ -45,6 +47,12 @@ DEFAULTS = {
     "dpi": 200,
     "pairs": 6,
 }
+
+PRESETS = {"paper": {"fixed_iters": 0, "upsample": "own"}}
+"""Named sets of parameters that differ from :data:`DEFAULTS`: ``paper`` is the pipeline of the
+paper (Table 2: NO17 with ICP only, ZoomOut upsampled in the basis itself). The library takes one
+as keywords (``match(..., **PRESETS["paper"])``), the command line as ``--preset paper``, the
+workflow as ``--configfile config/presets/paper.yaml``."""
 
 LB = "lb"
 """The Laplace-Beltrami basis: NO17's descriptors are built from its eigenpairs, and ZoomOut's

@@ -14,12 +14,14 @@
 
 Defaults are the paper's: k=60, PC-GAU with q=1000, sigma=0.05 and normalization; NO17 with
 WKS and landmark heat-kernel maps from 200 LB eigenpairs, weights 0.1/1/1e-3, 5 ICP passes;
-ZoomOut from NO17 at k0=20, upsampled in the basis itself (``upsample`` in :func:`match`).
+ZoomOut from NO17 at k0=20; except two, measured on the standard benchmarks (docs/benchmarks.md):
+NO17 ends with 5 fixed-size iterations (``fixed_iters``) and ZoomOut keeps the better of its two
+upsampling paths (``upsample="auto"``). ``match(..., **PRESETS["paper"])`` is the paper's pipeline.
 """
 
 from . import registry
 from .defaults import DEFAULTS as _D
-from .defaults import UPSAMPLE  # noqa: F401 (ZoomOut's paths, as the command line lists them)
+from .defaults import PRESETS, UPSAMPLE  # noqa: F401 (named parameter sets; ZoomOut's paths, as the CLI lists them)
 from .errors import InputError, check_positive_int
 from .evaluation.pair_metrics import ground_truth_errors
 from .matching.methods import zoomout_map  # noqa: F401 (ZoomOut from a given C0, public here too)

@@ -135,7 +135,7 @@ def test_match_reads_map_and_vts_correspondences(cli, pair, tmp_path):
 
 
 def test_match_zoomout_with_landmarks_and_without_correspondence(cli, pair):
-    fast = ["--basis", "lb", "--method", "zoomout", "--k", "20", "--k0", "10", "--n-lb", "40"]
+    fast = ["--basis", "lb", "--method", "zoomout", "--k", "20", "--k0", "10", "--n-lb", "40", "--upsample", "own"]
     code, stdout, stderr = cli(
         "match", *pair, *fast, "--correspondence", "identity", "identity", "--landmarks", "0,125,250,375"
     )
@@ -161,13 +161,14 @@ def test_match_without_landmarks_takes_orient_and_gives_the_librarys_map(cli, pa
     from pcgau.geometry.correspondence import Correspondence
 
     fast = ["--basis", "lb", "--method", method, "--k", "20", "--k0", "10", "--n-lb", "40", "--icp", "1"]
+    fast += ["--upsample", "own"] if method == "zoomout" else []  # auto's second path would need PC-GAU's q <= n
     out = tmp_path / "map.txt"
     code, stdout, _ = cli("match", *pair, *fast, "--orient", "2", "--correspondence", "identity", "identity", "-o", out)
     result = last_json(stdout)
     assert code == 0 and result["orient"] == 2.0 and result["n_landmarks"] == 0
     M, N = load_shape(pair[0]), load_shape(pair[1])
     PM, PN = pipeline.basis(M, "lb", 20), pipeline.basis(N, "lb", 20)
-    params = dict(k=20, n_lb=40, icp=1, **({"k0": 10} if method == "zoomout" else {}))
+    params = dict(k=20, n_lb=40, icp=1, **({"k0": 10, "upsample": "own"} if method == "zoomout" else {}))
     _, p2p = pipeline.match(M, N, PM, PN, method, orient=2.0, **params)
     assert np.array_equal(np.loadtxt(out, dtype=np.int64), p2p)
     assert result["age"] == pytest.approx(pipeline.evaluate(M, p2p, Correspondence.identity(M.n, N.n))[1])
@@ -175,6 +176,25 @@ def test_match_without_landmarks_takes_orient_and_gives_the_librarys_map(cli, pa
     assert not np.array_equal(p2p, p2p_plain)  # the term changes the map
     code, _, stderr = cli("match", *pair, *fast, "--orient", "-1")
     assert code == 2 and "orient" in stderr and "must be >= 0" in stderr and "Traceback" not in stderr
+
+
+def test_match_preset_paper_is_the_librarys_paper_pipeline(cli, pair, tmp_path):
+    """``--preset paper``: NO17 with ICP only and ZoomOut upsampled in the basis, the map of
+    ``pipeline.match(..., **PRESETS["paper"])``."""
+    from pcgau import pipeline
+
+    fast = ["--basis", "lb", "--method", "zoomout", "--k", "20", "--k0", "10", "--n-lb", "40", "--icp", "1"]
+    lm = ["--correspondence", "identity", "identity", "--landmarks", "0,125,250,375"]
+    out = tmp_path / "map.txt"
+    code, stdout, _ = cli("match", *pair, *fast, *lm, "--preset", "paper", "-o", out)
+    result = last_json(stdout)
+    assert code == 0 and (result["fixed_iters"], result["upsample"]) == (0, "own")
+    M, N = load_shape(pair[0]), load_shape(pair[1])
+    PM, PN = pipeline.basis(M, "lb", 20), pipeline.basis(N, "lb", 20)
+    landmarks = (np.array([0, 125, 250, 375]),) * 2
+    kw = dict(k=20, k0=10, n_lb=40, icp=1, landmarks=landmarks)
+    _, paper = pipeline.match(M, N, PM, PN, "zoomout", **kw, **pipeline.PRESETS["paper"])
+    assert np.array_equal(np.loadtxt(out, dtype=np.int64), paper)
 
 
 def test_match_zoomout_upsampled_in_lb(cli, pair):
@@ -362,7 +382,10 @@ def test_match_lb_upsampled_auto_takes_its_second_path_in_the_default_basis(cli,
         "match", *pair, "--basis", "lb", "--method", "zoomout", "--upsample", "auto", "--k", "20", "--q", "10"
     )  # the second path's parameters are checked up front
     assert code == 2 and "computing" not in stderr
-    assert stderr.splitlines()[-1] == "pcgau: error: k: k=20 exceeds q, the number of Gaussians (10)"
+    assert stderr.splitlines()[-1] == (
+        "pcgau: error: k: k=20 exceeds q, the number of Gaussians (10) (ZoomOut's --upsample auto also builds "
+        "pcgau as the second path; give it parameters that fit, or --upsample own)"
+    )
 
 
 def test_help_of_each_subcommand_explains_defaults_and_gives_an_example(capsys):

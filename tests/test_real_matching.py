@@ -38,8 +38,18 @@ def our_age(real, a, b, kind, method):
     basis = real.pcgau_basis if kind == "pcgau" else real.lb_basis
     lm, descriptors = landmarks_and_descriptors(real, a, b)
     _, p2p = pipeline.match(
-        M, N, basis(ra), basis(rb), method, Correspondence.identity(M.n, N.n), lm, descriptors=descriptors, k=60, k0=20
-    )
+        M,
+        N,
+        basis(ra),
+        basis(rb),
+        method,
+        Correspondence.identity(M.n, N.n),
+        lm,
+        descriptors=descriptors,
+        k=60,
+        k0=20,
+        **pipeline.PRESETS["paper"],
+    )  # the paper's pipeline, as pyFM's below
     return real.age_identity(ra, p2p)
 
 

@@ -85,6 +85,28 @@ def test_the_python_defaults_are_the_registry():
     assert cli.build_parser().parse_args(["basis", "a.off", "-o", "x.h5"]).sampling == registry.DEFAULTS["sampling"]
 
 
+def test_the_paper_preset_is_one_setting_away_in_the_library_the_cli_and_the_workflow():
+    """``PRESETS["paper"]`` holds parameters that differ from the defaults; the command line's
+    ``--preset paper`` takes them (an option given still wins), and the workflow's preset file
+    sets exactly them, at their config keys."""
+    paper = pipeline.PRESETS["paper"]
+    assert paper and all(registry.DEFAULTS[k] != v for k, v in paper.items())
+    base = ["match", "a.off", "b.off", "--method", "zoomout"]
+    parser = cli.build_parser()
+    args = parser.parse_args([*base, "--preset", "paper"])
+    parser.commands["match"].set_defaults(**paper)
+    assert {k: getattr(parser.parse_args([*base, "--preset", "paper"]), k) for k in paper} == paper
+    assert parser.parse_args([*base, "--preset", "paper", "--fixed-iters", "3"]).fixed_iters == 3
+    assert args.preset == "paper"
+    keys = {p.name: p.config for m in registry.methods() for p in m.params if p.config}
+    preset_file = yaml.safe_load((REPO / "config" / "presets" / "paper.yaml").read_text())
+    expected = {}
+    for name, value in paper.items():
+        section, key = keys[name]
+        expected.setdefault(section, {})[key] = value
+    assert preset_file == expected
+
+
 def config_params():
     """Every (entry, param) of the registry that the workflow config exposes."""
     entries = (*registry.bases(), *registry.methods(), *registry.metrics())

@@ -41,7 +41,7 @@ TINY = {
     "bases": {"pcgau": {"q": 150, "sigma": 0.05, "normalize": True}},
     "k": 20,
     "no17": {"n_lb": 40, "icp": 2},
-    "zoomout": {"k0": 10},
+    "zoomout": {"k0": 10, "upsample": "own"},  # the auto path: test_zoomout_upsample_auto_reruns_...
     "figures": {"atoms": [1, 2, 5]},
 }
 
@@ -662,7 +662,17 @@ def test_workflow_maps_equal_pipeline_match(tiny_run, method):
             read_basis(r / f"bases/remesh0/{basis}_k{kmax}.h5")[0],
         )
         C, p2p = pipeline.match(
-            M, N, PM, PN, method, landmarks=(lm["landmarks_M"], lm["landmarks_N"]), k=20, k0=10, icp=2, n_lb=40
+            M,
+            N,
+            PM,
+            PN,
+            method,
+            landmarks=(lm["landmarks_M"], lm["landmarks_N"]),
+            k=20,
+            k0=10,
+            icp=2,
+            n_lb=40,
+            upsample="own",
         )
         stored = read_artifact(r / f"maps/pose1__remesh0/{basis}_{method}_k20.h5")[0]
         assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p)

@@ -49,7 +49,7 @@ def test_upsample_lb_on_lb_is_zoomout_then_more_lb_iterations(pair):
     M, N, corr = pair
     lm = corr.landmarks([0, 100, 200, 300, 400, 500])
     PM, PN = M.lb(30)[1], N.lb(30)[1]
-    C, p2p = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb=40)
+    C, p2p = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb=40, upsample="own")
     C3, p3 = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=30, k0=10, n_lb=40, upsample="lb", final_iters=3)
     assert np.allclose(C3, fmaps.refine_fixed(p2p, PM, PN, N.mass, 3)[0])
     with pytest.raises(InputError, match="upsample: must be one of own, lb, auto, got 'pcgau'"):
@@ -103,7 +103,7 @@ def test_upsample_auto_keeps_the_path_with_the_lower_spectral_leak(pair):
     )
     for rows in ([0, 100, 200, 300, 400, 500], []):
         lm = corr.landmarks(rows) if rows else ()
-        own = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, **kw)
+        own = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, upsample="own", **kw)
         via_lb = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, upsample="lb", **kw)
         auto = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, upsample="auto", **kw)
         cost = [metrics.spectral_leak(p, M.lb(30)[1][:, :15], N.lb(30)[1], N.mass) for _, p in (own, via_lb)]
@@ -113,7 +113,7 @@ def test_upsample_auto_keeps_the_path_with_the_lower_spectral_leak(pair):
     LM, LN = M.lb(30)[1], N.lb(30)[1]
     lm = corr.landmarks([0, 100, 200, 300, 400, 500])
     alt = pipeline.match(M, N, LM, LN, "zoomout", corr, lm, upsample="lb", alt=(PM, PN), **kw)
-    _, p_pc = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, **kw)
+    _, p_pc = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, upsample="own", **kw)
     assert np.array_equal(alt[1], fmaps.refine_fixed(p_pc, LM, LN, N.mass, 10)[1])
 
 
@@ -166,7 +166,8 @@ def test_remeshed_auto_keeps_the_better_path_where_one_fails(tree_pair):
     lm = landmark_pairs({"fps": 6}, corr, M)
     descr = no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
     own = {
-        kind: pipeline.match(M, N, *bases[kind], "zoomout", corr, lm, descriptors=descr)[1] for kind in ("pcgau", "lb")
+        kind: pipeline.match(M, N, *bases[kind], "zoomout", corr, lm, descriptors=descr, **pipeline.PRESETS["paper"])[1]
+        for kind in ("pcgau", "lb")
     }
     candidates = [own["pcgau"], fmaps.refine_fixed(own["lb"], *bases["pcgau"], N.mass, 10)[1]]
     LM, LN = bases["lb"]

@@ -1,0 +1,215 @@
+"""PC-GAU against LB (and pyFM's own pipeline) on the standard remeshed benchmarks.
+
+For each pair of a benchmark (FAUST_r: the release's test pairs; TOSCA_r: within-class test
+pairs, a few per class), each landmark setting (``--seeds``: 6 landmarks by farthest point
+sampling from the corresponded point that seed draws, as the workflow's ``{fps: 6, seed: S}``;
+``-1``: no landmarks) and each basis, it runs GT (once per pair), NO17 and ZoomOut through
+:func:`pcgau.pipeline.match` with the library's defaults, or with ``--preset paper``, or with
+``--params`` on top, and appends one JSON line per map to ``--out``: the AGE against the ``.vts``
+ground truth and against the mirrored one (``.sym.vts``). ``--pyfm`` runs pyFM's own pipeline on
+the same pairs instead, as its README's quick start calls it (WKS, ``fit(K=30, w_descr=1,
+w_lap=0.1, w_dcomm=1, w_orient=1)``, ``zoomout_refine(nit=16, step=5)``), landmarks passed to
+``preprocess`` when the setting has them. Bases and LB eigenpairs are cached per shape in
+``--cache``; a rerun skips the (pair, setting) rows ``--out`` already holds, so an interrupted
+run resumes. ``--summary`` prints the tables of docs/benchmarks.md from one or more outputs.
+
+    python benchmarks/standard.py --data ../shared/data --seeds -1 1 2 3 --out runs/default.jsonl
+    python benchmarks/standard.py --data ../shared/data --seeds -1 1 --preset paper --out runs/paper.jsonl
+    python benchmarks/standard.py --data ../shared/data --seeds -1 1 --pyfm --out runs/pyfm.jsonl
+    python benchmarks/standard.py --summary runs/default.jsonl runs/paper.jsonl runs/pyfm.jsonl
+"""
+
+import argparse
+import collections
+import json
+import os
+import time
+
+import numpy as np
+
+SETS = ("faust_r", "tosca_r")
+
+
+def benchmark_pairs(data, ds, per_class=4, limit=0):
+    """The release's test pairs: the first 20 of FAUST_r's; TOSCA_r's first ``per_class`` of each class."""
+    with open(os.path.join(data, ds, "test_pairs.txt")) as fh:
+        lines = [tuple(line.split()) for line in fh if line.strip()]
+    if ds == "faust_r":
+        out = lines[:20]
+    else:
+        seen, out = collections.Counter(), []
+        for a, b in lines:
+            cls = a.rstrip("0123456789")
+            if seen[cls] < per_class:
+                out.append((a, b))
+                seen[cls] += 1
+    return out[:limit] if limit else out
+
+
+class Shapes:
+    """Each shape loaded once, with its PC-GAU basis (k=60, the defaults) and 200 LB eigenpairs cached."""
+
+    def __init__(self, data, cache):
+        self.data, self.cache, self.loaded = data, cache, {}
+        os.makedirs(cache, exist_ok=True)
+
+    def get(self, ds, name):
+        from pcgau.geometry.shape import load_shape
+        from pcgau.pipeline import basis
+
+        if (ds, name) not in self.loaded:
+            S = load_shape(os.path.join(self.data, ds, f"{name}.off"), warn=False)
+            path = os.path.join(self.cache, f"{ds}_{name}.npz")
+            if os.path.exists(path):
+                z = np.load(path)
+                P, evals, evecs = z["P"], z["evals"], z["evecs"]
+            else:
+                P = basis(S, "pcgau", 60)
+                evals, evecs = S.lb(200)
+                np.savez(path, P=P, evals=evals, evecs=evecs)
+            S.set_lb(evals, evecs)
+            self.loaded[(ds, name)] = S, P
+        return self.loaded[(ds, name)]
+
+
+def landmarks(M, corr, seed, n=6):
+    """Landmark vertex pairs of a setting: () for seed -1, else the workflow's ``{fps: n, seed: seed}``."""
+    from pcgau.geometry.correspondence import landmark_pairs
+
+    return () if seed < 0 else landmark_pairs({"fps": n, "seed": seed}, corr, M)
+
+
+def ground_truths(data, ds, a, b, M, N):
+    from pcgau.geometry.correspondence import Correspondence
+
+    f = lambda name, suffix: os.path.join(data, ds, f"{name}{suffix}")  # noqa: E731
+    corr = Correspondence.from_vts(f(a, ".vts"), f(b, ".vts"), M.n, N.n)
+    sym = Correspondence.from_vts(f(a, ".sym.vts"), f(b, ".vts"), M.n, N.n)
+    return corr, sym
+
+
+def ours(shapes, ds, a, b, seed, params, first):
+    """GT (on the first setting), NO17 and ZoomOut with PC-GAU and LB: one record per map."""
+    from pcgau.matching.descriptors import no17_descriptors
+    from pcgau.pipeline import evaluate, match
+
+    (M, PM), (N, PN) = shapes.get(ds, a), shapes.get(ds, b)
+    corr, sym = ground_truths(shapes.data, ds, a, b, M, N)
+    lm = landmarks(M, corr, seed)
+    none = np.zeros(0, np.int64)
+    desc = no17_descriptors(M.lb(200), N.lb(200), M.mass, *(lm if len(lm) else (none, none)))
+    for kind, (BM, BN) in (("pcgau", (PM, PN)), ("lb", (M.lb(60)[1], N.lb(60)[1]))):
+        for method in ("gt", "no17", "zoomout")[0 if first else 1 :]:
+            t = time.perf_counter()
+            kw = {} if method == "gt" else {k: v for k, v in params.items() if k in _names(method)}
+            _, p2p = match(M, N, BM, BN, method, corr=corr, landmarks=lm, descriptors=desc, **kw)
+            yield dict(basis=kind, method=method, age=evaluate(M, p2p, corr)[1], sym=evaluate(M, p2p, sym)[1],
+                       seconds=time.perf_counter() - t)  # fmt: skip
+
+
+def _names(method):
+    from pcgau import registry
+
+    return {p.name for p in registry.method(method).params}
+
+
+def pyfm(shapes, ds, a, b, seed, params, first):
+    """The quick-start pipeline of pyFM on the same pair: its fit, then its ZoomOut."""
+    import warnings
+
+    from pyFM.functional import FunctionalMapping
+    from pyFM.mesh import TriMesh
+
+    from pcgau.pipeline import evaluate
+
+    (M, _), (N, _) = shapes.get(ds, a), shapes.get(ds, b)
+    corr, sym = ground_truths(shapes.data, ds, a, b, M, N)
+    lm = landmarks(M, corr, seed)
+    meshes = [TriMesh.load(os.path.join(shapes.data, ds, f"{s}.off"), area_normalize=True, center=True) for s in (a, b)]
+    t = time.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        model = FunctionalMapping(*meshes)
+        model.preprocess(descr_type="WKS", subsample_step=2, **({"landmarks": np.stack(lm, 1)} if len(lm) else {}))
+        model.fit(K=30, w_descr=1e0, w_lap=1e-1, w_dcomm=1e0, w_orient=1e0)
+        maps = {"no17": model.get_p2p(), "zoomout": model.get_p2p(model.zoomout_refine(nit=16, step=5))}
+    for method, p2p in maps.items():
+        yield dict(basis="pyfm", method=method, age=evaluate(M, p2p, corr)[1], sym=evaluate(M, p2p, sym)[1],
+                   seconds=time.perf_counter() - t)  # fmt: skip
+
+
+def run(args):
+    from pcgau.pipeline import PRESETS
+
+    params = dict(PRESETS[args.preset]) if args.preset else {}
+    params.update(json.loads(args.params))
+    done = set()
+    if os.path.exists(args.out):
+        with open(args.out) as fh:
+            done = {(r["ds"], r["a"], r["b"], r["seed"]) for r in map(json.loads, fh)}
+    shapes, runner = Shapes(args.data, args.cache), pyfm if args.pyfm else ours
+    label = (
+        "pyfm" if args.pyfm else (args.preset or "default") + (f" {args.params}" if params and not args.preset else "")
+    )
+    with open(args.out, "a") as out:
+        for ds in args.sets:
+            for a, b in benchmark_pairs(args.data, ds, limit=args.limit):
+                for seed in args.seeds:
+                    if (ds, a, b, seed) in done:
+                        continue
+                    rows = [dict(ds=ds, a=a, b=b, seed=seed, setting=label, **r)
+                            for r in runner(shapes, ds, a, b, seed, params, seed == args.seeds[0])]  # fmt: skip
+                    out.write("".join(json.dumps(r) + "\n" for r in rows))  # a pair and setting whole, or not at all
+                    out.flush()
+                    print(ds, a, b, seed, " ".join(f"{r['basis']}/{r['method']} {100 * r['age']:.2f}" for r in rows))
+
+
+def summary(paths):
+    """One row per (set, setting, landmarks, method, basis): mean, median and worst AGE x100, up
+    to symmetry, mirrored maps, and PC-GAU's MRE against LB with its worst pair."""
+    rows = [json.loads(line) for p in paths for line in open(p)]
+    groups = collections.defaultdict(dict)
+    for r in rows:
+        lm = "none" if r["seed"] < 0 else "6 fps"
+        groups[(r["ds"], r["setting"], lm, r["method"])].setdefault(r["basis"], {})[(r["a"], r["b"], r["seed"])] = r
+    head = "set | setting | landmarks | method | basis | maps | mean | median | worst | up to symmetry | mirrored"
+    print(f"| {head} | MRE vs LB | worst ratio |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for (ds, setting, lm, method), by_basis in sorted(groups.items()):
+        for kind, maps in sorted(by_basis.items()):
+            age = np.array([m["age"] for m in maps.values()]) * 100
+            up = np.array([min(m["age"], m["sym"]) for m in maps.values()]) * 100
+            mirrored = sum(m["sym"] < m["age"] for m in maps.values())
+            mre = worst = ""
+            if kind != "lb" and "lb" in by_basis:
+                both = [c for c in maps if c in by_basis["lb"]]
+                ratio = np.array([maps[c]["age"] / by_basis["lb"][c]["age"] for c in both])
+                mre, worst = f"{100 * (ratio.mean() - 1):+.1f}%", f"{ratio.max():.2f}"
+            stats = f"{age.mean():.2f} | {np.median(age):.2f} | {age.max():.2f} | {up.mean():.2f} | {mirrored}"
+            print(f"| {ds} | {setting} | {lm} | {method} | {kind} | {len(age)} | {stats} | {mre} | {worst} |")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument(
+        "--data", default=os.environ.get("PCGAU_DATA", "../shared/data"), help="folder holding faust_r/, tosca_r/"
+    )
+    ap.add_argument("--sets", nargs="+", default=list(SETS), choices=SETS)
+    ap.add_argument("--seeds", nargs="+", type=int, default=[-1, 1, 2, 3], help="landmark settings (-1: none)")
+    ap.add_argument("--preset", default=None, help="a named parameter set of pcgau.pipeline.PRESETS (paper)")
+    ap.add_argument("--params", default="{}", help="method parameters as JSON, on top of the preset")
+    ap.add_argument("--pyfm", action="store_true", help="run pyFM's own pipeline instead of ours")
+    ap.add_argument("--limit", type=int, default=0, help="the first N pairs of each set only")
+    ap.add_argument("--cache", default=os.path.join("results", "benchmark_cache"), help="per-shape bases")
+    ap.add_argument("--out", help="JSON lines to append to")
+    ap.add_argument("--summary", nargs="+", metavar="OUT", help="print the tables of these outputs and stop")
+    args = ap.parse_args()
+    if args.summary:
+        return summary(args.summary)
+    if not args.out:
+        ap.error("--out is required to run")
+    run(args)
+
+
+if __name__ == "__main__":
+    main()
