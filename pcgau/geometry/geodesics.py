@@ -1,7 +1,11 @@
-"""Geodesic distances approximated, as in the paper, by shortest paths along mesh edges.
+"""Geodesic distances: by default, as in the paper, shortest paths along mesh edges.
 
-The q Dijkstra runs are split over forked worker processes (scipy's Dijkstra holds the GIL,
-so threads would not help); each worker writes its columns straight into a shared mapping.
+One function, :func:`geodesics_from`, computes them from sources with one of three backends
+(:data:`METHODS`): ``edges`` (Dijkstra on the edge graph, the paper's), ``heat`` (the heat
+method) and ``exact`` (exact polyhedral geodesics), the last two in
+:mod:`pcgau.geometry.surface_geodesics`. The searches are split over forked worker processes
+(scipy's Dijkstra and the backends hold the GIL, so threads would not help); each worker writes
+its columns straight into a shared mapping.
 """
 
 import mmap
@@ -14,6 +18,16 @@ from scipy.sparse.csgraph import dijkstra
 
 from ..errors import InputError
 from .mesh import face_areas
+
+METHODS = ("edges", "heat", "exact")
+"""The geodesics backends: along the edges (the paper's), by the heat method, exact."""
+
+
+def check_method(method, key="geodesics"):
+    """``method`` if it is one of :data:`METHODS`, else :class:`InputError` naming ``key``."""
+    if method not in METHODS:
+        raise InputError(key, f"must be one of {', '.join(METHODS)}, got {method!r}")
+    return method
 
 
 def edge_graph(V, F):
@@ -43,23 +57,26 @@ def default_workers():
         return os.cpu_count() or 1
 
 
-_SHARED = None  # (graph, output array): what the forked workers inherit
+_SHARED = None  # (fill function, output array): what the forked workers inherit
 
 
-def _fill(out, G, sources, col0, limit):
-    for start in range(0, len(sources), 64):
-        block = sources[start : start + 64]
-        out[:, col0 + start : col0 + start + len(block)] = dijkstra(G, directed=True, indices=block, limit=limit).T
+def _edge_filler(G):
+    def fill(out, sources, col0, limit):
+        for start in range(0, len(sources), 64):
+            block = sources[start : start + 64]
+            out[:, col0 + start : col0 + start + len(block)] = dijkstra(G, directed=True, indices=block, limit=limit).T
+
+    return fill
 
 
 def _worker(args):
     col0, sources, limit = args
-    G, out = _SHARED
-    _fill(out, G, sources, col0, limit)
+    fill, out = _SHARED
+    fill(out, sources, col0, limit)
 
 
-def geodesics_from(V, F, sources, dtype=np.float64, workers=None, graph=None, limit=np.inf):
-    """Edge-graph geodesic distance from each source to every vertex.
+def geodesics_from(V, F, sources, dtype=np.float64, workers=None, graph=None, limit=np.inf, method="edges"):
+    """Geodesic distance from each source to every vertex (along the edges by default).
 
     Parameters
     ----------
@@ -67,8 +84,9 @@ def geodesics_from(V, F, sources, dtype=np.float64, workers=None, graph=None, li
     sources : (q,) int vertex ids
     dtype : float64 (default) or float32 (halves memory; used for stored evaluation matrices)
     workers : processes to use (default: the cores available)
-    graph : the mesh's :func:`edge_graph`, if already built (then V, F are not read)
+    graph : the mesh's :func:`edge_graph`, if already built (``edges``: then V, F are not read)
     limit : stop each search at this distance (farther vertices get ``inf``)
+    method : ``edges`` (Dijkstra on the edge graph), ``heat`` or ``exact`` (:data:`METHODS`)
 
     Returns
     -------
@@ -77,12 +95,18 @@ def geodesics_from(V, F, sources, dtype=np.float64, workers=None, graph=None, li
     """
     global _SHARED
     sources = np.asarray(sources, dtype=np.int64)
-    G = edge_graph(V, F) if graph is None else graph
-    n, q = G.shape[0], len(sources)
+    if check_method(method, "method") == "edges":
+        G = edge_graph(V, F) if graph is None else graph
+        fill, n = _edge_filler(G), G.shape[0]
+    else:
+        from .surface_geodesics import row_filler
+
+        fill, n = row_filler(V, F, method), len(V)
+    q = len(sources)
     workers = min(workers or default_workers(), max(1, q // 32))
     if workers <= 1 or "fork" not in mp.get_all_start_methods():
         D = np.empty((n, q), dtype=dtype)
-        _fill(D, G, sources, 0, limit)
+        fill(D, sources, 0, limit)
         return D
     # an anonymous shared mapping: the forked workers write their columns into it, and it is
     # the result (no copy; it is unmapped with the array)
@@ -91,7 +115,7 @@ def geodesics_from(V, F, sources, dtype=np.float64, workers=None, graph=None, li
     bounds = np.linspace(0, q, 4 * workers + 1).astype(int)
     tasks = [(int(a), sources[a:b], limit) for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
     try:
-        _SHARED = (G, D)
+        _SHARED = (fill, D)
         with mp.get_context("fork").Pool(workers) as pool:
             pool.map(_worker, tasks, chunksize=1)
     finally:
@@ -99,26 +123,31 @@ def geodesics_from(V, F, sources, dtype=np.float64, workers=None, graph=None, li
     return D
 
 
-def geodesic_matrix(V, F, dtype=np.float32, workers=None):
-    """Full (n, n) matrix of edge-graph geodesic distances (float32 by default)."""
-    return geodesics_from(V, F, np.arange(V.shape[0]), dtype=dtype, workers=workers)
+def geodesic_matrix(V, F, dtype=np.float32, workers=None, method="edges"):
+    """Full (n, n) matrix of geodesic distances (float32 by default; ``method`` as in
+    :func:`geodesics_from`): ``D[i, j]`` from vertex j to vertex i."""
+    return geodesics_from(V, F, np.arange(V.shape[0]), dtype=dtype, workers=workers, method=method)
 
 
-def geodesic_pairs(V, F, a, b, workers=None, graph=None):
-    """Exact distances ``d(a[i], b[i])`` without an n x n matrix.
-
-    Most pairs of an evaluation are close (a map's errors are small), so each pair is first
-    searched by a Dijkstra bounded at a radius a little above its Euclidean distance (a lower
-    bound of the geodesic one), on the small subgraph of the vertices within that radius of
-    a cell of nearby sources. A path of length at most ``r`` never leaves that subgraph, so
-    every distance found within its radius is exact. Pairs not found get twice the radius,
-    and so on; once a radius nears the size of the mesh, the last pairs get unbounded
-    searches on the whole graph. The cost follows the errors: about one small ball per pair.
+def geodesic_pairs(V, F, a, b, workers=None, graph=None, method="edges"):
+    """The distances ``d(a[i], b[i])`` without an n x n matrix (``method`` as in :func:`geodesics_from`;
+    heat, exact: :func:`pcgau.geometry.surface_geodesics.pair_distances`). Along the edges: most
+    pairs of an evaluation are close (a map's errors are small), so each pair is first searched by
+    a Dijkstra bounded at a radius a little above its Euclidean distance (a lower bound of the
+    geodesic one), on the small subgraph of the vertices within that radius of a cell of nearby
+    sources. A path of length at most ``r`` never leaves that subgraph, so every distance found
+    within its radius is exact. Pairs not found get twice the radius, and so on; once a radius
+    nears the size of the mesh, the last pairs get unbounded searches on the whole graph. The
+    cost follows the errors: about one small ball per pair.
 
     Returns (len(a),) float64 (``inf`` for pairs in different connected components).
     """
     a = np.asarray(a, dtype=np.int64)
     b = np.asarray(b, dtype=np.int64)
+    if check_method(method, "method") != "edges":
+        from .surface_geodesics import pair_distances
+
+        return pair_distances(V, F, a, b, method)
     G = edge_graph(V, F) if graph is None else graph
     out = np.where(a == b, 0.0, np.inf)
     todo = np.flatnonzero(a != b)
