@@ -14,6 +14,8 @@ DEFAULTS = {
     "sigma": 0.05,
     "normalize": True,
     "sampling": "euclidean",
+    # the geodesic distances (pcgau.geometry.geodesics): of PC-GAU's Gaussians, of the evaluation
+    "geodesics": "edges",
     "k0": 20,
     "icp": 5,
     "n_lb": 200,

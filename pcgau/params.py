@@ -41,7 +41,8 @@ class Param:
     when the workflow does not expose it; ``choices`` lists the allowed values of a categorical
     one; ``check`` is ``value -> problem or None``, beyond the checks of the default's type (see
     :meth:`parse`); ``slug`` is the text before its value in a basis's file-name slug (default
-    ``_<name>``; ``_s`` gives ``..._s0.05``).
+    ``_<name>``; ``_s`` gives ``..._s0.05``); ``slug_default`` False leaves it out of the slug
+    at its default value (a parameter added later: the files named before keep their names).
     """
 
     name: str
@@ -51,6 +52,7 @@ class Param:
     choices: tuple = None
     check: Callable = None
     slug: str = None
+    slug_default: bool = True
 
     def parse(self, value, key=None):
         """``value`` checked against this parameter and converted to its type.
@@ -81,14 +83,23 @@ class Param:
 
     def slug_text(self, value):
         """The parameter's part of a slug: its prefix and its value (bools 0/1, numbers at 6
-        significant digits, lists joined by ``-``)."""
+        significant digits, lists joined by ``-``); empty at the default without ``slug_default``."""
+        if not self.slug_default and value == self.default:
+            return ""
         return self.slug_prefix + _text(value)
+
+    def slug_regex(self, group=False):
+        """The regex of this parameter's part of a slug (the value a group with ``group``)."""
+        value = f"({self.value_regex()})" if group else self.value_regex()
+        part = re.escape(self.slug_prefix) + value
+        return part if self.slug_default else f"(?:{part})?"
 
     def value_regex(self):
         """The regex of the values :meth:`slug_text` writes."""
         d = self.default
         if self.choices is not None:
-            return "|".join(re.escape(_text(c)) for c in self.choices).join("(?:)")
+            written = [c for c in self.choices if self.slug_default or c != self.default]
+            return "(?:" + "|".join(re.escape(_text(c)) for c in written) + ")"
         if isinstance(d, bool):
             return "[01]"
         if isinstance(d, int):
@@ -100,8 +111,11 @@ class Param:
         return r"[A-Za-z0-9.+]+"
 
     def from_text(self, text):
-        """The value of a slug part (the inverse of :meth:`slug_text`, to 6 significant digits)."""
+        """The value of a slug part (the inverse of :meth:`slug_text`, to 6 significant digits;
+        None, a part left out, is the default)."""
         d = self.default
+        if text is None:
+            return d
         if self.choices is not None:
             return next(c for c in self.choices if _text(c) == text)
         if isinstance(d, bool):

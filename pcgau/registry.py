@@ -143,12 +143,12 @@ class Basis:
 
     def wildcard(self):
         """The regex of this basis's slugs (a workflow wildcard constraint)."""
-        return re.escape(self.name) + "".join(re.escape(p.slug_prefix) + p.value_regex() for p in self.grid_params)
+        return re.escape(self.name) + "".join(p.slug_regex() for p in self.grid_params)
 
     def from_slug(self, slug):
         """The params dict of ``slug`` if it is one of this basis's slugs, else None."""
         m = re.fullmatch(
-            re.escape(self.name) + "".join(re.escape(p.slug_prefix) + f"({p.value_regex()})" for p in self.grid_params),
+            re.escape(self.name) + "".join(p.slug_regex(group=True) for p in self.grid_params),
             slug,
         )
         return None if m is None else {p.name: p.from_text(t) for p, t in zip(self.grid_params, m.groups())}

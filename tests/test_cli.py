@@ -49,6 +49,7 @@ def test_basis_pcgau_writes_an_orthonormal_artifact_that_inspect_describes(cli, 
         "q": 50,
         "sigma": 0.04,
         "normalize": True,
+        "geodesics": "edges",
         "sampling": "euclidean",
         "largest_component": False,
     }
@@ -257,19 +258,26 @@ def test_the_pcgau_options_parse_as_before(command):
         "q": 1000,
         "sigma": 0.05,
         "normalize": True,
+        "geodesics": "edges",
         "sampling": "euclidean",
     }
     assert values_of(registry.basis("lb"), args) == {}
-    args = parse([*command, "--q", "50", "--sigma", "0.04", "--no-normalize", "--sampling", "random", "--k", "20"])
+    args = parse(
+        [*command, "--q", "50", "--sigma", "0.04", "--no-normalize", "--sampling", "random", "--k", "20"]
+        + ["--geodesics", "heat"]
+    )
     assert args.k == 20 and values_of(registry.basis("pcgau"), args) == {
         "q": 50,
         "sigma": 0.04,
         "normalize": False,
+        "geodesics": "heat",
         "sampling": "random",
     }
     assert type(args.q) is int and type(args.sigma) is float
     with pytest.raises(pcgau_cli.UsageError, match="invalid choice: 'nearest'"):
         parse([*command, "--sampling", "nearest"])
+    with pytest.raises(pcgau_cli.UsageError, match="invalid choice: 'fmm'"):
+        parse([*command, "--geodesics", "fmm"])
 
 
 def test_bases_that_share_a_parameter_get_one_option_and_their_own_defaults(capsys):

@@ -11,6 +11,8 @@ import scipy.linalg as la
 
 from ..defaults import DEFAULTS as _D
 from ..errors import InputError, check_positive_int
+from ..geometry.geodesics import METHODS as GEODESICS
+from ..geometry.geodesics import check_method
 from ..geometry.laplacian import mass_vector, massmatrix, reorthonormalize, sign_convention
 from ..geometry.mesh import validate_mesh
 from ..geometry.sampling import METHODS as SAMPLINGS
@@ -114,6 +116,7 @@ def pc_gau_basis(
     seed=0,
     workers=None,
     return_centers=False,
+    geodesics=_D["geodesics"],
 ):
     """The PC-GAU basis of a mesh (the paper's defaults: q=1000, sigma=0.05, normalized, k=60).
 
@@ -130,7 +133,9 @@ def pc_gau_basis(
     normalize : normalize each Gaussian in the mesh inner product
     sampling : ``euclidean`` (farthest point, the paper), ``geodesic`` or ``random``
     seed : used by ``random`` sampling
-    workers : processes for the q Dijkstra runs
+    workers : processes for the q geodesic searches
+    geodesics : the distances of the Gaussians: ``edges`` (Dijkstra on the edge graph, the
+        paper's), ``heat`` (the heat method) or ``exact`` (:mod:`pcgau.geometry.geodesics`)
 
     Returns
     -------
@@ -142,31 +147,43 @@ def pc_gau_basis(
     q = check_positive_int("q", q, n, "the number of vertices")
     check_positive_int("k", k, q, "q, the number of Gaussians")
     check_sigma(sigma, n, q)
+    check_method(geodesics)
     mass = massmatrix(V, F) if mass is None else mass
-    D, centers = centre_geodesics(V, F, q, sampling, seed, workers)
+    D, centers = centre_geodesics(V, F, q, sampling, seed, workers, geodesics)
     Phi = pc_gau_from_geodesics(D, mass, sigma, k, normalize, centers)
     return (Phi, centers) if return_centers else Phi
 
 
-def centre_geodesics(V, F, q, sampling=_D["sampling"], seed=0, workers=None):
+def centre_geodesics(V, F, q, sampling=_D["sampling"], seed=0, workers=None, geodesics=_D["geodesics"]):
     """``(D, centers)``: q centres sampled on the mesh (``sampling``, see
-    :func:`pcgau.geometry.sampling.sample_vertices`) and the (n, q) float32 geodesic distances from them,
-    the input of PC-GAU and of the bases built on it."""
+    :func:`pcgau.geometry.sampling.sample_vertices`) and the (n, q) float32 geodesic distances from them
+    (``geodesics``: the backend of :func:`pcgau.geometry.geodesics.geodesics_from`), the input of
+    PC-GAU and of the bases built on it."""
     from ..geometry.geodesics import geodesics_from
     from ..geometry.sampling import sample_vertices
 
     q = check_positive_int("q", q, len(V), "the number of vertices")
     centers = sample_vertices(V, F, q, sampling, seed)
-    return geodesics_from(V, F, centers, dtype=np.float32, workers=workers), centers
+    return geodesics_from(V, F, centers, dtype=np.float32, workers=workers, method=geodesics), centers
 
 
 # ----- the registry entry -----------------------------------------------------------------------
 
 
-def _pcgau(shape, k, q=_D["q"], sigma=_D["sigma"], normalize=_D["normalize"], sampling=_D["sampling"], workers=None):
+def _pcgau(
+    shape,
+    k,
+    q=_D["q"],
+    sigma=_D["sigma"],
+    normalize=_D["normalize"],
+    geodesics=_D["geodesics"],
+    sampling=_D["sampling"],
+    workers=None,
+):
     return pc_gau_basis(
-        shape.V, shape.F, shape.mass, q=q, sigma=sigma, k=k, normalize=normalize, sampling=sampling, workers=workers
-    )
+        shape.V, shape.F, shape.mass, q=q, sigma=sigma, k=k, normalize=normalize, sampling=sampling, workers=workers,
+        geodesics=geodesics,
+    )  # fmt: skip
 
 
 def _from_geodesics(shape, D, centers, k, q=_D["q"], sigma=_D["sigma"], normalize=_D["normalize"], **_):
@@ -198,6 +215,8 @@ register(
                   check=positive_finite, slug="_s"),
             Param("normalize", _D["normalize"], "normalize the Gaussians in the mesh inner product",
                   ("bases", "pcgau", "normalize"), slug="_n"),
+            Param("geodesics", _D["geodesics"], "the Gaussians' distances: edges (the paper's), heat or exact",
+                  ("bases", "pcgau", "geodesics"), GEODESICS, slug="_g", slug_default=False),
             Param("sampling", _D["sampling"], "how the q centres are chosen", None, SAMPLINGS),
         ),
         check=_check,
