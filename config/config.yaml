@@ -27,7 +27,7 @@ datasets:
 # basis of pcgau.registry may be added (a basis of your own too: PCGAU_PLUGINS, README.md),
 # and `name: false` leaves one out.
 bases:
-  pcgau: {q: 1000, sigma: 0.05, normalize: true}
+  pcgau: {q: 1000, sigma: 0.05, normalize: true, geodesics: edges}   # geodesics: edges (the paper), heat, exact
   lb: {}
   # Built on PC-GAU (pcgau/variants.py), off by default: give their parameters (or {}) to run them.
   pcgau_multi: false                    # {q: 1000, sigmas: [0.02, 0.05, 0.1], normalize: true}
@@ -43,7 +43,10 @@ no17: {n_lb: 200, icp: 5}               # LB eigenpairs for the WKS/heat-kernel 
 zoomout: {k0: 20, upsample: own}        # ZoomOut starts from NO17 at k0 atoms; upsample: own (the
                                         # paper), lb or auto (docs/remeshed.md)
 metrics: {s: 80, t: 10}                 # EGDC neighbourhood s, MGD neighbourhood t
-evaluation: {full_geodesics_max_n: 12000}   # above this vertex count, no n x n matrix is stored
+evaluation:
+  full_geodesics_max_n: 12000           # above this vertex count, no n x n matrix is stored
+  geodesics: edges                      # the AGE's and locality metrics' distances: edges (the paper's),
+                                        # heat (heat method) or exact (exact polyhedral, as the literature)
 figures:
   atoms: [1, 2, 3, 5, 10, 20]           # atoms drawn in Figure 2 (0 is the first)
   format: [png, pdf]                    # each figure as a PNG (in the report) and a PDF (or svg) beside it

@@ -72,6 +72,9 @@ properties:
     additionalProperties: false
     properties:
       full_geodesics_max_n: {type: integer, minimum: 0}
+      geodesics:
+        description: "the evaluation's geodesics: along the edges (the paper's), heat method, or exact (the literature's)"
+        enum: [edges, heat, exact]
   figures:
     type: object
     additionalProperties: false

@@ -194,7 +194,7 @@ def cmd_match(args):
     age = None
     if corr is not None:
         progress(f"evaluating the geodesic error on {args.source}...")
-        age = pipeline.evaluate(M, p2p, corr)[1]
+        age = pipeline.evaluate(M, p2p, corr, geodesics=args.evaluation_geodesics)[1]
     if args.output:
         write_map(args.output, p2p)
     print(json.dumps(summary(args, M, N, corr, age, seconds, basis_params, params)))
@@ -214,6 +214,7 @@ def summary(args, M, N, corr, age, seconds, basis_params, params):
         "correspondence": corr.kind if corr else None,
         "n_landmarks": len(args.landmarks or ()),
         "map": args.output,
+        "evaluation_geodesics": args.evaluation_geodesics,
     }
     result.update({name: basis_params[name] for name in registry.basis(args.basis).summary})
     result.update(params)  # the method's parameters, by name

@@ -10,6 +10,7 @@ import argparse
 
 from . import __version__, registry
 from .defaults import DEFAULTS, LB
+from .geometry.geodesics import METHODS as GEODESICS
 
 
 class UsageError(Exception):
@@ -208,6 +209,17 @@ def build_parser(commands):
     _basis_options(p)
     p.add_argument("--method", choices=registry.method_names(), required=True, help="how C is estimated")
     add_param_options(p, registry.methods())
+    _match_options(p)
+    p.set_defaults(run=commands["match"])
+
+    p = _subparser(sub, "inspect", "print what an HDF5 artifact holds and its parameters", INSPECT_HELP)
+    p.add_argument("file", metavar="FILE.h5", help="artifact written by pcgau or the workflow")
+    p.set_defaults(run=commands["inspect"])
+    return parser
+
+
+def _match_options(p):
+    """``pcgau match``'s ground truth, landmarks, evaluation and output."""
     p.add_argument(
         "--correspondence",
         nargs=2,
@@ -222,10 +234,10 @@ def build_parser(commands):
         metavar="I,J,...",
         help="NO17/ZoomOut landmarks, indices into the correspondence (default: none, WKS only)",
     )
+    p.add_argument(
+        "--evaluation-geodesics",
+        choices=GEODESICS,
+        default=DEFAULTS["geodesics"],
+        help="the geodesics of the age: along the edges (the paper's), heat method, exact (default: %(default)s)",
+    )
     p.add_argument("-o", "--output", default=None, metavar="MAP.txt", help="write the map here")
-    p.set_defaults(run=commands["match"])
-
-    p = _subparser(sub, "inspect", "print what an HDF5 artifact holds and its parameters", INSPECT_HELP)
-    p.add_argument("file", metavar="FILE.h5", help="artifact written by pcgau or the workflow")
-    p.set_defaults(run=commands["inspect"])
-    return parser

@@ -105,7 +105,14 @@ def match_sizes(M, N, Phi_M, Phi_N, method, ks, corr=None, landmarks=(), descrip
     return [spec.run(M, N, Phi_M[:, :k], Phi_N[:, :k], k, corr, landmarks, descriptors, alt, **params) for k in ks]
 
 
-def evaluate(M, p2p, corr, D_M=None):
+def evaluate(M, p2p, corr, D_M=None, geodesics=_D["geodesics"]):
     """Per-point geodesic errors on M (unit area) at the corresponded points, and their mean (the
-    workflow's ``age`` pair metric computes the same)."""
-    return ground_truth_errors(M, p2p, corr, D_M)
+    workflow's ``age`` pair metric computes the same).
+
+    ``geodesics``: the distances, ``edges`` (along the mesh edges, the paper's), ``heat`` (the
+    heat method) or ``exact`` (exact polyhedral geodesics, as the literature evaluates); ``D_M``,
+    M's (n, n) matrix of them if already computed (``D_M[i, j]`` from j to i)."""
+    from .geometry.geodesics import check_method
+
+    check_method(geodesics)
+    return ground_truth_errors(M, p2p, corr, D_M, geodesics)

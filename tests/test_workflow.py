@@ -683,6 +683,51 @@ def test_k0_change_reruns_only_zoomout_maps(tiny_run):
     assert not {"basis_pcgau", "basis_lb", "descriptors", "shape_metrics"} & set(jobs), jobs
 
 
+def test_evaluation_geodesics_change_reruns_only_the_evaluation_and_equals_pipeline_evaluate(tiny_run, tmp_path):
+    """``evaluation: {geodesics: exact}`` reruns the evaluation geodesics and what reads them (the
+    pair jobs, the shape metrics), not the bases; the stored AGE is pcgau.pipeline.evaluate's."""
+    from pcgau import pipeline
+    from pcgau.geometry.correspondence import Correspondence
+    from pcgau.io.artifacts import read_shape
+    from pcgau.io.store import read_artifact
+
+    exact = dict(TINY, evaluation={"geodesics": "exact"})
+    jobs = planned_jobs(tiny_run, exact)
+    assert jobs["evalgeo"] == 3 and jobs["pair"] == 2 * 2 * 3 and jobs["shape_metrics"] == 3 * 2, jobs
+    assert not {"shape", "fps", "geodesics", "basis_pcgau", "basis_lb", "descriptors"} & set(jobs), jobs
+    work = tmp_path / "run"
+    shutil.copytree(tiny_run, work, symlinks=True)
+    target = "results/synthetic/metrics/pairs/pose1__remesh0/lb_zoomout_k20.h5"
+    check_ok(run_snakemake(work, exact, "-c2", target))
+    r = work / "results/synthetic"
+    M, N = read_shape(r / "shapes/pose1.h5"), read_shape(r / "shapes/remesh0.h5")
+    p2p = read_artifact(r / "maps/pose1__remesh0/lb_zoomout_k20.h5")[0]["p2p"]
+    vts = [work / f"results/synthetic/meshes/{s}.vts" for s in ("pose1", "remesh0")]
+    corr = Correspondence.from_vts(*vts, M.n, N.n)
+    stored = read_artifact(work / target)[1]["age"]
+    edges = read_artifact(tiny_run / target)[1]["age"]
+    assert stored == pytest.approx(pipeline.evaluate(M, p2p, corr, geodesics="exact")[1], rel=1e-6)  # float32 matrix
+    assert stored < edges  # exact geodesics are shorter than paths along the edges
+
+
+def test_basis_geodesics_change_reruns_pcgau_from_its_own_geodesics_as_the_library_builds_it(tiny_run, tmp_path):
+    from pcgau import pipeline
+    from pcgau.io.artifacts import read_basis, read_shape
+
+    heat = dict(TINY, bases={"pcgau": {"q": 150, "sigma": 0.05, "normalize": True, "geodesics": "heat"}})
+    jobs = planned_jobs(tiny_run, heat)
+    assert jobs["geodesics"] == 3 and jobs["basis_pcgau"] == 3 and jobs["pair"] == 2 * 3, jobs
+    assert not {"shape", "fps", "evalgeo", "basis_lb", "descriptors"} & set(jobs), jobs
+    work = tmp_path / "run"
+    shutil.copytree(tiny_run, work, symlinks=True)
+    target = "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_gheat_k20.h5"
+    check_ok(run_snakemake(work, heat, "-c2", target))
+    S = read_shape(work / "results/synthetic/shapes/pose0.h5")
+    Phi = pipeline.basis(S, "pcgau", k=20, q=150, sigma=0.05, geodesics="heat")
+    assert np.allclose(read_basis(work / target)[0], Phi, atol=1e-8)
+    assert not np.allclose(read_basis(tiny_run / "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_k20.h5")[0], Phi)
+
+
 def test_zoomout_upsample_auto_reruns_only_zoomout_maps_and_equals_pipeline_match(tiny_run, tmp_path):
     """``zoomout: {upsample: auto}`` reruns the ZoomOut maps only; the stored maps are
     pcgau.pipeline.match's, with LB's second path in the PC-GAU basis of the grid."""

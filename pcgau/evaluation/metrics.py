@@ -12,7 +12,7 @@ from ..defaults import DEFAULTS as _D
 from ..geometry.laplacian import mass_vector
 
 
-def geodesic_errors(p2p, corr_M, corr_N, D_M=None, V=None, F=None):
+def geodesic_errors(p2p, corr_M, corr_N, D_M=None, V=None, F=None, geodesics=_D["geodesics"]):
     """Per-point geodesic error ``e = d_M(p2p[corr_N[r]], corr_M[r])`` (equation 1).
 
     Parameters
@@ -22,17 +22,22 @@ def geodesic_errors(p2p, corr_M, corr_N, D_M=None, V=None, F=None):
         for a full correspondence ``corr_N = arange(n_N)``
     D_M : (n_M, n_M) geodesic matrix of M, or None to compute only the needed distances
         from ``V, F`` (the mesh M) with bounded memory
+    geodesics : the backend of those distances (``edges``, ``heat``, ``exact``:
+        :func:`pcgau.geometry.geodesics.geodesics_from`); ``D_M``'s, when given, is the caller's
 
-    Returns (R,) float64.
+    Returns (R,) float64. ``D_M[i, j]`` is the distance from j to i, so the searches start at
+    the ground-truth points (the heat method's distances are not quite symmetric).
     """
     p2p = np.asarray(p2p)
     est = p2p[np.asarray(corr_N)]
     gt = np.asarray(corr_M)
     if D_M is not None:
         return np.asarray(D_M[est, gt], dtype=np.float64)
-    from ..geometry.geodesics import geodesic_pairs
+    from ..geometry.geodesics import check_method, geodesic_pairs
 
-    return geodesic_pairs(V, F, est, gt)
+    if check_method(geodesics) == "edges":
+        return geodesic_pairs(V, F, est, gt)
+    return geodesic_pairs(V, F, gt, est, method=geodesics)
 
 
 def age(errors):

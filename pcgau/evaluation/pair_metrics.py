@@ -12,6 +12,7 @@ errors and the failed maps are made from it). A metric of your own:
 
 from dataclasses import dataclass
 
+from ..defaults import DEFAULTS
 from ..registry import Metric, register
 from . import metrics
 
@@ -21,13 +22,15 @@ class PairContext:
     """What a pair metric reads: the source and target (:class:`~pcgau.geometry.shape.Shape`),
     the map ``p2p`` (one source vertex per target vertex), the ground truth ``corr``
     (:class:`~pcgau.geometry.correspondence.Correspondence`) and the evaluation geodesics ``D``
-    of the source (n_M, n_M) or None (then bounded searches find the distances needed)."""
+    of the source (n_M, n_M) or None (then the distances needed are searched, with the backend
+    ``geodesics``: edges, heat or exact)."""
 
     M: object
     N: object
     p2p: object
     corr: object
     D: object = None
+    geodesics: str = DEFAULTS["geodesics"]
 
 
 def compute_all(ctx, values=None):
@@ -43,15 +46,17 @@ def compute_all(ctx, values=None):
     return arrays, results
 
 
-def ground_truth_errors(M, p2p, corr, D_M=None):
+def ground_truth_errors(M, p2p, corr, D_M=None, geodesics=DEFAULTS["geodesics"]):
     """The geodesic error of ``p2p`` at every corresponded point, on M at unit area, and their
-    mean, the AGE: ``(errors, age)`` (:func:`pcgau.pipeline.evaluate`, and the ``age`` metric)."""
-    err = metrics.geodesic_errors(p2p, corr.corr_M, corr.corr_N, D_M, M.V, M.F)
+    mean, the AGE: ``(errors, age)`` (:func:`pcgau.pipeline.evaluate`, and the ``age`` metric).
+    ``D_M``: M's evaluation geodesics (n, n), or None to compute the distances needed with
+    the backend ``geodesics`` (edges, heat, exact)."""
+    err = metrics.geodesic_errors(p2p, corr.corr_M, corr.corr_N, D_M, M.V, M.F, geodesics)
     return err, metrics.age(err)
 
 
 def _age(ctx):
-    err, age = ground_truth_errors(ctx.M, ctx.p2p, ctx.corr, ctx.D)
+    err, age = ground_truth_errors(ctx.M, ctx.p2p, ctx.corr, ctx.D, ctx.geodesics)
     return {"error": err, "corr_M": ctx.corr.corr_M, "corr_N": ctx.corr.corr_N}, {"age": age, "points": len(err)}
 
 

@@ -55,21 +55,31 @@ def with_lb(shape, lb_path):
     return shape
 
 
-def write_evalgeo(path, shape, max_n, workers=None, params=None, inputs=()):
-    """Full (n, n) float32 edge-graph geodesics of ``shape`` if ``n <= max_n``, else only ``n``."""
+def write_evalgeo(path, shape, max_n, workers=None, params=None, inputs=(), geodesics="edges"):
+    """Full (n, n) float32 geodesics of ``shape`` if ``n <= max_n``, else only ``n``; with the
+    backend ``geodesics`` (edges, heat, exact: :func:`pcgau.geometry.geodesics.geodesics_from`)."""
     from ..geometry.geodesics import geodesic_matrix, require_finite
 
     data = {"n": np.int64(shape.n)}
     if shape.n <= max_n:
-        D = geodesic_matrix(shape.V, shape.F, dtype=np.float32, workers=workers)
+        D = geodesic_matrix(shape.V, shape.F, dtype=np.float32, workers=workers, method=geodesics)
         require_finite(D, shape.name)
         data["D"] = D
-    write_artifact(path, data, dict(params or {}, full=shape.n <= max_n, max_n=max_n), inputs)
+    record = dict(params or {}, full=shape.n <= max_n, max_n=max_n, geodesics=geodesics)
+    write_artifact(path, data, record, inputs)
 
 
-def evaluation_geodesics(path, shape):
-    """The full matrix of an evaluation-geodesics artifact, or None when it was too large."""
+def evaluation_geodesics(path, shape, rows=None, workers=None):
+    """The full matrix of an evaluation-geodesics artifact, or None when it was too large.
+
+    ``rows``: a backend (heat, exact) whose rows are returned instead of None, as a function
+    ``idx -> (len(idx), n)`` that computes them (the shape metrics' ``geodesics`` argument);
+    along the edges, None lets the metrics search the distances they need."""
     d, _ = read_artifact(path, required=("n",))
     if int(d["n"]) != shape.n:
         raise InputError(path, f"is for {int(d['n'])} vertices, the shape has {shape.n}")
-    return d.get("D")
+    if "D" in d or rows in (None, "edges"):
+        return d.get("D")
+    from ..geometry.geodesics import geodesics_from
+
+    return lambda idx: geodesics_from(shape.V, shape.F, idx, workers=workers, method=rows).T

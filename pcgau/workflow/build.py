@@ -10,6 +10,7 @@ import sys
 from .. import registry
 from ..defaults import DEFAULTS
 from ..errors import InputError
+from ..geometry.geodesics import check_method
 from .config import ConfigError, positive_ints, unique
 from .datasets import parse_dataset, usable_pairs
 from .meshcache import MeshCache
@@ -90,8 +91,17 @@ def _parameters(config, grids, reference, ks):
         ks=unique(ks),
         values=config_values(config),
         full_geodesics_max_n=int(ev.get("full_geodesics_max_n", DEFAULTS["full_geodesics_max_n"])),
+        evaluation_geodesics=_evaluation_geodesics(ev),
         figures=dict(config.get("figures") or {}),
     )
+
+
+def _evaluation_geodesics(ev):
+    """``evaluation.geodesics``, checked: edges (the default, the paper's), heat or exact."""
+    try:
+        return check_method(ev.get("geodesics", DEFAULTS["geodesics"]), "config evaluation.geodesics")
+    except InputError as exc:
+        raise ConfigError("evaluation.geodesics", exc.problem) from None
 
 
 def config_values(config):

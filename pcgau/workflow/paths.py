@@ -12,8 +12,8 @@ PATHS = {
     "mesh": "results/{dataset}/meshes/{shape}.off",  # generated (synthetic) datasets only
     "shape": "results/{dataset}/shapes/{shape}.h5",
     "fps": "results/{dataset}/fps/{shape}_q{q}.h5",
-    "geodesics": "results/{dataset}/geodesics/{shape}_q{q}.h5",
-    "evalgeo": "results/{dataset}/evalgeo/{shape}.h5",
+    "geodesics": "results/{dataset}/geodesics/{shape}_q{q}_{geodesics}.h5",  # geodesics: edges, heat, exact
+    "evalgeo": "results/{dataset}/evalgeo/{shape}_{geodesics}.h5",
     "basis": "results/{dataset}/bases/{shape}/{slug}_k{kmax}.h5",  # slug: the basis and its parameters
     "descriptors": "results/{dataset}/descriptors/{source}__{target}_lb{n_lb}.h5",
     "fmap": "results/{dataset}/maps/{source}__{target}/{basis}_{method}_k{k}.h5",
@@ -43,8 +43,8 @@ JOBS = {
     "shape": "{dataset}/{shape}",
     "unusable_mesh": "{dataset}/{shape}",
     "fps": "{dataset}/{shape}_q{q}",
-    "geodesics": "{dataset}/{shape}_q{q}",
-    "evalgeo": "{dataset}/{shape}",
+    "geodesics": "{dataset}/{shape}_q{q}_{geodesics}",
+    "evalgeo": "{dataset}/{shape}_{geodesics}",
     "basis": "{dataset}/{shape}_{slug}_k{kmax}",  # the rules basis_<name>, one per registered basis
     "descriptors": "{dataset}/{source}__{target}_lb{n_lb}",
     "pair": "{dataset}/{source}__{target}/{basis}_{method}",  # every k of the pair in one job
@@ -68,6 +68,7 @@ WILDCARDS = {
     "n_lb": r"\d+",
     "s": r"\d+",
     "t": r"\d+",
+    "geodesics": "edges|heat|exact",  # pcgau.geometry.geodesics.METHODS
 }
 
 

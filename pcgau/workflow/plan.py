@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 from .. import registry
 from ..defaults import DEFAULTS, LB
+from ..geometry.geodesics import METHODS
 from .figures import FigureWiring
 from .paths import PATHS, TABLE_FILES, WILDCARDS
 from .resources import resources_mb
@@ -46,6 +47,7 @@ class Plan(FigureWiring):
     # one line "<file>: <what>" per mesh accepted with a MeshWarning (see make_plan)
     mesh_warnings: list = field(default_factory=list)
     reference_basis: str = DEFAULTS["reference"]
+    evaluation_geodesics: str = DEFAULTS["geodesics"]  # evaluation.geodesics: edges, heat or exact
 
     @property
     def n_lb(self):
@@ -99,6 +101,15 @@ class Plan(FigureWiring):
     def q_value(self, text):
         """The q of the FPS and geodesics files named ``..._q<text>``."""
         return {str(q): q for q in self.qs}[text]
+
+    @staticmethod
+    def geodesics_value(text):
+        """The backend of the geodesics files named ``..._<text>`` (edges, heat, exact)."""
+        return {g: g for g in METHODS}[text]
+
+    def evalgeo_file(self, dataset, shape):
+        """The evaluation geodesics of a shape, with the backend of ``evaluation.geodesics``."""
+        return self.path("evalgeo", dataset=dataset, shape=shape, geodesics=self.evaluation_geodesics)
 
     def zoomout_extra_inputs(self, dataset, shape, slug):
         """Basis files a ZoomOut job needs beyond its own basis: the LB basis under ``lb`` and
@@ -232,7 +243,8 @@ class Plan(FigureWiring):
         out = {"shape": self.path("shape", dataset=dataset, shape=shape)}
         if spec.needs_geodesics:
             out["fps"] = self.path("fps", dataset=dataset, shape=shape, q=params["q"])
-            out["geodesics"] = self.path("geodesics", dataset=dataset, shape=shape, q=params["q"])
+            geo = params.get("geodesics", DEFAULTS["geodesics"])  # a basis without the parameter: edges
+            out["geodesics"] = self.path("geodesics", dataset=dataset, shape=shape, q=params["q"], geodesics=geo)
         if spec.needs_lb:
             out["eigen"] = self.lb_file(dataset, shape)
         return out

@@ -60,7 +60,7 @@ def pair_inputs(wc):
             for key, path in plan.zoomout_extra_inputs(wc.dataset, shape, wc.basis).items():
                 out[f"{key}_{side}"] = path
     if ds.has_gt:
-        out["evalgeo"] = plan.path("evalgeo", dataset=wc.dataset, shape=wc.source)
+        out["evalgeo"] = plan.evalgeo_file(wc.dataset, wc.source)
     return out
 
 

@@ -1,5 +1,8 @@
-# Stage 3: edge-graph geodesic distances. From the q centres (n x q float32, shared by every sigma
-# and normalization of PC-GAU) and, for evaluation, between all vertices (n x n float32).
+# Stage 3: geodesic distances, each file named by its backend (edges, heat or exact,
+# pcgau.geometry.geodesics). From the q centres (n x q float32, shared by every sigma and
+# normalization of PC-GAU; the backend is the basis's `geodesics`) and, for evaluation, between
+# all vertices (n x n float32; the backend is `evaluation.geodesics`, so that changing it reruns
+# these files and the metrics read from them, not the bases).
 
 
 rule geodesics:
@@ -10,6 +13,7 @@ rule geodesics:
         PATHS["geodesics"],
     params:
         q=lambda wc: plan.q_value(wc.q),
+        geodesics=lambda wc: plan.geodesics_value(wc.geodesics),
     benchmark:
         benchmark_file("geodesics")
     log:
@@ -28,6 +32,7 @@ rule evalgeo:
         PATHS["evalgeo"],
     params:
         max_n=plan.full_geodesics_max_n,
+        geodesics=lambda wc: plan.geodesics_value(wc.geodesics),
     benchmark:
         benchmark_file("evalgeo")
     log:

@@ -12,6 +12,7 @@ PAIR_PARAMS = dict(  # the values the job computes with; only the method's own, 
     setting=lambda wc: plan.setting(wc.basis).as_job(),
     ks=plan.ks,
     pair_metrics=plan.metric_params("pair"),  # {metric: {param: value}} (with ground truth)
+    geodesics=plan.evaluation_geodesics,  # the evaluation's backend, for a mesh above full_geodesics_max_n
 )
 
 

@@ -8,13 +8,14 @@ rule shape_metrics:
     input:
         basis=lambda wc: plan.basis_file(wc.dataset, wc.shape, wc.basis),
         shape=PATHS["shape"],
-        evalgeo=PATHS["evalgeo"],
+        evalgeo=lambda wc: plan.evalgeo_file(wc.dataset, wc.shape),
     output:  # named by k (shape_metrics_k20, ...), the sizes of params.ks
         **per_size("shape_metrics", plan.ks),
     params:
         ks=plan.ks,
         metrics=plan.metric_params(),  # {metric: {param: value}}
         setting=lambda wc: plan.setting(wc.basis).as_job(),
+        geodesics=plan.evaluation_geodesics,  # above full_geodesics_max_n, the rows' backend
     benchmark:
         benchmark_file("shape_metrics")
     log:

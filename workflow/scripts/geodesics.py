@@ -1,5 +1,5 @@
-"""Stage 3 adapter: edge-graph geodesic distances from the q centres, (n, q) float32
-(the precision pcgau.pc_gau_basis uses)."""
+"""Stage 3 adapter: geodesic distances from the q centres, (n, q) float32 (the precision
+pcgau.pc_gau_basis uses), with the backend ``params.geodesics`` (edges, heat, exact)."""
 
 import numpy as np
 
@@ -12,11 +12,12 @@ from pcgau.workflow.job import one_line_errors, provenance
 with one_line_errors("geodesics", snakemake.log):
     shape = read_shape(snakemake.input.shape)
     centers = read_artifact(snakemake.input.fps, required=("centers",))[0]["centers"]
-    D = geodesics_from(shape.V, shape.F, centers, dtype=np.float32, workers=snakemake.threads)
+    method = snakemake.params.geodesics
+    D = geodesics_from(shape.V, shape.F, centers, dtype=np.float32, workers=snakemake.threads, method=method)
     require_finite(D, shape.name)
     write_artifact(
         snakemake.output[0],
         {"D": D, "centers": centers},
-        provenance(snakemake.wildcards, stage="geodesics", q=len(centers)),
+        provenance(snakemake.wildcards, stage="geodesics", q=len(centers), geodesics=method),
         snakemake.input,
     )

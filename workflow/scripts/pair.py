@@ -51,7 +51,7 @@ with one_line_errors(snakemake.rule, snakemake.log):
         write_artifact(fmap, {"C": C, "p2p": p2p}, params, map_inputs)
         line = f"{wc.source} -> {wc.target}, {wc.basis} {wc.method} k={k}: map written"
         if f"pair_metrics_k{k}" in out.keys():
-            arrays, values = compute_all(PairContext(M, N, p2p, corr, D), dict(p.pair_metrics))
+            arrays, values = compute_all(PairContext(M, N, p2p, corr, D, p.geodesics), dict(p.pair_metrics))
             params.update(stage="pair_metrics", **values)
             write_artifact(
                 out[f"pair_metrics_k{k}"], arrays, params, [fmap, inp.source, inp.target, inp.evalgeo, *inp.corr]

@@ -13,7 +13,8 @@ with one_line_errors("shape_metrics", snakemake.log):
     ks, setting, values = list(p.ks), dict(p.setting), dict(p.metrics)
     shape = read_shape(snakemake.input.shape)
     atoms, _, _ = read_basis(snakemake.input.basis, max(ks))
-    D = evaluation_geodesics(snakemake.input.evalgeo, shape)  # None above full_geodesics_max_n
+    # above full_geodesics_max_n: None (edges: bounded searches), or the rows computed (heat, exact)
+    D = evaluation_geodesics(snakemake.input.evalgeo, shape, p.geodesics, snakemake.threads)
     metric_params = {k: v for params in values.values() for k, v in params.items()}
     for k, (arrays, results) in zip(ks, compute_all(ShapeContext(shape, atoms, D), ks, values)):
         record = provenance(
