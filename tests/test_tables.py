@@ -12,7 +12,9 @@ from pcgau.io import tablefiles
 BASES = ["pcgau", "lb"]  # the reference last
 
 PC = {"dataset": "d", "method": "gt", "basis": "pcgau", "k": 20, "q": 100, "sigma": 0.05, "normalize": True}
+PC["geodesics"] = "edges"
 LB = {"dataset": "d", "method": "gt", "basis": "lb", "k": 20, "q": None, "sigma": None, "normalize": None}
+LB["geodesics"] = None
 
 # (source, target, AGE PC-GAU, AGE LB, RE, ratio, failed basis)
 CASES = [
@@ -76,8 +78,9 @@ def test_pair_comparisons_one_row_per_pair_of_both_bases():
 def test_table2_distribution_columns():
     t2 = tables.table2(records())
     columns = tables.table2_columns(BASES)
-    assert columns[:10] == ("dataset", "method", "k", "q", "sigma", "normalize", "pairs", "age_pcgau", "age_lb", "mre")
-    assert columns[10:] == ("median_re", "min_re", "max_re", "failed_pcgau", "failed_lb")
+    assert columns[:6] == ("dataset", "method", "k", "q", "sigma", "normalize")
+    assert columns[6:11] == ("geodesics", "pairs", "age_pcgau", "age_lb", "mre")
+    assert columns[11:] == ("median_re", "min_re", "max_re", "failed_pcgau", "failed_lb")
     row = [r for r in t2 if r["sigma"] == 0.05][0]
     assert tuple(row) == columns
     assert row["pairs"] == 6
@@ -105,6 +108,7 @@ def test_table2_without_pairs_of_both_bases():
             q=100,
             sigma=0.05,
             normalize=True,
+            geodesics="edges",
             pairs=0,
             age_pcgau=None,
             age_lb=None,
@@ -200,6 +204,7 @@ def test_three_bases_one_column_group_each_against_the_reference():
             ("pcgau_q", "pcgau", "q"),
             ("sigma", "pcgau", "sigma"),
             ("normalize", "pcgau", "normalize"),
+            ("geodesics", "pcgau", "geodesics"),
             ("toy3_q", "toy3", "q"),
         ]
         [row] = tables.table2(rows, bases)

@@ -401,7 +401,8 @@ def test_evaluation_geodesics_above_the_threshold_are_computed_on_demand(tmp_pat
 
 
 def test_tables_compare_each_pcgau_setting_with_lb():
-    pc = {"basis": "pcgau", "q": 100, "sigma": 0.05, "normalize": True, "k": 20, "dataset": "d", "method": "gt"}
+    pc = {"basis": "pcgau", "q": 100, "sigma": 0.05, "normalize": True, "geodesics": "edges", "k": 20, "dataset": "d"}
+    pc["method"] = "gt"
     lb = {"basis": "lb", "k": 20, "dataset": "d", "method": "gt"}
     pairs = [
         dict(pc, source="a", target="b", age=1.0),
@@ -424,6 +425,7 @@ def test_tables_compare_each_pcgau_setting_with_lb():
             "q": 100,
             "sigma": 0.05,
             "normalize": True,
+            "geodesics": "edges",
             "shapes": 1,
             "egdc_pcgau": 0.8,
             "egdc_lb": 0.7,
@@ -510,6 +512,7 @@ def test_csv_round_trip(tmp_path):
             "q": None,
             "sigma": None,
             "normalize": None,
+            "geodesics": None,
         }
     ]
     tablefiles.write_table(rows, tables.pair_columns(["pcgau", "lb"]), str(tmp_path / "pairs"))
@@ -1121,6 +1124,7 @@ def test_sweep_rows_and_plots(tmp_path):
     assert plan.swept() == ["sigma", "k"]
     rows = [
         {"dataset": "d", "method": "gt", "basis": "pcgau", "age": a, "k": 20, "q": 100, "sigma": s, "normalize": True}
+        | {"geodesics": "edges"}
         for s, a in ((0.05, 1.0), (0.08, 2.0))
     ]
     rows += [
@@ -1133,6 +1137,7 @@ def test_sweep_rows_and_plots(tmp_path):
             "q": 200,
             "sigma": 0.08,
             "normalize": True,
+            "geodesics": "edges",
         },
         {
             "dataset": "d",
@@ -1143,6 +1148,7 @@ def test_sweep_rows_and_plots(tmp_path):
             "q": None,
             "sigma": None,
             "normalize": None,
+            "geodesics": None,
         },
         {
             "dataset": "d",
@@ -1153,6 +1159,7 @@ def test_sweep_rows_and_plots(tmp_path):
             "q": None,
             "sigma": None,
             "normalize": None,
+            "geodesics": None,
         },
     ]
     sel = plots.sweep_rows(rows, plan.sweep_params("sigma"))
