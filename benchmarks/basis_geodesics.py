@@ -2,8 +2,8 @@
 
     python benchmarks/basis_geodesics.py                          # the three sets, every backend
     python benchmarks/basis_geodesics.py --sets remeshed --backends edges,heat
-    python benchmarks/basis_geodesics.py --cache /tmp/bgeo        # bases and AGEs kept: resumes
-    python benchmarks/basis_geodesics.py --cache /tmp/bgeo --cached-only   # the table of what it holds
+    python benchmarks/basis_geodesics.py --cache bgeo-cache        # bases and AGEs kept: resumes
+    python benchmarks/basis_geodesics.py --cache bgeo-cache --cached-only   # the table of what it holds
 
 Sets: the 4 remeshed FAUST pairs of ``benchmarks/zoomout_diagnostics.py`` (the paper's 6
 landmark rows); FAUST_r: every pair (one direction) of 5 test shapes drawn with ``--seed``;
