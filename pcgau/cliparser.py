@@ -10,6 +10,7 @@ import argparse
 
 from . import __version__, registry
 from .defaults import DEFAULTS, LB, PRESETS
+from .geometry.geodesics import METHODS as GEODESICS
 from .geometry.mesh import STRAY_MAX_SHARE
 
 
@@ -226,6 +227,18 @@ def build_parser(commands):
     _basis_options(p)
     p.add_argument("--method", choices=registry.method_names(), required=True, help="how C is estimated")
     add_param_options(p, registry.methods())
+    _match_options(p)
+    p.set_defaults(run=commands["match"])
+    parser.commands = {"match": p}  # pcgau.cli.main sets a --preset's values as this parser's defaults
+
+    p = _subparser(sub, "inspect", "print what an HDF5 artifact holds and its parameters", INSPECT_HELP)
+    p.add_argument("file", metavar="FILE.h5", help="artifact written by pcgau or the workflow")
+    p.set_defaults(run=commands["inspect"])
+    return parser
+
+
+def _match_options(p):
+    """``pcgau match``'s ground truth, landmarks, evaluation and output."""
     p.add_argument(
         "--preset",
         choices=sorted(PRESETS),
@@ -247,12 +260,11 @@ def build_parser(commands):
         metavar="I,J,...",
         help="NO17/ZoomOut landmarks, indices into the correspondence (default: none, WKS only)",
     )
+    p.add_argument(
+        "--evaluation-geodesics",
+        choices=GEODESICS,
+        default=DEFAULTS["geodesics"],
+        help="the geodesics of the age: along the edges (the paper's), heat method, exact (default: %(default)s)",
+    )
     _largest_option(p)
     p.add_argument("-o", "--output", default=None, metavar="MAP.txt", help="write the map here")
-    p.set_defaults(run=commands["match"])
-    parser.commands = {"match": p}
-
-    p = _subparser(sub, "inspect", "print what an HDF5 artifact holds and its parameters", INSPECT_HELP)
-    p.add_argument("file", metavar="FILE.h5", help="artifact written by pcgau or the workflow")
-    p.set_defaults(run=commands["inspect"])
-    return parser

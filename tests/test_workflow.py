@@ -406,7 +406,8 @@ def test_evaluation_geodesics_above_the_threshold_are_computed_on_demand(tmp_pat
 
 
 def test_tables_compare_each_pcgau_setting_with_lb():
-    pc = {"basis": "pcgau", "q": 100, "sigma": 0.05, "normalize": True, "k": 20, "dataset": "d", "method": "gt"}
+    pc = {"basis": "pcgau", "q": 100, "sigma": 0.05, "normalize": True, "geodesics": "edges", "k": 20, "dataset": "d"}
+    pc["method"] = "gt"
     lb = {"basis": "lb", "k": 20, "dataset": "d", "method": "gt"}
     pairs = [
         dict(pc, source="a", target="b", age=1.0),
@@ -429,6 +430,7 @@ def test_tables_compare_each_pcgau_setting_with_lb():
             "q": 100,
             "sigma": 0.05,
             "normalize": True,
+            "geodesics": "edges",
             "shapes": 1,
             "egdc_pcgau": 0.8,
             "egdc_lb": 0.7,
@@ -515,6 +517,7 @@ def test_csv_round_trip(tmp_path):
             "q": None,
             "sigma": None,
             "normalize": None,
+            "geodesics": None,
         }
     ]
     tablefiles.write_table(rows, tables.pair_columns(["pcgau", "lb"]), str(tmp_path / "pairs"))
@@ -696,6 +699,51 @@ def test_k0_change_reruns_only_zoomout_maps(tiny_run):
     jobs = planned_jobs(tiny_run, dict(TINY, zoomout={"k0": 12}))
     assert jobs["pair"] == 2 * 2  # 2 pairs x 2 bases, ZoomOut only (map and metrics, one job each)
     assert not {"basis_pcgau", "basis_lb", "descriptors", "shape_metrics"} & set(jobs), jobs
+
+
+def test_evaluation_geodesics_change_reruns_only_the_evaluation_and_equals_pipeline_evaluate(tiny_run, tmp_path):
+    """``evaluation: {geodesics: exact}`` reruns the evaluation geodesics and what reads them (the
+    pair jobs, the shape metrics), not the bases; the stored AGE is pcgau.pipeline.evaluate's."""
+    from pcgau import pipeline
+    from pcgau.geometry.correspondence import Correspondence
+    from pcgau.io.artifacts import read_shape
+    from pcgau.io.store import read_artifact
+
+    exact = dict(TINY, evaluation={"geodesics": "exact"})
+    jobs = planned_jobs(tiny_run, exact)
+    assert jobs["evalgeo"] == 3 and jobs["pair"] == 2 * 2 * 3 and jobs["shape_metrics"] == 3 * 2, jobs
+    assert not {"shape", "fps", "geodesics", "basis_pcgau", "basis_lb", "descriptors"} & set(jobs), jobs
+    work = tmp_path / "run"
+    shutil.copytree(tiny_run, work, symlinks=True)
+    target = "results/synthetic/metrics/pairs/pose1__remesh0/lb_zoomout_k20.h5"
+    check_ok(run_snakemake(work, exact, "-c2", target))
+    r = work / "results/synthetic"
+    M, N = read_shape(r / "shapes/pose1.h5"), read_shape(r / "shapes/remesh0.h5")
+    p2p = read_artifact(r / "maps/pose1__remesh0/lb_zoomout_k20.h5")[0]["p2p"]
+    vts = [work / f"results/synthetic/meshes/{s}.vts" for s in ("pose1", "remesh0")]
+    corr = Correspondence.from_vts(*vts, M.n, N.n)
+    stored = read_artifact(work / target)[1]["age"]
+    edges = read_artifact(tiny_run / target)[1]["age"]
+    assert stored == pytest.approx(pipeline.evaluate(M, p2p, corr, geodesics="exact")[1], rel=1e-6)  # float32 matrix
+    assert stored < edges  # exact geodesics are shorter than paths along the edges
+
+
+def test_basis_geodesics_change_reruns_pcgau_from_its_own_geodesics_as_the_library_builds_it(tiny_run, tmp_path):
+    from pcgau import pipeline
+    from pcgau.io.artifacts import read_basis, read_shape
+
+    heat = dict(TINY, bases={"pcgau": {"q": 150, "sigma": 0.05, "normalize": True, "geodesics": "heat"}})
+    jobs = planned_jobs(tiny_run, heat)
+    assert jobs["geodesics"] == 3 and jobs["basis_pcgau"] == 3 and jobs["pair"] == 2 * 3, jobs
+    assert not {"shape", "fps", "evalgeo", "basis_lb", "descriptors"} & set(jobs), jobs
+    work = tmp_path / "run"
+    shutil.copytree(tiny_run, work, symlinks=True)
+    target = "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_gheat_k20.h5"
+    check_ok(run_snakemake(work, heat, "-c2", target))
+    S = read_shape(work / "results/synthetic/shapes/pose0.h5")
+    Phi = pipeline.basis(S, "pcgau", k=20, q=150, sigma=0.05, geodesics="heat")
+    assert np.allclose(read_basis(work / target)[0], Phi, atol=1e-8)
+    assert not np.allclose(read_basis(tiny_run / "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_k20.h5")[0], Phi)
 
 
 def test_zoomout_upsample_auto_reruns_only_zoomout_maps_and_equals_pipeline_match(tiny_run, tmp_path):
@@ -1133,6 +1181,7 @@ def test_sweep_rows_and_plots(tmp_path):
     assert plan.swept() == ["sigma", "k"]
     rows = [
         {"dataset": "d", "method": "gt", "basis": "pcgau", "age": a, "k": 20, "q": 100, "sigma": s, "normalize": True}
+        | {"geodesics": "edges"}
         for s, a in ((0.05, 1.0), (0.08, 2.0))
     ]
     rows += [
@@ -1145,6 +1194,7 @@ def test_sweep_rows_and_plots(tmp_path):
             "q": 200,
             "sigma": 0.08,
             "normalize": True,
+            "geodesics": "edges",
         },
         {
             "dataset": "d",
@@ -1155,6 +1205,7 @@ def test_sweep_rows_and_plots(tmp_path):
             "q": None,
             "sigma": None,
             "normalize": None,
+            "geodesics": None,
         },
         {
             "dataset": "d",
@@ -1165,6 +1216,7 @@ def test_sweep_rows_and_plots(tmp_path):
             "q": None,
             "sigma": None,
             "normalize": None,
+            "geodesics": None,
         },
     ]
     sel = plots.sweep_rows(rows, plan.sweep_params("sigma"))
