@@ -141,7 +141,7 @@ def pair_ages(shapes, bases, a, b, root, spec, args, folder):
         PM, PN = bases[a, setting], bases[b, setting]
         out[setting] = {}
         for method in METHODS:
-            _, p2p = pipeline.match(M, N, PM, PN, method, corr, lm, descriptors=desc)
+            _, p2p = pipeline.match(M, N, PM, PN, method, corr, lm, descriptors=desc, **pipeline.PRESETS["paper"])
             out[setting][method] = 1e3 * pipeline.evaluate(M, p2p, corr, geodesics=args.evaluation)[1]
     if path is not None:
         path.write_text(json.dumps(out))

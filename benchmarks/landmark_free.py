@@ -111,7 +111,9 @@ def run(pairs, weights, cache, out):
         desc = no17_descriptors(M.lb(N_LB), N.lb(N_LB), M.mass, [], [])
         for kind, method, w in todo:
             t = time.perf_counter()
-            _, p2p = pipeline.match(M, N, PM[kind], PN[kind], method, descriptors=desc, orient=w)
+            _, p2p = pipeline.match(
+                M, N, PM[kind], PN[kind], method, descriptors=desc, orient=w, **pipeline.PRESETS["paper"]
+            )
             seconds = time.perf_counter() - t
             row = (folder.name, a, b, kind, method, w, *errors(M, N, p2p, folder, D[folder, a]), round(seconds, 2))
             with out.open("a") as fh:

@@ -72,15 +72,18 @@ def match(M, N, PM, PN, method, corr, lm, k=60, k0=20, other=None):
     the last two with ``_lb`` (upsampling in LB, then 10 fixed-size iterations in the basis);
     ``zoomout_auto``: both paths, the basis's own and ``other``'s (LB's for PC-GAU, PC-GAU's for
     LB), kept by their spectral leak (``upsample="auto"``)."""
+    paper = {"fixed_iters": pipeline.PRESETS["paper"]["fixed_iters"]}  # the paper's NO17: ICP only
     if method == "zoomout_auto":
-        return pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=k, k0=k0, upsample="auto", alt=other)[1]
+        return pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=k, k0=k0, upsample="auto", alt=other, **paper)[1]
     upsample = "lb" if method.endswith("_lb") else "own"
     method = method.removesuffix("_lb")
     if method == "zoomout_gt":
         UM, UN = (M.lb(k)[1], N.lb(k)[1]) if upsample == "lb" else (PM, PN)
         C0, _ = pipeline.match(M, N, UM[:, :k0], UN[:, :k0], "gt", corr, k=k0)
         return pipeline.zoomout_map(M, N, C0, PM, PN, k, upsample)[1]
-    return pipeline.match(M, N, PM, PN, method, corr, lm, k=k, k0=k0, upsample=upsample)[1]
+    if method == "gt":
+        return pipeline.match(M, N, PM, PN, method, corr, lm, k=k)[1]
+    return pipeline.match(M, N, PM, PN, method, corr, lm, k=k, k0=k0, upsample=upsample, **paper)[1]
 
 
 def run_pairs(shapes, bases, methods, corr_kind, landmarks=None):

@@ -132,7 +132,7 @@ def pyfm(shapes, ds, a, b, seed, params, first):
         model = FunctionalMapping(*meshes)
         model.preprocess(descr_type="WKS", subsample_step=2, **({"landmarks": np.stack(lm, 1)} if len(lm) else {}))
         model.fit(K=30, w_descr=1e0, w_lap=1e-1, w_dcomm=1e0, w_orient=1e0)
-        maps = {"no17": model.get_p2p(), "zoomout": model.get_p2p(model.zoomout_refine(nit=16, step=5))}
+        maps = {"fit": model.get_p2p(), "zoomout": model.get_p2p(model.zoomout_refine(nit=16, step=5))}
     for method, p2p in maps.items():
         yield dict(basis="pyfm", method=method, age=evaluate(M, p2p, corr)[1], sym=evaluate(M, p2p, sym)[1],
                    seconds=time.perf_counter() - t)  # fmt: skip

@@ -57,7 +57,12 @@ def spec_of(name, rows):
 def pair_record(M, N, bases, lb, corr, lm, k=60, k0=20, final_iters=10):
     """Per basis X: AGE and both criteria of its two candidates ("own", "other")."""
     descr = no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
-    path = {X: pipeline.match(M, N, *bases[X], "zoomout", corr, lm, k=k, k0=k0, descriptors=descr)[1] for X in KINDS}
+    path = {
+        X: pipeline.match(
+            M, N, *bases[X], "zoomout", corr, lm, k=k, k0=k0, descriptors=descr, **pipeline.PRESETS["paper"]
+        )[1]
+        for X in KINDS
+    }
     rec = {}
     for X in KINDS:
         cands = {"own": path[X], "other": fmaps.refine_fixed(path[OTHER[X]], *bases[X], N.mass, final_iters)[1]}
