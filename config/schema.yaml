@@ -31,6 +31,7 @@ $defs:
       landmarks:
         description: "vertex ids (identity), .vts rows (vts), target vertex ids (map); {fps: N} or {fps: N, seed: S}; for none, one list per shape"
         oneOf:
+          - {type: "null", description: "no landmarks: NO17 and ZoomOut from WKS alone, with the orientation term"}
           - {$ref: "#/$defs/vertex_ids"}
           - type: object
             additionalProperties: false

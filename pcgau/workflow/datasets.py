@@ -10,6 +10,7 @@ unknown shape names in ``pairs``, landmarks out of range. Each problem is one
 import glob
 import itertools
 import os
+import re
 from dataclasses import dataclass, field
 
 from .. import registry
@@ -161,10 +162,28 @@ def _synthetic(key, name, entry, gen):
     return gen, meshes, corr
 
 
+def user_path(key, path):
+    """A path of the config as the user wrote it: ``~`` and environment variables expanded
+    (``${PCGAU_DATA}/faust_r/*.off``: the benchmark configs read the data where the tests do,
+    ``../shared/data`` when ``PCGAU_DATA`` is not set); another variable that is not set is a
+    :class:`ConfigError`."""
+    text = os.path.expanduser(str(path))
+    env = dict(os.environ)
+    env.setdefault("PCGAU_DATA", os.path.join("..", "shared", "data"))
+    missing = [
+        m.group(1) or m.group(2)
+        for m in re.finditer(r"\$\{(\w+)\}|\$(\w+)", text)
+        if (m.group(1) or m.group(2)) not in env
+    ]
+    if missing:
+        raise ConfigError(key, f"{path}: the environment variable {missing[0]} is not set")
+    return re.sub(r"\$\{(\w+)\}|\$(\w+)", lambda m: env[m.group(1) or m.group(2)], text)
+
+
 def _user_meshes(key, entry, pattern):
     """A dataset of the user's files: its meshes (name -> path, from the glob ``pattern``) and
     correspondence."""
-    files = sorted(glob.glob(os.path.expanduser(str(pattern))))
+    files = sorted(glob.glob(user_path(f"{key}.meshes", pattern)))
     files = [f for f in files if os.path.isfile(f)]
     if not files:
         raise ConfigError(f"{key}.meshes", f"glob {pattern!r} matches no file")
@@ -278,7 +297,7 @@ def _pair_file(key, path):
     shape names, as the meshes' file names without extension), ``#`` comments and blank lines
     skipped."""
     try:
-        with open(os.path.expanduser(str(path))) as fh:
+        with open(user_path(key, path)) as fh:
             lines = [line.split("#")[0].split() for line in fh]
     except (OSError, UnicodeDecodeError) as exc:
         raise ConfigError(key, f"cannot read the pair list {path} ({getattr(exc, 'strerror', None) or exc})") from None
