@@ -86,26 +86,7 @@ def _check_landmarks(key, ds, rows=None):
     if lm is None:
         return
     if isinstance(lm, dict) and "fps" in lm:
-        seed = lm.get("seed", 0)
-        if (
-            set(lm) - {"fps", "seed"}
-            or any(isinstance(v, bool) or not isinstance(v, int) for v in (lm["fps"], seed))
-            or lm["fps"] < 1
-            or seed < 0
-        ):
-            raise ConfigError(key, "a farthest-point selection is {fps: N} or {fps: N, seed: S} with N >= 1, S >= 0")
-        if ds.correspondence == "none":
-            raise ConfigError(key, "{fps: N} picks corresponding points: it needs a correspondence (not none)")
-        counts = (
-            [rows]
-            if rows is not None
-            else [ds.n[t] for _, t in ds.pairs if t in ds.n]
-            if ds.correspondence == "map"
-            else []
-        )
-        if counts and lm["fps"] > min(counts):
-            raise ConfigError(key, f"fps: {lm['fps']} exceeds the {min(counts)} corresponded points")
-        return
+        return _check_fps(key, ds, lm, rows)
     if isinstance(lm, dict):
         if ds.correspondence != "none":
             raise ConfigError(key, "per-shape landmarks are for correspondence: none; otherwise give one list")
@@ -135,6 +116,29 @@ def _check_landmarks(key, ds, rows=None):
         on_stray = sorted(set(v) & set(ds.dropped.get(s, ())))
         if on_stray:
             raise ConfigError(key, f"vertex {on_stray[0]} lies on a stray piece dropped from {ds.meshes[s]}")
+
+
+def _check_fps(key, ds, lm, rows):
+    """``{fps: N}`` or ``{fps: N, seed: S}``: N at most the corresponded points."""
+    seed = lm.get("seed", 0)
+    if (
+        set(lm) - {"fps", "seed"}
+        or any(isinstance(v, bool) or not isinstance(v, int) for v in (lm["fps"], seed))
+        or lm["fps"] < 1
+        or seed < 0
+    ):
+        raise ConfigError(key, "a farthest-point selection is {fps: N} or {fps: N, seed: S} with N >= 1, S >= 0")
+    if ds.correspondence == "none":
+        raise ConfigError(key, "{fps: N} picks corresponding points: it needs a correspondence (not none)")
+    counts = (
+        [rows]
+        if rows is not None
+        else [ds.n[t] for _, t in ds.pairs if t in ds.n]
+        if ds.correspondence == "map"
+        else []
+    )
+    if counts and lm["fps"] > min(counts):
+        raise ConfigError(key, f"fps: {lm['fps']} exceeds the {min(counts)} corresponded points")
 
 
 def _check_vts(key, ds):
