@@ -174,7 +174,7 @@ def test_grid_and_pairs(tiny_meshes):
         "basis": "pcgau",
         "param": "sigma",
         "k": 10,
-        "reference": {"pcgau": {"q": 100, "sigma": 0.03, "normalize": True}, "lb": {}},
+        "reference": {"pcgau": {"q": 100, "sigma": 0.03, "normalize": True, "geodesics": "edges"}, "lb": {}},
     }
     ds = plan.datasets["mine"]
     assert len(ds.pairs) == 3 and len(set(ds.pairs)) == 3 and all(a != b for a, b in ds.pairs)
@@ -987,7 +987,8 @@ def test_benchmark_table_is_this_runs_jobs(tiny_run, tmp_path):
     for text in (
         "q=150 sigma=0.05 normalize=True",
         "eigenpairs=40",
-        "gt, no17 (icp=2 n_lb=40), zoomout (k0=10 icp=2 n_lb=40 upsample=own)",
+        "gt, no17 (icp=2 n_lb=40 orient=10.0 fixed_iters=5), "
+        "zoomout (k0=10 icp=2 n_lb=40 orient=10.0 fixed_iters=5 upsample=own)",
     ):
         assert html.escape(text) in page, text
     # Snakemake's summary names the jobs of this DAG, not a leftover of an earlier run (another sigma)
@@ -1060,8 +1061,10 @@ def test_a_dataset_without_landmarks_runs_no17_and_zoomout_as_the_library(tmp_pa
             "bases": {"pcgau": {"q": 120}},
             "k": 16,
             "methods": ["no17", "zoomout"],
-            "no17": {"n_lb": 30, "icp": 1, "orient": 2.0},
-            "zoomout": {"k0": 8},
+            # fixed_iters 0: after fixed-size iterations the term's effect on this tiny pair is gone;
+            # upsample own: under auto, LB's second path would be PC-GAU's (alt)
+            "no17": {"n_lb": 30, "icp": 1, "orient": 2.0, "fixed_iters": 0},
+            "zoomout": {"k0": 8, "upsample": "own"},
         },
         mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts", "pairs": [["pose0", "remesh0"]]},
     )
@@ -1079,12 +1082,12 @@ def test_a_dataset_without_landmarks_runs_no17_and_zoomout_as_the_library(tmp_pa
             read_basis(r / f"bases/pose0/{name}_k{kmax}.h5")[0],
             read_basis(r / f"bases/remesh0/{name}_k{kmax}.h5")[0],
         )
-        for method, extra in (("no17", {}), ("zoomout", {"k0": 8})):
-            C, p2p = pipeline.match(M, N, PM, PN, method, k=16, n_lb=30, icp=1, orient=2.0, **extra)
+        for method, extra in (("no17", {}), ("zoomout", {"k0": 8, "upsample": "own"})):
+            C, p2p = pipeline.match(M, N, PM, PN, method, k=16, n_lb=30, icp=1, orient=2.0, fixed_iters=0, **extra)
             stored = read_artifact(r / f"maps/pose0__remesh0/{name}_{method}_k16.h5")[0]
             assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p)
             assert ages[basis, method] == pytest.approx(pipeline.evaluate(M, p2p, corr)[1], rel=1e-6)
-            plain = pipeline.match(M, N, PM, PN, method, k=16, n_lb=30, icp=1, orient=0.0, **extra)[0]
+            plain = pipeline.match(M, N, PM, PN, method, k=16, n_lb=30, icp=1, orient=0.0, fixed_iters=0, **extra)[0]
             assert not np.allclose(plain, C)  # the orientation term was on
 
 
