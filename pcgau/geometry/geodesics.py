@@ -332,5 +332,5 @@ def require_finite(D, name="mesh"):
         raise InputError(
             name,
             "mesh is disconnected: some vertices cannot be reached along edges; "
-            "use its largest component (--largest-component / largest_component: true)",
+            "use its largest component (pcgau --largest-component, load_shape(largest=True))",
         )
