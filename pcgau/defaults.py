@@ -18,6 +18,8 @@ DEFAULTS = {
     "sampling": "euclidean",
     # the geodesic distances (pcgau.geometry.geodesics): of PC-GAU's Gaussians, of the evaluation
     "geodesics": "edges",
+    # a point cloud's geodesics: shortest paths in its symmetric k-nearest-neighbour graph
+    "cloud_neighbours": 10,
     "k0": 20,
     "icp": 5,
     "fixed_iters": 5,

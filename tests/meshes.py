@@ -169,7 +169,7 @@ BAD_MESHES = {
     "empty": _raw(b""),
     "garbage": _raw(np.random.default_rng(0).bytes(4096)),
     "objnamedoff": _torus_with(lambda V, F: (V, F), write_obj, "off"),
-    "notamesh": _torus_with(lambda V, F: (V, F), write_off, "txt"),
+    "notamesh": _torus_with(lambda V, F: (V, F), write_off, "dat"),
     "nan": _torus_with(lambda V, F: (_set(V, (7, 1), np.nan), F)),
     "inf": _torus_with(lambda V, F: (_set(V, (7, 1), np.inf), F), write_ply, "ply"),
     "missingvertex": _torus_with(lambda V, F: (V, _set(F, (3, 2), 507))),
@@ -182,7 +182,8 @@ PROBLEMS = {
     "empty": "empty file",
     "garbage": "cannot read mesh: not a valid OFF file",
     "objnamedoff": "named .off but its content is OBJ: rename it to .obj",
-    "notamesh": "unsupported extension '.txt' (pcgau reads .off .ply .obj .stl .mat); its content looks like OFF",
+    "notamesh": "unsupported extension '.dat' (pcgau reads .off .ply .obj .stl .mat .xyz .txt); "
+    "its content looks like OFF",
     "nan": "NaN or infinite coordinates at 1 of 500 vertices",
     "inf": "NaN or infinite coordinates at 1 of 500 vertices",
     "missingvertex": "line 506: a face refers to vertex 507, but the file has 500 vertices",

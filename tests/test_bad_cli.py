@@ -518,13 +518,19 @@ def test_subprocess_bad_mesh_is_one_line(tmp_path, case):
     "name, content, problem",
     [
         (
-            "mesh.txt",
+            "mesh.dat",
             "off",
-            "unsupported extension '.txt' (pcgau reads .off .ply .obj .stl .mat); "
+            "unsupported extension '.dat' (pcgau reads .off .ply .obj .stl .mat .xyz .txt); "
             "its content looks like OFF: rename it to .off",
         ),
-        ("mesh", "off", "no file extension (pcgau reads .off .ply .obj .stl .mat); its content looks like OFF"),
-        ("mesh.xyz", "garbage", "unsupported extension '.xyz' (pcgau reads .off .ply .obj .stl .mat)"),
+        ("mesh.txt", "off", "named .txt but its content is OFF: rename it to .off"),
+        (
+            "mesh",
+            "off",
+            "no file extension (pcgau reads .off .ply .obj .stl .mat .xyz .txt); its content looks like OFF",
+        ),
+        ("mesh.dat", "garbage", "unsupported extension '.dat' (pcgau reads .off .ply .obj .stl .mat .xyz .txt)"),
+        ("mesh.xyz", "garbage", "line 1: not a point (x y z numbers expected)"),
         ("mesh.obj", "off", "named .obj but its content is OFF: rename it to .off"),
         ("mesh.off", "ply", "named .off but its content is PLY: rename it to .ply"),
         ("mesh.ply", "obj", "named .ply but its content is OBJ: rename it to .obj"),

@@ -49,7 +49,7 @@ def expected_line(bad, case):
     """The one-line message of a bad mesh (after ``pcgau error: `` or ``pcgau config error: ``)."""
     if case == "small":
         return f"config bases.pcgau.q: q=50 is not below the 30 vertices of {bad}/small.off (dataset bad)"
-    ext = {"notamesh": "txt", "inf": "ply"}.get(case, "off")
+    ext = {"notamesh": "dat", "inf": "ply"}.get(case, "off")
     return f"{bad}/{case}.{ext}: {PROBLEMS[case]}"
 
 

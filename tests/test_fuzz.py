@@ -237,7 +237,7 @@ def _break_shape(V, F, rng):
         (V[:, :2], F, "(n, 3)"),
         (V, F[:, :2], "(m, 3)"),
         (V[:0], F, "(n, 3)"),
-        (V, F[:0], "(m, 3)"),
+        (V, F[:0, :2], "(m, 3)"),  # no faces at all (F[:0]) is a point cloud, accepted
         (V.ravel(), F, "(n, 3)"),
         (V, np.hstack([F, F[:, :1]]), "(m, 3)"),
     ]

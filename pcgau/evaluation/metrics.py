@@ -221,13 +221,13 @@ def _local_geodesics(V, F, graph, idx, nn, t):
     over ``idx``), on the subgraph within that radius of x's cell; what a bounded search did
     not reach is finished by :func:`pcgau.geometry.geodesics.geodesic_pairs` and
     :func:`pcgau.geometry.geodesics.nearest_distances`."""
-    from ..geometry.geodesics import _local_searches, face_areas, geodesic_pairs, nearest_distances
+    from ..geometry.geodesics import _local_searches, geodesic_pairs, nearest_distances, surface_area
 
     c, m = nn.shape
     geo, closest = np.full((c, m), np.inf), np.full((c, t), np.inf)
     need = 1.5 * np.linalg.norm(V[nn] - V[idx][:, None, :], axis=2).max(axis=1)
     radius = np.minimum(need, 2.0 * np.median(need))
-    side = float(np.sqrt(face_areas(V, F).sum() / 300.0))
+    side = float(np.sqrt(surface_area(V, F) / 300.0))
     for sel, local, D in _local_searches(V, graph, idx, radius, side):
         ln = local[nn[sel]]
         geo[sel] = np.where(ln >= 0, np.take_along_axis(D, np.maximum(ln, 0), axis=1), np.inf)

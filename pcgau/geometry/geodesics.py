@@ -17,7 +17,8 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import dijkstra
 
 from ..errors import InputError
-from .mesh import face_areas
+from .cloud import is_cloud, knn_graph
+from .mesh import surface_area
 
 METHODS = ("edges", "heat", "exact")
 """The geodesics backends: along the edges (the paper's), by the heat method, exact."""
@@ -35,7 +36,10 @@ def edge_graph(V, F):
 
     It holds both directions of every edge, so the searches on it (and on its subgraphs) call
     scipy's Dijkstra with ``directed=True``: the same distances, without the undirected mode's
-    second pass over the transpose (about 12% faster)."""
+    second pass over the transpose (about 12% faster). A point cloud's (no faces): its symmetric
+    k-nearest-neighbour graph (:func:`pcgau.geometry.cloud.knn_graph`)."""
+    if is_cloud(F):
+        return knn_graph(V)
     n = V.shape[0]
     E = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
     E = np.sort(E, axis=1)
@@ -157,7 +161,7 @@ def geodesic_pairs(V, F, a, b, workers=None, graph=None, method="edges"):
     extent = float(np.ptp(V, axis=0).max())
     # cells of sources at least as wide as the radius, and large enough that there are only
     # a few hundred of them (each costs one pass over V and one Dijkstra call)
-    area = face_areas(V, F).sum()
+    area = surface_area(V, F)
     cell = float(np.sqrt(area / 300.0))
     # radius of each pair: 1.5 times its Euclidean distance, rounded up to h * 2^j so that
     # pairs share searches (a pair not found within its radius gets the next level)
@@ -196,7 +200,7 @@ def nearest_distances(V, F, sources, t, graph=None):
     out = np.full((len(sources), t), np.inf)
     h = float(np.median(G.data)) if G.nnz else 1.0
     extent = float(np.ptp(V, axis=0).max())
-    cell = float(np.sqrt(face_areas(V, F).sum() / 300.0))
+    cell = float(np.sqrt(surface_area(V, F) / 300.0))
     todo, radius = np.arange(len(sources)), 2.0 * h
     while len(todo) and radius < extent:
         rows = np.full((len(todo), t), np.inf)

@@ -12,14 +12,18 @@ import scipy.sparse.linalg as sla
 
 from ..defaults import DEFAULTS as _D
 from ..errors import check_positive_int
+from .cloud import cloud_operators, is_cloud
 from .mesh import face_areas, validate_mesh
 
 
 def massmatrix(V, F):
     """Lumped mass: diagonal ``A`` with one third of the adjacent triangles' area per vertex.
 
+    A point cloud's (no faces): robust-laplacian's (:func:`pcgau.geometry.cloud.cloud_operators`).
     Returns a (n, n) scipy.sparse.csr_matrix (diagonal).
     """
+    if is_cloud(F):
+        return cloud_operators(V)[0]
     a = np.zeros(V.shape[0])
     np.add.at(a, F.ravel(), np.repeat(face_areas(V, F) / 3.0, 3))
     return sp.diags(a).tocsr()
@@ -36,8 +40,11 @@ def mass_vector(mass):
 def cotmatrix(V, F):
     """Cotangent stiffness ``S`` (positive semi-definite): ``S_ij = -(cot a_ij + cot b_ij) / 2``.
 
-    Rows sum to zero; ``f.T @ S @ f`` is the Dirichlet energy of ``f``. (n, n) csr_matrix.
+    Rows sum to zero; ``f.T @ S @ f`` is the Dirichlet energy of ``f``. (n, n) csr_matrix. A
+    point cloud's (no faces): robust-laplacian's (:func:`pcgau.geometry.cloud.cloud_operators`).
     """
+    if is_cloud(F):
+        return cloud_operators(V)[1]
     n = V.shape[0]
     rows, cols, vals = [], [], []
     for i, j, o in ((1, 2, 0), (2, 0, 1), (0, 1, 2)):

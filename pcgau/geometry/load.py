@@ -10,17 +10,23 @@ import re
 import numpy as np
 
 from ..errors import InputError, counted
+from .cloud import NO_FACES
 from .mesh import normalize_area, validate_mesh
 
-MESH_EXTENSIONS = (".off", ".ply", ".obj", ".stl", ".mat")
+CLOUD_EXTENSIONS = (".xyz", ".txt")
+"""Point clouds as text: one point a line, its first three numbers x y z (further columns, such
+as normals or colours, are ignored; ``#`` comments and blank lines skipped)."""
+MESH_EXTENSIONS = (".off", ".ply", ".obj", ".stl", ".mat") + CLOUD_EXTENSIONS
 
 
 def load_mesh(path, normalize=False, check=True, warn=True):
-    """Read a triangle mesh.
+    """Read a triangle mesh or a point cloud.
 
     ``.off .ply .obj .stl`` files (read by pymeshlab; polygons are triangulated) and MATLAB
     ``.mat`` files holding a struct (or top-level variables) with ``VERT``/``TRIV`` or
-    ``X, Y, Z``/``TRIV`` (1-based faces), as the method's reference code stores them.
+    ``X, Y, Z``/``TRIV`` (1-based faces), as the method's reference code stores them. A point
+    cloud (``F`` of shape (0, 3), :mod:`pcgau.geometry.cloud`): a ``.off``, ``.ply`` or ``.obj``
+    file without faces, or a ``.xyz``/``.txt`` file of ``x y z`` lines (:data:`CLOUD_EXTENSIONS`).
 
     Every problem is an :class:`InputError` naming the file: a missing, empty or unreadable
     file, an unsupported extension, content of another format than the extension says (an
@@ -87,6 +93,8 @@ def _read_mesh(path, ext):
     pymeshlab would drop or renumber."""
     if ext == ".mat":
         return _load_mat(path)
+    if ext in CLOUD_EXTENSIONS:
+        return _load_points(path), NO_FACES
     from .meshfile import check_face_indices, read_plain_off
 
     plain = read_plain_off(path) if ext == ".off" else None
@@ -170,9 +178,7 @@ def _load_pymeshlab(path, ext):
     F = np.ascontiguousarray(m.face_matrix(), dtype=np.int64)
     if V.shape[0] == 0:
         raise InputError(path, "no vertices")
-    if F.shape[0] == 0:
-        raise InputError(path, "no triangles (a point cloud is not a mesh)")
-    return V, F
+    return V, F if F.shape[0] else NO_FACES  # no faces: a point cloud
 
 
 def _declared_counts(path, ext):
@@ -258,3 +264,22 @@ def _load_mat(path):
             raise InputError(path, "TRIV must hold 1-based integer vertex indices")
         return V, F.astype(np.int64) - 1
     raise InputError(path, "no struct with VERT/TRIV or X,Y,Z/TRIV found")
+
+
+def _load_points(path):
+    """The points (n, 3) float64 of a ``.xyz``/``.txt`` file: the first three numbers of each line."""
+    rows = []
+    with open(path, "rb") as fh:
+        for number, line in enumerate(fh, 1):
+            fields = line.split(b"#", 1)[0].split()
+            if not fields:
+                continue
+            try:
+                rows.append([float(x) for x in fields[:3]])
+            except ValueError:
+                rows = None
+            if rows is None or len(rows[-1]) < 3:
+                raise InputError(path, f"line {number}: not a point (x y z numbers expected)")
+    if not rows:
+        raise InputError(path, "no points")
+    return np.array(rows, dtype=np.float64)

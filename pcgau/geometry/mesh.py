@@ -43,6 +43,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..errors import InputError, MeshWarning, counted
+from .cloud import NO_FACES, cloud_area, is_cloud, knn_graph, validate_cloud
 
 
 def _triangle_keys(F):
@@ -61,8 +62,11 @@ def connectivity_digest(F):
 def shared_triangles(F1, F2):
     """Share of the triangles (as sets of vertex ids) of the longer of two face lists that the
     other has too: 1 for one connectivity; about 0 for two meshes whose vertex orders are
-    unrelated (then ``identity`` is no correspondence)."""
+    unrelated (then ``identity`` is no correspondence). 1 for two point clouds (no triangles:
+    nothing tells that their orders differ)."""
     k1, k2 = np.unique(_triangle_keys(F1)), np.unique(_triangle_keys(F2))
+    if not max(len(k1), len(k2)):
+        return 1.0
     return len(np.intersect1d(k1, k2, assume_unique=True)) / max(len(k1), len(k2))
 
 
@@ -100,6 +104,8 @@ def validate_mesh(V, F, name=None, warn=None):
     """
     label = "mesh" if name is None else name
     V, F = np.asarray(V), np.asarray(F)
+    if F.shape == NO_FACES.shape:  # a point cloud (pcgau.geometry.cloud): nothing to warn about
+        return validate_cloud(V, label)
     _check_usable(label, V, F)
     found = _unusual(label, V, F)  # (what was found, what was not done about it); a cut seam raises
     if not found:
@@ -222,9 +228,33 @@ def boundary_edges(F):
     return edges[counts == 1]
 
 
+def surface_area(V, F):
+    """The total area: of the triangles, or of a point cloud's lumped mass
+    (:func:`pcgau.geometry.cloud.cloud_area`)."""
+    return cloud_area(V) if is_cloud(F) else float(face_areas(V, F).sum())
+
+
 def normalize_area(V, F):
-    """Scale ``V`` (no translation) so that the total surface area is 1; (n, 3) float64."""
-    return np.asarray(V, dtype=np.float64) / np.sqrt(face_areas(V, F).sum())
+    """Scale ``V`` (no translation) so that the total surface area (:func:`surface_area`) is 1;
+    (n, 3) float64."""
+    return np.asarray(V, dtype=np.float64) / np.sqrt(surface_area(V, F))
+
+
+def shape_components(V, F):
+    """:func:`connected_components` of a mesh, or of a point cloud's neighbour graph
+    (:func:`pcgau.geometry.cloud.knn_graph`): (count, labels (n,) int)."""
+    if not is_cloud(F):
+        return connected_components(F, V.shape[0])
+    from scipy.sparse.csgraph import connected_components as cc
+
+    return cc(knn_graph(V), directed=False)
+
+
+def _component_areas(V, F, labels, count):
+    """The area of each component: of its triangles, or (a point cloud) its count of points."""
+    if is_cloud(F):
+        return np.bincount(labels, minlength=count).astype(np.float64)
+    return np.bincount(labels[F[:, 0]], weights=face_areas(V, F), minlength=count)
 
 
 def connected_components(F, n):
@@ -247,7 +277,7 @@ def largest_component(V, F):
     V : (n', 3) float64, F : (m', 3) int64, kept : (n',) int64
         ``kept[i]`` is the original index of new vertex ``i`` (faces keep their order).
     """
-    count, labels = connected_components(F, V.shape[0])
+    count, labels = shape_components(V, F)
     if count == 1:
         return V, F, np.arange(V.shape[0])
     return _restrict(V, F, labels == np.argmax(np.bincount(labels)))
@@ -278,11 +308,11 @@ def keep_body(V, F, name="mesh", force=False):
     naming ``name``, unless ``force`` keeps the largest component anyway.
     """
     n = V.shape[0]
-    count, labels = connected_components(F, n)
+    count, labels = shape_components(V, F)
     if count == 1:
         return V, F, None, None
     big = np.argmax(np.bincount(labels))
-    area = np.bincount(labels[F[:, 0]], weights=face_areas(V, F), minlength=count)
+    area = _component_areas(V, F, labels, count)
     share_v = 1 - np.count_nonzero(labels == big) / n
     share_a = 1 - area[big] / area.sum()
     shares = f"{100 * share_v:.2g}% of the vertices and {100 * share_a:.2g}% of the area"
@@ -303,7 +333,7 @@ def keep_body(V, F, name="mesh", force=False):
 
 def check_connected(V, F, name="mesh"):
     """Raise :class:`InputError` if the mesh has more than one connected component."""
-    count, labels = connected_components(F, V.shape[0])
+    count, labels = shape_components(V, F)
     if count > 1:
         raise InputError(
             name,

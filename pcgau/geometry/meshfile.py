@@ -94,9 +94,10 @@ def read_plain_off(path):
 
     Plain: an ``OFF`` line, a line of counts ``n m [e]``, then exactly n lines of three finite
     coordinates and m lines ``3 i j k`` of valid, distinct vertex ids, and nothing else (blank
-    lines only at the end). Everything else (comments, colours, normals, polygons, counts on the
-    ``OFF`` line, a face that pymeshlab would drop) returns None and goes to pymeshlab, so that
-    its errors and its reading stay the same; a plain file gives the same arrays either way.
+    lines only at the end); ``m = 0`` is a point cloud (F of shape (0, 3)). Everything else
+    (comments, colours, normals, polygons, counts on the ``OFF`` line, a face that pymeshlab
+    would drop) returns None and goes to pymeshlab, so that its errors and its reading stay the
+    same; a plain file gives the same arrays either way.
     """
     with open(path, "rb") as fh:
         text = fh.read().decode("latin-1")
@@ -109,7 +110,7 @@ def read_plain_off(path):
     if len(counts) not in (2, 3) or not all(c.isdigit() for c in counts):
         return None
     n, m = int(counts[0]), int(counts[1])
-    if n == 0 or m == 0 or len(lines) != 2 + n + m:
+    if n == 0 or len(lines) != 2 + n + m:
         return None
     vertex_lines, face_lines = lines[2 : 2 + n], lines[2 + n :]
     if any(len(ln.split()) != 3 for ln in vertex_lines) or any(len(ln.split()) != 4 for ln in face_lines):
@@ -125,6 +126,8 @@ def read_plain_off(path):
         return None
     V, T = V.reshape(n, 3), T.reshape(m, 4)
     F = np.ascontiguousarray(T[:, 1:])
+    if m == 0:
+        return V, F
     if (T[:, 0] != 3).any() or F.min() < 0 or F.max() >= n:
         return None
     if ((F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 0] == F[:, 2])).any():

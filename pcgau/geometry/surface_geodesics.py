@@ -18,13 +18,25 @@ processes exactly as the edge-graph searches are (:func:`pcgau.geometry.geodesic
 
 import numpy as np
 
+from ..errors import InputError
+from .cloud import is_cloud
+
 HEAT, EXACT = "heat", "exact"
+
+
+def _need_faces(F, method):
+    """Refuse a point cloud (:class:`InputError`): both backends work across triangles."""
+    if is_cloud(F):
+        raise InputError(
+            "geodesics", f"{method!r} needs triangles; a point cloud's geodesics are 'edges' (its neighbour graph)"
+        )
 
 
 def row_filler(V, F, method):
     """``fill(out, sources, col0, limit)``: writes the distances from ``sources[j]`` into the
     column ``col0 + j`` of ``out`` (n, q), ``inf`` beyond ``limit``; the solver of ``method``
     is made here, once, before any process is forked."""
+    _need_faces(F, method)
     V = np.ascontiguousarray(V, dtype=np.float64)
     if method == HEAT:
         solver = heat_solver(V, F)
@@ -76,6 +88,7 @@ def pair_distances(V, F, a, b, method):
     search per distinct source (the exact one stops at that source's targets).
 
     Returns (len(a),) float64."""
+    _need_faces(F, method)
     a, b = np.asarray(a, dtype=np.int64), np.asarray(b, dtype=np.int64)
     out = np.zeros(len(a))
     uniq, inv = np.unique(a, return_inverse=True)

@@ -17,6 +17,8 @@ weight relative to NO17's descriptor-commutativity term, so that one value serve
 
 import numpy as np
 
+from ..errors import InputError
+from ..geometry.cloud import is_cloud
 from ..geometry.mesh import face_areas
 from ..geometry.operators import barycentric_gradients, face_gradients, face_normals
 
@@ -30,6 +32,10 @@ def orientation_operators(V, F, Phi, funcs):
     Phi (n, k) : a basis orthonormal in the lumped mass
     funcs (n, d) : the functions f (NO17's descriptors)
     """
+    if is_cloud(F):
+        raise InputError(
+            "orient", "NO17's orientation term needs triangles: for a point cloud give landmarks or set orient 0"
+        )
     V, F = np.asarray(V, dtype=np.float64), np.asarray(F)
     n = face_normals(V, F)
     G = barycentric_gradients(V, F, n)  # (m, 3, 3)

@@ -8,7 +8,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 from matplotlib import colors as mcolors  # noqa: E402
+from matplotlib.collections import PolyCollection  # noqa: E402
 
 from .. import registry  # noqa: E402
 from ..defaults import DEFAULTS  # noqa: E402
@@ -90,3 +92,30 @@ def _save(fig, path, dpi=None, tight=True, description=None):
         fig.savefig(p, format=fmt, dpi=dpi or DPI, metadata=metadata, **extra)
     plt.close(fig)
     return fig
+
+
+def draw_points(ax, xy, colours):
+    """A point cloud as sprites (``scatter``), far points first, each about as wide as the mean
+    spacing of ``xy`` (m, 2) in the axis's box (so that the points cover the surface)."""
+    box = ax.get_position()
+    inches = float(np.min(ax.figure.get_size_inches() * (box.width, box.height)))
+    span = float(np.ptp(xy, axis=0).max()) or 1.0
+    side = 72.0 * inches * np.sqrt(0.35 * np.prod(np.ptp(xy, axis=0) + 1e-12) / len(xy)) / span  # points
+    ax.scatter(xy[:, 0], xy[:, 1], s=max(side, 0.5) ** 2, c=colours, marker="o", linewidths=0, rasterized=True)
+
+
+def _shade(P, F):
+    n = np.cross(P[F[:, 1]] - P[F[:, 0]], P[F[:, 2]] - P[F[:, 0]])
+    n /= np.linalg.norm(n, axis=1, keepdims=True) + 1e-300
+    light = np.array([0.3, -0.8, 0.5])
+    light /= np.linalg.norm(light)
+    return 0.55 + 0.45 * np.abs(n @ light)
+
+
+def draw_faces(ax, xy, P, F, colours, order):
+    """The triangles ``F`` of the projected mesh ``xy`` (n, 2) in the ``order`` given (far ones
+    first), each of its RGBA ``colours`` (m, 4) shaded by its normal in the view frame ``P``."""
+    colours[:, :3] *= _shade(P, F)[:, None]
+    # edges in the face colour hide the hairline seams between antialiased triangles
+    fc = colours[order]
+    ax.add_collection(PolyCollection(xy[F[order]], facecolors=fc, edgecolors=fc, linewidths=0.15, rasterized=True))

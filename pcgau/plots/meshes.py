@@ -4,8 +4,8 @@ correspondence (Figure 1); with the data preparation that averages per-vertex va
 sharing a template (:func:`template_mean`, :func:`template_to_vertices`).
 
 A mesh is projected orthographically (:func:`project`: upright by :func:`view_frame`, seen from
-slightly above) and drawn as a 2-D collection of triangles, far ones first, rasterized in PDF
-and SVG files (the text and colour bars stay vectors). Each panel's limits are the mesh's
+slightly above) and drawn as a 2-D collection of triangles (a point cloud: as point sprites), far
+ones first, rasterized in PDF and SVG files (the text and colour bars stay vectors). Each panel's limits are the mesh's
 projected extent plus a margin (:data:`MARGIN`), so nothing is clipped; :func:`mesh_figure`
 lays the panels out to the inch (:mod:`.layout`), with no empty cell and one labelled colour
 bar per row (or per figure).
@@ -13,9 +13,9 @@ bar per row (or per figure).
 
 import numpy as np
 from matplotlib import colors as mcolors
-from matplotlib.collections import PolyCollection
 
-from .common import _and, _save, plt
+from ..geometry.cloud import is_cloud
+from .common import _and, _save, draw_faces, draw_points, plt
 from .layout import MeshGrid
 from .upright import as_direction, upright_axis, view_depth
 
@@ -111,14 +111,6 @@ def projected_aspect(V, F, up, depth=None):
     return float((ext[1] + pad) / max(ext[0] + pad, 1e-12))
 
 
-def _shade(P, F):
-    n = np.cross(P[F[:, 1]] - P[F[:, 0]], P[F[:, 2]] - P[F[:, 0]])
-    n /= np.linalg.norm(n, axis=1, keepdims=True) + 1e-300
-    light = np.array([0.3, -0.8, 0.5])
-    light /= np.linalg.norm(light)
-    return 0.55 + 0.45 * np.abs(n @ light)
-
-
 def draw_mesh(
     ax, V, F, values=None, rgb=None, cmap="viridis", vmin=None, vmax=None, norm=None, up="auto", title=None, depth=None
 ):
@@ -130,12 +122,14 @@ def draw_mesh(
     """
     F = np.asarray(F)
     xy, distance, P = project(V, up, F, depth=depth)
+    cloud = is_cloud(F)
+    at = np.arange(len(V))[:, None] if cloud else F  # what is drawn: the points, or the faces
     sm = None
     if rgb is not None:
-        fc = np.asarray(rgb, dtype=np.float64)[F].mean(axis=1)
-        fc = np.column_stack([fc, np.ones(len(F))])
+        fc = np.asarray(rgb, dtype=np.float64)[at].mean(axis=1)
+        fc = np.column_stack([fc, np.ones(len(at))])
     else:
-        vals = np.asarray(values, dtype=np.float64)[F].mean(axis=1)
+        vals = np.asarray(values, dtype=np.float64)[at].mean(axis=1)
         if norm is None:
             finite = vals[np.isfinite(vals)]
             lo = vmin if vmin is not None else (finite.min() if finite.size else 0.0)
@@ -145,12 +139,11 @@ def draw_mesh(
         fc = cm(norm(np.where(np.isfinite(vals), vals, norm.vmin)))
         fc[~np.isfinite(vals)] = (0.8, 0.8, 0.8, 1.0)
         sm = plt.cm.ScalarMappable(norm=norm, cmap=cm)
-    fc[:, :3] *= _shade(P, F)[:, None]
-    order = np.argsort(-distance[F].mean(axis=1), kind="stable")  # painter's order: far faces first
-    # edges in the face colour hide the hairline seams between antialiased triangles
-    ax.add_collection(
-        PolyCollection(xy[F[order]], facecolors=fc[order], edgecolors=fc[order], linewidths=0.15, rasterized=True)
-    )
+    order = np.argsort(-distance[at].mean(axis=1), kind="stable")  # painter's order: far ones first
+    if cloud:
+        draw_points(ax, xy[order], fc[order])
+    else:
+        draw_faces(ax, xy, P, F, fc, order)
     _fit(ax, xy)
     ax.set_axis_off()
     if title:

@@ -22,6 +22,9 @@ would rest on, put down with that direction up.
 """
 
 import numpy as np
+import scipy.sparse as sp
+
+from ..geometry.cloud import is_cloud, knn_graph
 
 SLABS = 30  # slabs across the up direction (the legs)
 SKIP = 0.13  # a legs' run may start this fraction of the slabs above the end (a lone foot lowest)
@@ -32,8 +35,12 @@ STABILITY_CLIP = 0.3  # |stability| is clipped to this: beyond, stable (or not) 
 SETTLE_STEPS = 100  # at most this many faces of the convex hull rolled over (:func:`settle`)
 
 
-def edges(F, n):
-    """The unique undirected edges (m, 2) of the faces."""
+def edges(F, n, V=None):
+    """The unique undirected edges (m, 2) of the faces; of a point cloud (no faces, ``V`` given),
+    those of its neighbour graph (:func:`pcgau.geometry.cloud.knn_graph`)."""
+    if is_cloud(F) and V is not None:
+        G = sp.triu(knn_graph(V), 1).tocoo()
+        return np.column_stack([G.row, G.col]).astype(np.int64)
     F = np.asarray(F, dtype=np.int64)
     e = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
     key = np.unique(e[:, 0] * n + e[:, 1])
@@ -41,7 +48,10 @@ def edges(F, n):
 
 
 def vertex_areas(V, F):
-    """The lumped (one third of each triangle) area of each vertex."""
+    """The lumped (one third of each triangle) area of each vertex; 1 for each point of a cloud
+    (no faces: the view's weights need no Laplacian)."""
+    if is_cloud(F):
+        return np.ones(len(V))
     a = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
     return np.bincount(F.ravel(), np.repeat(a / 3.0, 3), len(V))
 
@@ -171,7 +181,7 @@ class Mesh:
         a = vertex_areas(V, F)
         self.V = V / np.sqrt(a.sum())
         self.a = a / a.sum()
-        self.edges = edges(F, len(V))
+        self.edges = edges(F, len(V), V)
         self.centre = self.a @ self.V
         self.hull = ConvexHull(self.V)
 

@@ -66,9 +66,9 @@ def _check_mesh(name, mesh):
     V, F = (np.asarray(a) for a in mesh)
     if V.ndim != 2 or V.shape[1] != 3 or len(V) == 0:
         raise ValueError(f"shape {name!r}: V must be (n, 3), got {V.shape}")
-    if F.ndim != 2 or F.shape[1] != 3 or len(F) == 0 or not np.issubdtype(F.dtype, np.integer):
+    if F.ndim != 2 or F.shape[1] != 3 or not np.issubdtype(F.dtype, np.integer):
         raise ValueError(f"shape {name!r}: F must be (m, 3) integers, got {F.shape} {F.dtype}")
-    if F.min() < 0 or F.max() >= len(V):
+    if len(F) and (F.min() < 0 or F.max() >= len(V)):  # no faces: a point cloud, drawn as markers
         raise ValueError(f"shape {name!r}: F indexes vertices outside 0..{len(V) - 1}")
     return V, F
 

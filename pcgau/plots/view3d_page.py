@@ -66,6 +66,12 @@ SCRIPT = r"""
   }
   const LIGHT = {ambient: 0.55, diffuse: 0.7, specular: 0.08, roughness: 0.7, fresnel: 0.05};
   function trace(m, scene, colors, hover) {
+    if (!m.i.length) {  // a point cloud: its points as markers
+      const t = {type: "scatter3d", mode: "markers", x: m.x, y: m.y, z: m.z, scene: scene,
+                 marker: {size: 2, color: colors || "#bbbbbb"}};
+      if (hover) { t.text = hover; t.hovertemplate = "%{text}<extra></extra>"; } else t.hoverinfo = "skip";
+      return t;
+    }
     const t = {type: "mesh3d", x: m.x, y: m.y, z: m.z, i: m.i, j: m.j, k: m.k, scene: scene,
                lighting: LIGHT, lightposition: {x: -1e4, y: -3e4, z: 2e4}, showscale: false, flatshading: false};
     if (colors) t.vertexcolor = colors; else t.color = "#bbbbbb";

@@ -1,0 +1,137 @@
+"""PC-GAU against LB on point clouds, against the same pairs as meshes (docs/pointclouds.md).
+
+For each set (FAUST_r: the first ``--faust`` test pairs; TOSCA_r: the first ``--per-class``
+within-class test pairs of each class), the clouds are written by
+:func:`pcgau.synthetic.clouds.write_clouds` into ``--clouds`` (a share ``--keep`` of each mesh's
+vertices, ``--noise`` in mean edge lengths, the ``.vts`` ground truth carried over), then every
+pair runs as meshes and as clouds: PC-GAU and LB, GT, NO17 and ZoomOut through
+:func:`pcgau.pipeline.match` with the library's defaults and 6 landmarks by farthest point
+sampling (the workflow's ``{fps: 6, seed: 1}``). A cloud's AGE is measured on its
+k-nearest-neighbour graph geodesics, a mesh's along its edges, both at unit area. One JSON line per
+map is appended to ``--out``; a rerun skips the pairs it holds. ``--summary`` prints the table.
+
+    python benchmarks/clouds.py --clouds /tmp/clouds --sets faust_r --out /tmp/clouds_faust.jsonl
+    python benchmarks/clouds.py --summary /tmp/clouds_faust.jsonl
+"""
+
+import argparse
+import collections
+import json
+import os
+import warnings
+
+import numpy as np
+
+SETS = ("faust_r", "tosca_r")
+METHODS = ("gt", "no17", "zoomout")
+
+
+def pairs_of(folder, ds, faust, per_class):
+    """The release's test pairs: FAUST_r's first ``faust``; TOSCA_r's first ``per_class`` of each class."""
+    with open(os.path.join(folder, "test_pairs.txt")) as fh:
+        lines = [tuple(line.split()) for line in fh if line.strip()]
+    if ds == "faust_r":
+        return lines[:faust]
+    seen, out = collections.Counter(), []
+    for a, b in lines:
+        cls = a.rstrip("0123456789")
+        if seen[cls] < per_class:
+            out.append((a, b))
+            seen[cls] += 1
+    return out
+
+
+def run_pair(folder, ext, a, b, methods):
+    """Every (basis, method) map of the pair ``a``, ``b`` of ``folder`` (files ``NAME.<ext>`` with
+    ``NAME.vts``): one record each."""
+    from pcgau.geometry.correspondence import Correspondence, landmark_pairs
+    from pcgau.geometry.shape import load_shape
+    from pcgau.matching.descriptors import no17_descriptors
+    from pcgau.pipeline import basis, evaluate, match
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # a cloud's stray points (TOSCA_r dogs) are noted in the docs
+        M, N = (load_shape(os.path.join(folder, f"{s}.{ext}")) for s in (a, b))
+    vts = [os.path.join(folder, f"{s}.vts") for s in (a, b)]
+    corr = Correspondence.from_vts(*vts, M.n_file, N.n_file).on(M, N)
+    lm = landmark_pairs({"fps": 6, "seed": 1}, corr, M)
+    desc = no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
+    for kind, (BM, BN) in (("pcgau", (basis(M), basis(N))), ("lb", (M.lb(60)[1], N.lb(60)[1]))):
+        for method in methods:
+            _, p2p = match(M, N, BM, BN, method, corr=corr, landmarks=lm, descriptors=desc)
+            yield dict(basis=kind, method=method, age=float(evaluate(M, p2p, corr)[1]), n=M.n)
+
+
+def run(args):
+    from pcgau.synthetic.clouds import write_clouds
+
+    done = set()
+    if os.path.exists(args.out):
+        with open(args.out) as fh:
+            done = {(r["ds"], r["form"], r["a"], r["b"]) for r in map(json.loads, fh)}
+    with open(args.out, "a") as out:
+        for ds in args.sets:
+            src = os.path.join(args.data, ds)
+            dst = os.path.join(args.clouds, f"{ds}_keep{args.keep:g}_noise{args.noise:g}")
+            if not os.path.isdir(dst):
+                write_clouds(src, dst, args.keep, args.noise, args.seed)
+            for a, b in pairs_of(src, ds, args.faust, args.per_class):
+                for form, folder, ext in (("mesh", src, "off"), ("cloud", dst, "xyz")):
+                    if (ds, form, a, b) in done:
+                        continue
+                    rows = [dict(ds=ds, form=form, a=a, b=b, keep=args.keep, noise=args.noise, **r)
+                            for r in run_pair(folder, ext, a, b, args.methods)]  # fmt: skip
+                    out.write("".join(json.dumps(r) + "\n" for r in rows))
+                    out.flush()
+                    print(ds, form, a, b, " ".join(f"{r['basis']}/{r['method']} {1e3 * r['age']:.2f}" for r in rows))
+
+
+def summary(paths):
+    """One row per (set, method, basis): mean, median, worst AGE (x 1e-3) as meshes and as clouds
+    over the pairs both have, the clouds' mean over the meshes', and PC-GAU's MRE against LB."""
+    rows = [json.loads(line) for p in paths for line in open(p)]
+    age = collections.defaultdict(dict)
+    for r in rows:
+        age[(r["ds"], r["method"], r["basis"], r["form"])][(r["a"], r["b"])] = 1e3 * r["age"]
+    print("| set | method | basis | pairs | mesh mean | median | worst | cloud mean | median | worst "
+          "| cloud / mesh | cloud MRE vs LB | mesh MRE vs LB |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for ds, method, kind in sorted({k[:3] for k in age}, key=lambda k: (k[0], METHODS.index(k[1]), k[2] != "pcgau")):
+        mesh, cloud = age[(ds, method, kind, "mesh")], age[(ds, method, kind, "cloud")]
+        both = sorted(set(mesh) & set(cloud))
+        if not both:
+            continue
+        m, c = np.array([mesh[p] for p in both]), np.array([cloud[p] for p in both])
+        mre = []
+        for form, own in (("cloud", c), ("mesh", m)):
+            ref = age.get((ds, method, "lb", form), {})
+            ok = kind != "lb" and all(p in ref for p in both)
+            mre.append(f"{100 * (np.mean(own / np.array([ref[p] for p in both])) - 1):+.1f}%" if ok else "")
+        stats = lambda x: f"{x.mean():.2f} | {np.median(x):.2f} | {x.max():.2f}"  # noqa: E731
+        print(f"| {ds} | {method} | {kind} | {len(both)} | {stats(m)} | {stats(c)} | {c.mean() / m.mean():.2f} "
+              f"| {mre[0]} | {mre[1]} |")  # fmt: skip
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--data", default=os.environ.get("PCGAU_DATA", "../shared/data"), help="holds faust_r/, tosca_r/")
+    ap.add_argument("--clouds", help="the folder the clouds are written into (outside the repository)")
+    ap.add_argument("--sets", nargs="+", default=list(SETS), choices=SETS)
+    ap.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS)
+    ap.add_argument("--faust", type=int, default=10, help="FAUST_r's first N test pairs")
+    ap.add_argument("--per-class", type=int, default=2, help="TOSCA_r's first N test pairs of each class")
+    ap.add_argument("--keep", type=float, default=1.0, help="share of each mesh's vertices in its cloud")
+    ap.add_argument("--noise", type=float, default=0.0, help="noise in mean edge lengths")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", help="JSON lines to append to")
+    ap.add_argument("--summary", nargs="+", metavar="OUT", help="print the table of these outputs and stop")
+    args = ap.parse_args()
+    if args.summary:
+        return summary(args.summary)
+    if not (args.out and args.clouds):
+        ap.error("--out and --clouds are required to run")
+    run(args)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,101 @@
+"""Point clouds: a shape given as points without faces, ``F`` of shape (0, 3).
+
+PC-GAU needs only distances between points and an area weight per point, so a cloud goes
+through the method as a mesh does; three operators take the place of the mesh's, and the
+branch is taken once, inside each of them (nothing above them asks whether a shape is a cloud):
+
+- the lumped mass and the stiffness (:func:`pcgau.geometry.laplacian.massmatrix`,
+  :func:`~pcgau.geometry.laplacian.cotmatrix`): ``robust_laplacian.point_cloud_laplacian``
+  (Sharp & Crane 2020, "A Laplacian for Nonmanifold Triangle Meshes": the intrinsic Delaunay
+  Laplacian of a tufted cover of local triangulations), :func:`cloud_operators`;
+- the geodesics (:func:`pcgau.geometry.geodesics.edge_graph`): shortest paths in the symmetric
+  k-nearest-neighbour graph with Euclidean edge lengths, :func:`knn_graph`, for the FPS by
+  geodesics, PC-GAU's Gaussians, the connected components and the evaluation (AGE, EGDC, MGD);
+- the area (:func:`pcgau.geometry.mesh.surface_area`, the unit-area normalization): the sum of
+  the mass.
+
+:func:`validate_cloud` refuses what the method cannot use (non-finite coordinates, two points at
+one position: a zero-length neighbour edge and a singular Laplacian row). The ``heat`` and
+``exact`` geodesics and NO17's orientation term need faces and refuse a cloud.
+"""
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..defaults import DEFAULTS
+from ..errors import InputError, counted
+
+NEIGHBOURS = DEFAULTS["cloud_neighbours"]
+"""The k of the k-nearest-neighbour graph of a cloud's geodesics (:func:`knn_graph`): 10, a
+little more than a mesh's 6 edges per vertex, so that the graph's paths zigzag less than a
+mesh's edges while no neighbour jumps between two limbs that nearly touch (on clouds of the
+FAUST_r and TOSCA_r meshes the GT errors of both bases are within a few % of the meshes' with
+it: ``benchmarks/clouds.py``)."""
+
+NO_FACES = np.zeros((0, 3), np.int64)
+"""The faces of a point cloud."""
+
+
+def is_cloud(F):
+    """Whether the faces ``F`` are those of a point cloud (no face at all)."""
+    return np.shape(F)[0] == 0
+
+
+def knn_graph(V, k=NEIGHBOURS):
+    """The symmetric k-nearest-neighbour graph of the points ``V`` (n, 3), weighted by Euclidean
+    length: an edge i-j when j is among the ``k`` nearest points of i or i among j's. (n, n) csr
+    holding both directions, like :func:`pcgau.geometry.geodesics.edge_graph`."""
+    from scipy.spatial import cKDTree
+
+    V = np.asarray(V, dtype=np.float64)
+    n = V.shape[0]
+    k = min(int(k), n - 1)
+    dist, idx = cKDTree(V).query(V, k=k + 1)
+    rows = np.repeat(np.arange(n), k + 1)
+    keep = idx.ravel() != rows  # each point's own entry (the first, as no two points coincide)
+    G = sp.coo_matrix((dist.ravel()[keep], (rows[keep], idx.ravel()[keep])), shape=(n, n)).tocsr()
+    return G.maximum(G.T).tocsr()
+
+
+def cloud_operators(V):
+    """The lumped mass and the stiffness of the point cloud ``V`` (n, 3): ``(A, S)``, two (n, n)
+    csr matrices, ``A`` diagonal, ``S`` positive semi-definite with rows summing to zero, from
+    ``robust_laplacian.point_cloud_laplacian`` (its defaults: 30 neighbours for the local
+    triangulations, mollification 1e-5)."""
+    import robust_laplacian
+
+    S, A = robust_laplacian.point_cloud_laplacian(np.asarray(V, dtype=np.float64))
+    return sp.csr_matrix(A), sp.csr_matrix(S)
+
+
+def cloud_area(V):
+    """The area of the point cloud ``V``: the sum of its lumped mass (:func:`cloud_operators`)."""
+    return float(cloud_operators(V)[0].sum())
+
+
+def validate_cloud(V, label):
+    """Raise :class:`InputError` naming ``label`` if the points ``V`` cannot be used: not an
+    (n, 3) array of at least 4 points, non-finite coordinates, or points at one position (a
+    zero-length neighbour edge, and two points that no basis can tell apart). Returns None."""
+    V = np.asarray(V)
+    if V.ndim != 2 or V.shape[1] != 3 or V.shape[0] < 4:
+        raise InputError(label, f"a point cloud needs an (n, 3) array of at least 4 points, got shape {V.shape}")
+    bad = ~np.isfinite(V).all(axis=1)
+    if bad.any():
+        raise InputError(
+            label,
+            f"NaN or infinite coordinates at {counted(bad.sum(), 'point')} (first: {int(np.argmax(bad))})",
+        )
+    _, position, shared = np.unique(V, axis=0, return_inverse=True, return_counts=True)
+    position = position.ravel()
+    dup = np.flatnonzero(shared[position] > 1)
+    if dup.size:
+        i = int(dup[0])
+        j = int(dup[(position[dup] == position[i]) & (dup != i)][0])
+        raise InputError(
+            label,
+            f"point cloud with duplicate points: {dup.size} points share a position with another "
+            f"(e.g. {i} and {j}); remove the copies (and re-index the ground truth): the method "
+            "cannot tell them apart and their neighbour edge has length 0",
+        )
+    return None

@@ -1,0 +1,166 @@
+"""Point clouds (``pcgau.geometry.cloud``): reading, operators, geodesics, bases, maps and bad
+input, on small synthetic clouds made from the tori of :mod:`meshes` (the fast subset)."""
+
+import numpy as np
+import pytest
+from scipy.sparse.csgraph import connected_components, dijkstra
+
+import pcgau
+from meshes import torus, write_off
+from pcgau.errors import InputError
+from pcgau.geometry.cloud import NO_FACES, knn_graph
+from pcgau.geometry.correspondence import Correspondence
+from pcgau.geometry.geodesics import edge_graph, geodesic_pairs
+from pcgau.geometry.shape import load_shape
+from pcgau.pipeline import basis, evaluate, match
+from pcgau.synthetic.clouds import cloud_vts, mesh_to_cloud, write_cloud, write_clouds
+
+
+@pytest.fixture(scope="module")
+def tori(tmp_path_factory):
+    """A torus and a bent copy (one vertex order), as meshes and as clouds (``.xyz``)."""
+    folder = tmp_path_factory.mktemp("clouds")
+    out = {}
+    for name, bend in (("a", 0.0), ("b", 0.4)):
+        V, F = torus(40, 24, bend=bend)
+        out[f"{name}_mesh"] = write_off(folder / f"{name}.off", V, F)
+        write_cloud(str(folder / f"{name}.xyz"), V)
+        out[f"{name}_cloud"] = folder / f"{name}.xyz"
+    return out
+
+
+@pytest.mark.parametrize("ext", ["xyz", "off", "ply", "txt"])
+def test_clouds_read_exactly_from_every_format(tmp_path, ext):
+    V, _ = torus()
+    path = str(tmp_path / f"c.{ext}")
+    write_cloud(path, V) if ext != "txt" else np.savetxt(path, np.column_stack([V, -V]), header="x y z nx ny nz")
+    W, F = pcgau.load_mesh(path)
+    assert F.shape == (0, 3)
+    assert np.array_equal(W, V)  # the same points in the same order: ground truth indexes them
+
+
+def test_a_cloud_is_a_shape_at_unit_area_with_a_laplacian(tori):
+    S = load_shape(tori["a_cloud"])
+    a = S.mass.diagonal()
+    assert S.F.shape == (0, 3) and (a > 0).all()
+    assert np.isclose(a.sum(), 1.0, rtol=1e-6)
+    L = S.stiffness
+    assert abs(L - L.T).max() < 1e-12
+    assert np.allclose(np.asarray(L.sum(axis=1)).ravel(), 0, atol=1e-10)
+    evals, Phi = S.lb(20)
+    assert np.allclose(Phi.T @ (a[:, None] * Phi), np.eye(20), atol=1e-8)
+    assert abs(evals[0]) < 1e-6 and (np.diff(evals) > -1e-9).all()
+    # the cloud's mass and LB spectrum approximate those of the mesh of the same vertices
+    M = load_shape(tori["a_mesh"])
+    assert np.corrcoef(a, M.mass.diagonal())[0, 1] > 0.9
+    assert np.allclose(evals[1:10], M.lb(20)[0][1:10], rtol=0.15)
+
+
+def test_cloud_geodesics_are_the_neighbour_graphs_and_close_to_the_meshes(tori):
+    V, F = pcgau.load_mesh(tori["a_mesh"])
+    G = knn_graph(V, 10)
+    assert abs(G - G.T).max() == 0 and connected_components(G)[0] == 1
+    assert (np.diff(G.indptr) >= 10).all()  # every point keeps its 10 nearest (and is kept by others)
+    assert (edge_graph(V, NO_FACES) != G).nnz == 0  # the one place a cloud's geodesics branch
+    D_cloud, D_mesh = dijkstra(G, indices=[0, 100, 400]), dijkstra(edge_graph(V, F), indices=[0, 100, 400])
+    far = D_mesh > 0.3 * D_mesh.max()
+    ratio = D_cloud[far] / D_mesh[far]
+    assert 0.85 < ratio.mean() < 1.05  # the graph's zigzag is no worse than the mesh edges'
+    assert (D_cloud >= np.linalg.norm(V[[0, 100, 400]][:, None] - V[None], axis=2) - 1e-12).all()
+    a, b = np.arange(0, 900, 7), np.arange(900, 0, -7)
+    assert np.allclose(geodesic_pairs(V, NO_FACES, a, b), D_cloud_of(G, a, b))
+
+
+def D_cloud_of(G, a, b):
+    return dijkstra(G, indices=a)[np.arange(len(a)), b]
+
+
+def test_clouds_match_as_well_as_their_meshes(tori):
+    """GT, NO17 and ZoomOut run on a pair of clouds with PC-GAU and LB; the GT maps' AGE is within
+    1.3 x of the same pair as meshes."""
+    ages = {}
+    for form in ("mesh", "cloud"):
+        M, N = load_shape(tori[f"a_{form}"]), load_shape(tori[f"b_{form}"])
+        corr = Correspondence.identity(M.n, N.n)
+        lm = corr.landmarks([0, 200, 400, 600])
+        P = {"pcgau": (basis(M, q=300, k=30), basis(N, q=300, k=30)), "lb": (M.lb(30)[1], N.lb(30)[1])}
+        for kind, (PM, PN) in P.items():
+            for method in ("gt", "no17", "zoomout"):
+                kw = {"k0": 10} if method == "zoomout" else {}
+                C, p2p = match(M, N, PM, PN, method, corr=corr, landmarks=lm, k=30, n_lb=40, **kw)
+                assert C.shape == (30, 30) and p2p.shape == (N.n,)
+                ages[form, kind, method] = evaluate(M, p2p, corr)[1]
+    for kind in ("pcgau", "lb"):
+        assert ages["cloud", kind, "gt"] < 1.3 * ages["mesh", kind, "gt"]
+        assert ages["cloud", kind, "gt"] < 0.05  # on a unit-area torus: a good map
+    assert ages["cloud", "pcgau", "zoomout"] < 0.1
+
+
+def test_mesh_to_cloud_keeps_the_ground_truth():
+    V, F = torus(40, 24)
+    P, kept, nearest = mesh_to_cloud(V, F, keep=0.7, noise=0.0, seed=3)
+    assert len(P) == round(0.7 * len(V)) and np.array_equal(P, V[kept])
+    assert np.array_equal(nearest[kept], np.arange(len(kept)))
+    dropped = np.setdiff1d(np.arange(len(V)), kept)
+    step = np.linalg.norm(V[dropped] - P[nearest[dropped]], axis=1)
+    h = edge_graph(V, F).data.max()
+    assert (step <= 2 * h).all()  # a dropped vertex goes to a kept point a step or two away
+    assert np.array_equal(cloud_vts([kept[5], dropped[0]], nearest), [5, nearest[dropped[0]]])
+    Q, kept2, _ = mesh_to_cloud(V, F, keep=0.7, noise=0.1, seed=3)
+    shift = np.linalg.norm(Q - V[kept2], axis=1)
+    assert np.array_equal(kept, kept2) and 0.05 < shift.mean() / edge_graph(V, F).data.mean() < 0.3
+
+
+def test_write_clouds_writes_points_and_vts(tmp_path):
+    V, F = torus(30, 18)
+    src = tmp_path / "src"
+    src.mkdir()
+    write_off(src / "t.off", V, F)
+    rows = np.arange(0, len(V), 3)
+    np.savetxt(src / "t.vts", rows + 1, fmt="%d")
+    assert write_clouds(str(src), str(tmp_path / "out"), keep=0.5, fmt="off") == ["t"]
+    P, G = pcgau.load_mesh(tmp_path / "out" / "t.off")
+    vts = np.loadtxt(tmp_path / "out" / "t.vts", dtype=int) - 1
+    assert G.shape == (0, 3) and len(vts) == len(rows) and vts.max() < len(P)
+    assert np.linalg.norm(P[vts] - V[rows], axis=1).max() <= 2 * edge_graph(V, F).data.max()
+
+
+def test_bad_clouds_get_one_line(tmp_path, cli):
+    V, _ = torus()
+    V[7] = V[5]
+    dup = str(tmp_path / "dup.xyz")
+    write_cloud(dup, V)
+    with pytest.raises(InputError, match=r"dup\.xyz: point cloud with duplicate points: 2 points .* 5 and 7"):
+        pcgau.load_mesh(dup)
+    few = str(tmp_path / "few.xyz")
+    write_cloud(few, torus()[0])
+    for path, problem in ((dup, "duplicate points"), (few, "q=1000 exceeds the number of vertices")):
+        code, out, err = cli("basis", path, "-o", tmp_path / "x.h5")
+        lines = [ln for ln in err.splitlines() if ln.startswith("pcgau")]
+        assert code == 2 and len(lines) == 1 and path in lines[0] and problem in lines[0]
+        assert "Traceback" not in err and not (tmp_path / "x.h5").exists()
+    bad = tmp_path / "bad.xyz"
+    bad.write_text("0 0 0\n1 0 0\n0 1\n")
+    with pytest.raises(InputError, match=r"bad\.xyz: line 3: not a point"):
+        pcgau.load_mesh(bad)
+
+
+def test_faces_only_methods_refuse_a_cloud(tori):
+    S = load_shape(tori["a_cloud"])
+    with pytest.raises(InputError, match="heat.*needs triangles"):
+        pcgau.geodesics_from(S.V, S.F, [0], method="heat")
+    with pytest.raises(InputError, match="orientation term needs triangles"):
+        match(S, S, S.lb(20)[1], S.lb(20)[1], "no17", k=20, n_lb=30)
+
+
+def test_a_cloud_is_drawn_as_points(tori, tmp_path):
+    import matplotlib.image as mpimg
+
+    from pcgau.plots.meshes import plot_atoms
+
+    S = load_shape(tori["a_cloud"])
+    out = tmp_path / "atoms.png"
+    plot_atoms(S.V, S.F, {"LB": S.lb(6)[1]}, [1, 2], str(out), up="z", dpi=60)
+    img = mpimg.imread(out)
+    coloured = (np.ptp(img[..., :3], axis=2) > 0.1).mean()  # pixels of a colour map, not grey or white
+    assert coloured > 0.02
