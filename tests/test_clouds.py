@@ -71,6 +71,25 @@ def test_cloud_geodesics_are_the_neighbour_graphs_and_close_to_the_meshes(tori):
     assert np.allclose(geodesic_pairs(V, NO_FACES, a, b), D_cloud_of(G, a, b))
 
 
+def test_a_clouds_neighbour_graph_is_bridged_into_one_piece():
+    """Two tori apart (each its own neighbour graph) are joined by their shortest edge: a cloud
+    is one piece, nothing is dropped as stray."""
+    V, _ = torus()
+    W = np.vstack([V, V + [5.0, 0.0, 0.0]])
+    G = knn_graph(W, 10)
+    assert connected_components(G)[0] == 1
+    cross = G[: len(V)][:, len(V) :]
+    gap = np.linalg.norm(V[:, None] + [5.0, 0, 0] - V[None], axis=2).min()
+    assert cross.nnz == 1 and np.isclose(cross.data[0], gap)
+    assert load_shape_of(W).n == len(W)
+
+
+def load_shape_of(V):
+    from pcgau.geometry.mesh import keep_body
+
+    return pcgau.Shape("w", *keep_body(V, NO_FACES)[:2])
+
+
 def D_cloud_of(G, a, b):
     return dijkstra(G, indices=a)[np.arange(len(a)), b]
 

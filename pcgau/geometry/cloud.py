@@ -9,8 +9,9 @@ branch is taken once, inside each of them (nothing above them asks whether a sha
   (Sharp & Crane 2020, "A Laplacian for Nonmanifold Triangle Meshes": the intrinsic Delaunay
   Laplacian of a tufted cover of local triangulations), :func:`cloud_operators`;
 - the geodesics (:func:`pcgau.geometry.geodesics.edge_graph`): shortest paths in the symmetric
-  k-nearest-neighbour graph with Euclidean edge lengths, :func:`knn_graph`, for the FPS by
-  geodesics, PC-GAU's Gaussians, the connected components and the evaluation (AGE, EGDC, MGD);
+  k-nearest-neighbour graph with Euclidean edge lengths, made connected (:func:`knn_graph`), for
+  the FPS by geodesics, PC-GAU's Gaussians and the evaluation (AGE, EGDC, MGD); a cloud is one
+  piece (:func:`pcgau.geometry.mesh.keep_body` drops nothing from it);
 - the area (:func:`pcgau.geometry.mesh.surface_area`, the unit-area normalization): the sum of
   the mass.
 
@@ -43,8 +44,9 @@ def is_cloud(F):
 
 def knn_graph(V, k=NEIGHBOURS):
     """The symmetric k-nearest-neighbour graph of the points ``V`` (n, 3), weighted by Euclidean
-    length: an edge i-j when j is among the ``k`` nearest points of i or i among j's. (n, n) csr
-    holding both directions, like :func:`pcgau.geometry.geodesics.edge_graph`."""
+    length: an edge i-j when j is among the ``k`` nearest points of i or i among j's, made
+    connected by :func:`_bridge`. (n, n) csr holding both directions, like
+    :func:`pcgau.geometry.geodesics.edge_graph`."""
     from scipy.spatial import cKDTree
 
     V = np.asarray(V, dtype=np.float64)
@@ -54,7 +56,29 @@ def knn_graph(V, k=NEIGHBOURS):
     rows = np.repeat(np.arange(n), k + 1)
     keep = idx.ravel() != rows  # each point's own entry (the first, as no two points coincide)
     G = sp.coo_matrix((dist.ravel()[keep], (rows[keep], idx.ravel()[keep])), shape=(n, n)).tocsr()
-    return G.maximum(G.T).tocsr()
+    return _bridge(V, G.maximum(G.T).tocsr())
+
+
+def _bridge(V, G):
+    """``G`` with each of its connected components but the largest joined to the other points by
+    its shortest Euclidean edge, until it is connected. A cloud is taken as a sample of one
+    surface: where the sampling is anisotropic (a thin ear or tail of a TOSCA_r dog), a group of
+    points can have all its k nearest neighbours among themselves, and the surface is not cut there."""
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    count, labels = connected_components(G, directed=False)
+    while count > 1:
+        big = np.argmax(np.bincount(labels))
+        ends = []
+        for c in np.setdiff1d(np.arange(count), [big]):
+            inside, outside = np.flatnonzero(labels == c), np.flatnonzero(labels != c)
+            d, j = cKDTree(V[outside]).query(V[inside])
+            ends.append((inside[np.argmin(d)], outside[j[np.argmin(d)]], d.min()))
+        a, b, w = (np.array(x) for x in zip(*ends))
+        G = (G + sp.coo_matrix((np.r_[w, w], (np.r_[a, b], np.r_[b, a])), shape=G.shape)).tocsr()
+        count, labels = connected_components(G, directed=False)
+    return G
 
 
 def cloud_operators(V):

@@ -43,7 +43,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..errors import InputError, MeshWarning, counted
-from .cloud import NO_FACES, cloud_area, is_cloud, knn_graph, validate_cloud
+from .cloud import NO_FACES, cloud_area, is_cloud, validate_cloud
 
 
 def _triangle_keys(F):
@@ -241,20 +241,11 @@ def normalize_area(V, F):
 
 
 def shape_components(V, F):
-    """:func:`connected_components` of a mesh, or of a point cloud's neighbour graph
-    (:func:`pcgau.geometry.cloud.knn_graph`): (count, labels (n,) int)."""
-    if not is_cloud(F):
-        return connected_components(F, V.shape[0])
-    from scipy.sparse.csgraph import connected_components as cc
-
-    return cc(knn_graph(V), directed=False)
-
-
-def _component_areas(V, F, labels, count):
-    """The area of each component: of its triangles, or (a point cloud) its count of points."""
+    """:func:`connected_components` of a mesh; a point cloud is one component (its neighbour
+    graph is connected by construction: :func:`pcgau.geometry.cloud.knn_graph`)."""
     if is_cloud(F):
-        return np.bincount(labels, minlength=count).astype(np.float64)
-    return np.bincount(labels[F[:, 0]], weights=face_areas(V, F), minlength=count)
+        return 1, np.zeros(V.shape[0], np.int64)
+    return connected_components(F, V.shape[0])
 
 
 def connected_components(F, n):
@@ -312,7 +303,7 @@ def keep_body(V, F, name="mesh", force=False):
     if count == 1:
         return V, F, None, None
     big = np.argmax(np.bincount(labels))
-    area = _component_areas(V, F, labels, count)
+    area = np.bincount(labels[F[:, 0]], weights=face_areas(V, F), minlength=count)
     share_v = 1 - np.count_nonzero(labels == big) / n
     share_a = 1 - area[big] / area.sum()
     shares = f"{100 * share_v:.2g}% of the vertices and {100 * share_a:.2g}% of the area"

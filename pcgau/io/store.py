@@ -88,7 +88,7 @@ def array_digest(value):
     h = hashlib.sha256(f"{a.dtype.str}{a.shape}".encode())
     if a.dtype.kind == "O":  # variable-length strings or bytes
         h.update(json.dumps(a.tolist(), default=repr).encode())
-    else:
+    elif a.size:  # no bytes to add for an empty array (a point cloud's faces)
         h.update(memoryview(np.ascontiguousarray(a)).cast("B"))
     return h.hexdigest()
 
