@@ -68,7 +68,7 @@ def run(args):
     done = set()
     if os.path.exists(args.out):
         with open(args.out) as fh:
-            done = {(r["ds"], r["form"], r["a"], r["b"]) for r in map(json.loads, fh)}
+            done = {(r["ds"], r["form"], r["a"], r["b"]) for r in map(json.loads, fh)}  # one setting a file
     with open(args.out, "a") as out:
         for ds in args.sets:
             src = os.path.join(args.data, ds)
@@ -77,7 +77,7 @@ def run(args):
                 write_clouds(src, dst, args.keep, args.noise, args.seed)
             for a, b in pairs_of(src, ds, args.faust, args.per_class):
                 for form, folder, ext in (("mesh", src, "off"), ("cloud", dst, "xyz")):
-                    if (ds, form, a, b) in done:
+                    if form not in args.forms or (ds, form, a, b) in done:
                         continue
                     rows = [dict(ds=ds, form=form, a=a, b=b, keep=args.keep, noise=args.noise, **r)
                             for r in run_pair(folder, ext, a, b, args.methods)]  # fmt: skip
@@ -87,29 +87,36 @@ def run(args):
 
 
 def summary(paths):
-    """One row per (set, method, basis): mean, median, worst AGE (x 1e-3) as meshes and as clouds
-    over the pairs both have, the clouds' mean over the meshes', and PC-GAU's MRE against LB."""
+    """One row per (set, cloud setting, method, basis): mean, median, worst AGE (x 1e-3) as meshes
+    and as clouds over the pairs both have, the clouds' mean over the meshes', and PC-GAU's MRE
+    against LB on each. The mesh rows of every file serve every cloud setting."""
     rows = [json.loads(line) for p in paths for line in open(p)]
     age = collections.defaultdict(dict)
     for r in rows:
-        age[(r["ds"], r["method"], r["basis"], r["form"])][(r["a"], r["b"])] = 1e3 * r["age"]
-    print("| set | method | basis | pairs | mesh mean | median | worst | cloud mean | median | worst "
+        setting = "mesh" if r["form"] == "mesh" else f"keep {r['keep']:g}, noise {r['noise']:g}"
+        age[(r["ds"], r["method"], r["basis"], setting)][(r["a"], r["b"])] = 1e3 * r["age"]
+    print("| set | cloud | method | basis | pairs | mesh mean | median | worst | cloud mean | median | worst "
           "| cloud / mesh | cloud MRE vs LB | mesh MRE vs LB |")  # fmt: skip
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for ds, method, kind in sorted({k[:3] for k in age}, key=lambda k: (k[0], METHODS.index(k[1]), k[2] != "pcgau")):
-        mesh, cloud = age[(ds, method, kind, "mesh")], age[(ds, method, kind, "cloud")]
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    order = lambda k: (k[0], k[3], METHODS.index(k[1]), k[2] != "pcgau")  # noqa: E731
+    for ds, method, kind, setting in sorted((k for k in age if k[3] != "mesh"), key=order):
+        mesh, cloud = age[(ds, method, kind, "mesh")], age[(ds, method, kind, setting)]
         both = sorted(set(mesh) & set(cloud))
-        if not both:
-            continue
-        m, c = np.array([mesh[p] for p in both]), np.array([cloud[p] for p in both])
-        mre = []
-        for form, own in (("cloud", c), ("mesh", m)):
-            ref = age.get((ds, method, "lb", form), {})
-            ok = kind != "lb" and all(p in ref for p in both)
-            mre.append(f"{100 * (np.mean(own / np.array([ref[p] for p in both])) - 1):+.1f}%" if ok else "")
-        stats = lambda x: f"{x.mean():.2f} | {np.median(x):.2f} | {x.max():.2f}"  # noqa: E731
-        print(f"| {ds} | {method} | {kind} | {len(both)} | {stats(m)} | {stats(c)} | {c.mean() / m.mean():.2f} "
-              f"| {mre[0]} | {mre[1]} |")  # fmt: skip
+        if both:
+            print(_summary_row(age, ds, setting, method, kind, both))
+
+
+def _summary_row(age, ds, setting, method, kind, both):
+    m = np.array([age[(ds, method, kind, "mesh")][p] for p in both])
+    c = np.array([age[(ds, method, kind, setting)][p] for p in both])
+    mre = []
+    for form, own in ((setting, c), ("mesh", m)):
+        ref = age.get((ds, method, "lb", form), {})
+        ok = kind != "lb" and all(p in ref for p in both)
+        mre.append(f"{100 * (np.mean(own / np.array([ref[p] for p in both])) - 1):+.1f}%" if ok else "")
+    stats = lambda x: f"{x.mean():.2f} | {np.median(x):.2f} | {x.max():.2f}"  # noqa: E731
+    return (f"| {ds} | {setting} | {method} | {kind} | {len(both)} | {stats(m)} | {stats(c)} "
+            f"| {c.mean() / m.mean():.2f} | {mre[0]} | {mre[1]} |")  # fmt: skip
 
 
 def main():
@@ -118,6 +125,7 @@ def main():
     ap.add_argument("--clouds", help="the folder the clouds are written into (outside the repository)")
     ap.add_argument("--sets", nargs="+", default=list(SETS), choices=SETS)
     ap.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS)
+    ap.add_argument("--forms", nargs="+", default=["mesh", "cloud"], choices=["mesh", "cloud"])
     ap.add_argument("--faust", type=int, default=10, help="FAUST_r's first N test pairs")
     ap.add_argument("--per-class", type=int, default=2, help="TOSCA_r's first N test pairs of each class")
     ap.add_argument("--keep", type=float, default=1.0, help="share of each mesh's vertices in its cloud")

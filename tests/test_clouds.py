@@ -183,3 +183,26 @@ def test_a_cloud_is_drawn_as_points(tori, tmp_path):
     img = mpimg.imread(out)
     coloured = (np.ptp(img[..., :3], axis=2) > 0.1).mean()  # pixels of a colour map, not grey or white
     assert coloured > 0.02
+
+
+def test_the_workflow_plans_clouds_and_refuses_bad_ones_in_one_line(tmp_path):
+    """A dataset of clouds makes a plan; a cloud with duplicate points, or with fewer points than
+    q, stops it with one line naming the file."""
+    from pcgau import workflow as wfc
+
+    V, _ = torus()
+    for name, W in (("a", V), ("b", 1.01 * V), ("d", np.vstack([V[:-1], V[:1]]))):
+        write_cloud(str(tmp_path / f"{name}.xyz"), W)
+
+    def config(glob, q):
+        mine = {"meshes": str(tmp_path / glob), "correspondence": "identity", "landmarks": [0, 99]}
+        return {"datasets": {"synthetic": {"enabled": False}, "mine": mine}, "bases": {"pcgau": {"q": q}}, "k": 20}
+
+    assert wfc.make_plan(config("[ab].xyz", 100)).datasets["mine"].n == {"a": 500, "b": 500}
+    for glob, q, problem in (
+        ("[ad].xyz", 100, "d.xyz: point cloud with duplicate points"),
+        ("[ab].xyz", 1000, "q=1000 is not below the 500 vertices"),
+    ):
+        with pytest.raises((wfc.ConfigError, InputError)) as exc:  # the Snakefile prints either in one line
+            wfc.make_plan(config(glob, q), cache_file=str(tmp_path / "cache.json"))
+        assert problem in str(exc.value) and "\n" not in str(exc.value)

@@ -95,12 +95,13 @@ def _save(fig, path, dpi=None, tight=True, description=None):
 
 
 def draw_points(ax, xy, colours):
-    """A point cloud as sprites (``scatter``), far points first, each about as wide as the mean
-    spacing of ``xy`` (m, 2) in the axis's box (so that the points cover the surface)."""
+    """A point cloud as sprites (``scatter``), far points first, each as wide as the spacing of
+    ``xy`` (m, 2) spread evenly over its bounding box (a figure fills about a third of its box:
+    neighbouring sprites overlap and cover the surface)."""
     box = ax.get_position()
     inches = float(np.min(ax.figure.get_size_inches() * (box.width, box.height)))
     span = float(np.ptp(xy, axis=0).max()) or 1.0
-    side = 72.0 * inches * np.sqrt(0.35 * np.prod(np.ptp(xy, axis=0) + 1e-12) / len(xy)) / span  # points
+    side = 72.0 * inches * np.sqrt(np.prod(np.ptp(xy, axis=0) + 1e-12) / len(xy)) / span  # points
     ax.scatter(xy[:, 0], xy[:, 1], s=max(side, 0.5) ** 2, c=colours, marker="o", linewidths=0, rasterized=True)
 
 
