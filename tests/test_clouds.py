@@ -206,3 +206,23 @@ def test_the_workflow_plans_clouds_and_refuses_bad_ones_in_one_line(tmp_path):
         with pytest.raises((wfc.ConfigError, InputError)) as exc:  # the Snakefile prints either in one line
             wfc.make_plan(config(glob, q), cache_file=str(tmp_path / "cache.json"))
         assert problem in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_a_cloud_in_the_3d_view_is_drawn_as_markers(tmp_path, chromium):
+    """The 3D view of two clouds: one ``scatter3d`` trace per panel, drawn (pixels that are not
+    the background in every scene)."""
+    from test_view3d import READY, SCENE_BOXES, drawn, panels, two_tori
+
+    from pcgau.plots.view3d import write_view3d
+
+    shapes, pairs = two_tori()
+    clouds = {name: (V, NO_FACES) for name, (V, _) in shapes.items()}
+    page = chromium.open(write_view3d(tmp_path / "v.html", clouds, pairs, up="z").as_uri(), ready=READY)
+    try:
+        assert page.errors == []
+        types = page.evaluate("document.getElementById('view').data.map(t => t.type)")
+        assert types and set(types) == {"scatter3d"}
+        cut = panels(page.screenshot(full_page=True), page.evaluate(SCENE_BOXES))
+        assert all(drawn(panel).mean() > 0.005 for panel in cut.values())
+    finally:
+        page.close()
