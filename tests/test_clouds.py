@@ -226,3 +226,24 @@ def test_a_cloud_in_the_3d_view_is_drawn_as_markers(tmp_path, chromium):
         assert all(drawn(panel).mean() > 0.005 for panel in cut.values())
     finally:
         page.close()
+
+
+def test_real_clouds_gt_error_is_within_1_2_of_the_meshes(data_dir, tmp_path):
+    """Clouds of every vertex of two FAUST_r scans and two TOSCA_r centaurs: PC-GAU's and LB's GT
+    errors within 1.2 x of the same pair's as meshes, PC-GAU still better than LB."""
+    for ds, a, b in (("faust_r", "tr_reg_080", "tr_reg_085"), ("tosca_r", "centaur0", "centaur1")):
+        src = tmp_path / ds
+        src.mkdir()
+        for name in (a, b):
+            for suffix in (".off", ".vts"):
+                (src / f"{name}{suffix}").symlink_to(data_dir / ds / f"{name}{suffix}")
+        write_clouds(str(src), str(tmp_path / f"{ds}_clouds"), keep=1.0)
+        ages = {}
+        for form, folder, ext in (("mesh", src, "off"), ("cloud", tmp_path / f"{ds}_clouds", "xyz")):
+            M, N = (load_shape(folder / f"{s}.{ext}", warn=False) for s in (a, b))
+            corr = Correspondence.from_vts(folder / f"{a}.vts", folder / f"{b}.vts", M.n, N.n)
+            for kind, (PM, PN) in (("pcgau", (basis(M), basis(N))), ("lb", (M.lb(60)[1], N.lb(60)[1]))):
+                ages[form, kind] = evaluate(M, match(M, N, PM, PN, "gt", corr=corr)[1], corr)[1]
+        for kind in ("pcgau", "lb"):
+            assert ages["cloud", kind] < 1.2 * ages["mesh", kind], (ds, kind, ages)
+        assert ages["cloud", "pcgau"] < ages["cloud", "lb"]
