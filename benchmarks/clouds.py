@@ -50,7 +50,7 @@ def run_pair(folder, ext, a, b, methods):
     from pcgau.pipeline import basis, evaluate, match
 
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # a cloud's stray points (TOSCA_r dogs) are noted in the docs
+        warnings.simplefilter("ignore")  # the self-contacts of some FAUST_r meshes (docs/pointclouds.md)
         M, N = (load_shape(os.path.join(folder, f"{s}.{ext}")) for s in (a, b))
     vts = [os.path.join(folder, f"{s}.vts") for s in (a, b)]
     corr = Correspondence.from_vts(*vts, M.n_file, N.n_file).on(M, N)

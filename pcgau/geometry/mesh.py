@@ -7,7 +7,8 @@ order are those of the file, exactly: ground truth is given by vertex index.
 :func:`validate_mesh` decides what the method can use. Refused, because the method's numbers
 are not defined (or wrong) there:
 
-- fewer than one triangle, or arrays of the wrong shape;
+- arrays of the wrong shape (no faces at all, F of shape (0, 3), is a point cloud: checked by
+  :func:`pcgau.geometry.cloud.validate_cloud` instead);
 - NaN or infinite coordinates;
 - faces indexing vertices outside ``0..n-1``;
 - isolated vertices (used by no triangle): they have no area (zero lumped mass, so the
