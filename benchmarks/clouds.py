@@ -10,8 +10,8 @@ sampling (the workflow's ``{fps: 6, seed: 1}``). A cloud's AGE is measured on it
 k-nearest-neighbour graph geodesics, a mesh's along its edges, both at unit area. One JSON line per
 map is appended to ``--out``; a rerun skips the pairs it holds. ``--summary`` prints the table.
 
-    python benchmarks/clouds.py --clouds /tmp/clouds --sets faust_r --out /tmp/clouds_faust.jsonl
-    python benchmarks/clouds.py --summary /tmp/clouds_faust.jsonl
+    python benchmarks/clouds.py --clouds ~/clouds --sets faust_r --out runs/clouds_faust.jsonl
+    python benchmarks/clouds.py --summary runs/clouds_faust.jsonl
 """
 
 import argparse

@@ -8,7 +8,7 @@ a row on a dropped vertex the kept point nearest to it along the mesh's edges (s
 mesh with ``.vts`` files keeps one row per template point, as the mesh's). Written as a ``.off``
 file without faces, a ``.ply`` without faces or a ``.xyz`` file (:func:`write_cloud`)::
 
-    python -m pcgau.synthetic.clouds ../shared/data/faust_r /tmp/faust_r_clouds --keep 0.8
+    python -m pcgau.synthetic.clouds ../shared/data/faust_r ~/clouds/faust_r --keep 0.8
 
 writes ``NAME.xyz``, ``NAME.vts`` (and ``NAME.sym.vts`` where the mesh has one) for every mesh of
 the folder with a ``.vts``, and the folder's ``test_pairs.txt``; never write into the repository.
