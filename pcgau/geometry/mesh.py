@@ -7,7 +7,8 @@ order are those of the file, exactly: ground truth is given by vertex index.
 :func:`validate_mesh` decides what the method can use. Refused, because the method's numbers
 are not defined (or wrong) there:
 
-- fewer than one triangle, or arrays of the wrong shape;
+- arrays of the wrong shape (no faces at all, F of shape (0, 3), is a point cloud: checked by
+  :func:`pcgau.geometry.cloud.validate_cloud` instead);
 - NaN or infinite coordinates;
 - faces indexing vertices outside ``0..n-1``;
 - isolated vertices (used by no triangle): they have no area (zero lumped mass, so the
@@ -43,6 +44,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..errors import InputError, MeshWarning, counted
+from .cloud import NO_FACES, cloud_area, is_cloud, validate_cloud
 
 
 def _triangle_keys(F):
@@ -61,8 +63,11 @@ def connectivity_digest(F):
 def shared_triangles(F1, F2):
     """Share of the triangles (as sets of vertex ids) of the longer of two face lists that the
     other has too: 1 for one connectivity; about 0 for two meshes whose vertex orders are
-    unrelated (then ``identity`` is no correspondence)."""
+    unrelated (then ``identity`` is no correspondence). 1 for two point clouds (no triangles:
+    nothing tells that their orders differ)."""
     k1, k2 = np.unique(_triangle_keys(F1)), np.unique(_triangle_keys(F2))
+    if not max(len(k1), len(k2)):
+        return 1.0
     return len(np.intersect1d(k1, k2, assume_unique=True)) / max(len(k1), len(k2))
 
 
@@ -100,6 +105,8 @@ def validate_mesh(V, F, name=None, warn=None):
     """
     label = "mesh" if name is None else name
     V, F = np.asarray(V), np.asarray(F)
+    if F.shape == NO_FACES.shape:  # a point cloud (pcgau.geometry.cloud): nothing to warn about
+        return validate_cloud(V, label)
     _check_usable(label, V, F)
     found = _unusual(label, V, F)  # (what was found, what was not done about it); a cut seam raises
     if not found:
@@ -222,9 +229,24 @@ def boundary_edges(F):
     return edges[counts == 1]
 
 
+def surface_area(V, F):
+    """The total area: of the triangles, or of a point cloud's lumped mass
+    (:func:`pcgau.geometry.cloud.cloud_area`)."""
+    return cloud_area(V) if is_cloud(F) else float(face_areas(V, F).sum())
+
+
 def normalize_area(V, F):
-    """Scale ``V`` (no translation) so that the total surface area is 1; (n, 3) float64."""
-    return np.asarray(V, dtype=np.float64) / np.sqrt(face_areas(V, F).sum())
+    """Scale ``V`` (no translation) so that the total surface area (:func:`surface_area`) is 1;
+    (n, 3) float64."""
+    return np.asarray(V, dtype=np.float64) / np.sqrt(surface_area(V, F))
+
+
+def shape_components(V, F):
+    """:func:`connected_components` of a mesh; a point cloud is one component (its neighbour
+    graph is connected by construction: :func:`pcgau.geometry.cloud.knn_graph`)."""
+    if is_cloud(F):
+        return 1, np.zeros(V.shape[0], np.int64)
+    return connected_components(F, V.shape[0])
 
 
 def connected_components(F, n):
@@ -247,7 +269,7 @@ def largest_component(V, F):
     V : (n', 3) float64, F : (m', 3) int64, kept : (n',) int64
         ``kept[i]`` is the original index of new vertex ``i`` (faces keep their order).
     """
-    count, labels = connected_components(F, V.shape[0])
+    count, labels = shape_components(V, F)
     if count == 1:
         return V, F, np.arange(V.shape[0])
     return _restrict(V, F, labels == np.argmax(np.bincount(labels)))
@@ -278,7 +300,7 @@ def keep_body(V, F, name="mesh", force=False):
     naming ``name``, unless ``force`` keeps the largest component anyway.
     """
     n = V.shape[0]
-    count, labels = connected_components(F, n)
+    count, labels = shape_components(V, F)
     if count == 1:
         return V, F, None, None
     big = np.argmax(np.bincount(labels))
@@ -303,7 +325,7 @@ def keep_body(V, F, name="mesh", force=False):
 
 def check_connected(V, F, name="mesh"):
     """Raise :class:`InputError` if the mesh has more than one connected component."""
-    count, labels = connected_components(F, V.shape[0])
+    count, labels = shape_components(V, F)
     if count > 1:
         raise InputError(
             name,
