@@ -44,6 +44,8 @@ no17: {n_lb: 200, icp: 5, fixed_iters: 5, orient: 10.0}  # LB eigenpairs for the
                                         # the point-wise map); orientation term without landmarks
 zoomout: {k0: 20, upsample: auto}       # ZoomOut starts from NO17 at k0 atoms; upsample: own (the
                                         # paper), lb or auto (docs/remeshed.md)
+partial: {area_ratio: 0.0}              # the partial method (pcgau/matching/partial.py): slope of its
+                                        # slanted diagonal, target / source area; 0: from the shapes (scale: file)
 metrics: {s: 80, t: 10}                 # EGDC neighbourhood s, MGD neighbourhood t
 evaluation:
   full_geodesics_max_n: 12000           # heat, exact: up to this vertex count a temporary n x n matrix per shape

@@ -27,6 +27,7 @@ $defs:
           resolution: {type: integer, minimum: 200, description: "template vertex count (approximate)"}
       meshes: {type: string, minLength: 1, description: "glob of the user's mesh files"}
       correspondence: {enum: [identity, vts, map, none]}
+      scale: {enum: [unit_area, file], description: "each mesh scaled to unit area (the method's), or kept at its file's scale (partial shapes written at their whole shape's scale by pcgau.synthetic.partial, whose area ratio the partial method reads)"}
       maps: {type: string, minLength: 1, description: "map file (pattern with {source}, {target})"}
       symmetry: {type: string, minLength: 1, description: "the mirrored ground truth, for the AGE up to symmetry: with vts a suffix (sym.vts: each mesh's <name>.sym.vts beside it), with identity the template's mirror file (one 0-based vertex id per line)"}
       landmarks:

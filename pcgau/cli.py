@@ -66,12 +66,12 @@ def write_map(path, p2p):
                 os.unlink(tmp)
 
 
-def load(path, largest=False):
-    """A :class:`~pcgau.geometry.shape.Shape` scaled to unit area, with a progress message: stray
-    pieces dropped with a warning (comparable components refused), or with ``largest`` every
-    component but the largest."""
+def load(path, largest=False, scale="unit_area"):
+    """A :class:`~pcgau.geometry.shape.Shape` scaled to unit area (or as in its file: ``scale``),
+    with a progress message: stray pieces dropped with a warning (comparable components refused),
+    or with ``largest`` every component but the largest."""
     progress(f"loading {path}...")
-    return load_shape(path, largest=True if largest else None)
+    return load_shape(path, largest=True if largest else None, scale=scale)
 
 
 def check_basis_params(kind, k, params, shapes, paths):
@@ -107,7 +107,7 @@ def _alt_basis(name):
 
 def cmd_basis(args):
     """``pcgau basis``: compute a basis and store it as an HDF5 artifact."""
-    shape = load(args.mesh, args.largest_component)
+    shape = load(args.mesh, args.largest_component, args.scale)
     spec = registry.basis(args.basis)
     basis_params = values_of(spec, args)
     check_basis_params(args.basis, args.k, basis_params, [shape], [args.mesh])
@@ -213,7 +213,7 @@ class Bases:
 def cmd_match(args):
     """``pcgau match``: match two shapes with each basis and method asked for (the bases, LB
     eigenpairs and descriptors computed once), write the maps, print one JSON line per map."""
-    M, N = load(args.source, args.largest_component), load(args.target, args.largest_component)
+    M, N = load(args.source, args.largest_component, args.scale), load(args.target, args.largest_component, args.scale)
     paths = (args.source, args.target)
     corr = correspondence(args.correspondence, M, N, paths)
     bases, methods = list(dict.fromkeys(args.basis)), list(dict.fromkeys(args.method))
@@ -251,20 +251,22 @@ def cmd_match(args):
             seconds = time.perf_counter() - t0
             if outputs:
                 write_map(outputs[(b, m)], map_to_file(p2p, M, N))  # the files' ids; -1 on a dropped target vertex
-            ages = ages_of(args, M, p2p, corr, sym)
+            ages = ages_of(args, M, N, p2p, corr, sym)
             record = summary(args, b, m, M, N, corr, ages, seconds, values_of(registry.basis(b), args), params[m])
             print(json.dumps(dict(record, map=outputs.get((b, m)))), flush=True)
     return 0
 
 
-def ages_of(args, M, p2p, corr, sym):
-    """``{age, age_sym, age_up_to_sym, mirrored}`` of a map (None without the ground truth or its mirror)."""
+def ages_of(args, M, N, p2p, corr, sym):
+    """``{age, coverage, age_sym, age_up_to_sym, mirrored}`` of a map (None without the ground truth
+    or its mirror); ``coverage``: the share of N's vertices with a counterpart (partial shapes)."""
     age, up = None, dict.fromkeys(("age_sym", "age_up_to_sym", "mirrored"))
-    if corr is not None:
-        progress(f"evaluating the geodesic error on {args.source}...")
-        result = pipeline.evaluate(M, p2p, corr, geodesics=args.evaluation_geodesics, sym=sym)
-        age, up = result[1], (result[2] if sym is not None else up)
-    return dict(age=age, **up)
+    if corr is None:
+        return dict(age=age, coverage=None, **up)
+    progress(f"evaluating the geodesic error on {args.source}...")
+    result = pipeline.evaluate(M, p2p, corr, geodesics=args.evaluation_geodesics, sym=sym)
+    age, up = result[1], (result[2] if sym is not None else up)
+    return dict(age=age, coverage=corr.coverage(N.n), **up)
 
 
 def _check_bases(args, bases, params, shapes, paths):

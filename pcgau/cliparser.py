@@ -214,6 +214,13 @@ def _largest_option(p):
         f"other components with at most {100 * STRAY_MAX_SHARE:g}%% of the vertices and of the area, are "
         "dropped with a warning, and larger ones are an error)",
     )
+    p.add_argument(
+        "--scale",
+        choices=("unit_area", "file"),
+        default="unit_area",
+        help="scale each mesh to unit area (the method's, default) or keep the file's scale (file: partial "
+        "shapes written at the scale of the shape they were cut from, pcgau.synthetic.partial)",
+    )
 
 
 def _shown_values(values):

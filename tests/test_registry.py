@@ -239,10 +239,10 @@ def test_a_pair_metric_is_a_column_of_the_pairs_table():
     p2p = np.arange(M.n)
     p2p[: M.n // 4] = (p2p[: M.n // 4] + 1) % M.n  # a quarter of the points one vertex off
     metric = registry.Metric("hits", hits, ("hits",), "share of exact hits", scope="pair")
-    builtin = ("method", "age", "age_sym", "age_up_to_sym", "mirrored")
+    builtin = ("method", "age", "age_sym", "age_up_to_sym", "mirrored", "coverage")
     with registry.registered(metric):
-        assert tables.pair_columns(["lb"])[5:12] == builtin + ("hits", "k")
+        assert tables.pair_columns(["lb"])[5:13] == builtin + ("hits", "k")
         arrays, values = pair_metrics.compute_all(pair_metrics.PairContext(M, M, p2p, corr))
         assert values["hits"] == 0.75 and values["age"] > 0 and values["points"] == M.n
         assert set(arrays) == {"error", "corr_M", "corr_N", "hit"} and arrays["hit"].sum() == M.n - M.n // 4
-    assert tables.pair_columns(["lb"])[5:11] == builtin + ("k",)
+    assert tables.pair_columns(["lb"])[5:12] == builtin + ("k",)

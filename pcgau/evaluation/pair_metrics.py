@@ -10,7 +10,9 @@ errors and the failed maps are made from it); and ``symmetry``, where the datase
 ground truth (the left/right mirror of each corresponded point, as the ``.sym.vts`` files of
 FAUST_r and TOSCA_r give it): ``age_sym``, the AGE against the mirrored ground truth,
 ``age_up_to_sym`` = ``min(age, age_sym)``, the AGE up to the shape's symmetry as the literature
-reports it, and ``mirrored``, whether the map is nearer the mirror image (``age_sym < age``).
+reports it, and ``mirrored``, whether the map is nearer the mirror image (``age_sym < age``);
+``coverage``, the share of the target's vertices that have a counterpart on the source (1 but
+for partial shapes, whose AGE is the mean over the points with a counterpart only).
 Without a mirrored ground truth it reports nothing, so its cells of ``pairs.csv`` are empty, as
 ``age``'s are without a ground truth (NaN would print as a number, and a mean over a dataset
 would turn NaN). A metric of your own: ``compute(ctx, **params) -> (arrays, values)`` for a
@@ -115,6 +117,22 @@ register(
         "age_sym is the AGE against the mirrored ground truth (the key symmetry), age_up_to_sym = min(age, age_sym) "
         "the AGE up to the shape's left/right symmetry (as the literature reports it), mirrored: age_sym < age "
         "(the map is nearer the mirror image); empty without a mirrored ground truth",
+        scope="pair",
+    )
+)
+
+
+def _coverage(ctx):
+    return {}, {"coverage": ctx.corr.coverage(ctx.N.n)}
+
+
+register(
+    Metric(
+        "coverage",
+        _coverage,
+        ("coverage",),
+        "coverage is the share of the target's vertices with a counterpart on the source (1 for full shapes; "
+        "partial shapes: the AGE averages over those points only)",
         scope="pair",
     )
 )

@@ -2,8 +2,13 @@
 
 - ``identity``: same vertex count and order on both shapes;
 - ``vts``: one ``NAME.vts`` beside each mesh, R lines of 1-based vertex ids; row r of every
-  shape's file is the same template point;
-- ``map``: a text file with one 0-based source index per target vertex.
+  shape's file is the same template point; ``0`` for a template point that is not on the shape
+  (a partial shape: its file still has the R lines);
+- ``map``: a text file with one 0-based source index per target vertex, ``-1`` for a target
+  vertex with no counterpart on the source.
+
+Partial ground truth (:data:`MISSING`): the pairs are the points with a counterpart on both
+shapes; the evaluation averages over them and reports the coverage (``coverage`` pair metric).
 
 A :class:`Correspondence` holds the R pairs ``(corr_M[r], corr_N[r])`` of a source M and a
 target N, and resolves landmarks given as indices into it. Every format indexes the files'
@@ -17,6 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+
+#: a point without counterpart, as :func:`read_vts` and :func:`read_map` return it
+MISSING = -1
 
 
 def _read_ints(path):
@@ -39,31 +47,38 @@ def _read_ints(path):
 
 
 def read_vts(path, n=None):
-    """Read a ``.vts`` file: 1-based vertex ids, returned 0-based (R,) int64.
+    """Read a ``.vts`` file: 1-based vertex ids, returned 0-based (R,) int64, :data:`MISSING`
+    (-1) where the file has 0 (a template point not on this partial shape).
 
     ``n``: the mesh's vertex count, to check the range.
     """
     ids = _read_ints(path)
-    if ids.min() < 1 or (n is not None and ids.max() > n):
+    if ids.min() < 0 or (n is not None and ids.max() > n):
         raise InputError(
             path,
-            f"vts indices must be 1-based vertex ids in 1..{n if n is not None else 'n'} "
-            f"(found {ids.min()}..{ids.max()})",
+            f"vts indices must be 1-based vertex ids in 1..{n if n is not None else 'n'}, or 0 for a "
+            f"template point not on the shape (found {ids.min()}..{ids.max()})",
         )
+    if ids.max() == 0:
+        raise InputError(path, "no template point on the shape (every line is 0)")
     return ids - 1
 
 
 def read_map(path, n_source=None, n_target=None):
-    """Read a map file: one 0-based source vertex id per target vertex, (n_target,) int64."""
+    """Read a map file: one 0-based source vertex id per target vertex, (n_target,) int64,
+    :data:`MISSING` (-1) for a target vertex with no counterpart."""
     ids = _read_ints(path)
     if n_target is not None and len(ids) != n_target:
         raise InputError(path, f"map has {len(ids)} entries but the target mesh has {n_target} vertices")
-    if ids.min() < 0 or (n_source is not None and ids.max() >= n_source):
+    if ids.min() < MISSING or (n_source is not None and ids.max() >= n_source):
         raise InputError(
             path,
             "map indices must be 0-based source vertex ids in "
-            f"0..{(n_source - 1) if n_source is not None else 'n-1'} (found {ids.min()}..{ids.max()})",
+            f"0..{(n_source - 1) if n_source is not None else 'n-1'}, or -1 for no counterpart "
+            f"(found {ids.min()}..{ids.max()})",
         )
+    if ids.max() == MISSING:
+        raise InputError(path, "no target vertex has a counterpart (every entry is -1)")
     return ids
 
 
@@ -96,16 +111,32 @@ class Correspondence:
 
     @classmethod
     def from_vts(cls, vts_M, vts_N, n_M, n_N):
+        """The rows of two ``.vts`` files on both shapes; rows with 0 on either (partial shapes)
+        are left out (``rows``: the file's row of each pair kept)."""
         a, b = read_vts(vts_M, n_M), read_vts(vts_N, n_N)
         if len(a) != len(b):
             raise InputError(
                 vts_N, f"has {len(b)} rows but {vts_M} has {len(a)}: .vts files must list the same template points"
             )
-        return cls(a, b, "vts")
+        keep = np.flatnonzero((a != MISSING) & (b != MISSING))
+        if len(keep) == len(a):
+            return cls(a, b, "vts")
+        if len(keep) == 0:
+            raise InputError(
+                vts_N, f"no template point in common with {vts_M} (partial ground truth with no matched point)"
+            )
+        return cls(a[keep], b[keep], "vts", keep, len(a))
 
     @classmethod
     def from_map(cls, path, n_M, n_N):
-        return cls(read_map(path, n_M, n_N), np.arange(n_N), "map")
+        """A map file's pairs: each target vertex with its source vertex, but those of -1."""
+        ids = read_map(path, n_M, n_N)
+        has = np.flatnonzero(ids != MISSING)
+        return cls(ids[has], has, "map")
+
+    def coverage(self, n_N):
+        """The share of the target's ``n_N`` vertices that have a counterpart (1 for a full one)."""
+        return len(np.unique(self.corr_N)) / n_N
 
     @classmethod
     def from_specs(cls, spec_M, spec_N, n_M, n_N):
@@ -176,7 +207,11 @@ class Correspondence:
         pos[self.rows] = np.arange(len(self.rows))
         dropped = [int(r) for r in file_rows if pos[r] < 0]
         if dropped:
-            raise InputError(name, f"vts row {dropped[0]} lies on a stray piece dropped from the source or target mesh")
+            raise InputError(
+                name,
+                f"vts row {dropped[0]} has no counterpart: it is not on the source or target (a partial shape, "
+                "or a stray piece dropped from its mesh)",
+            )
         return pos[file_rows]
 
     def _pairs_at(self, rows):

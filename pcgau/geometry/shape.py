@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import MeshWarning
+from ..errors import InputError, MeshWarning
 from .laplacian import cotmatrix, lb_basis, lb_solve_size, massmatrix
 from .load import load_mesh
 from .mesh import _outside_pcgau, check_connected, keep_body, normalize_area
@@ -71,8 +71,16 @@ class Shape:
         return self.eigen[len(evals)]
 
 
-def load_shape(path, largest=None, warn=True):
+#: how a mesh is scaled when loaded: to unit area (the method's), or as in its file
+SCALES = ("unit_area", "file")
+
+
+def load_shape(path, largest=None, warn=True, scale="unit_area"):
     """Load, validate and scale a mesh to unit area; build its mass and stiffness.
+
+    ``scale="file"`` keeps the file's scale instead: for partial shapes written at the scale of
+    their full shape (:mod:`pcgau.synthetic.partial`), whose area ratio to it is then kept (a part
+    scaled to unit area on its own would be larger than the body it was cut from).
 
     A mesh in several connected components is kept on its largest one when the others are
     stray pieces (together at most 2% of the vertices and of the area,
@@ -93,7 +101,10 @@ def load_shape(path, largest=None, warn=True):
         V, F, kept, note = keep_body(V, F, path, force=bool(largest))
         if note and warn:
             warnings.warn(MeshWarning(path, note), stacklevel=_outside_pcgau())
-    V = normalize_area(V, F)
+    if scale not in SCALES:
+        raise InputError("scale", f"unknown {scale!r}; choose one of {', '.join(SCALES)}")
+    if scale == "unit_area":
+        V = normalize_area(V, F)
     name = os.path.splitext(os.path.basename(os.fspath(path)))[0]
     return Shape(name, V, F, massmatrix(V, F), cotmatrix(V, F), kept, file_vertices=None if kept is None else n_file)
 

@@ -248,6 +248,7 @@ FIXED_ITERS = Param(
     ("no17", "fixed_iters"),
     check=lambda v: None if v >= 0 else f"must be >= 0, got {v}",
 )
+K0 = Param("k0", _D["k0"], "size of the initial NO17 map", ("zoomout", "k0"), check=positive_int)
 
 register(Method("gt", "GT", run_gt, needs_gt=True))
 register(Method("no17", "NO17", run_no17, params=(ICP, N_LB, ORIENT, FIXED_ITERS), needs_descriptors=True))
@@ -259,7 +260,7 @@ register(
         needs_descriptors=True,
         run_sizes=run_zoomout_sizes,
         params=(
-            Param("k0", _D["k0"], "size of the initial NO17 map", ("zoomout", "k0"), check=positive_int),
+            K0,
             ICP,
             N_LB,
             ORIENT,

@@ -41,6 +41,7 @@ class Dataset:
     pair_spec: object = "all"  # the config's pairs: "all", a list, or {random: N, seed: S}
     pattern: str = None  # the config's glob of the meshes (user datasets)
     symmetry: str = None  # the mirrored ground truth: a suffix (vts: "sym.vts"), the mirror file (identity)
+    scale: str = "unit_area"  # how the shape job scales each mesh (pcgau.geometry.shape.SCALES)
 
     @property
     def shapes(self):
@@ -154,6 +155,7 @@ def parse_dataset(name, entry, methods, cache, collect=False):
         pair_spec=entry.get("pairs", "all"),
         pattern=entry.get("meshes"),
         symmetry=None if entry.get("symmetry") is None else user_path(f"{key}.symmetry", entry["symmetry"]),
+        scale=entry.get("scale", "unit_area"),
     )
     check_correspondence(key, ds, entry, cache)
     ds.methods = _methods(key, ds, list(entry.get("methods", methods)))

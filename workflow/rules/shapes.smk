@@ -6,6 +6,8 @@ rule shape:
         mesh=mesh_input,
     output:
         PATHS["shape"],
+    params:
+        scale=lambda wc: plan.datasets[wc.dataset].scale,
     benchmark:
         benchmark_file("shape")
     log:

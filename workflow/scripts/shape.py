@@ -1,4 +1,5 @@
-"""Stage 1 adapter: load a mesh, scale it to unit area, store it with mass and stiffness."""
+"""Stage 1 adapter: load a mesh, scale it to unit area (or keep its file's scale: ``scale: file``),
+store it with mass and stiffness."""
 
 from pcgau.geometry.shape import load_shape
 from pcgau.io.artifacts import write_shape
@@ -6,6 +7,6 @@ from pcgau.workflow.job import one_line_errors, provenance
 
 with one_line_errors("shape", snakemake.log):
     # warn=False: the plan printed this mesh's MeshWarning, if any, once when the workflow started
-    shape = load_shape(snakemake.input.mesh, warn=False)
+    shape = load_shape(snakemake.input.mesh, warn=False, scale=snakemake.params.scale)
     shape.name = snakemake.wildcards.shape
     write_shape(snakemake.output[0], shape, provenance(snakemake.wildcards, stage="shape"), [snakemake.input.mesh])

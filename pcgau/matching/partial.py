@@ -1,0 +1,134 @@
+"""A partial-aware method: ZoomOut along a slanted diagonal set by the area ratio (``partial``).
+
+When N is a part of M (or both are parts of one body), the functional map of the part is not
+square: by Weyl's law the i-th atom of a part of area a_N oscillates like the (i a_M / a_N)-th of
+the whole, so C (k_N, k_M) has a *slanted* diagonal of slope r = a_N / a_M and rank about r k
+(Rodolà et al. 2017, "Partial functional correspondence"; ZoomOut's partial setting, Melzi et al.
+2019). The same holds for PC-GAU's atoms, the principal components of Gaussians of one width
+scattered over the part (a kernel of one width: its PCs are ordered by frequency as LB's). This
+method keeps that structure all the way:
+
+1. NO17 (:func:`pcgau.matching.fmaps.no17`: descriptors, their commutativity and the
+   Laplacian's) at the rectangular size (r k0, k0) instead of (k0, k0);
+2. ZoomOut along the slanted diagonal from there to (r k, k), one atom at a time on the longer
+   side: at each size the point-wise map N -> M, then ``C = Phi_N.T A_N Phi_M[p2p]``. A source
+   point off the part carries an embedding that C sends near zero, far from every target point,
+   so the map stays on the part of M that N covers (the soft indicator of Rodolà et al. is
+   implicit in the rank of C).
+
+For r > 1 (a larger target) the slope is taken on M's side: (k, k / r). C is returned (k, k),
+zero beyond the slanted block (the same point-wise map). ``area_ratio`` 0 takes r from the
+shapes' areas, which needs them at a common scale: partial shapes written at their whole's
+scale and loaded with ``scale="file"`` (:mod:`pcgau.synthetic.partial`); meshes each scaled to
+unit area give r = 1, a square ZoomOut in the basis itself.
+"""
+
+import numpy as np
+
+from ..errors import check_positive_int
+from ..geometry.laplacian import mass_vector
+from ..params import Param
+from ..registry import Method, register
+from . import fmaps
+from .methods import FIXED_ITERS, ICP, K0, N_LB, ORIENT, _no17_setup, _orient_weight
+from .orientation import orientation_operators
+from .p2p import p2p_from_fmap
+
+
+def shape_area_ratio(M, N):
+    """a_N / a_M from the lumped masses of the shapes."""
+    return float(mass_vector(N.mass).sum() / mass_vector(M.mass).sum())
+
+
+def slanted_size(k, r):
+    """(k_N, k_M) of the slanted block at size k and slope r: (round(r k), k) for r <= 1, else
+    (k, round(k / r)), each at least 1."""
+    if r <= 1:
+        return max(1, round(r * k)), k
+    return k, max(1, round(k / r))
+
+
+def slanted_path(start, end):
+    """The sizes (k_N, k_M) from ``start`` to ``end``, one atom at a time on the side with more to
+    grow, the other side following the straight line between them."""
+    (n0, m0), (n1, m1) = start, end
+    steps = max(n1 - n0, m1 - m0, 0)
+    return [(round(n0 + (n1 - n0) * t / steps), round(m0 + (m1 - m0) * t / steps)) for t in range(1, steps + 1)]
+
+
+def slanted_zoomout(C0, Phi_M, Phi_N, mass_N, end):
+    """ZoomOut from C0 (k_N0, k_M0) along :func:`slanted_path` to the size ``end`` (k_N, k_M):
+    returns C (k_N, k_M) and its point-wise map (n_N,)."""
+    APhi_N = (mass_vector(mass_N)[:, None] * Phi_N[:, : end[0]]).T
+    C = C0
+    for kN, kM in slanted_path(C0.shape, end):
+        p2p = p2p_from_fmap(C, Phi_M, Phi_N)
+        C = APhi_N[:kN] @ Phi_M[p2p, :kM]
+    return C, p2p_from_fmap(C, Phi_M, Phi_N)
+
+
+def _no17_slanted(M, N, PM, PN, size, descriptors, icp, orient):
+    """NO17's C at the rectangular ``size`` (k_N, k_M) in the first atoms of PM and PN."""
+    kN, kM = size
+    UM, UN = PM[:, :kM], PN[:, :kN]
+    dM, dN = descriptors
+    orientation = None
+    if orient > 0:
+        orientation = (orient, orientation_operators(M.V, M.F, UM, dM), orientation_operators(N.V, N.F, UN, dN))
+    lap_M, lap_N = UM.T @ (M.stiffness @ UM), UN.T @ (N.stiffness @ UN)
+    return fmaps.no17(UM, UN, M.mass, N.mass, dM, dN, lap_M, lap_N, icp=icp, orientation=orientation)
+
+
+def run_partial(
+    M,
+    N,
+    PM,
+    PN,
+    k,
+    corr=None,
+    landmarks=(),
+    descriptors=None,
+    alt=None,
+    k0=K0.default,
+    icp=ICP.default,
+    n_lb=N_LB.default,
+    orient=ORIENT.default,
+    fixed_iters=FIXED_ITERS.default,
+    area_ratio=0.0,
+):
+    """Method ``partial``: NO17 at the slanted size of k0 (and its ``fixed_iters`` fixed-size
+    iterations), then ZoomOut along the slanted diagonal to that of k (see the module).
+    ``area_ratio``: the slope, 0 for :func:`shape_area_ratio`. Returns C (k, k), zero beyond the
+    slanted block, and p2p (n_N,)."""
+    k0 = check_positive_int("k0", k0, k, "k")
+    r = area_ratio or shape_area_ratio(M, N)
+    _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
+    size = slanted_size(k0, r)
+    C0 = _no17_slanted(M, N, PM, PN, size, descriptors, icp, _orient_weight(orient, landmarks))
+    if fixed_iters:
+        UM, UN = PM[:, : size[1]], PN[:, : size[0]]
+        C0, _ = fmaps.refine_fixed(p2p_from_fmap(C0, UM, UN), UM, UN, N.mass, fixed_iters)
+    C, p2p = slanted_zoomout(C0, PM[:, :k], PN[:, :k], N.mass, slanted_size(k, r))
+    full = np.zeros((k, k))
+    full[: C.shape[0], : C.shape[1]] = C
+    return full, p2p
+
+
+AREA_RATIO = Param(
+    "area_ratio",
+    0.0,
+    "slope of the partial method's slanted diagonal, the target's area over the source's (0: from the "
+    "shapes' areas, which needs them at one scale: scale: file)",
+    ("partial", "area_ratio"),
+    check=lambda v: None if v >= 0 else f"must be >= 0, got {v}",
+)
+
+register(
+    Method(
+        "partial",
+        "Partial",
+        run_partial,
+        needs_descriptors=True,
+        params=(K0, ICP, N_LB, ORIENT, FIXED_ITERS, AREA_RATIO),
+    )
+)
