@@ -107,7 +107,7 @@ def _alt_basis(name):
 
 def cmd_basis(args):
     """``pcgau basis``: compute a basis and store it as an HDF5 artifact."""
-    shape = load(args.mesh, args.largest_component, args.scale)
+    shape = load(args.mesh, args.largest_component, args.mesh_scale)
     spec = registry.basis(args.basis)
     basis_params = values_of(spec, args)
     check_basis_params(args.basis, args.k, basis_params, [shape], [args.mesh])
@@ -213,7 +213,10 @@ class Bases:
 def cmd_match(args):
     """``pcgau match``: match two shapes with each basis and method asked for (the bases, LB
     eigenpairs and descriptors computed once), write the maps, print one JSON line per map."""
-    M, N = load(args.source, args.largest_component, args.scale), load(args.target, args.largest_component, args.scale)
+    M, N = (
+        load(args.source, args.largest_component, args.mesh_scale),
+        load(args.target, args.largest_component, args.mesh_scale),
+    )
     paths = (args.source, args.target)
     corr = correspondence(args.correspondence, M, N, paths)
     bases, methods = list(dict.fromkeys(args.basis)), list(dict.fromkeys(args.method))
@@ -262,11 +265,11 @@ def ages_of(args, M, N, p2p, corr, sym):
     or its mirror); ``coverage``: the share of N's vertices with a counterpart (partial shapes)."""
     age, up = None, dict.fromkeys(("age_sym", "age_up_to_sym", "mirrored"))
     if corr is None:
-        return dict(age=age, coverage=None, **up)
+        return dict(age=age, **up, coverage=None)
     progress(f"evaluating the geodesic error on {args.source}...")
     result = pipeline.evaluate(M, p2p, corr, geodesics=args.evaluation_geodesics, sym=sym)
     age, up = result[1], (result[2] if sym is not None else up)
-    return dict(age=age, coverage=corr.coverage(N.n), **up)
+    return dict(age=age, **up, coverage=corr.coverage(N.n))
 
 
 def _check_bases(args, bases, params, shapes, paths):

@@ -215,11 +215,13 @@ def _largest_option(p):
         "dropped with a warning, and larger ones are an error)",
     )
     p.add_argument(
-        "--scale",
-        choices=("unit_area", "file"),
+        "--keep-scale",
+        dest="mesh_scale",
+        action="store_const",
+        const="file",
         default="unit_area",
-        help="scale each mesh to unit area (the method's, default) or keep the file's scale (file: partial "
-        "shapes written at the scale of the shape they were cut from, pcgau.synthetic.partial)",
+        help="keep each mesh's scale instead of scaling it to unit area (partial shapes written at the scale of "
+        "the shape they were cut from, pcgau.synthetic.partial; the partial method reads their area ratio)",
     )
 
 

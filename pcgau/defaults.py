@@ -24,6 +24,7 @@ DEFAULTS = {
     "n_lb": 200,
     "upsample": "auto",
     "final_iters": 10,
+    "area_ratio": 0.0,  # the partial method's slope; 0: the target's area over the source's
     # the weight of NO17's orientation-preserving term without landmarks (pcgau.matching.orientation)
     "orient": 10.0,
     # the basis of the command line and the library when none is named, and the basis that the

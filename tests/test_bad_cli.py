@@ -253,7 +253,7 @@ def test_vts_files_of_different_lengths(cli, pair, tmp_path, map_out):
     check_error(cli(*match_args(pair, "--correspondence", a, b, "-o", map_out)), b, f"has 99 rows but {a} has 100")
 
 
-@pytest.mark.parametrize("bad", [0, N_VERTS + 1])
+@pytest.mark.parametrize("bad", [-1, N_VERTS + 1])  # 0: a template point not on the shape
 def test_vts_index_out_of_range(cli, pair, tmp_path, map_out, bad):
     a = write_ints(tmp_path / "src.vts", np.arange(1, 101))
     b = write_ints(tmp_path / "tgt.vts", np.r_[np.arange(1, 100), bad])
@@ -273,7 +273,7 @@ def test_map_file_of_wrong_length(cli, pair, tmp_path, map_out):
     )
 
 
-@pytest.mark.parametrize("bad", [-1, N_VERTS])
+@pytest.mark.parametrize("bad", [-2, N_VERTS])  # -1: no counterpart
 def test_map_index_out_of_range(cli, pair, tmp_path, map_out, bad):
     m = write_ints(tmp_path / "gt.map", np.r_[np.arange(N_VERTS - 1), bad])
     check_error(

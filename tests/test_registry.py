@@ -50,7 +50,7 @@ def toy():
 
 def test_every_entry_is_complete():
     assert registry.basis_names() == ("pcgau", "lb", "pcgau_multi", "hybrid", "pcgau_auto")
-    assert registry.method_names() == ("gt", "no17", "zoomout")
+    assert registry.method_names() == ("gt", "no17", "zoomout", "partial")
     for b in registry.bases():
         assert b.label and b.color.startswith("tab:") and callable(b.compute)
         slug = b.file_slug()
@@ -63,7 +63,9 @@ def test_every_entry_is_complete():
     assert registry.basis("pcgau").needs_geodesics and not registry.basis("lb").needs_geodesics
     assert registry.basis("hybrid").needs_lb and not registry.basis("pcgau").needs_lb
     assert registry.method("gt").needs_gt and not registry.method("gt").needs_descriptors
-    assert all(registry.method(m).needs_descriptors and not registry.method(m).needs_gt for m in ("no17", "zoomout"))
+    assert all(
+        registry.method(m).needs_descriptors and not registry.method(m).needs_gt for m in ("no17", "zoomout", "partial")
+    )
 
 
 def test_unknown_names_are_one_line_input_errors():
@@ -71,7 +73,7 @@ def test_unknown_names_are_one_line_input_errors():
         InputError, match=r"^basis: unknown basis 'x'; choose one of pcgau, lb, pcgau_multi, hybrid, pcgau_auto$"
     ):
         registry.basis("x")
-    with pytest.raises(InputError, match=r"^method: unknown method 'x'; choose one of gt, no17, zoomout$"):
+    with pytest.raises(InputError, match=r"^method: unknown method 'x'; choose one of gt, no17, zoomout, partial$"):
         registry.method("x")
     with pytest.raises(ValueError, match="must be new"):
         registry.register(toy_basis().__class__("lb", "LB", "tab:blue", toy_compute))
@@ -116,7 +118,8 @@ def config_params():
 def test_config_yaml_holds_the_registry_defaults():
     assert CONFIG["k"] == registry.DEFAULTS["k"]
     assert list(CONFIG["bases"]) == list(registry.basis_names())
-    assert CONFIG["methods"] == list(registry.method_names())
+    # every method but partial (for partial shapes: a dataset's methods, docs/partial.md)
+    assert CONFIG["methods"] == [m for m in registry.method_names() if m != "partial"]
     run = [name for name, spec in CONFIG["bases"].items() if spec is not False]
     assert run == [registry.DEFAULTS["basis"], registry.DEFAULTS["reference"]]  # the paper's comparison; the others off
     for entry, p in config_params():
@@ -139,7 +142,9 @@ def test_schema_enums_and_keys_are_the_registry():
     assert props["no17"]["properties"]["n_lb"]["default"] == registry.DEFAULTS["n_lb"]
     # method names are checked by the plan against the registry (plug-ins too), not by an enum
     assert props["methods"]["items"] == {"type": "string"}
-    with pytest.raises(wfc.ConfigError, match=r"^config methods: unknown method 'x'; choose from gt, no17, zoomout$"):
+    with pytest.raises(
+        wfc.ConfigError, match=r"^config methods: unknown method 'x'; choose from gt, no17, zoomout, partial$"
+    ):
         wfc.make_plan(dict(CONFIG, methods=["gt", "x"]), check_meshes=False)
     assert list(props["bases"]["properties"]) == list(registry.basis_names())
     for b in registry.bases():

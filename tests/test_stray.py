@@ -115,7 +115,9 @@ def test_correspondence_rows_and_landmarks_on_the_kept_ids(tmp_path):
     assert np.array_equal(corr.rows, np.arange(N_VERTS)) and corr.full
     lm_M, lm_N = corr.landmarks([3, 499])
     assert lm_M.tolist() == [3, 499] and lm_N.tolist() == [3, 499]
-    with pytest.raises(InputError, match="^landmarks: vts row 501 lies on a stray piece dropped"):
+    with pytest.raises(
+        InputError, match="^landmarks: vts row 501 has no counterpart: it is not on the source or target"
+    ):
         corr.landmarks([3, 501])
     # a map file (the target's file ids -> the source's): landmarks are the target file's ids
     mapfile = write_ints(tmp_path / "m_n.map", np.r_[np.zeros(6, int), np.arange(N_VERTS)])

@@ -38,7 +38,7 @@ def run_gt(M, N, PM, PN, k, corr, landmarks=(), descriptors=None, alt=None):
     """Method ``gt``: C from the ground-truth correspondence, then its point-wise map."""
     if corr is None:
         raise InputError("gt", "the ground-truth method needs a correspondence")
-    if corr.full:
+    if corr.full and len(corr.corr_N) == N.n:
         C = fmap_from_p2p(corr.corr_M, PM, PN, N.mass)
     else:
         if len(corr.corr_N) < k:

@@ -25,6 +25,7 @@ unit area give r = 1, a square ZoomOut in the basis itself.
 
 import numpy as np
 
+from ..defaults import DEFAULTS as _D
 from ..errors import check_positive_int
 from ..geometry.laplacian import mass_vector
 from ..params import Param
@@ -94,7 +95,7 @@ def run_partial(
     n_lb=N_LB.default,
     orient=ORIENT.default,
     fixed_iters=FIXED_ITERS.default,
-    area_ratio=0.0,
+    area_ratio=_D["area_ratio"],
 ):
     """Method ``partial``: NO17 at the slanted size of k0 (and its ``fixed_iters`` fixed-size
     iterations), then ZoomOut along the slanted diagonal to that of k (see the module).
@@ -116,7 +117,7 @@ def run_partial(
 
 AREA_RATIO = Param(
     "area_ratio",
-    0.0,
+    _D["area_ratio"],
     "slope of the partial method's slanted diagonal, the target's area over the source's (0: from the "
     "shapes' areas, which needs them at one scale: scale: file)",
     ("partial", "area_ratio"),
