@@ -163,8 +163,8 @@ def test_a_bad_symmetry_key_stops_the_plan_in_one_line(tori, tmp_path):
     assert plan_error(identity) == f"config datasets.d.symmetry: no mirror file {tmp_path}/nowhere.txt"
     write_ints(tmp_path / "bad.txt", np.r_[torus_mirror()[:-1], 500])
     assert plan_error(dict(identity, symmetry=str(tmp_path / "bad.txt"))) == (
-        f"config datasets.d.symmetry: {tmp_path}/bad.txt: map indices must be 0-based source vertex ids in 0..499 "
-        ", or -1 for no counterpart (found 0..500)"
+        f"config datasets.d.symmetry: {tmp_path}/bad.txt: map indices must be 0-based source vertex ids in 0..499, "
+        "or -1 for no counterpart (found 0..500)"
     )
     plan = wfc.make_plan(plan_config(dict(identity, symmetry=str(mirror))))
     assert plan.datasets["d"].sym_files("src", "tgt") == [str(mirror)]
