@@ -262,14 +262,14 @@ def cmd_match(args):
 
 def ages_of(args, M, N, p2p, corr, sym):
     """``{age, coverage, age_sym, age_up_to_sym, mirrored}`` of a map (None without the ground truth
-    or its mirror); ``coverage``: the share of N's vertices with a counterpart (partial shapes)."""
+    or its mirror); ``coverage``: the share of N's ground-truth points with a counterpart (partial shapes)."""
     age, up = None, dict.fromkeys(("age_sym", "age_up_to_sym", "mirrored"))
     if corr is None:
         return dict(age=age, **up, coverage=None)
     progress(f"evaluating the geodesic error on {args.source}...")
     result = pipeline.evaluate(M, p2p, corr, geodesics=args.evaluation_geodesics, sym=sym)
     age, up = result[1], (result[2] if sym is not None else up)
-    return dict(age=age, **up, coverage=corr.coverage(N.n))
+    return dict(age=age, **up, coverage=corr.coverage)
 
 
 def _check_bases(args, bases, params, shapes, paths):

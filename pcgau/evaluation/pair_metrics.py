@@ -11,8 +11,9 @@ ground truth (the left/right mirror of each corresponded point, as the ``.sym.vt
 FAUST_r and TOSCA_r give it): ``age_sym``, the AGE against the mirrored ground truth,
 ``age_up_to_sym`` = ``min(age, age_sym)``, the AGE up to the shape's symmetry as the literature
 reports it, and ``mirrored``, whether the map is nearer the mirror image (``age_sym < age``);
-``coverage``, the share of the target's vertices that have a counterpart on the source (1 but
-for partial shapes, whose AGE is the mean over the points with a counterpart only).
+``coverage``, the share of the target's ground-truth points (its vertices for a map, its ``.vts``
+rows on it) that have a counterpart on the source (1 but for partial shapes, whose AGE is the mean
+over the points with a counterpart only).
 Without a mirrored ground truth it reports nothing, so its cells of ``pairs.csv`` are empty, as
 ``age``'s are without a ground truth (NaN would print as a number, and a mean over a dataset
 would turn NaN). A metric of your own: ``compute(ctx, **params) -> (arrays, values)`` for a
@@ -123,7 +124,7 @@ register(
 
 
 def _coverage(ctx):
-    return {}, {"coverage": ctx.corr.coverage(ctx.N.n)}
+    return {}, {"coverage": ctx.corr.coverage}
 
 
 register(
@@ -131,8 +132,8 @@ register(
         "coverage",
         _coverage,
         ("coverage",),
-        "coverage is the share of the target's vertices with a counterpart on the source (1 for full shapes; "
-        "partial shapes: the AGE averages over those points only)",
+        "coverage is the share of the target's ground-truth points with a counterpart on the source (1 but for "
+        "partial shapes, whose AGE averages over those points only)",
         scope="pair",
     )
 )

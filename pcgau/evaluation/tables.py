@@ -207,15 +207,17 @@ def _re_columns(bases):
     return [(b, s, s if len(compared) == 1 else f"{s}_{b}") for b in compared for s in stats]
 
 
-def table2_columns(bases, symmetry=False):
+def table2_columns(bases, symmetry=False, partial=False):
     """Columns of Table 2 for ``bases`` (the reference last); with ``symmetry`` (a dataset has a
     mirrored ground truth: :func:`has_symmetry`), also ``age_up_to_sym_<basis>`` and
-    ``mirrored_<basis>``."""
+    ``mirrored_<basis>``; with ``partial`` (a pair has partial ground truth: :func:`has_partial`),
+    ``coverage`` beside the AGEs."""
     sym = tuple(f"age_up_to_sym_{b}" for b in bases) + tuple(f"mirrored_{b}" for b in bases) if symmetry else ()
     return (
         ("dataset", "method", "k")
         + tuple(c for c, _, _ in param_columns(bases))
         + ("pairs",)
+        + (("coverage",) if partial else ())
         + tuple(f"age_{b}" for b in bases)
         + tuple(c for _, _, c in _re_columns(bases))
         + tuple(f"failed_{b}" for b in bases)
@@ -240,6 +242,11 @@ def has_symmetry(rows):
     return any(r.get("age_up_to_sym") is not None for r in rows)
 
 
+def has_partial(rows):
+    """Whether any of the pair rows has partial ground truth (``coverage`` below 1)."""
+    return any(r.get("coverage") is not None and r["coverage"] < 1 for r in rows)
+
+
 def _symmetry_columns(row, per, pairs, bases):
     """Table 2's up-to-symmetry columns of a row: the mean of ``age_up_to_sym`` over ``pairs`` and
     the count of mirrored maps, per basis; empty where the dataset has no mirrored ground truth."""
@@ -260,7 +267,9 @@ def table2(rows, bases=None):
     failed against the reference, and for the reference, against the best of the others
     (:func:`failed_basis`, threshold :data:`FAIL_RATIO`).
 
-    Where a dataset has a mirrored ground truth (:func:`has_symmetry`), also the mean AGE up to
+    Where a pair has partial ground truth (:func:`has_partial`), ``coverage`` is the mean over the
+    pairs of the share of the target's ground-truth points with a counterpart (the AGEs average
+    over those points). Where a dataset has a mirrored ground truth (:func:`has_symmetry`), also the mean AGE up to
     symmetry over the same pairs (``age_up_to_sym_<basis>``, the literature's) and the number of
     mirrored maps (``mirrored_<basis>``); the RE and failure columns stay those of the AGE.
 
@@ -269,7 +278,7 @@ def table2(rows, bases=None):
     rows = aged(rows)
     bases = bases or bases_of(rows)
     reference = bases[-1] if bases else None
-    symmetry = has_symmetry(rows)
+    symmetry, partial = has_symmetry(rows), has_partial(rows)
     found = defaultdict(dict)  # (dataset, method, k, setting) -> (source, target) -> row
     for r in rows:
         found[(r["dataset"], r["method"], r["k"], r["setting"])][(r["source"], r["target"])] = r
@@ -280,6 +289,8 @@ def table2(rows, bases=None):
         pairs = sorted(set.intersection(*(set(v) for v in per.values())))
         row = _with_params(dict(zip(("dataset", "method", "k"), key)), params, bases)
         row["pairs"] = len(pairs)
+        if partial:
+            row["coverage"] = mean([per_row[reference][p].get("coverage") or 1.0 for p in pairs])
         for b in bases:
             row[f"age_{b}"] = mean([per[b][p] for p in pairs])
         for b, stat, column in _re_columns(bases):
@@ -294,7 +305,7 @@ def table2(rows, bases=None):
         _failure_columns(row, per, pairs, bases)
         if symmetry:
             _symmetry_columns(row, per_row, pairs, bases)
-        out.append(pick(row, table2_columns(bases, symmetry)))
+        out.append(pick(row, table2_columns(bases, symmetry, partial)))
     return out
 
 

@@ -98,6 +98,7 @@ class Correspondence:
     rows: np.ndarray = None  # after :meth:`on` dropped pairs: the file's row of each pair (else None)
     n_rows: int = None  # after :meth:`on`: the file's number of pairs
     target_ids: np.ndarray = None  # after :meth:`on`: the target's id of each vertex of its file, -1 if dropped
+    target_points: int = None  # partial ground truth: the target's points in the files (with or without counterpart)
 
     @property
     def full(self):
@@ -125,18 +126,21 @@ class Correspondence:
             raise InputError(
                 vts_N, f"no template point in common with {vts_M} (partial ground truth with no matched point)"
             )
-        return cls(a[keep], b[keep], "vts", keep, len(a))
+        return cls(a[keep], b[keep], "vts", keep, len(a), target_points=int(np.sum(b != MISSING)))
 
     @classmethod
     def from_map(cls, path, n_M, n_N):
         """A map file's pairs: each target vertex with its source vertex, but those of -1."""
         ids = read_map(path, n_M, n_N)
         has = np.flatnonzero(ids != MISSING)
-        return cls(ids[has], has, "map")
+        return cls(ids[has], has, "map", target_points=None if len(has) == len(ids) else len(ids))
 
-    def coverage(self, n_N):
-        """The share of the target's ``n_N`` vertices that have a counterpart (1 for a full one)."""
-        return len(np.unique(self.corr_N)) / n_N
+    @property
+    def coverage(self):
+        """The share of the target's ground-truth points that have a counterpart on the source: 1
+        but for partial ground truth (a map's entries but the -1 ones; the ``.vts`` rows on the
+        target that are on the source too)."""
+        return 1.0 if self.target_points is None else len(self.corr_N) / self.target_points
 
     @classmethod
     def from_specs(cls, spec_M, spec_N, n_M, n_N):
@@ -166,7 +170,8 @@ class Correspondence:
         keep = np.flatnonzero((a >= 0) & (b >= 0))
         rows = keep if self.rows is None else self.rows[keep]
         n_rows = len(self.corr_M) if self.n_rows is None else self.n_rows
-        return Correspondence(a[keep], b[keep], self.kind, rows, n_rows, fN)
+        total = None if self.target_points is None else self.target_points - (len(a) - len(keep))
+        return Correspondence(a[keep], b[keep], self.kind, rows, n_rows, fN, total)
 
     def landmarks(self, indices, name="landmarks"):
         """Landmark pairs (lm_M, lm_N) from indices into the correspondence (see class doc), in the

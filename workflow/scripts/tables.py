@@ -53,7 +53,7 @@ with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as t
     symmetry = tables.has_symmetry(pairs)  # a dataset with a mirrored ground truth (symmetry:)
     tablefiles.write_table(
         tables.table2(pairs, bases),
-        tables.table2_columns(bases, symmetry),
+        tables.table2_columns(bases, symmetry, tables.has_partial(pairs)),
         stem(out.table2_csv),
         f"Table 2: mean AGE of {', '.join(label.values())} and mean relative error against {label[ref]}",
         f"mre = mean over pairs of RE = (AGE - AGE_{ref}) / AGE_{ref} for {compared}; "
@@ -67,6 +67,12 @@ with one_line_errors("tables", snakemake.log), atomic_dir(folder, "tables") as t
             "as the literature reports it (empty for a dataset without symmetry:); mirrored_<basis>: the maps "
             "nearer the mirror image than the ground truth."
             if symmetry
+            else ""
+        )
+        + (
+            " coverage: the mean share of the target's ground-truth points with a counterpart on the source "
+            "(partial shapes; the AGE averages over those points)."
+            if tables.has_partial(pairs)
             else ""
         ),
     )
