@@ -153,8 +153,8 @@ def partial_pairs(names, kinds=KINDS):
 
 def write_partial_dataset(folder, whole, seed=0, kinds=KINDS):
     """Write :func:`partial_shapes` of ``whole`` into ``folder`` (created): ``NAME.off`` and
-    ``NAME.vts`` per shape, ``pairs_full.txt`` and ``pairs_partial.txt`` (:func:`partial_pairs`,
-    tab-separated source and target), and ``removed.txt`` (the area share each part lost).
+    ``NAME.vts`` per shape, ``pairs_full.txt``, ``pairs_partial.txt`` (:func:`partial_pairs`,
+    tab-separated source and target) and ``pairs_all.txt`` (both), and ``removed.txt`` (the area share each part lost).
 
     ``whole``: ``{name: (V, F, vts)}``. Returns the names of the shapes written.
     """
@@ -163,7 +163,8 @@ def write_partial_dataset(folder, whole, seed=0, kinds=KINDS):
     for name, (V, F, rows) in shapes.items():
         write_off(os.path.join(folder, name + ".off"), V, F)
         write_vts_partial(os.path.join(folder, name + ".vts"), rows)
-    for case, pairs in partial_pairs(list(whole), kinds).items():
+    cases = partial_pairs(list(whole), kinds)
+    for case, pairs in dict(cases, all=cases["full"] + cases["partial"]).items():
         with open(os.path.join(folder, f"pairs_{case}.txt"), "w", newline="\n") as fh:
             fh.write("".join(f"{a}\t{b}\n" for a, b in pairs))
     with open(os.path.join(folder, "removed.txt"), "w", newline="\n") as fh:

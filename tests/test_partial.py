@@ -1,0 +1,159 @@
+"""Partial shapes (issue 27.2): partial ground truth (map -1, vts 0), the coverage, cuts of the
+synthetic quadruped (pcgau.synthetic.partial) and the partial method, on small meshes."""
+
+import json
+
+import numpy as np
+import pytest
+
+from harness import write_pair
+from meshes import N_VERTS, write_ints
+from pcgau import pipeline
+from pcgau.errors import InputError
+from pcgau.evaluation.metrics import orthonormality_error
+from pcgau.geometry.correspondence import MISSING, Correspondence, landmark_pairs, read_vts
+from pcgau.geometry.mesh import boundary_edges, face_areas, validate_mesh
+from pcgau.geometry.shape import load_shape
+from pcgau.matching.partial import slanted_path, slanted_size
+from pcgau.synthetic import write_off
+from pcgau.synthetic.partial import REMOVE_RANGE, make_partial_dataset, partial_pairs, write_partial_dataset
+
+Q = 200  # Gaussians of PC-GAU on parts of about 500 vertices
+
+
+@pytest.fixture(scope="module")
+def parts():
+    """The synthetic partial dataset: two poses at about 1000 vertices, a cut and holes of each."""
+    return make_partial_dataset(seed=0, n_poses=2, resolution=1000)
+
+
+@pytest.fixture(scope="module")
+def folder(parts, tmp_path_factory):
+    """:func:`parts` written as files (meshes at the whole's scale, .vts with 0 where removed)."""
+    out = tmp_path_factory.mktemp("partial")
+    shapes, removed = parts
+    for name, (V, F, rows) in shapes.items():
+        write_off(out / f"{name}.off", V, F)
+        (out / f"{name}.vts").write_text("".join(f"{r + 1}\n" for r in rows))
+    return out
+
+
+def test_a_map_with_minus_one_keeps_the_points_with_a_counterpart(tmp_path):
+    ids = np.arange(N_VERTS)
+    ids[::4] = MISSING
+    corr = Correspondence.from_map(write_ints(tmp_path / "m.txt", ids), N_VERTS, N_VERTS)
+    assert np.array_equal(corr.corr_N, np.flatnonzero(ids >= 0)) and np.array_equal(corr.corr_M, ids[ids >= 0])
+    assert not corr.full and corr.coverage == 0.75
+    assert Correspondence.from_map(write_ints(tmp_path / "f.txt", np.arange(N_VERTS)), N_VERTS, N_VERTS).coverage == 1
+
+
+def test_partial_ground_truth_with_no_matched_point_is_one_line(tmp_path):
+    path = write_ints(tmp_path / "none.txt", np.full(N_VERTS, -1))
+    with pytest.raises(InputError, match=r"none.txt: no target vertex has a counterpart \(every entry is -1\)$"):
+        Correspondence.from_map(path, N_VERTS, N_VERTS)
+    a = write_ints(tmp_path / "a.vts", np.r_[np.arange(1, 51), np.zeros(50, int)])
+    b = write_ints(tmp_path / "b.vts", np.r_[np.zeros(50, int), np.arange(1, 51)])
+    with pytest.raises(InputError, match=r"b.vts: no template point in common with .*a.vts \(partial ground truth"):
+        Correspondence.from_vts(a, b, N_VERTS, N_VERTS)
+    with pytest.raises(InputError, match=r"z.vts: no template point on the shape \(every line is 0\)$"):
+        read_vts(write_ints(tmp_path / "z.vts", np.zeros(10, int)))
+
+
+def test_vts_rows_missing_on_either_shape_are_left_out(tmp_path):
+    a = write_ints(tmp_path / "a.vts", np.r_[np.arange(1, 81), np.zeros(20, int)])
+    b = write_ints(tmp_path / "b.vts", np.r_[np.zeros(10, int), np.arange(11, 101)])
+    corr = Correspondence.from_vts(a, b, N_VERTS, N_VERTS)
+    assert np.array_equal(corr.rows, np.arange(10, 80)) and corr.n_rows == 100
+    assert np.array_equal(corr.corr_M, np.arange(10, 80)) and np.array_equal(corr.corr_N, np.arange(10, 80))
+    assert corr.coverage == pytest.approx(70 / 90)  # of the target's 90 rows, 70 are on the source
+    with pytest.raises(InputError, match="^landmarks: vts row 5 has no counterpart"):
+        corr.landmarks([20, 5])
+
+
+def test_cli_reads_partial_maps_and_refuses_bad_ones_in_one_line(cli, tmp_path):
+    src, tgt = write_pair(tmp_path)
+    ids = np.arange(N_VERTS)
+    ids[::2] = -1
+    good = write_ints(tmp_path / "half.txt", ids)
+    code, out, err = cli("match", src, tgt, "--basis", "lb", "--method", "gt", "--correspondence", "map", good)
+    assert code == 0, err
+    result = json.loads(out.strip().splitlines()[-1])
+    assert result["coverage"] == 0.5 and result["age"] < 0.05
+    for values, problem in [
+        (np.r_[ids[:-1], N_VERTS], f"map indices must be 0-based source vertex ids in 0..{N_VERTS - 1}"),
+        (np.r_[ids[:-1], -2], "or -1 for no counterpart (found -2.."),
+        (np.full(N_VERTS, -1), "no target vertex has a counterpart (every entry is -1)"),
+    ]:
+        bad = write_ints(tmp_path / "bad.txt", values)
+        code, out, err = cli("match", src, tgt, "--basis", "lb", "--method", "gt", "--correspondence", "map", bad)
+        lines = err.strip().splitlines()
+        assert code == 2 and out == "" and lines[-1].startswith(f"pcgau: error: {bad}: ") and problem in lines[-1]
+        assert sum(line.startswith("pcgau: error:") for line in lines) == 1 and "Traceback" not in err
+
+
+def test_cuts_remove_20_to_60_percent_and_keep_the_ground_truth(parts):
+    shapes, removed = parts
+    assert sorted(removed) == ["pose0-cut", "pose0-holes", "pose1-cut", "pose1-holes"]
+    for name, share in removed.items():
+        V, F, rows = shapes[name]
+        W, G, whole_rows = shapes[name.split("-")[0]]
+        assert REMOVE_RANGE[0] <= share <= REMOVE_RANGE[1]
+        assert share == pytest.approx(1 - face_areas(V, F).sum() / face_areas(W, G).sum())
+        assert face_areas(W, G).sum() == pytest.approx(1.0)  # the whole at unit area, the part at its scale
+        kept = rows >= 0
+        assert 0.3 < kept.mean() < 0.85
+        # a kept template point is at the same position as on the whole shape
+        assert np.allclose(V[rows[kept]], W[whole_rows[kept]])
+        assert len(boundary_edges(F)) > 0
+        validate_mesh(V, F, name)  # a cut's boundary is accepted
+
+
+def test_bases_on_a_cut_are_orthonormal_in_its_mass(folder):
+    S = load_shape(folder / "pose0-cut.off", scale="file", warn=False)
+    whole = load_shape(folder / "pose0.off", scale="file", warn=False)
+    assert S.mass.sum() == pytest.approx(1 - 0.4713, abs=1e-3) and whole.mass.sum() == pytest.approx(1.0)
+    assert load_shape(folder / "pose0-cut.off", warn=False).mass.sum() == pytest.approx(1.0)  # unit area by default
+    for kind, params in (("pcgau", {"q": Q}), ("lb", {})):
+        Phi = pipeline.basis(S, kind, k=30, **params)
+        assert orthonormality_error(Phi, S.mass) < 1e-8
+
+
+def test_pairs_stay_within_a_class():
+    pairs = partial_pairs(["dog0", "dog1", "cat0", "cat1", "cat2"])
+    assert ("dog1", "dog0-cut") in pairs["full"] and ("cat0", "cat2-holes") in pairs["full"]
+    assert ("dog0-cut", "dog1-holes") in pairs["partial"]
+    assert all(a.rstrip("-cutholes")[:3] == b[:3] for case in pairs.values() for a, b in case)
+    assert len(pairs["full"]) == len(pairs["partial"]) == 10
+
+
+def test_slanted_sizes_follow_the_area_ratio():
+    assert slanted_size(60, 0.5) == (30, 60) and slanted_size(60, 2.0) == (60, 30) and slanted_size(60, 1) == (60, 60)
+    path = slanted_path((10, 20), (30, 60))
+    assert path[-1] == (30, 60) and len(path) == 40
+    assert all(0 <= b[0] - a[0] <= 1 and b[1] - a[1] == 1 for a, b in zip([(10, 20)] + path, path))
+
+
+def test_partial_method_beats_the_square_methods_on_a_synthetic_cut(folder):
+    M = load_shape(folder / "pose1.off", scale="file", warn=False)
+    N = load_shape(folder / "pose0-cut.off", scale="file", warn=False)
+    corr = Correspondence.from_vts(folder / "pose1.vts", folder / "pose0-cut.vts", M.n, N.n)
+    lm = landmark_pairs({"fps": 6}, corr, M, N)
+    for kind, params in (("pcgau", {"q": Q}), ("lb", {})):
+        PM, PN = pipeline.basis(M, kind, k=30, **params), pipeline.basis(N, kind, k=30, **params)
+        age = {}
+        for m in ("no17", "partial"):
+            C, p2p = pipeline.match(M, N, PM, PN, m, corr=corr, landmarks=lm, k=30, k0=10, n_lb=50)
+            age[m] = pipeline.evaluate(M, p2p, corr)[1]
+        rows = slanted_size(30, N.mass.sum() / M.mass.sum())[0]
+        print(kind, age)
+        assert not C[rows:].any() and C[:rows].any()  # the slanted block only
+        assert age["partial"] < age["no17"]
+
+
+def test_write_partial_dataset_writes_meshes_ground_truth_and_pairs(tmp_path, parts):
+    shapes, _ = parts
+    whole = {n: shapes[n] for n in ("pose0", "pose1")}
+    names = write_partial_dataset(tmp_path, whole, seed=1)
+    assert len(names) == 6 and (tmp_path / "pairs_all.txt").read_text().count("\n") == 8
+    rows = read_vts(tmp_path / "pose1-holes.vts")
+    assert (rows == MISSING).any() and len(rows) == len(shapes["pose1"][2])
