@@ -289,8 +289,7 @@ def table2(rows, bases=None):
         pairs = sorted(set.intersection(*(set(v) for v in per.values())))
         row = _with_params(dict(zip(("dataset", "method", "k"), key)), params, bases)
         row["pairs"] = len(pairs)
-        if partial:
-            row["coverage"] = mean([per_row[reference][p].get("coverage") or 1.0 for p in pairs])
+        row["coverage"] = mean([per_row[reference][p].get("coverage") or 1.0 for p in pairs]) if partial else None
         for b in bases:
             row[f"age_{b}"] = mean([per[b][p] for p in pairs])
         for b, stat, column in _re_columns(bases):
