@@ -262,3 +262,13 @@ def test_three_bases_one_column_group_each_against_the_reference():
             0.7,
             2.0,
         )
+
+
+def test_table2_shows_the_coverage_beside_the_error_for_partial_pairs():
+    whole = [dict(r, coverage=1.0) for r in records()]
+    assert not tables.has_partial(whole) and "coverage" not in tables.table2(whole)[0]
+    part = [dict(r, coverage=0.5 if r["source"] in "ab" else 1.0) for r in records()]
+    columns = tables.table2_columns(BASES, partial=True)
+    assert tables.has_partial(part) and columns[7:10] == ("pairs", "coverage", "age_pcgau")
+    row = [r for r in tables.table2(part) if r["sigma"] == 0.05][0]
+    assert tuple(row) == columns and math.isclose(row["coverage"], (2 * 0.5 + 4 * 1.0) / 6)
