@@ -27,13 +27,11 @@ def _shared(inp, f, ref, dis, errs):
     from .. import plots
 
     first = next(iter(dis.values()))
-    if "shapes" in inp:
-        dis_maps, err_maps = _shared_with_strays(inp, f, ref, dis, errs)
+    files = [read_vts(p) for p in as_list(inp["templates"])] if f["correspondence"] == "vts" else None
+    if "shapes" in inp or (files is not None and any((r < 0).any() for r in files)):  # strays, partial shapes
+        dis_maps, err_maps = _shared_with_strays(inp, f, ref, dis, errs, files)
     else:
-        # rows[i][r]: the vertex of template point r on shape i
-        rows = [read_vts(p) for p in as_list(inp["templates"])] if f["correspondence"] == "vts" else [
-            np.arange(len(d)) for d in first
-        ]  # fmt: skip
+        rows = files or [np.arange(len(d)) for d in first]  # rows[i][r]: the vertex of template point r on shape i
         dis_maps = {b: plots.template_to_vertices(plots.template_mean(v, rows), rows[0], ref.V) for b, v in dis.items()}
         err_maps = {
             b: plots.template_to_vertices(np.mean([d["error"] for d in v], axis=0), rows[0], ref.V)
@@ -44,16 +42,16 @@ def _shared(inp, f, ref, dis, errs):
     return dis_maps, err_maps, (ref.V, ref.F, f["up"], f.get("depth")), where
 
 
-def _shared_with_strays(inp, f, ref, dis, errs):
-    """:func:`_shared`'s maps when some shapes lost stray pieces: each template point (a ``.vts``
-    row, or a vertex of the files for identity) averaged over the shapes and pairs that kept it."""
+def _shared_with_strays(inp, f, ref, dis, errs, files):
+    """:func:`_shared`'s maps when some shapes lost stray pieces or are partial (``.vts`` rows
+    ``files``, -1 for a template point not on the shape; None for identity): each template point
+    averaged over the shapes and pairs that have it."""
     from .. import plots
 
-    own = [read_shape(p).from_file() for p in as_list(inp["shapes"])]  # file id -> shape id, -1 dropped
-    files = [read_vts(p) for p in as_list(inp["templates"])] if f["correspondence"] == "vts" else [
-        np.arange(len(o)) for o in own
-    ]  # fmt: skip
-    rows = [o[r] for o, r in zip(own, files)]  # rows[i][r]: the vertex of template point r on shape i, or -1
+    own = [read_shape(p).from_file() for p in as_list(inp["shapes"])] if "shapes" in inp else None  # -1: dropped
+    files = files if files is not None else [np.arange(len(o)) for o in own]
+    # rows[i][r]: the vertex of template point r on shape i, or -1
+    rows = files if own is None else [np.where(r >= 0, o[np.maximum(r, 0)], -1) for o, r in zip(own, files)]
     R, ok = len(rows[0]), rows[0] >= 0
 
     def at(values, r):
