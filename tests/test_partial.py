@@ -16,7 +16,14 @@ from pcgau.geometry.mesh import boundary_edges, face_areas, validate_mesh
 from pcgau.geometry.shape import load_shape
 from pcgau.matching.partial import slanted_path, slanted_size
 from pcgau.synthetic import write_off
-from pcgau.synthetic.partial import REMOVE_RANGE, make_partial_dataset, partial_pairs, write_partial_dataset
+from pcgau.synthetic.partial import (
+    KINDS,
+    MIN_OVERLAP,
+    REMOVE_RANGE,
+    make_partial_dataset,
+    partial_pairs,
+    write_partial_dataset,
+)
 
 Q = 200  # Gaussians of PC-GAU on parts of about 500 vertices
 
@@ -118,12 +125,22 @@ def test_bases_on_a_cut_are_orthonormal_in_its_mass(folder):
         assert orthonormality_error(Phi, S.mass) < 1e-8
 
 
-def test_pairs_stay_within_a_class():
-    pairs = partial_pairs(["dog0", "dog1", "cat0", "cat1", "cat2"])
+def test_pairs_stay_within_a_class_and_overlap():
+    names = ["dog0", "dog1", "cat0", "cat1", "cat2"]
+    R = np.arange(100)
+    rows = {
+        f"{n}-{k}": np.where(R < 60, R, -1) if k == "cut" else np.where(R >= 30, R, -1) for n in names for k in KINDS
+    }
+    rows["cat1-holes"] = np.where(R >= 90, R, -1)  # 10 points: it shares too few with a cut (and a cut with it)
+    pairs = partial_pairs(names, rows)
     assert ("dog1", "dog0-cut") in pairs["full"] and ("cat0", "cat2-holes") in pairs["full"]
-    assert ("dog0-cut", "dog1-holes") in pairs["partial"]
-    assert all(a.rstrip("-cutholes")[:3] == b[:3] for case in pairs.values() for a, b in case)
-    assert len(pairs["full"]) == len(pairs["partial"]) == 10
+    assert len(pairs["full"]) == 10 and all(a[:3] == b[:3] for case in pairs.values() for a, b in case)
+    # a cut has 30 of a hole's 70 points (43%): the next cut instead; a hole has 30 of a cut's 60 (50%)
+    assert ("dog0-cut", "dog1-cut") in pairs["partial"] and ("dog0-holes", "dog1-cut") in pairs["partial"]
+    assert len(pairs["partial"]) == 9 and "cat1-holes" not in [a for a, _ in pairs["partial"]]
+    for a, b in pairs["partial"]:
+        on_b = rows[b] >= 0
+        assert np.mean(rows[a][on_b] >= 0) >= MIN_OVERLAP
 
 
 def test_slanted_sizes_follow_the_area_ratio():

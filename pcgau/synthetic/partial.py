@@ -133,21 +133,38 @@ def partial_shapes(whole, seed=0, kinds=KINDS):
     return out, removed
 
 
-def partial_pairs(names, kinds=KINDS):
-    """The pairs of a partial dataset of ``names`` (whole shapes, in order): ``{"full": [(whole,
-    part), ...], "partial": [(part, part), ...]}``; partial-to-full pairs match each part of a
-    shape with the next shape's whole of its class (source whole, target part); partial-to-partial
-    pairs each part with the next shape's part of the other kind (of the same kind for one kind).
-    A shape's class is its name without the trailing digits (TOSCA's ``michael3``: ``michael``;
-    the ``.vts`` rows of TOSCA_r correspond only within a class)."""
-    names = list(names)
+#: a partial-to-partial pair needs this share of the target's template points on the source too
+MIN_OVERLAP = 0.5
+
+
+def _overlap(rows_a, rows_b):
+    """The share of the template points on part b that are on part a too."""
+    on_b = rows_b != MISSING
+    return float(np.mean(rows_a[on_b] != MISSING))
+
+
+def partial_pairs(names, rows, kinds=KINDS):
+    """The pairs of a partial dataset of ``names`` (whole shapes, in order) and the template rows
+    of every part (``rows``: ``{part: (R,) with -1}``): ``{"full": [(whole, part), ...],
+    "partial": [(part, part), ...]}``. Partial-to-full: each part of a shape with the next
+    shape's whole of its class (source whole, target part). Partial-to-partial: each part with
+    the first part of the following shapes of its class (the other kind first) that shares at
+    least :data:`MIN_OVERLAP` of its template points (two parts that barely overlap have no map
+    to find). A shape's class is its name without the trailing digits (TOSCA's ``michael3``:
+    ``michael``; the ``.vts`` rows of TOSCA_r correspond only within a class)."""
     groups = {}
     for a in names:
         groups.setdefault(re.sub(r"\d+$", "", a), []).append(a)
-    nxt = {a: g[(i + 1) % len(g)] for g in groups.values() for i, a in enumerate(g)}
-    other = {k: kinds[(i + 1) % len(kinds)] for i, k in enumerate(kinds)}
-    full = [(nxt[a], f"{a}-{k}") for a in names for k in kinds]
-    part = [(f"{a}-{k}", f"{nxt[a]}-{other[k]}") for a in names for k in kinds]
+    after = {a: g[i + 1 :] + g[:i] for g in groups.values() for i, a in enumerate(g)}
+    full = [(after[a][0] if after[a] else a, f"{a}-{k}") for a in names for k in kinds]
+    part = []
+    for a in names:
+        for i, k in enumerate(kinds):
+            order = [f"{b}-{kk}" for b in after[a] for kk in kinds[i + 1 :] + kinds[: i + 1]]
+            src = f"{a}-{k}"
+            found = next((t for t in order if _overlap(rows[src], rows[t]) >= MIN_OVERLAP), None)
+            if found:
+                part.append((src, found))
     return {"full": full, "partial": part}
 
 
@@ -163,7 +180,7 @@ def write_partial_dataset(folder, whole, seed=0, kinds=KINDS):
     for name, (V, F, rows) in shapes.items():
         write_off(os.path.join(folder, name + ".off"), V, F)
         write_vts_partial(os.path.join(folder, name + ".vts"), rows)
-    cases = partial_pairs(list(whole), kinds)
+    cases = partial_pairs(list(whole), {n: r for n, (_, _, r) in shapes.items()}, kinds)
     for case, pairs in dict(cases, all=cases["full"] + cases["partial"]).items():
         with open(os.path.join(folder, f"pairs_{case}.txt"), "w", newline="\n") as fh:
             fh.write("".join(f"{a}\t{b}\n" for a, b in pairs))
