@@ -174,3 +174,17 @@ def test_write_partial_dataset_writes_meshes_ground_truth_and_pairs(tmp_path, pa
     assert len(names) == 6 and (tmp_path / "pairs_all.txt").read_text().count("\n") == 8
     rows = read_vts(tmp_path / "pose1-holes.vts")
     assert (rows == MISSING).any() and len(rows) == len(shapes["pose1"][2])
+
+
+def test_the_workflow_plans_a_partial_dataset_at_its_files_scale(folder):
+    from harness import merged
+    from pcgau import workflow as wfc
+
+    ds = {"meshes": str(folder / "*.off"), "correspondence": "vts", "scale": "file", "methods": ["gt", "partial"]}
+    ds["pairs"] = [["pose1", "pose0-cut"], ["pose0-cut", "pose1-holes"]]
+    config = {"bases": {"pcgau": {"q": Q}}, "k": 30, "datasets": {"synthetic": {"enabled": False}, "p": ds}}
+    plan = wfc.make_plan(merged(config))
+    assert plan.datasets["p"].scale == "file" and plan.datasets["p"].methods == ["gt", "partial"]
+    with pytest.raises(wfc.ConfigError) as exc:
+        wfc.make_plan(merged(dict(config, datasets={"synthetic": {"enabled": False}, "p": dict(ds, scale="x")})))
+    assert "datasets.p.scale" in str(exc.value) and "\n" not in str(exc.value)

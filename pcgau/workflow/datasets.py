@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 from .. import registry
 from ..errors import InputError
+from ..geometry.shape import SCALES
 from .config import CORRESPONDENCES, ConfigError, check_dataset_name, check_mesh_names
 from .groundtruth import check_correspondence
 from .paths import PATHS
@@ -135,6 +136,8 @@ def parse_dataset(name, entry, methods, cache, collect=False):
         dropped = {s: cache.dropped(meshes[s]) for s in n if cache.dropped(meshes[s])}
     if corr not in CORRESPONDENCES:
         raise ConfigError(f"{key}.correspondence", f"unknown {corr!r}; choose one of {', '.join(CORRESPONDENCES)}")
+    if entry.get("scale", SCALES[0]) not in SCALES:
+        raise ConfigError(f"{key}.scale", f"unknown {entry['scale']!r}; choose one of {', '.join(SCALES)}")
     shapes = sorted(meshes)
     if len(shapes) < 2:
         raise ConfigError(key, f"needs at least two shapes to match, found {len(shapes)}")
@@ -155,7 +158,7 @@ def parse_dataset(name, entry, methods, cache, collect=False):
         pair_spec=entry.get("pairs", "all"),
         pattern=entry.get("meshes"),
         symmetry=None if entry.get("symmetry") is None else user_path(f"{key}.symmetry", entry["symmetry"]),
-        scale=entry.get("scale", "unit_area"),
+        scale=entry.get("scale", SCALES[0]),
     )
     check_correspondence(key, ds, entry, cache)
     ds.methods = _methods(key, ds, list(entry.get("methods", methods)))

@@ -1,0 +1,67 @@
+"""The tables of docs/partial.md from a run of config/benchmarks/partial.yaml.
+
+    PCGAU_PARTIAL=/your/folder snakemake -c2 --configfile config/benchmarks/partial.yaml
+    python benchmarks/partial.py results/runs/partial/tables/pairs.csv
+
+Splits each dataset's pairs into its two cases by the source's name (a part's name holds ``-``:
+``tr_reg_080-cut``): partial-to-full (source whole, target a part of another shape) and
+partial-to-partial; prints per case and method the AGE of PC-GAU and LB (x1e-3, on the source
+at the whole's unit area): mean, median and worst pair, the mean relative error of PC-GAU
+against LB, the pairs where PC-GAU is better, and the mean coverage.
+"""
+
+import argparse
+import csv
+import statistics
+from collections import defaultdict
+
+BASES = ("pcgau", "lb")
+METHODS = ("gt", "no17", "zoomout", "partial")
+
+
+def read(path):
+    """``{(dataset, case, method): {basis: {(source, target): (age, coverage)}}}``."""
+    out = defaultdict(lambda: defaultdict(dict))
+    with open(path) as fh:
+        for r in csv.DictReader(fh):
+            if not r["age"]:
+                continue
+            case = "partial-to-partial" if "-" in r["source"] else "partial-to-full"
+            cov = float(r["coverage"]) if r.get("coverage") else 1.0
+            out[(r["dataset"], case, r["method"])][r["basis"]][(r["source"], r["target"])] = (float(r["age"]), cov)
+    return out
+
+
+def row(method, per):
+    """One Markdown row: the pairs both bases matched."""
+    pairs = sorted(set(per["pcgau"]) & set(per["lb"]))
+    age = {b: [per[b][p][0] * 1e3 for p in pairs] for b in BASES}
+    re = [(a - b) / b for a, b in zip(age["pcgau"], age["lb"]) if b > 0]
+    stats = [f"{f(age[b]):.1f}" for f in (statistics.mean, statistics.median, max) for b in BASES]
+    better = sum(a < b for a, b in zip(age["pcgau"], age["lb"]))
+    cov = statistics.mean(per["lb"][p][1] for p in pairs)
+    return (
+        f"| {method} | {len(pairs)} | {cov:.2f} | "
+        + " | ".join(stats)
+        + f" | {100 * statistics.mean(re):+.1f}% | {better} |"
+    )
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("pairs_csv")
+    args = p.parse_args(argv)
+    data = read(args.pairs_csv)
+    head = (
+        "| method | pairs | coverage | mean PC-GAU | mean LB | median PC-GAU | median LB | worst PC-GAU | worst LB "
+        "| MRE | PC-GAU better |\n|---|---|---|---|---|---|---|---|---|---|---|"
+    )
+    for dataset, case in sorted({k[:2] for k in data}):
+        print(f"\n**{dataset}, {case}** (AGE x1e-3)\n\n{head}")
+        for m in METHODS:
+            if (dataset, case, m) in data:
+                print(row(m, data[(dataset, case, m)]))
+
+
+if __name__ == "__main__":
+    main()
