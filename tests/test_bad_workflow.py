@@ -316,12 +316,13 @@ def test_good_user_config_makes_a_plan(user_meshes):
             "vts",
             ("s2.vts", np.r_[np.arange(1, 100), 501]),
             "config datasets.mine.correspondence: {d}/s2.vts: vts indices must be "
-            "1-based vertex ids in 1..500 (found 1..501)",
+            "1-based vertex ids in 1..500, or 0 for a template point not on the shape (found 1..501)",
         ),
         (
             "vts",
-            ("s0.vts", np.r_[0, np.arange(1, 100)]),
-            "{d}/s0.vts: vts indices must be 1-based vertex ids in 1..500 (found 0..99)",
+            ("s0.vts", np.r_[-1, np.arange(1, 100)]),  # 0: a template point not on the shape (partial)
+            "{d}/s0.vts: vts indices must be 1-based vertex ids in 1..500, or 0 for a template point not on the "
+            "shape (found -1..99)",
         ),
         (
             "map",
@@ -333,11 +334,11 @@ def test_good_user_config_makes_a_plan(user_meshes):
             "map",
             ("s2_s1.map", np.r_[np.arange(N_VERTS - 1), N_VERTS]),
             "config datasets.mine.maps: {d}/s2_s1.map: map indices must be "
-            "0-based source vertex ids in 0..499 (found 0..500)",
+            "0-based source vertex ids in 0..499, or -1 for no counterpart (found 0..500)",
         ),
         (
             "map",
-            ("s1_s0.map", np.r_[-1, np.arange(N_VERTS - 1)]),
+            ("s1_s0.map", np.r_[-2, np.arange(N_VERTS - 1)]),  # -1: no counterpart (partial)
             "{d}/s1_s0.map: map indices must be 0-based source vertex ids",
         ),
     ],
@@ -438,7 +439,7 @@ def test_bad_parameters_stop_the_plan(user_meshes, change, message):
         (
             {"bases": {"pcgau": {"sigma": 0.05}}, "colour": 1},  # nothing near: the keys allowed there
             "config (top level): Additional properties are not allowed ('colour' was unexpected); the keys here are "
-            "datasets, bases, reference, run, k, methods, evaluation, figures, no17, zoomout, metrics",
+            "datasets, bases, reference, run, k, methods, evaluation, figures, no17, zoomout, partial, metrics",
         ),
         ({"no17": {"icp": "five"}}, "config no17.icp: 'five' is not of type 'integer'"),
         ({"zoomout": {"upsample": "pcgau"}}, "config zoomout.upsample: 'pcgau' is not one of ['own', 'lb', 'auto']"),

@@ -545,6 +545,7 @@ def test_csv_round_trip(tmp_path):
             "age_sym": 0.5,  # a dataset with symmetry: (its mirrored flag a boolean)
             "age_up_to_sym": 0.25,
             "mirrored": False,
+            "coverage": 1.0,
             "k": 20,
             "q": None,
             "sigma": None,
