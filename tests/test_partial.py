@@ -188,3 +188,19 @@ def test_the_workflow_plans_a_partial_dataset_at_its_files_scale(folder):
     with pytest.raises(wfc.ConfigError) as exc:
         wfc.make_plan(merged(dict(config, datasets={"synthetic": {"enabled": False}, "p": dict(ds, scale="x")})))
     assert "datasets.p.scale" in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_gt_on_two_overlapping_parts_is_fitted_on_the_source(folder):
+    from pcgau.matching import fmaps
+    from pcgau.matching.p2p import p2p_from_fmap
+
+    M = load_shape(folder / "pose0-cut.off", scale="file", warn=False)
+    N = load_shape(folder / "pose1-holes.off", scale="file", warn=False)
+    corr = Correspondence.from_vts(folder / "pose0-cut.vts", folder / "pose1-holes.vts", M.n, N.n)
+    assert corr.partial and corr.coverage < 0.9
+    PM, PN = pipeline.basis(M, "lb", k=30), pipeline.basis(N, "lb", k=30)
+    C, p2p = pipeline.match(M, N, PM, PN, "gt", corr=corr, k=30)
+    assert np.allclose(C, fmaps.fmap_from_pairs_on_source(corr.corr_M, corr.corr_N, PM, PN))
+    target_side = p2p_from_fmap(fmaps.fmap_from_pairs(corr.corr_M, corr.corr_N, PM, PN), PM, PN)
+    print(pipeline.evaluate(M, p2p, corr)[1], pipeline.evaluate(M, target_side, corr)[1])
+    assert pipeline.evaluate(M, p2p, corr)[1] < pipeline.evaluate(M, target_side, corr)[1]

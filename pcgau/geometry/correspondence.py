@@ -136,6 +136,11 @@ class Correspondence:
         return cls(ids[has], has, "map", target_points=None if len(has) == len(ids) else len(ids))
 
     @property
+    def partial(self):
+        """Whether the ground truth has points without counterpart (a map's -1, a ``.vts``'s 0)."""
+        return self.target_points is not None
+
+    @property
     def coverage(self):
         """The share of the target's ground-truth points that have a counterpart on the source: 1
         but for partial ground truth (a map's entries but the -1 ones; the ``.vts`` rows on the

@@ -24,6 +24,18 @@ def fmap_from_pairs(idx_M, idx_N, Phi_M, Phi_N):
     return C
 
 
+def fmap_from_pairs_on_source(idx_M, idx_N, Phi_M, Phi_N):
+    """C from sparse corresponding pairs fitted on the source side, for partial ground truth:
+    ``min_C || Phi_M[idx_M] C.T - Phi_N[idx_N] ||_F``, the transferred embeddings that
+    :func:`~pcgau.matching.p2p.p2p_from_fmap` compares with the target's. When the pairs cover
+    only part of N (two parts that overlap), ``Phi_N[idx_N]`` is ill-conditioned and
+    :func:`fmap_from_pairs` amplifies what the overlap does not determine (AGE 0.87 against 0.012
+    on a FAUST_r partial-to-partial pair, docs/partial.md). Needs at least k_M pairs. Returns (k_N, k_M).
+    """
+    Ct, *_ = np.linalg.lstsq(Phi_M[np.asarray(idx_M)], Phi_N[np.asarray(idx_N)], rcond=None)
+    return Ct.T
+
+
 def icp_refine(C, Phi_M, Phi_N, n_iter=5):
     """Orthogonal ICP refinement of C (Ovsjanikov et al. 2012): alternate the point-wise map
     and the orthogonal C that best aligns ``Phi_M[p2p] C.T`` with ``Phi_N``."""

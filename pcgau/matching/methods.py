@@ -35,7 +35,9 @@ from .p2p import fmap_from_p2p, p2p_from_fmap
 
 
 def run_gt(M, N, PM, PN, k, corr, landmarks=(), descriptors=None, alt=None):
-    """Method ``gt``: C from the ground-truth correspondence, then its point-wise map."""
+    """Method ``gt``: C from the ground-truth correspondence, then its point-wise map. Partial
+    ground truth (a map's -1, a ``.vts``'s 0) is fitted on the source side
+    (:func:`~pcgau.matching.fmaps.fmap_from_pairs_on_source`)."""
     if corr is None:
         raise InputError("gt", "the ground-truth method needs a correspondence")
     if corr.full and len(corr.corr_N) == N.n:
@@ -43,7 +45,8 @@ def run_gt(M, N, PM, PN, k, corr, landmarks=(), descriptors=None, alt=None):
     else:
         if len(corr.corr_N) < k:
             raise InputError("correspondence", f"{len(corr.corr_N)} corresponding points are fewer than k={k}")
-        C = fmaps.fmap_from_pairs(corr.corr_M, corr.corr_N, PM, PN)
+        fit = fmaps.fmap_from_pairs_on_source if corr.partial else fmaps.fmap_from_pairs
+        C = fit(corr.corr_M, corr.corr_N, PM, PN)
     return C, p2p_from_fmap(C, PM, PN)
 
 
