@@ -2,6 +2,7 @@
 
     PCGAU_PARTIAL=/your/folder snakemake -c2 --configfile config/benchmarks/partial.yaml
     python benchmarks/partial.py results/runs/partial/tables/pairs.csv
+    python benchmarks/partial.py results/runs/partial      # the pair metrics, before the tables job
 
 Splits each dataset's pairs into its two cases by the source's name (a part's name holds ``-``:
 ``tr_reg_080-cut``): partial-to-full (source whole, target a part of another shape) and
@@ -12,6 +13,8 @@ against LB, the pairs where PC-GAU is better, and the mean coverage.
 
 import argparse
 import csv
+import glob
+import os
 import statistics
 from collections import defaultdict
 
@@ -19,16 +22,24 @@ BASES = ("pcgau", "lb")
 METHODS = ("gt", "no17", "zoomout", "partial")
 
 
+def records(path):
+    """The pair rows of ``pairs.csv``, or of the pair-metric artifacts under a run's folder."""
+    if path.endswith(".csv"):
+        with open(path) as fh:
+            return [r for r in csv.DictReader(fh) if r["age"]]
+    from pcgau.io.store import read_artifact
+
+    found = glob.glob(os.path.join(path, "*", "metrics", "pairs", "*", "*.h5"))
+    return [read_artifact(p)[1] for p in sorted(found)]
+
+
 def read(path):
     """``{(dataset, case, method): {basis: {(source, target): (age, coverage)}}}``."""
     out = defaultdict(lambda: defaultdict(dict))
-    with open(path) as fh:
-        for r in csv.DictReader(fh):
-            if not r["age"]:
-                continue
-            case = "partial-to-partial" if "-" in r["source"] else "partial-to-full"
-            cov = float(r["coverage"]) if r.get("coverage") else 1.0
-            out[(r["dataset"], case, r["method"])][r["basis"]][(r["source"], r["target"])] = (float(r["age"]), cov)
+    for r in records(path):
+        case = "partial-to-partial" if "-" in r["source"] else "partial-to-full"
+        cov = float(r["coverage"]) if r.get("coverage") not in (None, "") else 1.0
+        out[(r["dataset"], case, r["method"])][r["basis"]][(r["source"], r["target"])] = (float(r["age"]), cov)
     return out
 
 
