@@ -42,8 +42,8 @@ def collect(run, dataset, method, k):
             S = read_shape(os.path.join("results", dataset, "shapes", f"{target}.h5"))
             shapes[target] = to_boundary(S)
         for b in BASES:
-            path = os.path.join(folder, f"{b}_{method}_k{k}.h5")
-            if os.path.isfile(path):
+            # a basis's setting names its file: lb_<method>_k60.h5, pcgau_q1000_s0.05_n1_<method>_k60.h5
+            for path in sorted(glob.glob(os.path.join(folder, f"{b}_*{method}_k{k}.h5")))[:1]:
                 data = read_artifact(path, required=("error", "corr_N"))[0]
                 out[case][b].append((shapes[target][data["corr_N"]], data["error"]))
     return out
