@@ -214,6 +214,15 @@ def _largest_option(p):
         f"other components with at most {100 * STRAY_MAX_SHARE:g}%% of the vertices and of the area, are "
         "dropped with a warning, and larger ones are an error)",
     )
+    p.add_argument(
+        "--keep-scale",
+        dest="mesh_scale",
+        action="store_const",
+        const="file",
+        default="unit_area",
+        help="keep each mesh's scale instead of scaling it to unit area (partial shapes written at the scale of "
+        "the shape they were cut from, pcgau.synthetic.partial; the partial method reads their area ratio)",
+    )
 
 
 def _shown_values(values):

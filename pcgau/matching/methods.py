@@ -35,15 +35,18 @@ from .p2p import fmap_from_p2p, p2p_from_fmap
 
 
 def run_gt(M, N, PM, PN, k, corr, landmarks=(), descriptors=None, alt=None):
-    """Method ``gt``: C from the ground-truth correspondence, then its point-wise map."""
+    """Method ``gt``: C from the ground-truth correspondence, then its point-wise map. Partial
+    ground truth (a map's -1, a ``.vts``'s 0) is fitted on the source side
+    (:func:`~pcgau.matching.fmaps.fmap_from_pairs_on_source`)."""
     if corr is None:
         raise InputError("gt", "the ground-truth method needs a correspondence")
-    if corr.full:
+    if corr.full and len(corr.corr_N) == N.n:
         C = fmap_from_p2p(corr.corr_M, PM, PN, N.mass)
     else:
         if len(corr.corr_N) < k:
             raise InputError("correspondence", f"{len(corr.corr_N)} corresponding points are fewer than k={k}")
-        C = fmaps.fmap_from_pairs(corr.corr_M, corr.corr_N, PM, PN)
+        fit = fmaps.fmap_from_pairs_on_source if corr.partial else fmaps.fmap_from_pairs
+        C = fit(corr.corr_M, corr.corr_N, PM, PN)
     return C, p2p_from_fmap(C, PM, PN)
 
 
@@ -248,6 +251,7 @@ FIXED_ITERS = Param(
     ("no17", "fixed_iters"),
     check=lambda v: None if v >= 0 else f"must be >= 0, got {v}",
 )
+K0 = Param("k0", _D["k0"], "size of the initial NO17 map", ("zoomout", "k0"), check=positive_int)
 
 register(Method("gt", "GT", run_gt, needs_gt=True))
 register(Method("no17", "NO17", run_no17, params=(ICP, N_LB, ORIENT, FIXED_ITERS), needs_descriptors=True))
@@ -259,7 +263,7 @@ register(
         needs_descriptors=True,
         run_sizes=run_zoomout_sizes,
         params=(
-            Param("k0", _D["k0"], "size of the initial NO17 map", ("zoomout", "k0"), check=positive_int),
+            K0,
             ICP,
             N_LB,
             ORIENT,
