@@ -47,10 +47,11 @@ def benchmark_pairs(data, ds, per_class=4, limit=0):
 
 
 class Shapes:
-    """Each shape loaded once, with its PC-GAU basis (k=60, the defaults) and 200 LB eigenpairs cached."""
+    """Each shape loaded once, with its PC-GAU basis (k=60, the defaults; its Gaussians from the
+    ``geodesics`` backend) and 200 LB eigenpairs cached."""
 
-    def __init__(self, data, cache):
-        self.data, self.cache, self.loaded = data, cache, {}
+    def __init__(self, data, cache, geodesics="edges"):
+        self.data, self.cache, self.geodesics, self.loaded = data, cache, geodesics, {}
         os.makedirs(cache, exist_ok=True)
 
     def get(self, ds, name):
@@ -59,12 +60,13 @@ class Shapes:
 
         if (ds, name) not in self.loaded:
             S = load_shape(os.path.join(self.data, ds, f"{name}.off"), warn=False)
-            path = os.path.join(self.cache, f"{ds}_{name}.npz")
+            tag = "" if self.geodesics == "edges" else f"_{self.geodesics}"
+            path = os.path.join(self.cache, f"{ds}_{name}{tag}.npz")
             if os.path.exists(path):
                 z = np.load(path)
                 P, evals, evecs = z["P"], z["evals"], z["evecs"]
             else:
-                P = basis(S, "pcgau", 60)
+                P = basis(S, "pcgau", 60, geodesics=self.geodesics)
                 evals, evecs = S.lb(200)
                 np.savez(path, P=P, evals=evals, evecs=evecs)
             S.set_lb(evals, evecs)
@@ -147,10 +149,10 @@ def run(args):
     if os.path.exists(args.out):
         with open(args.out) as fh:
             done = {(r["ds"], r["a"], r["b"], r["seed"]) for r in map(json.loads, fh)}
-    shapes, runner = Shapes(args.data, args.cache), pyfm if args.pyfm else ours
+    shapes, runner = Shapes(args.data, args.cache, args.geodesics), pyfm if args.pyfm else ours
     label = (
         "pyfm" if args.pyfm else (args.preset or "default") + (f" {args.params}" if params and not args.preset else "")
-    )
+    ) + ("" if args.pyfm or args.geodesics == "edges" else f" {args.geodesics}")
     with open(args.out, "a") as out:
         for ds in args.sets:
             for a, b in benchmark_pairs(args.data, ds, limit=args.limit):
@@ -198,6 +200,8 @@ def main():
     ap.add_argument("--seeds", nargs="+", type=int, default=[-1, 1, 2, 3], help="landmark settings (-1: none)")
     ap.add_argument("--preset", default=None, help="a named parameter set of pcgau.pipeline.PRESETS (paper)")
     ap.add_argument("--params", default="{}", help="method parameters as JSON, on top of the preset")
+    ap.add_argument("--geodesics", default="edges", choices=("edges", "heat", "exact"),
+                    help="the distances of PC-GAU's Gaussians (bases.pcgau.geodesics)")  # fmt: skip
     ap.add_argument("--pyfm", action="store_true", help="run pyFM's own pipeline instead of ours")
     ap.add_argument("--limit", type=int, default=0, help="the first N pairs of each set only")
     ap.add_argument("--cache", default=os.path.join("results", "benchmark_cache"), help="per-shape bases")
