@@ -20,6 +20,9 @@ DEFAULTS = {
     "geodesics": "edges",
     # a point cloud's geodesics: shortest paths in its symmetric k-nearest-neighbour graph
     "cloud_neighbours": 10,
+    # the methods a run matches with when none are named (config/config.yaml's `methods`); the
+    # partial method (pcgau.matching.partial) is for partial shapes and is named when wanted
+    "methods": ("gt", "no17", "zoomout"),
     "k0": 20,
     "icp": 5,
     "fixed_iters": 5,

@@ -139,11 +139,12 @@ CONFIG_ERRORS = {
     "vts_length": "config datasets.corr.correspondence: {corr}/c1.vts has 99 rows but {corr}/c0.vts has 100: "
     ".vts files must list the same template points",
     "vts_range": "config datasets.corr.correspondence: {corr}/c1.vts: "
-    "vts indices must be 1-based vertex ids in 1..500 (found 1..501)",
+    "vts indices must be 1-based vertex ids in 1..500, or 0 for a template point not on the shape (found 1..501)",
     "map_length": "config datasets.corr.maps: {corr}/c0_c1.map: "
     "map has 499 entries but the target mesh has 500 vertices (source c0, target c1)",
     "map_range": "config datasets.corr.maps: {corr}/c1_c0.map: "
-    "map indices must be 0-based source vertex ids in 0..499 (found 0..500) (source c1, target c0)",
+    "map indices must be 0-based source vertex ids in 0..499, or -1 for no counterpart (found 0..500) "
+    "(source c1, target c0)",
     "landmarks": "config datasets.corr.landmarks: "
     "vts row 100 out of range: the .vts files have 100 rows (0-based rows 0..99)",
     "symmetry": "config datasets.corr.symmetry: missing {corr}/c0.sym.vts beside {corr}/c0.off",

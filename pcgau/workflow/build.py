@@ -72,9 +72,9 @@ def _bases(config, ks):
 
 
 def _methods(config):
-    """The matching methods of the run (every registered one by default)."""
+    """The matching methods of the run (by default ``DEFAULTS["methods"]``, as config/config.yaml)."""
     known = registry.method_names()
-    methods = list(config.get("methods", list(known)))
+    methods = list(config.get("methods", DEFAULTS["methods"]))
     for m in methods:
         if m not in known:
             raise ConfigError("methods", f"unknown method {m!r}; choose from {', '.join(known)}")
