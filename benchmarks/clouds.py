@@ -21,24 +21,10 @@ import os
 import warnings
 
 import numpy as np
+from standard import release_pairs  # benchmarks/standard.py, beside this script
 
 SETS = ("faust_r", "tosca_r")
 METHODS = ("gt", "no17", "zoomout")
-
-
-def pairs_of(folder, ds, faust, per_class):
-    """The release's test pairs: FAUST_r's first ``faust``; TOSCA_r's first ``per_class`` of each class."""
-    with open(os.path.join(folder, "test_pairs.txt")) as fh:
-        lines = [tuple(line.split()) for line in fh if line.strip()]
-    if ds == "faust_r":
-        return lines[:faust]
-    seen, out = collections.Counter(), []
-    for a, b in lines:
-        cls = a.rstrip("0123456789")
-        if seen[cls] < per_class:
-            out.append((a, b))
-            seen[cls] += 1
-    return out
 
 
 def run_pair(folder, ext, a, b, methods):
@@ -75,7 +61,7 @@ def run(args):
             dst = os.path.join(args.clouds, f"{ds}_keep{args.keep:g}_noise{args.noise:g}")
             if not os.path.isdir(dst):
                 write_clouds(src, dst, args.keep, args.noise, args.seed)
-            for a, b in pairs_of(src, ds, args.faust, args.per_class):
+            for a, b in release_pairs(src, ds, args.faust, args.per_class):
                 for form, folder, ext in (("mesh", src, "off"), ("cloud", dst, "xyz")):
                     if form not in args.forms or (ds, form, a, b) in done:
                         continue

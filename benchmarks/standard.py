@@ -32,18 +32,24 @@ SETS = ("faust_r", "tosca_r")
 
 def benchmark_pairs(data, ds, per_class=4, limit=0):
     """The release's test pairs: the first 20 of FAUST_r's; TOSCA_r's first ``per_class`` of each class."""
-    with open(os.path.join(data, ds, "test_pairs.txt")) as fh:
+    out = release_pairs(os.path.join(data, ds), ds, 20, per_class)
+    return out[:limit] if limit else out
+
+
+def release_pairs(folder, ds, faust, per_class):
+    """The pairs of ``folder``'s ``test_pairs.txt``: the first ``faust`` for FAUST_r; for TOSCA_r
+    the first ``per_class`` of each class."""
+    with open(os.path.join(folder, "test_pairs.txt")) as fh:
         lines = [tuple(line.split()) for line in fh if line.strip()]
     if ds == "faust_r":
-        out = lines[:20]
-    else:
-        seen, out = collections.Counter(), []
-        for a, b in lines:
-            cls = a.rstrip("0123456789")
-            if seen[cls] < per_class:
-                out.append((a, b))
-                seen[cls] += 1
-    return out[:limit] if limit else out
+        return lines[:faust]
+    seen, out = collections.Counter(), []
+    for a, b in lines:
+        cls = a.rstrip("0123456789")
+        if seen[cls] < per_class:
+            out.append((a, b))
+            seen[cls] += 1
+    return out
 
 
 class Shapes:
