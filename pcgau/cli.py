@@ -311,7 +311,7 @@ def summary(args, basis, method, M, N, corr, ages, seconds, basis_params, params
     what was matched and how."""
     result = {
         **ages,
-        "seconds": round(seconds, 3),
+        "seconds": round(seconds, 6),  # microseconds: a GT map in a reused basis can take under a millisecond
         "basis": basis,
         "method": method,
         "k": args.k,
