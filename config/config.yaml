@@ -39,9 +39,12 @@ reference: lb                           # the basis that RE and MRE are computed
 k: 60                                   # basis size; may be a list
 methods: [gt, no17, zoomout]
 
-no17: {n_lb: 200, icp: 5, fixed_iters: 5, orient: 10.0}  # LB eigenpairs for the WKS/heat-kernel
-                                        # descriptors; ICP passes; then fixed-size iterations (C from
-                                        # the point-wise map); orientation term without landmarks
+no17: {n_lb: 200, icp: 5, fixed_iters: 5, orient: 10.0, start: auto}  # LB eigenpairs for the
+                                        # WKS/heat-kernel descriptors; ICP passes; then fixed-size
+                                        # iterations (C from the point-wise map); orientation term
+                                        # without landmarks; start: own (the paper), lb or auto
+                                        # (solved in the basis and in LB; the map that reaches
+                                        # more of the source is kept; docs/benchmarks.md)
 zoomout: {k0: 20, upsample: auto}       # ZoomOut starts from NO17 at k0 atoms; upsample: own (the
                                         # paper), lb or auto (docs/remeshed.md)
 partial: {area_ratio: 0.0}              # the partial method (pcgau/matching/partial.py): slope of its

@@ -95,7 +95,8 @@ def compute_basis(shape, path, kind, k, params):
 
 
 def _alt_basis(name):
-    """The basis of the second path of ``--upsample auto`` for the basis ``name``, or None.
+    """The basis of the second path of ``--upsample auto`` (and of ``--start auto``) for the
+    basis ``name``, or None.
 
     That second path runs NO17 and the upsampling in LB (:data:`LB`), so a basis other than LB
     needs nothing more (None: LB's eigenvectors). For LB itself the LB path is its own path, so
@@ -236,14 +237,14 @@ def cmd_match(args):
     built = Bases(args, (M, N), paths)
     no17_n_lb = values_of(registry.method("no17"), args)["n_lb"]  # for a method without n_lb: the workflow's
     n_lb = {m: params[m].get("n_lb", no17_n_lb) for m in methods if registry.method(m).needs_descriptors}
-    if n_lb or LB in bases or LB in alts.values() or any(p.get("upsample") in ("lb", "auto") for p in params.values()):
+    if n_lb or LB in bases or LB in alts.values() or any(_paths(p) & {LB, "auto"} for p in params.values()):
         built.solve_lb(max([args.k, *n_lb.values()]))
     descriptors = {}
     for b in bases:
         for m in methods:
             t0 = time.perf_counter()
             Phi_M, Phi_N = built(b)
-            alt = built(alts[b]) if alts.get(b) and params[m].get("upsample") == "auto" else None
+            alt = built(alts[b]) if alts.get(b) and "auto" in _paths(params[m]) else None
             if m in n_lb and n_lb[m] not in descriptors:
                 descriptors[n_lb[m]] = descriptors_for(M, N, landmarks, n_lb[m])
             desc = descriptors.get(n_lb.get(m))
@@ -274,22 +275,30 @@ def ages_of(args, M, N, p2p, corr, sym):
 
 def _check_bases(args, bases, params, shapes, paths):
     """Every basis's parameters against both meshes, and those of the second path of ZoomOut's
-    ``--upsample auto`` (:func:`_alt_basis`), before any long computation; ``{basis: alt basis}``."""
+    ``--upsample auto`` and NO17's ``--start auto`` (:func:`_alt_basis`), before any long
+    computation; ``{basis: alt basis}``."""
     for b in bases:
         check_basis_params(b, args.k, values_of(registry.basis(b), args), shapes, paths)
-    if not any(p.get("upsample") == "auto" for p in params.values()):
+    if not any("auto" in _paths(p) for p in params.values()):
         return {}
     alts = {b: _alt_basis(b) for b in bases}
+    asking = [name for name in ("upsample", "start") if any(p.get(name) == "auto" for p in params.values())]
     for alt in set(alts.values()) - {None}:
         try:
             check_basis_params(alt, args.k, values_of(registry.basis(alt), args), shapes, paths)
         except InputError as exc:  # the user asked for another basis: say why this one is built
+            flags = " and ".join(f"--{name} auto" for name in asking)
             raise InputError(
                 exc.what,
-                f"{exc.problem} (ZoomOut's --upsample auto also builds {alt} as the second path; "
-                "give it parameters that fit, or --upsample own)",
+                f"{exc.problem} ({flags} also build{'s' * (len(asking) == 1)} {alt} as the second path; "
+                f"give it parameters that fit, or {' '.join(f'--{name} own' for name in asking)})",
             ) from None
     return alts
+
+
+def _paths(params):
+    """The paths a method's parameters ask for: ZoomOut's ``upsample``, NO17's ``start``."""
+    return {params[name] for name in ("upsample", "start") if name in params}
 
 
 def mirrored_of(path, specs, corr, M, N):

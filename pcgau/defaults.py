@@ -7,9 +7,11 @@ the evaluation, the figures and the workflow's config schema (generated from the
 
 # The paper's parameters: basis size k; PC-GAU's q Gaussians of amplitude sigma (unit area),
 # normalized, centred by Euclidean farthest point sampling; NO17 from 200 LB eigenpairs with 5
-# ICP passes; ZoomOut from NO17 at k0=20. Two defaults are not the paper's (PRESETS["paper"]
-# restores them): NO17 adds 5 fixed-size iterations after its ICP passes, and ZoomOut runs both
-# upsampling paths and keeps the one of lower spectral leak (docs/benchmarks.md measures why).
+# ICP passes; ZoomOut from NO17 at k0=20. Three defaults are not the paper's (PRESETS["paper"]
+# restores them): NO17 adds 5 fixed-size iterations after its ICP passes and runs from two
+# starts (in the basis and in LB), keeping the map that reaches more of the source, and ZoomOut
+# runs both upsampling paths and keeps the one of lower spectral leak (docs/benchmarks.md
+# measures why).
 DEFAULTS = {
     "k": 60,
     "q": 1000,
@@ -26,6 +28,7 @@ DEFAULTS = {
     "k0": 20,
     "icp": 5,
     "fixed_iters": 5,
+    "start": "auto",
     "n_lb": 200,
     "upsample": "auto",
     "final_iters": 10,
@@ -56,9 +59,10 @@ DEFAULTS = {
     "pairs": 6,
 }
 
-PRESETS = {"paper": {"fixed_iters": 0, "upsample": "own"}}
+PRESETS = {"paper": {"fixed_iters": 0, "start": "own", "upsample": "own"}}
 """Named sets of parameters that differ from :data:`DEFAULTS`: ``paper`` is the pipeline of the
-paper (Table 2: NO17 with ICP only, ZoomOut upsampled in the basis itself). The library takes one
+paper (Table 2: NO17 with ICP only, solved in the basis itself; ZoomOut upsampled in the basis
+itself). The library takes one
 as keywords (``match(..., **PRESETS["paper"])``), the command line as ``--preset paper``, the
 workflow as ``--configfile config/presets/paper.yaml``."""
 
@@ -67,8 +71,9 @@ LB = "lb"
 ``upsample: lb`` path runs in it, whatever bases are compared."""
 
 UPSAMPLE = ("own", LB, "auto")
-"""ZoomOut's paths from k0 to k: in the basis itself (the paper), in LB, or both (see
-:func:`pcgau.matching.methods.run_zoomout_sizes`)."""
+"""ZoomOut's paths from k0 to k, and NO17's starts: in the basis itself (the paper), in LB, or
+both (see :func:`pcgau.matching.methods.run_zoomout_sizes` and
+:func:`~pcgau.matching.methods.run_no17`)."""
 
 PLUGINS_ENV = "PCGAU_PLUGINS"
 """The environment variable naming the plug-in modules or files (see :mod:`pcgau.registry`)."""

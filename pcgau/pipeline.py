@@ -14,9 +14,10 @@
 
 Defaults are the paper's: k=60, PC-GAU with q=1000, sigma=0.05 and normalization; NO17 with
 WKS and landmark heat-kernel maps from 200 LB eigenpairs, weights 0.1/1/1e-3, 5 ICP passes;
-ZoomOut from NO17 at k0=20; except two, measured on the standard benchmarks (docs/benchmarks.md):
-NO17 ends with 5 fixed-size iterations (``fixed_iters``) and ZoomOut keeps the better of its two
-upsampling paths (``upsample="auto"``). ``match(..., **PRESETS["paper"])`` is the paper's pipeline.
+ZoomOut from NO17 at k0=20; except three, measured on the standard benchmarks (docs/benchmarks.md):
+NO17 ends with 5 fixed-size iterations (``fixed_iters``) and keeps the better of two starts
+(``start="auto"``), and ZoomOut keeps the better of its two upsampling paths
+(``upsample="auto"``). ``match(..., **PRESETS["paper"])`` is the paper's pipeline.
 """
 
 from . import registry
@@ -81,10 +82,11 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=_D["k"], descri
     landmarks : (lm_M, lm_N) vertex-id pairs used by NO17's heat-kernel descriptors
     descriptors : (desc_M, desc_N) precomputed :func:`~pcgau.matching.descriptors.no17_descriptors`,
         or None to compute them from ``n_lb`` LB eigenpairs and ``landmarks``
-    alt : ZoomOut under ``upsample`` ``lb`` and ``auto``: the (Psi_M, Psi_N) bases of the second
-        path instead of the LB eigenfunctions of both shapes
-    params : the method's parameters (:func:`method_params`): ``icp``, ``n_lb`` (NO17, ZoomOut),
-        ``k0``, ``upsample``, ``final_iters`` (ZoomOut), a plug-in method's own
+    alt : ZoomOut under ``upsample`` ``lb`` and ``auto``, NO17 under ``start`` ``lb`` and ``auto``:
+        the (Psi_M, Psi_N) bases of the second path instead of the LB eigenfunctions of both shapes
+    params : the method's parameters (:func:`method_params`): ``icp``, ``n_lb``, ``orient``,
+        ``fixed_iters`` (NO17, ZoomOut), ``start`` (NO17), ``k0``, ``upsample``, ``final_iters``
+        (ZoomOut), a plug-in method's own
 
     Returns C (k, k), p2p (n_N,) int64.
     """

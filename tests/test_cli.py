@@ -162,14 +162,15 @@ def test_match_without_landmarks_takes_orient_and_gives_the_librarys_map(cli, pa
     from pcgau.geometry.correspondence import Correspondence
 
     fast = ["--basis", "lb", "--method", method, "--k", "20", "--k0", "10", "--n-lb", "40", "--icp", "1"]
-    fast += ["--upsample", "own"] if method == "zoomout" else []  # auto's second path would need PC-GAU's q <= n
+    # auto's second path would need PC-GAU's q <= n
+    fast += ["--upsample", "own"] if method == "zoomout" else ["--start", "own"]
     out = tmp_path / "map.txt"
     code, stdout, _ = cli("match", *pair, *fast, "--orient", "2", "--correspondence", "identity", "identity", "-o", out)
     result = last_json(stdout)
     assert code == 0 and result["orient"] == 2.0 and result["n_landmarks"] == 0
     M, N = load_shape(pair[0]), load_shape(pair[1])
     PM, PN = pipeline.basis(M, "lb", 20), pipeline.basis(N, "lb", 20)
-    params = dict(k=20, n_lb=40, icp=1, **({"k0": 10, "upsample": "own"} if method == "zoomout" else {}))
+    params = dict(k=20, n_lb=40, icp=1, **({"k0": 10, "upsample": "own"} if method == "zoomout" else {"start": "own"}))
     _, p2p = pipeline.match(M, N, PM, PN, method, orient=2.0, **params)
     assert np.array_equal(np.loadtxt(out, dtype=np.int64), p2p)
     assert result["age"] == pytest.approx(pipeline.evaluate(M, p2p, Correspondence.identity(M.n, N.n))[1])
@@ -391,7 +392,7 @@ def test_match_lb_upsampled_auto_takes_its_second_path_in_the_default_basis(cli,
     )  # the second path's parameters are checked up front
     assert code == 2 and "computing" not in stderr
     assert stderr.splitlines()[-1] == (
-        "pcgau: error: k: k=20 exceeds q, the number of Gaussians (10) (ZoomOut's --upsample auto also builds "
+        "pcgau: error: k: k=20 exceeds q, the number of Gaussians (10) (--upsample auto also builds "
         "pcgau as the second path; give it parameters that fit, or --upsample own)"
     )
 

@@ -24,7 +24,7 @@ import numpy as np
 from ..defaults import DEFAULTS as _D
 from ..defaults import LB, UPSAMPLE
 from ..errors import InputError, check_positive_int
-from ..evaluation.metrics import spectral_leak
+from ..evaluation.metrics import map_coverage, spectral_leak
 from ..params import Param, positive_int
 from ..progress import report
 from ..registry import Method, register
@@ -109,12 +109,26 @@ def run_no17(
     n_lb=_D["n_lb"],
     orient=_D["orient"],
     fixed_iters=_D["fixed_iters"],
+    start=_D["start"],
 ):
     """Method ``no17``: Nogneng & Ovsjanikov 2017 at k (see :func:`pcgau.pipeline.match`); without
-    landmarks, with the orientation-preserving term of weight ``orient``."""
+    landmarks, with the orientation-preserving term of weight ``orient``. ``start``: where the
+    optimization runs: ``own``, in PM, PN (the paper); ``lb``, in the LB eigenfunctions of both
+    shapes (or in ``alt``), its point-wise map then refined in PM, PN by ``max(1, fixed_iters)``
+    fixed-size iterations; ``auto``, both, keeping the map that reaches more of M's vertices
+    (:func:`~pcgau.evaluation.metrics.map_coverage`: a map that folds or half-flips a part sends
+    two parts of N onto one of M; no ground truth and no landmark is used; docs/benchmarks.md)."""
     _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
-    C = _no17_at(M, N, PM, PN, k, descriptors, icp, _orient_weight(orient, landmarks), fixed_iters)
-    return C, p2p_from_fmap(C, PM, PN)
+    orient, start = _orient_weight(orient, landmarks), _check_path("start", start)
+    maps = []
+    if start != LB:
+        C = _no17_at(M, N, PM, PN, k, descriptors, icp, orient, fixed_iters)
+        maps.append((C, p2p_from_fmap(C, PM, PN)))
+    if start != "own":
+        AM, AN = (M.lb(k)[1], N.lb(k)[1]) if alt is None else (alt[0][:, :k], alt[1][:, :k])
+        C = _no17_at(M, N, AM, AN, k, descriptors, icp, orient, fixed_iters)
+        maps.append(fmaps.refine_fixed(p2p_from_fmap(C, AM, AN), PM, PN, N.mass, max(1, fixed_iters)))
+    return max(maps, key=lambda m: map_coverage(m[1], M.n))  # the first (own) on a tie
 
 
 def run_zoomout(
@@ -189,11 +203,16 @@ def run_zoomout_sizes(
     return out
 
 
+def _check_path(name, value):
+    """``value`` if it is one of the paths of :data:`~pcgau.defaults.UPSAMPLE` (own, lb, auto)."""
+    if value not in UPSAMPLE:
+        raise InputError(name, f"unknown path {value!r}; choose one of {', '.join(UPSAMPLE)}")
+    return value
+
+
 def _check_upsample(upsample, final_iters):
-    if upsample not in UPSAMPLE:
-        raise InputError("upsample", f"unknown ZoomOut upsampling {upsample!r}; choose one of {', '.join(UPSAMPLE)}")
     check_positive_int("final_iters", final_iters, 1000, "1000")
-    return upsample
+    return _check_path("upsample", upsample)
 
 
 def zoomout_map(M, N, C0, Phi_M, Phi_N, k=_D["k"], upsample="own", final_iters=_D["final_iters"]):
@@ -254,7 +273,17 @@ FIXED_ITERS = Param(
 K0 = Param("k0", _D["k0"], "size of the initial NO17 map", ("zoomout", "k0"), check=positive_int)
 
 register(Method("gt", "GT", run_gt, needs_gt=True))
-register(Method("no17", "NO17", run_no17, params=(ICP, N_LB, ORIENT, FIXED_ITERS), needs_descriptors=True))
+START = Param(
+    "start",
+    _D["start"],
+    "where NO17's optimization runs: the basis itself (own, the paper), LB (lb; its map then refined "
+    "in the basis), or both, keeping the map that reaches more of the source's vertices (auto; "
+    "docs/benchmarks.md)",
+    ("no17", "start"),
+    UPSAMPLE,
+)
+
+register(Method("no17", "NO17", run_no17, params=(ICP, N_LB, ORIENT, FIXED_ITERS, START), needs_descriptors=True))
 register(
     Method(
         "zoomout",

@@ -21,6 +21,9 @@ from .figures import FigureWiring
 from .paths import PATHS, TABLE_FILES, WILDCARDS
 from .resources import resources_mb
 
+SECOND_PATHS = ("upsample", "start")
+"""The methods' parameters that choose a second path (own, lb, auto): ZoomOut's, NO17's."""
+
 
 @dataclass
 class Plan(FigureWiring):
@@ -116,16 +119,19 @@ class Plan(FigureWiring):
             return None
         return self.path("evalgeo", dataset=dataset, shape=shape, geodesics=self.evaluation_geodesics)
 
-    def zoomout_extra_inputs(self, dataset, shape, slug):
-        """Basis files a ZoomOut job needs beyond its own basis: the LB basis under ``lb`` and
-        ``auto`` (the second path and the judge of ``auto``); under ``auto`` the LB job's second
-        path is the first other basis of the run (its first setting), if there is one."""
-        if self.upsample == "own":
+    def second_path_inputs(self, method, dataset, shape, slug):
+        """Basis files a job of ``method`` needs beyond its own basis, for its second path (ZoomOut's
+        ``zoomout.upsample``, NO17's ``no17.start``): under ``lb`` and ``auto`` the LB eigenpairs
+        (the second path and ZoomOut's judge); under ``auto`` the LB job's second path is the
+        first other basis of the run (its first setting), if there is one."""
+        spec = registry.method(method)
+        path = next((self.values[p.config] for p in spec.params if p.name in SECOND_PATHS), "own")
+        if path == "own":
             return {}
         lb = registry.basis(LB).file_slug()
         out = {"eigen": self.lb_file(dataset, shape)}  # LB eigenpairs (pair inputs eigen_source, eigen_target)
         others = [grid[0].slug for name, grid in self.bases.items() if name != LB]
-        if self.upsample == "auto" and slug == lb and others:
+        if path == "auto" and slug == lb and others:
             out["alt"] = self.basis_file(dataset, shape, others[0])
         return out
 

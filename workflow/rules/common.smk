@@ -56,10 +56,9 @@ def pair_inputs(wc):
     method = registry.method(wc.method)
     if method.needs_descriptors:
         out["descriptors"] = plan.descriptors_file(wc.dataset, wc.source, wc.target)
-    if "upsample" in method.defaults:  # zoomout.upsample lb/auto: LB (and for LB under auto, another) bases
-        for side, shape in (("source", wc.source), ("target", wc.target)):
-            for key, path in plan.zoomout_extra_inputs(wc.dataset, shape, wc.basis).items():
-                out[f"{key}_{side}"] = path
+    for side, shape in (("source", wc.source), ("target", wc.target)):  # zoomout.upsample, no17.start lb/auto
+        for key, path in plan.second_path_inputs(wc.method, wc.dataset, shape, wc.basis).items():
+            out[f"{key}_{side}"] = path  # LB eigenpairs (and for LB under auto, another basis)
     evalgeo = plan.evalgeo_file(wc.dataset, wc.source)  # heat, exact: a temporary matrix; edges: none
     if evalgeo:
         out["evalgeo"] = evalgeo

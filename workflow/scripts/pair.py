@@ -6,8 +6,9 @@ One artifact per k; the outputs are named ``fmap_k<k>`` and ``pair_metrics_k<k>`
 
 pcgau.pipeline.match_sizes with what the method declares (pcgau.registry): the ground truth
 (``needs_gt``), the descriptors stored by the descriptor stage (``needs_descriptors``), and its
-parameters as the plan holds them (``params.method``; ZoomOut under ``zoomout.upsample`` lb/auto:
-the LB eigenpairs, and LB's second path, come from the basis stage's files). Metrics: every
+parameters as the plan holds them (``params.method``; ZoomOut under ``zoomout.upsample`` lb/auto
+and NO17 under ``no17.start`` lb/auto: the LB eigenpairs, and LB's second path, come from the
+basis stage's files). Metrics: every
 registered pair metric (pcgau.evaluation.pair_metrics: the AGE, the AGE up to symmetry where the
 dataset has a mirrored ground truth, ``input.sym``; a plug-in's own), with its parameters as the
 plan holds them (``params.pair_metrics``).

@@ -1,0 +1,92 @@
+"""NO17 from two starts (``pipeline.match(..., "no17", start=...)``): solved in the basis itself
+(``own``, the paper), in LB and refined in the basis (``lb``), or both with the map of higher
+coverage of the source kept (``auto``), on a generated mesh and on a FAUST_r pair where one start
+half-flips the body (docs/benchmarks.md)."""
+
+import numpy as np
+import pytest
+
+from meshes import lumpy_torus
+from pcgau import pipeline
+from pcgau.bases.pcgau import pc_gau_basis
+from pcgau.errors import InputError
+from pcgau.evaluation.metrics import map_coverage
+from pcgau.geometry import laplacian, mesh
+from pcgau.geometry.correspondence import Correspondence
+from pcgau.geometry.shape import Shape
+from pcgau.matching import fmaps
+from pcgau.matching.descriptors import no17_descriptors
+
+
+def _shape(V, F, name):
+    V = mesh.normalize_area(V, F)
+    return Shape(name, V, F, laplacian.massmatrix(V, F), laplacian.cotmatrix(V, F))
+
+
+@pytest.fixture(scope="module")
+def torus_pair():
+    M = _shape(*lumpy_torus(30, 18), "M")
+    N = _shape(*lumpy_torus(30, 18, stretch=(1.1, 0.95, 1.0)), "N")  # same connectivity: identity
+    PM, PN = (pc_gau_basis(S.V, S.F, S.mass, q=150, sigma=0.1, k=20) for S in (M, N))
+    return M, N, Correspondence.identity(M.n, N.n), PM, PN
+
+
+def test_map_coverage_counts_the_source_vertices_a_map_reaches():
+    assert map_coverage(np.arange(10), 10) == 1.0
+    assert map_coverage(np.array([0, 0, 3, 3, -1]), 8) == 2 / 8  # -1: no counterpart, reaches none
+
+
+@pytest.mark.parametrize("landmarks", [True, False])
+def test_start_auto_keeps_the_start_of_higher_coverage(torus_pair, landmarks):
+    M, N, corr, PM, PN = torus_pair
+    lm = corr.landmarks([0, 100, 200, 300, 400, 500]) if landmarks else ()
+    kw = dict(k=20, n_lb=40, icp=2)
+    own = pipeline.match(M, N, PM, PN, "no17", corr, lm, start="own", **kw)
+    via_lb = pipeline.match(M, N, PM, PN, "no17", corr, lm, start="lb", **kw)
+    auto = pipeline.match(M, N, PM, PN, "no17", corr, lm, start="auto", **kw)
+    cover = [map_coverage(p2p, M.n) for _, p2p in (own, via_lb)]
+    assert not np.array_equal(own[1], via_lb[1])
+    best = (own, via_lb)[1 if cover[1] > cover[0] else 0]
+    assert np.array_equal(auto[1], best[1]) and np.allclose(auto[0], best[0])
+    # lb: LB's own NO17 map, refined in the basis with fixed_iters (5) iterations
+    LM, LN = M.lb(20)[1], N.lb(20)[1]
+    _, p_lb = pipeline.match(M, N, LM, LN, "no17", corr, lm, start="own", **kw)
+    assert np.array_equal(via_lb[1], fmaps.refine_fixed(p_lb, PM, PN, N.mass, 5)[1])
+    # alt replaces LB as the second basis (the CLI's and the workflow's second start of LB)
+    alt = pipeline.match(M, N, LM, LN, "no17", corr, lm, start="lb", alt=(PM, PN), **kw)
+    assert np.array_equal(alt[1], fmaps.refine_fixed(own[1], LM, LN, N.mass, 5)[1])
+    with pytest.raises(InputError, match="start: must be one of own, lb, auto, got 'pcgau'"):
+        pipeline.match(M, N, PM, PN, "no17", corr, lm, start="pcgau", **kw)
+
+
+def test_paper_preset_solves_in_the_basis_only(torus_pair):
+    M, N, corr, PM, PN = torus_pair
+    lm = corr.landmarks([0, 100, 200, 300, 400, 500])
+    paper = pipeline.match(M, N, PM, PN, "no17", corr, lm, k=20, n_lb=40, **pipeline.PRESETS["paper"])
+    own = pipeline.match(M, N, PM, PN, "no17", corr, lm, k=20, n_lb=40, fixed_iters=0, start="own")
+    assert pipeline.PRESETS["paper"]["start"] == "own" and np.array_equal(paper[1], own[1])
+
+
+@pytest.mark.slow
+def test_faust_r_pair_where_pc_gau_s_own_start_half_flips(data_dir):
+    """FAUST_r 097 -> 098 without landmarks (heat-method Gaussians): PC-GAU's own NO17 start
+    half-flips the body (more than 2 x the LB-start's error, and much lower coverage); ``auto``
+    keeps the LB start refined in PC-GAU, within 1.1 x LB's own NO17."""
+    from pcgau.geometry.shape import load_shape
+
+    root = data_dir / "faust_r"
+    M, N = (load_shape(root / f"tr_reg_{i}.off", warn=False) for i in ("097", "098"))
+    corr = Correspondence.from_vts(root / "tr_reg_097.vts", root / "tr_reg_098.vts", M.n, N.n)
+    PM, PN = (pipeline.basis(S, "pcgau", 60, geodesics="heat") for S in (M, N))
+    none = np.zeros(0, np.int64)
+    desc = no17_descriptors(M.lb(200), N.lb(200), M.mass, none, none)
+    kw = dict(k=60, descriptors=desc)
+    own = pipeline.match(M, N, PM, PN, "no17", corr, start="own", **kw)[1]
+    via_lb = pipeline.match(M, N, PM, PN, "no17", corr, start="lb", **kw)[1]
+    auto = pipeline.match(M, N, PM, PN, "no17", corr, start="auto", **kw)[1]
+    lb = pipeline.match(M, N, M.lb(60)[1], N.lb(60)[1], "no17", corr, start="own", **kw)[1]
+    age = {name: pipeline.evaluate(M, p2p, corr)[1] for name, p2p in (("own", own), ("lb", lb), ("auto", auto))}
+    print({k: round(v, 5) for k, v in age.items()}, map_coverage(own, M.n), map_coverage(via_lb, M.n))
+    assert age["own"] > 2 * age["lb"]
+    assert map_coverage(own, M.n) < map_coverage(via_lb, M.n) - 0.05
+    assert np.array_equal(auto, via_lb) and age["auto"] < 1.1 * age["lb"]
