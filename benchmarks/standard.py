@@ -97,7 +97,9 @@ def ground_truths(data, ds, a, b, M, N):
 
 
 def ours(shapes, ds, a, b, seed, params, first):
-    """GT (on the first setting), NO17 and ZoomOut with PC-GAU and LB: one record per map."""
+    """GT (on the first setting), NO17 and ZoomOut with PC-GAU and LB: one record per map. LB's
+    second path (NO17's ``start``, ZoomOut's ``upsample`` under ``auto``) runs in the PC-GAU atoms
+    (``alt``), as the CLI and the workflow run it."""
     from pcgau.matching.descriptors import no17_descriptors
     from pcgau.pipeline import evaluate, match
 
@@ -106,11 +108,11 @@ def ours(shapes, ds, a, b, seed, params, first):
     lm = landmarks(M, corr, seed)
     none = np.zeros(0, np.int64)
     desc = no17_descriptors(M.lb(200), N.lb(200), M.mass, *(lm if len(lm) else (none, none)))
-    for kind, (BM, BN) in (("pcgau", (PM, PN)), ("lb", (M.lb(60)[1], N.lb(60)[1]))):
+    for kind, (BM, BN), alt in (("pcgau", (PM, PN), None), ("lb", (M.lb(60)[1], N.lb(60)[1]), (PM, PN))):
         for method in ("gt", "no17", "zoomout")[0 if first else 1 :]:
             t = time.perf_counter()
             kw = {} if method == "gt" else {k: v for k, v in params.items() if k in _names(method)}
-            _, p2p = match(M, N, BM, BN, method, corr=corr, landmarks=lm, descriptors=desc, **kw)
+            _, p2p = match(M, N, BM, BN, method, corr=corr, landmarks=lm, descriptors=desc, alt=alt, **kw)
             yield dict(basis=kind, method=method, age=evaluate(M, p2p, corr)[1], sym=evaluate(M, p2p, sym)[1],
                        seconds=time.perf_counter() - t)  # fmt: skip
 

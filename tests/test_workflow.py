@@ -41,8 +41,8 @@ TINY = {
     },
     "bases": {"pcgau": {"q": 150, "sigma": 0.05, "normalize": True}},
     "k": 20,
-    "no17": {"n_lb": 40, "icp": 2},
-    "zoomout": {"k0": 10, "upsample": "own"},  # the auto path: test_zoomout_upsample_auto_reruns_...
+    "no17": {"n_lb": 40, "icp": 2, "start": "own"},  # the auto paths: test_second_path_auto_reruns_...
+    "zoomout": {"k0": 10, "upsample": "own"},
     "figures": {"atoms": [1, 2, 5]},
 }
 
@@ -725,6 +725,7 @@ def test_workflow_maps_equal_pipeline_match(tiny_run, method):
             icp=2,
             n_lb=40,
             upsample="own",
+            start="own",
         )
         stored = read_artifact(r / f"maps/pose1__remesh0/{basis}_{method}_k20.h5")[0]
         assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p)
@@ -796,20 +797,21 @@ def test_basis_geodesics_change_reruns_pcgau_from_its_own_geodesics_as_the_libra
     assert not np.allclose(read_basis(tiny_run / "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_k20.h5")[0], Phi)
 
 
-def test_zoomout_upsample_auto_reruns_only_zoomout_maps_and_equals_pipeline_match(tiny_run, tmp_path):
-    """``zoomout: {upsample: auto}`` reruns the ZoomOut maps only; the stored maps are
-    pcgau.pipeline.match's, with LB's second path in the PC-GAU basis of the grid."""
+@pytest.mark.parametrize("method, auto", [("zoomout", {"upsample": "auto"}), ("no17", {"start": "auto"})])
+def test_second_path_auto_reruns_only_that_method_s_maps_and_equals_pipeline_match(tiny_run, tmp_path, method, auto):
+    """``zoomout: {upsample: auto}`` (``no17: {start: auto}``) reruns the ZoomOut (NO17) maps only;
+    the stored maps are pcgau.pipeline.match's, with LB's second path in the PC-GAU basis of the grid."""
     from pcgau import pipeline
     from pcgau.io.artifacts import read_basis, read_shape, with_lb
     from pcgau.io.store import read_artifact
 
-    auto = dict(TINY, zoomout={"k0": 10, "upsample": "auto"})
-    jobs = planned_jobs(tiny_run, auto)
+    config = dict(TINY, **{method: dict(TINY[method], **auto)})
+    jobs = planned_jobs(tiny_run, config)
     assert jobs["pair"] == 2 * 2 and not {"basis_pcgau", "basis_lb", "descriptors", "shape_metrics"} & set(jobs), jobs
     work = tmp_path / "run"
     shutil.copytree(tiny_run, work, symlinks=True)
-    maps = [f"results/synthetic/maps/pose1__remesh0/{b}_zoomout_k20.h5" for b in ("lb", "pcgau_q150_s0.05_n1")]
-    check_ok(run_snakemake(work, auto, "-c2", *maps))  # the two maps checked below, not the whole run
+    maps = [f"results/synthetic/maps/pose1__remesh0/{b}_{method}_k20.h5" for b in ("lb", "pcgau_q150_s0.05_n1")]
+    check_ok(run_snakemake(work, config, "-c2", *maps))  # the two maps checked below, not the whole run
     r = work / "results/synthetic"
     M, N = read_shape(r / "shapes/pose1.h5"), read_shape(r / "shapes/remesh0.h5")
     with_lb(M, r / "bases/pose1/lb_k40.h5")
@@ -819,22 +821,21 @@ def test_zoomout_upsample_auto_reruns_only_zoomout_maps_and_equals_pipeline_matc
         b: tuple(read_basis(r / f"bases/{s}/{b}_k{40 if b == 'lb' else 20}.h5")[0] for s in ("pose1", "remesh0"))
         for b in ("lb", "pcgau_q150_s0.05_n1")
     }
+    params = {**TINY["no17"], **TINY["zoomout"], **auto}
     for basis, other in (("lb", "pcgau_q150_s0.05_n1"), ("pcgau_q150_s0.05_n1", "lb")):
         C, p2p = pipeline.match(
             M,
             N,
             *bases[basis],
-            "zoomout",
+            method,
             landmarks=(lm["landmarks_M"], lm["landmarks_N"]),
             k=20,
-            k0=10,
-            icp=2,
-            n_lb=40,
-            upsample="auto",
             alt=bases[other] if basis == "lb" else None,
+            **params,
         )
-        stored, params = read_artifact(r / f"maps/pose1__remesh0/{basis}_zoomout_k20.h5")
-        assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p) and params["upsample"] == "auto"
+        stored, stored_params = read_artifact(r / f"maps/pose1__remesh0/{basis}_{method}_k20.h5")
+        assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p)
+        assert all(stored_params[key] == "auto" for key in auto)
 
 
 @pytest.fixture(scope="module")
@@ -1153,7 +1154,7 @@ def test_benchmark_table_is_this_runs_jobs(tiny_run, tmp_path):
     for text in (
         "q=150 sigma=0.05 normalize=True",
         "eigenpairs=40",
-        "gt, no17 (icp=2 n_lb=40 orient=10.0 fixed_iters=5), "
+        "gt, no17 (icp=2 n_lb=40 orient=10.0 fixed_iters=5 start=own), "
         "zoomout (k0=10 icp=2 n_lb=40 orient=10.0 fixed_iters=5 upsample=own)",
     ):
         assert html.escape(text) in page, text
@@ -1263,8 +1264,8 @@ def test_a_dataset_without_landmarks_runs_no17_and_zoomout_as_the_library(tmp_pa
             "k": 16,
             "methods": ["no17", "zoomout"],
             # fixed_iters 0: after fixed-size iterations the term's effect on this tiny pair is gone;
-            # upsample own: under auto, LB's second path would be PC-GAU's (alt)
-            "no17": {"n_lb": 30, "icp": 1, "orient": 2.0, "fixed_iters": 0},
+            # upsample and start own: under auto, LB's second path would be PC-GAU's (alt)
+            "no17": {"n_lb": 30, "icp": 1, "orient": 2.0, "fixed_iters": 0, "start": "own"},
             "zoomout": {"k0": 8, "upsample": "own"},
         },
         mine={"meshes": str(tiny_meshes / "*.off"), "correspondence": "vts", "pairs": [["pose0", "remesh0"]]},
@@ -1283,7 +1284,7 @@ def test_a_dataset_without_landmarks_runs_no17_and_zoomout_as_the_library(tmp_pa
             read_basis(r / f"bases/pose0/{name}_k{kmax}.h5")[0],
             read_basis(r / f"bases/remesh0/{name}_k{kmax}.h5")[0],
         )
-        for method, extra in (("no17", {}), ("zoomout", {"k0": 8, "upsample": "own"})):
+        for method, extra in (("no17", {"start": "own"}), ("zoomout", {"k0": 8, "upsample": "own"})):
             C, p2p = pipeline.match(M, N, PM, PN, method, k=16, n_lb=30, icp=1, orient=2.0, fixed_iters=0, **extra)
             stored = read_artifact(r / f"maps/pose0__remesh0/{name}_{method}_k16.h5")[0]
             assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p)
