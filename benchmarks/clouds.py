@@ -6,12 +6,14 @@ within-class test pairs of each class), the clouds are written by
 vertices, ``--noise`` in mean edge lengths, the ``.vts`` ground truth carried over), then every
 pair runs as meshes and as clouds: PC-GAU and LB, GT, NO17 and ZoomOut through
 :func:`pcgau.pipeline.match` with the library's defaults and 6 landmarks by farthest point
-sampling (the workflow's ``{fps: 6, seed: 1}``). A cloud's AGE is measured on its
-k-nearest-neighbour graph geodesics, a mesh's along its edges, both at unit area. One JSON line per
-map is appended to ``--out``; a rerun skips the pairs it holds. ``--summary`` prints the table.
+sampling (the workflow's ``{fps: 6, seed: 1}``). ``--geodesics`` are PC-GAU's Gaussians' distances,
+``--evaluation-geodesics`` the AGE's (both ``edges`` by default: a cloud's k-nearest-neighbour graph,
+a mesh's edges; ``heat``: the heat method on either), at unit area. One JSON line per map is appended
+to ``--out``; a rerun skips the pairs it holds. ``--summary`` prints the table.
 
     python benchmarks/clouds.py --clouds ~/clouds --sets faust_r --out runs/clouds_faust.jsonl
-    python benchmarks/clouds.py --summary runs/clouds_faust.jsonl
+    python benchmarks/clouds.py --clouds ~/clouds --sets faust_r --geodesics heat --out runs/clouds_faust_heat.jsonl
+    python benchmarks/clouds.py --summary runs/clouds_faust.jsonl runs/clouds_faust_heat.jsonl
 """
 
 import argparse
@@ -25,11 +27,13 @@ from standard import release_pairs  # benchmarks/standard.py, beside this script
 
 SETS = ("faust_r", "tosca_r")
 METHODS = ("gt", "no17", "zoomout")
+METHODS_GEO = ("edges", "heat")  # exact needs triangles (pcgau.geometry.surface_geodesics)
 
 
-def run_pair(folder, ext, a, b, methods):
+def run_pair(folder, ext, a, b, methods, geodesics="edges", evaluation="edges"):
     """Every (basis, method) map of the pair ``a``, ``b`` of ``folder`` (files ``NAME.<ext>`` with
-    ``NAME.vts``): one record each."""
+    ``NAME.vts``), PC-GAU's Gaussians from the ``geodesics`` backend, the AGE from ``evaluation``'s:
+    one record each."""
     from pcgau.geometry.correspondence import Correspondence, landmark_pairs
     from pcgau.geometry.shape import load_shape
     from pcgau.matching.descriptors import no17_descriptors
@@ -41,11 +45,13 @@ def run_pair(folder, ext, a, b, methods):
     vts = [os.path.join(folder, f"{s}.vts") for s in (a, b)]
     corr = Correspondence.from_vts(*vts, M.n_file, N.n_file).on(M, N)
     lm = landmark_pairs({"fps": 6, "seed": 1}, corr, M)
-    desc = no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
-    for kind, (BM, BN) in (("pcgau", (basis(M), basis(N))), ("lb", (M.lb(60)[1], N.lb(60)[1]))):
+    desc = no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm) if set(methods) - {"gt"} else None
+    bases = (basis(M, geodesics=geodesics), basis(N, geodesics=geodesics))
+    for kind, (BM, BN) in (("pcgau", bases), ("lb", (M.lb(60)[1], N.lb(60)[1]))):
         for method in methods:
             _, p2p = match(M, N, BM, BN, method, corr=corr, landmarks=lm, descriptors=desc)
-            yield dict(basis=kind, method=method, age=float(evaluate(M, p2p, corr)[1]), n=M.n)
+            age = float(evaluate(M, p2p, corr, geodesics=evaluation)[1])
+            yield dict(basis=kind, method=method, age=age, n=M.n, geodesics=geodesics, evaluation=evaluation)
 
 
 def run(args):
@@ -65,8 +71,8 @@ def run(args):
                 for form, folder, ext in (("mesh", src, "off"), ("cloud", dst, "xyz")):
                     if form not in args.forms or (ds, form, a, b) in done:
                         continue
-                    rows = [dict(ds=ds, form=form, a=a, b=b, keep=args.keep, noise=args.noise, **r)
-                            for r in run_pair(folder, ext, a, b, args.methods)]  # fmt: skip
+                    pairs = run_pair(folder, ext, a, b, args.methods, args.geodesics, args.evaluation_geodesics)
+                    rows = [dict(ds=ds, form=form, a=a, b=b, keep=args.keep, noise=args.noise, **r) for r in pairs]
                     out.write("".join(json.dumps(r) + "\n" for r in rows))
                     out.flush()
                     print(ds, form, a, b, " ".join(f"{r['basis']}/{r['method']} {1e3 * r['age']:.2f}" for r in rows))
@@ -75,28 +81,35 @@ def run(args):
 def summary(paths):
     """One row per (set, cloud setting, method, basis): mean, median, worst AGE (x 1e-3) as meshes
     and as clouds over the pairs both have, the clouds' mean over the meshes', and PC-GAU's MRE
-    against LB on each. The mesh rows of every file serve every cloud setting."""
+    against LB on each. The mesh rows of every file serve every cloud setting of the same
+    geodesics (the Gaussians' / the AGE's: ``edges/edges`` in a record without them)."""
     rows = [json.loads(line) for p in paths for line in open(p)]
     age = collections.defaultdict(dict)
     for r in rows:
-        setting = "mesh" if r["form"] == "mesh" else f"keep {r['keep']:g}, noise {r['noise']:g}"
+        geo = f"{r.get('geodesics', 'edges')}/{r.get('evaluation', 'edges')}"
+        setting = f"mesh {geo}" if r["form"] == "mesh" else f"keep {r['keep']:g}, noise {r['noise']:g}, {geo}"
         age[(r["ds"], r["method"], r["basis"], setting)][(r["a"], r["b"])] = 1e3 * r["age"]
     print("| set | cloud | method | basis | pairs | mesh mean | median | worst | cloud mean | median | worst "
           "| cloud / mesh | cloud MRE vs LB | mesh MRE vs LB |")  # fmt: skip
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     order = lambda k: (k[0], k[3], METHODS.index(k[1]), k[2] != "pcgau")  # noqa: E731
-    for ds, method, kind, setting in sorted((k for k in age if k[3] != "mesh"), key=order):
-        mesh, cloud = age[(ds, method, kind, "mesh")], age[(ds, method, kind, setting)]
+    for ds, method, kind, setting in sorted((k for k in age if not k[3].startswith("mesh")), key=order):
+        mesh, cloud = age.get((ds, method, kind, _mesh_of(setting)), {}), age[(ds, method, kind, setting)]
         both = sorted(set(mesh) & set(cloud))
         if both:
             print(_summary_row(age, ds, setting, method, kind, both))
 
 
+def _mesh_of(setting):
+    """The mesh setting a cloud ``setting`` is compared with: the one of its geodesics."""
+    return f"mesh {setting.rsplit(', ', 1)[1]}"
+
+
 def _summary_row(age, ds, setting, method, kind, both):
-    m = np.array([age[(ds, method, kind, "mesh")][p] for p in both])
+    m = np.array([age[(ds, method, kind, _mesh_of(setting))][p] for p in both])
     c = np.array([age[(ds, method, kind, setting)][p] for p in both])
     mre = []
-    for form, own in ((setting, c), ("mesh", m)):
+    for form, own in ((setting, c), (_mesh_of(setting), m)):
         ref = age.get((ds, method, "lb", form), {})
         ok = kind != "lb" and all(p in ref for p in both)
         mre.append(f"{100 * (np.mean(own / np.array([ref[p] for p in both])) - 1):+.1f}%" if ok else "")
@@ -117,6 +130,8 @@ def main():
     ap.add_argument("--keep", type=float, default=1.0, help="share of each mesh's vertices in its cloud")
     ap.add_argument("--noise", type=float, default=0.0, help="noise in mean edge lengths")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--geodesics", default="edges", choices=METHODS_GEO, help="PC-GAU's Gaussians' distances")
+    ap.add_argument("--evaluation-geodesics", default="edges", choices=METHODS_GEO, help="the AGE's distances")
     ap.add_argument("--out", help="JSON lines to append to")
     ap.add_argument("--summary", nargs="+", metavar="OUT", help="print the table of these outputs and stop")
     args = ap.parse_args()

@@ -11,6 +11,7 @@ from pcgau.errors import InputError
 from pcgau.geometry.cloud import NO_FACES, knn_graph
 from pcgau.geometry.correspondence import Correspondence
 from pcgau.geometry.geodesics import edge_graph, geodesic_pairs
+from pcgau.geometry.mesh import normalize_area
 from pcgau.geometry.shape import load_shape
 from pcgau.pipeline import basis, evaluate, match
 from pcgau.synthetic.clouds import cloud_vts, mesh_to_cloud, write_cloud, write_clouds
@@ -69,6 +70,39 @@ def test_cloud_geodesics_are_the_neighbour_graphs_and_close_to_the_meshes(tori):
     assert (D_cloud >= np.linalg.norm(V[[0, 100, 400]][:, None] - V[None], axis=2) - 1e-12).all()
     a, b = np.arange(0, 900, 7), np.arange(900, 0, -7)
     assert np.allclose(geodesic_pairs(V, NO_FACES, a, b), D_cloud_of(G, a, b))
+
+
+def test_heat_geodesics_of_a_cloud_are_close_to_its_meshs():
+    """The heat method on a cloud of 70% of a unit-area torus's vertices: within 2% on average
+    of the heat method on the torus (measured 1.2%; its neighbour graph's 3.6%), its far distances
+    within 5% each (measured 0.96-1.04 x); the pairs are the same distances, from one solver."""
+    V, F = torus(40, 24)
+    V = normalize_area(V, F)
+    P, kept, _ = mesh_to_cloud(V, F, keep=0.7, seed=3)
+    src = np.array([0, 100, 300])
+    D_heat = pcgau.geodesics_from(P, NO_FACES, src, method="heat", workers=1)
+    D_mesh = pcgau.geodesics_from(V, F, kept[src], method="heat", workers=1)[kept]
+    D_knn = pcgau.geodesics_from(P, NO_FACES, src, workers=1)
+    off = lambda D: np.abs(D - D_mesh).mean() / D_mesh.mean()  # noqa: E731
+    assert off(D_heat) < 0.02 and off(D_heat) < 0.5 * off(D_knn)
+    far = D_mesh > 0.3 * D_mesh.max()
+    assert 0.95 < (D_heat[far] / D_mesh[far]).min() and (D_heat[far] / D_mesh[far]).max() < 1.05
+    assert (D_heat[src, np.arange(3)] == 0).all() and (D_heat >= 0).all()
+    b = np.arange(0, len(P), 11)
+    pairs = geodesic_pairs(P, NO_FACES, np.full(len(b), src[1]), b, method="heat")
+    assert np.allclose(pairs, D_heat[b, 1])
+
+
+def test_a_pcgau_basis_from_heat_on_a_cloud_is_mass_orthonormal(tori, cli, tmp_path):
+    S = load_shape(tori["a_cloud"])
+    Phi = basis(S, q=200, k=20, geodesics="heat")
+    a = S.mass.diagonal()
+    assert np.allclose(Phi.T @ (a[:, None] * Phi), np.eye(20), atol=1e-8)
+    assert not np.allclose(np.abs(Phi), np.abs(basis(S, q=200, k=20)), atol=1e-3)  # not the kNN graph's
+    code, out, err = cli(
+        "basis", tori["a_cloud"], "--q", 200, "--k", 20, "--geodesics", "heat", "-o", tmp_path / "h.h5"
+    )
+    assert code == 0 and "orthonormality error" in out and (tmp_path / "h.h5").exists()
 
 
 def test_a_clouds_neighbour_graph_is_bridged_into_one_piece():
@@ -166,8 +200,10 @@ def test_bad_clouds_get_one_line(tmp_path, cli):
 
 def test_faces_only_methods_refuse_a_cloud(tori):
     S = load_shape(tori["a_cloud"])
-    with pytest.raises(InputError, match="heat.*needs triangles"):
-        pcgau.geodesics_from(S.V, S.F, [0], method="heat")
+    with pytest.raises(InputError, match=r"^geodesics: 'exact' needs triangles; .* 'edges' .* or 'heat'$"):
+        pcgau.geodesics_from(S.V, S.F, [0], method="exact")
+    with pytest.raises(InputError, match="'exact' needs triangles"):
+        geodesic_pairs(S.V, S.F, [0, 1], [5, 6], method="exact")
     with pytest.raises(InputError, match="orientation term needs triangles"):
         match(S, S, S.lb(20)[1], S.lb(20)[1], "no17", k=20, n_lb=30)
 

@@ -11,13 +11,15 @@ branch is taken once, inside each of them (nothing above them asks whether a sha
 - the geodesics (:func:`pcgau.geometry.geodesics.edge_graph`): shortest paths in the symmetric
   k-nearest-neighbour graph with Euclidean edge lengths, made connected (:func:`knn_graph`), for
   the FPS by geodesics, PC-GAU's Gaussians and the evaluation (AGE, EGDC, MGD); a cloud is one
-  piece (:func:`pcgau.geometry.mesh.keep_body` drops nothing from it);
+  piece (:func:`pcgau.geometry.mesh.keep_body` drops nothing from it). The ``heat`` backend has
+  the cloud's own solver (potpourri3d's ``PointCloudHeatSolver``,
+  :func:`pcgau.geometry.surface_geodesics.heat_solver`);
 - the area (:func:`pcgau.geometry.mesh.surface_area`, the unit-area normalization): the sum of
   the mass.
 
 :func:`validate_cloud` refuses what the method cannot use (non-finite coordinates, two points at
-one position: a zero-length neighbour edge and a singular Laplacian row). The ``heat`` and
-``exact`` geodesics and NO17's orientation term need faces and refuse a cloud.
+one position: a zero-length neighbour edge and a singular Laplacian row). The ``exact``
+geodesics and NO17's orientation term need faces and refuse a cloud.
 """
 
 import numpy as np

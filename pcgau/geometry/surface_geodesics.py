@@ -1,4 +1,4 @@
-"""Geodesic distances across the triangles, not along the edges: the heat method and exact ones.
+"""Geodesic distances across the surface, not along the edges: the heat method and exact ones.
 
 Two backends of :func:`pcgau.geometry.geodesics.geodesics_from` (``method="heat"``, ``"exact"``):
 
@@ -7,7 +7,11 @@ Two backends of :func:`pcgau.geometry.geodesics.geodesics_from` (``method="heat"
   its default, the mean edge length squared). The solver is factored once per mesh; a source
   then costs a few back-substitutions (about 2 ms at 5k vertices). An approximation: on a
   5k-vertex FAUST_r mesh its distances are 1.8% off the exact ones on average, the edge
-  graph's 5.2% (benchmarks/results.md).
+  graph's 5.2% (benchmarks/results.md). A point cloud's (no faces): potpourri3d's
+  ``PointCloudHeatSolver`` (Sharp & Crane 2020, the heat method on the tufted Laplacian of the
+  points' local triangulations, its 30 neighbours and time step its defaults), factored once too;
+  on the cloud of the 5k vertices of FAUST_r's tr_reg_080 its distances from vertex 0 are 0.5%
+  off the mesh's heat ones on average, the 10-nearest-neighbour graph's 1.1%.
 - ``exact``: the exact polyhedral geodesics of Mitchell, Mount and Papadimitriou (1987) in
   Surazhsky et al.'s implementation, through ``gdist`` (PyPI ``tvb-gdist``), about 75 ms a
   source at 5k vertices; a search given targets stops once they are reached.
@@ -25,10 +29,12 @@ HEAT, EXACT = "heat", "exact"
 
 
 def _need_faces(F, method):
-    """Refuse a point cloud (:class:`InputError`): both backends work across triangles."""
-    if is_cloud(F):
+    """Refuse a point cloud (:class:`InputError`) for the ``exact`` backend: it works across
+    triangles (the heat method has a point cloud's own solver, :func:`heat_solver`)."""
+    if method == EXACT and is_cloud(F):
         raise InputError(
-            "geodesics", f"{method!r} needs triangles; a point cloud's geodesics are 'edges' (its neighbour graph)"
+            "geodesics",
+            f"{method!r} needs triangles; a point cloud's geodesics are 'edges' (its neighbour graph) or 'heat'",
         )
 
 
@@ -65,10 +71,17 @@ def row_filler(V, F, method):
 
 
 def heat_solver(V, F):
-    """potpourri3d's heat-method solver of the mesh, factored (robust intrinsic Laplacian)."""
+    """potpourri3d's heat-method solver of the mesh (robust intrinsic Laplacian) or of the point
+    cloud (no faces: its tufted Laplacian), factored: its ``compute_distance(s)`` gives the (n,)
+    distances from vertex ``s``."""
     import potpourri3d as pp3d
 
-    return pp3d.MeshHeatMethodDistanceSolver(np.ascontiguousarray(V, np.float64), np.ascontiguousarray(F, np.int64))
+    V = np.ascontiguousarray(V, np.float64)
+    if not is_cloud(F):
+        return pp3d.MeshHeatMethodDistanceSolver(V, np.ascontiguousarray(F, np.int64))
+    solver = pp3d.PointCloudHeatSolver(V)
+    solver.compute_distance(0)  # it factors on its first search: here, once, not in every forked worker
+    return solver
 
 
 def _exact(gdist, V, F32, s, targets, limit):
