@@ -51,6 +51,7 @@ def test_basis_pcgau_writes_an_orthonormal_artifact_that_inspect_describes(cli, 
         "normalize": True,
         "geodesics": "edges",
         "sampling": "euclidean",
+        "cloud_neighbours": 10,
         "largest_component": False,
     }
 
@@ -304,11 +305,12 @@ def test_the_pcgau_options_parse_as_before(command):
         "normalize": True,
         "geodesics": "edges",
         "sampling": "euclidean",
+        "cloud_neighbours": 10,
     }
     assert values_of(registry.basis("lb"), args) == {}
     args = parse(
         [*command, "--q", "50", "--sigma", "0.04", "--no-normalize", "--sampling", "random", "--k", "20"]
-        + ["--geodesics", "heat"]
+        + ["--geodesics", "heat", "--cloud-neighbours", "6"]
     )
     assert args.k == 20 and values_of(registry.basis("pcgau"), args) == {
         "q": 50,
@@ -316,6 +318,7 @@ def test_the_pcgau_options_parse_as_before(command):
         "normalize": False,
         "geodesics": "heat",
         "sampling": "random",
+        "cloud_neighbours": 6,
     }
     assert type(args.q) is int and type(args.sigma) is float
     with pytest.raises(pcgau_cli.UsageError, match="invalid choice: 'nearest'"):

@@ -105,6 +105,27 @@ def test_a_pcgau_basis_from_heat_on_a_cloud_is_mass_orthonormal(tori, cli, tmp_p
     assert code == 0 and "orthonormality error" in out and (tmp_path / "h.h5").exists()
 
 
+def test_the_cloud_neighbour_count_is_a_setting(tori, cli, tmp_path):
+    """``cloud_neighbours``: a different k gives other neighbour-graph geodesics and another
+    PC-GAU basis; below 1 it is refused in one line (the library, the command line)."""
+    S = load_shape(tori["a_cloud"])
+    D10, D4 = (pcgau.geodesics_from(S.V, S.F, [0, 200], neighbours=k) for k in (10, 4))
+    assert np.array_equal(D10, pcgau.geodesics_from(S.V, S.F, [0, 200]))  # 10: the default
+    far = D10 > 0.3 * D10.max()
+    assert (D4[far] / D10[far]).mean() > 1.05  # fewer neighbours: a longer zigzag
+    B6, B10 = basis(S, q=200, k=20, cloud_neighbours=6), basis(S, q=200, k=20)
+    assert not np.allclose(np.abs(B6), np.abs(B10), atol=1e-3)
+    for bad in (0, -3):
+        with pytest.raises(InputError, match=f"^cloud_neighbours: must be a positive integer, got {bad}$"):
+            basis(S, q=200, k=20, cloud_neighbours=bad)
+    with pytest.raises(InputError, match="cloud_neighbours"):
+        knn_graph(S.V, 0)
+    code, _, err = cli("basis", tori["a_cloud"], "--cloud-neighbours", 0, "-o", tmp_path / "x.h5")
+    lines = [ln for ln in err.splitlines() if ln.startswith("pcgau")]
+    assert code == 2 and lines[-1] == "pcgau: error: cloud_neighbours: must be a positive integer, got 0"
+    assert not (tmp_path / "x.h5").exists()
+
+
 def test_a_clouds_neighbour_graph_is_bridged_into_one_piece():
     """Two tori apart (each its own neighbour graph) are joined by their shortest edge: a cloud
     is one piece, nothing is dropped as stray."""

@@ -117,6 +117,7 @@ def pc_gau_basis(
     workers=None,
     return_centers=False,
     geodesics=_D["geodesics"],
+    cloud_neighbours=_D["cloud_neighbours"],
 ):
     """The PC-GAU basis of a mesh (the paper's defaults: q=1000, sigma=0.05, normalized, k=60).
 
@@ -136,6 +137,8 @@ def pc_gau_basis(
     workers : processes for the q geodesic searches
     geodesics : the distances of the Gaussians: ``edges`` (Dijkstra on the edge graph, the
         paper's), ``heat`` (the heat method) or ``exact`` (:mod:`pcgau.geometry.geodesics`)
+    cloud_neighbours : a point cloud's k of its k-nearest-neighbour graph, the graph of its
+        ``edges`` geodesics (and of ``geodesic`` sampling); a mesh ignores it
 
     Returns
     -------
@@ -148,23 +151,27 @@ def pc_gau_basis(
     check_positive_int("k", k, q, "q, the number of Gaussians")
     check_sigma(sigma, n, q)
     check_method(geodesics)
+    check_positive_int("cloud_neighbours", cloud_neighbours)
     mass = massmatrix(V, F) if mass is None else mass
-    D, centers = centre_geodesics(V, F, q, sampling, seed, workers, geodesics)
+    D, centers = centre_geodesics(V, F, q, sampling, seed, workers, geodesics, cloud_neighbours)
     Phi = pc_gau_from_geodesics(D, mass, sigma, k, normalize, centers)
     return (Phi, centers) if return_centers else Phi
 
 
-def centre_geodesics(V, F, q, sampling=_D["sampling"], seed=0, workers=None, geodesics=_D["geodesics"]):
+def centre_geodesics(
+    V, F, q, sampling=_D["sampling"], seed=0, workers=None, geodesics=_D["geodesics"], neighbours=_D["cloud_neighbours"]
+):
     """``(D, centers)``: q centres sampled on the mesh (``sampling``, see
     :func:`pcgau.geometry.sampling.sample_vertices`) and the (n, q) float32 geodesic distances from them
-    (``geodesics``: the backend of :func:`pcgau.geometry.geodesics.geodesics_from`), the input of
-    PC-GAU and of the bases built on it."""
+    (``geodesics``: the backend of :func:`pcgau.geometry.geodesics.geodesics_from`; ``neighbours``: a
+    point cloud's neighbour graph's k), the input of PC-GAU and of the bases built on it."""
     from ..geometry.geodesics import geodesics_from
     from ..geometry.sampling import sample_vertices
 
     q = check_positive_int("q", q, len(V), "the number of vertices")
-    centers = sample_vertices(V, F, q, sampling, seed)
-    return geodesics_from(V, F, centers, dtype=np.float32, workers=workers, method=geodesics), centers
+    centers = sample_vertices(V, F, q, sampling, seed, neighbours)
+    D = geodesics_from(V, F, centers, dtype=np.float32, workers=workers, method=geodesics, neighbours=neighbours)
+    return D, centers
 
 
 # ----- the registry entry -----------------------------------------------------------------------
@@ -178,11 +185,12 @@ def _pcgau(
     normalize=_D["normalize"],
     geodesics=_D["geodesics"],
     sampling=_D["sampling"],
+    cloud_neighbours=_D["cloud_neighbours"],
     workers=None,
 ):
     return pc_gau_basis(
         shape.V, shape.F, shape.mass, q=q, sigma=sigma, k=k, normalize=normalize, sampling=sampling, workers=workers,
-        geodesics=geodesics,
+        geodesics=geodesics, cloud_neighbours=cloud_neighbours,
     )  # fmt: skip
 
 
@@ -190,7 +198,8 @@ def _from_geodesics(shape, D, centers, k, q=_D["q"], sigma=_D["sigma"], normaliz
     return pc_gau_from_geodesics(D, shape.mass, sigma, k, normalize, centers)
 
 
-def _check(shape, k, path, q=_D["q"], sigma=_D["sigma"], **_):
+def _check(shape, k, path, q=_D["q"], sigma=_D["sigma"], cloud_neighbours=_D["cloud_neighbours"], **_):
+    check_positive_int("cloud_neighbours", cloud_neighbours)
     check_positive_int("q", q, shape.n, f"the number of vertices of {path}")
     check_positive_int("k", k, q, "q, the number of Gaussians")
     check_sigma(sigma, shape.n, q)
@@ -218,6 +227,9 @@ register(
             Param("geodesics", _D["geodesics"], "the Gaussians' distances: edges (the paper's), heat or exact",
                   ("bases", "pcgau", "geodesics"), GEODESICS, slug="_g", slug_default=False),
             Param("sampling", _D["sampling"], "how the q centres are chosen", None, SAMPLINGS),
+            # not in the workflow's config (as sampling): a grid parameter is a column of every table
+            Param("cloud_neighbours", _D["cloud_neighbours"], "a point cloud's k of its k-nearest-neighbour "
+                  "graph, the graph of its edges geodesics (a mesh ignores it)", None, check=positive_int),
         ),
         check=_check,
         needs_geodesics=True,

@@ -13,7 +13,8 @@ branch is taken once, inside each of them (nothing above them asks whether a sha
   the FPS by geodesics, PC-GAU's Gaussians and the evaluation (AGE, EGDC, MGD); a cloud is one
   piece (:func:`pcgau.geometry.mesh.keep_body` drops nothing from it). The ``heat`` backend has
   the cloud's own solver (potpourri3d's ``PointCloudHeatSolver``,
-  :func:`pcgau.geometry.surface_geodesics.heat_solver`);
+  :func:`pcgau.geometry.surface_geodesics.heat_solver`). PC-GAU's ``cloud_neighbours`` sets the k
+  of its Gaussians' graph; the evaluation's stays :data:`NEIGHBOURS`, one yardstick for every k;
 - the area (:func:`pcgau.geometry.mesh.surface_area`, the unit-area normalization): the sum of
   the mass.
 
@@ -26,10 +27,11 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..defaults import DEFAULTS
-from ..errors import InputError, counted
+from ..errors import InputError, check_positive_int, counted
 
 NEIGHBOURS = DEFAULTS["cloud_neighbours"]
-"""The k of the k-nearest-neighbour graph of a cloud's geodesics (:func:`knn_graph`): 10, a
+"""The default k of the k-nearest-neighbour graph of a cloud's geodesics (:func:`knn_graph`;
+PC-GAU's parameter ``cloud_neighbours`` for its Gaussians, the evaluation's always): 10, a
 little more than a mesh's 6 edges per vertex, so that the graph's paths zigzag less than a
 mesh's edges while no neighbour jumps between two limbs that nearly touch (on clouds of the
 FAUST_r and TOSCA_r meshes the GT errors of both bases are within a few % of the meshes' with
@@ -48,9 +50,11 @@ def knn_graph(V, k=NEIGHBOURS):
     """The symmetric k-nearest-neighbour graph of the points ``V`` (n, 3), weighted by Euclidean
     length: an edge i-j when j is among the ``k`` nearest points of i or i among j's, made
     connected by :func:`_bridge`. (n, n) csr holding both directions, like
-    :func:`pcgau.geometry.geodesics.edge_graph`."""
+    :func:`pcgau.geometry.geodesics.edge_graph`. ``k`` below 1 is an :class:`InputError`
+    (``cloud_neighbours``, the parameter that sets it)."""
     from scipy.spatial import cKDTree
 
+    check_positive_int("cloud_neighbours", k)
     V = np.asarray(V, dtype=np.float64)
     n = V.shape[0]
     k = min(int(k), n - 1)

@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import dijkstra
 
 from ..errors import InputError
-from .cloud import is_cloud, knn_graph
+from .cloud import NEIGHBOURS, is_cloud, knn_graph
 from .mesh import surface_area
 
 METHODS = ("edges", "heat", "exact")
@@ -31,15 +31,16 @@ def check_method(method, key="geodesics"):
     return method
 
 
-def edge_graph(V, F):
+def edge_graph(V, F, neighbours=NEIGHBOURS):
     """Symmetric sparse graph of the mesh edges weighted by Euclidean length, (n, n) csr.
 
     It holds both directions of every edge, so the searches on it (and on its subgraphs) call
     scipy's Dijkstra with ``directed=True``: the same distances, without the undirected mode's
     second pass over the transpose (about 12% faster). A point cloud's (no faces): its symmetric
-    k-nearest-neighbour graph (:func:`pcgau.geometry.cloud.knn_graph`)."""
+    ``neighbours``-nearest-neighbour graph (:func:`pcgau.geometry.cloud.knn_graph`; a mesh
+    ignores ``neighbours``)."""
     if is_cloud(F):
-        return knn_graph(V)
+        return knn_graph(V, neighbours)
     n = V.shape[0]
     E = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
     E = np.sort(E, axis=1)
@@ -79,7 +80,9 @@ def _worker(args):
     fill(out, sources, col0, limit)
 
 
-def geodesics_from(V, F, sources, dtype=np.float64, workers=None, graph=None, limit=np.inf, method="edges"):
+def geodesics_from(
+    V, F, sources, dtype=np.float64, workers=None, graph=None, limit=np.inf, method="edges", neighbours=NEIGHBOURS
+):
     """Geodesic distance from each source to every vertex (along the edges by default).
 
     Parameters
@@ -91,6 +94,7 @@ def geodesics_from(V, F, sources, dtype=np.float64, workers=None, graph=None, li
     graph : the mesh's :func:`edge_graph`, if already built (``edges``: then V, F are not read)
     limit : stop each search at this distance (farther vertices get ``inf``)
     method : ``edges`` (Dijkstra on the edge graph), ``heat`` or ``exact`` (:data:`METHODS`)
+    neighbours : a point cloud's k of its neighbour graph (``edges``; :func:`edge_graph`)
 
     Returns
     -------
@@ -100,7 +104,7 @@ def geodesics_from(V, F, sources, dtype=np.float64, workers=None, graph=None, li
     global _SHARED
     sources = np.asarray(sources, dtype=np.int64)
     if check_method(method, "method") == "edges":
-        G = edge_graph(V, F) if graph is None else graph
+        G = edge_graph(V, F, neighbours) if graph is None else graph
         fill, n = _edge_filler(G), G.shape[0]
     else:
         from .surface_geodesics import row_filler

@@ -3,6 +3,7 @@
 import numpy as np
 
 from ..errors import InputError, check_positive_int
+from .cloud import NEIGHBOURS
 
 METHODS = ("euclidean", "geodesic", "random")
 
@@ -36,14 +37,15 @@ def fps_euclidean(V, q, start=0):
     return chosen
 
 
-def fps_geodesic(V, F, q, start=0):
-    """Farthest point sampling with the edge-graph geodesic distance. Returns (q,) int64."""
+def fps_geodesic(V, F, q, start=0, neighbours=NEIGHBOURS):
+    """Farthest point sampling with the edge-graph geodesic distance (a point cloud's: its
+    ``neighbours``-nearest-neighbour graph). Returns (q,) int64."""
     from scipy.sparse.csgraph import dijkstra
 
     from .geodesics import edge_graph
 
     q = check_positive_int("q", q, V.shape[0], "the number of vertices")
-    G = edge_graph(V, F)
+    G = edge_graph(V, F, neighbours)
     chosen = np.empty(q, np.int64)
     chosen[0] = start
     dist = dijkstra(G, directed=True, indices=start)
@@ -59,12 +61,13 @@ def random_sample(n, q, seed=0):
     return np.random.default_rng(seed).choice(n, size=q, replace=False).astype(np.int64)
 
 
-def sample_vertices(V, F, q, method="euclidean", seed=0):
-    """Dispatch to one of :data:`METHODS` (``euclidean``, ``geodesic``, ``random``)."""
+def sample_vertices(V, F, q, method="euclidean", seed=0, neighbours=NEIGHBOURS):
+    """Dispatch to one of :data:`METHODS` (``euclidean``, ``geodesic``, ``random``; ``neighbours``:
+    a point cloud's neighbour graph's k, of ``geodesic``)."""
     if method == "euclidean":
         return fps_euclidean(V, q)
     if method == "geodesic":
-        return fps_geodesic(V, F, q)
+        return fps_geodesic(V, F, q, neighbours=neighbours)
     if method == "random":
         return random_sample(len(V), q, seed)
     raise InputError("sampling", f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
