@@ -1,11 +1,14 @@
 """Point clouds (``pcgau.geometry.cloud``): reading, operators, geodesics, bases, maps and bad
 input, on small synthetic clouds made from the tori of :mod:`meshes` (the fast subset)."""
 
+import warnings
+
 import numpy as np
 import pytest
 from scipy.sparse.csgraph import connected_components, dijkstra
 
 import pcgau
+from harness import warning_lines
 from meshes import torus, write_off
 from pcgau.errors import InputError
 from pcgau.geometry.cloud import NO_FACES, knn_graph
@@ -35,7 +38,7 @@ def test_clouds_read_exactly_from_every_format(tmp_path, ext):
     V, _ = torus()
     path = str(tmp_path / f"c.{ext}")
     write_cloud(path, V) if ext != "txt" else np.savetxt(path, np.column_stack([V, -V]), header="x y z nx ny nz")
-    W, F = pcgau.load_mesh(path)
+    W, F = pcgau.load_mesh(path, warn=False)  # the note of a faceless .off/.ply: below
     assert F.shape == (0, 3)
     assert np.array_equal(W, V)  # the same points in the same order: ground truth indexes them
 
@@ -126,6 +129,45 @@ def test_the_cloud_neighbour_count_is_a_setting(tori, cli, tmp_path):
     assert not (tmp_path / "x.h5").exists()
 
 
+@pytest.mark.parametrize("ext", ["off", "ply", "obj", "xyz"])
+def test_a_mesh_file_without_faces_gets_one_note(tmp_path, cli, ext):
+    """A ``.off``/``.ply``/``.obj`` file without faces is matched as a point cloud with one line
+    saying so; a ``.xyz`` file is a cloud by its format and stays silent."""
+    V, _ = torus()
+    path = tmp_path / f"c.{ext}"
+    if ext == "obj":
+        path.write_text("".join(f"v {x:.17g} {y:.17g} {z:.17g}\n" for x, y, z in V))
+    else:
+        write_cloud(str(path), V)
+    code, _, err = cli("basis", path, "--q", 100, "--k", 10, "-o", tmp_path / "b.h5")
+    expected = (
+        []
+        if ext == "xyz"
+        else [f"pcgau: warning: {path}: the .{ext} file has vertices and no faces: matched as a point cloud"]
+    )
+    assert code == 0 and warning_lines(err) == expected, err
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert pcgau.load_mesh(path)[1].shape == (0, 3)
+        pcgau.load_mesh(path, warn=False)
+    assert [str(w.message) for w in caught] == [ln.removeprefix("pcgau: warning: ") for ln in expected]
+
+
+def test_the_workflow_notes_each_mesh_file_without_faces(tmp_path):
+    """The plan has the note of each faceless ``.ply`` once, from the files and then from the cache."""
+    from pcgau import workflow as wfc
+
+    V, _ = torus()
+    for name, W in (("a", V), ("b", 1.01 * V)):
+        write_cloud(str(tmp_path / f"{name}.ply"), W)
+    mine = {"meshes": str(tmp_path / "*.ply"), "correspondence": "identity", "landmarks": [0, 99]}
+    config = {"datasets": {"synthetic": {"enabled": False}, "mine": mine}, "bases": {"pcgau": {"q": 100}}, "k": 20}
+    note = "the .ply file has vertices and no faces: matched as a point cloud"
+    for _ in range(2):
+        plan = wfc.make_plan(config, cache_file=str(tmp_path / "cache.json"), warn=False)
+        assert sorted(plan.mesh_warnings) == [f"{tmp_path / n}.ply: {note}" for n in "ab"]
+
+
 def test_a_clouds_neighbour_graph_is_bridged_into_one_piece():
     """Two tori apart (each its own neighbour graph) are joined by their shortest edge: a cloud
     is one piece, nothing is dropped as stray."""
@@ -193,7 +235,7 @@ def test_write_clouds_writes_points_and_vts(tmp_path):
     rows = np.arange(0, len(V), 3)
     np.savetxt(src / "t.vts", rows + 1, fmt="%d")
     assert write_clouds(str(src), str(tmp_path / "out"), keep=0.5, fmt="off") == ["t"]
-    P, G = pcgau.load_mesh(tmp_path / "out" / "t.off")
+    P, G = pcgau.load_mesh(tmp_path / "out" / "t.off", warn=False)
     vts = np.loadtxt(tmp_path / "out" / "t.vts", dtype=int) - 1
     assert G.shape == (0, 3) and len(vts) == len(rows) and vts.max() < len(P)
     assert np.linalg.norm(P[vts] - V[rows], axis=1).max() <= 2 * edge_graph(V, F).data.max()

@@ -6,12 +6,13 @@ order are those of the file, exactly: ground truth is given by vertex index.
 
 import os
 import re
+import warnings
 
 import numpy as np
 
-from ..errors import InputError, counted
-from .cloud import NO_FACES
-from .mesh import normalize_area, validate_mesh
+from ..errors import InputError, MeshWarning, counted
+from .cloud import NO_FACES, is_cloud
+from .mesh import _outside_pcgau, normalize_area, validate_mesh
 
 CLOUD_EXTENSIONS = (".xyz", ".txt")
 """Point clouds as text: one point a line, its first three numbers x y z (further columns, such
@@ -37,7 +38,8 @@ def load_mesh(path, normalize=False, check=True, warn=True):
     is repaired, merged or dropped. With ``check`` the mesh must also pass
     :func:`validate_mesh`, which refuses what the method cannot use and warns once
     (:class:`~pcgau.errors.MeshWarning` naming the file) about what it can although it is
-    unusual: a self-contact (two vertices at one position) or non-manifold edges.
+    unusual: a self-contact (two vertices at one position) or non-manifold edges; a mesh file
+    without faces gets one such line too (:func:`faceless_note`: it is matched as a point cloud).
 
     Parameters
     ----------
@@ -48,7 +50,7 @@ def load_mesh(path, normalize=False, check=True, warn=True):
         Run :func:`validate_mesh` (finite coordinates, valid faces, no isolated vertex, no
         zero-area triangle, no cut seam).
     warn : bool
-        Let :func:`validate_mesh` issue its :class:`~pcgau.errors.MeshWarning`.
+        Let :func:`validate_mesh` (and :func:`faceless_note`) issue its :class:`~pcgau.errors.MeshWarning`.
 
     Returns
     -------
@@ -60,9 +62,22 @@ def load_mesh(path, normalize=False, check=True, warn=True):
     V, F = _read_mesh(path, ext)
     if check:
         validate_mesh(V, F, path, warn=warn)
+        note = faceless_note(path, F)
+        if note and warn:
+            warnings.warn(MeshWarning(path, note), stacklevel=_outside_pcgau())
     if normalize:
         V = normalize_area(V, F)
     return V, F
+
+
+def faceless_note(path, F):
+    """The one-line note of a mesh file (``.off``, ``.ply``, ``.obj``) read without faces: it is
+    matched as a point cloud. None for a mesh with faces and for a ``.xyz``/``.txt`` file (a
+    cloud by its format, :data:`CLOUD_EXTENSIONS`)."""
+    ext = os.path.splitext(os.fspath(path))[1].lower()
+    if not is_cloud(F) or ext in CLOUD_EXTENSIONS:
+        return None
+    return f"the {ext} file has vertices and no faces: matched as a point cloud"
 
 
 def _check_mesh_file(path):

@@ -13,7 +13,7 @@ import os
 
 from ..errors import InputError
 
-MESH_CHECKS = 5  # version of the mesh checks: a cached verdict from other checks is not reused
+MESH_CHECKS = 6  # version of the mesh checks: a cached verdict from other checks is not reused
 
 
 class MeshCache:
@@ -70,7 +70,7 @@ class MeshCache:
         """The verdict of loading ``mesh`` as the shape job will (:func:`~pcgau.geometry.shape.load_shape`)."""
         import numpy as np
 
-        from ..geometry.load import load_mesh
+        from ..geometry.load import faceless_note, load_mesh
         from ..geometry.mesh import connectivity_digest, keep_body, validate_mesh
 
         rec = dict(rec, checks=MESH_CHECKS)
@@ -81,7 +81,7 @@ class MeshCache:
         except InputError as exc:
             return dict(rec, error=exc.problem)
         rec.update(n=int(V.shape[0]), faces=connectivity_digest(F))
-        warning = "; ".join(w for w in (warning, note) if w)
+        warning = "; ".join(w for w in (faceless_note(mesh, F), warning, note) if w)
         if warning:
             rec["warning"] = warning
         if kept is not None:
