@@ -59,3 +59,14 @@ def check_positive_int(name, value, upper=None, upper_name=None):
     if upper is not None and value > upper:
         raise InputError(name, f"{name}={value} exceeds {upper_name or 'the limit'} ({upper})")
     return value
+
+
+def check_finite_coordinates(label, V):
+    """Raise :class:`InputError` naming ``label`` if a row of ``V`` (n, 3), a mesh's vertices or a
+    cloud's points, has a NaN or infinite coordinate: how many, and the first. Returns None."""
+    bad = ~np.isfinite(V).all(axis=1)
+    if bad.any():
+        raise InputError(
+            label,
+            f"NaN or infinite coordinates at {counted(bad.sum(), 'vertex', 'vertices')} (first: {int(np.argmax(bad))})",
+        )

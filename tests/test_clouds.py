@@ -14,7 +14,7 @@ from pcgau.errors import InputError
 from pcgau.geometry.cloud import NO_FACES, knn_graph
 from pcgau.geometry.correspondence import Correspondence
 from pcgau.geometry.geodesics import edge_graph, geodesic_pairs
-from pcgau.geometry.mesh import normalize_area
+from pcgau.geometry.mesh import normalize_area, validate_mesh
 from pcgau.geometry.shape import load_shape
 from pcgau.pipeline import basis, evaluate, match
 from pcgau.synthetic.clouds import cloud_vts, mesh_to_cloud, write_cloud, write_clouds
@@ -259,6 +259,14 @@ def test_bad_clouds_get_one_line(tmp_path, cli):
     bad.write_text("0 0 0\n1 0 0\n0 1\n")
     with pytest.raises(InputError, match=r"bad\.xyz: line 3: not a point"):
         pcgau.load_mesh(bad)
+
+
+def test_a_cloud_and_a_mesh_refuse_non_finite_coordinates_in_one_wording(tori):
+    V, F = pcgau.load_mesh(tori["a_mesh"])
+    V[[7, 9]] = [np.nan, 0.0, np.inf]
+    for faces in (F, NO_FACES):
+        with pytest.raises(InputError, match=r"^x\.off: NaN or infinite coordinates at 2 vertices \(first: 7\)$"):
+            validate_mesh(V, faces, "x.off")
 
 
 def test_faces_only_methods_refuse_a_cloud(tori):

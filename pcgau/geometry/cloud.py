@@ -27,7 +27,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..defaults import DEFAULTS
-from ..errors import InputError, check_positive_int, counted
+from ..errors import InputError, check_finite_coordinates, check_positive_int
 
 NEIGHBOURS = DEFAULTS["cloud_neighbours"]
 """The default k of the k-nearest-neighbour graph of a cloud's geodesics (:func:`knn_graph`;
@@ -110,12 +110,7 @@ def validate_cloud(V, label):
     V = np.asarray(V)
     if V.ndim != 2 or V.shape[1] != 3 or V.shape[0] < 4:
         raise InputError(label, f"a point cloud needs an (n, 3) array of at least 4 points, got shape {V.shape}")
-    bad = ~np.isfinite(V).all(axis=1)
-    if bad.any():
-        raise InputError(
-            label,
-            f"NaN or infinite coordinates at {counted(bad.sum(), 'point')} (first: {int(np.argmax(bad))})",
-        )
+    check_finite_coordinates(label, V)
     _, position, shared = np.unique(V, axis=0, return_inverse=True, return_counts=True)
     position = position.ravel()
     dup = np.flatnonzero(shared[position] > 1)

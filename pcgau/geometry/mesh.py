@@ -43,7 +43,7 @@ import warnings
 import numpy as np
 import scipy.sparse as sp
 
-from ..errors import InputError, MeshWarning, counted
+from ..errors import InputError, MeshWarning, check_finite_coordinates, counted
 from .cloud import NO_FACES, cloud_area, is_cloud, validate_cloud
 
 
@@ -125,12 +125,7 @@ def _check_usable(label, V, F):
         raise InputError(label, f"vertices must be an (n, 3) array, got shape {V.shape}")
     if F.ndim != 2 or F.shape[1] != 3 or F.shape[0] == 0:
         raise InputError(label, f"faces must be an (m, 3) array of triangles, got shape {F.shape}")
-    bad = ~np.isfinite(V).all(axis=1)
-    if bad.any():
-        raise InputError(
-            label,
-            f"NaN or infinite coordinates at {counted(bad.sum(), 'vertex', 'vertices')} (first: {int(np.argmax(bad))})",
-        )
+    check_finite_coordinates(label, V)
     if F.min() < 0 or F.max() >= V.shape[0]:
         raise InputError(
             label, f"faces index vertices outside 0..{V.shape[0] - 1} (min {int(F.min())}, max {int(F.max())})"
