@@ -137,8 +137,7 @@ def pc_gau_basis(
     workers : processes for the q geodesic searches
     geodesics : the distances of the Gaussians: ``edges`` (Dijkstra on the edge graph, the
         paper's), ``heat`` (the heat method) or ``exact`` (:mod:`pcgau.geometry.geodesics`)
-    cloud_neighbours : a point cloud's k of its k-nearest-neighbour graph, the graph of its
-        ``edges`` geodesics (and of ``geodesic`` sampling); a mesh ignores it
+    cloud_neighbours : a point cloud's k of its neighbour graph (``edges``, ``geodesic`` sampling); a mesh ignores it
 
     Returns
     -------
@@ -146,10 +145,9 @@ def pc_gau_basis(
     """
     validate_mesh(V, F)
     V, F = np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64)
-    n = V.shape[0]
-    q = check_positive_int("q", q, n, "the number of vertices")
+    q = check_positive_int("q", q, len(V), "the number of vertices")
     check_positive_int("k", k, q, "q, the number of Gaussians")
-    check_sigma(sigma, n, q)
+    check_sigma(sigma, len(V), q)
     check_method(geodesics)
     check_positive_int("cloud_neighbours", cloud_neighbours)
     mass = massmatrix(V, F) if mass is None else mass
