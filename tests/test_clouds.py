@@ -279,6 +279,40 @@ def test_faces_only_methods_refuse_a_cloud(tori):
         match(S, S, S.lb(20)[1], S.lb(20)[1], "no17", k=20, n_lb=30)
 
 
+@pytest.mark.slow  # a Snakemake run of two small clouds, about 10 s
+def test_the_workflow_runs_heat_geodesics_on_clouds_as_the_library(tmp_path):
+    """``bases.pcgau.geodesics: heat`` and ``evaluation.geodesics: heat`` on a dataset of clouds:
+    the stored basis and the GT map's AGE are the library's."""
+    from harness import check_ok, run_snakemake
+    from pcgau.io.artifacts import read_basis, read_shape
+    from pcgau.io.store import read_artifact
+
+    for name, bend in (("a", 0.0), ("b", 0.4)):
+        write_cloud(str(tmp_path / f"{name}.xyz"), torus(bend=bend)[0])
+    mine = {"meshes": str(tmp_path / "[ab].xyz"), "correspondence": "identity", "landmarks": [0, 99]}
+    config = {
+        "datasets": {"synthetic": {"enabled": False}, "mine": mine},
+        "bases": {"pcgau": {"q": 100, "geodesics": "heat"}, "lb": {}},
+        "k": 20,
+        "methods": ["gt"],
+        "evaluation": {"geodesics": "heat"},
+    }
+    work = tmp_path / "run"
+    slug = "pcgau_q100_s0.05_n1_gheat"
+    target = f"results/mine/metrics/pairs/a__b/{slug}_gt_k20.h5"
+    check_ok(run_snakemake(work, config, "-c1", target))
+    M, N = (read_shape(work / f"results/mine/shapes/{s}.h5") for s in "ab")
+    Phi = {s: basis(S, k=20, q=100, geodesics="heat") for s, S in (("a", M), ("b", N))}
+    assert np.allclose(read_basis(work / f"results/mine/bases/a/{slug}_k20.h5")[0], Phi["a"], atol=1e-8)
+    corr = Correspondence.identity(M.n, N.n)
+    p2p = read_artifact(work / f"results/mine/maps/a__b/{slug}_gt_k20.h5")[0]["p2p"]
+    assert np.array_equal(p2p, match(M, N, Phi["a"], Phi["b"], "gt", corr=corr, k=20)[1])
+    age = read_artifact(work / target)[1]["age"]
+    assert age > 0  # a bent torus: the map has errors to measure
+    assert age == pytest.approx(evaluate(M, p2p, corr, geodesics="heat")[1], rel=1e-5)  # of float32 distances
+    assert age != pytest.approx(evaluate(M, p2p, corr)[1], rel=1e-3)  # not the neighbour graph's
+
+
 def test_a_cloud_is_drawn_as_points(tori, tmp_path):
     import matplotlib.image as mpimg
 
