@@ -50,7 +50,8 @@ def load_mesh(path, normalize=False, check=True, warn=True):
         Run :func:`validate_mesh` (finite coordinates, valid faces, no isolated vertex, no
         zero-area triangle, no cut seam).
     warn : bool
-        Let :func:`validate_mesh` (and :func:`faceless_note`) issue its :class:`~pcgau.errors.MeshWarning`.
+        Issue the :class:`~pcgau.errors.MeshWarning`: :func:`validate_mesh`'s, and the note of a
+        mesh file without faces (:func:`faceless_note`; with ``check``).
 
     Returns
     -------
