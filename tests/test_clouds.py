@@ -1,16 +1,20 @@
 """Point clouds (``pcgau.geometry.cloud``): reading, operators, geodesics, bases, maps and bad
 input, on small synthetic clouds made from the tori of :mod:`meshes` (the fast subset)."""
 
+import warnings
+
 import numpy as np
 import pytest
 from scipy.sparse.csgraph import connected_components, dijkstra
 
 import pcgau
+from harness import warning_lines
 from meshes import torus, write_off
 from pcgau.errors import InputError
 from pcgau.geometry.cloud import NO_FACES, knn_graph
 from pcgau.geometry.correspondence import Correspondence
 from pcgau.geometry.geodesics import edge_graph, geodesic_pairs
+from pcgau.geometry.mesh import normalize_area, validate_mesh
 from pcgau.geometry.shape import load_shape
 from pcgau.pipeline import basis, evaluate, match
 from pcgau.synthetic.clouds import cloud_vts, mesh_to_cloud, write_cloud, write_clouds
@@ -34,7 +38,7 @@ def test_clouds_read_exactly_from_every_format(tmp_path, ext):
     V, _ = torus()
     path = str(tmp_path / f"c.{ext}")
     write_cloud(path, V) if ext != "txt" else np.savetxt(path, np.column_stack([V, -V]), header="x y z nx ny nz")
-    W, F = pcgau.load_mesh(path)
+    W, F = pcgau.load_mesh(path, warn=False)  # the note of a faceless .off/.ply: below
     assert F.shape == (0, 3)
     assert np.array_equal(W, V)  # the same points in the same order: ground truth indexes them
 
@@ -69,6 +73,99 @@ def test_cloud_geodesics_are_the_neighbour_graphs_and_close_to_the_meshes(tori):
     assert (D_cloud >= np.linalg.norm(V[[0, 100, 400]][:, None] - V[None], axis=2) - 1e-12).all()
     a, b = np.arange(0, 900, 7), np.arange(900, 0, -7)
     assert np.allclose(geodesic_pairs(V, NO_FACES, a, b), D_cloud_of(G, a, b))
+
+
+def test_heat_geodesics_of_a_cloud_are_close_to_its_meshs():
+    """The heat method on a cloud of 70% of a unit-area torus's vertices: within 2% on average
+    of the heat method on the torus (measured 1.2%; its neighbour graph's 3.6%), its far distances
+    within 5% each (measured 0.96-1.04 x); the pairs are the same distances, from one solver."""
+    V, F = torus(40, 24)
+    V = normalize_area(V, F)
+    P, kept, _ = mesh_to_cloud(V, F, keep=0.7, seed=3)
+    src = np.array([0, 100, 300])
+    D_heat = pcgau.geodesics_from(P, NO_FACES, src, method="heat", workers=1)
+    D_mesh = pcgau.geodesics_from(V, F, kept[src], method="heat", workers=1)[kept]
+    D_knn = pcgau.geodesics_from(P, NO_FACES, src, workers=1)
+    off = lambda D: np.abs(D - D_mesh).mean() / D_mesh.mean()  # noqa: E731
+    assert off(D_heat) < 0.02 and off(D_heat) < 0.5 * off(D_knn)
+    far = D_mesh > 0.3 * D_mesh.max()
+    assert 0.95 < (D_heat[far] / D_mesh[far]).min() and (D_heat[far] / D_mesh[far]).max() < 1.05
+    assert (D_heat[src, np.arange(3)] == 0).all() and (D_heat >= 0).all()
+    b = np.arange(0, len(P), 11)
+    pairs = geodesic_pairs(P, NO_FACES, np.full(len(b), src[1]), b, method="heat")
+    assert np.allclose(pairs, D_heat[b, 1])
+
+
+def test_a_pcgau_basis_from_heat_on_a_cloud_is_mass_orthonormal(tori, cli, tmp_path):
+    S = load_shape(tori["a_cloud"])
+    Phi = basis(S, q=200, k=20, geodesics="heat")
+    a = S.mass.diagonal()
+    assert np.allclose(Phi.T @ (a[:, None] * Phi), np.eye(20), atol=1e-8)
+    assert not np.allclose(np.abs(Phi), np.abs(basis(S, q=200, k=20)), atol=1e-3)  # not the kNN graph's
+    code, out, err = cli(
+        "basis", tori["a_cloud"], "--q", 200, "--k", 20, "--geodesics", "heat", "-o", tmp_path / "h.h5"
+    )
+    assert code == 0 and "orthonormality error" in out and (tmp_path / "h.h5").exists()
+
+
+def test_the_cloud_neighbour_count_is_a_setting(tori, cli, tmp_path):
+    """``cloud_neighbours``: a different k gives other neighbour-graph geodesics and another
+    PC-GAU basis; below 1 it is refused in one line (the library, the command line)."""
+    S = load_shape(tori["a_cloud"])
+    D10, D4 = (pcgau.geodesics_from(S.V, S.F, [0, 200], neighbours=k) for k in (10, 4))
+    assert np.array_equal(D10, pcgau.geodesics_from(S.V, S.F, [0, 200]))  # 10: the default
+    far = D10 > 0.3 * D10.max()
+    assert (D4[far] / D10[far]).mean() > 1.05  # fewer neighbours: a longer zigzag
+    B6, B10 = basis(S, q=200, k=20, cloud_neighbours=6), basis(S, q=200, k=20)
+    assert not np.allclose(np.abs(B6), np.abs(B10), atol=1e-3)
+    for bad in (0, -3):
+        with pytest.raises(InputError, match=f"^cloud_neighbours: must be a positive integer, got {bad}$"):
+            basis(S, q=200, k=20, cloud_neighbours=bad)
+    with pytest.raises(InputError, match="cloud_neighbours"):
+        knn_graph(S.V, 0)
+    code, _, err = cli("basis", tori["a_cloud"], "--cloud-neighbours", 0, "-o", tmp_path / "x.h5")
+    lines = [ln for ln in err.splitlines() if ln.startswith("pcgau")]
+    assert code == 2 and lines[-1] == "pcgau: error: cloud_neighbours: must be a positive integer, got 0"
+    assert not (tmp_path / "x.h5").exists()
+
+
+@pytest.mark.parametrize("ext", ["off", "ply", "obj", "xyz"])
+def test_a_mesh_file_without_faces_gets_one_note(tmp_path, cli, ext):
+    """A ``.off``/``.ply``/``.obj`` file without faces is matched as a point cloud with one line
+    saying so; a ``.xyz`` file is a cloud by its format and stays silent."""
+    V, _ = torus()
+    path = tmp_path / f"c.{ext}"
+    if ext == "obj":
+        path.write_text("".join(f"v {x:.17g} {y:.17g} {z:.17g}\n" for x, y, z in V))
+    else:
+        write_cloud(str(path), V)
+    code, _, err = cli("basis", path, "--q", 100, "--k", 10, "-o", tmp_path / "b.h5")
+    expected = (
+        []
+        if ext == "xyz"
+        else [f"pcgau: warning: {path}: the .{ext} file has vertices and no faces: matched as a point cloud"]
+    )
+    assert code == 0 and warning_lines(err) == expected, err
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert pcgau.load_mesh(path)[1].shape == (0, 3)
+        pcgau.load_mesh(path, warn=False)
+    assert [str(w.message) for w in caught] == [ln.removeprefix("pcgau: warning: ") for ln in expected]
+
+
+def test_the_workflow_notes_each_mesh_file_without_faces(tmp_path):
+    """The plan has the note of each faceless ``.ply`` once, from the files and then from the cache."""
+    from pcgau import workflow as wfc
+
+    V, _ = torus()
+    for name, W in (("a", V), ("b", 1.01 * V)):
+        write_cloud(str(tmp_path / f"{name}.ply"), W)
+    mine = {"meshes": str(tmp_path / "*.ply"), "correspondence": "identity", "landmarks": [0, 99]}
+    config = {"datasets": {"synthetic": {"enabled": False}, "mine": mine}, "bases": {"pcgau": {"q": 100}}, "k": 20}
+    note = "the .ply file has vertices and no faces: matched as a point cloud"
+    for _ in range(2):
+        plan = wfc.make_plan(config, cache_file=str(tmp_path / "cache.json"), warn=False)
+        assert sorted(plan.mesh_warnings) == [f"{tmp_path / n}.ply: {note}" for n in "ab"]
 
 
 def test_a_clouds_neighbour_graph_is_bridged_into_one_piece():
@@ -138,7 +235,7 @@ def test_write_clouds_writes_points_and_vts(tmp_path):
     rows = np.arange(0, len(V), 3)
     np.savetxt(src / "t.vts", rows + 1, fmt="%d")
     assert write_clouds(str(src), str(tmp_path / "out"), keep=0.5, fmt="off") == ["t"]
-    P, G = pcgau.load_mesh(tmp_path / "out" / "t.off")
+    P, G = pcgau.load_mesh(tmp_path / "out" / "t.off", warn=False)
     vts = np.loadtxt(tmp_path / "out" / "t.vts", dtype=int) - 1
     assert G.shape == (0, 3) and len(vts) == len(rows) and vts.max() < len(P)
     assert np.linalg.norm(P[vts] - V[rows], axis=1).max() <= 2 * edge_graph(V, F).data.max()
@@ -164,12 +261,56 @@ def test_bad_clouds_get_one_line(tmp_path, cli):
         pcgau.load_mesh(bad)
 
 
+def test_a_cloud_and_a_mesh_refuse_non_finite_coordinates_in_one_wording(tori):
+    V, F = pcgau.load_mesh(tori["a_mesh"])
+    V[[7, 9]] = [np.nan, 0.0, np.inf]
+    for faces in (F, NO_FACES):
+        with pytest.raises(InputError, match=r"^x\.off: NaN or infinite coordinates at 2 vertices \(first: 7\)$"):
+            validate_mesh(V, faces, "x.off")
+
+
 def test_faces_only_methods_refuse_a_cloud(tori):
     S = load_shape(tori["a_cloud"])
-    with pytest.raises(InputError, match="heat.*needs triangles"):
-        pcgau.geodesics_from(S.V, S.F, [0], method="heat")
+    with pytest.raises(InputError, match=r"^geodesics: 'exact' needs triangles; .* 'edges' .* or 'heat'$"):
+        pcgau.geodesics_from(S.V, S.F, [0], method="exact")
+    with pytest.raises(InputError, match="'exact' needs triangles"):
+        geodesic_pairs(S.V, S.F, [0, 1], [5, 6], method="exact")
     with pytest.raises(InputError, match="orientation term needs triangles"):
         match(S, S, S.lb(20)[1], S.lb(20)[1], "no17", k=20, n_lb=30)
+
+
+@pytest.mark.slow  # a Snakemake run of two small clouds, about 10 s
+def test_the_workflow_runs_heat_geodesics_on_clouds_as_the_library(tmp_path):
+    """``bases.pcgau.geodesics: heat`` and ``evaluation.geodesics: heat`` on a dataset of clouds:
+    the stored basis and the GT map's AGE are the library's."""
+    from harness import check_ok, run_snakemake
+    from pcgau.io.artifacts import read_basis, read_shape
+    from pcgau.io.store import read_artifact
+
+    for name, bend in (("a", 0.0), ("b", 0.4)):
+        write_cloud(str(tmp_path / f"{name}.xyz"), torus(bend=bend)[0])
+    mine = {"meshes": str(tmp_path / "[ab].xyz"), "correspondence": "identity", "landmarks": [0, 99]}
+    config = {
+        "datasets": {"synthetic": {"enabled": False}, "mine": mine},
+        "bases": {"pcgau": {"q": 100, "geodesics": "heat"}, "lb": {}},
+        "k": 20,
+        "methods": ["gt"],
+        "evaluation": {"geodesics": "heat"},
+    }
+    work = tmp_path / "run"
+    slug = "pcgau_q100_s0.05_n1_gheat"
+    target = f"results/mine/metrics/pairs/a__b/{slug}_gt_k20.h5"
+    check_ok(run_snakemake(work, config, "-c1", target))
+    M, N = (read_shape(work / f"results/mine/shapes/{s}.h5") for s in "ab")
+    Phi = {s: basis(S, k=20, q=100, geodesics="heat") for s, S in (("a", M), ("b", N))}
+    assert np.allclose(read_basis(work / f"results/mine/bases/a/{slug}_k20.h5")[0], Phi["a"], atol=1e-8)
+    corr = Correspondence.identity(M.n, N.n)
+    p2p = read_artifact(work / f"results/mine/maps/a__b/{slug}_gt_k20.h5")[0]["p2p"]
+    assert np.array_equal(p2p, match(M, N, Phi["a"], Phi["b"], "gt", corr=corr, k=20)[1])
+    age = read_artifact(work / target)[1]["age"]
+    assert age > 0  # a bent torus: the map has errors to measure
+    assert age == pytest.approx(evaluate(M, p2p, corr, geodesics="heat")[1], rel=1e-5)  # of float32 distances
+    assert age != pytest.approx(evaluate(M, p2p, corr)[1], rel=1e-3)  # not the neighbour graph's
 
 
 def test_a_cloud_is_drawn_as_points(tori, tmp_path):

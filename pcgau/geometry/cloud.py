@@ -11,23 +11,27 @@ branch is taken once, inside each of them (nothing above them asks whether a sha
 - the geodesics (:func:`pcgau.geometry.geodesics.edge_graph`): shortest paths in the symmetric
   k-nearest-neighbour graph with Euclidean edge lengths, made connected (:func:`knn_graph`), for
   the FPS by geodesics, PC-GAU's Gaussians and the evaluation (AGE, EGDC, MGD); a cloud is one
-  piece (:func:`pcgau.geometry.mesh.keep_body` drops nothing from it);
+  piece (:func:`pcgau.geometry.mesh.keep_body` drops nothing from it). The ``heat`` backend has
+  the cloud's own solver (potpourri3d's ``PointCloudHeatSolver``,
+  :func:`pcgau.geometry.surface_geodesics.heat_solver`). PC-GAU's ``cloud_neighbours`` sets the k
+  of its Gaussians' graph; the evaluation's stays :data:`NEIGHBOURS`, one yardstick for every k;
 - the area (:func:`pcgau.geometry.mesh.surface_area`, the unit-area normalization): the sum of
   the mass.
 
 :func:`validate_cloud` refuses what the method cannot use (non-finite coordinates, two points at
-one position: a zero-length neighbour edge and a singular Laplacian row). The ``heat`` and
-``exact`` geodesics and NO17's orientation term need faces and refuse a cloud.
+one position: a zero-length neighbour edge and a singular Laplacian row). The ``exact``
+geodesics and NO17's orientation term need faces and refuse a cloud.
 """
 
 import numpy as np
 import scipy.sparse as sp
 
 from ..defaults import DEFAULTS
-from ..errors import InputError, counted
+from ..errors import InputError, check_finite_coordinates, check_positive_int
 
 NEIGHBOURS = DEFAULTS["cloud_neighbours"]
-"""The k of the k-nearest-neighbour graph of a cloud's geodesics (:func:`knn_graph`): 10, a
+"""The default k of the k-nearest-neighbour graph of a cloud's geodesics (:func:`knn_graph`;
+PC-GAU's parameter ``cloud_neighbours`` for its Gaussians, the evaluation's always): 10, a
 little more than a mesh's 6 edges per vertex, so that the graph's paths zigzag less than a
 mesh's edges while no neighbour jumps between two limbs that nearly touch (on clouds of the
 FAUST_r and TOSCA_r meshes the GT errors of both bases are within a few % of the meshes' with
@@ -46,9 +50,11 @@ def knn_graph(V, k=NEIGHBOURS):
     """The symmetric k-nearest-neighbour graph of the points ``V`` (n, 3), weighted by Euclidean
     length: an edge i-j when j is among the ``k`` nearest points of i or i among j's, made
     connected by :func:`_bridge`. (n, n) csr holding both directions, like
-    :func:`pcgau.geometry.geodesics.edge_graph`."""
+    :func:`pcgau.geometry.geodesics.edge_graph`. ``k`` below 1 is an :class:`InputError`
+    (``cloud_neighbours``, the parameter that sets it)."""
     from scipy.spatial import cKDTree
 
+    check_positive_int("cloud_neighbours", k)
     V = np.asarray(V, dtype=np.float64)
     n = V.shape[0]
     k = min(int(k), n - 1)
@@ -104,12 +110,7 @@ def validate_cloud(V, label):
     V = np.asarray(V)
     if V.ndim != 2 or V.shape[1] != 3 or V.shape[0] < 4:
         raise InputError(label, f"a point cloud needs an (n, 3) array of at least 4 points, got shape {V.shape}")
-    bad = ~np.isfinite(V).all(axis=1)
-    if bad.any():
-        raise InputError(
-            label,
-            f"NaN or infinite coordinates at {counted(bad.sum(), 'point')} (first: {int(np.argmax(bad))})",
-        )
+    check_finite_coordinates(label, V)
     _, position, shared = np.unique(V, axis=0, return_inverse=True, return_counts=True)
     position = position.ravel()
     dup = np.flatnonzero(shared[position] > 1)
