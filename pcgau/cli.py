@@ -25,7 +25,7 @@ import numpy as np
 from . import cliparser, pipeline, registry
 from . import progress as progress_module
 from .cliparser import UsageError, values_of
-from .defaults import DEFAULTS, LB, PRESETS
+from .defaults import DEFAULTS, LB, PRESETS, SECOND_PATHS
 from .errors import InputError, MeshWarning, check_positive_int
 from .evaluation import metrics
 from .geometry.correspondence import Correspondence, identity_problem, landmark_pairs, mirrored
@@ -279,26 +279,23 @@ def _check_bases(args, bases, params, shapes, paths):
     computation; ``{basis: alt basis}``."""
     for b in bases:
         check_basis_params(b, args.k, values_of(registry.basis(b), args), shapes, paths)
-    if not any("auto" in _paths(p) for p in params.values()):
-        return {}
-    alts = {b: _alt_basis(b) for b in bases}
-    asking = [name for name in ("upsample", "start") if any(p.get(name) == "auto" for p in params.values())]
+    asking = [f"--{name}" for name in SECOND_PATHS if any(p.get(name) == "auto" for p in params.values())]
+    alts = {b: _alt_basis(b) for b in bases} if asking else {}
     for alt in set(alts.values()) - {None}:
         try:
             check_basis_params(alt, args.k, values_of(registry.basis(alt), args), shapes, paths)
         except InputError as exc:  # the user asked for another basis: say why this one is built
-            flags = " and ".join(f"--{name} auto" for name in asking)
             raise InputError(
                 exc.what,
-                f"{exc.problem} ({flags} also build{'s' * (len(asking) == 1)} {alt} as the second path; "
-                f"give it parameters that fit, or {' '.join(f'--{name} own' for name in asking)})",
+                f"{exc.problem} ({' and '.join(f'{a} auto' for a in asking)} also build{'s' * (len(asking) == 1)} "
+                f"{alt} as the second path; give it parameters that fit, or {' '.join(f'{a} own' for a in asking)})",
             ) from None
     return alts
 
 
 def _paths(params):
-    """The paths a method's parameters ask for: ZoomOut's ``upsample``, NO17's ``start``."""
-    return {params[name] for name in ("upsample", "start") if name in params}
+    """The paths a method's parameters ask for (:data:`~pcgau.defaults.SECOND_PATHS`)."""
+    return {params[name] for name in SECOND_PATHS if name in params}
 
 
 def mirrored_of(path, specs, corr, M, N):

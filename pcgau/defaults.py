@@ -75,5 +75,8 @@ UPSAMPLE = ("own", LB, "auto")
 both (see :func:`pcgau.matching.methods.run_zoomout_sizes` and
 :func:`~pcgau.matching.methods.run_no17`)."""
 
+SECOND_PATHS = ("upsample", "start")
+"""The methods' parameters that choose among :data:`UPSAMPLE`: ZoomOut's, NO17's."""
+
 PLUGINS_ENV = "PCGAU_PLUGINS"
 """The environment variable naming the plug-in modules or files (see :mod:`pcgau.registry`)."""

@@ -15,14 +15,11 @@ import re
 from dataclasses import dataclass, field
 
 from .. import registry
-from ..defaults import DEFAULTS, LB
+from ..defaults import DEFAULTS, LB, SECOND_PATHS
 from ..geometry.geodesics import METHODS
 from .figures import FigureWiring
 from .paths import PATHS, TABLE_FILES, WILDCARDS
 from .resources import resources_mb
-
-SECOND_PATHS = ("upsample", "start")
-"""The methods' parameters that choose a second path (own, lb, auto): ZoomOut's, NO17's."""
 
 
 @dataclass
