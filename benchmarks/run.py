@@ -99,7 +99,7 @@ def bench_zoomout(reps):
     PM, PN = M.lb(60)[1], N.lb(60)[1]
     corr = Correspondence.identity(M.n, N.n)
     lm = corr.landmarks([500, 1500, 2500, 3500, 4500, 5500])
-    C0, _ = pipeline.match(M, N, PM, PN, "no17", corr, lm, k=20, fixed_iters=0)
+    C0, _ = pipeline.match(M, N, PM, PN, "no17", corr, lm, k=20, fixed_iters=0, start="own")
     t_ours, (C, p_ours) = median_time(lambda: fmaps.zoomout(C0, PM, PN, N.mass, k=60), reps)
     t_fm, (C2, p_fm) = median_time(lambda: zoomout_refine(C0, PM, PN, nit=40, step=1, A2=N.mass, return_p2p=True), reps)
     idx = np.arange(M.n)
