@@ -43,8 +43,8 @@ no17: {n_lb: 200, icp: 5, fixed_iters: 5, orient: 10.0, start: auto}  # LB eigen
                                         # WKS/heat-kernel descriptors; ICP passes; then fixed-size
                                         # iterations (C from the point-wise map); orientation term
                                         # without landmarks; start: own (the paper), lb or auto
-                                        # (solved in the basis and in LB; the map that reaches
-                                        # more of the source is kept; docs/benchmarks.md)
+                                        # (solved in the basis and in LB; the map of lower
+                                        # spectral leak is kept, as ZoomOut's; docs/benchmarks.md)
 zoomout: {k0: 20, upsample: auto}       # ZoomOut starts from NO17 at k0 atoms; upsample: own (the
                                         # paper), lb or auto (docs/remeshed.md)
 partial: {area_ratio: 0.0}              # the partial method (pcgau/matching/partial.py): slope of its

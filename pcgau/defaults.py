@@ -9,7 +9,7 @@ the evaluation, the figures and the workflow's config schema (generated from the
 # normalized, centred by Euclidean farthest point sampling; NO17 from 200 LB eigenpairs with 5
 # ICP passes; ZoomOut from NO17 at k0=20. Three defaults are not the paper's (PRESETS["paper"]
 # restores them): NO17 adds 5 fixed-size iterations after its ICP passes and runs from two
-# starts (in the basis and in LB), keeping the map that reaches more of the source, and ZoomOut
+# starts (in the basis and in LB), keeping the map of lower spectral leak, and ZoomOut
 # runs both upsampling paths and keeps the one of lower spectral leak (docs/benchmarks.md
 # measures why).
 DEFAULTS = {

@@ -1,7 +1,7 @@
 """NO17 from two starts (``pipeline.match(..., "no17", start=...)``): solved in the basis itself
-(``own``, the paper), in LB and refined in the basis (``lb``), or both with the map of higher
-coverage of the source kept (``auto``), on a generated mesh and on a FAUST_r pair where one start
-half-flips the body (docs/benchmarks.md)."""
+(``own``, the paper), in LB and refined in the basis (``lb``), or both with the map of lower
+spectral leak kept (``auto``), on a generated mesh and on a FAUST_r pair where one start tears the
+body (docs/benchmarks.md)."""
 
 import numpy as np
 import pytest
@@ -10,7 +10,7 @@ from meshes import lumpy_torus
 from pcgau import pipeline
 from pcgau.bases.pcgau import pc_gau_basis
 from pcgau.errors import InputError
-from pcgau.evaluation.metrics import map_coverage
+from pcgau.evaluation.metrics import spectral_leak
 from pcgau.geometry import laplacian, mesh
 from pcgau.geometry.correspondence import Correspondence
 from pcgau.geometry.shape import Shape
@@ -31,25 +31,20 @@ def torus_pair():
     return M, N, Correspondence.identity(M.n, N.n), PM, PN
 
 
-def test_map_coverage_counts_the_source_vertices_a_map_reaches():
-    assert map_coverage(np.arange(10), 10) == 1.0
-    assert map_coverage(np.array([0, 0, 3, 3, -1]), 8) == 2 / 8  # -1: no counterpart, reaches none
-
-
 @pytest.mark.parametrize("landmarks", [True, False])
-def test_start_auto_keeps_the_start_of_higher_coverage(torus_pair, landmarks):
+def test_start_auto_keeps_the_start_of_lower_spectral_leak(torus_pair, landmarks):
     M, N, corr, PM, PN = torus_pair
     lm = corr.landmarks([0, 100, 200, 300, 400, 500]) if landmarks else ()
     kw = dict(k=20, n_lb=40, icp=2)
     own = pipeline.match(M, N, PM, PN, "no17", corr, lm, start="own", **kw)
     via_lb = pipeline.match(M, N, PM, PN, "no17", corr, lm, start="lb", **kw)
     auto = pipeline.match(M, N, PM, PN, "no17", corr, lm, start="auto", **kw)
-    cover = [map_coverage(p2p, M.n) for _, p2p in (own, via_lb)]
-    assert not np.array_equal(own[1], via_lb[1])
-    best = (own, via_lb)[1 if cover[1] > cover[0] else 0]
+    LM, LN = M.lb(20)[1], N.lb(20)[1]
+    leak = [spectral_leak(p2p, LM[:, :10], LN, N.mass) for _, p2p in (own, via_lb)]
+    assert not np.array_equal(own[1], via_lb[1]) and leak[0] != leak[1]
+    best = (own, via_lb)[int(np.argmin(leak))]
     assert np.array_equal(auto[1], best[1]) and np.allclose(auto[0], best[0])
     # lb: LB's own NO17 map, refined in the basis with fixed_iters (5) iterations
-    LM, LN = M.lb(20)[1], N.lb(20)[1]
     _, p_lb = pipeline.match(M, N, LM, LN, "no17", corr, lm, start="own", **kw)
     assert np.array_equal(via_lb[1], fmaps.refine_fixed(p_lb, PM, PN, N.mass, 5)[1])
     # alt replaces LB as the second basis (the CLI's and the workflow's second start of LB)
@@ -70,8 +65,8 @@ def test_paper_preset_solves_in_the_basis_only(torus_pair):
 @pytest.mark.slow
 def test_faust_r_pair_where_pc_gau_s_own_start_half_flips(data_dir):
     """FAUST_r 097 -> 098 without landmarks (heat-method Gaussians): PC-GAU's own NO17 start
-    half-flips the body (more than 2 x the LB-start's error, and much lower coverage); ``auto``
-    keeps the LB start refined in PC-GAU, within 1.1 x LB's own NO17."""
+    tears the body (more than 2 x LB's error, and 3 x the spectral leak of the LB start refined
+    in PC-GAU); ``auto`` keeps the LB start, within 1.1 x LB's own NO17."""
     from pcgau.geometry.shape import load_shape
 
     root = data_dir / "faust_r"
@@ -86,7 +81,8 @@ def test_faust_r_pair_where_pc_gau_s_own_start_half_flips(data_dir):
     auto = pipeline.match(M, N, PM, PN, "no17", corr, start="auto", **kw)[1]
     lb = pipeline.match(M, N, M.lb(60)[1], N.lb(60)[1], "no17", corr, start="own", **kw)[1]
     age = {name: pipeline.evaluate(M, p2p, corr)[1] for name, p2p in (("own", own), ("lb", lb), ("auto", auto))}
-    print({k: round(v, 5) for k, v in age.items()}, map_coverage(own, M.n), map_coverage(via_lb, M.n))
-    assert age["own"] > 2 * age["lb"]
-    assert map_coverage(own, M.n) < map_coverage(via_lb, M.n) - 0.05
+    LM, LN = M.lb(60)[1], N.lb(60)[1]
+    leak = [spectral_leak(p2p, LM[:, :30], LN, N.mass) for p2p in (own, via_lb)]
+    print({k: round(v, 5) for k, v in age.items()}, leak)
+    assert age["own"] > 2 * age["lb"] and leak[0] > 2 * leak[1]
     assert np.array_equal(auto, via_lb) and age["auto"] < 1.1 * age["lb"]

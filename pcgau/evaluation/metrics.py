@@ -123,16 +123,6 @@ def spectral_leak(p2p, Psi_M, Psi_N, mass_N):
     return float(1.0 - np.sum(coef**2) / np.sum(a[:, None] * F**2))
 
 
-def map_coverage(p2p, n_M):
-    """Share of the source's ``n_M`` vertices that the point-wise map N -> M ``p2p`` (n_N,) reaches
-    (entries -1, no counterpart, reach none). A map that folds a part, or flips half of the body,
-    sends two parts of N onto one part of M and leaves the other unreached, so of two maps of one
-    pair the one of higher coverage is the better as a rule; NO17's ``start="auto"`` ranks its
-    two maps by it (docs/benchmarks.md). Needs no ground truth. In [0, 1]."""
-    p2p = np.asarray(p2p)
-    return float(np.unique(p2p[p2p >= 0]).size / n_M)
-
-
 def relative_error(age_ours, age_lb):
     """RE = (AGE_ours - AGE_LB) / AGE_LB; negative means PC-GAU is better."""
     return (age_ours - age_lb) / age_lb

@@ -24,7 +24,7 @@ import numpy as np
 from ..defaults import DEFAULTS as _D
 from ..defaults import LB, UPSAMPLE
 from ..errors import InputError, check_positive_int
-from ..evaluation.metrics import map_coverage, spectral_leak
+from ..evaluation.metrics import spectral_leak
 from ..params import Param, positive_int
 from ..progress import report
 from ..registry import Method, register
@@ -115,9 +115,8 @@ def run_no17(
     landmarks, with the orientation-preserving term of weight ``orient``. ``start``: where the
     optimization runs: ``own``, in PM, PN (the paper); ``lb``, in the LB eigenfunctions of both
     shapes (or in ``alt``), its point-wise map then refined in PM, PN by ``max(1, fixed_iters)``
-    fixed-size iterations; ``auto``, both, keeping the map that reaches more of M's vertices
-    (:func:`~pcgau.evaluation.metrics.map_coverage`: a map that folds or half-flips a part sends
-    two parts of N onto one of M; no ground truth and no landmark is used; docs/benchmarks.md)."""
+    fixed-size iterations; ``auto``, both, keeping the map of lower spectral leak, as ZoomOut's
+    ``upsample="auto"`` does (:func:`_lowest_leak`; docs/benchmarks.md compares the criteria)."""
     _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
     orient, start = _orient_weight(orient, landmarks), _check_path("start", start)
     maps = []
@@ -128,7 +127,7 @@ def run_no17(
         AM, AN = (M.lb(k)[1], N.lb(k)[1]) if alt is None else (alt[0][:, :k], alt[1][:, :k])
         C = _no17_at(M, N, AM, AN, k, descriptors, icp, orient, fixed_iters)
         maps.append(fmaps.refine_fixed(p2p_from_fmap(C, AM, AN), PM, PN, N.mass, max(1, fixed_iters)))
-    return max(maps, key=lambda m: map_coverage(m[1], M.n))  # the first (own) on a tie
+    return maps[0] if len(maps) == 1 else _lowest_leak(maps, M.lb(k)[1], N.lb(k)[1], N.mass, k)
 
 
 def run_zoomout(
@@ -194,13 +193,16 @@ def run_zoomout_sizes(
     if upsample == LB:
         return polished
     own = fmaps.zoomout_sizes(no17_at(PM, PN), PM, PN, N.mass, ks)
-    # judged in LB for every basis: M's first k/2 eigenfunctions pulled back, against N's first k
     LM, LN = M.lb(kmax)[1], N.lb(kmax)[1]
-    out = []
-    for k, candidates in zip(ks, zip(own, polished)):
-        cost = [spectral_leak(p2p, LM[:, : max(1, k // 2)], LN[:, :k], N.mass) for _, p2p in candidates]
-        out.append(candidates[int(np.argmin(cost))])
-    return out
+    return [_lowest_leak(candidates, LM, LN, N.mass, k) for k, candidates in zip(ks, zip(own, polished))]
+
+
+def _lowest_leak(maps, LM, LN, mass_N, k):
+    """The (C, p2p) of ``maps`` whose point-wise map has the lowest spectral leak, judged in LB
+    for every basis: the first k/2 of M's eigenfunctions ``LM`` pulled back, against the first k
+    of N's ``LN`` (:func:`~pcgau.evaluation.metrics.spectral_leak`; the first on a tie)."""
+    cost = [spectral_leak(p2p, LM[:, : max(1, k // 2)], LN[:, :k], mass_N) for _, p2p in maps]
+    return maps[int(np.argmin(cost))]
 
 
 def _check_path(name, value):
@@ -277,7 +279,7 @@ START = Param(
     "start",
     _D["start"],
     "where NO17's optimization runs: the basis itself (own, the paper), LB (lb; its map then refined "
-    "in the basis), or both, keeping the map that reaches more of the source's vertices (auto; "
+    "in the basis), or both, keeping the map of lower spectral leak, as ZoomOut's auto (auto; "
     "docs/benchmarks.md)",
     ("no17", "start"),
     UPSAMPLE,
