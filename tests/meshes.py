@@ -57,6 +57,16 @@ def lumpy_torus(nu=30, nv=18, stretch=(1.0, 1.0, 1.0)):
     return (ring + (V - ring) * profile[:, None]) * np.asarray(stretch), F
 
 
+def unit_shape(V, F, name):
+    """A :class:`~pcgau.geometry.shape.Shape` of the mesh (V, F) at unit area, with its mass and
+    cotangent stiffness."""
+    from pcgau.geometry import laplacian, mesh
+    from pcgau.geometry.shape import Shape
+
+    V = mesh.normalize_area(V, F)
+    return Shape(name, V, F, laplacian.massmatrix(V, F), laplacian.cotmatrix(V, F))
+
+
 def grid(nx=21, ny=21):
     """The unit square as a triangulated (nx, ny) grid: an open surface (one boundary loop)."""
     x, y = np.meshgrid(np.linspace(0, 1, nx), np.linspace(0, 1, ny), indexing="ij")

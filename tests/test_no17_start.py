@@ -6,27 +6,20 @@ body (docs/benchmarks.md)."""
 import numpy as np
 import pytest
 
-from meshes import lumpy_torus
+from meshes import lumpy_torus, unit_shape
 from pcgau import pipeline
 from pcgau.bases.pcgau import pc_gau_basis
 from pcgau.errors import InputError
 from pcgau.evaluation.metrics import spectral_leak
-from pcgau.geometry import laplacian, mesh
 from pcgau.geometry.correspondence import Correspondence
-from pcgau.geometry.shape import Shape
 from pcgau.matching import fmaps
 from pcgau.matching.descriptors import no17_descriptors
 
 
-def _shape(V, F, name):
-    V = mesh.normalize_area(V, F)
-    return Shape(name, V, F, laplacian.massmatrix(V, F), laplacian.cotmatrix(V, F))
-
-
 @pytest.fixture(scope="module")
 def torus_pair():
-    M = _shape(*lumpy_torus(30, 18), "M")
-    N = _shape(*lumpy_torus(30, 18, stretch=(1.1, 0.95, 1.0)), "N")  # same connectivity: identity
+    M = unit_shape(*lumpy_torus(30, 18), "M")
+    N = unit_shape(*lumpy_torus(30, 18, stretch=(1.1, 0.95, 1.0)), "N")  # same connectivity: identity
     PM, PN = (pc_gau_basis(S.V, S.F, S.mass, q=150, sigma=0.1, k=20) for S in (M, N))
     return M, N, Correspondence.identity(M.n, N.n), PM, PN
 

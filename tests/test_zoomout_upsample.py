@@ -8,28 +8,22 @@ import warnings
 import numpy as np
 import pytest
 
-from meshes import lumpy_torus
+from meshes import lumpy_torus, unit_shape
 from pcgau import pipeline
 from pcgau.bases.pcgau import pc_gau_basis
 from pcgau.errors import InputError
 from pcgau.evaluation import metrics
-from pcgau.geometry import laplacian, mesh
 from pcgau.geometry.correspondence import Correspondence
-from pcgau.geometry.shape import Shape, load_shape
+from pcgau.geometry.shape import load_shape
 from pcgau.matching import fmaps
 from pcgau.matching.descriptors import no17_descriptors
 from pcgau.matching.p2p import fmap_from_p2p, p2p_from_fmap
 
 
-def _shape(V, F, name):
-    V = mesh.normalize_area(V, F)
-    return Shape(name, V, F, laplacian.massmatrix(V, F), laplacian.cotmatrix(V, F))
-
-
 @pytest.fixture(scope="module")
 def pair():
-    M = _shape(*lumpy_torus(30, 18), "M")
-    N = _shape(*lumpy_torus(30, 18, stretch=(1.1, 0.95, 1.0)), "N")  # same connectivity: identity
+    M = unit_shape(*lumpy_torus(30, 18), "M")
+    N = unit_shape(*lumpy_torus(30, 18, stretch=(1.1, 0.95, 1.0)), "N")  # same connectivity: identity
     return M, N, Correspondence.identity(M.n, N.n)
 
 
