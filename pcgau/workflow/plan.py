@@ -71,11 +71,6 @@ class Plan(FigureWiring):
     def k0(self):
         return self.values[("zoomout", "k0")]
 
-    @property
-    def upsample(self):
-        """ZoomOut's path (``zoomout.upsample``): own, lb or auto."""
-        return self.values[("zoomout", "upsample")]
-
     def setting(self, slug):
         """The :class:`~pcgau.workflow.settings.Setting` whose file-name slug is ``slug``: the
         values a job computes with, as the plan holds them (no number is read back from a name)."""
@@ -119,7 +114,7 @@ class Plan(FigureWiring):
     def second_path_inputs(self, method, dataset, shape, slug):
         """Basis files a job of ``method`` needs beyond its own basis, for its second path (ZoomOut's
         ``zoomout.upsample``, NO17's ``no17.start``): under ``lb`` and ``auto`` the LB eigenpairs
-        (the second path and ZoomOut's judge); under ``auto`` the LB job's second path is the
+        (the second path and the judge of ``auto``); under ``auto`` the LB job's second path is the
         first other basis of the run (its first setting), if there is one."""
         spec = registry.method(method)
         path = next((self.values[p.config] for p in spec.params if p.name in SECOND_PATHS), "own")
