@@ -11,6 +11,8 @@ message of the same form; the command line prints it as ``pcgau: warning: <file>
 """
 
 import numbers
+import sys
+import warnings
 
 import numpy as np
 
@@ -40,6 +42,15 @@ class MeshWarning(UserWarning):
         self.what = str(what) if problem is not None else ""
         self.problem = str(problem if problem is not None else what)
         super().__init__(f"{self.what}: {self.problem}" if self.what else self.problem)
+
+
+def warn_mesh(what, problem):
+    """Warn :class:`MeshWarning` ``what: problem``, attributed to the first caller outside pcgau
+    (the user's line, not ours)."""
+    frame, level = sys._getframe(1), 2  # warn_mesh's caller is level 2 of warnings.warn here
+    while frame is not None and frame.f_globals.get("__name__", "").startswith("pcgau."):
+        frame, level = frame.f_back, level + 1
+    warnings.warn(MeshWarning(what, problem), stacklevel=level)
 
 
 def check_positive_int(name, value, upper=None, upper_name=None):

@@ -6,13 +6,12 @@ order are those of the file, exactly: ground truth is given by vertex index.
 
 import os
 import re
-import warnings
 
 import numpy as np
 
-from ..errors import InputError, MeshWarning, counted
+from ..errors import InputError, counted, warn_mesh
 from .cloud import NO_FACES, is_cloud
-from .mesh import _outside_pcgau, normalize_area, validate_mesh
+from .mesh import normalize_area, validate_mesh
 
 CLOUD_EXTENSIONS = (".xyz", ".txt")
 """Point clouds as text: one point a line, its first three numbers x y z (further columns, such
@@ -65,7 +64,7 @@ def load_mesh(path, normalize=False, check=True, warn=True):
         validate_mesh(V, F, path, warn=warn)
         note = faceless_note(path, F)
         if note and warn:
-            warnings.warn(MeshWarning(path, note), stacklevel=_outside_pcgau())
+            warn_mesh(path, note)
     if normalize:
         V = normalize_area(V, F)
     return V, F

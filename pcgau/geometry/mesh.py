@@ -37,13 +37,11 @@ non-zero triangles. Connectivity is checked separately: :func:`keep_body` drops 
 """
 
 import hashlib
-import sys
-import warnings
 
 import numpy as np
 import scipy.sparse as sp
 
-from ..errors import InputError, MeshWarning, check_finite_coordinates, counted
+from ..errors import InputError, check_finite_coordinates, counted, warn_mesh
 from .cloud import NO_FACES, cloud_area, is_cloud, validate_cloud
 
 
@@ -113,7 +111,7 @@ def validate_mesh(V, F, name=None, warn=None):
         return None
     problem = f"{'; '.join(note for note, _ in found)}; accepted, nothing {' or '.join(done for _, done in found)}"
     if warn or (warn is None and name is not None):
-        warnings.warn(MeshWarning(label, problem), stacklevel=_outside_pcgau())
+        warn_mesh(label, problem)
     return problem
 
 
@@ -207,14 +205,6 @@ def _check_no_seam(name, boundary, position):
         "cannot cross the seam and the Laplacian sees a boundary there, so distances, bases and "
         "errors near it are wrong (pcgau merges nothing: ground truth indexes the file's vertices)",
     )
-
-
-def _outside_pcgau():
-    """The ``stacklevel`` that attributes a warning to the first caller outside pcgau."""
-    frame, level = sys._getframe(1), 1  # the function that calls warnings.warn
-    while frame is not None and frame.f_globals.get("__name__", "").startswith("pcgau."):
-        frame, level = frame.f_back, level + 1
-    return level
 
 
 def boundary_edges(F):

@@ -9,15 +9,14 @@ takes a :class:`Shape`; the workflow stores one per mesh (:func:`pcgau.io.artifa
 """
 
 import os
-import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError, MeshWarning
+from ..errors import InputError, warn_mesh
 from .laplacian import cotmatrix, lb_basis, lb_solve_size, massmatrix
 from .load import load_mesh
-from .mesh import _outside_pcgau, check_connected, keep_body, normalize_area
+from .mesh import check_connected, keep_body, normalize_area
 
 
 @dataclass
@@ -100,7 +99,7 @@ def load_shape(path, largest=None, warn=True, scale="unit_area"):
     else:
         V, F, kept, note = keep_body(V, F, path, force=bool(largest))
         if note and warn:
-            warnings.warn(MeshWarning(path, note), stacklevel=_outside_pcgau())
+            warn_mesh(path, note)
     if scale not in SCALES:
         raise InputError("scale", f"unknown {scale!r}; choose one of {', '.join(SCALES)}")
     if scale == "unit_area":
