@@ -37,13 +37,13 @@ def centre_metrics(Phi, D, centers, s=80, t=10):
     return float(np.mean(m["mgd"])), float(np.mean(m["egdc"]))
 
 
-def run(folder, corr_kind, sigmas, q=1000, k=60):
+def run(folder, corr_kind, sigmas, q=1000, k=60, geodesics="edges"):
     shapes, atoms, crit = {}, {}, {}
     for name in FAUST:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", MeshWarning)  # the remeshed poses' self-contacts: accepted
             S = load_shape(folder / f"{name}.off")
-        D, c = centre_geodesics(S.V, S.F, q)
+        D, c = centre_geodesics(S.V, S.F, q, geodesics=geodesics)
         for s in sigmas:
             atoms[name, s] = pc_gau_from_geodesics(D, S.mass, s, k)
             crit[name, s] = centre_metrics(atoms[name, s], D, c)
@@ -73,12 +73,14 @@ def main(argv=None):
         default=SIGMAS,
         help="comma-separated amplitudes (default %(default)s)",
     )
+    ap.add_argument("--geodesics", choices=("edges", "heat", "exact"), default="edges",
+                    help="the distances of the Gaussians (bases.pcgau.geodesics; default %(default)s)")
     args = ap.parse_args(argv)
     for key in args.only or sorted(SETS):
         sub, corr_kind = SETS[key]
-        shapes, crit, ages = run(data_dir() / sub, corr_kind, args.sigmas)
+        shapes, crit, ages = run(data_dir() / sub, corr_kind, args.sigmas, geodesics=args.geodesics)
         print(
-            f"\n{key} ({len(ages[args.sigmas[0]])} ordered pairs; GT-map AGE in 1e-3; MGD, EGDC: means over shapes)\n"
+            f"\n{key}, {args.geodesics} geodesics ({len(ages[args.sigmas[0]])} ordered pairs; GT-map AGE in 1e-3; MGD, EGDC: means over shapes)\n"
         )
         print("| sigma | GT AGE | MGD (t=10) | EGDC (s=80) |\n|---|---|---|---|")
         for s in args.sigmas:
