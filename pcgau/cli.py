@@ -25,7 +25,7 @@ import numpy as np
 from . import cliparser, pipeline, registry
 from . import progress as progress_module
 from .cliparser import UsageError, values_of
-from .defaults import DEFAULTS, LB, PRESETS, SECOND_PATHS
+from .defaults import DEFAULTS, LB, PRESETS, SECOND_PATHS, second_paths
 from .errors import InputError, MeshWarning, check_positive_int
 from .evaluation import metrics
 from .geometry.correspondence import Correspondence, identity_problem, landmark_pairs, mirrored
@@ -237,14 +237,14 @@ def cmd_match(args):
     built = Bases(args, (M, N), paths)
     no17_n_lb = values_of(registry.method("no17"), args)["n_lb"]  # for a method without n_lb: the workflow's
     n_lb = {m: params[m].get("n_lb", no17_n_lb) for m in methods if registry.method(m).needs_descriptors}
-    if n_lb or LB in bases or LB in alts.values() or any(_paths(p) & {LB, "auto"} for p in params.values()):
+    if n_lb or LB in bases or LB in alts.values() or any(second_paths(p) & {LB, "auto"} for p in params.values()):
         built.solve_lb(max([args.k, *n_lb.values()]))
     descriptors = {}
     for b in bases:
         for m in methods:
             t0 = time.perf_counter()
             Phi_M, Phi_N = built(b)
-            alt = built(alts[b]) if alts.get(b) and "auto" in _paths(params[m]) else None
+            alt = built(alts[b]) if alts.get(b) and "auto" in second_paths(params[m]) else None
             if m in n_lb and n_lb[m] not in descriptors:
                 descriptors[n_lb[m]] = descriptors_for(M, N, landmarks, n_lb[m])
             desc = descriptors.get(n_lb.get(m))
@@ -291,11 +291,6 @@ def _check_bases(args, bases, params, shapes, paths):
                 f"{alt} as the second path; give it parameters that fit, or {' '.join(f'{a} own' for a in asking)})",
             ) from None
     return alts
-
-
-def _paths(params):
-    """The paths a method's parameters ask for (:data:`~pcgau.defaults.SECOND_PATHS`)."""
-    return {params[name] for name in SECOND_PATHS if name in params}
 
 
 def mirrored_of(path, specs, corr, M, N):

@@ -140,12 +140,12 @@ Both meshes are scaled to unit total area. The correspondence is two specs: `ide
 identity` (same vertex order), two .vts files (1-based, one per mesh; row r is the same
 template point), or `map MAPFILE` (one 0-based SOURCE index per TARGET vertex). Omit it when
 there is none: gt is then impossible and age is null. Landmarks index the correspondence:
-vertex ids for identity and map (TARGET ids), rows (0-based) for vts. Under --upsample auto,
-the second path of --basis {LB} runs in {registry.basis(DEFAULTS["basis"]).label}.
+vertex ids for identity and map (TARGET ids), rows (0-based) for vts. Under --upsample auto
+and --start auto, the second path of --basis {LB} runs in {registry.basis(DEFAULTS["basis"]).label}.
 
 methods (--method) and their options: gt (C from the ground truth), no17 (Nogneng &
-Ovsjanikov 2017: WKS and landmark heat-kernel descriptors), zoomout (NO17 at k0, refined by
-ZoomOut up to k)
+Ovsjanikov 2017: WKS and landmark heat-kernel descriptors), zoomout (NO17 at k0 or NO17's map
+at k, --init, refined by ZoomOut up to k)
 {methods}
 
 A mesh whose other components are stray pieces (together at most {100 * STRAY_MAX_SHARE:g}% of

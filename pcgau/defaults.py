@@ -32,6 +32,7 @@ DEFAULTS = {
     "n_lb": 200,
     "upsample": "auto",
     "final_iters": 10,
+    "init": "auto",
     "area_ratio": 0.0,  # the partial method's slope; 0: the target's area over the source's
     # the weight of NO17's orientation-preserving term without landmarks (pcgau.matching.orientation)
     "orient": 10.0,
@@ -59,7 +60,7 @@ DEFAULTS = {
     "pairs": 6,
 }
 
-PRESETS = {"paper": {"fixed_iters": 0, "start": "own", "upsample": "own"}}
+PRESETS = {"paper": {"fixed_iters": 0, "start": "own", "upsample": "own", "init": "k0"}}
 """Named sets of parameters that differ from :data:`DEFAULTS`: ``paper`` is the pipeline of the
 paper (Table 2: NO17 with ICP only, solved in the basis itself; ZoomOut upsampled in the basis
 itself). The library takes one
@@ -75,8 +76,19 @@ UPSAMPLE = ("own", LB, "auto")
 both (see :func:`pcgau.matching.methods.run_zoomout_sizes` and
 :func:`~pcgau.matching.methods.run_no17`)."""
 
+ZOOMOUT_INITS = ("k0", "no17", "auto")
+"""ZoomOut's first maps: NO17 solved at k0 atoms (the paper), the map of the method ``no17`` at k
+projected onto the first k0 atoms, or both (see :func:`pcgau.matching.methods.run_zoomout_sizes`)."""
+
 SECOND_PATHS = ("upsample", "start")
-"""The methods' parameters that choose among :data:`UPSAMPLE`: ZoomOut's, NO17's."""
+"""The methods' parameters that choose among :data:`UPSAMPLE`: ZoomOut's, NO17's (ZoomOut's too
+when it starts from NO17's map, ``init: no17``)."""
+
+
+def second_paths(params):
+    """The paths of :data:`UPSAMPLE` that a method's parameters ``{name: value}`` ask for."""
+    return {v for n, v in params.items() if n in SECOND_PATHS and not (n == "start" and params.get("init") == "k0")}
+
 
 PLUGINS_ENV = "PCGAU_PLUGINS"
 """The environment variable naming the plug-in modules or files (see :mod:`pcgau.registry`)."""

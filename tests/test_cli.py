@@ -137,7 +137,22 @@ def test_match_reads_map_and_vts_correspondences(cli, pair, tmp_path):
 
 
 def test_match_zoomout_with_landmarks_and_without_correspondence(cli, pair):
-    fast = ["--basis", "lb", "--method", "zoomout", "--k", "20", "--k0", "10", "--n-lb", "40", "--upsample", "own"]
+    fast = [
+        "--basis",
+        "lb",
+        "--method",
+        "zoomout",
+        "--k",
+        "20",
+        "--k0",
+        "10",
+        "--n-lb",
+        "40",
+        "--upsample",
+        "own",
+        "--start",
+        "own",
+    ]
     code, stdout, stderr = cli(
         "match", *pair, *fast, "--correspondence", "identity", "identity", "--landmarks", "0,125,250,375"
     )
@@ -164,14 +179,14 @@ def test_match_without_landmarks_takes_orient_and_gives_the_librarys_map(cli, pa
 
     fast = ["--basis", "lb", "--method", method, "--k", "20", "--k0", "10", "--n-lb", "40", "--icp", "1"]
     # auto's second path would need PC-GAU's q <= n
-    fast += ["--upsample", "own"] if method == "zoomout" else ["--start", "own"]
+    fast += ["--start", "own", *(["--upsample", "own"] if method == "zoomout" else [])]
     out = tmp_path / "map.txt"
     code, stdout, _ = cli("match", *pair, *fast, "--orient", "2", "--correspondence", "identity", "identity", "-o", out)
     result = last_json(stdout)
     assert code == 0 and result["orient"] == 2.0 and result["n_landmarks"] == 0
     M, N = load_shape(pair[0]), load_shape(pair[1])
     PM, PN = pipeline.basis(M, "lb", 20), pipeline.basis(N, "lb", 20)
-    params = dict(k=20, n_lb=40, icp=1, **({"k0": 10, "upsample": "own"} if method == "zoomout" else {"start": "own"}))
+    params = dict(k=20, n_lb=40, icp=1, start="own", **({"k0": 10, "upsample": "own"} if method == "zoomout" else {}))
     _, p2p = pipeline.match(M, N, PM, PN, method, orient=2.0, **params)
     assert np.array_equal(np.loadtxt(out, dtype=np.int64), p2p)
     assert result["age"] == pytest.approx(pipeline.evaluate(M, p2p, Correspondence.identity(M.n, N.n))[1])
@@ -395,8 +410,8 @@ def test_match_lb_upsampled_auto_takes_its_second_path_in_the_default_basis(cli,
     )  # the second path's parameters are checked up front
     assert code == 2 and "computing" not in stderr
     assert stderr.splitlines()[-1] == (
-        "pcgau: error: k: k=20 exceeds q, the number of Gaussians (10) (--upsample auto also builds "
-        "pcgau as the second path; give it parameters that fit, or --upsample own)"
+        "pcgau: error: k: k=20 exceeds q, the number of Gaussians (10) (--upsample auto and --start auto "
+        "also build pcgau as the second path; give it parameters that fit, or --upsample own --start own)"
     )
 
 

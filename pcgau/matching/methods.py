@@ -9,7 +9,10 @@ calls them through the registry):
   LB eigenpairs, with ``icp`` ICP passes (section 4.2). Without landmarks (WKS alone), the
   orientation-preserving term of Ren et al. 2018 (:mod:`pcgau.matching.orientation`) of weight
   ``orient`` keeps the map from ending left/right mirrored; with landmarks it is off;
-- ``zoomout``: NO17 at ``k0``, then ZoomOut to k (section 4.3). ``upsample``: ``own`` (the
+- ``zoomout``: NO17 at ``k0``, then ZoomOut to k (section 4.3). ``init``: the first map on k0
+  atoms, NO17 solved there (``k0``, the paper), NO17's own map at k (``no17``: a map that NO17
+  at k0 half-flips may be right at k, and the other way round), or both (``auto``, judged as
+  below). ``upsample``: ``own`` (the
   paper) upsamples in the given bases; ``lb`` in the LB eigenfunctions of both shapes, then
   ``final_iters`` fixed-size iterations (:func:`~pcgau.matching.fmaps.refine_fixed`) in the given
   bases; ``auto`` runs both paths and keeps the map of the lower
@@ -22,7 +25,7 @@ calls them through the registry):
 import numpy as np
 
 from ..defaults import DEFAULTS as _D
-from ..defaults import LB, UPSAMPLE
+from ..defaults import LB, UPSAMPLE, ZOOMOUT_INITS
 from ..errors import InputError, check_positive_int
 from ..evaluation.metrics import spectral_leak
 from ..params import Param, positive_int
@@ -147,12 +150,15 @@ def run_zoomout(
     final_iters=_D["final_iters"],
     orient=_D["orient"],
     fixed_iters=_D["fixed_iters"],
+    init=_D["init"],
+    start=_D["start"],
 ):
-    """Method ``zoomout``: NO17 at k0, then ZoomOut to k, upsampled as ``upsample`` says (see
-    :func:`pcgau.pipeline.match`)."""
+    """Method ``zoomout``: from NO17 (solved at k0, NO17's own map at k projected onto k0 atoms,
+    or both: ``init``), ZoomOut to k, upsampled as ``upsample`` says (see :func:`pcgau.pipeline.match`)."""
     return run_zoomout_sizes(
-        M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters, orient, fixed_iters
-    )[0]
+        M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters, orient,
+        fixed_iters, init, start,
+    )[0]  # fmt: skip
 
 
 def run_zoomout_sizes(
@@ -172,18 +178,41 @@ def run_zoomout_sizes(
     final_iters=_D["final_iters"],
     orient=_D["orient"],
     fixed_iters=_D["fixed_iters"],
+    init=_D["init"],
+    start=_D["start"],
 ):
-    """:func:`run_zoomout` at each k of ``ks`` (bases with at least max(ks) atoms): one NO17 map
-    at k0 and one ZoomOut run per path, taken at every size on the way."""
+    """:func:`run_zoomout` at each k of ``ks`` (bases with at least max(ks) atoms). ``init="k0"``:
+    one NO17 map at k0 and one ZoomOut run per path, taken at every size on the way;
+    ``init="no17"``: for each k, NO17's map at k (:func:`run_no17`, with ``start``), its C on the
+    first k0 atoms of each path's bases, and ZoomOut from there; ``init="auto"``: both, keeping
+    the map of lower spectral leak (:func:`_lowest_leak`, the judge of ``upsample="auto"``)."""
     kmax = max(ks)
     kk = check_positive_int("k0", k0, min(ks), "k")
     upsample = _check_upsample(upsample, final_iters)
     _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
+    rest = (k0, icp, n_lb, upsample, final_iters, orient, fixed_iters)
+    if _check_init(init) == "auto":
+        both = [
+            run_zoomout_sizes(M, N, PM, PN, ks, corr, landmarks, descriptors, alt, *rest, i, start)
+            for i in ZOOMOUT_INITS[:2]
+        ]
+        LM, LN = M.lb(kmax)[1], N.lb(kmax)[1]
+        return [_lowest_leak(candidates, LM, LN, N.mass, k) for k, candidates in zip(ks, zip(*both))]
+    if init == "no17" and len(ks) > 1:  # each size from its own NO17 map
+        return [
+            run_zoomout_sizes(M, N, PM, PN, [k], corr, landmarks, descriptors, alt, *rest, init, start)[0] for k in ks
+        ]
     PM, PN = PM[:, :kmax], PN[:, :kmax]
-    orient = _orient_weight(orient, landmarks)
+    if init == "no17":
+        p2p = run_no17(M, N, PM, PN, kmax, corr, landmarks, descriptors, alt, icp, n_lb, orient, fixed_iters, start)[1]
 
-    def no17_at(UM, UN):
-        return _no17_at(M, N, UM, UN, kk, descriptors, icp, orient, fixed_iters)
+        def no17_at(UM, UN):
+            return fmap_from_p2p(p2p, UM[:, :kk], UN[:, :kk], N.mass)
+    else:
+        orient = _orient_weight(orient, landmarks)
+
+        def no17_at(UM, UN):
+            return _no17_at(M, N, UM, UN, kk, descriptors, icp, orient, fixed_iters)
 
     if upsample == "own":
         return fmaps.zoomout_sizes(no17_at(PM, PN), PM, PN, N.mass, ks)
@@ -210,6 +239,12 @@ def _check_path(name, value):
     if value not in UPSAMPLE:
         raise InputError(name, f"unknown path {value!r}; choose one of {', '.join(UPSAMPLE)}")
     return value
+
+
+def _check_init(init):
+    if init not in ZOOMOUT_INITS:
+        raise InputError("init", f"unknown start {init!r}; choose one of {', '.join(ZOOMOUT_INITS)}")
+    return init
 
 
 def _check_upsample(upsample, final_iters):
@@ -303,6 +338,10 @@ register(
                   "(own, the paper), LB (lb), or both, keeping the map that sends low LB frequencies to low "
                   "frequencies best (auto; docs/remeshed.md)", ("zoomout", "upsample"), UPSAMPLE),
             Param("final_iters", _D["final_iters"], "fixed-size iterations in the basis after the LB upsampling"),
+            Param("init", _D["init"], "ZoomOut's first map: NO17 solved at k0 atoms (k0, the paper), NO17's "
+                  "own map at k on its first k0 atoms (no17), or both, keeping the map of lower spectral leak "
+                  "(auto; docs/benchmarks.md)", ("zoomout", "init"), ZOOMOUT_INITS),
+            START,
         ),
     )
 )  # fmt: skip

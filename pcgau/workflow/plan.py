@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass, field
 
 from .. import registry
-from ..defaults import DEFAULTS, LB, SECOND_PATHS
+from ..defaults import DEFAULTS, LB, second_paths
 from ..geometry.geodesics import METHODS
 from .figures import FigureWiring
 from .paths import PATHS, TABLE_FILES, WILDCARDS
@@ -113,17 +113,17 @@ class Plan(FigureWiring):
 
     def second_path_inputs(self, method, dataset, shape, slug):
         """Basis files a job of ``method`` needs beyond its own basis, for its second path (ZoomOut's
-        ``zoomout.upsample``, NO17's ``no17.start``): under ``lb`` and ``auto`` the LB eigenpairs
-        (the second path and the judge of ``auto``); under ``auto`` the LB job's second path is the
-        first other basis of the run (its first setting), if there is one."""
-        spec = registry.method(method)
-        path = next((self.values[p.config] for p in spec.params if p.name in SECOND_PATHS), "own")
-        if path == "own":
+        ``zoomout.upsample``, NO17's ``no17.start``, ZoomOut's too unless ``zoomout.init: k0``):
+        under ``lb`` and ``auto`` the LB eigenpairs (the second path and the judge of ``auto``);
+        under ``auto`` the LB job's second path is the first other basis of the run (its first
+        setting), if there is one."""
+        paths = second_paths(self.method_params(method))
+        if paths <= {"own"}:
             return {}
         lb = registry.basis(LB).file_slug()
         out = {"eigen": self.lb_file(dataset, shape)}  # LB eigenpairs (pair inputs eigen_source, eigen_target)
         others = [grid[0].slug for name, grid in self.bases.items() if name != LB]
-        if path == "auto" and slug == lb and others:
+        if "auto" in paths and slug == lb and others:
             out["alt"] = self.basis_file(dataset, shape, others[0])
         return out
 
