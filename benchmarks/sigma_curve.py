@@ -73,14 +73,19 @@ def main(argv=None):
         default=SIGMAS,
         help="comma-separated amplitudes (default %(default)s)",
     )
-    ap.add_argument("--geodesics", choices=("edges", "heat", "exact"), default="edges",
-                    help="the distances of the Gaussians (bases.pcgau.geodesics; default %(default)s)")
+    ap.add_argument(
+        "--geodesics",
+        choices=("edges", "heat", "exact"),
+        default="edges",
+        help="the distances of the Gaussians (bases.pcgau.geodesics; default %(default)s)",
+    )
     args = ap.parse_args(argv)
     for key in args.only or sorted(SETS):
         sub, corr_kind = SETS[key]
         shapes, crit, ages = run(data_dir() / sub, corr_kind, args.sigmas, geodesics=args.geodesics)
         print(
-            f"\n{key}, {args.geodesics} geodesics ({len(ages[args.sigmas[0]])} ordered pairs; GT-map AGE in 1e-3; MGD, EGDC: means over shapes)\n"
+            f"\n{key}, {args.geodesics} geodesics ({len(ages[args.sigmas[0]])} ordered pairs; GT-map AGE in 1e-3; "
+            "MGD, EGDC: means over shapes)\n"
         )
         print("| sigma | GT AGE | MGD (t=10) | EGDC (s=80) |\n|---|---|---|---|")
         for s in args.sigmas:
