@@ -85,9 +85,16 @@ SECOND_PATHS = ("upsample", "start")
 when it starts from NO17's map, ``init: no17``)."""
 
 
+def acting(params):
+    """A method's parameters ``{name: value}`` without those that do not act on its map: NO17's
+    ``start`` in ZoomOut from NO17 solved at k0 (``init: k0``). The workflow's jobs get these, so
+    that a parameter that cannot change a map does not rerun it."""
+    return {n: v for n, v in params.items() if not (n == "start" and params.get("init") == "k0")}
+
+
 def second_paths(params):
     """The paths of :data:`UPSAMPLE` that a method's parameters ``{name: value}`` ask for."""
-    return {v for n, v in params.items() if n in SECOND_PATHS and not (n == "start" and params.get("init") == "k0")}
+    return {v for n, v in acting(params).items() if n in SECOND_PATHS}
 
 
 PLUGINS_ENV = "PCGAU_PLUGINS"

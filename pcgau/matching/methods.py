@@ -190,38 +190,47 @@ def run_zoomout_sizes(
     kk = check_positive_int("k0", k0, min(ks), "k")
     upsample = _check_upsample(upsample, final_iters)
     _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
-    rest = (k0, icp, n_lb, upsample, final_iters, orient, fixed_iters)
-    if _check_init(init) == "auto":
-        both = [
-            run_zoomout_sizes(M, N, PM, PN, ks, corr, landmarks, descriptors, alt, *rest, i, start)
-            for i in ZOOMOUT_INITS[:2]
-        ]
-        LM, LN = M.lb(kmax)[1], N.lb(kmax)[1]
-        return [_lowest_leak(candidates, LM, LN, N.mass, k) for k, candidates in zip(ks, zip(*both))]
-    if init == "no17" and len(ks) > 1:  # each size from its own NO17 map
-        return [
-            run_zoomout_sizes(M, N, PM, PN, [k], corr, landmarks, descriptors, alt, *rest, init, start)[0] for k in ks
-        ]
+    if _check_init(init) == "auto" or (init == "no17" and len(ks) > 1):
+        args = (corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters, orient, fixed_iters)
+        return _each_start(M, N, PM, PN, ks, args, init, start)
     PM, PN = PM[:, :kmax], PN[:, :kmax]
     if init == "no17":
         p2p = run_no17(M, N, PM, PN, kmax, corr, landmarks, descriptors, alt, icp, n_lb, orient, fixed_iters, start)[1]
 
-        def no17_at(UM, UN):
+        def first(UM, UN):
             return fmap_from_p2p(p2p, UM[:, :kk], UN[:, :kk], N.mass)
     else:
         orient = _orient_weight(orient, landmarks)
 
-        def no17_at(UM, UN):
+        def first(UM, UN):
             return _no17_at(M, N, UM, UN, kk, descriptors, icp, orient, fixed_iters)
 
+    return _zoomout_paths(M, N, PM, PN, ks, alt, first, upsample, final_iters)
+
+
+def _each_start(M, N, PM, PN, ks, args, init, start):
+    """:func:`run_zoomout_sizes` under ``init="auto"`` (both starts, the map of lower spectral leak
+    kept at each k), or ``init="no17"`` at several sizes (each from its own NO17 map); ``args``:
+    its arguments from ``corr`` to ``fixed_iters``."""
+    if init == "no17":
+        return [run_zoomout_sizes(M, N, PM, PN, [k], *args, init, start)[0] for k in ks]
+    both = [run_zoomout_sizes(M, N, PM, PN, ks, *args, i, start) for i in ZOOMOUT_INITS[:2]]
+    LM, LN = M.lb(max(ks))[1], N.lb(max(ks))[1]
+    return [_lowest_leak(candidates, LM, LN, N.mass, k) for k, candidates in zip(ks, zip(*both))]
+
+
+def _zoomout_paths(M, N, PM, PN, ks, alt, first, upsample, final_iters):
+    """ZoomOut to each k of ``ks`` along the ``upsample`` path(s) from ``first(UM, UN)``, the C on
+    k0 atoms of the bases ``UM, UN`` where a path starts (see :func:`run_zoomout_sizes`)."""
+    kmax = max(ks)
     if upsample == "own":
-        return fmaps.zoomout_sizes(no17_at(PM, PN), PM, PN, N.mass, ks)
+        return fmaps.zoomout_sizes(first(PM, PN), PM, PN, N.mass, ks)
     # the LB atoms come from the same M.lb(k) solve as zoomout_map's (not a separate k0 solve)
     AM, AN = (M.lb(kmax)[1], N.lb(kmax)[1]) if alt is None else (alt[0][:, :kmax], alt[1][:, :kmax])
-    polished = _upsampled_in(no17_at(AM, AN), AM, AN, PM, PN, N.mass, ks, final_iters)
+    polished = _upsampled_in(first(AM, AN), AM, AN, PM, PN, N.mass, ks, final_iters)
     if upsample == LB:
         return polished
-    own = fmaps.zoomout_sizes(no17_at(PM, PN), PM, PN, N.mass, ks)
+    own = fmaps.zoomout_sizes(first(PM, PN), PM, PN, N.mass, ks)
     LM, LN = M.lb(kmax)[1], N.lb(kmax)[1]
     return [_lowest_leak(candidates, LM, LN, N.mass, k) for k, candidates in zip(ks, zip(own, polished))]
 

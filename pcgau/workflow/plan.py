@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass, field
 
 from .. import registry
-from ..defaults import DEFAULTS, LB, second_paths
+from ..defaults import DEFAULTS, LB, acting, second_paths
 from ..geometry.geodesics import METHODS
 from .figures import FigureWiring
 from .paths import PATHS, TABLE_FILES, WILDCARDS
@@ -304,9 +304,9 @@ class Plan(FigureWiring):
 
     def method_params(self, method):
         """The run's values of the parameters that ``method`` declares with a config key, by name
-        (``{"k0": 20, "icp": 5, ...}``): what its pair jobs are told, so that a new k0 reruns the
-        ZoomOut maps only."""
-        return {p.name: self.values[p.config] for p in registry.method(method).params if p.config}
+        (``{"k0": 20, "icp": 5, ...}``) that act on its maps (:func:`~pcgau.defaults.acting`):
+        what its pair jobs are told, so that a new k0 reruns the ZoomOut maps only."""
+        return acting({p.name: self.values[p.config] for p in registry.method(method).params if p.config})
 
     def run_parameters(self):
         """Each dataset's parameters, one row each (the benchmarks table's second part): its
