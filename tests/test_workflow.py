@@ -726,6 +726,7 @@ def test_workflow_maps_equal_pipeline_match(tiny_run, method):
             n_lb=40,
             upsample="own",
             start="own",
+            init="k0",
         )
         stored = read_artifact(r / f"maps/pose1__remesh0/{basis}_{method}_k20.h5")[0]
         assert np.allclose(stored["C"], C) and np.array_equal(stored["p2p"], p2p)
