@@ -67,6 +67,19 @@ def unit_shape(V, F, name):
     return Shape(name, V, F, laplacian.massmatrix(V, F), laplacian.cotmatrix(V, F))
 
 
+def stretched_torus_pair(stretch, k):
+    """``M, N, corr, PM, PN``: the lumpy torus and a copy stretched by ``stretch`` (the same
+    connectivity, ground truth the identity), at unit area, with PC-GAU bases of k atoms (q=150,
+    sigma=0.1): a small pair for the matching methods' tests."""
+    from pcgau.bases.pcgau import pc_gau_basis
+    from pcgau.geometry.correspondence import Correspondence
+
+    M = unit_shape(*lumpy_torus(30, 18), "M")
+    N = unit_shape(*lumpy_torus(30, 18, stretch=stretch), "N")
+    PM, PN = (pc_gau_basis(S.V, S.F, S.mass, q=150, sigma=0.1, k=k) for S in (M, N))
+    return M, N, Correspondence.identity(M.n, N.n), PM, PN
+
+
 def grid(nx=21, ny=21):
     """The unit square as a triangulated (nx, ny) grid: an open surface (one boundary loop)."""
     x, y = np.meshgrid(np.linspace(0, 1, nx), np.linspace(0, 1, ny), indexing="ij")

@@ -6,9 +6,8 @@ body (docs/benchmarks.md)."""
 import numpy as np
 import pytest
 
-from meshes import lumpy_torus, unit_shape
+from meshes import stretched_torus_pair
 from pcgau import pipeline
-from pcgau.bases.pcgau import pc_gau_basis
 from pcgau.errors import InputError
 from pcgau.evaluation.metrics import spectral_leak
 from pcgau.geometry.correspondence import Correspondence
@@ -18,10 +17,7 @@ from pcgau.matching.descriptors import no17_descriptors
 
 @pytest.fixture(scope="module")
 def torus_pair():
-    M = unit_shape(*lumpy_torus(30, 18), "M")
-    N = unit_shape(*lumpy_torus(30, 18, stretch=(1.1, 0.95, 1.0)), "N")  # same connectivity: identity
-    PM, PN = (pc_gau_basis(S.V, S.F, S.mass, q=150, sigma=0.1, k=20) for S in (M, N))
-    return M, N, Correspondence.identity(M.n, N.n), PM, PN
+    return stretched_torus_pair((1.1, 0.95, 1.0), 20)
 
 
 @pytest.mark.parametrize("landmarks", [True, False])

@@ -7,9 +7,8 @@ pair where NO17 at k0 without landmarks half-flips the body while NO17 at k does
 import numpy as np
 import pytest
 
-from meshes import lumpy_torus, unit_shape
+from meshes import stretched_torus_pair
 from pcgau import pipeline
-from pcgau.bases.pcgau import pc_gau_basis
 from pcgau.defaults import DEFAULTS
 from pcgau.errors import InputError
 from pcgau.evaluation.metrics import spectral_leak
@@ -23,10 +22,7 @@ KW = dict(n_lb=40, icp=2, k0=8, upsample="own")
 
 @pytest.fixture(scope="module")
 def torus_pair():
-    M = unit_shape(*lumpy_torus(30, 18), "M")
-    N = unit_shape(*lumpy_torus(30, 18, stretch=(1.6, 0.7, 1.2)), "N")  # same connectivity: identity
-    PM, PN = (pc_gau_basis(S.V, S.F, S.mass, q=150, sigma=0.1, k=24) for S in (M, N))
-    return M, N, Correspondence.identity(M.n, N.n), PM, PN
+    return stretched_torus_pair((1.6, 0.7, 1.2), 24)
 
 
 @pytest.mark.parametrize("landmarks", [True, False])
