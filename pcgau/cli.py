@@ -25,7 +25,7 @@ import numpy as np
 from . import cliparser, pipeline, registry
 from . import progress as progress_module
 from .cliparser import UsageError, values_of
-from .defaults import DEFAULTS, LB, PRESETS, SECOND_PATHS, second_paths
+from .defaults import DEFAULTS, LB, PRESETS, SECOND_PATHS, acting, second_paths
 from .errors import InputError, MeshWarning, check_positive_int
 from .evaluation import metrics
 from .geometry.correspondence import Correspondence, identity_problem, landmark_pairs, mirrored
@@ -279,7 +279,7 @@ def _check_bases(args, bases, params, shapes, paths):
     computation; ``{basis: alt basis}``."""
     for b in bases:
         check_basis_params(b, args.k, values_of(registry.basis(b), args), shapes, paths)
-    asking = [f"--{name}" for name in SECOND_PATHS if any(p.get(name) == "auto" for p in params.values())]
+    asking = [f"--{name}" for name in SECOND_PATHS if any(acting(p).get(name) == "auto" for p in params.values())]
     alts = {b: _alt_basis(b) for b in bases} if asking else {}
     for alt in set(alts.values()) - {None}:
         try:

@@ -62,8 +62,8 @@ DEFAULTS = {
 
 PRESETS = {"paper": {"fixed_iters": 0, "start": "own", "upsample": "own", "init": "k0"}}
 """Named sets of parameters that differ from :data:`DEFAULTS`: ``paper`` is the pipeline of the
-paper (Table 2: NO17 with ICP only, solved in the basis itself; ZoomOut upsampled in the basis
-itself). The library takes one
+paper (Table 2: NO17 with ICP only, solved in the basis itself; ZoomOut from NO17 solved at k0,
+upsampled in the basis itself). The library takes one
 as keywords (``match(..., **PRESETS["paper"])``), the command line as ``--preset paper``, the
 workflow as ``--configfile config/presets/paper.yaml``."""
 
@@ -81,8 +81,8 @@ ZOOMOUT_INITS = ("k0", "no17", "auto")
 projected onto the first k0 atoms, or both (see :func:`pcgau.matching.methods.run_zoomout_sizes`)."""
 
 SECOND_PATHS = ("upsample", "start")
-"""The methods' parameters that choose among :data:`UPSAMPLE`: ZoomOut's, NO17's (ZoomOut's too
-when it starts from NO17's map, ``init: no17``)."""
+"""The methods' parameters that choose among :data:`UPSAMPLE`: ZoomOut's, NO17's (ZoomOut's too,
+unless it starts from NO17 solved at k0, ``init: k0``)."""
 
 
 def acting(params):
