@@ -137,22 +137,7 @@ def test_match_reads_map_and_vts_correspondences(cli, pair, tmp_path):
 
 
 def test_match_zoomout_with_landmarks_and_without_correspondence(cli, pair):
-    fast = [
-        "--basis",
-        "lb",
-        "--method",
-        "zoomout",
-        "--k",
-        "20",
-        "--k0",
-        "10",
-        "--n-lb",
-        "40",
-        "--upsample",
-        "own",
-        "--start",
-        "own",
-    ]
+    fast = "--basis lb --method zoomout --k 20 --k0 10 --n-lb 40 --upsample own --start own".split()
     code, stdout, stderr = cli(
         "match", *pair, *fast, "--correspondence", "identity", "identity", "--landmarks", "0,125,250,375"
     )
