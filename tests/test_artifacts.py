@@ -91,7 +91,7 @@ def test_round_trip_with_provenance(tmp_path):
 
 
 def test_compressed_artifacts_read_back_bit_for_bit_smaller_and_the_same_each_time(tmp_path):
-    """The workflow's geodesics, bases and descriptors are written with gzip and the byte
+    """The workflow's geodesics and bases are written with gzip and the byte
     shuffle: lossless (the same arrays and digests), smaller, and the same bytes on every write."""
     from pcgau.geometry.geodesics import geodesics_from
 

@@ -19,8 +19,8 @@ from pcgau import workflow as wfc
 
 PROFILES = REPO / "profiles"
 
-# Two shapes, one pair, the ground truth and ZoomOut (whose NO17 start needs the descriptors
-# rule): every rule up to the tables, in as few jobs as possible.
+# Two shapes, one pair, the ground truth and ZoomOut (whose NO17 start needs NO17's descriptors,
+# from the LB stage's eigenpairs): every rule up to the tables, in as few jobs as possible.
 CONFIG = {
     "datasets": {
         "synthetic": {
@@ -36,6 +36,7 @@ CONFIG = {
     "zoomout": {"k0": 8},
 }
 TARGET = "results/tables/pairs.csv"  # the tables rule makes all four tables
+RULES = set("synthetic_synthetic shape fps geodesics basis_lb basis_pcgau pair shape_metrics tables".split())
 
 
 def result_files(workdir):
@@ -68,7 +69,8 @@ def test_cluster_run_gives_the_same_tables_as_a_local_run(runs):
 
 def test_every_job_ran_in_a_sandbox_of_its_declared_inputs(runs):
     _, cluster, local_log, log = runs
-    assert rules_run(log) == rules_run(local_log) and len(rules_run(log)) >= 10, (rules_run(log), rules_run(local_log))
+    here, there = rules_run(local_log), rules_run(log)
+    assert there == here and set(there) == RULES, (there, here)
     submitted = re.findall(r"external jobid '([^']+)'", log)
     jobs = sorted((cluster / ".snakemake" / "local-cluster").iterdir())
     benchmarks = list((cluster / "results" / "benchmarks").rglob("*.tsv"))

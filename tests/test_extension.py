@@ -171,4 +171,4 @@ def test_a_new_alpha_reruns_the_methods_maps_only(run):
     check_ok(proc)
     jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", proc.stdout.split("Job stats:")[1].split("Reasons")[0], re.M))
     assert jobs.get("pair") == "2"  # the lsq maps of the pair, with both bases; gt's are kept
-    assert not {"basis_pcgau", "basis_lb", "shape_metrics", "descriptors", "geodesics"} & set(jobs), jobs
+    assert not {"basis_pcgau", "basis_lb", "shape_metrics", "geodesics"} & set(jobs), jobs

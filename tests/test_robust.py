@@ -51,8 +51,8 @@ SMALL = {
     "zoomout": {"k0": 10},
     "figures": {"atoms": [1, 2]},
 }
-# shapes, fps, geodesics (no evaluation geodesics along the edges); bases; descriptors; maps; pair and shape metrics
-N_ARTIFACTS = 2 * 3 + 2 * 2 + 1 + 6 + 6 + 2 * 2
+# shapes, fps, geodesics (no evaluation geodesics along the edges); bases; maps; pair and shape metrics
+N_ARTIFACTS = 2 * 3 + 2 * 2 + 6 + 6 + 2 * 2
 # wall-clock times drawn or listed: differ between any two runs
 VARYING = {
     "results/figures/times.png",
@@ -302,10 +302,9 @@ def test_inspect_prints_the_provenance(clean, monkeypatch, capsys):
     attrs = {ln.split(" = ", 1)[0].strip(): ln.split(" = ", 1)[1] for ln in lines if " = " in ln}
     assert attrs["pcgau_version"] == pcgau.__version__
     assert json.loads(attrs["params"])["method"] == "no17" and attrs["param.k"] == "20"
-    inputs = json.loads(attrs["inputs"])
-    assert inputs["results/synthetic/descriptors/pose0__remesh0_lb30.h5"] == file_digest(
-        clean / "results/synthetic/descriptors/pose0__remesh0_lb30.h5"
-    )
+    inputs = json.loads(attrs["inputs"])  # the LB eigenpairs behind NO17's descriptors among them
+    lb = "results/synthetic/bases/pose0/lb_k30.h5"
+    assert inputs[lb] == file_digest(clean / lb)
     assert "numpy" in json.loads(attrs["environment"]) and "C" in json.loads(attrs["datasets_sha256"])
     assert lines[-1] == "integrity: every dataset matches its stored SHA-256"
 

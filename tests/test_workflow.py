@@ -697,8 +697,10 @@ def test_tiny_run_table2_distribution_and_failed_maps_agree_with_pairs(tiny_run)
 
 @pytest.mark.parametrize("method", ["no17", "zoomout"])
 def test_workflow_maps_equal_pipeline_match(tiny_run, method):
-    """The map stage (from the stored descriptors) gives what pcgau.pipeline.match gives."""
+    """The map stage (NO17's descriptors computed in the job from the LB stage's eigenpairs)
+    gives what pcgau.pipeline.match gives, and stores the landmarks it used."""
     from pcgau import pipeline
+    from pcgau.geometry.correspondence import Correspondence, landmark_pairs
     from pcgau.io.artifacts import read_basis, read_shape, with_lb
     from pcgau.io.store import read_artifact
 
@@ -706,7 +708,10 @@ def test_workflow_maps_equal_pipeline_match(tiny_run, method):
     M, N = read_shape(r / "shapes/pose1.h5"), read_shape(r / "shapes/remesh0.h5")
     with_lb(M, r / "bases/pose1/lb_k40.h5")
     with_lb(N, r / "bases/remesh0/lb_k40.h5")
-    lm = read_artifact(r / "descriptors/pose1__remesh0_lb40.h5")[0]
+    lm = read_artifact(r / f"maps/pose1__remesh0/lb_{method}_k20.h5")[0]
+    vts = [tiny_run / f"results/synthetic/meshes/{s}.vts" for s in ("pose1", "remesh0")]
+    expected = landmark_pairs({"fps": 6}, Correspondence.from_vts(*vts, M.n, N.n), M, N)
+    assert all(np.array_equal(lm[f"landmarks_{s}"], ids) for s, ids in zip("MN", expected))  # fps: 6 of TINY
     for basis in ("lb", "pcgau_q150_s0.05_n1"):
         kmax = 40 if basis == "lb" else 20
         PM, PN = (
@@ -736,7 +741,7 @@ def test_sigma_change_reruns_only_pcgau_and_downstream(tiny_run):
     assert planned_jobs(tiny_run, TINY) == {}
     changed = dict(TINY, bases={"pcgau": {"q": 150, "sigma": 0.08, "normalize": True}})
     jobs = planned_jobs(tiny_run, changed)
-    upstream = {"shape", "fps", "geodesics", "evalgeo", "basis_lb", "descriptors", "synthetic_synthetic"}
+    upstream = {"shape", "fps", "geodesics", "evalgeo", "basis_lb", "synthetic_synthetic"}
     assert not upstream & set(jobs), jobs
     assert jobs["basis_pcgau"] == 3 and jobs["shape_metrics"] == 3
     # the maps and metrics of PC-GAU only (one job each): 2 pairs x 3 methods
@@ -749,7 +754,16 @@ def test_sigma_change_reruns_only_pcgau_and_downstream(tiny_run):
 def test_k0_change_reruns_only_zoomout_maps(tiny_run):
     jobs = planned_jobs(tiny_run, dict(TINY, zoomout={"k0": 12}))
     assert jobs["pair"] == 2 * 2  # 2 pairs x 2 bases, ZoomOut only (map and metrics, one job each)
-    assert not {"basis_pcgau", "basis_lb", "descriptors", "shape_metrics"} & set(jobs), jobs
+    assert not {"basis_pcgau", "basis_lb", "shape_metrics"} & set(jobs), jobs
+
+
+def test_new_landmarks_rerun_only_the_maps_of_the_methods_with_descriptors(tiny_run):
+    """The pair jobs compute NO17's descriptors from the LB stage's eigenpairs and the landmarks:
+    new landmarks rerun NO17's and ZoomOut's maps, not the ground truth's nor any basis."""
+    synthetic = dict(TINY["datasets"]["synthetic"], landmarks={"fps": 6, "seed": 3})
+    jobs = planned_jobs(tiny_run, dict(TINY, datasets={"synthetic": synthetic}))
+    assert jobs["pair"] == 2 * 2 * 2, jobs  # 2 pairs x 2 bases x (NO17, ZoomOut)
+    assert not {"shape", "fps", "geodesics", "basis_pcgau", "basis_lb", "shape_metrics"} & set(jobs), jobs
 
 
 def test_evaluation_geodesics_change_reruns_only_the_evaluation_and_equals_pipeline_evaluate(tiny_run, tmp_path):
@@ -763,7 +777,7 @@ def test_evaluation_geodesics_change_reruns_only_the_evaluation_and_equals_pipel
     exact = dict(TINY, evaluation={"geodesics": "exact"})
     jobs = planned_jobs(tiny_run, exact)
     assert jobs["evalgeo"] == 3 and jobs["pair"] == 2 * 2 * 3 and jobs["shape_metrics"] == 3 * 2, jobs
-    assert not {"shape", "fps", "geodesics", "basis_pcgau", "basis_lb", "descriptors"} & set(jobs), jobs
+    assert not {"shape", "fps", "geodesics", "basis_pcgau", "basis_lb"} & set(jobs), jobs
     work = tmp_path / "run"
     shutil.copytree(tiny_run, work, symlinks=True)
     target = "results/synthetic/metrics/pairs/pose1__remesh0/lb_zoomout_k20.h5"
@@ -787,7 +801,7 @@ def test_basis_geodesics_change_reruns_pcgau_from_its_own_geodesics_as_the_libra
     heat = dict(TINY, bases={"pcgau": {"q": 150, "sigma": 0.05, "normalize": True, "geodesics": "heat"}})
     jobs = planned_jobs(tiny_run, heat)
     assert jobs["geodesics"] == 3 and jobs["basis_pcgau"] == 3 and jobs["pair"] == 2 * 3, jobs
-    assert not {"shape", "fps", "evalgeo", "basis_lb", "descriptors"} & set(jobs), jobs
+    assert not {"shape", "fps", "evalgeo", "basis_lb"} & set(jobs), jobs
     work = tmp_path / "run"
     shutil.copytree(tiny_run, work, symlinks=True)
     target = "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_gheat_k20.h5"
@@ -808,7 +822,7 @@ def test_second_path_auto_reruns_only_that_method_s_maps_and_equals_pipeline_mat
 
     config = dict(TINY, **{method: dict(TINY[method], **auto)})
     jobs = planned_jobs(tiny_run, config)
-    assert jobs["pair"] == 2 * 2 and not {"basis_pcgau", "basis_lb", "descriptors", "shape_metrics"} & set(jobs), jobs
+    assert jobs["pair"] == 2 * 2 and not {"basis_pcgau", "basis_lb", "shape_metrics"} & set(jobs), jobs
     work = tmp_path / "run"
     shutil.copytree(tiny_run, work, symlinks=True)
     maps = [f"results/synthetic/maps/pose1__remesh0/{b}_{method}_k20.h5" for b in ("lb", "pcgau_q150_s0.05_n1")]
@@ -817,7 +831,7 @@ def test_second_path_auto_reruns_only_that_method_s_maps_and_equals_pipeline_mat
     M, N = read_shape(r / "shapes/pose1.h5"), read_shape(r / "shapes/remesh0.h5")
     with_lb(M, r / "bases/pose1/lb_k40.h5")
     with_lb(N, r / "bases/remesh0/lb_k40.h5")
-    lm = read_artifact(r / "descriptors/pose1__remesh0_lb40.h5")[0]
+    lm = read_artifact(r / f"maps/pose1__remesh0/lb_{method}_k20.h5")[0]
     bases = {
         b: tuple(read_basis(r / f"bases/{s}/{b}_k{40 if b == 'lb' else 20}.h5")[0] for s in ("pose1", "remesh0"))
         for b in ("lb", "pcgau_q150_s0.05_n1")
@@ -1098,7 +1112,7 @@ def test_report_refuses_the_results_of_another_config(tiny_run, tmp_path):
 def test_two_named_configs_keep_their_own_tables_and_reports(tiny_run, tmp_path):
     """Each config file names its run (results/runs/<file name>/): config B run after config A
     leaves A's maps and tables as they were, both reports build, and B reuses the shapes and
-    bases (its descriptors, maps, tables and figures are its own)."""
+    bases (its maps, tables and figures are its own)."""
     work = tmp_path / "run"
     shutil.copytree(tiny_run, work, symlinks=True)
     (work / "a.yaml").write_text(yaml.safe_dump(TINY))
@@ -1134,7 +1148,7 @@ def test_benchmark_table_is_this_runs_jobs(tiny_run, tmp_path):
         and by["basis_pcgau"]["jobs"] == 3
         and by["tables"]["jobs"] == 1
     )
-    assert not {"benchmark_table", "fig_times"} & set(by) and {"fig_dataset", "view3d", "descriptors"} <= set(by)
+    assert not {"benchmark_table", "fig_times"} & set(by) and {"fig_dataset", "view3d", "pair"} <= set(by)
     on_disk, rss = (
         {},
         {},
@@ -1277,7 +1291,7 @@ def test_a_dataset_without_landmarks_runs_no17_and_zoomout_as_the_library(tmp_pa
     M, N = read_shape(r / "shapes/pose0.h5"), read_shape(r / "shapes/remesh0.h5")
     with_lb(M, r / "bases/pose0/lb_k30.h5")
     with_lb(N, r / "bases/remesh0/lb_k30.h5")
-    assert read_artifact(r / "descriptors/pose0__remesh0_lb30.h5")[0]["landmarks_M"].size == 0
+    assert read_artifact(r / "maps/pose0__remesh0/lb_no17_k16.h5")[0]["landmarks_M"].size == 0
     corr = Correspondence.from_vts(tiny_meshes / "pose0.vts", tiny_meshes / "remesh0.vts", M.n, N.n)
     ages = {(row["basis"], row["method"]): row["age"] for row in tablefiles.read_csv(r.parent / "tables/pairs.csv")}
     for basis, name, kmax in (("lb", "lb", 30), ("pcgau", "pcgau_q120_s0.05_n1", 16)):

@@ -60,7 +60,7 @@ def _landmark_ids(landmarks):
 def descriptors_for(M, N, landmarks, n_lb):
     """NO17's descriptors (desc_M, desc_N) from the first ``n_lb`` LB eigenpairs of each shape
     (:meth:`~pcgau.geometry.shape.Shape.lb`) and the landmark pairs: the one way the library, the
-    CLI and the workflow's descriptor stage compute them."""
+    CLI and the workflow's pair jobs compute them."""
     report("NO17: descriptors from %d LB eigenpairs of each shape", n_lb)
     return no17_descriptors(M.lb(n_lb), N.lb(n_lb), M.mass, *_landmark_ids(landmarks))
 

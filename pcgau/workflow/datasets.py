@@ -97,7 +97,7 @@ class Dataset:
         return [self.vts(s) for s in self.paired_shapes] if self.correspondence == "vts" else []
 
     def landmark_spec(self, source, target):
-        """The landmarks of a pair as the descriptor stage takes them (see
+        """The landmarks of a pair as its NO17 and ZoomOut jobs take them (see
         :func:`pcgau.geometry.correspondence.landmark_pairs`): None, ``{"fps": N}``, ``{"indices": [...]}``
         (resolved through the correspondence) or ``{"M": [...], "N": [...]}`` (vertex ids)."""
         lm = self.landmarks

@@ -3,7 +3,7 @@
 The per-shape artifacts (``results/<dataset>/shapes, fps, geodesics, evalgeo, bases``) are named
 by every parameter they depend on, so every config shares them. A named run (:func:`use_run`:
 the ``run`` key, default the name of the last ``--configfile``) has its own
-``results/runs/<run>/`` for the rest (:data:`RUN_KINDS`): the descriptors, maps and pair metrics
+``results/runs/<run>/`` for the rest (:data:`RUN_KINDS`): the maps and pair metrics
 (named by the method but not by its parameters or the landmarks) and what the run is for, its
 tables, figures and 3D views; so two configs keep their own maps, tables and reports.
 
@@ -22,7 +22,6 @@ PATHS = {
     "geodesics": "results/{dataset}/geodesics/{shape}_q{q}_{geodesics}.h5",  # geodesics: edges, heat, exact
     "evalgeo": "results/{dataset}/evalgeo/{shape}_{geodesics}.h5",  # temporary; heat, exact with ground truth only
     "basis": "results/{dataset}/bases/{shape}/{slug}_k{kmax}.h5",  # slug: the basis and its parameters
-    "descriptors": "results/{dataset}/descriptors/{source}__{target}_lb{n_lb}.h5",
     "fmap": "results/{dataset}/maps/{source}__{target}/{basis}_{method}_k{k}.h5",
     "pair_metrics": "results/{dataset}/metrics/pairs/{source}__{target}/{basis}_{method}_k{k}.h5",
     "shape_metrics": "results/{dataset}/metrics/shapes/{shape}/{basis}_k{k}_s{s}_t{t}.h5",
@@ -39,7 +38,7 @@ PATHS = {
     "log": "results/logs/{rule}/{job}.log",
 }
 
-RUN_KINDS = ("descriptors", "fmap", "pair_metrics", "table", "figure", "view3d", "sweep_figure", "times_figure")
+RUN_KINDS = ("fmap", "pair_metrics", "table", "figure", "view3d", "sweep_figure", "times_figure")
 """The kinds of :data:`PATHS` that are one run's (under ``results/runs/<run>/`` for a named run)."""
 _SHARED = {kind: PATHS[kind] for kind in RUN_KINDS}
 
@@ -70,7 +69,6 @@ JOBS = {
     "geodesics": "{dataset}/{shape}_q{q}_{geodesics}",
     "evalgeo": "{dataset}/{shape}_{geodesics}",
     "basis": "{dataset}/{shape}_{slug}_k{kmax}",  # the rules basis_<name>, one per registered basis
-    "descriptors": "{dataset}/{source}__{target}_lb{n_lb}",
     "pair": "{dataset}/{source}__{target}/{basis}_{method}",  # every k of the pair in one job
     "fmap": "{dataset}/{source}__{target}/{basis}_{method}",
     "shape_metrics": "{dataset}/{shape}/{basis}_s{s}_t{t}",  # every k in one job

@@ -127,6 +127,14 @@ class Plan(FigureWiring):
             out["alt"] = self.basis_file(dataset, shape, others[0])
         return out
 
+    def pair_landmarks(self, method, dataset, source, target):
+        """The landmarks a pair job of ``method`` computes NO17's descriptors from
+        (:meth:`~pcgau.workflow.datasets.Dataset.landmark_spec`); None for a method without
+        descriptors, so that new landmarks rerun only the methods that use them."""
+        if not registry.method(method).needs_descriptors:
+            return None
+        return self.datasets[dataset].landmark_spec(source, target)
+
     @property
     def kmax(self):
         return max(self.ks)
@@ -257,9 +265,6 @@ class Plan(FigureWiring):
         st = self.setting(slug)
         return self.mem_mb(st.basis, dataset, shape, st.params.get("q"), st.params)
 
-    def descriptors_file(self, dataset, source, target):
-        return self.path("descriptors", dataset=dataset, source=source, target=target, n_lb=self.n_lb)
-
     def map_files(self, dataset, kind="fmap"):
         """The maps of every pair, basis setting, method and k (or their errors: ``pair_metrics``)."""
         ds = self.datasets[dataset]
@@ -357,12 +362,14 @@ class Plan(FigureWiring):
         ds = self.datasets[dataset]
         return ds.n.get(shape) or (int(1.6 * ds.generate.get("resolution", 3000)) if ds.kind == "synthetic" else None)
 
-    def mem_mb(self, stage, dataset, shape=None, q=None, params=None):
-        """``mem_mb`` of one job of ``stage`` (see :func:`resources_mb`; ``params``: a basis job's)."""
+    def mem_mb(self, stage, dataset, shape=None, q=None, params=None, method=None):
+        """``mem_mb`` of one job of ``stage`` (see :func:`resources_mb`; ``params``: a basis job's;
+        ``method``: a pair job's, which computes NO17's descriptors if the method needs them)."""
         n = self.vertex_count(dataset, shape)
         k = self.kmax if stage in ("fmap", "pair") else max(self.kmax, self.lb_k(dataset))
         max_full = self.full_geodesics_max_n if self.evaluation_geodesics != "edges" else 0  # no matrix along edges
-        return resources_mb(stage, n, q or max(self.qs, default=DEFAULTS["q"]), k, max_full, params)
+        n_lb = self.n_lb if method and registry.method(method).needs_descriptors else 0
+        return resources_mb(stage, n, q or max(self.qs, default=DEFAULTS["q"]), k, max_full, params, n_lb)
 
     def dataset_regex(self, has_gt):
         """Regex of the datasets with (or without) ground truth; one that matches nothing if none."""

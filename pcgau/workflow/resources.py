@@ -11,12 +11,19 @@ from ..defaults import DEFAULTS
 
 
 def resources_mb(
-    stage, n=None, q=DEFAULTS["q"], k=DEFAULTS["n_lb"], max_full=DEFAULTS["full_geodesics_max_n"], params=None
+    stage,
+    n=None,
+    q=DEFAULTS["q"],
+    k=DEFAULTS["n_lb"],
+    max_full=DEFAULTS["full_geodesics_max_n"],
+    params=None,
+    n_lb=0,
 ):
     """A memory estimate (MB) for one job of ``stage`` on a mesh of ``n`` vertices.
 
     ``q`` Gaussians, ``k`` atoms (or LB eigenpairs), evaluation matrices kept in full up to
-    ``max_full`` vertices; ``params``, a basis job's parameters, go to its memory model.
+    ``max_full`` vertices; ``params``, a basis job's parameters, go to its memory model; a pair
+    job of a method with NO17's descriptors computes them from ``n_lb`` LB eigenpairs.
     Generous by design: Python with numpy, scipy and h5py takes about 300 MB before any data.
     Used as the rules' ``mem_mb`` so that a cluster executor (SLURM, Kubernetes) can place the
     jobs; an unknown ``n`` is taken as 20000.
@@ -29,7 +36,6 @@ def resources_mb(
         "shape": 60 * n * MB,
         "fps": 10 * n * MB,
         "geodesics": 1.5 * n * q * MB,  # the (n, q) float32 matrix, its shared-memory copy
-        "descriptors": 8 * n * k * MB + 6 * n * 20 * k * MB,
         # the bases and ZoomOut's products; NO17's (k^2, k^2) operator (formed up to k = 80)
         "fmap": 6 * n * k * MB + (k * k) ** 2 * MB * (k <= 80),
         "evalgeo": (1.5 * n * n * 4e-6) if full else 20 * n * MB,  # the float32 matrix, with room
@@ -38,8 +44,10 @@ def resources_mb(
         "metrics": 6 * 512 * n * MB + ((n * n * 4e-6) if full else 400),
         "figure": 40 * n * MB,
     }
-    # map, then AGE: the full matrix, or exact bounded searches in ~200 MB blocks
-    est["pair"] = est["fmap"] + ((n * n * 4e-6) if full else 200 + 10 * n * MB)
+    # the descriptors (WKS, heat kernels of the landmarks at 200 times: one GEMM), the map, then
+    # AGE: the full matrix, or exact bounded searches in ~200 MB blocks
+    descriptors = 8 * n * n_lb * MB + 6 * n * 20 * n_lb * MB
+    est["pair"] = est["fmap"] + descriptors + ((n * n * 4e-6) if full else 200 + 10 * n * MB)
     # a basis job: the basis's own memory model (pcgau.registry.Basis.memory)
     est = (
         registry.basis(stage).memory_mb(n, k, **{**(params or {}), "q": q})

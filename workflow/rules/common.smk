@@ -53,11 +53,12 @@ def pair_inputs(wc):
         "corr": ds.corr_files(wc.source, wc.target),
         "sym": ds.sym_files(wc.source, wc.target),  # the mirrored ground truth (symmetry:), or none
     }
-    method = registry.method(wc.method)
-    if method.needs_descriptors:
-        out["descriptors"] = plan.descriptors_file(wc.dataset, wc.source, wc.target)
+    needs_descriptors = registry.method(wc.method).needs_descriptors
     for side, shape in (("source", wc.source), ("target", wc.target)):  # zoomout.upsample, no17.start lb/auto
-        for key, path in plan.second_path_inputs(wc.method, wc.dataset, shape, wc.basis).items():
+        extra = plan.second_path_inputs(wc.method, wc.dataset, shape, wc.basis)
+        if needs_descriptors:  # NO17's descriptors, computed in the job from the LB stage's eigenpairs
+            extra.setdefault("eigen", plan.lb_file(wc.dataset, shape))
+        for key, path in extra.items():
             out[f"{key}_{side}"] = path  # LB eigenpairs (and for LB under auto, another basis)
     evalgeo = plan.evalgeo_file(wc.dataset, wc.source)  # heat, exact: a temporary matrix; edges: none
     if evalgeo:
@@ -66,7 +67,7 @@ def pair_inputs(wc):
 
 
 def pair_mem_mb(stage):
-    return lambda wc: plan.mem_mb(stage, wc.dataset, wc.source)
+    return lambda wc: plan.mem_mb(stage, wc.dataset, wc.source, method=wc.method)
 
 
 # ----- shape metrics (metrics.smk) --------------------------------------------------------------

@@ -5,10 +5,11 @@ error of the map at every corresponded point, on the source at unit area, and it
 One artifact per k; the outputs are named ``fmap_k<k>`` and ``pair_metrics_k<k>``.
 
 pcgau.pipeline.match_sizes with what the method declares (pcgau.registry): the ground truth
-(``needs_gt``), the descriptors stored by the descriptor stage (``needs_descriptors``), and its
-parameters as the plan holds them (``params.method``; ZoomOut under ``zoomout.upsample`` lb/auto
-and NO17 under ``no17.start`` lb/auto: the LB eigenpairs, and LB's second path, come from the
-basis stage's files). Metrics: every
+(``needs_gt``), NO17's descriptors (``needs_descriptors``: computed here, as the library and the
+CLI compute them, from the LB stage's eigenpairs and ``params.landmarks``; the landmarks are
+stored with the maps), and its parameters as the plan holds them (``params.method``; ZoomOut
+under ``zoomout.upsample`` lb/auto and NO17 under ``no17.start`` lb/auto: the LB eigenpairs, and
+LB's second path, come from the basis stage's files). Metrics: every
 registered pair metric (pcgau.evaluation.pair_metrics: the AGE, the AGE up to symmetry where the
 dataset has a mirrored ground truth, ``input.sym``; a plug-in's own), with its parameters as the
 plan holds them (``params.pair_metrics``).
@@ -17,10 +18,10 @@ plan holds them (``params.pair_metrics``).
 from pcgau import pipeline, registry
 from pcgau.evaluation.metrics import error_distances
 from pcgau.evaluation.pair_metrics import PairContext, compute_all
-from pcgau.geometry.correspondence import mirrored, of_shapes
+from pcgau.geometry.correspondence import landmark_pairs, mirrored, of_shapes
 from pcgau.geometry.shape import map_to_file
 from pcgau.io.artifacts import evaluation_geodesics, read_basis, read_shape, with_lb
-from pcgau.io.store import read_artifact, write_artifact
+from pcgau.io.store import write_artifact
 from pcgau.workflow.job import one_line_errors, provenance
 
 with one_line_errors(snakemake.rule, snakemake.log):
@@ -33,10 +34,10 @@ with one_line_errors(snakemake.rule, snakemake.log):
     corr = of_shapes(p.correspondence, inp.corr, M, N)  # on the kept vertices of meshes with stray pieces
     sym = mirrored(p.correspondence, inp.sym, M, N)  # None without symmetry:
     method = registry.method(wc.method)
-    descriptors, landmarks = None, ()
-    if method.needs_descriptors:  # and the landmarks behind them (none: the orientation term applies)
-        d = read_artifact(inp.descriptors, required=("desc_M", "desc_N", "landmarks_M", "landmarks_N"))[0]
-        descriptors, landmarks = (d["desc_M"], d["desc_N"]), (d["landmarks_M"], d["landmarks_N"])
+    landmarks, stored = (), {}
+    if method.needs_descriptors:  # the descriptors' landmarks (none: the orientation term applies)
+        landmarks = landmark_pairs(p.landmarks, corr, M, N)
+        stored = {"landmarks_M": M.file_ids(landmarks[0]), "landmarks_N": N.file_ids(landmarks[1])}
     if "eigen_source" in inp.keys():  # LB eigenpairs from the LB stage instead of a new solve
         with_lb(M, inp.eigen_source)
         with_lb(N, inp.eigen_target)
@@ -46,7 +47,7 @@ with one_line_errors(snakemake.rule, snakemake.log):
         else None
     )
     maps = pipeline.match_sizes(
-        M, N, PM, PN, wc.method, ks, corr if method.needs_gt else None, landmarks, descriptors, alt, **given
+        M, N, PM, PN, wc.method, ks, corr if method.needs_gt else None, landmarks, None, alt, **given
     )
     evalgeo = [inp.evalgeo] if "evalgeo" in inp.keys() else []  # heat, exact: a temporary matrix
     evaluation_only = set(inp.sym) - set(inp.corr) | set(evalgeo)
@@ -58,7 +59,7 @@ with one_line_errors(snakemake.rule, snakemake.log):
         params = provenance(wc, stage="fmap", basis=setting["basis"], slug=wc.basis, k=k, **setting["params"])
         params.update(given)
         fmap = out[f"fmap_k{k}"]
-        write_artifact(fmap, {"C": C, "p2p": map_to_file(p2p, M, N)}, params, map_inputs)  # the files' ids
+        write_artifact(fmap, {"C": C, "p2p": map_to_file(p2p, M, N), **stored}, params, map_inputs)  # the files' ids
         line = f"{wc.source} -> {wc.target}, {wc.basis} {wc.method} k={k}: map written"
         if f"pair_metrics_k{k}" in out.keys():
             arrays, values = compute_all(PairContext(M, N, p2p, corr, D, p.geodesics, sym), dict(p.pair_metrics))
