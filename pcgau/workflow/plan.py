@@ -127,13 +127,14 @@ class Plan(FigureWiring):
             out["alt"] = self.basis_file(dataset, shape, others[0])
         return out
 
-    def pair_landmarks(self, method, dataset, source, target):
-        """The landmarks a pair job of ``method`` computes NO17's descriptors from
-        (:meth:`~pcgau.workflow.datasets.Dataset.landmark_spec`); None for a method without
+    def pair_descriptors(self, method, dataset, source, target):
+        """What a pair job of ``method`` computes NO17's descriptors from: ``{"n_lb": ...,
+        "landmarks": ...}`` (``no17.n_lb`` LB eigenpairs, and the pair's
+        :meth:`~pcgau.workflow.datasets.Dataset.landmark_spec`); None for a method without
         descriptors, so that new landmarks rerun only the methods that use them."""
         if not registry.method(method).needs_descriptors:
             return None
-        return self.datasets[dataset].landmark_spec(source, target)
+        return {"n_lb": self.n_lb, "landmarks": self.datasets[dataset].landmark_spec(source, target)}
 
     @property
     def kmax(self):

@@ -12,7 +12,7 @@
 PAIR_PARAMS = dict(  # the values the job computes with; only the method's own, so that a new k0 reruns ZoomOut maps only
     correspondence=lambda wc: plan.datasets[wc.dataset].correspondence,
     method=lambda wc: plan.method_params(wc.method),
-    landmarks=lambda wc: plan.pair_landmarks(wc.method, wc.dataset, wc.source, wc.target),
+    descriptors=lambda wc: plan.pair_descriptors(wc.method, wc.dataset, wc.source, wc.target),
     setting=lambda wc: plan.setting(wc.basis).as_job(),
     ks=plan.ks,
     pair_metrics=plan.metric_params("pair"),  # {metric: {param: value}} (with ground truth)

@@ -6,10 +6,11 @@ One artifact per k; the outputs are named ``fmap_k<k>`` and ``pair_metrics_k<k>`
 
 pcgau.pipeline.match_sizes with what the method declares (pcgau.registry): the ground truth
 (``needs_gt``), NO17's descriptors (``needs_descriptors``: computed here, as the library and the
-CLI compute them, from the LB stage's eigenpairs and ``params.landmarks``; the landmarks are
-stored with the maps), and its parameters as the plan holds them (``params.method``; ZoomOut
-under ``zoomout.upsample`` lb/auto and NO17 under ``no17.start`` lb/auto: the LB eigenpairs, and
-LB's second path, come from the basis stage's files). Metrics: every
+CLI compute them, from the LB stage's eigenpairs, ``no17.n_lb`` of them, and the landmarks of
+``params.descriptors``; the landmarks are stored with the maps), and its parameters as the plan
+holds them (``params.method``; ZoomOut under ``zoomout.upsample`` lb/auto and NO17 under
+``no17.start`` lb/auto: the LB eigenpairs, and LB's second path, come from the basis stage's
+files). Metrics: every
 registered pair metric (pcgau.evaluation.pair_metrics: the AGE, the AGE up to symmetry where the
 dataset has a mirrored ground truth, ``input.sym``; a plug-in's own), with its parameters as the
 plan holds them (``params.pair_metrics``).
@@ -22,6 +23,7 @@ from pcgau.geometry.correspondence import landmark_pairs, mirrored, of_shapes
 from pcgau.geometry.shape import map_to_file
 from pcgau.io.artifacts import evaluation_geodesics, read_basis, read_shape, with_lb
 from pcgau.io.store import write_artifact
+from pcgau.matching.methods import descriptors_for
 from pcgau.workflow.job import one_line_errors, provenance
 
 with one_line_errors(snakemake.rule, snakemake.log):
@@ -34,20 +36,21 @@ with one_line_errors(snakemake.rule, snakemake.log):
     corr = of_shapes(p.correspondence, inp.corr, M, N)  # on the kept vertices of meshes with stray pieces
     sym = mirrored(p.correspondence, inp.sym, M, N)  # None without symmetry:
     method = registry.method(wc.method)
-    landmarks, stored = (), {}
-    if method.needs_descriptors:  # the descriptors' landmarks (none: the orientation term applies)
-        landmarks = landmark_pairs(p.landmarks, corr, M, N)
-        stored = {"landmarks_M": M.file_ids(landmarks[0]), "landmarks_N": N.file_ids(landmarks[1])}
     if "eigen_source" in inp.keys():  # LB eigenpairs from the LB stage instead of a new solve
         with_lb(M, inp.eigen_source)
         with_lb(N, inp.eigen_target)
+    landmarks, descriptors, stored = (), None, {}
+    if p.descriptors is not None:  # and their landmarks (none: the orientation term applies)
+        landmarks = landmark_pairs(p.descriptors["landmarks"], corr, M, N)
+        descriptors = descriptors_for(M, N, landmarks, p.descriptors["n_lb"])
+        stored = {"landmarks_M": M.file_ids(landmarks[0]), "landmarks_N": N.file_ids(landmarks[1])}
     alt = (
         (read_basis(inp.alt_source, kmax)[0], read_basis(inp.alt_target, kmax)[0])
         if "alt_source" in inp.keys()
         else None
     )
     maps = pipeline.match_sizes(
-        M, N, PM, PN, wc.method, ks, corr if method.needs_gt else None, landmarks, None, alt, **given
+        M, N, PM, PN, wc.method, ks, corr if method.needs_gt else None, landmarks, descriptors, alt, **given
     )
     evalgeo = [inp.evalgeo] if "evalgeo" in inp.keys() else []  # heat, exact: a temporary matrix
     evaluation_only = set(inp.sym) - set(inp.corr) | set(evalgeo)
