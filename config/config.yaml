@@ -49,8 +49,9 @@ zoomout: {k0: 20, upsample: auto, init: auto}  # ZoomOut's first map on k0 atoms
                                         # solved at k0 (the paper), no17, NO17's map at k, or auto
                                         # (both, the map of lower spectral leak kept; docs/benchmarks.md);
                                         # upsample: own (the paper), lb or auto (docs/remeshed.md)
-partial: {area_ratio: 0.0}              # the partial method (pcgau/matching/partial.py): slope of its
-                                        # slanted diagonal, target / source area; 0: from the shapes (scale: file)
+partial: {area_ratio: 0.0, indicator: 0} # the partial method (pcgau/matching/partial.py): slope of its
+                                        # slanted diagonal, target / source area; 0: from the shapes (scale: file);
+                                        # rounds of its overlap indicator on the source (docs/partial.md)
 metrics: {s: 80, t: 10}                 # EGDC neighbourhood s, MGD neighbourhood t
 evaluation:
   full_geodesics_max_n: 12000           # heat, exact: up to this vertex count a temporary n x n matrix per shape

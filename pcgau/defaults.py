@@ -34,6 +34,7 @@ DEFAULTS = {
     "final_iters": 10,
     "init": "auto",
     "area_ratio": 0.0,  # the partial method's slope; 0: the target's area over the source's
+    "indicator": 0,  # the partial method's rounds of its overlap indicator on the source; 0: none
     # the weight of NO17's orientation-preserving term without landmarks (pcgau.matching.orientation)
     "orient": 10.0,
     # the basis of the command line and the library when none is named, and the basis that the

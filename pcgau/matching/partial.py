@@ -13,8 +13,16 @@ method keeps that structure all the way:
 2. ZoomOut along the slanted diagonal from there to (r k, k), one atom at a time on the longer
    side: at each size the point-wise map N -> M, then ``C = Phi_N.T A_N Phi_M[p2p]``. A source
    point off the part carries an embedding that C sends near zero, far from every target point,
-   so the map stays on the part of M that N covers (the soft indicator of Rodolà et al. is
-   implicit in the rank of C).
+   so the map stays on the part of M that N covers.
+
+With ``indicator`` R > 0 the method alternates, as Rodolà et al. do, the map and a soft
+indicator v (n_M,) of the part on M (:func:`overlap_indicator`): R times, v is computed from the
+last map and steps 1-2 are run again with M's descriptors multiplied by v (their data term
+``C (Phi_M.T A_M diag(v) F_M) ~ Phi_N.T A_N F_N``: a descriptor off the part no longer pulls C);
+of the R + 1 maps the one of lowest spectral leak is kept (the criterion of ZoomOut's ``auto``).
+Their v-step (an area term and a perimeter term, optimized) is replaced by a closed form: the
+function 1 on N carried to M by the map, low-passed in M's atoms; it is as smooth as the atoms
+and its area is N's, the two things their two terms ask for.
 
 For r > 1 (a larger target) the slope is taken on M's side: (k, k / r). C is returned (k, k),
 zero beyond the slanted block (the same point-wise map). ``area_ratio`` 0 takes r from the
@@ -31,7 +39,7 @@ from ..geometry.laplacian import mass_vector
 from ..params import Param
 from ..registry import Method, register
 from . import fmaps
-from .methods import FIXED_ITERS, ICP, K0, N_LB, ORIENT, _no17_setup, _orient_weight
+from .methods import FIXED_ITERS, ICP, K0, N_LB, ORIENT, _lowest_leak, _no17_setup, _orient_weight
 from .orientation import orientation_operators
 from .p2p import p2p_from_fmap
 
@@ -68,6 +76,20 @@ def slanted_zoomout(C0, Phi_M, Phi_N, mass_N, end):
     return C, p2p_from_fmap(C, Phi_M, Phi_N)
 
 
+def overlap_indicator(p2p, Phi_M, mass_N):
+    """A soft indicator (n_M,) in [0, 1] of the part of M that N covers, from a map N -> M
+    ``p2p`` (n_N,): the function 1 on N carried to M, low-passed in the atoms ``Phi_M`` (n_M, k_M).
+
+    The area of N that lands on each vertex of M, over that vertex's own area, is the density of
+    the push-forward of N's area (about 1 where the map covers M, 0 elsewhere); its coefficients
+    in the A_M-orthonormal atoms are ``Phi_M.T w`` (``w``: the area landing on each vertex), so
+    the low-passed density is ``Phi_M Phi_M.T w``, clipped to [0, 1]. With an exact map and
+    enough atoms its A_M-weighted sum is N's area.
+    """
+    w = np.bincount(np.asarray(p2p), weights=mass_vector(mass_N), minlength=Phi_M.shape[0])
+    return np.clip(Phi_M @ (Phi_M.T @ w), 0.0, 1.0)
+
+
 def _no17_slanted(M, N, PM, PN, size, descriptors, icp, orient):
     """NO17's C at the rectangular ``size`` (k_N, k_M) in the first atoms of PM and PN."""
     kN, kM = size
@@ -96,20 +118,31 @@ def run_partial(
     orient=ORIENT.default,
     fixed_iters=FIXED_ITERS.default,
     area_ratio=_D["area_ratio"],
+    indicator=_D["indicator"],
 ):
     """Method ``partial``: NO17 at the slanted size of k0 (and its ``fixed_iters`` fixed-size
     iterations), then ZoomOut along the slanted diagonal to that of k (see the module).
-    ``area_ratio``: the slope, 0 for :func:`shape_area_ratio`. Returns C (k, k), zero beyond the
-    slanted block, and p2p (n_N,)."""
+    ``area_ratio``: the slope, 0 for :func:`shape_area_ratio`; ``indicator``: rounds of the
+    overlap indicator on M (0: none). Returns C (k, k), zero beyond the slanted block, and p2p
+    (n_N,)."""
     k0 = check_positive_int("k0", k0, k, "k")
     r = area_ratio or shape_area_ratio(M, N)
-    _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
-    size = slanted_size(k0, r)
-    C0 = _no17_slanted(M, N, PM, PN, size, descriptors, icp, _orient_weight(orient, landmarks))
-    if fixed_iters:
-        UM, UN = PM[:, : size[1]], PN[:, : size[0]]
-        C0, _ = fmaps.refine_fixed(p2p_from_fmap(C0, UM, UN), UM, UN, N.mass, fixed_iters)
-    C, p2p = slanted_zoomout(C0, PM[:, :k], PN[:, :k], N.mass, slanted_size(k, r))
+    _, _, (dM, dN) = _no17_setup(M, N, landmarks, descriptors, n_lb)
+    orient = _orient_weight(orient, landmarks)
+
+    def one_map(v):
+        """Steps 1-2 with M's descriptors weighted by the indicator ``v`` (n_M, 1)."""
+        size = slanted_size(k0, r)
+        C0 = _no17_slanted(M, N, PM, PN, size, (v * dM, dN), icp, orient)
+        if fixed_iters:
+            UM, UN = PM[:, : size[1]], PN[:, : size[0]]
+            C0, _ = fmaps.refine_fixed(p2p_from_fmap(C0, UM, UN), UM, UN, N.mass, fixed_iters)
+        return slanted_zoomout(C0, PM[:, :k], PN[:, :k], N.mass, slanted_size(k, r))
+
+    maps = [one_map(np.ones((M.n, 1)))]
+    for _ in range(indicator):
+        maps.append(one_map(overlap_indicator(maps[-1][1], PM[:, :k], N.mass)[:, None]))
+    C, p2p = _lowest_leak(maps, M.lb(k)[1], N.lb(k)[1], N.mass, k) if indicator else maps[0]
     full = np.zeros((k, k))
     full[: C.shape[0], : C.shape[1]] = C
     return full, p2p
@@ -124,12 +157,21 @@ AREA_RATIO = Param(
     check=lambda v: None if v >= 0 else f"must be >= 0, got {v}",
 )
 
+INDICATOR = Param(
+    "indicator",
+    _D["indicator"],
+    "rounds of the partial method's soft indicator of the overlap on the source: each solves the "
+    "map again with the source's descriptors weighted by it, the map of lowest spectral leak kept (0: none)",
+    ("partial", "indicator"),
+    check=lambda v: None if 0 <= v <= 10 else f"must be 0 to 10, got {v}",
+)
+
 register(
     Method(
         "partial",
         "Partial",
         run_partial,
         needs_descriptors=True,
-        params=(K0, ICP, N_LB, ORIENT, FIXED_ITERS, AREA_RATIO),
+        params=(K0, ICP, N_LB, ORIENT, FIXED_ITERS, AREA_RATIO, INDICATOR),
     )
 )
