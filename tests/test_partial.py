@@ -204,3 +204,50 @@ def test_gt_on_two_overlapping_parts_is_fitted_on_the_source(folder):
     target_side = p2p_from_fmap(fmaps.fmap_from_pairs(corr.corr_M, corr.corr_N, PM, PN), PM, PN)
     print(pipeline.evaluate(M, p2p, corr)[1], pipeline.evaluate(M, target_side, corr)[1])
     assert pipeline.evaluate(M, p2p, corr)[1] < pipeline.evaluate(M, target_side, corr)[1]
+
+
+def _exact_map(corr, n_N):
+    """The ground truth of a part matched to its whole as a point-wise map N -> M (every vertex of
+    N has its counterpart)."""
+    p2p = np.full(n_N, -1)
+    p2p[corr.corr_N] = corr.corr_M
+    assert (p2p >= 0).all()
+    return p2p
+
+
+@pytest.mark.parametrize("part", ["pose0-cut", "pose0-holes"])
+def test_overlap_indicator_is_high_on_the_part_and_low_off_it(folder, part):
+    from pcgau.geometry.laplacian import mass_vector
+    from pcgau.matching.partial import overlap_indicator
+
+    M = load_shape(folder / "pose1.off", scale="file", warn=False)
+    N = load_shape(folder / f"{part}.off", scale="file", warn=False)
+    corr = Correspondence.from_vts(folder / "pose1.vts", folder / f"{part}.vts", M.n, N.n)
+    on = np.zeros(M.n, bool)
+    on[corr.corr_M] = True
+    assert 0.3 < on.mean() < 0.7  # the synthetic whole's vertices all carry a template point
+    for kind, params in (("pcgau", {"q": Q}), ("lb", {})):
+        v = overlap_indicator(_exact_map(corr, N.n), pipeline.basis(M, kind, k=30, **params), N.mass)
+        a = mass_vector(M.mass)
+        print(kind, v[on].mean(), v[~on].mean(), (a * v).sum() / mass_vector(N.mass).sum())
+        assert v.min() >= 0 and v.max() <= 1
+        assert v[on].mean() > 0.85 and v[~on].mean() < 0.1  # measured: 0.88-0.91 and 0.03-0.08
+        assert np.mean(v[on] > 0.5) > 0.9 and np.mean(v[~on] < 0.5) > 0.9
+        assert abs((a * v).sum() / mass_vector(N.mass).sum() - 1) < 0.1  # about N's area
+
+
+def test_the_indicator_option_changes_the_map_and_keeps_the_slanted_block(folder):
+    M = load_shape(folder / "pose1.off", scale="file", warn=False)
+    N = load_shape(folder / "pose0-cut.off", scale="file", warn=False)
+    corr = Correspondence.from_vts(folder / "pose1.vts", folder / "pose0-cut.vts", M.n, N.n)
+    lm = landmark_pairs({"fps": 6}, corr, M, N)
+    PM, PN = pipeline.basis(M, "pcgau", k=30, q=Q), pipeline.basis(N, "pcgau", k=30, q=Q)
+    args = dict(corr=corr, landmarks=lm, k=30, k0=10, n_lb=50)
+    C0, p0 = pipeline.match(M, N, PM, PN, "partial", **args)
+    assert np.array_equal(p0, pipeline.match(M, N, PM, PN, "partial", indicator=0, **args)[1])
+    C2, p2 = pipeline.match(M, N, PM, PN, "partial", indicator=2, **args)
+    rows = slanted_size(30, N.mass.sum() / M.mass.sum())[0]
+    assert not C2[rows:].any() and C2[:rows].any()
+    assert (p2 != p0).sum() > 0.05 * N.n
+    with pytest.raises(InputError, match="indicator"):
+        pipeline.match(M, N, PM, PN, "partial", indicator=-1, **args)
