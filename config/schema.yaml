@@ -25,6 +25,7 @@ $defs:
           n_poses: {type: integer, minimum: 1}
           n_remeshed: {type: integer, minimum: 0}
           resolution: {type: integer, minimum: 200, description: "template vertex count (approximate)"}
+          partial: {type: boolean, description: "the poses and a cut and holes of each (pcgau.synthetic.partial), at scale file; pairs default to the partial-to-full ones (docs/partial.md)"}
       meshes: {type: string, minLength: 1, description: "glob of the user's mesh files"}
       correspondence: {enum: [identity, vts, map, none]}
       scale: {enum: [unit_area, file], description: "each mesh scaled to unit area (the method's), or kept at its file's scale (partial shapes written at their whole shape's scale by pcgau.synthetic.partial, whose area ratio the partial method reads)"}

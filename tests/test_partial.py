@@ -251,3 +251,68 @@ def test_the_indicator_option_changes_the_map_and_keeps_the_slanted_block(folder
     assert (p2 != p0).sum() > 0.05 * N.n
     with pytest.raises(InputError, match="indicator"):
         pipeline.match(M, N, PM, PN, "partial", indicator=-1, **args)
+
+
+# a generated partial dataset through the workflow: a part matched to a whole, two parts
+CUTS = {
+    "datasets": {
+        "synthetic": {"enabled": False},
+        "cuts": {
+            "generate": {"partial": True, "seed": 0, "n_poses": 2, "resolution": 1000},
+            "landmarks": {"fps": 6},
+            "pairs": [["pose1", "pose0-cut"], ["pose0-cut", "pose1-holes"]],
+            "methods": ["partial"],
+        },
+    },
+    "bases": {"pcgau": {"q": 150, "sigma": 0.05, "normalize": True}},
+    "k": 20,
+    "no17": {"n_lb": 40, "icp": 2, "start": "own"},
+    "figures": {"atoms": [1, 2, 5]},
+}
+
+
+def test_a_generated_partial_dataset_is_planned_with_its_parts_at_file_scale():
+    from harness import merged
+    from pcgau import workflow as wfc
+
+    config = merged(dict(CUTS, datasets={"synthetic": {"enabled": False}, "cuts": {"generate": {"partial": True}}}))
+    ds = wfc.make_plan(config, check_meshes=False).datasets["cuts"]
+    assert ds.shapes == sorted([f"pose{i}{k}" for i in range(4) for k in ("", "-cut", "-holes")])
+    assert ds.scale == "file" and ds.generate["n_remeshed"] == 0
+    assert ds.pairs[:2] == [("pose1", "pose0-cut"), ("pose1", "pose0-holes")] and len(ds.pairs) == 8
+    bad = {"synthetic": {"enabled": False}, "cuts": {"generate": {"partial": True, "n_remeshed": 1}}}
+    with pytest.raises(wfc.ConfigError, match=r"datasets.cuts.generate.n_remeshed"):
+        wfc.make_plan(merged(dict(CUTS, datasets=bad)), check_meshes=False)
+
+
+@pytest.mark.slow
+def test_workflow_runs_a_generated_partial_dataset_to_the_tables_and_the_report(tmp_path):
+    from harness import check_ok, run_snakemake
+    from pcgau.io import tablefiles
+
+    check_ok(run_snakemake(tmp_path, CUTS))
+    check_ok(run_snakemake(tmp_path, CUTS, "--report", "report.html"))
+    # the coverage of each pair from the generated ground truth: the target's template points on the source too
+    meshes = tmp_path / "results/cuts/meshes"
+    coverage = {}
+    for a, b in CUTS["datasets"]["cuts"]["pairs"]:
+        rows_a, rows_b = (read_vts(meshes / f"{s}.vts") for s in (a, b))
+        coverage[(a, b)] = np.mean(rows_a[rows_b != MISSING] != MISSING)
+    assert coverage[("pose1", "pose0-cut")] == 1 and 0.5 < coverage[("pose0-cut", "pose1-holes")] < 0.9
+    pairs = tablefiles.read_csv(tmp_path / "results/tables/pairs.csv")
+    assert sorted((r["basis"], r["source"], r["target"]) for r in pairs if r["method"] == "partial") == sorted(
+        (b, a, t) for b in ("pcgau", "lb") for a, t in coverage
+    )
+    for r in pairs:
+        assert r["coverage"] == pytest.approx(coverage[(r["source"], r["target"])], abs=1e-12)
+        assert np.isfinite(r["age"]) and 0 < r["age"] < 0.3  # measured: 0.04-0.16 (unit area of the whole)
+    t2 = tablefiles.read_csv(tmp_path / "results/tables/table2.csv")
+    assert [(r["method"], r["pairs"]) for r in t2] == [("partial", 2)]
+    columns = list(t2[0])
+    assert columns[columns.index("coverage") + 1] == "age_pcgau"  # beside the error
+    assert t2[0]["coverage"] == pytest.approx(np.mean(list(coverage.values())))
+    for b in ("pcgau", "lb"):
+        assert t2[0][f"age_{b}"] == pytest.approx(np.mean([r["age"] for r in pairs if r["basis"] == b]))
+    page = (tmp_path / "results/tables/table2.html").read_text()
+    assert page.index("<th>coverage</th>") < page.index("<th>age_pcgau</th>")
+    assert "table2.html" in (tmp_path / "report.html").read_text()

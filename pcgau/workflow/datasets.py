@@ -112,9 +112,22 @@ class Dataset:
         return {"indices": list(lm)}
 
 
-def synthetic_names(n_poses=4, n_remeshed=1):
-    """Shape names of the synthetic dataset (as :func:`pcgau.synthetic.write_dataset` names them)."""
+def synthetic_names(n_poses=4, n_remeshed=1, partial=False):
+    """Shape names of the synthetic dataset (as :func:`pcgau.synthetic.write_dataset` names them);
+    with ``partial`` its poses and their parts (:func:`pcgau.synthetic.partial.write_partial_dataset`)."""
+    if partial:
+        from ..synthetic.partial import KINDS
+
+        return [f"pose{i}" for i in range(n_poses)] + [f"pose{i}-{k}" for i in range(n_poses) for k in KINDS]
     return [f"pose{i}" for i in range(n_poses)] + [f"remesh{i}" for i in range(n_remeshed)]
+
+
+def _partial_to_full_pairs(n_poses):
+    """The default pairs of a generated partial dataset: each part of a pose as the target of the
+    next pose's whole (the partial-to-full pairs of :func:`pcgau.synthetic.partial.partial_pairs`)."""
+    from ..synthetic.partial import KINDS
+
+    return [[f"pose{(i + 1) % n_poses}", f"pose{i}-{k}"] for i in range(n_poses) for k in KINDS]
 
 
 def parse_dataset(name, entry, methods, cache, collect=False):
@@ -141,7 +154,9 @@ def parse_dataset(name, entry, methods, cache, collect=False):
     shapes = sorted(meshes)
     if len(shapes) < 2:
         raise ConfigError(key, f"needs at least two shapes to match, found {len(shapes)}")
-    pairs = _pairs(f"{key}.pairs", entry.get("pairs", "all"), shapes)
+    partial = bool(gen and gen.get("partial"))
+    pair_spec = entry.get("pairs", _partial_to_full_pairs(gen["n_poses"]) if partial else "all")
+    pairs = _pairs(f"{key}.pairs", pair_spec, shapes)
     ds = Dataset(
         name,
         kind,
@@ -155,10 +170,10 @@ def parse_dataset(name, entry, methods, cache, collect=False):
         dropped=dropped,
         up=entry.get("up", "auto"),
         bad=bad,
-        pair_spec=entry.get("pairs", "all"),
+        pair_spec=pair_spec,
         pattern=entry.get("meshes"),
         symmetry=None if entry.get("symmetry") is None else user_path(f"{key}.symmetry", entry["symmetry"]),
-        scale=entry.get("scale", SCALES[0]),
+        scale=entry.get("scale", "file" if partial else SCALES[0]),  # parts at their whole's scale
     )
     check_correspondence(key, ds, entry, cache)
     ds.methods = _methods(key, ds, list(entry.get("methods", methods)))
@@ -169,13 +184,17 @@ def _synthetic(key, name, entry, gen):
     """A generated dataset: its parameters (defaults filled in), meshes and correspondence."""
     gen.setdefault("seed", 0)
     gen.setdefault("n_poses", 4)
+    if gen.pop("partial", False):  # the key only when true: the default dataset's params stay as they were
+        if gen.get("n_remeshed"):
+            raise ConfigError(f"{key}.generate.n_remeshed", "a partial dataset has no remeshed shapes: leave it out or 0")
+        gen.update(partial=True, n_remeshed=0)
     gen.setdefault("n_remeshed", 1)
     from .. import synthetic
 
     low = getattr(synthetic, "MIN_RESOLUTION", 0)
     if gen.get("resolution", low) < low:
         raise ConfigError(f"{key}.generate.resolution", f"must be at least {low} vertices, got {gen['resolution']}")
-    names = synthetic_names(gen["n_poses"], gen["n_remeshed"])
+    names = synthetic_names(gen["n_poses"], gen["n_remeshed"], gen.get("partial", False))
     meshes = {s: PATHS["mesh"].format(dataset=name, shape=s) for s in names}
     corr = entry.get("correspondence", "vts")
     if corr not in ("vts", "none"):
