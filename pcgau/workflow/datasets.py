@@ -186,7 +186,7 @@ def _synthetic(key, name, entry, gen):
     gen.setdefault("n_poses", 4)
     if gen.pop("partial", False):  # the key only when true: the default dataset's params stay as they were
         if gen.get("n_remeshed"):
-            raise ConfigError(f"{key}.generate.n_remeshed", "a partial dataset has no remeshed shapes: leave it out or 0")
+            raise ConfigError(f"{key}.generate.n_remeshed", "a partial dataset has no remeshed shapes: 0 or none")
         gen.update(partial=True, n_remeshed=0)
     gen.setdefault("n_remeshed", 1)
     from .. import synthetic
