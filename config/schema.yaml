@@ -28,6 +28,8 @@ $defs:
           partial: {type: boolean, description: "the poses and a cut and holes of each (pcgau.synthetic.partial), at scale file; pairs default to the partial-to-full ones (docs/partial.md)"}
       meshes: {type: string, minLength: 1, description: "glob of the user's mesh files"}
       correspondence: {enum: [identity, vts, map, none]}
+      cloud_neighbours: {type: integer, minimum: 1, description: "a point cloud's k of the k-nearest-neighbour graph of PC-GAU's geodesics (default 10; the evaluation's stays 10; a mesh ignores it)"}
+      laplacian_neighbours: {type: integer, minimum: 1, description: "a point cloud's mass and Laplacian: neighbours of robust-laplacian's local triangulations (default 30; a mesh ignores it)"}
       scale: {enum: [unit_area, file], description: "each mesh scaled to unit area (the method's), or kept at its file's scale (partial shapes written at their whole shape's scale by pcgau.synthetic.partial, whose area ratio the partial method reads)"}
       maps: {type: string, minLength: 1, description: "map file (pattern with {source}, {target})"}
       symmetry: {type: string, minLength: 1, description: "the mirrored ground truth, for the AGE up to symmetry: with vts a suffix (sym.vts: each mesh's <name>.sym.vts beside it), with identity the template's mirror file (one 0-based vertex id per line)"}

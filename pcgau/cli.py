@@ -66,12 +66,13 @@ def write_map(path, p2p):
                 os.unlink(tmp)
 
 
-def load(path, largest=False, scale="unit_area"):
+def load(path, largest=False, scale="unit_area", laplacian_neighbours=DEFAULTS["laplacian_neighbours"]):
     """A :class:`~pcgau.geometry.shape.Shape` scaled to unit area (or as in its file: ``scale``),
     with a progress message: stray pieces dropped with a warning (comparable components refused),
-    or with ``largest`` every component but the largest."""
+    or with ``largest`` every component but the largest; a point cloud's operators from
+    ``laplacian_neighbours`` neighbours."""
     progress(f"loading {path}...")
-    return load_shape(path, largest=True if largest else None, scale=scale)
+    return load_shape(path, largest=True if largest else None, scale=scale, laplacian_neighbours=laplacian_neighbours)
 
 
 def check_basis_params(kind, k, params, shapes, paths):
@@ -108,7 +109,7 @@ def _alt_basis(name):
 
 def cmd_basis(args):
     """``pcgau basis``: compute a basis and store it as an HDF5 artifact."""
-    shape = load(args.mesh, args.largest_component, args.mesh_scale)
+    shape = load(args.mesh, args.largest_component, args.mesh_scale, args.laplacian_neighbours)
     spec = registry.basis(args.basis)
     basis_params = values_of(spec, args)
     check_basis_params(args.basis, args.k, basis_params, [shape], [args.mesh])
@@ -215,8 +216,8 @@ def cmd_match(args):
     """``pcgau match``: match two shapes with each basis and method asked for (the bases, LB
     eigenpairs and descriptors computed once), write the maps, print one JSON line per map."""
     M, N = (
-        load(args.source, args.largest_component, args.mesh_scale),
-        load(args.target, args.largest_component, args.mesh_scale),
+        load(args.source, args.largest_component, args.mesh_scale, args.laplacian_neighbours),
+        load(args.target, args.largest_component, args.mesh_scale, args.laplacian_neighbours),
     )
     paths = (args.source, args.target)
     corr = correspondence(args.correspondence, M, N, paths)

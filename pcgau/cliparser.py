@@ -223,6 +223,13 @@ def _largest_option(p):
         help="keep each mesh's scale instead of scaling it to unit area (partial shapes written at the scale of "
         "the shape they were cut from, pcgau.synthetic.partial; the partial method reads their area ratio)",
     )
+    p.add_argument(
+        "--laplacian-neighbours",
+        type=int,
+        default=DEFAULTS["laplacian_neighbours"],
+        help="a point cloud's mass and Laplacian: neighbours of robust-laplacian's local triangulations "
+        "(default: %(default)s; a mesh ignores it; the neighbour graph of PC-GAU's Gaussians: --cloud-neighbours)",
+    )
 
 
 def _shown_values(values):

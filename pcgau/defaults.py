@@ -22,6 +22,8 @@ DEFAULTS = {
     "geodesics": "edges",
     # a point cloud's geodesics: shortest paths in its symmetric k-nearest-neighbour graph
     "cloud_neighbours": 10,
+    # a point cloud's mass and stiffness: robust-laplacian's local triangulations of this many neighbours
+    "laplacian_neighbours": 30,
     # the methods a run matches with when none are named (config/config.yaml's `methods`); the
     # partial method (pcgau.matching.partial) is for partial shapes and is named when wanted
     "methods": ("gt", "no17", "zoomout"),

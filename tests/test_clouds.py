@@ -129,6 +129,45 @@ def test_the_cloud_neighbour_count_is_a_setting(tori, cli, tmp_path):
     assert not (tmp_path / "x.h5").exists()
 
 
+def test_the_laplacians_neighbour_count_is_a_setting(tori, cli, tmp_path):
+    """``laplacian_neighbours``: robust-laplacian's local triangulations of a cloud (default 30,
+    its own); another count gives another mass and Laplacian, the cloud still at unit area; a
+    mesh ignores it; below 1 it is refused in one line (the library, the command line, the config)."""
+    from pcgau import workflow as wfc
+    from pcgau.geometry.cloud import cloud_operators
+
+    S30, S12 = load_shape(tori["a_cloud"]), load_shape(tori["a_cloud"], laplacian_neighbours=12)
+    A, L = cloud_operators(S30.V)
+    assert (S30.mass != A).nnz == 0 and (S30.stiffness != L).nnz == 0  # 30: the default
+    assert (S30.mass != load_shape(tori["a_cloud"], laplacian_neighbours=30).mass).nnz == 0
+    # unit area up to the torus grid's ties among 12 neighbours, which scaling can break otherwise (1.0016)
+    assert np.isclose(S12.mass.sum(), 1.0, rtol=1e-2) and abs(S12.stiffness - S30.stiffness).max() > 1e-3
+    assert not np.allclose(S12.lb(10)[0], S30.lb(10)[0], rtol=1e-3)
+    M = load_shape(tori["a_mesh"])
+    assert (M.stiffness != load_shape(tori["a_mesh"], laplacian_neighbours=5).stiffness).nnz == 0
+    with pytest.raises(InputError, match="^laplacian_neighbours: must be a positive integer, got 0$"):
+        load_shape(tori["a_mesh"], laplacian_neighbours=0)
+    out = {}
+    for k in (30, 12):
+        args = f"--basis lb --k 10 --laplacian-neighbours {k}".split()
+        code, _, _ = cli("basis", tori["a_cloud"], *args, "-o", tmp_path / f"l{k}.h5")
+        assert code == 0
+        out[k] = pcgau.io.store.read_artifact(tmp_path / f"l{k}.h5")[0]["Phi"]
+    assert np.allclose(np.abs(out[30]), np.abs(S30.lb(10)[1]), atol=1e-6)
+    assert np.allclose(np.abs(out[12]), np.abs(S12.lb(10)[1]), atol=1e-6)
+    code, _, err = cli("basis", tori["a_cloud"], "--laplacian-neighbours", 0, "-o", tmp_path / "x.h5")
+    lines = [ln for ln in err.splitlines() if ln.startswith("pcgau")]
+    assert code == 2 and lines[-1] == "pcgau: error: laplacian_neighbours: must be a positive integer, got 0"
+    # the workflow: dataset keys, given to the shape and geodesics jobs of that dataset's clouds
+    mine = {"meshes": str(tori["a_cloud"]).replace("a.xyz", "*.xyz"), "correspondence": "identity"}
+    base = {"synthetic": {"enabled": False}}
+    ds = wfc.make_plan({"datasets": dict(base, mine=mine), "k": 20}, check_meshes=False).datasets["mine"]
+    assert (ds.cloud_neighbours, ds.laplacian_neighbours) == (10, 30)
+    mine = dict(mine, cloud_neighbours=6, laplacian_neighbours=12)
+    ds = wfc.make_plan({"datasets": dict(base, mine=mine), "k": 20}, check_meshes=False).datasets["mine"]
+    assert (ds.cloud_neighbours, ds.laplacian_neighbours) == (6, 12)
+
+
 @pytest.mark.parametrize("ext", ["off", "ply", "obj", "xyz"])
 def test_a_mesh_file_without_faces_gets_one_note(tmp_path, cli, ext):
     """A ``.off``/``.ply``/``.obj`` file without faces is matched as a point cloud with one line

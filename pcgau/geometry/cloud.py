@@ -37,6 +37,10 @@ mesh's edges while no neighbour jumps between two limbs that nearly touch (on cl
 FAUST_r and TOSCA_r meshes the GT errors of both bases are within a few % of the meshes' with
 it: ``benchmarks/clouds.py``)."""
 
+LAPLACIAN_NEIGHBOURS = DEFAULTS["laplacian_neighbours"]
+"""The default number of neighbours of the local triangulations of a cloud's Laplacian and mass
+(:func:`cloud_operators`; robust-laplacian's own default, 30)."""
+
 NO_FACES = np.zeros((0, 3), np.int64)
 """The faces of a point cloud."""
 
@@ -87,20 +91,22 @@ def _bridge(V, G):
     return G
 
 
-def cloud_operators(V):
+def cloud_operators(V, neighbours=LAPLACIAN_NEIGHBOURS):
     """The lumped mass and the stiffness of the point cloud ``V`` (n, 3): ``(A, S)``, two (n, n)
     csr matrices, ``A`` diagonal, ``S`` positive semi-definite with rows summing to zero, from
-    ``robust_laplacian.point_cloud_laplacian`` (its defaults: 30 neighbours for the local
-    triangulations, mollification 1e-5)."""
+    ``robust_laplacian.point_cloud_laplacian`` with local triangulations of ``neighbours`` points
+    (``laplacian_neighbours``; its default, 30) and its mollification 1e-5."""
     import robust_laplacian
 
-    S, A = robust_laplacian.point_cloud_laplacian(np.asarray(V, dtype=np.float64))
+    neighbours = check_positive_int("laplacian_neighbours", neighbours)
+    V = np.asarray(V, dtype=np.float64)
+    S, A = robust_laplacian.point_cloud_laplacian(V, n_neighbors=min(neighbours, len(V) - 1))
     return sp.csr_matrix(A), sp.csr_matrix(S)
 
 
-def cloud_area(V):
+def cloud_area(V, neighbours=LAPLACIAN_NEIGHBOURS):
     """The area of the point cloud ``V``: the sum of its lumped mass (:func:`cloud_operators`)."""
-    return float(cloud_operators(V)[0].sum())
+    return float(cloud_operators(V, neighbours)[0].sum())
 
 
 def validate_cloud(V, label):

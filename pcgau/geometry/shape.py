@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError, warn_mesh
+from ..errors import InputError, check_positive_int, warn_mesh
+from .cloud import LAPLACIAN_NEIGHBOURS, cloud_area, cloud_operators, is_cloud
 from .laplacian import cotmatrix, lb_basis, lb_solve_size, massmatrix
 from .load import load_mesh
 from .mesh import check_connected, keep_body, normalize_area
@@ -74,7 +75,7 @@ class Shape:
 SCALES = ("unit_area", "file")
 
 
-def load_shape(path, largest=None, warn=True, scale="unit_area"):
+def load_shape(path, largest=None, warn=True, scale="unit_area", laplacian_neighbours=LAPLACIAN_NEIGHBOURS):
     """Load, validate and scale a mesh to unit area; build its mass and stiffness.
 
     ``scale="file"`` keeps the file's scale instead: for partial shapes written at the scale of
@@ -91,7 +92,11 @@ def load_shape(path, largest=None, warn=True, scale="unit_area"):
     are restricted to them: :meth:`~pcgau.geometry.correspondence.Correspondence.on`). A mesh
     accepted with a warning (self-contact, non-manifold edges, stray pieces; see
     :func:`~pcgau.geometry.mesh.validate_mesh`) warns once, unless ``warn`` is false.
+    A point cloud's mass and stiffness (and so its area) are robust-laplacian's on local
+    triangulations of ``laplacian_neighbours`` points (:func:`~pcgau.geometry.cloud.cloud_operators`);
+    a mesh ignores it.
     """
+    laplacian_neighbours = check_positive_int("laplacian_neighbours", laplacian_neighbours)
     V, F = load_mesh(path, warn=warn)
     n_file, kept = V.shape[0], None
     if largest is False:
@@ -102,10 +107,16 @@ def load_shape(path, largest=None, warn=True, scale="unit_area"):
             warn_mesh(path, note)
     if scale not in SCALES:
         raise InputError("scale", f"unknown {scale!r}; choose one of {', '.join(SCALES)}")
-    if scale == "unit_area":
-        V = normalize_area(V, F)
     name = os.path.splitext(os.path.basename(os.fspath(path)))[0]
-    return Shape(name, V, F, massmatrix(V, F), cotmatrix(V, F), kept, file_vertices=None if kept is None else n_file)
+    if is_cloud(F):  # its area is its mass's: one solve at the file's scale, one at unit area
+        if scale == "unit_area":
+            V = np.asarray(V, dtype=np.float64) / np.sqrt(cloud_area(V, laplacian_neighbours))
+        mass, stiffness = cloud_operators(V, laplacian_neighbours)
+    else:
+        if scale == "unit_area":
+            V = normalize_area(V, F)
+        mass, stiffness = massmatrix(V, F), cotmatrix(V, F)
+    return Shape(name, V, F, mass, stiffness, kept, file_vertices=None if kept is None else n_file)
 
 
 #: what a map in the files' vertex ids gives a target vertex dropped with a stray piece

@@ -14,6 +14,7 @@ import re
 from dataclasses import dataclass, field
 
 from .. import registry
+from ..defaults import DEFAULTS
 from ..errors import InputError
 from ..geometry.shape import SCALES
 from .config import CORRESPONDENCES, ConfigError, check_dataset_name, check_mesh_names
@@ -43,6 +44,9 @@ class Dataset:
     pattern: str = None  # the config's glob of the meshes (user datasets)
     symmetry: str = None  # the mirrored ground truth: a suffix (vts: "sym.vts"), the mirror file (identity)
     scale: str = "unit_area"  # how the shape job scales each mesh (pcgau.geometry.shape.SCALES)
+    # a point cloud's: k of the neighbour graph of the Gaussians' geodesics; of its Laplacian's triangulations
+    cloud_neighbours: int = DEFAULTS["cloud_neighbours"]
+    laplacian_neighbours: int = DEFAULTS["laplacian_neighbours"]
 
     @property
     def shapes(self):
@@ -174,6 +178,8 @@ def parse_dataset(name, entry, methods, cache, collect=False):
         pattern=entry.get("meshes"),
         symmetry=None if entry.get("symmetry") is None else user_path(f"{key}.symmetry", entry["symmetry"]),
         scale=entry.get("scale", "file" if partial else SCALES[0]),  # parts at their whole's scale
+        cloud_neighbours=entry.get("cloud_neighbours", DEFAULTS["cloud_neighbours"]),
+        laplacian_neighbours=entry.get("laplacian_neighbours", DEFAULTS["laplacian_neighbours"]),
     )
     check_correspondence(key, ds, entry, cache)
     ds.methods = _methods(key, ds, list(entry.get("methods", methods)))

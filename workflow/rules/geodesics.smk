@@ -17,6 +17,7 @@ rule geodesics:
     params:
         q=lambda wc: plan.q_value(wc.q),
         geodesics=lambda wc: plan.geodesics_value(wc.geodesics),
+        neighbours=lambda wc: plan.datasets[wc.dataset].cloud_neighbours,  # clouds only
     benchmark:
         benchmark_file("geodesics")
     log:

@@ -8,6 +8,7 @@ rule shape:
         PATHS["shape"],
     params:
         scale=lambda wc: plan.datasets[wc.dataset].scale,
+        laplacian_neighbours=lambda wc: plan.datasets[wc.dataset].laplacian_neighbours,  # clouds only
     benchmark:
         benchmark_file("shape")
     log:

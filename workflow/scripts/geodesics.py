@@ -13,7 +13,10 @@ with one_line_errors("geodesics", snakemake.log):
     shape = read_shape(snakemake.input.shape)
     centers = read_artifact(snakemake.input.fps, required=("centers",))[0]["centers"]
     method = snakemake.params.geodesics
-    D = geodesics_from(shape.V, shape.F, centers, dtype=np.float32, workers=snakemake.threads, method=method)
+    neighbours = snakemake.params.neighbours  # a point cloud's neighbour graph (edges)
+    D = geodesics_from(
+        shape.V, shape.F, centers, dtype=np.float32, workers=snakemake.threads, method=method, neighbours=neighbours
+    )
     require_finite(D, shape.name)
     write_artifact(
         snakemake.output[0],

@@ -7,6 +7,7 @@ from pcgau.workflow.job import one_line_errors, provenance
 
 with one_line_errors("shape", snakemake.log):
     # warn=False: the plan printed this mesh's MeshWarning, if any, once when the workflow started
-    shape = load_shape(snakemake.input.mesh, warn=False, scale=snakemake.params.scale)
+    p = snakemake.params
+    shape = load_shape(snakemake.input.mesh, warn=False, scale=p.scale, laplacian_neighbours=p.laplacian_neighbours)
     shape.name = snakemake.wildcards.shape
     write_shape(snakemake.output[0], shape, provenance(snakemake.wildcards, stage="shape"), [snakemake.input.mesh])
