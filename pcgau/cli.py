@@ -26,7 +26,7 @@ from . import cliparser, pipeline, registry
 from . import progress as progress_module
 from .cliparser import UsageError, values_of
 from .defaults import DEFAULTS, LB, PRESETS, SECOND_PATHS, acting, second_paths
-from .errors import InputError, MeshWarning, check_positive_int
+from .errors import NOTE_PREFIX, InputError, MeshNote, MeshWarning, check_positive_int
 from .evaluation import metrics
 from .geometry.correspondence import Correspondence, identity_problem, landmark_pairs, mirrored
 from .geometry.shape import load_shape, map_to_file
@@ -354,7 +354,8 @@ def build_parser():
 @contextlib.contextmanager
 def one_line_warnings():
     """Print each :class:`MeshWarning` once as ``pcgau: warning: <file>: <what>`` on stderr
-    (not as Python's two-line warning); other warnings as usual."""
+    (a :class:`MeshNote` as ``pcgau note: <file>: <what>``), not as Python's two-line warning;
+    other warnings as usual."""
     seen = set()
     with warnings.catch_warnings():
         warnings.simplefilter("always", MeshWarning)
@@ -366,7 +367,8 @@ def one_line_warnings():
             text = " ".join(str(message).split())
             if text not in seen:
                 seen.add(text)
-                print(f"pcgau: warning: {text}", file=sys.stderr, flush=True)
+                prefix = NOTE_PREFIX if issubclass(category, MeshNote) else "pcgau: warning: "
+                print(f"{prefix}{text}", file=sys.stderr, flush=True)
 
         warnings.showwarning = show_one_line
         yield

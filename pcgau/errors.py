@@ -8,6 +8,8 @@ and exit with code 2, without a traceback.
 A mesh the method can use although it is unusual (vertices of a self-contact at one
 position, non-manifold edges) is accepted with one :class:`MeshWarning`, a one-line
 message of the same form; the command line prints it as ``pcgau: warning: <file>: ...``.
+What is only worth saying (a mesh file without faces, read as a point cloud) is a
+:class:`MeshNote`, printed as ``pcgau note: <file>: ...``.
 """
 
 import numbers
@@ -44,13 +46,23 @@ class MeshWarning(UserWarning):
         super().__init__(f"{self.what}: {self.problem}" if self.what else self.problem)
 
 
-def warn_mesh(what, problem):
-    """Warn :class:`MeshWarning` ``what: problem``, attributed to the first caller outside pcgau
-    (the user's line, not ours)."""
+class MeshNote(MeshWarning):
+    """A :class:`MeshWarning` that is only a note: the input is fine, but read in a way worth one
+    line (a ``.off``/``.ply``/``.obj`` file without faces, read as a point cloud). Printed as
+    ``pcgau note: <file>: <what>``; filtered with the warnings (it is one)."""
+
+
+#: the prefix of a :class:`MeshNote`'s line on stderr (the command line and the workflow)
+NOTE_PREFIX = "pcgau note: "
+
+
+def warn_mesh(what, problem, category=MeshWarning):
+    """Warn ``category`` (:class:`MeshWarning` or :class:`MeshNote`) ``what: problem``,
+    attributed to the first caller outside pcgau (the user's line, not ours)."""
     frame, level = sys._getframe(1), 2  # warn_mesh's caller is level 2 of warnings.warn here
     while frame is not None and frame.f_globals.get("__name__", "").startswith("pcgau."):
         frame, level = frame.f_back, level + 1
-    warnings.warn(MeshWarning(what, problem), stacklevel=level)
+    warnings.warn(category(what, problem), stacklevel=level)
 
 
 def check_positive_int(name, value, upper=None, upper_name=None):

@@ -10,7 +10,7 @@ from scipy.sparse.csgraph import connected_components, dijkstra
 import pcgau
 from harness import warning_lines
 from meshes import torus, write_off
-from pcgau.errors import InputError
+from pcgau.errors import InputError, MeshNote
 from pcgau.geometry.cloud import NO_FACES, knn_graph
 from pcgau.geometry.correspondence import Correspondence
 from pcgau.geometry.geodesics import edge_graph, geodesic_pairs
@@ -179,21 +179,20 @@ def test_a_mesh_file_without_faces_gets_one_note(tmp_path, cli, ext):
     else:
         write_cloud(str(path), V)
     code, _, err = cli("basis", path, "--q", 100, "--k", 10, "-o", tmp_path / "b.h5")
-    expected = (
-        []
-        if ext == "xyz"
-        else [f"pcgau: warning: {path}: the .{ext} file has vertices and no faces: matched as a point cloud"]
-    )
-    assert code == 0 and warning_lines(err) == expected, err
+    expected = [] if ext == "xyz" else [f"pcgau note: {path}: no faces; read as a point cloud"]
+    assert code == 0 and [ln for ln in err.splitlines() if ln.startswith("pcgau note")] == expected, err
+    assert warning_lines(err) == [], err  # a note, not a warning
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         assert pcgau.load_mesh(path)[1].shape == (0, 3)
         pcgau.load_mesh(path, warn=False)
-    assert [str(w.message) for w in caught] == [ln.removeprefix("pcgau: warning: ") for ln in expected]
+    assert [str(w.message) for w in caught] == [ln.removeprefix("pcgau note: ") for ln in expected]
+    assert all(issubclass(w.category, MeshNote) for w in caught)
 
 
-def test_the_workflow_notes_each_mesh_file_without_faces(tmp_path):
-    """The plan has the note of each faceless ``.ply`` once, from the files and then from the cache."""
+def test_the_workflow_notes_each_mesh_file_without_faces(tmp_path, capsys):
+    """The plan prints the note of each faceless ``.ply`` once, from the files and then from the
+    cache, and no warning."""
     from pcgau import workflow as wfc
 
     V, _ = torus()
@@ -201,10 +200,12 @@ def test_the_workflow_notes_each_mesh_file_without_faces(tmp_path):
         write_cloud(str(tmp_path / f"{name}.ply"), W)
     mine = {"meshes": str(tmp_path / "*.ply"), "correspondence": "identity", "landmarks": [0, 99]}
     config = {"datasets": {"synthetic": {"enabled": False}, "mine": mine}, "bases": {"pcgau": {"q": 100}}, "k": 20}
-    note = "the .ply file has vertices and no faces: matched as a point cloud"
+    lines = [f"{tmp_path / n}.ply: no faces; read as a point cloud" for n in "ab"]
     for _ in range(2):
-        plan = wfc.make_plan(config, cache_file=str(tmp_path / "cache.json"), warn=False)
-        assert sorted(plan.mesh_warnings) == [f"{tmp_path / n}.ply: {note}" for n in "ab"]
+        plan = wfc.make_plan(config, cache_file=str(tmp_path / "cache.json"))
+        assert sorted(plan.mesh_notes) == lines and plan.mesh_warnings == []
+        err = capsys.readouterr().err.splitlines()
+        assert sorted(ln for ln in err if ln.startswith("pcgau")) == [f"pcgau note: {ln}" for ln in lines]
 
 
 def test_a_clouds_neighbour_graph_is_bridged_into_one_piece():

@@ -9,7 +9,7 @@ import re
 
 import numpy as np
 
-from ..errors import InputError, counted, warn_mesh
+from ..errors import InputError, MeshNote, counted, warn_mesh
 from .cloud import NO_FACES, is_cloud
 from .mesh import normalize_area, validate_mesh
 
@@ -38,7 +38,7 @@ def load_mesh(path, normalize=False, check=True, warn=True):
     :func:`validate_mesh`, which refuses what the method cannot use and warns once
     (:class:`~pcgau.errors.MeshWarning` naming the file) about what it can although it is
     unusual: a self-contact (two vertices at one position) or non-manifold edges; a mesh file
-    without faces gets one such line too (:func:`faceless_note`: it is matched as a point cloud).
+    without faces gets one :class:`~pcgau.errors.MeshNote` (:func:`faceless_note`: it is read as a point cloud).
 
     Parameters
     ----------
@@ -49,8 +49,8 @@ def load_mesh(path, normalize=False, check=True, warn=True):
         Run :func:`validate_mesh` (finite coordinates, valid faces, no isolated vertex, no
         zero-area triangle, no cut seam).
     warn : bool
-        Issue the :class:`~pcgau.errors.MeshWarning`: :func:`validate_mesh`'s, and the note of a
-        mesh file without faces (:func:`faceless_note`; with ``check``).
+        Issue the :class:`~pcgau.errors.MeshWarning`: :func:`validate_mesh`'s, and the
+        :class:`~pcgau.errors.MeshNote` of a mesh file without faces (:func:`faceless_note`; with ``check``).
 
     Returns
     -------
@@ -64,7 +64,7 @@ def load_mesh(path, normalize=False, check=True, warn=True):
         validate_mesh(V, F, path, warn=warn)
         note = faceless_note(path, F)
         if note and warn:
-            warn_mesh(path, note)
+            warn_mesh(path, note, MeshNote)
     if normalize:
         V = normalize_area(V, F)
     return V, F
@@ -72,12 +72,12 @@ def load_mesh(path, normalize=False, check=True, warn=True):
 
 def faceless_note(path, F):
     """The one-line note of a mesh file (``.off``, ``.ply``, ``.obj``) read without faces: it is
-    matched as a point cloud. None for a mesh with faces and for a ``.xyz``/``.txt`` file (a
+    read as a point cloud. None for a mesh with faces and for a ``.xyz``/``.txt`` file (a
     cloud by its format, :data:`CLOUD_EXTENSIONS`)."""
     ext = os.path.splitext(os.fspath(path))[1].lower()
     if not is_cloud(F) or ext in CLOUD_EXTENSIONS:
         return None
-    return f"the {ext} file has vertices and no faces: matched as a point cloud"
+    return "no faces; read as a point cloud"
 
 
 def _check_mesh_file(path):

@@ -9,7 +9,7 @@ import sys
 
 from .. import registry
 from ..defaults import DEFAULTS
-from ..errors import InputError
+from ..errors import NOTE_PREFIX, InputError
 from ..geometry.geodesics import check_method
 from .config import ConfigError, positive_ints, unique
 from .datasets import parse_dataset, usable_pairs
@@ -35,7 +35,9 @@ def make_plan(config, check_meshes=True, cache_file=None, bad_meshes="raise", wa
     warn : print one line ``pcgau warning: <file>: <what>`` on stderr per mesh accepted
         with a :class:`~pcgau.errors.MeshWarning` (a self-contact, non-manifold edges), also
         when its verdict comes from the cache; the lines are in ``Plan.mesh_warnings`` either
-        way. The workflow's jobs load such a mesh without repeating the warning.
+        way. The workflow's jobs load such a mesh without repeating the warning. A mesh file
+        without faces gets ``pcgau note: <file>: no faces; read as a point cloud`` instead
+        (``Plan.mesh_notes``).
 
     Raises :class:`ConfigError` (one line) on the first problem found; bad correspondences
     and parameters always raise.
@@ -130,6 +132,9 @@ def _add_datasets(plan, config, methods, cache, collect, warn):
     if cache is not None:
         cache.save()
         plan.mesh_warnings = [f"{mesh}: {text}" for mesh, text in cache.warnings.items()]
+        plan.mesh_notes = [f"{mesh}: {text}" for mesh, text in cache.notes.items()]
+        for line in plan.mesh_notes if warn else ():
+            print(f"{NOTE_PREFIX}{line}", file=sys.stderr, flush=True)
         for line in plan.mesh_warnings if warn else ():
             print(f"pcgau warning: {line}", file=sys.stderr, flush=True)
     if not plan.datasets:

@@ -13,7 +13,7 @@ import os
 
 from ..errors import InputError
 
-MESH_CHECKS = 6  # version of the mesh checks: a cached verdict from other checks is not reused
+MESH_CHECKS = 7  # version of the mesh checks: a cached verdict from other checks is not reused
 
 
 class MeshCache:
@@ -21,13 +21,15 @@ class MeshCache:
     :class:`~pcgau.errors.MeshWarning`, the vertices dropped with stray pieces, or the one-line
     message of its error), keyed by
     path, size, modification time and :data:`MESH_CHECKS`. ``warnings`` maps each mesh
-    accepted with a warning, from the file or the cache, to that warning's text."""
+    accepted with a warning, from the file or the cache, to that warning's text; ``notes`` each
+    mesh file read as a point cloud to its note (:func:`pcgau.geometry.load.faceless_note`)."""
 
     def __init__(self, path):
         self.path = os.fspath(path) if path else None
         self.data = {}
         self.dirty = False
         self.warnings = {}
+        self.notes = {}
         if path and os.path.isfile(path):
             try:
                 with open(path) as fh:
@@ -63,6 +65,8 @@ class MeshCache:
             raise InputError(mesh, rec["error"])
         if rec.get("warning"):
             self.warnings[mesh] = rec["warning"]
+        if rec.get("note"):
+            self.notes[mesh] = rec["note"]
         return rec
 
     @staticmethod
@@ -81,9 +85,11 @@ class MeshCache:
         except InputError as exc:
             return dict(rec, error=exc.problem)
         rec.update(n=int(V.shape[0]), faces=connectivity_digest(F))
-        warning = "; ".join(w for w in (faceless_note(mesh, F), warning, note) if w)
+        warning = "; ".join(w for w in (warning, note) if w)
         if warning:
             rec["warning"] = warning
+        if faceless_note(mesh, F):
+            rec["note"] = faceless_note(mesh, F)
         if kept is not None:
             rec["dropped"] = np.setdiff1d(np.arange(V.shape[0]), kept).tolist()
         return rec

@@ -46,6 +46,7 @@ class Plan(FigureWiring):
     left_out: list = field(default_factory=list)  # notes on datasets left out entirely
     # one line "<file>: <what>" per mesh accepted with a MeshWarning (see make_plan)
     mesh_warnings: list = field(default_factory=list)
+    mesh_notes: list = field(default_factory=list)  # "<file>: <note>" per mesh file read as a point cloud
     reference_basis: str = DEFAULTS["reference"]
     evaluation_geodesics: str = DEFAULTS["geodesics"]  # evaluation.geodesics: edges, heat or exact
 
