@@ -301,6 +301,36 @@ def test_bad_clouds_get_one_line(tmp_path, cli):
         pcgau.load_mesh(bad)
 
 
+def test_points_at_one_position_are_refused_by_the_operators_too():
+    """The neighbour graph and the Laplacian of points that did not come through a loader refuse
+    copies in the loader's line: scipy takes a zero-length edge for no edge, so the two copies of
+    a point were 0.21 apart along the graph of a torus (and its Laplacian row is singular)."""
+    from pcgau.geometry.cloud import cloud_operators
+
+    V, _ = torus()
+    W = np.vstack([V, V[:3]])
+    message = r"^point cloud: point cloud with duplicate points: 6 points share a position with another \(e.g. 0 and"
+    for call in (lambda: knn_graph(W), lambda: cloud_operators(W), lambda: pcgau.geodesics_from(W, NO_FACES, [0])):
+        with pytest.raises(InputError, match=message):
+            call()
+
+
+def test_a_cloud_of_fewer_points_than_the_laplacians_neighbours_is_a_shape(tmp_path, cli):
+    """robust-laplacian needs more points than its neighbours (30): a cloud of 12 points was a
+    RuntimeError traceback; its triangulations now take the 11 others, and q above 12 is one line."""
+    rng = np.random.default_rng(0)
+    V = rng.normal(size=(12, 3))
+    np.savetxt(tmp_path / "small.xyz", V / np.linalg.norm(V, axis=1)[:, None])
+    S = load_shape(tmp_path / "small.xyz")
+    assert np.isclose(S.mass.sum(), 1) and np.abs(S.stiffness.sum(axis=1)).max() < 1e-12
+    code, out, _ = cli("basis", tmp_path / "small.xyz", "--q", 10, "--k", 5, "-o", tmp_path / "b.h5")
+    assert code == 0 and "orthonormality error" in out
+    code, _, err = cli("basis", tmp_path / "small.xyz", "--q", 20, "--k", 5, "-o", tmp_path / "c.h5")
+    assert code == 2 and err.strip().splitlines()[-1].endswith(
+        f"q=20 exceeds the number of vertices of {tmp_path / 'small.xyz'} (12)"
+    )
+
+
 def test_a_cloud_and_a_mesh_refuse_non_finite_coordinates_in_one_wording(tori):
     V, F = pcgau.load_mesh(tori["a_mesh"])
     V[[7, 9]] = [np.nan, 0.0, np.inf]

@@ -316,3 +316,11 @@ def test_workflow_runs_a_generated_partial_dataset_to_the_tables_and_the_report(
     page = (tmp_path / "results/tables/table2.html").read_text()
     assert page.index("<th>coverage</th>") < page.index("<th>age_pcgau</th>")
     assert "table2.html" in (tmp_path / "report.html").read_text()
+
+
+def test_a_part_keeps_the_rows_its_whole_lacks_missing():
+    from pcgau.synthetic.partial import partial_vts
+
+    # the whole (3 vertices) lacks template row 1; the part drops vertex 0 and keeps 1 and 2
+    rows = partial_vts(np.array([2, MISSING, 0]), np.array([1, 2]), 3)
+    assert rows.tolist() == [1, MISSING, MISSING]  # row 1 is not the part's last vertex

@@ -60,6 +60,7 @@ def knn_graph(V, k=NEIGHBOURS):
 
     check_positive_int("cloud_neighbours", k)
     V = np.asarray(V, dtype=np.float64)
+    check_distinct(V, "point cloud")  # a zero-length edge is no edge to scipy: two copies would be apart
     n = V.shape[0]
     k = min(int(k), n - 1)
     dist, idx = cKDTree(V).query(V, k=k + 1)
@@ -100,6 +101,7 @@ def cloud_operators(V, neighbours=LAPLACIAN_NEIGHBOURS):
 
     neighbours = check_positive_int("laplacian_neighbours", neighbours)
     V = np.asarray(V, dtype=np.float64)
+    check_distinct(V, "point cloud")  # two copies: a singular Laplacian row
     S, A = robust_laplacian.point_cloud_laplacian(V, n_neighbors=min(neighbours, len(V) - 1))
     return sp.csr_matrix(A), sp.csr_matrix(S)
 
@@ -117,6 +119,14 @@ def validate_cloud(V, label):
     if V.ndim != 2 or V.shape[1] != 3 or V.shape[0] < 4:
         raise InputError(label, f"a point cloud needs an (n, 3) array of at least 4 points, got shape {V.shape}")
     check_finite_coordinates(label, V)
+    check_distinct(V, label)
+    return None
+
+
+def check_distinct(V, label):
+    """Raise :class:`InputError` naming ``label`` if two of the points ``V`` (n, 3) are at one
+    position (the message of :func:`validate_cloud`); :func:`knn_graph` and
+    :func:`cloud_operators` check it too, for points that did not come through a loader."""
     _, position, shared = np.unique(V, axis=0, return_inverse=True, return_counts=True)
     position = position.ravel()
     dup = np.flatnonzero(shared[position] > 1)

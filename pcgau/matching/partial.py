@@ -130,16 +130,16 @@ def run_partial(
     _, _, (dM, dN) = _no17_setup(M, N, landmarks, descriptors, n_lb)
     orient = _orient_weight(orient, landmarks)
 
-    def one_map(v):
-        """Steps 1-2 with M's descriptors weighted by the indicator ``v`` (n_M, 1)."""
+    def one_map(v=None):
+        """Steps 1-2, with M's descriptors weighted by the indicator ``v`` (n_M, 1) if given."""
         size = slanted_size(k0, r)
-        C0 = _no17_slanted(M, N, PM, PN, size, (v * dM, dN), icp, orient)
+        C0 = _no17_slanted(M, N, PM, PN, size, (dM if v is None else v * dM, dN), icp, orient)
         if fixed_iters:
             UM, UN = PM[:, : size[1]], PN[:, : size[0]]
             C0, _ = fmaps.refine_fixed(p2p_from_fmap(C0, UM, UN), UM, UN, N.mass, fixed_iters)
         return slanted_zoomout(C0, PM[:, :k], PN[:, :k], N.mass, slanted_size(k, r))
 
-    maps = [one_map(np.ones((M.n, 1)))]
+    maps = [one_map()]
     for _ in range(indicator):
         maps.append(one_map(overlap_indicator(maps[-1][1], PM[:, :k], N.mass)[:, None]))
     C, p2p = _lowest_leak(maps, M.lb(k)[1], N.lb(k)[1], N.mass, k) if indicator else maps[0]

@@ -101,11 +101,12 @@ def make_cut(V, F, kind, rng, n_holes=3, tries=20):
 
 def partial_vts(vts, ids, n):
     """The ground truth of a part: the whole shape's template rows ``vts`` (R,) (0-based vertex
-    ids of the whole mesh of ``n`` vertices) as the part's vertex ids, :data:`MISSING` (-1)
-    where the vertex was removed."""
+    ids of the whole mesh of ``n`` vertices, :data:`MISSING` on a row the whole lacks) as the
+    part's vertex ids, :data:`MISSING` where the vertex was removed or the row was missing."""
     new = np.full(n, MISSING, np.int64)
     new[ids] = np.arange(len(ids))
-    return new[np.asarray(vts)]
+    vts = np.asarray(vts)
+    return np.where(vts == MISSING, MISSING, new[vts])  # new[-1] would be the last vertex's id
 
 
 def write_vts_partial(path, rows):
