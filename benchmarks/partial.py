@@ -9,6 +9,12 @@ Splits each dataset's pairs into its two cases by the source's name (a part's na
 partial-to-partial; prints per case and method the AGE of PC-GAU and LB (x1e-3, on the source
 at the whole's unit area): mean, median and worst pair, the mean relative error of PC-GAU
 against LB, the pairs where PC-GAU is better, and the mean coverage.
+
+    python benchmarks/partial.py results/runs/on/tables/pairs.csv --against results/runs/off/tables/pairs.csv
+
+compares two runs of one method instead (``--method``, default partial; the indicator on and off):
+per dataset, case and basis the mean, median and worst AGE of each, and the pairs where the first
+is lower.
 """
 
 import argparse
@@ -58,11 +64,33 @@ def row(method, per):
     )
 
 
+def compare(new, old, method):
+    """Markdown rows of run ``new`` against run ``old`` (each :func:`read`) for ``method``."""
+    out = [
+        "| dataset | case | basis | pairs | mean | mean before | median | median before | worst | worst before "
+        "| lower |\n|---|---|---|---|---|---|---|---|---|---|---|"
+    ]
+    for dataset, case in sorted({k[:2] for k in new if k[2] == method}):
+        for b in BASES:
+            a, o = new[(dataset, case, method)][b], old[(dataset, case, method)][b]
+            pairs = sorted(set(a) & set(o))
+            x, y = [a[p][0] * 1e3 for p in pairs], [o[p][0] * 1e3 for p in pairs]
+            cells = [f"{f(v):.1f}" for f in (statistics.mean, statistics.median, max) for v in (x, y)]
+            lower = sum(u < v for u, v in zip(x, y))
+            out.append(f"| {dataset} | {case} | {b} | {len(pairs)} | " + " | ".join(cells) + f" | {lower} |")
+    return "\n".join(out)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("pairs_csv")
+    p.add_argument("--against", help="another run's pairs.csv (or folder): compare the two for --method")
+    p.add_argument("--method", default="partial")
     args = p.parse_args(argv)
     data = read(args.pairs_csv)
+    if args.against:
+        print(compare(data, read(args.against), args.method))
+        return
     head = (
         "| method | pairs | coverage | mean PC-GAU | mean LB | median PC-GAU | median LB | worst PC-GAU | worst LB "
         "| MRE | PC-GAU better |\n|---|---|---|---|---|---|---|---|---|---|---|"
