@@ -84,12 +84,26 @@ def check_positive_int(name, value, upper=None, upper_name=None):
     return value
 
 
+MAX_COORDINATE = 1e50
+"""The largest coordinate (in absolute value) a shape may have: its triangles' areas take fourth
+powers of the coordinates (in a norm of a cross product), which overflow past about 1e77."""
+
+
 def check_finite_coordinates(label, V):
     """Raise :class:`InputError` naming ``label`` if a row of ``V`` (n, 3), a mesh's vertices or a
-    cloud's points, has a NaN or infinite coordinate: how many, and the first. Returns None."""
+    cloud's points, has a NaN or infinite coordinate, or one beyond :data:`MAX_COORDINATE` (a
+    corrupted file's; its areas and distances would overflow): how many, and the first. Returns None."""
     bad = ~np.isfinite(V).all(axis=1)
     if bad.any():
         raise InputError(
             label,
             f"NaN or infinite coordinates at {counted(bad.sum(), 'vertex', 'vertices')} (first: {int(np.argmax(bad))})",
+        )
+    huge = (np.abs(V) > MAX_COORDINATE).any(axis=1)
+    if huge.any():
+        first = int(np.argmax(huge))
+        raise InputError(
+            label,
+            f"coordinates beyond 1e50 in absolute value at {counted(huge.sum(), 'vertex', 'vertices')} "
+            f"(first: {first}, {float(np.abs(V[first]).max()):.3g}): its areas and distances would overflow",
         )

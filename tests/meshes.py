@@ -195,6 +195,7 @@ BAD_MESHES = {
     "notamesh": _torus_with(lambda V, F: (V, F), write_off, "dat"),
     "nan": _torus_with(lambda V, F: (_set(V, (7, 1), np.nan), F)),
     "inf": _torus_with(lambda V, F: (_set(V, (7, 1), np.inf), F), write_ply, "ply"),
+    "huge": _torus_with(lambda V, F: (_set(V, (7, 1), 1e200), F)),  # a corrupted file's coordinate
     "missingvertex": _torus_with(lambda V, F: (V, _set(F, (3, 2), 507))),
     "zeroarea": _torus_with(lambda V, F: (_set(V, 1, V[0]), F)),
     "seam": _torus_with(_seam),
@@ -209,6 +210,8 @@ PROBLEMS = {
     "its content looks like OFF",
     "nan": "NaN or infinite coordinates at 1 of 500 vertices",
     "inf": "NaN or infinite coordinates at 1 of 500 vertices",
+    "huge": "coordinates beyond 1e50 in absolute value at 1 vertex (first: 7, 1e+200): "
+    "its areas and distances would overflow",
     "missingvertex": "line 506: a face refers to vertex 507, but the file has 500 vertices",
     "zeroarea": "2 degenerate (zero-area) triangles (first: ",
     "seam": "the surface is cut along a seam: 12 boundary edges lie on other boundary edges "
