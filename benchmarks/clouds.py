@@ -30,10 +30,10 @@ METHODS = ("gt", "no17", "zoomout")
 METHODS_GEO = ("edges", "heat")  # exact needs triangles (pcgau.geometry.surface_geodesics)
 
 
-def run_pair(folder, ext, a, b, methods, geodesics="edges", evaluation="edges"):
+def run_pair(folder, ext, a, b, methods, geodesics="edges", evaluation="edges", sigma=None):
     """Every (basis, method) map of the pair ``a``, ``b`` of ``folder`` (files ``NAME.<ext>`` with
-    ``NAME.vts``), PC-GAU's Gaussians from the ``geodesics`` backend, the AGE from ``evaluation``'s:
-    one record each."""
+    ``NAME.vts``), PC-GAU's Gaussians from the ``geodesics`` backend (of amplitude ``sigma``, None:
+    the library's), the AGE from ``evaluation``'s: one record each."""
     from pcgau.geometry.correspondence import Correspondence, landmark_pairs
     from pcgau.geometry.shape import load_shape
     from pcgau.matching.descriptors import no17_descriptors
@@ -46,12 +46,14 @@ def run_pair(folder, ext, a, b, methods, geodesics="edges", evaluation="edges"):
     corr = Correspondence.from_vts(*vts, M.n_file, N.n_file).on(M, N)
     lm = landmark_pairs({"fps": 6, "seed": 1}, corr, M)
     desc = no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm) if set(methods) - {"gt"} else None
-    bases = (basis(M, geodesics=geodesics), basis(N, geodesics=geodesics))
+    amplitude = {} if sigma is None else {"sigma": sigma}
+    bases = (basis(M, geodesics=geodesics, **amplitude), basis(N, geodesics=geodesics, **amplitude))
     for kind, (BM, BN) in (("pcgau", bases), ("lb", (M.lb(60)[1], N.lb(60)[1]))):
         for method in methods:
             _, p2p = match(M, N, BM, BN, method, corr=corr, landmarks=lm, descriptors=desc)
             age = float(evaluate(M, p2p, corr, geodesics=evaluation)[1])
-            yield dict(basis=kind, method=method, age=age, n=M.n, geodesics=geodesics, evaluation=evaluation)
+            yield dict(basis=kind, method=method, age=age, n=M.n, geodesics=geodesics, evaluation=evaluation,
+                       **({} if sigma is None else {"sigma": sigma}))  # fmt: skip
 
 
 def run(args):
@@ -71,7 +73,8 @@ def run(args):
                 for form, folder, ext in (("mesh", src, "off"), ("cloud", dst, "xyz")):
                     if form not in args.forms or (ds, form, a, b) in done:
                         continue
-                    pairs = run_pair(folder, ext, a, b, args.methods, args.geodesics, args.evaluation_geodesics)
+                    pairs = run_pair(folder, ext, a, b, args.methods, args.geodesics, args.evaluation_geodesics,
+                                     args.sigma)  # fmt: skip
                     rows = [dict(ds=ds, form=form, a=a, b=b, keep=args.keep, noise=args.noise, **r) for r in pairs]
                     out.write("".join(json.dumps(r) + "\n" for r in rows))
                     out.flush()
@@ -87,6 +90,7 @@ def summary(paths):
     age = collections.defaultdict(dict)
     for r in rows:
         geo = f"{r.get('geodesics', 'edges')}/{r.get('evaluation', 'edges')}"
+        geo += f" sigma {r['sigma']:g}" if "sigma" in r else ""
         setting = f"mesh {geo}" if r["form"] == "mesh" else f"keep {r['keep']:g}, noise {r['noise']:g}, {geo}"
         age[(r["ds"], r["method"], r["basis"], setting)][(r["a"], r["b"])] = 1e3 * r["age"]
     print("| set | cloud | method | basis | pairs | mesh mean | median | worst | cloud mean | median | worst "
@@ -131,6 +135,7 @@ def main():
     ap.add_argument("--noise", type=float, default=0.0, help="noise in mean edge lengths")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--geodesics", default="edges", choices=METHODS_GEO, help="PC-GAU's Gaussians' distances")
+    ap.add_argument("--sigma", type=float, default=None, help="the Gaussians' amplitude (default: the library's)")
     ap.add_argument("--evaluation-geodesics", default="edges", choices=METHODS_GEO, help="the AGE's distances")
     ap.add_argument("--out", help="JSON lines to append to")
     ap.add_argument("--summary", nargs="+", metavar="OUT", help="print the table of these outputs and stop")

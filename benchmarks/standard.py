@@ -6,7 +6,10 @@ sampling from the corresponded point that seed draws, as the workflow's ``{fps: 
 ``-1``: no landmarks) and each basis, it runs GT (once per pair), NO17 and ZoomOut through
 :func:`pcgau.pipeline.match` with the library's defaults, or with ``--preset paper``, or with
 ``--params`` on top, and appends one JSON line per map to ``--out``: the AGE against the ``.vts``
-ground truth and against the mirrored one (``.sym.vts``). ``--pyfm`` runs pyFM's own pipeline on
+ground truth and against the mirrored one (``.sym.vts``). ``--sets`` also takes the other shared
+sets (``faust_remeshed``, ``faust``, ``tosca``, ``cat_lion``: :data:`OTHER_SETS`), where seed ``0``
+is the data README's landmarks, so that a new default is checked on every shared dataset.
+``--geodesics`` and ``--sigma`` change PC-GAU's Gaussians. ``--pyfm`` runs pyFM's own pipeline on
 the same pairs instead, as its README's quick start calls it (WKS, ``fit(K=30, w_descr=1,
 w_lap=0.1, w_dcomm=1, w_orient=1)``, ``zoomout_refine(nit=16, step=5)``), landmarks passed to
 ``preprocess`` when the setting has them. Bases and LB eigenpairs are cached per shape in
@@ -28,11 +31,21 @@ import time
 import numpy as np
 
 SETS = ("faust_r", "tosca_r")
+FAUST4 = [(f"tr_reg_{a:03d}", f"tr_reg_{b:03d}") for a in (0, 7, 20, 23) for b in (0, 7, 20, 23) if a != b]
+WOLVES = [(f"wolf{i}", f"wolf{j}") for i in range(3) for j in range(3) if i != j]
+OTHER_SETS = {  # the other shared sets (../shared/data/README.md): pairs, ground truth, reference landmarks
+    "faust_remeshed": (FAUST4, "vts", {"indices": [400, 1200, 2000, 2800, 3600, 4400]}),
+    "faust": (FAUST4, "identity", {"indices": [500, 1500, 2500, 3500, 4500, 5500]}),
+    "tosca": (WOLVES + [(f"centaur{i}", f"centaur{i + 1}") for i in range(5)], "identity", None),
+    "cat_lion": ([("cat-00", "lion-00")], "lion2cat", "landmarks.txt"),
+}
 
 
 def benchmark_pairs(data, ds, per_class=4, limit=0):
-    """The release's test pairs: the first 20 of FAUST_r's; TOSCA_r's first ``per_class`` of each class."""
-    out = release_pairs(os.path.join(data, ds), ds, 20, per_class)
+    """The release's test pairs: the first 20 of FAUST_r's; TOSCA_r's first ``per_class`` of each
+    class; the other sets' pairs of :data:`OTHER_SETS` (every ordered pair of the four FAUST shapes,
+    both ways among the wolves, five centaur pairs, cat to lion)."""
+    out = OTHER_SETS[ds][0] if ds in OTHER_SETS else release_pairs(os.path.join(data, ds), ds, 20, per_class)
     return out[:limit] if limit else out
 
 
@@ -56,8 +69,8 @@ class Shapes:
     """Each shape loaded once, with its PC-GAU basis (k=60, the defaults; its Gaussians from the
     ``geodesics`` backend) and 200 LB eigenpairs cached."""
 
-    def __init__(self, data, cache, geodesics="edges"):
-        self.data, self.cache, self.geodesics, self.loaded = data, cache, geodesics, {}
+    def __init__(self, data, cache, geodesics="edges", sigma=None):
+        self.data, self.cache, self.geodesics, self.sigma, self.loaded = data, cache, geodesics, sigma, {}
         os.makedirs(cache, exist_ok=True)
 
     def get(self, ds, name):
@@ -67,12 +80,13 @@ class Shapes:
         if (ds, name) not in self.loaded:
             S = load_shape(os.path.join(self.data, ds, f"{name}.off"), warn=False)
             tag = "" if self.geodesics == "edges" else f"_{self.geodesics}"
+            tag += f"_s{self.sigma}" if self.sigma else ""
             path = os.path.join(self.cache, f"{ds}_{name}{tag}.npz")
             if os.path.exists(path):
                 z = np.load(path)
                 P, evals, evecs = z["P"], z["evals"], z["evecs"]
             else:
-                P = basis(S, "pcgau", 60, geodesics=self.geodesics)
+                P = basis(S, "pcgau", 60, geodesics=self.geodesics, **({"sigma": self.sigma} if self.sigma else {}))
                 evals, evecs = S.lb(200)
                 np.savez(path, P=P, evals=evals, evecs=evecs)
             S.set_lb(evals, evecs)
@@ -80,20 +94,46 @@ class Shapes:
         return self.loaded[(ds, name)]
 
 
-def landmarks(M, corr, seed, n=6):
-    """Landmark vertex pairs of a setting: () for seed -1, else the workflow's ``{fps: n, seed: seed}``."""
+def landmarks(M, corr, seed, n=6, ds=None, data=None):
+    """Landmark vertex pairs of a setting: () for seed -1; for seed 0 the set's reference landmarks
+    (the data README's: :data:`OTHER_SETS`); else the workflow's ``{fps: n, seed: seed}``."""
     from pcgau.geometry.correspondence import landmark_pairs
 
-    return () if seed < 0 else landmark_pairs({"fps": n, "seed": seed}, corr, M)
+    if seed < 0:
+        return ()
+    if seed > 0:
+        return landmark_pairs({"fps": n, "seed": seed}, corr, M)
+    ref = OTHER_SETS.get(ds, (0, 0, None))[2]
+    if ref is None:
+        raise SystemExit(f"standard.py: {ds} has no reference landmarks (seed 0); use seeds >= 1 or -1")
+    if isinstance(ref, str):
+        ids = np.loadtxt(os.path.join(data, ds, ref), dtype=np.int64)
+        return ids[:, 0], ids[:, 1]
+    return landmark_pairs(ref, corr, M)
 
 
 def ground_truths(data, ds, a, b, M, N):
+    """The pair's ground truth and its mirrored one (None for a set without ``.sym.vts``)."""
     from pcgau.geometry.correspondence import Correspondence
 
     f = lambda name, suffix: os.path.join(data, ds, f"{name}{suffix}")  # noqa: E731
+    kind = OTHER_SETS[ds][1] if ds in OTHER_SETS else "vts"
+    if kind == "identity":
+        return Correspondence.identity(M.n, N.n), None
+    if kind != "vts":
+        return Correspondence.from_map(f(kind, ""), M.n, N.n), None
     corr = Correspondence.from_vts(f(a, ".vts"), f(b, ".vts"), M.n, N.n)
-    sym = Correspondence.from_vts(f(a, ".sym.vts"), f(b, ".vts"), M.n, N.n)
-    return corr, sym
+    if not os.path.exists(f(a, ".sym.vts")):
+        return corr, None
+    return corr, Correspondence.from_vts(f(a, ".sym.vts"), f(b, ".vts"), M.n, N.n)
+
+
+def _errors(M, p2p, corr, sym):
+    """The map's AGE against the ground truth and against the mirrored one (the same without one)."""
+    from pcgau.pipeline import evaluate
+
+    age = evaluate(M, p2p, corr)[1]
+    return dict(age=age, sym=age if sym is None else evaluate(M, p2p, sym)[1])
 
 
 def ours(shapes, ds, a, b, seed, params, first):
@@ -101,11 +141,11 @@ def ours(shapes, ds, a, b, seed, params, first):
     second path (NO17's ``start``, ZoomOut's ``upsample`` under ``auto``) runs in the PC-GAU atoms
     (``alt``), as the CLI and the workflow run it."""
     from pcgau.matching.descriptors import no17_descriptors
-    from pcgau.pipeline import evaluate, match
+    from pcgau.pipeline import match
 
     (M, PM), (N, PN) = shapes.get(ds, a), shapes.get(ds, b)
     corr, sym = ground_truths(shapes.data, ds, a, b, M, N)
-    lm = landmarks(M, corr, seed)
+    lm = landmarks(M, corr, seed, ds=ds, data=shapes.data)
     none = np.zeros(0, np.int64)
     desc = no17_descriptors(M.lb(200), N.lb(200), M.mass, *(lm if len(lm) else (none, none)))
     for kind, (BM, BN), alt in (("pcgau", (PM, PN), None), ("lb", (M.lb(60)[1], N.lb(60)[1]), (PM, PN))):
@@ -113,8 +153,7 @@ def ours(shapes, ds, a, b, seed, params, first):
             t = time.perf_counter()
             kw = {} if method == "gt" else {k: v for k, v in params.items() if k in _names(method)}
             _, p2p = match(M, N, BM, BN, method, corr=corr, landmarks=lm, descriptors=desc, alt=alt, **kw)
-            yield dict(basis=kind, method=method, age=evaluate(M, p2p, corr)[1], sym=evaluate(M, p2p, sym)[1],
-                       seconds=time.perf_counter() - t)  # fmt: skip
+            yield dict(basis=kind, method=method, **_errors(M, p2p, corr, sym), seconds=time.perf_counter() - t)
 
 
 def _names(method):
@@ -130,11 +169,9 @@ def pyfm(shapes, ds, a, b, seed, params, first):
     from pyFM.functional import FunctionalMapping
     from pyFM.mesh import TriMesh
 
-    from pcgau.pipeline import evaluate
-
     (M, _), (N, _) = shapes.get(ds, a), shapes.get(ds, b)
     corr, sym = ground_truths(shapes.data, ds, a, b, M, N)
-    lm = landmarks(M, corr, seed)
+    lm = landmarks(M, corr, seed, ds=ds, data=shapes.data)
     meshes = [TriMesh.load(os.path.join(shapes.data, ds, f"{s}.off"), area_normalize=True, center=True) for s in (a, b)]
     t = time.perf_counter()
     with warnings.catch_warnings():
@@ -144,8 +181,7 @@ def pyfm(shapes, ds, a, b, seed, params, first):
         model.fit(K=30, w_descr=1e0, w_lap=1e-1, w_dcomm=1e0, w_orient=1e0)
         maps = {"fit": model.get_p2p(), "zoomout": model.get_p2p(model.zoomout_refine(nit=16, step=5))}
     for method, p2p in maps.items():
-        yield dict(basis="pyfm", method=method, age=evaluate(M, p2p, corr)[1], sym=evaluate(M, p2p, sym)[1],
-                   seconds=time.perf_counter() - t)  # fmt: skip
+        yield dict(basis="pyfm", method=method, **_errors(M, p2p, corr, sym), seconds=time.perf_counter() - t)
 
 
 def run(args):
@@ -157,10 +193,11 @@ def run(args):
     if os.path.exists(args.out):
         with open(args.out) as fh:
             done = {(r["ds"], r["a"], r["b"], r["seed"]) for r in map(json.loads, fh)}
-    shapes, runner = Shapes(args.data, args.cache, args.geodesics), pyfm if args.pyfm else ours
+    shapes, runner = Shapes(args.data, args.cache, args.geodesics, args.sigma), pyfm if args.pyfm else ours
     label = (
         "pyfm" if args.pyfm else (args.preset or "default") + (f" {args.params}" if params and not args.preset else "")
     ) + ("" if args.pyfm or args.geodesics == "edges" else f" {args.geodesics}")
+    label += "" if args.pyfm or not args.sigma else f" sigma {args.sigma}"
     with open(args.out, "a") as out:
         for ds in args.sets:
             for a, b in benchmark_pairs(args.data, ds, limit=args.limit):
@@ -180,7 +217,7 @@ def summary(paths):
     rows = [json.loads(line) for p in paths for line in open(p)]
     groups = collections.defaultdict(dict)
     for r in rows:
-        lm = "none" if r["seed"] < 0 else "6 fps"
+        lm = "none" if r["seed"] < 0 else ("reference" if r["seed"] == 0 else "6 fps")
         groups[(r["ds"], r["setting"], lm, r["method"])].setdefault(r["basis"], {})[(r["a"], r["b"], r["seed"])] = r
     head = "set | setting | landmarks | method | basis | maps | mean | median | worst | up to symmetry | mirrored"
     print(f"| {head} | MRE vs LB | worst ratio |")
@@ -204,12 +241,16 @@ def main():
     ap.add_argument(
         "--data", default=os.environ.get("PCGAU_DATA", "../shared/data"), help="folder holding faust_r/, tosca_r/"
     )
-    ap.add_argument("--sets", nargs="+", default=list(SETS), choices=SETS)
-    ap.add_argument("--seeds", nargs="+", type=int, default=[-1, 1, 2, 3], help="landmark settings (-1: none)")
+    ap.add_argument("--sets", nargs="+", default=list(SETS), choices=SETS + tuple(OTHER_SETS),
+                    help="faust_r, tosca_r (default), or the other shared sets (their pairs: OTHER_SETS)")  # fmt: skip
+    ap.add_argument("--seeds", nargs="+", type=int, default=[-1, 1, 2, 3],
+                    help="landmark settings (-1: none; 0: faust, faust_remeshed and cat_lion's own)")  # fmt: skip
     ap.add_argument("--preset", default=None, help="a named parameter set of pcgau.pipeline.PRESETS (paper)")
     ap.add_argument("--params", default="{}", help="method parameters as JSON, on top of the preset")
     ap.add_argument("--geodesics", default="edges", choices=("edges", "heat", "exact"),
                     help="the distances of PC-GAU's Gaussians (bases.pcgau.geodesics)")  # fmt: skip
+    ap.add_argument("--sigma", type=float, default=None,
+                    help="the Gaussians' amplitude (bases.pcgau.sigma; default the library's)")  # fmt: skip
     ap.add_argument("--pyfm", action="store_true", help="run pyFM's own pipeline instead of ours")
     ap.add_argument("--limit", type=int, default=0, help="the first N pairs of each set only")
     ap.add_argument("--cache", default=os.path.join("results", "benchmark_cache"), help="per-shape bases")
