@@ -67,10 +67,14 @@ def release_pairs(folder, ds, faust, per_class):
 
 class Shapes:
     """Each shape loaded once, with its PC-GAU basis (k=60, the defaults; its Gaussians from the
-    ``geodesics`` backend) and 200 LB eigenpairs cached."""
+    ``geodesics`` backend, of amplitude ``sigma``; None: the library's) and 200 LB eigenpairs
+    cached (a file per shape, backend and amplitude)."""
 
-    def __init__(self, data, cache, geodesics="edges", sigma=None):
-        self.data, self.cache, self.geodesics, self.sigma, self.loaded = data, cache, geodesics, sigma, {}
+    def __init__(self, data, cache, geodesics=None, sigma=None):
+        from pcgau.defaults import DEFAULTS
+
+        self.geodesics, self.sigma = geodesics or DEFAULTS["geodesics"], sigma or DEFAULTS["sigma"]
+        self.data, self.cache, self.loaded = data, cache, {}
         os.makedirs(cache, exist_ok=True)
 
     def get(self, ds, name):
@@ -79,14 +83,12 @@ class Shapes:
 
         if (ds, name) not in self.loaded:
             S = load_shape(os.path.join(self.data, ds, f"{name}.off"), warn=False)
-            tag = "" if self.geodesics == "edges" else f"_{self.geodesics}"
-            tag += f"_s{self.sigma}" if self.sigma else ""
-            path = os.path.join(self.cache, f"{ds}_{name}{tag}.npz")
+            path = os.path.join(self.cache, f"{ds}_{name}_{self.geodesics}_s{self.sigma:g}.npz")
             if os.path.exists(path):
                 z = np.load(path)
                 P, evals, evecs = z["P"], z["evals"], z["evecs"]
             else:
-                P = basis(S, "pcgau", 60, geodesics=self.geodesics, **({"sigma": self.sigma} if self.sigma else {}))
+                P = basis(S, "pcgau", 60, geodesics=self.geodesics, sigma=self.sigma)
                 evals, evecs = S.lb(200)
                 np.savez(path, P=P, evals=evals, evecs=evecs)
             S.set_lb(evals, evecs)
@@ -185,7 +187,7 @@ def pyfm(shapes, ds, a, b, seed, params, first):
 
 
 def run(args):
-    from pcgau.pipeline import PRESETS
+    from pcgau.pipeline import BASIS_PRESETS, PRESETS
 
     params = dict(PRESETS[args.preset]) if args.preset else {}
     params.update(json.loads(args.params))
@@ -193,11 +195,13 @@ def run(args):
     if os.path.exists(args.out):
         with open(args.out) as fh:
             done = {(r["ds"], r["a"], r["b"], r["seed"]) for r in map(json.loads, fh)}
-    shapes, runner = Shapes(args.data, args.cache, args.geodesics, args.sigma), pyfm if args.pyfm else ours
+    base = BASIS_PRESETS[args.preset] if args.preset else {}  # the preset's PC-GAU, unless given
+    geodesics, sigma = args.geodesics or base.get("geodesics"), args.sigma or base.get("sigma")
+    shapes, runner = Shapes(args.data, args.cache, geodesics, sigma), pyfm if args.pyfm else ours
     label = (
         "pyfm" if args.pyfm else (args.preset or "default") + (f" {args.params}" if params and not args.preset else "")
-    ) + ("" if args.pyfm or args.geodesics == "edges" else f" {args.geodesics}")
-    label += "" if args.pyfm or not args.sigma else f" sigma {args.sigma}"
+    ) + ("" if args.pyfm or not args.geodesics else f" {args.geodesics}")
+    label += "" if args.pyfm or not args.sigma else f" sigma {args.sigma:g}"
     with open(args.out, "a") as out:
         for ds in args.sets:
             for a, b in benchmark_pairs(args.data, ds, limit=args.limit):
@@ -247,8 +251,8 @@ def main():
                     help="landmark settings (-1: none; 0: faust, faust_remeshed and cat_lion's own)")  # fmt: skip
     ap.add_argument("--preset", default=None, help="a named parameter set of pcgau.pipeline.PRESETS (paper)")
     ap.add_argument("--params", default="{}", help="method parameters as JSON, on top of the preset")
-    ap.add_argument("--geodesics", default="edges", choices=("edges", "heat", "exact"),
-                    help="the distances of PC-GAU's Gaussians (bases.pcgau.geodesics)")  # fmt: skip
+    ap.add_argument("--geodesics", default=None, choices=("auto", "edges", "heat", "exact"),
+                    help="PC-GAU's Gaussians' distances (bases.pcgau.geodesics; default: the library's)")  # fmt: skip
     ap.add_argument("--sigma", type=float, default=None,
                     help="the Gaussians' amplitude (bases.pcgau.sigma; default the library's)")  # fmt: skip
     ap.add_argument("--pyfm", action="store_true", help="run pyFM's own pipeline instead of ours")
