@@ -1,7 +1,7 @@
 """NO17 from two starts (``pipeline.match(..., "no17", start=...)``): solved in the basis itself
-(``own``, the paper), in LB and refined in the basis (``lb``), or both with the map of lower
-spectral leak kept (``auto``), on a generated mesh and on a FAUST_r pair where one start tears the
-body (docs/benchmarks.md)."""
+(``own``, the paper), in LB and refined in the basis (``lb``), or both, with the own start also
+refined in LB and back, the map of lowest spectral leak kept (``auto``), on a generated mesh and
+on FAUST_r pairs where one start tears the body (docs/benchmarks.md)."""
 
 import numpy as np
 import pytest
@@ -29,9 +29,11 @@ def test_start_auto_keeps_the_start_of_lower_spectral_leak(torus_pair, landmarks
     via_lb = pipeline.match(M, N, PM, PN, "no17", corr, lm, start="lb", **kw)
     auto = pipeline.match(M, N, PM, PN, "no17", corr, lm, start="auto", **kw)
     LM, LN = M.lb(20)[1], N.lb(20)[1]
-    leak = [spectral_leak(p2p, LM[:, :10], LN, N.mass) for _, p2p in (own, via_lb)]
+    # the third: the own start's map through 5 fixed-size iterations in LB, then 5 in the basis
+    back = fmaps.refine_fixed(fmaps.refine_fixed(own[1], LM, LN, N.mass, 5)[1], PM, PN, N.mass, 5)
+    leak = [spectral_leak(p2p, LM[:, :10], LN, N.mass) for _, p2p in (own, via_lb, back)]
     assert not np.array_equal(own[1], via_lb[1]) and leak[0] != leak[1]
-    best = (own, via_lb)[int(np.argmin(leak))]
+    best = (own, via_lb, back)[int(np.argmin(leak))]
     assert np.array_equal(auto[1], best[1]) and np.allclose(auto[0], best[0])
     # lb: LB's own NO17 map, refined in the basis with fixed_iters (5) iterations
     _, p_lb = pipeline.match(M, N, LM, LN, "no17", corr, lm, start="own", **kw)
@@ -75,3 +77,32 @@ def test_faust_r_pair_where_pc_gau_s_own_start_half_flips(data_dir):
     print({k: round(v, 5) for k, v in age.items()}, leak)
     assert age["own"] > 2 * age["lb"] and leak[0] > 2 * leak[1]
     assert np.array_equal(auto, via_lb) and age["auto"] < 1.1 * age["lb"]
+
+
+@pytest.mark.slow
+def test_faust_r_pair_where_the_own_start_refined_in_lb_and_back_is_kept(data_dir):
+    """FAUST_r 080 -> 086 without landmarks, PC-GAU of sigma 0.03 on heat distances: its own NO17
+    start is torn (more than 2 x the third map's error), LB's start refined in PC-GAU is
+    half-flipped; the own start refined in LB and back in PC-GAU has the lowest spectral leak,
+    ``auto`` keeps it, and it beats LB's NO17 with its two starts (docs/benchmarks.md)."""
+    from pcgau.geometry.shape import load_shape
+
+    root = data_dir / "faust_r"
+    M, N = (load_shape(root / f"tr_reg_{i}.off", warn=False) for i in ("080", "086"))
+    corr = Correspondence.from_vts(root / "tr_reg_080.vts", root / "tr_reg_086.vts", M.n, N.n)
+    PM, PN = (pipeline.basis(S, sigma=0.03, geodesics="heat") for S in (M, N))
+    LM, LN = M.lb(60)[1], N.lb(60)[1]
+    none = np.zeros(0, np.int64)
+    kw = dict(k=60, descriptors=no17_descriptors(M.lb(200), N.lb(200), M.mass, none, none))
+    own = pipeline.match(M, N, PM, PN, "no17", corr, start="own", **kw)[1]
+    via_lb = pipeline.match(M, N, PM, PN, "no17", corr, start="lb", **kw)[1]
+    auto = pipeline.match(M, N, PM, PN, "no17", corr, start="auto", **kw)[1]
+    back = fmaps.refine_fixed(fmaps.refine_fixed(own, LM, LN, N.mass, 5)[1], PM, PN, N.mass, 5)[1]
+    lb = pipeline.match(M, N, LM, LN, "no17", corr, alt=(PM, PN), **kw)[1]
+    maps = {"own": own, "lb start": via_lb, "back": back}
+    age = {n: pipeline.evaluate(M, p, corr)[1] for n, p in maps.items()}
+    leak = {n: spectral_leak(p, LM[:, :30], LN, N.mass) for n, p in maps.items()}
+    print({n: round(v, 5) for n, v in age.items()}, leak)
+    assert age["own"] > 2 * age["back"] and age["lb start"] > 4 * age["back"]
+    assert min(leak, key=leak.get) == "back" and np.array_equal(auto, back)
+    assert age["back"] < pipeline.evaluate(M, lb, corr)[1]

@@ -118,18 +118,23 @@ def run_no17(
     landmarks, with the orientation-preserving term of weight ``orient``. ``start``: where the
     optimization runs: ``own``, in PM, PN (the paper); ``lb``, in the LB eigenfunctions of both
     shapes (or in ``alt``), its point-wise map then refined in PM, PN by ``max(1, fixed_iters)``
-    fixed-size iterations; ``auto``, both, keeping the map of lower spectral leak, as ZoomOut's
-    ``upsample="auto"`` does (:func:`_lowest_leak`; docs/benchmarks.md compares the criteria)."""
+    fixed-size iterations; ``auto``, both, and the own start's map refined by those iterations in
+    LB (or ``alt``) and then in PM, PN, keeping the map of lowest spectral leak of the three, as
+    ZoomOut's ``upsample="auto"`` does (:func:`_lowest_leak`; docs/benchmarks.md compares the
+    criteria and measures the third map)."""
     _, _, descriptors = _no17_setup(M, N, landmarks, descriptors, n_lb)
     orient, start = _orient_weight(orient, landmarks), _check_path("start", start)
-    maps = []
+    AM, AN = (M.lb(k)[1], N.lb(k)[1]) if alt is None else (alt[0][:, :k], alt[1][:, :k])
+    iters, maps = max(1, fixed_iters), []
     if start != LB:
         C = _no17_at(M, N, PM, PN, k, descriptors, icp, orient, fixed_iters)
         maps.append((C, p2p_from_fmap(C, PM, PN)))
     if start != "own":
-        AM, AN = (M.lb(k)[1], N.lb(k)[1]) if alt is None else (alt[0][:, :k], alt[1][:, :k])
         C = _no17_at(M, N, AM, AN, k, descriptors, icp, orient, fixed_iters)
-        maps.append(fmaps.refine_fixed(p2p_from_fmap(C, AM, AN), PM, PN, N.mass, max(1, fixed_iters)))
+        maps.append(fmaps.refine_fixed(p2p_from_fmap(C, AM, AN), PM, PN, N.mass, iters))
+    if start == "auto":  # the own start through the other basis's iterations, then back
+        _, via = fmaps.refine_fixed(maps[0][1], AM, AN, N.mass, iters)
+        maps.append(fmaps.refine_fixed(via, PM, PN, N.mass, iters))
     return maps[0] if len(maps) == 1 else _lowest_leak(maps, M.lb(k)[1], N.lb(k)[1], N.mass, k)
 
 
@@ -323,8 +328,8 @@ START = Param(
     "start",
     _D["start"],
     "where NO17's optimization runs: the basis itself (own, the paper), LB (lb; its map then refined "
-    "in the basis), or both, keeping the map of lower spectral leak, as ZoomOut's auto (auto; "
-    "docs/benchmarks.md)",
+    "in the basis), or both, with the own map also refined in LB and back, keeping the map of lowest "
+    "spectral leak, as ZoomOut's auto (auto; docs/benchmarks.md)",
     ("no17", "start"),
     UPSAMPLE,
 )
