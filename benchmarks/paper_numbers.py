@@ -56,7 +56,8 @@ def load(paths):
         shapes[S.name] = S
         for kind in KINDS:
             t = time.perf_counter()
-            bases[S.name, kind] = pipeline.basis(S, kind)
+            paper = pipeline.BASIS_PRESETS["paper"] if kind == "pcgau" else {}  # the paper's PC-GAU
+            bases[S.name, kind] = pipeline.basis(S, kind, **paper)
             times[kind].append(time.perf_counter() - t)
     return shapes, bases, times
 

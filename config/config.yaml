@@ -27,11 +27,11 @@ datasets:
 # basis of pcgau.registry may be added (a basis of your own too: PCGAU_PLUGINS, README.md),
 # and `name: false` leaves one out.
 bases:
-  pcgau: {q: 1000, sigma: 0.05, normalize: true, geodesics: edges}   # geodesics: edges (the paper), heat, exact
+  pcgau: {q: 1000, sigma: 0.03, normalize: true, geodesics: auto}    # auto: heat on a mesh, edges on a point cloud; or heat, edges, exact; the paper: 0.05, edges
   lb: {}
   # Built on PC-GAU (pcgau/variants.py), off by default: give their parameters (or {}) to run them.
   pcgau_multi: false                    # {q: 1000, sigmas: [0.02, 0.05, 0.1], normalize: true}
-  hybrid: false                         # {k_lb: 30, q: 1000, sigma: 0.05, normalize: true}
+  hybrid: false                         # {k_lb: 30, q: 1000, sigma: 0.03, normalize: true}
   # PC-GAU with sigma chosen on each mesh by its own locality (least MGD, pcgau/auto.py)
   pcgau_auto: false                     # {q: 1000, sigma_min: 0.005, sigma_max: 0.16, steps: 11, normalize: true}
 reference: lb                           # the basis that RE and MRE are computed against

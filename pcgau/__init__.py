@@ -4,7 +4,7 @@ Three lines to a basis::
 
     import pcgau
     V, F = pcgau.load_mesh("shape.off", normalize=True)
-    Phi = pcgau.pc_gau_basis(V, F, q=1000, sigma=0.05, k=60)
+    Phi = pcgau.pc_gau_basis(V, F, k=60)   # q=1000 Gaussians, sigma=0.03, heat-method distances
 
 Conventions (as in the method): meshes are scaled to unit total area; the mass
 matrix is the lumped (diagonal) vertex-area matrix ``A``; every basis is

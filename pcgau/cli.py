@@ -25,7 +25,7 @@ import numpy as np
 from . import cliparser, pipeline, registry
 from . import progress as progress_module
 from .cliparser import UsageError, values_of
-from .defaults import DEFAULTS, LB, PRESETS, SECOND_PATHS, acting, second_paths
+from .defaults import BASIS_PRESETS, DEFAULTS, LB, PRESETS, SECOND_PATHS, acting, second_paths
 from .errors import NOTE_PREFIX, InputError, MeshNote, MeshWarning, check_positive_int
 from .evaluation import metrics
 from .geometry.correspondence import Correspondence, identity_problem, landmark_pairs, mirrored
@@ -380,7 +380,7 @@ def main(argv=None):
         parser = build_parser()
         args = parser.parse_args(argv)
         if getattr(args, "preset", None):  # the preset's values as the defaults: the options given still win
-            parser.commands[args.command].set_defaults(**PRESETS[args.preset])
+            parser.commands[args.command].set_defaults(**PRESETS[args.preset], **BASIS_PRESETS[args.preset])
             args = parser.parse_args(argv)
         progress_module.show()  # the library's own progress (ZoomOut's sizes, NO17's descriptors) on stderr
         with one_line_warnings():

@@ -9,7 +9,7 @@ like the built-in ones. The commands themselves are in :mod:`pcgau.cli`.
 import argparse
 
 from . import __version__, registry
-from .defaults import DEFAULTS, LB, PRESETS
+from .defaults import BASIS_PRESETS, DEFAULTS, LB, PRESETS
 from .geometry.geodesics import METHODS as GEODESICS
 from .geometry.mesh import STRAY_MAX_SHARE
 
@@ -116,13 +116,14 @@ orthonormal in the lumped mass (the same key as the workflow's bases), the mass 
 the basis's own extra datasets (the eigenvalues `evals` (k,) for LB), `kept` (the file's id of
 each row) when components were dropped (stray pieces, or all but the largest with
 --largest-component), and as attributes the parameters, the pcgau version and the SHA-256 of
-the mesh. The defaults are the paper's: k={DEFAULTS["k"]} atoms, and for each basis the options below.
+the mesh. The defaults: k={DEFAULTS["k"]} atoms, and for each basis the options below (PC-GAU's
+amplitude and distances are not the paper's, 0.05 along the edges: --sigma 0.05 --geodesics edges).
 
 bases (--basis) and their options:
 {bases}
 
 example:
-  pcgau basis tr_reg_000.off --basis {DEFAULTS["basis"]} --q 1000 --sigma 0.05 --k 60 -o tr_reg_000_pcgau.h5
+  pcgau basis tr_reg_000.off --basis {DEFAULTS["basis"]} --q 1000 --sigma 0.03 --k 60 -o tr_reg_000_pcgau.h5
 """
 
 
@@ -283,7 +284,7 @@ def _match_options(p):
         choices=sorted(PRESETS),
         default=None,
         help="start from a named set of parameters instead of the defaults (options given still win): "
-        + "; ".join(f"{name}: {_shown_values(values)}" for name, values in PRESETS.items()),
+        + "; ".join(f"{name}: {_shown_values({**values, **BASIS_PRESETS[name]})}" for name, values in PRESETS.items()),
     )
     p.add_argument(
         "--correspondence",
@@ -309,7 +310,7 @@ def _match_options(p):
     p.add_argument(
         "--evaluation-geodesics",
         choices=GEODESICS,
-        default=DEFAULTS["geodesics"],
+        default=DEFAULTS["evaluation_geodesics"],
         help="the geodesics of the age: along the edges (the paper's), heat method, exact (default: %(default)s)",
     )
     _largest_option(p)

@@ -5,21 +5,25 @@ A leaf module: it imports nothing of the package. The bases' and methods' parame
 the evaluation, the figures and the workflow's config schema (generated from the registry).
 """
 
-# The paper's parameters: basis size k; PC-GAU's q Gaussians of amplitude sigma (unit area),
-# normalized, centred by Euclidean farthest point sampling; NO17 from 200 LB eigenpairs with 5
-# ICP passes; ZoomOut from NO17 at k0=20. Three defaults are not the paper's (PRESETS["paper"]
-# restores them): NO17 adds 5 fixed-size iterations after its ICP passes and runs from two
-# starts (in the basis and in LB), keeping the map of lower spectral leak, and ZoomOut
-# runs both upsampling paths and keeps the one of lower spectral leak (docs/benchmarks.md
-# measures why).
+# The paper's parameters: basis size k; PC-GAU's q Gaussians, normalized, centred by Euclidean
+# farthest point sampling; NO17 from 200 LB eigenpairs with 5 ICP passes; ZoomOut from NO17 at
+# k0=20. Some defaults are not the paper's (PRESETS["paper"] and BASIS_PRESETS["paper"] restore
+# them; docs/benchmarks.md measures why): PC-GAU's Gaussians have amplitude 0.03 (the paper's
+# 0.05) on heat-method distances (the paper's: along the edges); NO17 adds 5 fixed-size
+# iterations after its ICP passes and runs from two starts (in the basis and in LB; the first
+# also refined in LB and back), keeping the map of lowest spectral leak, and ZoomOut runs from
+# two first maps along both upsampling paths and keeps the one of lowest spectral leak.
 DEFAULTS = {
     "k": 60,
     "q": 1000,
-    "sigma": 0.05,
+    "sigma": 0.03,
     "normalize": True,
     "sampling": "euclidean",
-    # the geodesic distances (pcgau.geometry.geodesics): of PC-GAU's Gaussians, of the evaluation
-    "geodesics": "edges",
+    # the geodesic distances (pcgau.geometry.geodesics) of PC-GAU's Gaussians (and its variants'):
+    # auto is the heat method on a mesh, the neighbour graph on a point cloud
+    "geodesics": "auto",
+    # those of the evaluation (the AGE, the locality metrics): along the edges, the paper's
+    "evaluation_geodesics": "edges",
     # a point cloud's geodesics: shortest paths in its symmetric k-nearest-neighbour graph
     "cloud_neighbours": 10,
     # a point cloud's mass and stiffness: robust-laplacian's local triangulations of this many neighbours
@@ -64,11 +68,15 @@ DEFAULTS = {
 }
 
 PRESETS = {"paper": {"fixed_iters": 0, "start": "own", "upsample": "own", "init": "k0"}}
-"""Named sets of parameters that differ from :data:`DEFAULTS`: ``paper`` is the pipeline of the
-paper (Table 2: NO17 with ICP only, solved in the basis itself; ZoomOut from NO17 solved at k0,
-upsampled in the basis itself). The library takes one
-as keywords (``match(..., **PRESETS["paper"])``), the command line as ``--preset paper``, the
-workflow as ``--configfile config/presets/paper.yaml``."""
+"""Named sets of the methods' parameters that differ from :data:`DEFAULTS`: ``paper`` is the
+pipeline of the paper (Table 2: NO17 with ICP only, solved in the basis itself; ZoomOut from NO17
+solved at k0, upsampled in the basis itself), with PC-GAU's of :data:`BASIS_PRESETS`. The library
+takes them as keywords (``basis(S, **BASIS_PRESETS["paper"])``, ``match(..., **PRESETS["paper"])``),
+the command line as ``--preset paper``, the workflow as ``--configfile config/presets/paper.yaml``."""
+
+BASIS_PRESETS = {"paper": {"sigma": 0.05, "geodesics": "edges"}}
+"""PC-GAU's parameters of each of :data:`PRESETS` (the paper's: amplitude 0.05, edge-graph
+distances)."""
 
 LB = "lb"
 """The Laplace-Beltrami basis: NO17's descriptors are built from its eigenpairs, and ZoomOut's

@@ -12,17 +12,20 @@
     err, age = evaluate(M, p2p, corr)                # geodesic errors on M (unit area), their mean
     print(f"AGE {age:.4f}")
 
-Defaults are the paper's: k=60, PC-GAU with q=1000, sigma=0.05 and normalization; NO17 with
-WKS and landmark heat-kernel maps from 200 LB eigenpairs, weights 0.1/1/1e-3, 5 ICP passes;
-ZoomOut from NO17 at k0=20; except three, measured on the standard benchmarks (docs/benchmarks.md):
-NO17 ends with 5 fixed-size iterations (``fixed_iters``) and keeps the better of two starts
-(``start="auto"``), and ZoomOut keeps the better of its two upsampling paths
-(``upsample="auto"``). ``match(..., **PRESETS["paper"])`` is the paper's pipeline.
+Defaults are the paper's: k=60, PC-GAU with q=1000 normalized Gaussians; NO17 with WKS and
+landmark heat-kernel maps from 200 LB eigenpairs, weights 0.1/1/1e-3, 5 ICP passes; ZoomOut from
+NO17 at k0=20; except these, measured on the standard benchmarks (docs/benchmarks.md): PC-GAU's
+Gaussians have sigma=0.03 on heat-method distances (the paper's: 0.05 along the edges); NO17 ends
+with 5 fixed-size iterations (``fixed_iters``) and keeps the best of its starts
+(``start="auto"``: solved in the basis, in LB, and the first refined in LB and back), and
+ZoomOut the best of its first maps and upsampling paths (``init="auto"``,
+``upsample="auto"``). ``basis(S, **BASIS_PRESETS["paper"])`` and ``match(...,
+**PRESETS["paper"])`` are the paper's pipeline.
 """
 
 from . import registry
+from .defaults import BASIS_PRESETS, PRESETS, UPSAMPLE  # noqa: F401 (named parameter sets; ZoomOut's paths)
 from .defaults import DEFAULTS as _D
-from .defaults import PRESETS, UPSAMPLE  # noqa: F401 (named parameter sets; ZoomOut's paths, as the CLI lists them)
 from .errors import InputError, check_positive_int
 from .evaluation.pair_metrics import ground_truth_errors, up_to_symmetry
 from .matching.methods import zoomout_map  # noqa: F401 (ZoomOut from a given C0, public here too)
@@ -109,7 +112,7 @@ def match_sizes(M, N, Phi_M, Phi_N, method, ks, corr=None, landmarks=(), descrip
     return [spec.run(M, N, Phi_M[:, :k], Phi_N[:, :k], k, corr, landmarks, descriptors, alt, **params) for k in ks]
 
 
-def evaluate(M, p2p, corr, D_M=None, geodesics=_D["geodesics"], sym=None):
+def evaluate(M, p2p, corr, D_M=None, geodesics=_D["evaluation_geodesics"], sym=None):
     """Per-point geodesic errors on M (unit area) at the corresponded points, and their mean (the
     workflow's ``age`` pair metric computes the same): ``(errors, age)``.
 

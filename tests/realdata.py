@@ -1,7 +1,7 @@
 """Cached computations on the real meshes, shared by the real-data tests of one session.
 
 Everything is computed once per shape with the paper's parameters (unit area, q=1000,
-sigma=0.05, normalized Gaussians, k=60; 200 LB eigenpairs for the NO17 descriptors).
+sigma=0.05, normalized Gaussians along the edges, k=60; 200 LB eigenpairs for the NO17 descriptors).
 """
 
 import functools
@@ -13,6 +13,7 @@ from pcgau.geometry import geodesics
 from pcgau.geometry.shape import load_shape
 
 K, Q, SIGMA = 60, 1000, 0.05
+GEODESICS = "edges"  # the paper's (pcgau.defaults.BASIS_PRESETS["paper"]; the library's default is heat)
 FAUST = ("tr_reg_000", "tr_reg_007", "tr_reg_020", "tr_reg_023")
 FAUST_LANDMARKS = np.array([500, 1500, 2500, 3500, 4500, 5500])
 _ROOT = {}
@@ -30,7 +31,7 @@ def shape(rel):
 
 @functools.cache
 def pcgau_basis(rel, k=K, q=Q, sigma=SIGMA):
-    return pipeline.basis(shape(rel), "pcgau", k=k, q=q, sigma=sigma)
+    return pipeline.basis(shape(rel), "pcgau", k=k, q=q, sigma=sigma, geodesics=GEODESICS)
 
 
 def lb_basis(rel, k=K):

@@ -49,7 +49,7 @@ def test_basis_pcgau_writes_an_orthonormal_artifact_that_inspect_describes(cli, 
         "q": 50,
         "sigma": 0.04,
         "normalize": True,
-        "geodesics": "edges",
+        "geodesics": "auto",
         "sampling": "euclidean",
         "cloud_neighbours": 10,
         "largest_component": False,
@@ -302,9 +302,9 @@ def test_the_pcgau_options_parse_as_before(command):
     args = parse(command)
     assert args.k == 60 and values_of(registry.basis("pcgau"), args) == registry.basis("pcgau").defaults == {
         "q": 1000,
-        "sigma": 0.05,
+        "sigma": 0.03,
         "normalize": True,
-        "geodesics": "edges",
+        "geodesics": "auto",
         "sampling": "euclidean",
         "cloud_neighbours": 10,
     }
@@ -387,7 +387,7 @@ def test_match_lb_upsampled_auto_takes_its_second_path_in_the_default_basis(cli,
     )
     assert code == 0, stderr
     assert stderr.count("computing LB basis") == 2 and stderr.count("computing PC-GAU basis") == 2
-    assert "(q=50, sigma=0.05, k=20)" in stderr
+    assert "(q=50, sigma=0.03, k=20)" in stderr
     result = last_json(stdout)
     assert result["upsample"] == "auto" and np.isfinite(result["age"]) and result["age"] < 0.1
     code, _, stderr = cli(

@@ -118,14 +118,16 @@ def test_pcgau_from_heat_or_exact_geodesics_is_an_orthonormal_basis_of_its_own(t
     atoms = {g: basis(S, "pcgau", k=12, q=60, sigma=0.05, geodesics=g) for g in METHODS}
     for g, Phi in atoms.items():
         assert np.abs(Phi.T @ A @ Phi - np.eye(12)).max() < 1e-10, g
-    assert np.array_equal(atoms["edges"], basis(S, "pcgau", k=12, q=60, sigma=0.05))  # the default: unchanged
+    assert np.array_equal(atoms["heat"], basis(S, "pcgau", k=12, q=60, sigma=0.05))  # the default on a mesh: heat
+    assert np.array_equal(atoms["heat"], basis(S, "pcgau", k=12, q=60, sigma=0.05, geodesics="auto"))
     assert np.abs(atoms["heat"] - atoms["edges"]).max() > 1e-3
     spec = registry.basis("pcgau")
-    assert spec.file_slug() == "pcgau_q1000_s0.05_n1"  # the default's files keep their names
-    assert spec.file_slug({"geodesics": "exact"}) == "pcgau_q1000_s0.05_n1_gexact"
+    assert spec.file_slug() == "pcgau_q1000_s0.03_n1"  # the default's files: no backend in the name
+    assert spec.file_slug({"geodesics": "exact"}) == "pcgau_q1000_s0.03_n1_gexact"
     assert spec.from_slug("pcgau_q1000_s0.05_n1_gheat")["geodesics"] == "heat"
-    assert spec.from_slug("pcgau_q1000_s0.05_n1")["geodesics"] == "edges"
-    assert spec.from_slug("pcgau_q1000_s0.05_n1_gedges") is None  # one name per setting
+    assert spec.from_slug("pcgau_q1000_s0.05_n1")["geodesics"] == "auto"
+    assert spec.from_slug("pcgau_q1000_s0.05_n1_gedges")["geodesics"] == "edges"
+    assert spec.from_slug("pcgau_q1000_s0.05_n1_gauto") is None  # one name per setting
 
 
 def test_evaluate_with_each_backend_matches_the_matrix_and_the_cli(tmp_path, cli):
@@ -167,7 +169,7 @@ def test_a_bad_backend_is_refused_with_one_line(tmp_path, cli):
     S = load_shape(write_off(tmp_path / "t.off", V, F))
     with pytest.raises(InputError, match="^geodesics: must be one of edges, heat, exact, got 'fast'$"):
         pipeline.evaluate(S, np.arange(S.n), Correspondence.identity(S.n, S.n), geodesics="fast")
-    with pytest.raises(InputError, match="^geodesics: must be one of edges, heat, exact"):
+    with pytest.raises(InputError, match="^geodesics: must be one of auto, edges, heat, exact"):
         pipeline.basis(S, "pcgau", k=5, q=20, geodesics="dijkstra")
     a = write_off(tmp_path / "a.off", V, F)
     code, _, stderr = cli("match", a, a, "--method", "gt", "--evaluation-geodesics", "fmm")
@@ -187,6 +189,6 @@ def test_the_config_refuses_a_bad_evaluation_geodesics_with_one_line():
     ):
         wfc.make_plan({"evaluation": {"geodesics": "fmm"}, "datasets": {}}, check_meshes=False)
     with pytest.raises(
-        ConfigError, match="^config bases.pcgau.geodesics: must be one of edges, heat, exact, got 'fmm'$"
+        ConfigError, match="^config bases.pcgau.geodesics: must be one of auto, edges, heat, exact, got 'fmm'$"
     ):
         wfc.make_plan({"bases": {"pcgau": {"geodesics": "fmm"}}, "datasets": {}}, check_meshes=False)

@@ -171,10 +171,10 @@ def test_geodesic_pairs_exact_for_near_and_far_pairs():
 def test_pcgau_basis_is_orthonormal_deterministic_and_matches_svd(mesh):
     V, F = mesh
     A = pcgau.massmatrix(V, F)
-    Phi, centers = pcgau.pc_gau_basis(V, F, A, q=100, sigma=0.05, k=30, return_centers=True)
+    Phi, centers = pcgau.pc_gau_basis(V, F, A, q=100, sigma=0.05, k=30, return_centers=True, geodesics="edges")
     assert Phi.shape == (len(V), 30)
     assert metrics.orthonormality_error(Phi, A) <= 1e-10
-    assert np.array_equal(Phi, pcgau.pc_gau_basis(V, F, A, q=100, sigma=0.05, k=30))
+    assert np.array_equal(Phi, pcgau.pc_gau_basis(V, F, A, q=100, sigma=0.05, k=30, geodesics="edges"))
     # the same subspace as the area-weighted SVD of the (normalized) Gaussians
     a = A.diagonal()
     D = geodesics.geodesics_from(V, F, centers)

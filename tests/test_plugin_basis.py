@@ -126,10 +126,10 @@ def test_the_plan_of_a_plugin_basis(plugin):
     plan = wfc.make_plan(merged(CONFIG), check_meshes=False)
     assert plan.display_order == ["pcgau", "pcgau_multi", "hybrid", "toyplug", "lb"]  # the merged config's order
     assert plan.basis_slugs() == [
-        "pcgau_q100_s0.05_n1",
+        "pcgau_q100_s0.03_n1",
         "lb",
         "pcgau_multi_q100_s0.02-0.05_n1",
-        "hybrid_l4_q100_s0.05_n1",
+        "hybrid_l4_q100_s0.03_n1",
         "toyplug_seed1",
         "toyplug_seed2",
     ]

@@ -88,21 +88,25 @@ def test_the_python_defaults_are_the_registry():
 
 
 def test_the_paper_preset_is_one_setting_away_in_the_library_the_cli_and_the_workflow():
-    """``PRESETS["paper"]`` holds parameters that differ from the defaults; the command line's
+    """``PRESETS["paper"]`` and ``BASIS_PRESETS["paper"]`` (PC-GAU's) hold parameters that differ
+    from the defaults; the command line's
     ``--preset paper`` takes them (an option given still wins), and the workflow's preset file
     sets exactly them, at their config keys."""
-    paper = pipeline.PRESETS["paper"]
+    paper, paper_basis = pipeline.PRESETS["paper"], pipeline.BASIS_PRESETS["paper"]
     assert paper and all(registry.DEFAULTS[k] != v for k, v in paper.items())
+    pcgau_defaults = registry.basis("pcgau").defaults
+    assert paper_basis and all(pcgau_defaults[k] != v for k, v in paper_basis.items())
     base = ["match", "a.off", "b.off", "--method", "zoomout"]
     parser = cli.build_parser()
     args = parser.parse_args([*base, "--preset", "paper"])
-    parser.commands["match"].set_defaults(**paper)
-    assert {k: getattr(parser.parse_args([*base, "--preset", "paper"]), k) for k in paper} == paper
+    parser.commands["match"].set_defaults(**paper, **paper_basis)
+    both = {**paper, **paper_basis}
+    assert {k: getattr(parser.parse_args([*base, "--preset", "paper"]), k) for k in both} == both
     assert parser.parse_args([*base, "--preset", "paper", "--fixed-iters", "3"]).fixed_iters == 3
     assert args.preset == "paper"
     keys = {p.name: p.config for m in registry.methods() for p in m.params if p.config}
     preset_file = yaml.safe_load((REPO / "config" / "presets" / "paper.yaml").read_text())
-    expected = {}
+    expected = {"bases": {"pcgau": paper_basis}}
     for name, value in paper.items():
         section, key = keys[name]
         expected.setdefault(section, {})[key] = value

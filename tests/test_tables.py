@@ -12,7 +12,7 @@ from pcgau.io import tablefiles
 BASES = ["pcgau", "lb"]  # the reference last
 
 PC = {"dataset": "d", "method": "gt", "basis": "pcgau", "k": 20, "q": 100, "sigma": 0.05, "normalize": True}
-PC["geodesics"] = "edges"
+PC["geodesics"] = "auto"
 LB = {"dataset": "d", "method": "gt", "basis": "lb", "k": 20, "q": None, "sigma": None, "normalize": None}
 LB["geodesics"] = None
 
@@ -132,7 +132,7 @@ def test_table2_without_pairs_of_both_bases():
             q=100,
             sigma=0.05,
             normalize=True,
-            geodesics="edges",
+            geodesics="auto",
             pairs=0,
             age_pcgau=None,
             age_lb=None,

@@ -72,7 +72,7 @@ def test_registry_entries_and_their_config(torus_centres):
         assert Phi.shape == (S.n, 20) and a_orthonormality(Phi, S) < 1e-10
     assert registry.basis("hybrid").needs_lb and not registry.basis("pcgau_multi").needs_lb
     assert registry.basis("pcgau_multi").file_slug() == "pcgau_multi_q1000_s0.02-0.05-0.1_n1"
-    assert registry.basis("hybrid").file_slug({"k_lb": 20}) == "hybrid_l20_q1000_s0.05_n1"
+    assert registry.basis("hybrid").file_slug({"k_lb": 20}) == "hybrid_l20_q1000_s0.03_n1"
     cfg = {
         "datasets": {"synthetic": {"generate": {"seed": 0}, "landmarks": {"fps": 6}}},
         "bases": {
@@ -85,8 +85,8 @@ def test_registry_entries_and_their_config(torus_centres):
     assert plan.basis_slugs() == [
         "pcgau_multi_q200_s0.02-0.05_n1",
         "pcgau_multi_q200_s0.05-0.1_n1",
-        "hybrid_l10_q200_s0.05_n1",
-        "hybrid_l20_q200_s0.05_n1",
+        "hybrid_l10_q200_s0.03_n1",
+        "hybrid_l20_q200_s0.03_n1",
         "lb",
     ]
     assert set(plan.swept()) == {"sigmas", "k_lb"}
@@ -94,7 +94,7 @@ def test_registry_entries_and_their_config(torus_centres):
     mem = {s: plan.basis_mem_mb("synthetic", "pose0", s) for s in plan.basis_slugs()}
     one = wfc.make_plan(dict(cfg, bases={"pcgau_multi": {"q": 200, "sigmas": [0.05]}}), check_meshes=False)
     assert mem["pcgau_multi_q200_s0.02-0.05_n1"] > one.basis_mem_mb("synthetic", "pose0", "pcgau_multi_q200_s0.05_n1")
-    assert plan.basis_inputs("synthetic", "pose0", "hybrid_l10_q200_s0.05_n1")["eigen"] == plan.lb_file(
+    assert plan.basis_inputs("synthetic", "pose0", "hybrid_l10_q200_s0.03_n1")["eigen"] == plan.lb_file(
         "synthetic", "pose0"
     )
     with pytest.raises(wfc.ConfigError, match=r"^config bases.pcgau_multi.sigmas: must be a list of amplitudes > 0"):

@@ -81,11 +81,11 @@ def test_default_plan_is_the_synthetic_experiment():
     assert ds.methods == ["gt", "no17", "zoomout"]
     assert any(t.startswith("remesh") for _, t in ds.pairs) and any(s.startswith("remesh") for s, _ in ds.pairs)
     assert (
-        [st.slug for st in plan.bases["pcgau"]] == ["pcgau_q1000_s0.05_n1"]
+        [st.slug for st in plan.bases["pcgau"]] == ["pcgau_q1000_s0.03_n1"]
         and plan.ks == [60]
         and plan.lb_k("synthetic") == 200
     )
-    assert plan.basis_slugs() == ["pcgau_q1000_s0.05_n1", "lb"] and plan.display_order == ["pcgau", "lb"]
+    assert plan.basis_slugs() == ["pcgau_q1000_s0.03_n1", "lb"] and plan.display_order == ["pcgau", "lb"]
     assert (
         plan.reference_basis == "lb"
         and plan.basis_file("synthetic", "pose0", "lb") == "results/synthetic/bases/pose0/lb_k200.h5"
@@ -1401,7 +1401,7 @@ def test_sweep_rows_and_plots(tmp_path):
     assert plan.swept() == ["sigma", "k"]
     rows = [
         {"dataset": "d", "method": "gt", "basis": "pcgau", "age": a, "k": 20, "q": 100, "sigma": s, "normalize": True}
-        | {"geodesics": "edges"}
+        | {"geodesics": "auto"}
         for s, a in ((0.05, 1.0), (0.08, 2.0))
     ]
     rows += [
@@ -1414,7 +1414,7 @@ def test_sweep_rows_and_plots(tmp_path):
             "q": 200,
             "sigma": 0.08,
             "normalize": True,
-            "geodesics": "edges",
+            "geodesics": "auto",
         },
         {
             "dataset": "d",

@@ -11,8 +11,7 @@ import scipy.linalg as la
 
 from ..defaults import DEFAULTS as _D
 from ..errors import InputError, check_positive_int
-from ..geometry.geodesics import METHODS as GEODESICS
-from ..geometry.geodesics import check_method
+from ..geometry.geodesics import BASIS_METHODS, basis_backend
 from ..geometry.laplacian import mass_vector, massmatrix, reorthonormalize, sign_convention
 from ..geometry.mesh import validate_mesh
 from ..geometry.sampling import METHODS as SAMPLINGS
@@ -119,9 +118,10 @@ def pc_gau_basis(
     geodesics=_D["geodesics"],
     cloud_neighbours=_D["cloud_neighbours"],
 ):
-    """The PC-GAU basis of a mesh (the paper's defaults: q=1000, sigma=0.05, normalized, k=60).
+    """The PC-GAU basis of a mesh (defaults: q=1000, sigma=0.03, normalized, k=60, heat-method
+    distances on a mesh; the paper's: sigma=0.05 along the edges, ``BASIS_PRESETS["paper"]``).
 
-    ``sigma`` is in squared length units: 0.05 is meant for a mesh of unit total area
+    ``sigma`` is in squared length units: 0.03 is meant for a mesh of unit total area
     (``load_mesh(..., normalize=True)``).
 
     Parameters
@@ -135,8 +135,9 @@ def pc_gau_basis(
     sampling : ``euclidean`` (farthest point, the paper), ``geodesic`` or ``random``
     seed : used by ``random`` sampling
     workers : processes for the q geodesic searches
-    geodesics : the distances of the Gaussians: ``edges`` (Dijkstra on the edge graph, the
-        paper's), ``heat`` (the heat method) or ``exact`` (:mod:`pcgau.geometry.geodesics`)
+    geodesics : the distances of the Gaussians: ``auto`` (the default: ``heat``, the heat
+        method, on a mesh; ``edges`` on a point cloud), ``heat``, ``edges`` (Dijkstra on the edge
+        graph, the paper's) or ``exact`` (:mod:`pcgau.geometry.geodesics`)
     cloud_neighbours : a point cloud's k of its neighbour graph (``edges``, ``geodesic`` sampling); a mesh ignores it
 
     Returns
@@ -148,7 +149,7 @@ def pc_gau_basis(
     q = check_positive_int("q", q, len(V), "the number of vertices")
     check_positive_int("k", k, q, "q, the number of Gaussians")
     check_sigma(sigma, len(V), q)
-    check_method(geodesics)
+    basis_backend(geodesics, F)
     check_positive_int("cloud_neighbours", cloud_neighbours)
     mass = massmatrix(V, F) if mass is None else mass
     D, centers = centre_geodesics(V, F, q, sampling, seed, workers, geodesics, cloud_neighbours)
@@ -161,14 +162,15 @@ def centre_geodesics(
 ):
     """``(D, centers)``: q centres sampled on the mesh (``sampling``, see
     :func:`pcgau.geometry.sampling.sample_vertices`) and the (n, q) float32 geodesic distances from them
-    (``geodesics``: the backend of :func:`pcgau.geometry.geodesics.geodesics_from`; ``neighbours``: a
+    (``geodesics``: ``auto`` or a backend of :func:`pcgau.geometry.geodesics.geodesics_from`; ``neighbours``: a
     point cloud's neighbour graph's k), the input of PC-GAU and of the bases built on it."""
     from ..geometry.geodesics import geodesics_from
     from ..geometry.sampling import sample_vertices
 
     q = check_positive_int("q", q, len(V), "the number of vertices")
     centers = sample_vertices(V, F, q, sampling, seed, neighbours)
-    D = geodesics_from(V, F, centers, dtype=np.float32, workers=workers, method=geodesics, neighbours=neighbours)
+    method = basis_backend(geodesics, F)  # auto: heat on a mesh, the neighbour graph on a point cloud
+    D = geodesics_from(V, F, centers, dtype=np.float32, workers=workers, method=method, neighbours=neighbours)
     return D, centers
 
 
@@ -222,8 +224,9 @@ register(
                   check=positive_finite, slug="_s"),
             Param("normalize", _D["normalize"], "normalize the Gaussians in the mesh inner product",
                   ("bases", "pcgau", "normalize"), slug="_n"),
-            Param("geodesics", _D["geodesics"], "the Gaussians' distances: edges (the paper's), heat or exact",
-                  ("bases", "pcgau", "geodesics"), GEODESICS, slug="_g", slug_default=False),
+            Param("geodesics", _D["geodesics"], "the Gaussians' distances: auto (heat on a mesh, edges on a "
+                  "point cloud), heat, edges (the paper's) or exact",
+                  ("bases", "pcgau", "geodesics"), BASIS_METHODS, slug="_g", slug_default=False),
             Param("sampling", _D["sampling"], "how the q centres are chosen", None, SAMPLINGS),
             # not in the workflow's config (as sampling): a grid parameter is a column of every table
             Param("cloud_neighbours", _D["cloud_neighbours"], "a point cloud's k of its k-nearest-neighbour "

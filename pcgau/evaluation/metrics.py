@@ -17,7 +17,7 @@ from ..defaults import DEFAULTS as _D
 from ..geometry.laplacian import mass_vector
 
 
-def geodesic_errors(p2p, corr_M, corr_N, D_M=None, V=None, F=None, geodesics=_D["geodesics"]):
+def geodesic_errors(p2p, corr_M, corr_N, D_M=None, V=None, F=None, geodesics=_D["evaluation_geodesics"]):
     """Per-point geodesic error ``e = d_M(p2p[corr_N[r]], corr_M[r])`` (equation 1).
 
     Parameters
@@ -53,7 +53,7 @@ class SearchedDistances:
     :meth:`search` many pairs at once (the errors of every k of a pair job): a source vertex is
     then searched once for all of them; :func:`geodesic_errors` takes one as its ``D_M``."""
 
-    def __init__(self, V, F, geodesics=_D["geodesics"]):
+    def __init__(self, V, F, geodesics=_D["evaluation_geodesics"]):
         self.V, self.F, self.geodesics, self.n = V, F, geodesics, len(V)
         self.keys, self.values = np.empty(0, dtype=np.int64), np.empty(0)
 
@@ -76,7 +76,7 @@ class SearchedDistances:
         return self.values[np.searchsorted(self.keys, frm * self.n + to)]
 
 
-def error_distances(V, F, corr_M, corr_N, p2ps, geodesics=_D["geodesics"]):
+def error_distances(V, F, corr_M, corr_N, p2ps, geodesics=_D["evaluation_geodesics"]):
     """The distances the errors of every map of ``p2ps`` need (:func:`geodesic_errors`), searched
     at once: a :class:`SearchedDistances` to give as its ``D_M``, the same errors bit for bit."""
     est = np.concatenate([np.asarray(p2p)[np.asarray(corr_N)] for p2p in p2ps])

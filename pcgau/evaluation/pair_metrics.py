@@ -41,7 +41,7 @@ class PairContext:
     p2p: object
     corr: object
     D: object = None
-    geodesics: str = DEFAULTS["geodesics"]
+    geodesics: str = DEFAULTS["evaluation_geodesics"]
     sym: object = None
     _errors: dict = field(default_factory=dict, repr=False, compare=False)
 
@@ -67,7 +67,7 @@ def compute_all(ctx, values=None):
     return arrays, results
 
 
-def ground_truth_errors(M, p2p, corr, D_M=None, geodesics=DEFAULTS["geodesics"]):
+def ground_truth_errors(M, p2p, corr, D_M=None, geodesics=DEFAULTS["evaluation_geodesics"]):
     """The geodesic error of ``p2p`` at every corresponded point, on M at unit area, and their
     mean, the AGE: ``(errors, age)`` (:func:`pcgau.pipeline.evaluate`, and the ``age`` metric).
     ``D_M``: M's evaluation geodesics (n, n), or None to compute the distances needed with

@@ -23,6 +23,19 @@ from .mesh import surface_area
 METHODS = ("edges", "heat", "exact")
 """The geodesics backends: along the edges (the paper's), by the heat method, exact."""
 
+BASIS_METHODS = ("auto", *METHODS)
+"""The backends of PC-GAU's Gaussians: ``auto`` is ``heat`` on a mesh and ``edges`` (the
+neighbour graph) on a point cloud (:func:`basis_backend`; docs/benchmarks.md, docs/pointclouds.md)."""
+
+
+def basis_backend(method, F):
+    """The backend :data:`BASIS_METHODS`' ``method`` stands for on a shape of faces ``F``."""
+    if method not in BASIS_METHODS:
+        raise InputError("geodesics", f"must be one of {', '.join(BASIS_METHODS)}, got {method!r}")
+    if method != "auto":
+        return method
+    return "edges" if is_cloud(F) else "heat"
+
 
 def check_method(method, key="geodesics"):
     """``method`` if it is one of :data:`METHODS`, else :class:`InputError` naming ``key``."""

@@ -101,7 +101,7 @@ def _parameters(config, grids, reference, ks):
 def _evaluation_geodesics(ev):
     """``evaluation.geodesics``, checked: edges (the default, the paper's), heat or exact."""
     try:
-        return check_method(ev.get("geodesics", DEFAULTS["geodesics"]), "config evaluation.geodesics")
+        return check_method(ev.get("geodesics", DEFAULTS["evaluation_geodesics"]), "config evaluation.geodesics")
     except InputError as exc:
         raise ConfigError("evaluation.geodesics", exc.problem) from None
 

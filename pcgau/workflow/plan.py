@@ -48,7 +48,7 @@ class Plan(FigureWiring):
     mesh_warnings: list = field(default_factory=list)
     mesh_notes: list = field(default_factory=list)  # "<file>: <note>" per mesh file read as a point cloud
     reference_basis: str = DEFAULTS["reference"]
-    evaluation_geodesics: str = DEFAULTS["geodesics"]  # evaluation.geodesics: edges, heat or exact
+    evaluation_geodesics: str = DEFAULTS["evaluation_geodesics"]  # evaluation.geodesics: edges, heat or exact
 
     @property
     def n_lb(self):
@@ -256,7 +256,7 @@ class Plan(FigureWiring):
         out = {"shape": self.path("shape", dataset=dataset, shape=shape)}
         if spec.needs_geodesics:
             out["fps"] = self.path("fps", dataset=dataset, shape=shape, q=params["q"])
-            geo = params.get("geodesics", DEFAULTS["geodesics"])  # a basis without the parameter: edges
+            geo = params.get("geodesics", DEFAULTS["geodesics"])  # a basis without the parameter: the default
             out["geodesics"] = self.path("geodesics", dataset=dataset, shape=shape, q=params["q"], geodesics=geo)
         if spec.needs_lb:
             out["eigen"] = self.lb_file(dataset, shape)

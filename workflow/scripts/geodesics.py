@@ -4,7 +4,7 @@ pcgau.pc_gau_basis uses), with the backend ``params.geodesics`` (edges, heat, ex
 import numpy as np
 
 from pcgau import geodesics_from
-from pcgau.geometry.geodesics import require_finite
+from pcgau.geometry.geodesics import basis_backend, require_finite
 from pcgau.io.artifacts import read_shape
 from pcgau.io.store import read_artifact, write_artifact
 from pcgau.workflow.job import one_line_errors, provenance
@@ -12,7 +12,7 @@ from pcgau.workflow.job import one_line_errors, provenance
 with one_line_errors("geodesics", snakemake.log):
     shape = read_shape(snakemake.input.shape)
     centers = read_artifact(snakemake.input.fps, required=("centers",))[0]["centers"]
-    method = snakemake.params.geodesics
+    method = basis_backend(snakemake.params.geodesics, shape.F)  # auto: heat on a mesh, edges on a cloud
     neighbours = snakemake.params.neighbours  # a point cloud's neighbour graph (edges)
     D = geodesics_from(
         shape.V, shape.F, centers, dtype=np.float32, workers=snakemake.threads, method=method, neighbours=neighbours
