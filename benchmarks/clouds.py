@@ -27,7 +27,7 @@ from standard import release_pairs  # benchmarks/standard.py, beside this script
 
 SETS = ("faust_r", "tosca_r")
 METHODS = ("gt", "no17", "zoomout")
-METHODS_GEO = ("edges", "heat")  # exact needs triangles (pcgau.geometry.surface_geodesics)
+METHODS_GEO = ("auto", "edges", "heat")  # exact needs triangles; auto: heat on a mesh, edges on a cloud
 
 
 def run_pair(folder, ext, a, b, methods, geodesics="edges", evaluation="edges", sigma=None):
@@ -136,7 +136,7 @@ def main():
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--geodesics", default="edges", choices=METHODS_GEO, help="PC-GAU's Gaussians' distances")
     ap.add_argument("--sigma", type=float, default=None, help="the Gaussians' amplitude (default: the library's)")
-    ap.add_argument("--evaluation-geodesics", default="edges", choices=METHODS_GEO, help="the AGE's distances")
+    ap.add_argument("--evaluation-geodesics", default="edges", choices=METHODS_GEO[1:], help="the AGE's distances")
     ap.add_argument("--out", help="JSON lines to append to")
     ap.add_argument("--summary", nargs="+", metavar="OUT", help="print the table of these outputs and stop")
     args = ap.parse_args()

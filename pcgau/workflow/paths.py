@@ -90,7 +90,7 @@ WILDCARDS = {
     "n_lb": r"\d+",
     "s": r"\d+",
     "t": r"\d+",
-    "geodesics": "edges|heat|exact",  # pcgau.geometry.geodesics.METHODS
+    "geodesics": "auto|edges|heat|exact",  # pcgau.geometry.geodesics.BASIS_METHODS (auto: resolved by the job)
 }
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 from .. import registry
 from ..defaults import DEFAULTS, LB, acting, second_paths
-from ..geometry.geodesics import METHODS
+from ..geometry.geodesics import BASIS_METHODS
 from .figures import FigureWiring
 from .paths import PATHS, TABLE_FILES, WILDCARDS
 from .resources import resources_mb
@@ -100,8 +100,9 @@ class Plan(FigureWiring):
 
     @staticmethod
     def geodesics_value(text):
-        """The backend of the geodesics files named ``..._<text>`` (edges, heat, exact)."""
-        return {g: g for g in METHODS}[text]
+        """The backend of the geodesics files named ``..._<text>`` (auto, edges, heat, exact; the
+        job resolves auto by the shape: heat on a mesh, edges on a point cloud)."""
+        return {g: g for g in BASIS_METHODS}[text]
 
     def evalgeo_file(self, dataset, shape):
         """The evaluation geodesics of a shape (a temporary file, with the backend of

@@ -1,5 +1,5 @@
-# Stage 3: geodesic distances, each file named by its backend (edges, heat or exact,
-# pcgau.geometry.geodesics). From the q centres (n x q float32, shared by every sigma and
+# Stage 3: geodesic distances, each file named by its backend (auto, edges, heat or exact,
+# pcgau.geometry.geodesics; auto: heat on a mesh, edges on a point cloud). From the q centres (n x q float32, shared by every sigma and
 # normalization of PC-GAU; the backend is the basis's `geodesics`) and, for evaluation with the
 # heat or exact backend (`evaluation.geodesics`) on a dataset with ground truth, between all
 # vertices (n x n float32): a temporary file, computed once per shape for the pair and shape
