@@ -79,7 +79,8 @@ def test_on_remeshed_faust_the_criterion_lands_near_the_ground_truth_optimum(dat
     )
     age, s = {}, []
     for name in ("pcgau_auto", "pcgau", "lb"):
-        BM, BN = pipeline.build_basis(M, name), pipeline.build_basis(N, name)
+        params = pipeline.BASIS_PRESETS["paper"] if name == "pcgau" else {}  # PC-GAU at the paper's sigma
+        BM, BN = pipeline.build_basis(M, name, **params), pipeline.build_basis(N, name, **params)
         age[name] = pipeline.evaluate(M, pipeline.match(M, N, BM.atoms, BN.atoms, "gt", corr)[1], corr)[1]
         s += [BM.extras["sigma"], BN.extras["sigma"]] if name == "pcgau_auto" else []
     R = load_shape(data_dir / "faust/tr_reg_000.off")

@@ -368,7 +368,7 @@ def test_the_workflow_runs_heat_geodesics_on_clouds_as_the_library(tmp_path):
         "evaluation": {"geodesics": "heat"},
     }
     work = tmp_path / "run"
-    slug = "pcgau_q100_s0.05_n1_gheat"
+    slug = "pcgau_q100_s0.03_n1_gheat"
     target = f"results/mine/metrics/pairs/a__b/{slug}_gt_k20.h5"
     check_ok(run_snakemake(work, config, "-c1", target))
     M, N = (read_shape(work / f"results/mine/shapes/{s}.h5") for s in "ab")

@@ -143,7 +143,7 @@ def run(plugins, tmp_path_factory):
 def test_the_three_in_the_workflow(run):
     folder, env = run
     maps = folder / "results" / "synthetic" / "maps" / "pose0__pose1"
-    d, p = read_artifact(maps / "pcgau_q100_s0.05_n1_lsq_k10.h5")
+    d, p = read_artifact(maps / "pcgau_q100_s0.03_n1_lsq_k10.h5")
     n_target = read_artifact(folder / "results" / "synthetic" / "shapes" / "pose1.h5")[1]["n"]
     assert p["method"] == "lsq" and p["alpha"] == 0.01 and d["C"].shape == (10, 10) and d["p2p"].shape == (n_target,)
     with open(folder / "results" / "tables" / "pairs.csv") as fh:

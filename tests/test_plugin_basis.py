@@ -168,15 +168,15 @@ def test_the_workflow_compares_five_bases_with_a_plugin(plugin, tmp_path):
     age = {r["setting"]: r["age"] for r in pairs}
     for row in t2:
         toy = age[f"toyplug_seed{row['seed']}"]
-        assert (row["age_pcgau"], row["age_toyplug"], row["age_lb"]) == (age["pcgau_q100_s0.05_n1"], toy, age["lb"])
+        assert (row["age_pcgau"], row["age_toyplug"], row["age_lb"]) == (age["pcgau_q100_s0.03_n1"], toy, age["lb"])
         assert (row["age_pcgau_multi"], row["age_hybrid"]) == (
             age["pcgau_multi_q100_s0.02-0.05_n1"],
-            age["hybrid_l4_q100_s0.05_n1"],
+            age["hybrid_l4_q100_s0.03_n1"],
         )
         assert np.isclose(row["mre_toyplug"], (toy - age["lb"]) / age["lb"])
         assert row["failed_toyplug"] == int(toy > tables.FAIL_RATIO * age["lb"])
     # the hybrid's first k_lb atoms are the LB file's eigenfunctions
-    hybrid = read_artifact(tmp_path / "results/synthetic/bases/pose0/hybrid_l4_q100_s0.05_n1_k10.h5")[0]["Phi"]
+    hybrid = read_artifact(tmp_path / "results/synthetic/bases/pose0/hybrid_l4_q100_s0.03_n1_k10.h5")[0]["Phi"]
     lb = read_artifact(tmp_path / plan.lb_file("synthetic", "pose0"))[0]["Phi"]
     assert np.array_equal(hybrid[:, :4], lb[:, :4])
     t1 = tablefiles.read_csv(tmp_path / "results/tables/table1.csv")

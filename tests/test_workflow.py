@@ -203,7 +203,7 @@ def test_grid_and_pairs(tiny_meshes):
         "basis": "pcgau",
         "param": "sigma",
         "k": 10,
-        "reference": {"pcgau": {"q": 100, "sigma": 0.03, "normalize": True, "geodesics": "edges"}, "lb": {}},
+        "reference": {"pcgau": {"q": 100, "sigma": 0.03, "normalize": True, "geodesics": "auto"}, "lb": {}},
     }
     ds = plan.datasets["mine"]
     assert len(ds.pairs) == 3 and len(set(ds.pairs)) == 3 and all(a != b for a, b in ds.pairs)
@@ -798,16 +798,17 @@ def test_basis_geodesics_change_reruns_pcgau_from_its_own_geodesics_as_the_libra
     from pcgau import pipeline
     from pcgau.io.artifacts import read_basis, read_shape
 
-    heat = dict(TINY, bases={"pcgau": {"q": 150, "sigma": 0.05, "normalize": True, "geodesics": "heat"}})
-    jobs = planned_jobs(tiny_run, heat)
+    # the default (auto) is heat on these meshes: the paper's edges are the change
+    edges = dict(TINY, bases={"pcgau": {"q": 150, "sigma": 0.05, "normalize": True, "geodesics": "edges"}})
+    jobs = planned_jobs(tiny_run, edges)
     assert jobs["geodesics"] == 3 and jobs["basis_pcgau"] == 3 and jobs["pair"] == 2 * 3, jobs
     assert not {"shape", "fps", "evalgeo", "basis_lb"} & set(jobs), jobs
     work = tmp_path / "run"
     shutil.copytree(tiny_run, work, symlinks=True)
-    target = "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_gheat_k20.h5"
-    check_ok(run_snakemake(work, heat, "-c2", target))
+    target = "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_gedges_k20.h5"
+    check_ok(run_snakemake(work, edges, "-c2", target))
     S = read_shape(work / "results/synthetic/shapes/pose0.h5")
-    Phi = pipeline.basis(S, "pcgau", k=20, q=150, sigma=0.05, geodesics="heat")
+    Phi = pipeline.basis(S, "pcgau", k=20, q=150, sigma=0.05, geodesics="edges")
     assert np.allclose(read_basis(work / target)[0], Phi, atol=1e-8)
     assert not np.allclose(read_basis(tiny_run / "results/synthetic/bases/pose0/pcgau_q150_s0.05_n1_k20.h5")[0], Phi)
 
@@ -1294,7 +1295,7 @@ def test_a_dataset_without_landmarks_runs_no17_and_zoomout_as_the_library(tmp_pa
     assert read_artifact(r / "maps/pose0__remesh0/lb_no17_k16.h5")[0]["landmarks_M"].size == 0
     corr = Correspondence.from_vts(tiny_meshes / "pose0.vts", tiny_meshes / "remesh0.vts", M.n, N.n)
     ages = {(row["basis"], row["method"]): row["age"] for row in tablefiles.read_csv(r.parent / "tables/pairs.csv")}
-    for basis, name, kmax in (("lb", "lb", 30), ("pcgau", "pcgau_q120_s0.05_n1", 16)):
+    for basis, name, kmax in (("lb", "lb", 30), ("pcgau", "pcgau_q120_s0.03_n1", 16)):
         PM, PN = (
             read_basis(r / f"bases/pose0/{name}_k{kmax}.h5")[0],
             read_basis(r / f"bases/remesh0/{name}_k{kmax}.h5")[0],

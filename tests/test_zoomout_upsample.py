@@ -114,13 +114,15 @@ def test_upsample_auto_keeps_the_path_with_the_lower_spectral_leak(pair):
 @pytest.fixture(scope="module")
 def tree_pair(data_dir):
     """Remeshed FAUST 007 -> 020 (the tree pose, docs/remeshed.md): shapes, .vts ground truth and
-    both bases at k=60, shared by the two tests below."""
+    both bases at k=60 (PC-GAU's the paper's, whose drift docs/remeshed.md measures), shared by
+    the two tests below."""
     root = data_dir / "faust_remeshed"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # tr_reg_007's self-contact
         M, N = (load_shape(root / f"tr_reg_{i}.off") for i in ("007", "020"))
     corr = Correspondence.from_vts(root / "tr_reg_007.vts", root / "tr_reg_020.vts", M.n, N.n)
-    bases = {kind: tuple(pipeline.basis(S, kind) for S in (M, N)) for kind in ("pcgau", "lb")}
+    paper = {"pcgau": pipeline.BASIS_PRESETS["paper"], "lb": {}}
+    bases = {kind: tuple(pipeline.basis(S, kind, **paper[kind]) for S in (M, N)) for kind in ("pcgau", "lb")}
     return M, N, corr, bases
 
 
