@@ -118,11 +118,8 @@ def pc_gau_basis(
     geodesics=_D["geodesics"],
     cloud_neighbours=_D["cloud_neighbours"],
 ):
-    """The PC-GAU basis of a mesh (defaults: q=1000, sigma=0.03, normalized, k=60, heat-method
-    distances on a mesh; the paper's: sigma=0.05 along the edges, ``BASIS_PRESETS["paper"]``).
-
-    ``sigma`` is in squared length units: 0.03 is meant for a mesh of unit total area
-    (``load_mesh(..., normalize=True)``).
+    """The PC-GAU basis of a mesh (defaults: q=1000, sigma=0.03 at unit area, normalized, k=60,
+    heat-method distances; the paper's: sigma=0.05 along the edges, ``BASIS_PRESETS["paper"]``).
 
     Parameters
     ----------
