@@ -9,10 +9,10 @@ import pytest
 from meshes import stretched_torus_pair
 from pcgau import pipeline
 from pcgau.errors import InputError
-from pcgau.evaluation.metrics import spectral_leak
 from pcgau.geometry.correspondence import Correspondence
 from pcgau.matching import fmaps
 from pcgau.matching.descriptors import no17_descriptors
+from pcgau.matching.methods import map_leak
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +31,7 @@ def test_start_auto_keeps_the_start_of_lower_spectral_leak(torus_pair, landmarks
     LM, LN = M.lb(20)[1], N.lb(20)[1]
     # the third: the own start's map through 5 fixed-size iterations in LB, then 5 in the basis
     back = fmaps.refine_fixed(fmaps.refine_fixed(own[1], LM, LN, N.mass, 5)[1], PM, PN, N.mass, 5)
-    leak = [spectral_leak(p2p, LM[:, :10], LN, N.mass) for _, p2p in (own, via_lb, back)]
+    leak = [map_leak(p2p, M, N, 20) for _, p2p in (own, via_lb, back)]
     assert not np.array_equal(own[1], via_lb[1]) and leak[0] != leak[1]
     best = (own, via_lb, back)[int(np.argmin(leak))]
     assert np.array_equal(auto[1], best[1]) and np.allclose(auto[0], best[0])
@@ -72,8 +72,7 @@ def test_faust_r_pair_where_pc_gau_s_own_start_half_flips(data_dir):
     auto = pipeline.match(M, N, PM, PN, "no17", corr, start="auto", **kw)[1]
     lb = pipeline.match(M, N, M.lb(60)[1], N.lb(60)[1], "no17", corr, start="own", **kw)[1]
     age = {name: pipeline.evaluate(M, p2p, corr)[1] for name, p2p in (("own", own), ("lb", lb), ("auto", auto))}
-    LM, LN = M.lb(60)[1], N.lb(60)[1]
-    leak = [spectral_leak(p2p, LM[:, :30], LN, N.mass) for p2p in (own, via_lb)]
+    leak = [map_leak(p2p, M, N, 60) for p2p in (own, via_lb)]
     print({k: round(v, 5) for k, v in age.items()}, leak)
     assert age["own"] > 2 * age["lb"] and leak[0] > 2 * leak[1]
     assert np.array_equal(auto, via_lb) and age["auto"] < 1.1 * age["lb"]
@@ -101,8 +100,41 @@ def test_faust_r_pair_where_the_own_start_refined_in_lb_and_back_is_kept(data_di
     lb = pipeline.match(M, N, LM, LN, "no17", corr, alt=(PM, PN), **kw)[1]
     maps = {"own": own, "lb start": via_lb, "back": back}
     age = {n: pipeline.evaluate(M, p, corr)[1] for n, p in maps.items()}
-    leak = {n: spectral_leak(p, LM[:, :30], LN, N.mass) for n, p in maps.items()}
+    leak = {n: map_leak(p, M, N, 60) for n, p in maps.items()}
     print({n: round(v, 5) for n, v in age.items()}, leak)
     assert age["own"] > 2 * age["back"] and age["lb start"] > 4 * age["back"]
     assert min(leak, key=leak.get) == "back" and np.array_equal(auto, back)
     assert age["back"] < pipeline.evaluate(M, lb, corr)[1]
+
+
+@pytest.mark.slow
+def test_remeshed_faust_pair_where_the_judge_needs_twice_the_basis_s_span(data_dir):
+    """Remeshed FAUST 007 -> 000 without landmarks (the shape that touches itself), the default
+    PC-GAU: LB's NO17 start, refined in PC-GAU, swaps parts (more than 3 x the own start's error)
+    yet, of the three maps, leaks least out of N's first k LB eigenfunctions. Out of N's first 2k
+    (:func:`map_leak`, the judge) the third map (the own start through LB and back) leaks least,
+    by a thin margin (docs/benchmarks.md, "The judge"); ``auto`` keeps it, and it beats LB's NO17
+    with its three starts."""
+    from pcgau.evaluation.metrics import spectral_leak
+    from pcgau.geometry.shape import load_shape
+
+    root = data_dir / "faust_remeshed"
+    M, N = (load_shape(root / f"tr_reg_{i}.off", warn=False) for i in ("007", "000"))
+    corr = Correspondence.from_vts(root / "tr_reg_007.vts", root / "tr_reg_000.vts", M.n, N.n)
+    PM, PN = (pipeline.basis(S) for S in (M, N))
+    LM, LN = M.lb(60)[1], N.lb(60)[1]
+    none = np.zeros(0, np.int64)
+    kw = dict(k=60, descriptors=no17_descriptors(M.lb(200), N.lb(200), M.mass, none, none))
+    own = pipeline.match(M, N, PM, PN, "no17", corr, start="own", **kw)[1]
+    via_lb = pipeline.match(M, N, PM, PN, "no17", corr, start="lb", **kw)[1]
+    auto = pipeline.match(M, N, PM, PN, "no17", corr, **kw)[1]
+    back = fmaps.refine_fixed(fmaps.refine_fixed(own, LM, LN, N.mass, 5)[1], PM, PN, N.mass, 5)[1]
+    lb = pipeline.match(M, N, LM, LN, "no17", corr, alt=(PM, PN), **kw)[1]
+    maps = {"own": own, "lb start": via_lb, "back": back}
+    age = {n: pipeline.evaluate(M, p, corr)[1] for n, p in maps.items()}
+    narrow = {n: spectral_leak(p, LM[:, :30], LN, N.mass) for n, p in maps.items()}
+    wide = {n: map_leak(p, M, N, 60) for n, p in maps.items()}
+    print({n: round(v, 5) for n, v in age.items()}, narrow, wide)
+    assert age["lb start"] > 3 * max(age["own"], age["back"])
+    assert min(narrow, key=narrow.get) == "lb start" and min(wide, key=wide.get) == "back"
+    assert np.array_equal(auto, back) and age["back"] < pipeline.evaluate(M, lb, corr)[1]

@@ -11,10 +11,9 @@ from meshes import stretched_torus_pair
 from pcgau import pipeline
 from pcgau.defaults import DEFAULTS
 from pcgau.errors import InputError
-from pcgau.evaluation.metrics import spectral_leak
 from pcgau.geometry.correspondence import Correspondence
 from pcgau.matching import fmaps
-from pcgau.matching.methods import _no17_at, descriptors_for
+from pcgau.matching.methods import _no17_at, descriptors_for, map_leak
 from pcgau.matching.p2p import fmap_from_p2p
 
 KW = dict(n_lb=40, icp=2, k0=8, upsample="own")
@@ -46,8 +45,7 @@ def test_init_no17_zooms_out_from_no17_s_map_at_k(torus_pair, landmarks):
 def test_init_auto_keeps_the_start_of_lower_spectral_leak(torus_pair):
     M, N, corr, PM, PN = torus_pair
     maps = {i: pipeline.match(M, N, PM, PN, "zoomout", corr, (), k=20, init=i, **KW) for i in ("k0", "no17", "auto")}
-    LM, LN = M.lb(20)[1], N.lb(20)[1]
-    leak = [spectral_leak(maps[i][1], LM[:, :10], LN, N.mass) for i in ("k0", "no17")]
+    leak = [map_leak(maps[i][1], M, N, 20) for i in ("k0", "no17")]
     assert not np.array_equal(maps["k0"][1], maps["no17"][1]) and leak[0] != leak[1]
     assert np.array_equal(maps["auto"][1], maps[("k0", "no17")[int(np.argmin(leak))]][1])
 

@@ -17,6 +17,7 @@ from pcgau.geometry.correspondence import Correspondence
 from pcgau.geometry.shape import load_shape
 from pcgau.matching import fmaps
 from pcgau.matching.descriptors import no17_descriptors
+from pcgau.matching.methods import map_leak
 from pcgau.matching.p2p import fmap_from_p2p, p2p_from_fmap
 
 
@@ -100,7 +101,7 @@ def test_upsample_auto_keeps_the_path_with_the_lower_spectral_leak(pair):
         own = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, upsample="own", **kw)
         via_lb = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, upsample="lb", **kw)
         auto = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, upsample="auto", **kw)
-        cost = [metrics.spectral_leak(p, M.lb(30)[1][:, :15], N.lb(30)[1], N.mass) for _, p in (own, via_lb)]
+        cost = [map_leak(p, M, N, 30) for _, p in (own, via_lb)]
         assert cost[0] != cost[1]
         assert np.array_equal(auto[1], (own, via_lb)[int(np.argmin(cost))][1])
     # with alt, the second path runs in the given atoms (here: PC-GAU's path, refined in LB)
@@ -167,7 +168,7 @@ def test_remeshed_auto_keeps_the_better_path_where_one_fails(tree_pair):
     }
     candidates = [own["pcgau"], fmaps.refine_fixed(own["lb"], *bases["pcgau"], N.mass, 10)[1]]
     LM, LN = bases["lb"]
-    cost = [metrics.spectral_leak(p2p, LM[:, :30], LN, N.mass) for p2p in candidates]
+    cost = [map_leak(p2p, M, N, 60) for p2p in candidates]
     age = {
         name: pipeline.evaluate(M, p2p, corr)[1]
         for name, p2p in (

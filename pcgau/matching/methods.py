@@ -15,10 +15,10 @@ calls them through the registry):
   below). ``upsample``: ``own`` (the
   paper) upsamples in the given bases; ``lb`` in the LB eigenfunctions of both shapes, then
   ``final_iters`` fixed-size iterations (:func:`~pcgau.matching.fmaps.refine_fixed`) in the given
-  bases; ``auto`` runs both paths and keeps the map of the lower
-  :func:`~pcgau.evaluation.metrics.spectral_leak` of M's first k/2 LB eigenfunctions out of N's
-  first k (a map that tears or swaps parts creates high frequencies; no ground truth and no
-  landmark is used, docs/remeshed.md). ``alt`` replaces the LB eigenfunctions of the second path
+  bases; ``auto`` runs both paths and keeps the map of the lower :func:`map_leak`, the
+  spectral leak of M's first k/2 LB eigenfunctions out of N's first 2k (a map that tears or
+  swaps parts creates high frequencies; no ground truth and no landmark is used,
+  docs/remeshed.md). ``alt`` replaces the LB eigenfunctions of the second path
   by other bases (to give LB itself two starts under ``auto``, the PC-GAU atoms).
 """
 
@@ -135,7 +135,7 @@ def run_no17(
     if start == "auto":  # the own start through the other basis's iterations, then back
         _, via = fmaps.refine_fixed(maps[0][1], AM, AN, N.mass, iters)
         maps.append(fmaps.refine_fixed(via, PM, PN, N.mass, iters))
-    return maps[0] if len(maps) == 1 else _lowest_leak(maps, M.lb(k)[1], N.lb(k)[1], N.mass, k)
+    return maps[0] if len(maps) == 1 else _lowest_leak(maps, M, N, k)
 
 
 def run_zoomout(
@@ -220,8 +220,7 @@ def _each_start(M, N, PM, PN, ks, args, init, start):
     if init == "no17":
         return [run_zoomout_sizes(M, N, PM, PN, [k], *args, init, start)[0] for k in ks]
     both = [run_zoomout_sizes(M, N, PM, PN, ks, *args, i, start) for i in ZOOMOUT_INITS[:2]]
-    LM, LN = M.lb(max(ks))[1], N.lb(max(ks))[1]
-    return [_lowest_leak(candidates, LM, LN, N.mass, k) for k, candidates in zip(ks, zip(*both))]
+    return [_lowest_leak(candidates, M, N, k) for k, candidates in zip(ks, zip(*both))]
 
 
 def _zoomout_paths(M, N, PM, PN, ks, alt, first, upsample, final_iters):
@@ -236,16 +235,24 @@ def _zoomout_paths(M, N, PM, PN, ks, alt, first, upsample, final_iters):
     if upsample == LB:
         return polished
     own = fmaps.zoomout_sizes(first(PM, PN), PM, PN, N.mass, ks)
-    LM, LN = M.lb(kmax)[1], N.lb(kmax)[1]
-    return [_lowest_leak(candidates, LM, LN, N.mass, k) for k, candidates in zip(ks, zip(own, polished))]
+    return [_lowest_leak(candidates, M, N, k) for k, candidates in zip(ks, zip(own, polished))]
 
 
-def _lowest_leak(maps, LM, LN, mass_N, k):
-    """The (C, p2p) of ``maps`` whose point-wise map has the lowest spectral leak, judged in LB
-    for every basis: the first k/2 of M's eigenfunctions ``LM`` pulled back, against the first k
-    of N's ``LN`` (:func:`~pcgau.evaluation.metrics.spectral_leak`; the first on a tie)."""
-    cost = [spectral_leak(p2p, LM[:, : max(1, k // 2)], LN[:, :k], mass_N) for _, p2p in maps]
-    return maps[int(np.argmin(cost))]
+def map_leak(p2p, M, N, k):
+    """The judge of the candidate maps of size k (:func:`_lowest_leak`): the spectral leak
+    (:func:`~pcgau.evaluation.metrics.spectral_leak`) of M's first k/2 LB eigenfunctions, pulled
+    back through the map N -> M, out of the span of N's first 2k. A map that tears a limb or
+    swaps parts sends smooth functions to rough ones, past twice the basis's size, while a good
+    map's small errors mostly stay below it. (Out of N's first k only, the judge of before, a
+    map of remeshed FAUST that swaps parts leaked less than both right maps of its pair:
+    docs/benchmarks.md, "The judge".) Judged in LB for every basis."""
+    return spectral_leak(p2p, M.lb(k)[1][:, : max(1, k // 2)], N.lb(2 * k)[1], N.mass)
+
+
+def _lowest_leak(maps, M, N, k):
+    """The (C, p2p) of ``maps`` whose point-wise map has the lowest :func:`map_leak` at k (the
+    first on a tie)."""
+    return maps[int(np.argmin([map_leak(p2p, M, N, k) for _, p2p in maps]))]
 
 
 def _check_path(name, value):

@@ -142,7 +142,7 @@ def run_partial(
     maps = [one_map()]
     for _ in range(indicator):
         maps.append(one_map(overlap_indicator(maps[-1][1], PM[:, :k], N.mass)[:, None]))
-    C, p2p = _lowest_leak(maps, M.lb(k)[1], N.lb(k)[1], N.mass, k) if indicator else maps[0]
+    C, p2p = _lowest_leak(maps, M, N, k) if indicator else maps[0]
     full = np.zeros((k, k))
     full[: C.shape[0], : C.shape[1]] = C
     return full, p2p
