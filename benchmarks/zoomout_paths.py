@@ -12,8 +12,9 @@ the second is ``upsample="lb"``). Printed per set, AGE x1e-3 over the 12 pairs:
 
 - ``own``: each basis's own path (the paper's ZoomOut);
 - ``lb path``: PC-GAU refined from LB's path, against LB's own path;
-- ``auto[leak]``: per basis, the candidate with the lower ``metrics.spectral_leak`` (M's first
-  30 LB eigenfunctions pulled back, outside N's first 60): ``upsample="auto"`` of the library;
+- ``auto[leak]``: per basis, the candidate with the lower ``methods.map_leak`` (M's first 30 LB
+  eigenfunctions pulled back, outside N's first 120; outside the first 60 before 2026-12-24, the
+  tables of docs/remeshed.md): ``upsample="auto"`` of the library;
 - ``auto[landmarks]``: the candidate with the lower ``metrics.distance_distortion`` to the 6
   landmarks, the criterion tried first;
 - ``oracle``: the better candidate by the ground truth (a bound, not a method);
@@ -38,6 +39,7 @@ from pcgau.geometry.correspondence import landmark_pairs
 from pcgau.geometry.shape import load_shape
 from pcgau.matching import fmaps
 from pcgau.matching.descriptors import no17_descriptors
+from pcgau.matching.methods import map_leak
 
 sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parent))
 from paper_numbers import FAUST, LANDMARK_ROWS, correspondence, data_dir  # noqa: E402
@@ -54,7 +56,7 @@ def spec_of(name, rows):
     return {"indices": sorted(np.random.default_rng(int(name)).choice(rows, 6, replace=False).tolist())}
 
 
-def pair_record(M, N, bases, lb, corr, lm, k=60, k0=20, final_iters=10):
+def pair_record(M, N, bases, corr, lm, k=60, k0=20, final_iters=10):
     """Per basis X: AGE and both criteria of its two candidates ("own", "other")."""
     descr = no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
     path = {
@@ -69,7 +71,7 @@ def pair_record(M, N, bases, lb, corr, lm, k=60, k0=20, final_iters=10):
         for c, p2p in cands.items():
             rec[X, c] = {
                 "age": pipeline.evaluate(M, p2p, corr)[1],
-                "leak": metrics.spectral_leak(p2p, lb[0][:, : k // 2], lb[1], N.mass),
+                "leak": map_leak(p2p, M, N, k),  # the library's judge
                 "landmarks": metrics.distance_distortion(p2p, *lm, M.V, M.F, N.V, N.F),
             }
     return rec
@@ -135,9 +137,7 @@ def main(argv=None):
             M, N = shapes[a], shapes[b]
             corr = correspondence(M, N, "vts")
             lm = landmark_pairs(spec, corr, M)
-            recs[a, b] = r = pair_record(
-                M, N, {X: (bases[a][X], bases[b][X]) for X in KINDS}, (M.lb(60)[1], N.lb(60)[1]), corr, lm
-            )
+            recs[a, b] = r = pair_record(M, N, {X: (bases[a][X], bases[b][X]) for X in KINDS}, corr, lm)
             for X in KINDS:
                 own, other = r[X, "own"], r[X, "other"]
                 gap = max(own["age"], other["age"]) / min(own["age"], other["age"])
