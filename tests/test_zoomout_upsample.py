@@ -167,7 +167,6 @@ def test_remeshed_auto_keeps_the_better_path_where_one_fails(tree_pair):
         for kind in ("pcgau", "lb")
     }
     candidates = [own["pcgau"], fmaps.refine_fixed(own["lb"], *bases["pcgau"], N.mass, 10)[1]]
-    LM, LN = bases["lb"]
     cost = [map_leak(p2p, M, N, 60) for p2p in candidates]
     age = {
         name: pipeline.evaluate(M, p2p, corr)[1]
