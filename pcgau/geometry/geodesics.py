@@ -18,7 +18,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from ..errors import InputError
 from .cloud import NEIGHBOURS, is_cloud, knn_graph
-from .mesh import surface_area
+from .mesh import boundary_edges, surface_area
 
 METHODS = ("edges", "heat", "exact")
 """The geodesics backends: along the edges (the paper's), by the heat method, exact."""
@@ -42,6 +42,15 @@ def check_method(method, key="geodesics"):
     if method not in METHODS:
         raise InputError(key, f"must be one of {', '.join(METHODS)}, got {method!r}")
     return method
+
+
+def boundary_distance(V, F):
+    """(n,) distance along the mesh's edges from each vertex to its boundary (the rim of a cut
+    or of holes, :func:`~pcgau.geometry.mesh.boundary_edges`); inf everywhere on a closed mesh."""
+    rim = np.unique(boundary_edges(F))
+    if not len(rim):
+        return np.full(len(V), np.inf)
+    return dijkstra(edge_graph(V, F), directed=True, indices=rim, min_only=True)
 
 
 def edge_graph(V, F, neighbours=NEIGHBOURS):
