@@ -57,6 +57,7 @@ BUILTINS = (
     "pcgau.figures.dirichlet",
     "pcgau.figures.spatial",
     "pcgau.figures.locality",
+    "pcgau.figures.cut",
 )
 """The modules that register the built-in entries, imported by name on the first lookup. Their
 order is the entries' order (the command line's choices, the tables' columns, the report's

@@ -317,6 +317,43 @@ def test_workflow_runs_a_generated_partial_dataset_to_the_tables_and_the_report(
     page = (tmp_path / "results/tables/table2.html").read_text()
     assert page.index("<th>coverage</th>") < page.index("<th>age_pcgau</th>")
     assert "table2.html" in (tmp_path / "report.html").read_text()
+    _check_the_cut_figure(tmp_path)
+
+
+def _check_the_cut_figure(run):
+    """The "Atoms at a cut" figure is drawn from the run's files: both targets have a rim, LB's residual is
+    highest at it, and the figure's numbers are those of the library on the same files."""
+    import os
+
+    from harness import merged
+    from pcgau import registry
+    from pcgau import workflow as wfc
+    from pcgau.evaluation.span import atom_residuals, slanted_rank
+    from pcgau.figures.cut import residuals
+    from pcgau.io.artifacts import read_basis, read_shape
+    from pcgau.io.store import read_artifact
+
+    assert (run / "results/figures/cuts/cut.png").stat().st_size > 10_000
+    here = os.getcwd()
+    os.chdir(run)
+    try:
+        plan = wfc.make_plan(merged(CUTS), check_meshes=False)
+        inp, f = registry.figure("cut").inputs(plan, "cuts"), plan.figure_params("cuts")
+        per_atom, bands, bounded = residuals(inp, f)
+        assert bounded == 2 and set(per_atom) == set(bands) == {"PC-GAU", "LB"}
+        assert np.isfinite(bands["LB"][0]) and bands["LB"][0] == np.nanmax(bands["LB"])
+        rows = []
+        for i in range(2):
+            M, N = read_shape(inp["sources"][i]), read_shape(inp["targets"][i])
+            gt = read_artifact(inp["gt"][i])[0]
+            PM, PN = (read_basis(inp[f"{side}_lb"][i], 20)[0] for side in ("src", "tgt"))
+            r = slanted_rank(20, M.mass.sum(), N.mass.sum())
+            rows.append(atom_residuals(PM, PN, gt["corr_M"], gt["corr_N"], N.mass, r).per_atom)
+        assert len(rows[0]) < 20  # a part to a whole: r below k
+        n = min(map(len, rows))
+        np.testing.assert_allclose(per_atom["LB"][:n], np.mean([x[:n] for x in rows], axis=0), rtol=1e-12)
+    finally:
+        os.chdir(here)
 
 
 def test_a_part_keeps_the_rows_its_whole_lacks_missing():

@@ -119,7 +119,7 @@ def test_figure_files_formats_and_pairs():
     ]
     assert (
         all(f[:-4] + ".pdf" in files for f in files if f.endswith(".png"))
-        and len(files) == 2 * (len(pairs) + 4 + 1 + 1) + 1
+        and len(files) == 2 * (len(pairs) + 5 + 1 + 1) + 1  # Figures 2, 4, 5, locality, the cut; 2 of the rules
     )
     assert files[-1] == "results/figures/synthetic/view3d.html"  # the 3D view: one HTML file, no other format
     outputs = plan.dataset_figure_outputs(
@@ -178,7 +178,7 @@ def test_figures_are_named_as_their_captions_name_them():
     from pcgau.workflow.figures import RULE_FIGURES
 
     titles = dict(RULE_FIGURES, **{f.name: f.title for f in registry.figures()})
-    assert set(titles) == {"fig1_transfer", "fig2_atoms", "fig4_dirichlet", "fig5_spatial", "locality"} | set(
+    assert set(titles) == {"fig1_transfer", "fig2_atoms", "fig4_dirichlet", "fig5_spatial", "locality", "cut"} | set(
         RULE_FIGURES
     )
     for name, title in titles.items():

@@ -9,5 +9,6 @@ ones by name (:data:`pcgau.registry.BUILTINS`), in this order:
 - :mod:`.atoms`: Figure 2, the first atoms of each basis;
 - :mod:`.dirichlet`: Figure 4, the Dirichlet energy of the atoms;
 - :mod:`.spatial`: Figure 5, the spatial distribution of Dis and of the error;
-- :mod:`.locality`: the EGDC and MGD maps.
+- :mod:`.locality`: the EGDC and MGD maps;
+- :mod:`.cut`: the atoms at a cut (what the ground truth cannot carry of the targets' atoms).
 """

@@ -25,7 +25,7 @@ maps, one self-contained HTML page drawn with plotly's WebGL, in the frame of :f
 every public name is importable from ``pcgau.plots``.
 """
 
-from .charts import plot_dirichlet, plot_times
+from .charts import plot_cut, plot_dirichlet, plot_times
 from .common import DPI, FORMATS, basis_colors, basis_label, label_colors  # first: it selects the Agg backend
 from .layout import grid_geometry
 from .meshes import (
@@ -57,6 +57,7 @@ __all__ = [
     "basis_colors",
     "basis_label",
     "label_colors",
+    "plot_cut",
     "plot_dirichlet",
     "plot_times",
     "grid_geometry",

@@ -1,5 +1,5 @@
-"""Charts of one quantity per basis or per stage: the Dirichlet energy of the atoms (Figure 4)
-and the time per stage of a workflow run."""
+"""Charts of one quantity per basis or per stage: the Dirichlet energy of the atoms (Figure 4),
+the atoms at a cut and the time per stage of a workflow run."""
 
 import numpy as np
 
@@ -20,6 +20,40 @@ def plot_dirichlet(energies, path, title="Dirichlet energy (frequency) of the at
     ax.grid(alpha=0.3)
     ax.legend()
     ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path, dpi)
+
+
+def plot_cut(per_atom, bands, edges, path, title, colors=None, dpi=None):
+    """Atoms at a cut (:mod:`pcgau.figures.cut`): left, the relative residual of each target atom
+    (dict label -> (r,)); right, the residual per band of distance to the boundary (dict label ->
+    (len(edges) - 1,)), or a note when no target has a boundary. Returns the Figure."""
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.6))
+    col = label_colors(list(per_atom) + list(bands), colors)
+    for label, values in per_atom.items():
+        left.plot(np.arange(len(values)), values, "o-", ms=2.5, lw=1, label=label, color=col[label])
+    left.set_xlabel("target atom (0 is the first)")
+    left.set_ylabel("residual $\\|\\phi - \\Pi\\phi\\|_A / \\|\\phi\\|_A$")
+    names = [f"{a:g}-{b:g}" for a, b in zip(edges[:-1], edges[1:])]
+    for i, (label, values) in enumerate(bands.items()):
+        x = np.arange(len(names)) + (i - (len(bands) - 1) / 2) * 0.8 / max(len(bands), 1)
+        right.bar(x, values, width=0.8 / max(len(bands), 1), label=label, color=col[label])
+    right.set_xticks(np.arange(len(names)), names)
+    right.set_xlabel("distance to the target's boundary (along the edges)")
+    right.set_ylabel("residual of the target's atoms")
+    if not bands:
+        right.text(
+            0.5,
+            0.5,
+            "no target has a boundary" if per_atom else "no ground truth",
+            ha="center",
+            transform=right.transAxes,
+        )
+    for ax in (left, right):
+        ax.grid(alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return _save(fig, path, dpi)
 
