@@ -1,7 +1,7 @@
 """PC-GAU against LB on point clouds, against the same pairs as meshes (docs/pointclouds.md).
 
 For each set (FAUST_r: the first ``--faust`` test pairs; TOSCA_r: the first ``--per-class``
-within-class test pairs of each class), the clouds are written by
+within-class test pairs of each class; faust_remeshed: its 12 ordered pairs), the clouds are written by
 :func:`pcgau.synthetic.clouds.write_clouds` into ``--clouds`` (a share ``--keep`` of each mesh's
 vertices, ``--noise`` in mean edge lengths, the ``.vts`` ground truth carried over), then every
 pair runs as meshes and as clouds: PC-GAU and LB, GT, NO17 and ZoomOut through
@@ -18,6 +18,7 @@ to ``--out``; a rerun skips the pairs it holds. ``--summary`` prints the table.
 
 import argparse
 import collections
+import glob
 import json
 import os
 import warnings
@@ -25,7 +26,7 @@ import warnings
 import numpy as np
 from standard import release_pairs  # benchmarks/standard.py, beside this script
 
-SETS = ("faust_r", "tosca_r")
+SETS = ("faust_r", "tosca_r", "faust_remeshed")  # faust_remeshed: its 12 ordered pairs (no pair list)
 METHODS = ("gt", "no17", "zoomout")
 METHODS_GEO = ("auto", "edges", "heat")  # exact needs triangles; auto: heat on a mesh, edges on a cloud
 
@@ -56,6 +57,16 @@ def run_pair(folder, ext, a, b, methods, geodesics="edges", evaluation="edges", 
                        **({} if sigma is None else {"sigma": sigma}))  # fmt: skip
 
 
+def set_pairs(src, ds, faust, per_class):
+    """The release's pairs (:func:`standard.release_pairs`), or every ordered pair of the meshes
+    with a ``.vts`` of a set without a pair list (faust_remeshed)."""
+    if os.path.isfile(os.path.join(src, "test_pairs.txt")):
+        return release_pairs(src, ds, faust, per_class)
+    names = sorted(os.path.basename(p)[: -len(".vts")] for p in glob.glob(os.path.join(src, "*.vts")))
+    names = [n for n in names if not n.endswith(".sym") and os.path.isfile(os.path.join(src, n + ".off"))]
+    return [(a, b) for a in names for b in names if a != b]
+
+
 def run(args):
     from pcgau.synthetic.clouds import write_clouds
 
@@ -69,7 +80,7 @@ def run(args):
             dst = os.path.join(args.clouds, f"{ds}_keep{args.keep:g}_noise{args.noise:g}")
             if not os.path.isdir(dst):
                 write_clouds(src, dst, args.keep, args.noise, args.seed)
-            for a, b in release_pairs(src, ds, args.faust, args.per_class):
+            for a, b in set_pairs(src, ds, args.faust, args.per_class):
                 for form, folder, ext in (("mesh", src, "off"), ("cloud", dst, "xyz")):
                     if form not in args.forms or (ds, form, a, b) in done:
                         continue
@@ -124,7 +135,8 @@ def _summary_row(age, ds, setting, method, kind, both):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--data", default=os.environ.get("PCGAU_DATA", "../shared/data"), help="holds faust_r/, tosca_r/")
+    data = os.environ.get("PCGAU_DATA", "../shared/data")
+    ap.add_argument("--data", default=data, help="holds faust_r/, tosca_r/, faust_remeshed/")
     ap.add_argument("--clouds", help="the folder the clouds are written into (outside the repository)")
     ap.add_argument("--sets", nargs="+", default=list(SETS), choices=SETS)
     ap.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS)

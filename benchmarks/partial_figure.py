@@ -15,21 +15,13 @@ from collections import defaultdict
 
 import numpy as np
 
-from pcgau.geometry.geodesics import geodesics_from
-from pcgau.geometry.mesh import boundary_edges
+from pcgau.evaluation.span import BANDS as SPAN_BANDS
+from pcgau.geometry.geodesics import boundary_distance
 from pcgau.io.artifacts import read_shape
 from pcgau.io.store import read_artifact
 
 BASES = {"pcgau": "PC-GAU", "lb": "LB"}
-BANDS = np.array([0.0, 0.02, 0.05, 0.1, 0.2, np.inf])  # distance to the boundary, unit area of the whole
-
-
-def to_boundary(shape):
-    """(n,) distance along the edges from each vertex to the mesh's boundary (inf without one)."""
-    rim = np.unique(boundary_edges(shape.F))
-    if not len(rim):
-        return np.full(shape.n, np.inf)
-    return geodesics_from(shape.V, shape.F, rim).min(axis=1)
+BANDS = np.array(SPAN_BANDS)  # distance to the boundary, unit area of the whole
 
 
 def collect(run, dataset, method, k):
@@ -40,7 +32,7 @@ def collect(run, dataset, method, k):
         case = "partial-to-partial" if "-" in source else "partial-to-full"
         if target not in shapes:
             S = read_shape(os.path.join("results", dataset, "shapes", f"{target}.h5"))
-            shapes[target] = to_boundary(S)
+            shapes[target] = boundary_distance(S.V, S.F)
         for b in BASES:
             # a basis's setting names its file: lb_<method>_k60.h5, pcgau_q1000_s0.05_n1_<method>_k60.h5
             for path in sorted(glob.glob(os.path.join(folder, f"{b}_*{method}_k{k}.h5")))[:1]:
