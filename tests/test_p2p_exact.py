@@ -84,6 +84,25 @@ def test_nearest_neighbors_takes_the_pruned_path_above_the_threshold(monkeypatch
     assert calls == [1]
 
 
+def test_far_points_do_not_make_every_point_tie(monkeypatch):
+    """A few points far out (a partial fit's C sends a whole's missing region there: squared
+    norms of 1e19 on TOSCA_r michael12 -> michael11-holes) would set every query's rounding
+    bound, every point would tie and the re-check would hold n x m pairs (1.7 GB there): they are
+    searched apart, the answer is the brute force's, and only a few near-ties are re-checked."""
+    X, Y = sheet(3000, 30, 9), sheet(2000, 30, 10, noise=0.05)
+    X[::300] *= 1e9  # 10 points far out
+    settled = []
+    real = p2p._settle
+    monkeypatch.setattr(p2p, "_settle", lambda X_, Y_, q, j: settled.append(len(q)) or real(X_, Y_, q, j))
+    got = p2p.nearest_neighbors(X, Y)
+    assert np.array_equal(got, cKDTree(X).query(Y)[1])
+    assert sum(settled) < 0.01 * len(X) * len(Y)
+    # queries beside a far point find it: they are searched again among all points
+    Y[:5] = X[300] * (1 + 1e-6)
+    got = p2p.nearest_neighbors(X, Y)
+    assert got[:5].tolist() == [300] * 5 and np.array_equal(got, reference(X, Y))
+
+
 def check_both_paths(X, Y, where):
     ref = reference(X, Y)
     assert np.array_equal(p2p._brute(X, Y), ref), where

@@ -101,7 +101,10 @@ def nearest_neighbors(X, Y):
     clusters whose ball (centre ``c``, radius ``r``) may hold a closer point,
     ``|y - c| - r <= u`` (with a margin for rounding). A spectral embedding of a surface is a
     two-dimensional sheet, so few clusters pass; if too many would (over 30% of the pairs), the
-    blocked product is used instead.
+    blocked product is used instead. Points far out (squared norm above :data:`FAR` times the
+    median point's and the largest query's) are left out of the first search, whose rounding
+    bounds they would inflate; a query whose nearest point may be one of them is searched again
+    among all.
 
     Parameters
     ----------
@@ -113,6 +116,30 @@ def nearest_neighbors(X, Y):
     """
     X = np.ascontiguousarray(X, dtype=np.float64)
     Y = np.ascontiguousarray(Y, dtype=np.float64)
+    xx = np.einsum("ij,ij->i", X, X)
+    far = xx > FAR * max(np.median(xx), np.einsum("ij,ij->i", Y, Y).max(initial=0.0), 1e-300)
+    if not far.any():
+        return _search(X, Y)
+    # Points far out (a partial fit's C sends the rows of a whole's missing region there) would
+    # set every query's rounding bound, and every point would tie: search the others first, then
+    # again among all points only for the queries whose nearest may be a far one.
+    near = np.flatnonzero(~far)
+    out = near[_search(X[near], Y)]
+    best = np.sqrt(np.einsum("ij,ij->i", X[out] - Y, X[out] - Y))
+    reach = np.sqrt(xx[far].min()) - np.linalg.norm(Y, axis=1)  # no far point is closer than this
+    again = np.flatnonzero(best >= reach * (1 - 1e-9))
+    if len(again):
+        out[again] = _search(X, Y[again])
+    return out
+
+
+#: a point whose squared norm is above this multiple of the median point's and of the largest
+#: query's is searched apart (:func:`nearest_neighbors`)
+FAR = 100.0
+
+
+def _search(X, Y):
+    """The exact search of :func:`nearest_neighbors`: the blocked product or the pruned search."""
     m, n = X.shape[0], Y.shape[0]
     if m * n <= BRUTE_PAIRS or m < 64:
         return _brute(X, Y)
