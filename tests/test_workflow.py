@@ -632,7 +632,8 @@ def test_tiny_run_figures_are_png_at_200_dpi_with_a_pdf_and_figure_1_per_pair(ti
             assert [round(d) for d in im.info["dpi"]] == [200, 200], png
         pdf = png.with_suffix(".pdf").read_bytes()
         assert pdf.startswith(b"%PDF-") and b"%%EOF" in pdf[-32:], png
-    assert len(list((tiny_run / "results/figures").rglob("*.pdf"))) == len(figures) == 2 + 4 + 1 + 1
+    # Figure 1 per pair, Figures 2, 4, 5, locality and the cut, the relative error and the times
+    assert len(list((tiny_run / "results/figures").rglob("*.pdf"))) == len(figures) == 2 + 5 + 1 + 1
 
 
 def test_every_job_has_a_log_and_no_rule_spells_a_path(tiny_run):
