@@ -39,6 +39,7 @@ def plot_cut(per_atom, bands, edges, path, title, colors=None, dpi=None):
         x = np.arange(len(names)) + (i - (len(bands) - 1) / 2) * 0.8 / max(len(bands), 1)
         right.bar(x, values, width=0.8 / max(len(bands), 1), label=label, color=col[label])
     right.set_xticks(np.arange(len(names)), names)
+    right.set_xlim(-0.6, len(names) - 0.4)
     right.set_xlabel("distance to the target's boundary (along the edges)")
     right.set_ylabel("residual of the target's atoms")
     if not bands:
