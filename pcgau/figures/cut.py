@@ -43,7 +43,7 @@ def residuals(inp, f):
     def shape(path):
         if path not in shapes:
             S = read_shape(path)
-            shapes[path] = (S, boundary_distance(S.V, S.F) if S.F.size else np.full(S.n, np.inf))
+            shapes[path] = (S, boundary_distance(S.V, S.F))  # inf everywhere on a closed mesh or a cloud
         return shapes[path]
 
     gts = [read_artifact(p, required=("corr_M", "corr_N"))[0] for p in as_list(inp["gt"])]
@@ -59,9 +59,8 @@ def residuals(inp, f):
             res.append(atom_residuals(PM, PN, gt["corr_M"], gt["corr_N"], N.mass, r))
             dists.append(dist)
             rows.append(res[-1].per_atom)
-        counts = np.bincount(np.concatenate([np.arange(len(x)) for x in rows]))
-        sums = np.bincount(np.concatenate([np.arange(len(x)) for x in rows]), np.concatenate(rows))
-        per_atom[b["label"]] = sums / counts
+        atom = np.concatenate([np.arange(len(x)) for x in rows])  # atom j of each pair that has it
+        per_atom[b["label"]] = np.bincount(atom, np.concatenate(rows)) / np.bincount(atom)
         bands[b["label"]] = banded(dists, res)
     bounded = sum(bool(np.isfinite(shape(t)[1]).any()) for t in set(as_list(inp["targets"])))
     return per_atom, bands, bounded

@@ -46,7 +46,8 @@ def check_method(method, key="geodesics"):
 
 def boundary_distance(V, F):
     """(n,) distance along the mesh's edges from each vertex to its boundary (the rim of a cut
-    or of holes, :func:`~pcgau.geometry.mesh.boundary_edges`); inf everywhere on a closed mesh."""
+    or of holes, :func:`~pcgau.geometry.mesh.boundary_edges`); inf everywhere on a closed mesh or
+    a point cloud."""
     rim = np.unique(boundary_edges(F))
     if not len(rim):
         return np.full(len(V), np.inf)
