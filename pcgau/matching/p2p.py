@@ -125,7 +125,7 @@ def nearest_neighbors(X, Y):
     # again among all points only for the queries whose nearest may be a far one.
     near = np.flatnonzero(~far)
     out = near[_search(X[near], Y)]
-    best = np.sqrt(np.einsum("ij,ij->i", X[out] - Y, X[out] - Y))
+    best = np.linalg.norm(X[out] - Y, axis=1)
     reach = np.sqrt(xx[far].min()) - np.linalg.norm(Y, axis=1)  # no far point is closer than this
     again = np.flatnonzero(best >= reach * (1 - 1e-9))
     if len(again):
