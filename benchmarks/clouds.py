@@ -1,18 +1,23 @@
 """PC-GAU against LB on point clouds, against the same pairs as meshes (docs/pointclouds.md).
 
 For each set (FAUST_r: the first ``--faust`` test pairs; TOSCA_r: the first ``--per-class``
-within-class test pairs of each class; faust_remeshed: its 12 ordered pairs), the clouds are written by
-:func:`pcgau.synthetic.clouds.write_clouds` into ``--clouds`` (a share ``--keep`` of each mesh's
-vertices, ``--noise`` in mean edge lengths, the ``.vts`` ground truth carried over), then every
-pair runs as meshes and as clouds: PC-GAU and LB, GT, NO17 and ZoomOut through
-:func:`pcgau.pipeline.match` with the library's defaults and 6 landmarks by farthest point
-sampling (the workflow's ``{fps: 6, seed: 1}``). ``--geodesics`` are PC-GAU's Gaussians' distances,
-``--evaluation-geodesics`` the AGE's (both ``edges`` by default: a cloud's k-nearest-neighbour graph,
-a mesh's edges; ``heat``: the heat method on either), at unit area. One JSON line per map is appended
-to ``--out``; a rerun skips the pairs it holds. ``--summary`` prints the table.
+within-class test pairs of each class; faust_remeshed and faust: their 12 ordered pairs; tosca: the
+6 ordered wolf pairs and centaur0 to centaur1..5; cat_lion: cat to lion and lion to cat; the
+identity and map ground truths of the last three staged as ``.vts`` rows in ``--clouds``,
+:func:`stage`), the clouds are written by :func:`pcgau.synthetic.clouds.write_clouds` into
+``--clouds`` (a share ``--keep`` of each mesh's vertices, ``--noise`` in mean edge lengths, the
+``.vts`` ground truth carried over), then every pair runs as meshes and as clouds: PC-GAU and LB,
+GT, NO17 and ZoomOut through :func:`pcgau.pipeline.match` with the library's defaults and 6
+landmarks by farthest point sampling (the workflow's ``{fps: 6, seed: 1}``). ``--geodesics`` are
+PC-GAU's Gaussians' distances, ``--evaluation-geodesics`` the AGE's (both ``edges`` by default: a
+cloud's k-nearest-neighbour graph, a mesh's edges; ``heat``: the heat method on either), at unit
+area. One JSON line per map is appended to ``--out``; a rerun skips the pairs it holds.
+``--summary`` prints the table.
 
     python benchmarks/clouds.py --clouds ~/clouds --sets faust_r --out runs/clouds_faust.jsonl
     python benchmarks/clouds.py --clouds ~/clouds --sets faust_r --geodesics heat --out runs/clouds_faust_heat.jsonl
+    python benchmarks/clouds.py --clouds ~/clouds --sets faust tosca cat_lion --methods gt --geodesics auto \
+        --sigma 0.03 --out runs/clouds_identity_map.jsonl
     python benchmarks/clouds.py --summary runs/clouds_faust.jsonl runs/clouds_faust_heat.jsonl
 """
 
@@ -26,7 +31,8 @@ import warnings
 import numpy as np
 from standard import release_pairs  # benchmarks/standard.py, beside this script
 
-SETS = ("faust_r", "tosca_r", "faust_remeshed")  # faust_remeshed: its 12 ordered pairs (no pair list)
+SETS = ("faust_r", "tosca_r", "faust_remeshed", "faust", "tosca", "cat_lion")  # the last four: no pair list
+STAGED = ("faust", "tosca", "cat_lion")  # identity / map ground truth, staged as .vts rows (:func:`stage`)
 METHODS = ("gt", "no17", "zoomout")
 METHODS_GEO = ("auto", "edges", "heat")  # exact needs triangles; auto: heat on a mesh, edges on a cloud
 
@@ -57,14 +63,42 @@ def run_pair(folder, ext, a, b, methods, geodesics="edges", evaluation="edges", 
                        **({} if sigma is None else {"sigma": sigma}))  # fmt: skip
 
 
+def stage(src, dst, ds):
+    """The meshes of ``src`` linked into ``dst`` with their ground truth as ``.vts`` rows, for
+    :func:`write_clouds` and :func:`run_pair`: identity (faust, tosca) row r is vertex r of every
+    shape; cat_lion's map, lion row r is vertex r and cat row r is ``lion2cat[r]``."""
+    from pcgau.geometry.correspondence import read_map
+    from pcgau.geometry.load import load_mesh
+    from pcgau.synthetic.clouds import write_vts
+
+    os.makedirs(dst, exist_ok=True)
+    if ds == "cat_lion":
+        lion2cat = read_map(os.path.join(src, "lion2cat"))
+        rows = {"cat-00": lion2cat, "lion-00": np.arange(len(lion2cat))}
+    else:
+        meshes = sorted(glob.glob(os.path.join(src, "*.off")))
+        rows = {os.path.basename(m)[:-4]: np.arange(len(load_mesh(m, warn=False)[0])) for m in meshes}
+    for name, ids in rows.items():
+        os.symlink(os.path.abspath(os.path.join(src, name + ".off")), os.path.join(dst, name + ".off"))
+        write_vts(os.path.join(dst, name + ".vts"), ids)
+
+
 def set_pairs(src, ds, faust, per_class):
     """The release's pairs (:func:`standard.release_pairs`), or every ordered pair of the meshes
-    with a ``.vts`` of a set without a pair list (faust_remeshed)."""
+    with a ``.vts`` of a set without a pair list (faust_remeshed, faust, cat_lion; tosca: within a
+    class, :func:`_tosca_pair`)."""
     if os.path.isfile(os.path.join(src, "test_pairs.txt")):
         return release_pairs(src, ds, faust, per_class)
     names = sorted(os.path.basename(p)[: -len(".vts")] for p in glob.glob(os.path.join(src, "*.vts")))
     names = [n for n in names if not n.endswith(".sym") and os.path.isfile(os.path.join(src, n + ".off"))]
-    return [(a, b) for a in names for b in names if a != b]
+    return [(a, b) for a in names for b in names if a != b and (ds != "tosca" or _tosca_pair(a, b))]
+
+
+def _tosca_pair(a, b):
+    """A TOSCA pair within a class: every ordered wolf pair; of the centaurs (15768 vertices) only
+    centaur0 to the five others."""
+    cls = a.rstrip("0123456789")
+    return cls == b.rstrip("0123456789") and (cls == "wolf" or a == "centaur0")
 
 
 def run(args):
@@ -77,6 +111,10 @@ def run(args):
     with open(args.out, "a") as out:
         for ds in args.sets:
             src = os.path.join(args.data, ds)
+            if ds in STAGED:
+                src, data = os.path.join(args.clouds, f"{ds}_gt"), src
+                if not os.path.isdir(src):
+                    stage(data, src, ds)
             dst = os.path.join(args.clouds, f"{ds}_keep{args.keep:g}_noise{args.noise:g}")
             if not os.path.isdir(dst):
                 write_clouds(src, dst, args.keep, args.noise, args.seed)
@@ -136,7 +174,7 @@ def _summary_row(age, ds, setting, method, kind, both):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     data = os.environ.get("PCGAU_DATA", "../shared/data")
-    ap.add_argument("--data", default=data, help="holds faust_r/, tosca_r/, faust_remeshed/")
+    ap.add_argument("--data", default=data, help="holds the sets' folders")
     ap.add_argument("--clouds", help="the folder the clouds are written into (outside the repository)")
     ap.add_argument("--sets", nargs="+", default=list(SETS), choices=SETS)
     ap.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS)
