@@ -31,6 +31,7 @@ import time
 import numpy as np
 
 SETS = ("faust_r", "tosca_r")
+METHODS = ("gt", "no17", "zoomout")
 FAUST4 = [(f"tr_reg_{a:03d}", f"tr_reg_{b:03d}") for a in (0, 7, 20, 23) for b in (0, 7, 20, 23) if a != b]
 WOLVES = [(f"wolf{i}", f"wolf{j}") for i in range(3) for j in range(3) if i != j]
 OTHER_SETS = {  # the other shared sets (../shared/data/README.md): pairs, ground truth, reference landmarks
@@ -138,10 +139,10 @@ def _errors(M, p2p, corr, sym):
     return dict(age=age, sym=age if sym is None else evaluate(M, p2p, sym)[1])
 
 
-def ours(shapes, ds, a, b, seed, params, first):
-    """GT (on the first setting), NO17 and ZoomOut with PC-GAU and LB: one record per map. LB's
-    second path (NO17's ``start``, ZoomOut's ``upsample`` under ``auto``) runs in the PC-GAU atoms
-    (``alt``), as the CLI and the workflow run it."""
+def ours(shapes, ds, a, b, seed, params, first, methods=METHODS):
+    """GT (on the first setting), NO17 and ZoomOut (of them, ``methods``) with PC-GAU and LB: one
+    record per map. LB's second path (NO17's ``start``, ZoomOut's ``upsample`` under ``auto``) runs
+    in the PC-GAU atoms (``alt``), as the CLI and the workflow run it."""
     from pcgau.matching.descriptors import no17_descriptors
     from pcgau.pipeline import match
 
@@ -151,7 +152,7 @@ def ours(shapes, ds, a, b, seed, params, first):
     none = np.zeros(0, np.int64)
     desc = no17_descriptors(M.lb(200), N.lb(200), M.mass, *(lm if len(lm) else (none, none)))
     for kind, (BM, BN), alt in (("pcgau", (PM, PN), None), ("lb", (M.lb(60)[1], N.lb(60)[1]), (PM, PN))):
-        for method in ("gt", "no17", "zoomout")[0 if first else 1 :]:
+        for method in [m for m in METHODS[0 if first else 1 :] if m in methods]:
             t = time.perf_counter()
             kw = {} if method == "gt" else {k: v for k, v in params.items() if k in _names(method)}
             _, p2p = match(M, N, BM, BN, method, corr=corr, landmarks=lm, descriptors=desc, alt=alt, **kw)
@@ -164,7 +165,7 @@ def _names(method):
     return {p.name for p in registry.method(method).params}
 
 
-def pyfm(shapes, ds, a, b, seed, params, first):
+def pyfm(shapes, ds, a, b, seed, params, first, methods=None):
     """The quick-start pipeline of pyFM on the same pair: its fit, then its ZoomOut."""
     import warnings
 
@@ -208,8 +209,8 @@ def run(args):
                 for seed in args.seeds:
                     if (ds, a, b, seed) in done:
                         continue
-                    rows = [dict(ds=ds, a=a, b=b, seed=seed, setting=label, **r)
-                            for r in runner(shapes, ds, a, b, seed, params, seed == args.seeds[0])]  # fmt: skip
+                    maps = runner(shapes, ds, a, b, seed, params, seed == args.seeds[0], args.methods)
+                    rows = [dict(ds=ds, a=a, b=b, seed=seed, setting=label, **r) for r in maps]
                     out.write("".join(json.dumps(r) + "\n" for r in rows))  # a pair and setting whole, or not at all
                     out.flush()
                     print(ds, a, b, seed, " ".join(f"{r['basis']}/{r['method']} {100 * r['age']:.2f}" for r in rows))
@@ -255,6 +256,8 @@ def main():
                     help="PC-GAU's Gaussians' distances (bases.pcgau.geodesics; default: the library's)")  # fmt: skip
     ap.add_argument("--sigma", type=float, default=None,
                     help="the Gaussians' amplitude (bases.pcgau.sigma; default the library's)")  # fmt: skip
+    ap.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS,
+                    help="the methods of our pipeline to run (default: all three)")  # fmt: skip
     ap.add_argument("--pyfm", action="store_true", help="run pyFM's own pipeline instead of ours")
     ap.add_argument("--limit", type=int, default=0, help="the first N pairs of each set only")
     ap.add_argument("--cache", default=os.path.join("results", "benchmark_cache"), help="per-shape bases")

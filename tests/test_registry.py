@@ -231,6 +231,22 @@ def test_a_method_that_needs_descriptors_gets_lb_eigenpairs_and_landmarks():
     assert "toydescr" not in registry.method_names()
 
 
+def test_zoomout_s_polish_gets_its_lb_eigenpairs_on_any_path():
+    """``zoomout.polish``: the LB stage computes that many eigenpairs when more than NO17's, and a
+    ZoomOut job upsampled in its own basis still reads them (no new solve in the pair job)."""
+    config = copy.deepcopy(CONFIG)
+    config.update(methods=["gt", "zoomout"], zoomout={"polish": 250, "upsample": "own", "init": "k0"})
+    plan = wfc.make_plan(config)
+    assert plan.lb_k("synthetic") == 250 and "eigen" in plan.second_path_inputs(
+        "zoomout", "synthetic", "pose0", "pcgau"
+    )
+    config["zoomout"]["polish"] = 0
+    plan = wfc.make_plan(config)
+    assert plan.lb_k("synthetic") == max(plan.kmax, plan.n_lb) and not plan.second_path_inputs(
+        "zoomout", "synthetic", "pose0", "pcgau"
+    )
+
+
 def test_a_pair_metric_is_a_column_of_the_pairs_table():
     """A pair metric registered from a test: computed beside the AGE for a map, and a column of
     pairs.csv after the built-in ones' (the AGE, and up to symmetry); gone with its entry."""

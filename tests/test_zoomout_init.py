@@ -16,7 +16,7 @@ from pcgau.matching import fmaps
 from pcgau.matching.methods import _no17_at, descriptors_for, map_leak
 from pcgau.matching.p2p import fmap_from_p2p
 
-KW = dict(n_lb=40, icp=2, k0=8, upsample="own")
+KW = dict(n_lb=40, icp=2, k0=8, upsample="own", polish=0)  # the maps before the polish
 
 
 @pytest.fixture(scope="module")

@@ -91,7 +91,7 @@ def test_spectral_leak_is_zero_for_the_truth_and_grows_with_a_torn_map(pair):
 
 def test_upsample_auto_keeps_the_path_with_the_lower_spectral_leak(pair):
     M, N, corr = pair
-    kw = dict(k=30, k0=10, n_lb=40)
+    kw = dict(k=30, k0=10, n_lb=40, polish=0)  # the judge's candidates, before the polish
     PM, PN = (
         pc_gau_basis(M.V, M.F, M.mass, q=150, sigma=0.1, k=30),
         pc_gau_basis(N.V, N.F, N.mass, q=150, sigma=0.1, k=30),

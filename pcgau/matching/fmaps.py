@@ -11,7 +11,7 @@ from ..geometry.laplacian import mass_vector
 from ..progress import report
 from .descriptors import multiplication_operators, project
 from .orientation import commutation_gradient, orientation_scale
-from .p2p import p2p_from_fmap
+from .p2p import nearest_neighbors, p2p_from_fmap
 
 
 def fmap_from_pairs(idx_M, idx_N, Phi_M, Phi_N):
@@ -106,6 +106,24 @@ def refine_fixed(p2p, Phi_M, Phi_N, mass_N, n_iter=10):
     for _ in range(n_iter - 1):
         C = APhi_N @ Phi_M[p2p_from_fmap(C, Phi_M, Phi_N)]
     return C, p2p_from_fmap(C, Phi_M, Phi_N)
+
+
+def refine_joint(p2p, bases, mass_N, n_iter=10):
+    """Fixed-size iterations on several bases at once: each pair ``(Phi_M, Phi_N)`` of ``bases``
+    gets its C from the map (``C = Phi_N.T A_N Phi_M[p2p]``), and the map is the nearest neighbour
+    of the stacked transferred embeddings ``[Phi_M C.T, ...]`` among the stacked ``[Phi_N, ...]``.
+
+    ZoomOut's last stage under ``polish`` (:func:`pcgau.matching.methods.run_zoomout_sizes`):
+    PC-GAU's atoms beside LB's first eigenfunctions, whose errors differ, so that a point must
+    be near in both (docs/benchmarks.md, "ZoomOut's polish"). Returns the final map (n_N,).
+    """
+    a = mass_vector(mass_N)
+    bases = [(np.ascontiguousarray(BM), np.ascontiguousarray((a[:, None] * BN).T), BN) for BM, BN in bases]
+    target = np.hstack([BN for _, _, BN in bases])
+    p2p = np.asarray(p2p)
+    for _ in range(n_iter):
+        p2p = nearest_neighbors(np.hstack([BM @ (ABN @ BM[p2p]).T for BM, ABN, _ in bases]), target)
+    return p2p
 
 
 def _sandwich_sum(X, Y):

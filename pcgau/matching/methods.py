@@ -19,7 +19,9 @@ calls them through the registry):
   spectral leak of M's first k/2 LB eigenfunctions out of N's first 2k (a map that tears or
   swaps parts creates high frequencies; no ground truth and no landmark is used,
   docs/remeshed.md). ``alt`` replaces the LB eigenfunctions of the second path
-  by other bases (to give LB itself two starts under ``auto``, the PC-GAU atoms).
+  by other bases (to give LB itself two starts under ``auto``, the PC-GAU atoms). ``polish``:
+  the kept map's last ``final_iters`` fixed-size iterations run on the given bases and the first
+  ``polish`` LB eigenfunctions at once (:func:`~pcgau.matching.fmaps.refine_joint`; 0: none).
 """
 
 import numpy as np
@@ -157,12 +159,14 @@ def run_zoomout(
     fixed_iters=_D["fixed_iters"],
     init=_D["init"],
     start=_D["start"],
+    polish=_D["polish"],
 ):
     """Method ``zoomout``: from NO17 (solved at k0, NO17's own map at k projected onto k0 atoms,
-    or both: ``init``), ZoomOut to k, upsampled as ``upsample`` says (see :func:`pcgau.pipeline.match`)."""
+    or both: ``init``), ZoomOut to k, upsampled as ``upsample`` says, the kept map polished beside
+    ``polish`` LB eigenfunctions (see :func:`pcgau.pipeline.match`)."""
     return run_zoomout_sizes(
         M, N, PM, PN, [k], corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters, orient,
-        fixed_iters, init, start,
+        fixed_iters, init, start, polish,
     )[0]  # fmt: skip
 
 
@@ -185,12 +189,39 @@ def run_zoomout_sizes(
     fixed_iters=_D["fixed_iters"],
     init=_D["init"],
     start=_D["start"],
+    polish=_D["polish"],
 ):
     """:func:`run_zoomout` at each k of ``ks`` (bases with at least max(ks) atoms). ``init="k0"``:
     one NO17 map at k0 and one ZoomOut run per path, taken at every size on the way;
     ``init="no17"``: for each k, NO17's map at k (:func:`run_no17`, with ``start``), its C on the
     first k0 atoms of each path's bases, and ZoomOut from there; ``init="auto"``: both, keeping
-    the map of lower spectral leak (:func:`_lowest_leak`, the judge of ``upsample="auto"``)."""
+    the map of lower spectral leak (:func:`_lowest_leak`, the judge of ``upsample="auto"``).
+    Then each kept map is polished (:func:`_polished`)."""
+    if polish != 0:  # LB eigenfunctions: fewer than either shape's points
+        polish = check_positive_int("polish", polish, min(M.n, N.n) - 1, "the point count less one")
+    args = (corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters, orient, fixed_iters)
+    maps = _zoomout_kept(M, N, PM, PN, ks, *args, init, start)
+    return _polished(maps, M, N, PM, PN, ks, polish, final_iters)
+
+
+def _polished(maps, M, N, PM, PN, ks, polish, iters):
+    """Each (C, p2p) of ``maps`` (one per k of ``ks``) after ``iters`` fixed-size iterations on the
+    first k atoms of PM, PN and the first ``polish`` LB eigenfunctions of both shapes at once
+    (:func:`~pcgau.matching.fmaps.refine_joint`), with C the projection of the polished map in
+    PM, PN; ``maps`` themselves for ``polish=0``."""
+    if not polish:
+        return maps
+    LM, LN = M.lb(polish)[1], N.lb(polish)[1]
+    out = []
+    for k, (_, p2p) in zip(ks, maps):
+        p2p = fmaps.refine_joint(p2p, [(PM[:, :k], PN[:, :k]), (LM, LN)], N.mass, iters)
+        out.append((fmap_from_p2p(p2p, PM[:, :k], PN[:, :k], N.mass), p2p))
+    return out
+
+
+def _zoomout_kept(M, N, PM, PN, ks, corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters,
+                  orient, fixed_iters, init, start):  # fmt: skip
+    """:func:`run_zoomout_sizes` before the polish: the kept map at each k."""
     kmax = max(ks)
     kk = check_positive_int("k0", k0, min(ks), "k")
     upsample = _check_upsample(upsample, final_iters)
@@ -218,8 +249,8 @@ def _each_start(M, N, PM, PN, ks, args, init, start):
     kept at each k), or ``init="no17"`` at several sizes (each from its own NO17 map); ``args``:
     its arguments from ``corr`` to ``fixed_iters``."""
     if init == "no17":
-        return [run_zoomout_sizes(M, N, PM, PN, [k], *args, init, start)[0] for k in ks]
-    both = [run_zoomout_sizes(M, N, PM, PN, ks, *args, i, start) for i in ZOOMOUT_INITS[:2]]
+        return [_zoomout_kept(M, N, PM, PN, [k], *args, init, start)[0] for k in ks]
+    both = [_zoomout_kept(M, N, PM, PN, ks, *args, i, start) for i in ZOOMOUT_INITS[:2]]
     return [_lowest_leak(candidates, M, N, k) for k, candidates in zip(ks, zip(*both))]
 
 
@@ -363,6 +394,10 @@ register(
                   "own map at k on its first k0 atoms (no17), or both, keeping the map of lower spectral leak "
                   "(auto; docs/benchmarks.md)", ("zoomout", "init"), ZOOMOUT_INITS),
             START,
+            Param("polish", _D["polish"], "LB eigenfunctions beside the basis in ZoomOut's last final_iters "
+                  "fixed-size iterations, so that a point is matched where both agree (0: none, the paper; "
+                  "docs/benchmarks.md)", ("zoomout", "polish"), check=lambda v: None if v >= 0 else
+                  f"must be >= 0, got {v}"),
         ),
     )
 )  # fmt: skip

@@ -118,12 +118,13 @@ class Plan(FigureWiring):
         ``zoomout.upsample``, NO17's ``no17.start``, ZoomOut's too unless ``zoomout.init: k0``):
         under ``lb`` and ``auto`` the LB eigenpairs (the second path and the judge of ``auto``);
         under ``auto`` the LB job's second path is the first other basis of the run (its first
-        setting), if there is one."""
-        paths = second_paths(self.method_params(method))
+        setting), if there is one. ZoomOut's ``polish`` needs the LB eigenpairs on any path."""
+        params = self.method_params(method)
+        paths, eigen = second_paths(params), {"eigen": self.lb_file(dataset, shape)}
         if paths <= {"own"}:
-            return {}
+            return eigen if params.get("polish", 0) else {}  # ZoomOut's polish: LB eigenfunctions
         lb = registry.basis(LB).file_slug()
-        out = {"eigen": self.lb_file(dataset, shape)}  # LB eigenpairs (pair inputs eigen_source, eigen_target)
+        out = dict(eigen)  # LB eigenpairs (pair inputs eigen_source, eigen_target)
         others = [grid[0].slug for name, grid in self.bases.items() if name != LB]
         if "auto" in paths and slug == lb and others:
             out["alt"] = self.basis_file(dataset, shape, others[0])
@@ -161,10 +162,12 @@ class Plan(FigureWiring):
         return {b: self.bases[b][0] for b in self.display_order}
 
     def lb_k(self, dataset):
-        """LB eigenpairs to compute: k atoms, or the NO17 descriptors' count if more."""
+        """LB eigenpairs to compute: k atoms, or the NO17 descriptors' count if more, or ZoomOut's
+        ``polish`` if more still."""
         ds = self.datasets[dataset]
         needs_descr = any(registry.method(m).needs_descriptors for m in ds.methods)
-        return max(self.kmax, self.n_lb) if needs_descr else self.kmax
+        polish = self.values.get(("zoomout", "polish"), 0) if "zoomout" in ds.methods else 0
+        return max(self.kmax, self.n_lb if needs_descr else 0, polish)
 
     def basis_slugs(self):
         return [st.slug for st in self.settings()]

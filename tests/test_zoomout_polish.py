@@ -1,0 +1,68 @@
+"""ZoomOut's polish (``pipeline.match(..., "zoomout", polish=K)``): the kept map's last
+fixed-size iterations on the basis and LB's first K eigenfunctions at once
+(``fmaps.refine_joint``), on a generated mesh and on a FAUST_r pair (docs/benchmarks.md,
+"ZoomOut's polish")."""
+
+import numpy as np
+import pytest
+
+from meshes import stretched_torus_pair
+from pcgau import pipeline
+from pcgau.errors import InputError
+from pcgau.geometry.correspondence import Correspondence, landmark_pairs
+from pcgau.matching import fmaps
+from pcgau.matching.descriptors import no17_descriptors
+from pcgau.matching.p2p import fmap_from_p2p
+
+KW = dict(k=20, n_lb=40, icp=2, k0=8)
+
+
+@pytest.fixture(scope="module")
+def torus_pair():
+    return stretched_torus_pair((1.1, 0.95, 1.0), 20)
+
+
+def test_refine_joint_on_one_basis_is_refine_fixed(torus_pair):
+    M, N, _, PM, PN = torus_pair
+    p0 = np.random.default_rng(0).integers(0, M.n, N.n)
+    for n_iter in (1, 3):
+        assert np.array_equal(fmaps.refine_joint(p0, [(PM, PN)], N.mass, n_iter),
+                              fmaps.refine_fixed(p0, PM, PN, N.mass, n_iter)[1])  # fmt: skip
+
+
+def test_polish_refines_the_kept_map_beside_lb(torus_pair):
+    M, N, corr, PM, PN = torus_pair
+    lm = corr.landmarks([0, 100, 200, 300, 400, 500])
+    _, kept = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish=0, **KW)
+    C, p2p = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish=30, final_iters=4, **KW)
+    LM, LN = M.lb(30)[1], N.lb(30)[1]
+    by_hand = fmaps.refine_joint(kept, [(PM[:, :20], PN[:, :20]), (LM, LN)], N.mass, 4)
+    assert np.array_equal(p2p, by_hand) and not np.array_equal(p2p, kept)
+    assert np.allclose(C, fmap_from_p2p(p2p, PM[:, :20], PN[:, :20], N.mass))
+    assert pipeline.PRESETS["paper"]["polish"] == 0  # Table 2's ZoomOut has none
+    with pytest.raises(InputError, match=f"polish={M.n} exceeds the point count less one"):
+        pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish=M.n, **KW)
+
+
+@pytest.mark.slow
+def test_faust_r_pair_where_the_polish_lowers_both_bases_errors(data_dir):
+    """FAUST_r 086 -> 089, 6 landmarks ({fps: 6, seed: 1}), the library's defaults: the polish beside
+    110 LB eigenfunctions lowers PC-GAU's ZoomOut error by more than 5% and LB's too, and PC-GAU
+    stays ahead of LB (docs/benchmarks.md: 1.28 -> 1.18 and 1.95 -> 1.86, AGE x 100)."""
+    from pcgau.geometry.shape import load_shape
+
+    root = data_dir / "faust_r"
+    M, N = (load_shape(root / f"tr_reg_{i}.off", warn=False) for i in ("086", "089"))
+    corr = Correspondence.from_vts(root / "tr_reg_086.vts", root / "tr_reg_089.vts", M.n, N.n)
+    lm = landmark_pairs({"fps": 6, "seed": 1}, corr, M)
+    PM, PN = pipeline.basis(M), pipeline.basis(N)
+    LM, LN = M.lb(60)[1], N.lb(60)[1]
+    kw = dict(landmarks=lm, descriptors=no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm))
+    age = {}
+    for polish in (0, 110):
+        for name, BM, BN, alt in (("pcgau", PM, PN, None), ("lb", LM, LN, (PM, PN))):
+            p2p = pipeline.match(M, N, BM, BN, "zoomout", corr, alt=alt, polish=polish, **kw)[1]
+            age[name, polish] = pipeline.evaluate(M, p2p, corr)[1]
+    print({k: round(100 * v, 3) for k, v in age.items()})
+    assert age["pcgau", 110] < 0.95 * age["pcgau", 0] and age["lb", 110] < age["lb", 0]
+    assert age["pcgau", 110] < age["lb", 110]
