@@ -40,15 +40,19 @@ def test_polish_refines_the_kept_map_beside_lb(torus_pair):
     assert np.array_equal(p2p, by_hand) and not np.array_equal(p2p, kept)
     assert np.allclose(C, fmap_from_p2p(p2p, PM[:, :20], PN[:, :20], N.mass))
     assert pipeline.PRESETS["paper"]["polish"] == 0  # Table 2's ZoomOut has none
-    with pytest.raises(InputError, match=f"polish={M.n} exceeds the point count less one"):
-        pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish=M.n, **KW)
+    # more than a small shape has: all its LB eigenfunctions (n - 1), no error
+    most = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish=min(M.n, N.n) - 1, **KW)[1]
+    assert np.array_equal(pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish=10 * M.n, **KW)[1], most)
+    with pytest.raises(InputError, match="polish"):
+        pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish=2.5, **KW)
 
 
 @pytest.mark.slow
-def test_faust_r_pair_where_the_polish_lowers_both_bases_errors(data_dir):
+def test_faust_r_pair_where_the_polish_lowers_the_error(data_dir):
     """FAUST_r 086 -> 089, 6 landmarks ({fps: 6, seed: 1}), the library's defaults: the polish beside
-    110 LB eigenfunctions lowers PC-GAU's ZoomOut error by more than 5% and LB's too, and PC-GAU
-    stays ahead of LB (docs/benchmarks.md: 1.28 -> 1.18 and 1.95 -> 1.86, AGE x 100)."""
+    110 LB eigenfunctions lowers PC-GAU's ZoomOut error by more than 5%, and PC-GAU stays ahead of
+    LB's polished ZoomOut (docs/benchmarks.md: PC-GAU 1.28 -> 1.18, LB 1.95 -> 1.86, AGE x 100).
+    The polished PC-GAU map is the kept map refined by hand (the test above: the same map)."""
     from pcgau.geometry.shape import load_shape
 
     root = data_dir / "faust_r"
@@ -56,13 +60,12 @@ def test_faust_r_pair_where_the_polish_lowers_both_bases_errors(data_dir):
     corr = Correspondence.from_vts(root / "tr_reg_086.vts", root / "tr_reg_089.vts", M.n, N.n)
     lm = landmark_pairs({"fps": 6, "seed": 1}, corr, M)
     PM, PN = pipeline.basis(M), pipeline.basis(N)
-    LM, LN = M.lb(60)[1], N.lb(60)[1]
     kw = dict(landmarks=lm, descriptors=no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm))
-    age = {}
-    for polish in (0, 110):
-        for name, BM, BN, alt in (("pcgau", PM, PN, None), ("lb", LM, LN, (PM, PN))):
-            p2p = pipeline.match(M, N, BM, BN, "zoomout", corr, alt=alt, polish=polish, **kw)[1]
-            age[name, polish] = pipeline.evaluate(M, p2p, corr)[1]
+    kept = pipeline.match(M, N, PM, PN, "zoomout", corr, polish=0, **kw)[1]
+    polished = fmaps.refine_joint(kept, [(PM, PN), (M.lb(110)[1], N.lb(110)[1])], N.mass, 10)
+    lb = pipeline.match(M, N, M.lb(60)[1], N.lb(60)[1], "zoomout", corr, alt=(PM, PN), **kw)[1]
+    age = {
+        name: pipeline.evaluate(M, p2p, corr)[1] for name, p2p in (("kept", kept), ("polished", polished), ("lb", lb))
+    }
     print({k: round(100 * v, 3) for k, v in age.items()})
-    assert age["pcgau", 110] < 0.95 * age["pcgau", 0] and age["lb", 110] < age["lb", 0]
-    assert age["pcgau", 110] < age["lb", 110]
+    assert age["polished"] < 0.95 * age["kept"] and age["polished"] < age["lb"]

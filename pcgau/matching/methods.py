@@ -197,8 +197,7 @@ def run_zoomout_sizes(
     first k0 atoms of each path's bases, and ZoomOut from there; ``init="auto"``: both, keeping
     the map of lower spectral leak (:func:`_lowest_leak`, the judge of ``upsample="auto"``).
     Then each kept map is polished (:func:`_polished`)."""
-    if polish != 0:  # LB eigenfunctions: fewer than either shape's points
-        polish = check_positive_int("polish", polish, min(M.n, N.n) - 1, "the point count less one")
+    polish = check_positive_int("polish", polish) if polish != 0 else 0  # at most n - 1 are solved for
     args = (corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters, orient, fixed_iters)
     maps = _zoomout_kept(M, N, PM, PN, ks, *args, init, start)
     return _polished(maps, M, N, PM, PN, ks, polish, final_iters)
@@ -207,8 +206,8 @@ def run_zoomout_sizes(
 def _polished(maps, M, N, PM, PN, ks, polish, iters):
     """Each (C, p2p) of ``maps`` (one per k of ``ks``) after ``iters`` fixed-size iterations on the
     first k atoms of PM, PN and the first ``polish`` LB eigenfunctions of both shapes at once
-    (:func:`~pcgau.matching.fmaps.refine_joint`), with C the projection of the polished map in
-    PM, PN; ``maps`` themselves for ``polish=0``."""
+    (:func:`~pcgau.matching.fmaps.refine_joint`; all a shape has, n - 1, if it has fewer), with C
+    the projection of the polished map in PM, PN; ``maps`` themselves for ``polish=0``."""
     if not polish:
         return maps
     LM, LN = M.lb(polish)[1], N.lb(polish)[1]
