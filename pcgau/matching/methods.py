@@ -12,16 +12,15 @@ calls them through the registry):
 - ``zoomout``: NO17 at ``k0``, then ZoomOut to k (section 4.3). ``init``: the first map on k0
   atoms, NO17 solved there (``k0``, the paper), NO17's own map at k (``no17``: a map that NO17
   at k0 half-flips may be right at k, and the other way round), or both (``auto``, judged as
-  below). ``upsample``: ``own`` (the
-  paper) upsamples in the given bases; ``lb`` in the LB eigenfunctions of both shapes, then
-  ``final_iters`` fixed-size iterations (:func:`~pcgau.matching.fmaps.refine_fixed`) in the given
-  bases; ``auto`` runs both paths and keeps the map of the lower :func:`map_leak`, the
-  spectral leak of M's first k/2 LB eigenfunctions out of N's first 2k (a map that tears or
-  swaps parts creates high frequencies; no ground truth and no landmark is used,
-  docs/remeshed.md). ``alt`` replaces the LB eigenfunctions of the second path
-  by other bases (to give LB itself two starts under ``auto``, the PC-GAU atoms). ``polish``:
-  the kept map's last ``final_iters`` fixed-size iterations run on the given bases and the first
-  ``polish`` LB eigenfunctions at once (:func:`~pcgau.matching.fmaps.refine_joint`; 0: none).
+  below). ``upsample``: ``own`` (the paper) upsamples in the given bases; ``lb`` in the LB
+  eigenfunctions of both shapes, then ``final_iters`` fixed-size iterations
+  (:func:`~pcgau.matching.fmaps.refine_fixed`) in the given bases; ``auto`` runs both paths and
+  keeps the map of the lower :func:`map_leak`, the spectral leak of M's first k/2 LB
+  eigenfunctions out of N's first 2k (a map that tears or swaps parts creates high frequencies; no
+  ground truth and no landmark is used, docs/remeshed.md). ``alt`` replaces the LB eigenfunctions
+  of the second path by other bases (to give LB itself two starts under ``auto``, the PC-GAU
+  atoms). ``polish``: the kept map's last ``final_iters`` fixed-size iterations on the given bases
+  and the first ``polish`` LB eigenfunctions at once (:func:`~pcgau.matching.fmaps.refine_joint`).
 """
 
 import numpy as np
@@ -205,9 +204,8 @@ def run_zoomout_sizes(
 
 def _polished(maps, M, N, PM, PN, ks, polish, iters):
     """Each (C, p2p) of ``maps`` (one per k of ``ks``) after ``iters`` fixed-size iterations on the
-    first k atoms of PM, PN and the first ``polish`` LB eigenfunctions of both shapes at once
-    (:func:`~pcgau.matching.fmaps.refine_joint`; all a shape has, n - 1, if it has fewer), with C
-    the projection of the polished map in PM, PN; ``maps`` themselves for ``polish=0``."""
+    first k atoms of PM, PN and the first ``polish`` LB eigenfunctions (n - 1 if fewer) of both
+    shapes at once (:func:`~pcgau.matching.fmaps.refine_joint`), C projected in PM, PN."""
     if not polish:
         return maps
     LM, LN = M.lb(polish)[1], N.lb(polish)[1]
@@ -220,7 +218,7 @@ def _polished(maps, M, N, PM, PN, ks, polish, iters):
 
 def _zoomout_kept(M, N, PM, PN, ks, corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters,
                   orient, fixed_iters, init, start):  # fmt: skip
-    """:func:`run_zoomout_sizes` before the polish: the kept map at each k."""
+    """:func:`run_zoomout_sizes` before the polish."""
     kmax = max(ks)
     kk = check_positive_int("k0", k0, min(ks), "k")
     upsample = _check_upsample(upsample, final_iters)
