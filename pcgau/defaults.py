@@ -39,8 +39,9 @@ DEFAULTS = {
     "upsample": "auto",
     "final_iters": 10,
     "init": "auto",
-    # ZoomOut's last fixed-size iterations stack the basis with this many LB eigenfunctions (0: none)
-    "polish": 110,
+    # ZoomOut's last fixed-size iterations stack the basis with this many LB eigenfunctions (0:
+    # none; 110 gives both bases lower errors but narrows PC-GAU's lead, docs/benchmarks.md)
+    "polish": 0,
     "area_ratio": 0.0,  # the partial method's slope; 0: the target's area over the source's
     "indicator": 0,  # the partial method's rounds of its overlap indicator on the source; 0: none
     # the weight of NO17's orientation-preserving term without landmarks (pcgau.matching.orientation)
@@ -69,7 +70,7 @@ DEFAULTS = {
     "pairs": 6,
 }
 
-PRESETS = {"paper": {"fixed_iters": 0, "start": "own", "upsample": "own", "init": "k0", "polish": 0}}
+PRESETS = {"paper": {"fixed_iters": 0, "start": "own", "upsample": "own", "init": "k0"}}
 """Named sets of the methods' parameters that differ from :data:`DEFAULTS`: ``paper`` is the
 pipeline of the paper (Table 2: NO17 with ICP only, solved in the basis itself; ZoomOut from NO17
 solved at k0, upsampled in the basis itself), with PC-GAU's of :data:`BASIS_PRESETS`. The library

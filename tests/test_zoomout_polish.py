@@ -39,7 +39,6 @@ def test_polish_refines_the_kept_map_beside_lb(torus_pair):
     by_hand = fmaps.refine_joint(kept, [(PM[:, :20], PN[:, :20]), (LM, LN)], N.mass, 4)
     assert np.array_equal(p2p, by_hand) and not np.array_equal(p2p, kept)
     assert np.allclose(C, fmap_from_p2p(p2p, PM[:, :20], PN[:, :20], N.mass))
-    assert pipeline.PRESETS["paper"]["polish"] == 0  # Table 2's ZoomOut has none
     # more than a small shape has: all its LB eigenfunctions (n - 1), no error
     most = pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish=min(M.n, N.n) - 1, **KW)[1]
     assert np.array_equal(pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish=10 * M.n, **KW)[1], most)
@@ -49,9 +48,9 @@ def test_polish_refines_the_kept_map_beside_lb(torus_pair):
 
 @pytest.mark.slow
 def test_faust_r_pair_where_the_polish_lowers_the_error(data_dir):
-    """FAUST_r 086 -> 089, 6 landmarks ({fps: 6, seed: 1}), the library's defaults: the polish beside
-    110 LB eigenfunctions lowers PC-GAU's ZoomOut error by more than 5%, and PC-GAU stays ahead of
-    LB's polished ZoomOut (docs/benchmarks.md: PC-GAU 1.28 -> 1.18, LB 1.95 -> 1.86, AGE x 100).
+    """FAUST_r 086 -> 089, 6 landmarks ({fps: 6, seed: 1}), the library's defaults but the polish:
+    beside 110 LB eigenfunctions it lowers PC-GAU's ZoomOut error by more than 5%, and PC-GAU stays
+    ahead of LB's ZoomOut polished the same way (docs/benchmarks.md: PC-GAU 1.28 -> 1.18, LB 1.95 -> 1.86, AGE x 100).
     The polished PC-GAU map is the kept map refined by hand (the test above: the same map)."""
     from pcgau.geometry.shape import load_shape
 
@@ -63,7 +62,7 @@ def test_faust_r_pair_where_the_polish_lowers_the_error(data_dir):
     kw = dict(landmarks=lm, descriptors=no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm))
     kept = pipeline.match(M, N, PM, PN, "zoomout", corr, polish=0, **kw)[1]
     polished = fmaps.refine_joint(kept, [(PM, PN), (M.lb(110)[1], N.lb(110)[1])], N.mass, 10)
-    lb = pipeline.match(M, N, M.lb(60)[1], N.lb(60)[1], "zoomout", corr, alt=(PM, PN), **kw)[1]
+    lb = pipeline.match(M, N, M.lb(60)[1], N.lb(60)[1], "zoomout", corr, alt=(PM, PN), polish=110, **kw)[1]
     age = {
         name: pipeline.evaluate(M, p2p, corr)[1] for name, p2p in (("kept", kept), ("polished", polished), ("lb", lb))
     }
