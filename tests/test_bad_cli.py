@@ -286,9 +286,10 @@ def test_map_index_out_of_range(cli, pair, tmp_path, map_out, bad):
 @pytest.mark.parametrize(
     "content, problem",
     [
-        (b"1\n2\nthree\n", "expected integers only"),
-        (b"1\n2.5\n", "expected integers only"),
+        (b"1\n2\nthree\n", "line 3: expected integers only"),
+        (b"1\n2.5\n", "line 2: expected integers only"),
         (b"\x80\xff\x00garbage", "not a text file of integers"),
+        (b"0 0\n1 1\n2 2\n", "line 1 holds 2 values; one vertex id per line expected"),  # pairs, not a map
     ],
 )
 def test_map_file_not_integers(cli, pair, tmp_path, map_out, content, problem):

@@ -158,6 +158,30 @@ def test_fewer_vertices_than_q_in_the_library(tmp_path):
         pc_gau_basis(shape.V, shape.F, shape.mass, q=50, sigma=0.05, k=10)
 
 
+def test_faces_as_whole_floats_give_the_same_basis_and_fractions_are_refused():
+    """A MATLAB ``TRIV`` array comes as floats: whole ones are vertex ids, anything else is one line."""
+    from pcgau import InputError, lb_basis, pc_gau_basis
+
+    V, F = torus(12, 9)
+    kw = dict(q=60, sigma=0.1, k=10)
+    assert np.array_equal(pc_gau_basis(V, F.astype(float), **kw), pc_gau_basis(V, F, **kw))
+    assert np.array_equal(lb_basis(V, F.astype(float), k=10)[1], lb_basis(V, F, k=10)[1])
+    with pytest.raises(InputError, match=r"^mesh: faces must be vertex ids \(whole numbers\), got float64"):
+        pc_gau_basis(V, F + 0.5, **kw)
+
+
+def test_repeated_landmarks_run_with_one_warning():
+    """A landmark pair given twice (a typo, most likely) is one warning; the pairs are kept as given."""
+    from pcgau.errors import MeshWarning
+    from pcgau.geometry.correspondence import Correspondence, landmark_pairs
+
+    corr = Correspondence.identity(N_VERTS, N_VERTS)
+    with pytest.warns(MeshWarning, match=r"^landmarks: 2 landmarks repeat another \(e.g. source vertex 7 with "
+                      r"target vertex 7, 3 times\)"):  # fmt: skip
+        lm_M, lm_N = landmark_pairs({"indices": [7, 3, 7, 7]}, corr)
+    assert lm_M.tolist() == lm_N.tolist() == [7, 3, 7, 7]
+
+
 # --- a mesh with holes works ------------------------------------------------------------------
 
 

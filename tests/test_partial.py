@@ -66,6 +66,19 @@ def test_partial_ground_truth_with_no_matched_point_is_one_line(tmp_path):
         read_vts(write_ints(tmp_path / "z.vts", np.zeros(10, int)))
 
 
+def test_id_files_read_with_a_byte_order_mark_or_as_one_row(tmp_path):
+    """A .vts saved by a Windows editor (UTF-8 with a byte-order mark) or as one row of ids reads
+    as the same ids; a file of pairs is refused, naming its first line."""
+    plain = read_vts(write_ints(tmp_path / "a.vts", np.array([3, 1, 2])))
+    (tmp_path / "bom.vts").write_bytes(b"\xef\xbb\xbf3\r\n1\r\n2\r\n")
+    (tmp_path / "row.vts").write_text("3 1 2\n")
+    assert plain.tolist() == [2, 0, 1]
+    assert read_vts(tmp_path / "bom.vts").tolist() == read_vts(tmp_path / "row.vts").tolist() == plain.tolist()
+    (tmp_path / "pairs.vts").write_text("3 3\n1 1\n")
+    with pytest.raises(InputError, match="line 1 holds 2 values"):
+        read_vts(tmp_path / "pairs.vts")
+
+
 def test_vts_rows_missing_on_either_shape_are_left_out(tmp_path):
     a = write_ints(tmp_path / "a.vts", np.r_[np.arange(1, 81), np.zeros(20, int)])
     b = write_ints(tmp_path / "b.vts", np.r_[np.zeros(10, int), np.arange(11, 101)])

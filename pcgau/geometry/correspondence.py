@@ -21,29 +21,47 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, counted, warn_mesh
 
 #: a point without counterpart, as :func:`read_vts` and :func:`read_map` return it
 MISSING = -1
 
 
 def _read_ints(path):
+    """The file's integers, one per line or all on one line (blank lines skipped; a UTF-8
+    byte-order mark, as Windows editors write it, too): (R,) int64. Refused with the first line
+    that is not one whole number."""
     try:
-        with open(path) as fh:
-            text = fh.read()
+        with open(path, encoding="utf-8-sig") as fh:
+            lines = fh.read().splitlines()
     except OSError as exc:
         raise InputError(path, f"cannot read ({exc.strerror})") from None
     except UnicodeDecodeError:
         raise InputError(path, "not a text file of integers") from None
-    try:
-        values = np.array(text.split(), dtype=np.float64)
-    except ValueError:
-        raise InputError(path, "expected integers only") from None
-    if values.size == 0:
+    tokens = [(i + 1, line.split()) for i, line in enumerate(lines) if line.strip()]
+    if not tokens:
         raise InputError(path, "empty correspondence file")
-    if not np.all(np.isfinite(values) & (values == np.round(values))):
-        raise InputError(path, "expected integers only")
+    if len(tokens) == 1:  # one row of ids (a vector saved as a row) reads as one per line
+        tokens = [(tokens[0][0], [v]) for v in tokens[0][1]]
+    for number, values in tokens:
+        if len(values) > 1:  # e.g. "source target" pairs: no reading of them is sure
+            raise InputError(path, f"line {number} holds {len(values)} values; one vertex id per line expected")
+    try:
+        values = np.array([v[0] for _, v in tokens], dtype=np.float64)
+    except ValueError:
+        values = None
+    if values is None or not np.all(np.isfinite(values) & (values == np.round(values))):
+        number = next(n for n, (v,) in tokens if not _whole(v))
+        raise InputError(path, f"line {number}: expected integers only")
     return values.astype(np.int64)
+
+
+def _whole(text):
+    try:
+        value = float(text)
+    except ValueError:
+        return False
+    return bool(np.isfinite(value) and value == round(value))
 
 
 def read_vts(path, n=None):
@@ -326,7 +344,7 @@ def landmark_pairs(spec, corr=None, source=None, target=None):
     if not spec:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
     if "M" in spec:
-        return _on_shape(spec["M"], source, "source"), _on_shape(spec["N"], target, "target")
+        return _warn_repeats(_on_shape(spec["M"], source, "source"), _on_shape(spec["N"], target, "target"))
     if corr is None:
         raise InputError("landmarks", "landmarks given as indices or {fps: N} need a correspondence")
     if "fps" in spec:
@@ -334,7 +352,22 @@ def landmark_pairs(spec, corr=None, source=None, target=None):
         start = int(np.random.default_rng(seed).integers(len(corr.corr_M))) if seed else 0
         rows = fps_euclidean(source.V[corr.corr_M], spec["fps"], start)
         return corr.corr_M[rows], corr.corr_N[rows]
-    return corr.landmarks(spec["indices"])
+    return _warn_repeats(*corr.landmarks(spec["indices"]))
+
+
+def _warn_repeats(lm_M, lm_N):
+    """``(lm_M, lm_N)``, with one warning if a landmark pair is given more than once (a typo, most
+    likely: the method runs, each copy weighing its heat-kernel descriptor once more in NO17)."""
+    if len(lm_M) == len(lm_N) and len(lm_M):
+        pairs, counts = np.unique(np.column_stack([lm_M, lm_N]), axis=0, return_counts=True)
+        if (counts > 1).any():
+            (a, b), c = pairs[np.argmax(counts > 1)], counts[np.argmax(counts > 1)]
+            warn_mesh(
+                "landmarks",
+                f"{counted(len(lm_M) - len(pairs), 'landmark')} repeat another (e.g. source vertex {a} with "
+                f"target vertex {b}, {c} times); each copy weighs its heat-kernel descriptor once more in NO17",
+            )
+    return lm_M, lm_N
 
 
 def _on_shape(ids, shape, which):

@@ -250,10 +250,14 @@ def _check_nothing_dropped(path, V, F, declared):
 
 
 def _load_mat(path):
+    import warnings
+
     import scipy.io
 
     try:
-        data = scipy.io.loadmat(path, squeeze_me=True, struct_as_record=False)
+        with warnings.catch_warnings():  # the shared FAUST .mat files repeat a variable named "None"
+            warnings.simplefilter("ignore", scipy.io.matlab.MatReadWarning)
+            data = scipy.io.loadmat(path, squeeze_me=True, struct_as_record=False)
     except Exception as exc:
         raise InputError(path, f"cannot read MATLAB file ({' '.join(str(exc).split())})") from None
     candidates = [data] + [v for k, v in data.items() if not k.startswith("__")]

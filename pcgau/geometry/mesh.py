@@ -105,7 +105,7 @@ def validate_mesh(V, F, name=None, warn=None):
     V, F = np.asarray(V), np.asarray(F)
     if F.shape == NO_FACES.shape:  # a point cloud (pcgau.geometry.cloud): nothing to warn about
         return validate_cloud(V, label)
-    _check_usable(label, V, F)
+    F = _check_usable(label, V, F)
     found = _unusual(label, V, F)  # (what was found, what was not done about it); a cut seam raises
     if not found:
         return None
@@ -117,13 +117,19 @@ def validate_mesh(V, F, name=None, warn=None):
 
 def _check_usable(label, V, F):
     """Refuse (:class:`InputError` naming ``label``) what :func:`validate_mesh` refuses, but a cut
-    seam: arrays of the wrong shape, non-finite coordinates, faces indexing missing vertices,
-    isolated vertices and zero-area triangles."""
+    seam: arrays of the wrong shape, non-finite coordinates, faces that are not vertex ids or index
+    missing vertices, isolated vertices and zero-area triangles. Returns F as int64 (a MATLAB
+    ``TRIV`` comes as whole floats)."""
     if V.ndim != 2 or V.shape[1] != 3 or V.shape[0] == 0:
         raise InputError(label, f"vertices must be an (n, 3) array, got shape {V.shape}")
     if F.ndim != 2 or F.shape[1] != 3 or F.shape[0] == 0:
         raise InputError(label, f"faces must be an (m, 3) array of triangles, got shape {F.shape}")
     check_finite_coordinates(label, V)
+    if not np.issubdtype(F.dtype, np.integer):
+        whole = np.issubdtype(F.dtype, np.number) and np.all(np.isfinite(F)) and np.all(F == np.round(F))
+        if not whole:
+            raise InputError(label, f"faces must be vertex ids (whole numbers), got {F.dtype} values that are not")
+        F = F.astype(np.int64)
     if F.min() < 0 or F.max() >= V.shape[0]:
         raise InputError(
             label, f"faces index vertices outside 0..{V.shape[0] - 1} (min {int(F.min())}, max {int(F.max())})"
@@ -147,6 +153,7 @@ def _check_usable(label, V, F):
             f"(first: {int(np.argmax(areas <= tol))}): "
             "their cotangent weights are infinite",
         )
+    return F
 
 
 def _unusual(label, V, F):
