@@ -34,13 +34,14 @@ def expected_warning(path, name):
     return None if SELF_CONTACT[name] is None else f"{path}: {SELF_CONTACT[name]}; accepted, nothing merged"
 
 
+@pytest.mark.parametrize("ext", [".off", ".mat"])  # the .mat: no other warning (scipy's MatReadWarning)
 @pytest.mark.parametrize("name", REMESHED)
-def test_remeshed_faust_meshes_are_accepted_self_contacts_warned_once(data_dir, name):
+def test_remeshed_faust_meshes_are_accepted_self_contacts_warned_once(data_dir, name, ext):
     from pcgau import connected_components, load_mesh
     from pcgau.errors import MeshWarning
     from pcgau.geometry.mesh import boundary_edges
 
-    path = data_dir / "faust_remeshed" / f"{name}.off"
+    path = data_dir / "faust_remeshed" / f"{name}{ext}"
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         V, F = load_mesh(path)
