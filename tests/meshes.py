@@ -240,6 +240,12 @@ def _fins(V, F, count=3):
     return V, np.vstack([F, np.column_stack([edges, (edges[:, 0] + 10) % 20 + edges[:, 0] // 20 * 20])])
 
 
+def _repeated(V, F):
+    """Faces 0 and 100 listed twice, the copies' corners rotated (an export that wrote them again):
+    each copy counts in the mass and the Laplacian, and their 6 edges are non-manifold."""
+    return V, np.vstack([F, F[[0, 100]][:, [1, 2, 0]]])
+
+
 def _bowtie(V, F):
     """A second, smaller torus touching the first at its vertex 0, sharing it: a non-manifold
     (bow-tie) vertex, every edge manifold, one connected component."""
@@ -261,6 +267,7 @@ def _slivers(V, F):
 ODD_MESHES = {
     "selfcontact": _torus_with(_self_contact),
     "fins": _torus_with(_fins),
+    "repeated": _torus_with(_repeated),
     "bowtie": _torus_with(_bowtie),
     "slivers": _torus_with(_slivers),
 }
@@ -268,6 +275,8 @@ WARNINGS = {
     "selfcontact": "2 vertices share a position with another vertex (self-contact, e.g. 10 and 250); "
     "accepted, nothing merged",
     "fins": "3 non-manifold edges (shared by more than two triangles, e.g. 0-20); accepted, nothing removed",
+    "repeated": "2 repeated triangles (the same three vertices, e.g. faces 0 and 1000); 6 non-manifold edges "
+    "(shared by more than two triangles, e.g. 0-20); accepted, nothing removed",
     "bowtie": None,
     "slivers": None,
 }

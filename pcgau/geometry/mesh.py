@@ -28,7 +28,9 @@ Accepted with one :class:`MeshWarning` (a line naming the mesh and the counts):
   copy keeps its triangles, and the mesh is the surface as it is;
 - non-manifold edges (shared by more than two triangles): the cotangent Laplacian sums
   the cotangents of all the triangles on the edge, and the edge graph of the geodesics
-  is unchanged.
+  is unchanged;
+- repeated triangles (the same three vertices twice): each copy counts in the mass and the
+  Laplacian, as the file says (its edges are non-manifold edges too).
 
 Accepted silently: open boundaries (holes; the cotangent Laplacian then has natural,
 Neumann, boundary conditions), non-manifold vertices (bow-ties), near-degenerate but
@@ -109,7 +111,8 @@ def validate_mesh(V, F, name=None, warn=None):
     found = _unusual(label, V, F)  # (what was found, what was not done about it); a cut seam raises
     if not found:
         return None
-    problem = f"{'; '.join(note for note, _ in found)}; accepted, nothing {' or '.join(done for _, done in found)}"
+    done = " or ".join(dict.fromkeys(done for _, done in found))  # "merged or removed", each verb once
+    problem = f"{'; '.join(note for note, _ in found)}; accepted, nothing {done}"
     if warn or (warn is None and name is not None):
         warn_mesh(label, problem)
     return problem
@@ -178,6 +181,13 @@ def _unusual(label, V, F):
                 "merged",
             )
         )
+    keys = _triangle_keys(F)
+    _, first, repeats = np.unique(keys, return_index=True, return_counts=True)
+    if (repeats > 1).any():  # each copy counts in the mass and the Laplacian (its edges are then non-manifold)
+        f = int(first[np.argmax(repeats > 1)])
+        g = int(np.flatnonzero(keys == keys[f])[1])
+        extra = counted(len(F) - len(first), "repeated triangle")
+        found.append((f"{extra} (the same three vertices, e.g. faces {f} and {g})", "removed"))
     many = counts > 2
     if many.any():
         a, b = edges[np.argmax(many)]
