@@ -355,7 +355,8 @@ def test_bad_correspondence_files_stop_the_plan(user_meshes, corr, edit, message
 def test_bad_correspondence_text_stops_the_plan(user_meshes):
     (user_meshes / "s1.vts").write_text("1\n2\nthree\n")
     cfg = plan_config(mine={"meshes": str(user_meshes / "*.off"), "correspondence": "vts"})
-    assert plan_error(cfg) == f"config datasets.mine.correspondence: {user_meshes}/s1.vts: line 3: expected integers only"
+    expected = f"config datasets.mine.correspondence: {user_meshes}/s1.vts: line 3: expected integers only"
+    assert plan_error(cfg) == expected
 
 
 @pytest.mark.parametrize(
