@@ -50,6 +50,14 @@ def writing(path):
         raise InputError(path, f"cannot write ({exc.strerror or exc})") from None
 
 
+def check_output(path):
+    """Refuse, before any computation, an output path that is a directory (the write would fail only
+    at the end, after the work)."""
+    if path and os.path.isdir(path):
+        raise InputError(path, "is a directory; -o takes a file name (e.g. -o out/shape_pcgau.h5)")
+    return path
+
+
 def write_map(path, p2p):
     """Write a point-wise map, one 0-based source index per line, atomically."""
     path = os.fspath(path)
@@ -109,6 +117,7 @@ def _alt_basis(name):
 
 def cmd_basis(args):
     """``pcgau basis``: compute a basis and store it as an HDF5 artifact."""
+    check_output(args.output)
     shape = load(args.mesh, args.largest_component, args.mesh_scale, args.laplacian_neighbours)
     spec = registry.basis(args.basis)
     basis_params = values_of(spec, args)
@@ -228,7 +237,7 @@ def cmd_match(args):
             f"{m} needs a ground-truth correspondence "
             "(--correspondence identity identity, two .vts files, or map MAPFILE)",
         )
-    outputs = output_paths(args.output, bases, methods)
+    outputs = {key: check_output(path) for key, path in output_paths(args.output, bases, methods).items()}
     landmarks = landmarks_of(args.landmarks, corr)
     sym = mirrored_of(args.symmetry, args.correspondence, corr, M, N)
     params = {m: pipeline.method_params(m, values_of(registry.method(m), args)) for m in methods}

@@ -78,6 +78,20 @@ def test_directory_instead_of_mesh(cli, tmp_path, out):
     check_error(cli(*basis_args(tmp_path, out)), tmp_path, "is a directory, not a mesh file")
 
 
+def test_a_directory_as_output_is_refused_before_any_work(cli, pair, tmp_path, monkeypatch):
+    """``-o`` naming a directory: one line, before any basis is computed (a long run would
+    otherwise fail at its very end)."""
+    from pcgau import cli as cli_module
+
+    folder = tmp_path / "maps"
+    folder.mkdir()
+    monkeypatch.setattr(cli_module, "compute_basis", lambda *a, **k: pytest.fail("computed a basis"))
+    check_error(cli(*basis_args(pair[0], folder)), folder, "is a directory; -o takes a file name")
+    check_error(cli(*match_args(pair, "--correspondence", "identity", "identity", "-o", folder)), folder,
+                "is a directory; -o takes a file name")  # fmt: skip
+    assert list(folder.iterdir()) == []
+
+
 def test_unreadable_mesh(cli, tmp_path, out, monkeypatch):
     mesh = write_off(tmp_path / "locked.off", *torus())
     mesh.chmod(0)
