@@ -50,7 +50,8 @@ zoomout: {k0: 20, upsample: auto, init: auto, polish: 0}  # ZoomOut's first map 
                                         # auto (both, the map of lower spectral leak kept; docs/benchmarks.md);
                                         # upsample: own (the paper), lb or auto (docs/remeshed.md); polish:
                                         # LB eigenfunctions beside the basis in the last fixed-size
-                                        # iterations (0: none; 110: lower errors, docs/benchmarks.md)
+                                        # iterations (0: none; k, 60: PC-GAU's errors lower, LB's as they
+                                        # are; 110: both lower, LB more; docs/benchmarks.md)
 partial: {area_ratio: 0.0, indicator: 0} # the partial method (pcgau/matching/partial.py): slope of its
                                         # slanted diagonal, target / source area; 0: from the shapes (scale: file);
                                         # rounds of its overlap indicator on the source (docs/partial.md)
