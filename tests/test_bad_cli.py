@@ -409,12 +409,14 @@ def test_too_many_lb_descriptors(cli, pair, map_out):
 
 
 def test_unwritable_map_leaves_nothing_behind(cli, pair, tmp_path):
-    target = tmp_path / "taken"
-    target.mkdir()
+    """A map that cannot be written (its folder is a file): one line after the work, no file left."""
+    taken = tmp_path / "taken"
+    taken.write_text("a file, not a folder\n")
+    target, before = taken / "map.txt", sorted(os.listdir(tmp_path))
     check_error(
         cli(*match_args(pair, "--correspondence", "identity", "identity", "-o", target)), target, "cannot write"
     )
-    assert not list(tmp_path.glob(".*tmp")) and os.listdir(target) == []
+    assert sorted(os.listdir(tmp_path)) == before and taken.read_text() == "a file, not a folder\n"
 
 
 # --- inspect and usage ----------------------------------------------------------------------
