@@ -24,7 +24,7 @@ import numpy as np
 
 from . import cliparser, pipeline, registry
 from . import progress as progress_module
-from .cliparser import UsageError, values_of
+from .cliparser import UsageError, check_output, output_paths, values_of
 from .defaults import BASIS_PRESETS, DEFAULTS, LB, PRESETS, SECOND_PATHS, acting, second_paths
 from .errors import NOTE_PREFIX, InputError, MeshNote, MeshWarning, check_positive_int
 from .evaluation import metrics
@@ -48,14 +48,6 @@ def writing(path):
         yield
     except OSError as exc:
         raise InputError(path, f"cannot write ({exc.strerror or exc})") from None
-
-
-def check_output(path):
-    """Refuse, before any computation, an output path that is a directory (the write would fail only
-    at the end, after the work)."""
-    if path and os.path.isdir(path):
-        raise InputError(path, "is a directory; -o takes a file name (e.g. -o out/shape_pcgau.h5)")
-    return path
 
 
 def write_map(path, p2p):
@@ -176,25 +168,6 @@ def check_match(args, method, params, M, N, landmarks):
         check_positive_int("k0", params["k0"], args.k, "k")
     for shape, path in ((M, args.source), (N, args.target)) if "n_lb" in params else ():
         check_positive_int("n_lb", params["n_lb"], shape.n - 1, f"the number of vertices of {path} minus one")
-
-
-def output_paths(pattern, bases, methods):
-    """``{(basis, method): path}`` of ``-o``: a plain path for one map; for several bases a
-    pattern with ``{basis}``, for several methods with ``{method}``; ``{}`` without ``-o``."""
-    if not pattern:
-        return {}
-    missing = [f"{{{name}}}" for name, many in (("basis", bases), ("method", methods)) if len(many) > 1]
-    missing = [field for field in missing if field not in pattern]
-    if missing:
-        raise InputError(
-            "--output",
-            f"{len(bases) * len(methods)} maps need {' and '.join(missing)} in the file name, "
-            "e.g. -o map_{basis}_{method}.txt",
-        )
-    try:
-        return {(b, m): pattern.format(basis=b, method=m) for b in bases for m in methods}
-    except (KeyError, IndexError, ValueError):
-        raise InputError("--output", f"bad pattern {pattern!r}: only {{basis}} and {{method}} may be used") from None
 
 
 class Bases:

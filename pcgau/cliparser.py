@@ -3,13 +3,16 @@
 Every parameter of a registered basis or method is one option, spelled as its name
 (:attr:`pcgau.params.Param.flag`: ``n_lb`` is ``--n-lb``, a bool on by default ``--no-name``),
 typed by its default, with its choices and help; a plug-in's parameters appear in ``--help``
-like the built-in ones. The commands themselves are in :mod:`pcgau.cli`.
+like the built-in ones; and what ``-o`` names (:func:`output_paths`, :func:`check_output`). The
+commands themselves are in :mod:`pcgau.cli`.
 """
 
 import argparse
+import os
 
 from . import __version__, registry
 from .defaults import BASIS_PRESETS, DEFAULTS, LB, PRESETS
+from .errors import InputError
 from .geometry.geodesics import METHODS as GEODESICS
 from .geometry.mesh import STRAY_MAX_SHARE
 
@@ -321,3 +324,33 @@ def _match_options(p):
         metavar="MAP.txt",
         help="write the map here; for several maps a pattern with {basis} and {method}, e.g. map_{basis}_{method}.txt",
     )
+
+
+# ----- the output paths (-o) ---------------------------------------------------------------------
+
+
+def output_paths(pattern, bases, methods):
+    """``{(basis, method): path}`` of ``-o``: a plain path for one map; for several bases a
+    pattern with ``{basis}``, for several methods with ``{method}``; ``{}`` without ``-o``."""
+    if not pattern:
+        return {}
+    missing = [f"{{{name}}}" for name, many in (("basis", bases), ("method", methods)) if len(many) > 1]
+    missing = [field for field in missing if field not in pattern]
+    if missing:
+        raise InputError(
+            "--output",
+            f"{len(bases) * len(methods)} maps need {' and '.join(missing)} in the file name, "
+            "e.g. -o map_{basis}_{method}.txt",
+        )
+    try:
+        return {(b, m): pattern.format(basis=b, method=m) for b in bases for m in methods}
+    except (KeyError, IndexError, ValueError):
+        raise InputError("--output", f"bad pattern {pattern!r}: only {{basis}} and {{method}} may be used") from None
+
+
+def check_output(path):
+    """Refuse, before any computation, an output path that is a directory (the write would fail only
+    at the end, after the work)."""
+    if path and os.path.isdir(path):
+        raise InputError(path, "is a directory; -o takes a file name (e.g. -o out/shape_pcgau.h5)")
+    return path
