@@ -46,22 +46,19 @@ def _read_ints(path):
     for number, values in tokens:
         if len(values) > 1:  # e.g. "source target" pairs: no reading of them is sure
             raise InputError(path, f"line {number} holds {len(values)} values; one vertex id per line expected")
-    try:
-        values = np.array([v[0] for _, v in tokens], dtype=np.float64)
-    except ValueError:
-        values = None
-    if values is None or not np.all(np.isfinite(values) & (values == np.round(values))):
-        number = next(n for n, (v,) in tokens if not _whole(v))
-        raise InputError(path, f"line {number}: expected integers only")
-    return values.astype(np.int64)
+    ids = [_whole(v) for _, (v,) in tokens]
+    if None in ids:
+        raise InputError(path, f"line {tokens[ids.index(None)][0]}: expected integers only")
+    return np.array(ids, dtype=np.int64)
 
 
 def _whole(text):
+    """The integer ``text`` spells (``7``, ``7.0``, ``7e0``), or None."""
     try:
         value = float(text)
     except ValueError:
-        return False
-    return bool(np.isfinite(value) and value == round(value))
+        return None
+    return int(value) if np.isfinite(value) and value == round(value) else None
 
 
 def read_vts(path, n=None):
