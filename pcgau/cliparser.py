@@ -67,6 +67,20 @@ def _shown(value):
     return ("on" if value else "off") if isinstance(value, bool) else value
 
 
+def _or_words(typed, words):
+    """An argparse type: one of ``words`` as it is, else ``typed`` of the text."""
+
+    def parse(text):
+        if text in words:
+            return text
+        try:
+            return typed(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {' or '.join(['an integer', *words])}, got {text!r}") from None
+
+    return parse
+
+
 def add_param_options(p, entries):
     """One option per parameter name of ``entries`` (:func:`declared`).
 
@@ -86,7 +100,8 @@ def add_param_options(p, entries):
             text = f"{labels}: do not {first.help}" if first.default else f"{labels}: {first.help}"
             shown = f"{name} {shown}"
         else:
-            typed = number_list if isinstance(first.default, tuple) else type(first.default)
+            typed = number_list if isinstance(first.default, tuple) else type(first.type_sample)
+            typed = _or_words(typed, first.words) if first.words else typed
             kind = dict(type=typed, choices=first.choices)
             text = f"{labels}: {first.help}"
         default = first.default if agree else None

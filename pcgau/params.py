@@ -53,21 +53,30 @@ class Param:
     check: Callable = None
     slug: str = None
     slug_default: bool = True
+    words: tuple = ()
 
     def parse(self, value, key=None):
         """``value`` checked against this parameter and converted to its type.
 
-        The type is the default's: a bool must be a bool, an int an integer (``2.0`` is 2), a
-        float a number (finite, unless ``check`` says otherwise), a tuple a non-empty list of
-        numbers (a tuple of floats); with ``choices`` the value must be one of them. Raises
+        The type is the default's: a bool must be a bool, an int an integer (``2.0`` is 2) or
+        one of ``words``, a float a number (finite, unless ``check`` says otherwise), a tuple a
+        non-empty list of numbers (a tuple of floats); with ``choices`` the value must be one of
+        them. ``check`` sees the numbers, not the words. Raises
         :class:`InputError` (``key``, default the name) naming the value.
         """
+        if value in self.words:
+            return value
         value, problem = _typed(self, value)
         if problem is None and self.check is not None:
             problem = self.check(value)
         if problem:
             raise InputError(key or self.name, problem)
         return value
+
+    @property
+    def type_sample(self):
+        """A value of the parameter's type: its default, or 0 when the default is one of ``words``."""
+        return 0 if self.default in self.words else self.default
 
     @property
     def flag(self):
@@ -96,14 +105,14 @@ class Param:
 
     def value_regex(self):
         """The regex of the values :meth:`slug_text` writes."""
-        d = self.default
+        d = self.type_sample
         if self.choices is not None:
             written = [c for c in self.choices if self.slug_default or c != self.default]
             return "(?:" + "|".join(re.escape(_text(c)) for c in written) + ")"
         if isinstance(d, bool):
             return "[01]"
         if isinstance(d, int):
-            return r"\d+"
+            return "(?:" + "|".join([r"\d+", *map(re.escape, self.words)]) + ")"
         if isinstance(d, tuple):
             return f"{FLOAT_RE}(?:-{FLOAT_RE})*"
         if isinstance(d, float):
@@ -113,15 +122,15 @@ class Param:
     def from_text(self, text):
         """The value of a slug part (the inverse of :meth:`slug_text`, to 6 significant digits;
         None, a part left out, is the default)."""
-        d = self.default
+        d = self.type_sample
         if text is None:
-            return d
+            return self.default
         if self.choices is not None:
             return next(c for c in self.choices if _text(c) == text)
         if isinstance(d, bool):
             return text == "1"
         if isinstance(d, int):
-            return int(text)
+            return text if text in self.words else int(text)
         if isinstance(d, tuple):
             return tuple(float(t) for t in re.findall(UNSIGNED_RE, text))  # (lists of positive numbers)
         return float(text) if isinstance(d, float) else text
@@ -152,7 +161,7 @@ def _text(value):
 
 def _typed(param, value):
     """``(value converted to the default's type, problem or None)``."""
-    d = param.default
+    d = param.type_sample
     if param.choices is not None:
         return (
             value,
@@ -169,7 +178,8 @@ def _typed(param, value):
         return value, None if isinstance(value, bool) else f"must be true or false, got {value!r}"
     if isinstance(d, int):
         ok = _is_number(value) and math.isfinite(value) and float(value).is_integer()
-        return (int(value), None) if ok else (value, f"must be an integer, got {value!r}")
+        what = " or ".join(["an integer", *param.words])
+        return (int(value), None) if ok else (value, f"must be {what}, got {value!r}")
     if isinstance(d, float):
         if not _is_number(value):
             return value, f"must be a number, got {value!r}"
@@ -184,13 +194,13 @@ def _is_number(v):
 
 
 def _schema_of(param):
-    d = param.default
+    d = param.type_sample
     if param.choices is not None:
         return {"enum": list(param.choices)}
     if isinstance(d, bool):
         return {"type": "boolean"}
     if isinstance(d, int):
-        return {"type": "integer"}
+        return {"anyOf": [{"type": "integer"}, {"enum": list(param.words)}]} if param.words else {"type": "integer"}
     if isinstance(d, float):
         return {"type": "number"}
     if isinstance(d, tuple):

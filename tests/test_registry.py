@@ -240,6 +240,11 @@ def test_zoomout_s_polish_gets_its_lb_eigenpairs_on_any_path():
     assert plan.lb_k("synthetic") == 250 and "eigen" in plan.second_path_inputs(
         "zoomout", "synthetic", "pose0", "pcgau"
     )
+    config["zoomout"]["polish"] = "k"  # as many as the basis has atoms: no more than k or NO17's
+    plan = wfc.make_plan(config)
+    assert plan.lb_k("synthetic") == max(plan.kmax, plan.n_lb) and "eigen" in plan.second_path_inputs(
+        "zoomout", "synthetic", "pose0", "pcgau"
+    )
     config["zoomout"]["polish"] = 0
     plan = wfc.make_plan(config)
     assert plan.lb_k("synthetic") == max(plan.kmax, plan.n_lb) and not plan.second_path_inputs(

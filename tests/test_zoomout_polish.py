@@ -8,6 +8,7 @@ import pytest
 
 from meshes import stretched_torus_pair
 from pcgau import pipeline
+from pcgau.cliparser import UsageError
 from pcgau.errors import InputError
 from pcgau.geometry.correspondence import Correspondence, landmark_pairs
 from pcgau.matching import fmaps
@@ -44,6 +45,48 @@ def test_polish_refines_the_kept_map_beside_lb(torus_pair):
     assert np.array_equal(pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish=10 * M.n, **KW)[1], most)
     with pytest.raises(InputError, match="polish"):
         pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish=2.5, **KW)
+
+
+def test_polish_k_takes_as_many_lb_eigenfunctions_as_the_basis_has_atoms(torus_pair):
+    """``polish="k"``: K = k at each size of a ZoomOut run, the same maps as the integer K = k."""
+    from pcgau.matching.methods import run_zoomout_sizes
+
+    M, N, corr, PM, PN = torus_pair
+    lm = corr.landmarks([0, 100, 200, 300, 400, 500])
+    kw = dict(n_lb=40, icp=2, k0=8)
+    assert np.array_equal(pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish="k", **KW)[1],
+                          pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish=20, **KW)[1])  # fmt: skip
+    both = run_zoomout_sizes(M, N, PM, PN, [12, 20], corr, lm, polish="k", **kw)
+    for k, (C, p2p) in zip((12, 20), both):
+        alone = run_zoomout_sizes(M, N, PM, PN, [12, 20], corr, lm, polish=k, **kw)[k == 20]
+        assert C.shape == (k, k) and np.array_equal(p2p, alone[1])
+    assert not np.array_equal(both[0][1], run_zoomout_sizes(M, N, PM, PN, [12, 20], corr, lm, polish=0, **kw)[0][1])
+    with pytest.raises(InputError, match="polish"):
+        pipeline.match(M, N, PM, PN, "zoomout", corr, lm, polish="K", **KW)
+
+
+def test_polish_k_is_a_value_of_the_config_and_the_command_line():
+    """The parameter takes ``k`` beside integers: in its check, its JSON schema and its option."""
+    import jsonschema
+
+    from pcgau import cli, registry
+
+    param = next(p for p in registry.method("zoomout").params if p.name == "polish")
+    assert param.parse("k") == "k" and param.parse(110.0) == 110
+    for bad, problem in (("kk", "must be an integer or k, got 'kk'"), (-1, "must be >= 0 or k")):
+        with pytest.raises(InputError, match=problem):
+            param.parse(bad)
+    schema = param.schema()
+    jsonschema.validate("k", schema)
+    jsonschema.validate(60, schema)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate("K", schema)
+    parse = cli.build_parser().parse_args
+    line = ["match", "a.off", "b.off", "--method", "zoomout", "-o", "m.txt", "--polish"]
+    for text, value in (("k", "k"), ("60", 60)):
+        assert parse([*line, text]).polish == value
+    with pytest.raises(UsageError, match="--polish: expected an integer or k, got 'x'"):
+        parse([*line, "x"])
 
 
 @pytest.mark.slow

@@ -196,7 +196,8 @@ def run_zoomout_sizes(
     first k0 atoms of each path's bases, and ZoomOut from there; ``init="auto"``: both, keeping
     the map of lower spectral leak (:func:`_lowest_leak`, the judge of ``upsample="auto"``).
     Then each kept map is polished (:func:`_polished`)."""
-    polish = check_positive_int("polish", polish) if polish != 0 else 0  # at most n - 1 are solved for
+    if polish != "k":  # "k": as many LB eigenfunctions as the basis has atoms, at each k
+        polish = check_positive_int("polish", polish) if polish != 0 else 0  # at most n - 1 are solved for
     args = (corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters, orient, fixed_iters)
     maps = _zoomout_kept(M, N, PM, PN, ks, *args, init, start)
     return _polished(maps, M, N, PM, PN, ks, polish, final_iters)
@@ -204,14 +205,15 @@ def run_zoomout_sizes(
 
 def _polished(maps, M, N, PM, PN, ks, polish, iters):
     """Each (C, p2p) of ``maps`` (one per k of ``ks``) after ``iters`` fixed-size iterations on the
-    first k atoms of PM, PN and the first ``polish`` LB eigenfunctions (n - 1 if fewer) of both
-    shapes at once (:func:`~pcgau.matching.fmaps.refine_joint`), C projected in PM, PN."""
+    first k atoms of PM, PN and the first ``polish`` LB eigenfunctions (``"k"``: k; n - 1 if fewer)
+    of both shapes at once (:func:`~pcgau.matching.fmaps.refine_joint`), C projected in PM, PN."""
     if not polish:
         return maps
-    LM, LN = M.lb(polish)[1], N.lb(polish)[1]
+    sizes = list(ks) if polish == "k" else [polish] * len(ks)
+    LM, LN = M.lb(max(sizes))[1], N.lb(max(sizes))[1]
     out = []
-    for k, (_, p2p) in zip(ks, maps):
-        p2p = fmaps.refine_joint(p2p, [(PM[:, :k], PN[:, :k]), (LM, LN)], N.mass, iters)
+    for k, K, (_, p2p) in zip(ks, sizes, maps):
+        p2p = fmaps.refine_joint(p2p, [(PM[:, :k], PN[:, :k]), (LM[:, :K], LN[:, :K])], N.mass, iters)
         out.append((fmap_from_p2p(p2p, PM[:, :k], PN[:, :k], N.mass), p2p))
     return out
 
@@ -392,9 +394,9 @@ register(
                   "(auto; docs/benchmarks.md)", ("zoomout", "init"), ZOOMOUT_INITS),
             START,
             Param("polish", _D["polish"], "LB eigenfunctions beside the basis in ZoomOut's last final_iters "
-                  "fixed-size iterations, so that a point is matched where both agree (0: none, the paper; "
-                  "docs/benchmarks.md)", ("zoomout", "polish"), check=lambda v: None if v >= 0 else
-                  f"must be >= 0, got {v}"),
+                  "fixed-size iterations, so that a point is matched where both agree (k: as many as the "
+                  "basis has atoms; 0: none, the paper; docs/benchmarks.md)", ("zoomout", "polish"),
+                  check=lambda v: None if v >= 0 else f"must be >= 0 or k, got {v}", words=("k",)),
         ),
     )
 )  # fmt: skip

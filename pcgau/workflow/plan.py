@@ -163,11 +163,11 @@ class Plan(FigureWiring):
 
     def lb_k(self, dataset):
         """LB eigenpairs to compute: k atoms, or the NO17 descriptors' count if more, or ZoomOut's
-        ``polish`` if more still."""
+        ``polish`` if more still (``k``: the k atoms)."""
         ds = self.datasets[dataset]
         needs_descr = any(registry.method(m).needs_descriptors for m in ds.methods)
         polish = self.values.get(("zoomout", "polish"), 0) if "zoomout" in ds.methods else 0
-        return max(self.kmax, self.n_lb if needs_descr else 0, polish)
+        return max(self.kmax, self.n_lb if needs_descr else 0, self.kmax if polish == "k" else polish)
 
     def basis_slugs(self):
         return [st.slug for st in self.settings()]
