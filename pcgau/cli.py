@@ -26,7 +26,7 @@ from . import cliparser, pipeline, registry
 from . import progress as progress_module
 from .cliparser import UsageError, check_output, output_paths, values_of
 from .defaults import BASIS_PRESETS, DEFAULTS, LB, PRESETS, SECOND_PATHS, acting, second_paths
-from .errors import NOTE_PREFIX, InputError, MeshNote, MeshWarning, check_positive_int
+from .errors import InputError, MeshWarning, check_positive_int, one_line_warnings
 from .evaluation import metrics
 from .geometry.correspondence import Correspondence, identity_problem, landmark_pairs, mirrored
 from .geometry.shape import load_shape, map_to_file
@@ -331,29 +331,6 @@ def cmd_inspect(args):
 def build_parser():
     """The parser of ``pcgau`` (:func:`pcgau.cliparser.build_parser`) with this module's commands."""
     return cliparser.build_parser({"basis": cmd_basis, "match": cmd_match, "inspect": cmd_inspect})
-
-
-@contextlib.contextmanager
-def one_line_warnings():
-    """Print each :class:`MeshWarning` once as ``pcgau: warning: <file>: <what>`` on stderr
-    (a :class:`MeshNote` as ``pcgau note: <file>: <what>``), not as Python's two-line warning;
-    other warnings as usual."""
-    seen = set()
-    with warnings.catch_warnings():
-        warnings.simplefilter("always", MeshWarning)
-        show = warnings.showwarning
-
-        def show_one_line(message, category, filename, lineno, file=None, line=None):
-            if not issubclass(category, MeshWarning):
-                return show(message, category, filename, lineno, file, line)
-            text = " ".join(str(message).split())
-            if text not in seen:
-                seen.add(text)
-                prefix = NOTE_PREFIX if issubclass(category, MeshNote) else "pcgau: warning: "
-                print(f"{prefix}{text}", file=sys.stderr, flush=True)
-
-        warnings.showwarning = show_one_line
-        yield
 
 
 def main(argv=None):

@@ -12,6 +12,7 @@ What is only worth saying (a mesh file without faces, read as a point cloud) is 
 :class:`MeshNote`, printed as ``pcgau note: <file>: ...``.
 """
 
+import contextlib
 import numbers
 import sys
 import warnings
@@ -54,6 +55,41 @@ class MeshNote(MeshWarning):
 
 #: the prefix of a :class:`MeshNote`'s line on stderr (the command line and the workflow)
 NOTE_PREFIX = "pcgau note: "
+
+
+@contextlib.contextmanager
+def one_line_warnings():
+    """Print each :class:`MeshWarning` once as ``pcgau: warning: <file>: <what>`` on stderr
+    (a :class:`MeshNote` as ``pcgau note: <file>: <what>``), not as Python's two-line warning;
+    other warnings as usual."""
+    seen = set()
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", MeshWarning)
+        show = warnings.showwarning
+
+        def show_one_line(message, category, filename, lineno, file=None, line=None):
+            if not issubclass(category, MeshWarning):
+                return show(message, category, filename, lineno, file, line)
+            text = " ".join(str(message).split())
+            if text not in seen:
+                seen.add(text)
+                prefix = NOTE_PREFIX if issubclass(category, MeshNote) else "pcgau: warning: "
+                print(f"{prefix}{text}", file=sys.stderr, flush=True)
+
+        warnings.showwarning = show_one_line
+        yield
+
+
+def run_tool(prog, body):
+    """Run ``body()`` for a command-line tool of the package (``pcgau.cli`` has its own main): its
+    :class:`InputError` as the one line ``<prog>: error: <file>: <problem>`` on stderr and exit
+    code 2, its mesh warnings one line each (:func:`one_line_warnings`); else ``body()``'s code."""
+    try:
+        with one_line_warnings():
+            return body() or 0
+    except InputError as exc:
+        print(f"{prog}: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 2
 
 
 def warn_mesh(what, problem, category=MeshWarning):

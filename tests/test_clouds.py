@@ -281,6 +281,30 @@ def test_write_clouds_writes_points_and_vts(tmp_path):
     assert np.linalg.norm(P[vts] - V[rows], axis=1).max() <= 2 * edge_graph(V, F).data.max()
 
 
+@pytest.mark.parametrize("tool", ["clouds", "partial"])
+def test_the_data_makers_say_bad_input_and_odd_meshes_in_one_line(tmp_path, capsys, tool):
+    """``python -m pcgau.synthetic.clouds`` and ``.partial``: a folder without meshes and ``.vts``
+    is one error line (exit 2, nothing written); a self-touching mesh one warning line where it is
+    cut (partial; the clouds keep only its points, silently)."""
+    import importlib
+
+    from meshes import WARNINGS, write_odd_mesh
+
+    main = importlib.import_module(f"pcgau.synthetic.{tool}").main
+    src, out = tmp_path / "src", tmp_path / "out"
+    src.mkdir()
+    order = (lambda a, b: [a, b]) if tool == "partial" else (lambda a, b: [b, a])  # partial: OUT SRC
+    assert main(order(str(out), str(src))) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and f"python -m pcgau.synthetic.{tool}: error: {src}:" in err
+    assert not out.exists()
+    mesh = write_odd_mesh(src, "selfcontact")
+    np.savetxt(src / "selfcontact.vts", np.arange(1, 501, 5), fmt="%d")
+    assert main(order(str(out), str(src))) == 0
+    err = capsys.readouterr().err
+    assert err == (f"pcgau: warning: {mesh}: {WARNINGS['selfcontact']}\n" if tool == "partial" else "")
+
+
 def test_bad_clouds_get_one_line(tmp_path, cli):
     V, _ = torus()
     V[7] = V[5]

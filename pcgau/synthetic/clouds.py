@@ -22,6 +22,7 @@ import zlib
 import numpy as np
 from scipy.sparse.csgraph import dijkstra
 
+from ..errors import InputError, run_tool
 from ..geometry.correspondence import read_vts
 from ..geometry.geodesics import edge_graph
 from ..geometry.load import load_mesh
@@ -101,12 +102,13 @@ def write_clouds(src, out, keep=0.8, noise=0.0, seed=0, fmt="xyz"):
     ``out`` as ``NAME.<fmt>`` with its ``NAME.vts`` (and ``NAME.sym.vts`` from the mesh's), and
     ``src/test_pairs.txt`` copied when there is one. Each mesh's draw is seeded by ``seed`` and its
     name. Returns the names written."""
+    meshes = [m for m in sorted(glob.glob(os.path.join(src, "*.off"))) if os.path.isfile(m[: -len(".off")] + ".vts")]
+    if not meshes:
+        raise InputError(src, "no mesh NAME.off with its NAME.vts beside it")
     os.makedirs(out, exist_ok=True)
     names = []
-    for mesh in sorted(glob.glob(os.path.join(src, "*.off"))):
+    for mesh in meshes:
         stem = os.path.splitext(mesh)[0]
-        if not os.path.isfile(stem + ".vts"):
-            continue
         name = os.path.basename(stem)
         V, F = load_mesh(mesh, warn=False)
         P, _, nearest = mesh_to_cloud(V, F, keep, noise, [seed, zlib.crc32(name.encode())])
@@ -132,9 +134,13 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--format", choices=FORMATS, default="xyz")
     a = ap.parse_args(argv)
-    names = write_clouds(a.src, a.out, a.keep, a.noise, a.seed, a.format)
-    print(f"{len(names)} clouds written to {a.out}")
+
+    def body():
+        names = write_clouds(a.src, a.out, a.keep, a.noise, a.seed, a.format)
+        print(f"{len(names)} clouds written to {a.out}")
+
+    return run_tool(ap.prog, body)
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -22,7 +22,7 @@ import re
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, run_tool
 from ..geometry.correspondence import MISSING
 from ..geometry.geodesics import geodesics_from
 from ..geometry.laplacian import mass_vector, massmatrix
@@ -208,6 +208,9 @@ def read_whole(src, pattern="*.off", count=None):
     if not paths:
         raise InputError(src, f"no mesh matches {pattern}")
     out = {}
+    missing = [p for p in paths if not os.path.isfile(os.path.splitext(p)[0] + ".vts")]
+    if missing:
+        raise InputError(missing[0], f"no {os.path.basename(os.path.splitext(missing[0])[0])}.vts beside it")
     for p in paths:
         V, F = load_mesh(p)
         out[os.path.splitext(os.path.basename(p))[0]] = (V, F, read_vts(os.path.splitext(p)[0] + ".vts", len(V)))
@@ -226,9 +229,12 @@ def main(argv=None):
     p.add_argument("--count", type=int, default=None, help="the first N meshes only")
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args(argv)
-    names = write_partial_dataset(args.out, read_whole(args.src, args.pattern, args.count), args.seed)
-    print(f"{len(names)} shapes written to {args.out}")
-    return 0
+
+    def body():
+        names = write_partial_dataset(args.out, read_whole(args.src, args.pattern, args.count), args.seed)
+        print(f"{len(names)} shapes written to {args.out}")
+
+    return run_tool(p.prog, body)
 
 
 if __name__ == "__main__":
