@@ -45,13 +45,14 @@ no17: {n_lb: 200, icp: 5, fixed_iters: 5, orient: 10.0, start: auto}  # LB eigen
                                         # without landmarks; start: own (the paper), lb or auto
                                         # (solved in the basis and in LB; the map of lower
                                         # spectral leak is kept, as ZoomOut's; docs/benchmarks.md)
-zoomout: {k0: 20, upsample: auto, init: auto, polish: 0}  # ZoomOut's first map on k0 atoms: init:
+zoomout: {k0: 20, upsample: auto, init: auto, polish: k}  # ZoomOut's first map on k0 atoms: init:
                                         # k0, NO17 solved at k0 (the paper), no17, NO17's map at k, or
                                         # auto (both, the map of lower spectral leak kept; docs/benchmarks.md);
                                         # upsample: own (the paper), lb or auto (docs/remeshed.md); polish:
                                         # LB eigenfunctions beside the basis in the last fixed-size
-                                        # iterations (0: none; k, 60: PC-GAU's errors lower, LB's as they
-                                        # are; 110: both lower, LB more; docs/benchmarks.md)
+                                        # iterations (k: as many as its atoms, PC-GAU's errors lower,
+                                        # LB's as they are; 0: none, the paper; 110: both lower, LB
+                                        # more; docs/benchmarks.md)
 partial: {area_ratio: 0.0, indicator: 0} # the partial method (pcgau/matching/partial.py): slope of its
                                         # slanted diagonal, target / source area; 0: from the shapes (scale: file);
                                         # rounds of its overlap indicator on the source (docs/partial.md)

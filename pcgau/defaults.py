@@ -12,7 +12,8 @@ the evaluation, the figures and the workflow's config schema (generated from the
 # 0.05) on heat-method distances (the paper's: along the edges); NO17 adds 5 fixed-size
 # iterations after its ICP passes and runs from two starts (in the basis and in LB; the first
 # also refined in LB and back), keeping the map of lowest spectral leak, and ZoomOut runs from
-# two first maps along both upsampling paths and keeps the one of lowest spectral leak.
+# two first maps along both upsampling paths, keeps the one of lowest spectral leak and polishes
+# it beside as many LB eigenfunctions as the basis has atoms.
 DEFAULTS = {
     "k": 60,
     "q": 1000,
@@ -39,9 +40,10 @@ DEFAULTS = {
     "upsample": "auto",
     "final_iters": 10,
     "init": "auto",
-    # ZoomOut's last fixed-size iterations stack the basis with this many LB eigenfunctions (0:
-    # none; 110 gives both bases lower errors but narrows PC-GAU's lead, docs/benchmarks.md)
-    "polish": 0,
+    # ZoomOut's last fixed-size iterations stack the basis with this many LB eigenfunctions ("k":
+    # as many as the basis has atoms; 0: none, the paper; 110 gives both bases lower errors but
+    # narrows PC-GAU's lead, docs/benchmarks.md)
+    "polish": "k",
     "area_ratio": 0.0,  # the partial method's slope; 0: the target's area over the source's
     "indicator": 0,  # the partial method's rounds of its overlap indicator on the source; 0: none
     # the weight of NO17's orientation-preserving term without landmarks (pcgau.matching.orientation)
@@ -70,10 +72,10 @@ DEFAULTS = {
     "pairs": 6,
 }
 
-PRESETS = {"paper": {"fixed_iters": 0, "start": "own", "upsample": "own", "init": "k0"}}
+PRESETS = {"paper": {"fixed_iters": 0, "start": "own", "upsample": "own", "init": "k0", "polish": 0}}
 """Named sets of the methods' parameters that differ from :data:`DEFAULTS`: ``paper`` is the
 pipeline of the paper (Table 2: NO17 with ICP only, solved in the basis itself; ZoomOut from NO17
-solved at k0, upsampled in the basis itself), with PC-GAU's of :data:`BASIS_PRESETS`. The library
+solved at k0, upsampled in the basis itself, no polish), with PC-GAU's of :data:`BASIS_PRESETS`. The library
 takes them as keywords (``basis(S, **BASIS_PRESETS["paper"])``, ``match(..., **PRESETS["paper"])``),
 the command line as ``--preset paper``, the workflow as ``--configfile config/presets/paper.yaml``."""
 
