@@ -73,8 +73,8 @@ def match(M, N, PM, PN, method, corr, lm, k=60, k0=20, other=None):
     the last two with ``_lb`` (upsampling in LB, then 10 fixed-size iterations in the basis);
     ``zoomout_auto``: both paths, the basis's own and ``other``'s (LB's for PC-GAU, PC-GAU's for
     LB), kept by their spectral leak (``upsample="auto"``)."""
-    # NO17: ICP only, in the basis; ZoomOut from NO17 solved at k0
-    paper = {key: pipeline.PRESETS["paper"][key] for key in ("fixed_iters", "start", "init")}
+    # NO17: ICP only, in the basis; ZoomOut from NO17 solved at k0, not polished
+    paper = {key: pipeline.PRESETS["paper"][key] for key in ("fixed_iters", "start", "init", "polish")}
     if method == "zoomout_auto":
         return pipeline.match(M, N, PM, PN, "zoomout", corr, lm, k=k, k0=k0, upsample="auto", alt=other, **paper)[1]
     upsample = "lb" if method.endswith("_lb") else "own"
