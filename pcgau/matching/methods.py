@@ -20,7 +20,7 @@ calls them through the registry):
   ground truth and no landmark is used, docs/remeshed.md). ``alt`` replaces the LB eigenfunctions
   of the second path by other bases (to give LB itself two starts under ``auto``, the PC-GAU
   atoms). ``polish``: the kept map's last ``final_iters`` fixed-size iterations on the given bases
-  and the first ``polish`` LB eigenfunctions at once (:func:`~pcgau.matching.fmaps.refine_joint`).
+  and the first ``polish`` LB eigenfunctions (``k``: k) at once (:func:`~pcgau.matching.fmaps.refine_joint`).
 """
 
 import numpy as np
@@ -211,11 +211,9 @@ def _polished(maps, M, N, PM, PN, ks, polish, iters):
         return maps
     sizes = list(ks) if polish == "k" else [polish] * len(ks)
     LM, LN = M.lb(max(sizes))[1], N.lb(max(sizes))[1]
-    out = []
-    for k, K, (_, p2p) in zip(ks, sizes, maps):
-        p2p = fmaps.refine_joint(p2p, [(PM[:, :k], PN[:, :k]), (LM[:, :K], LN[:, :K])], N.mass, iters)
-        out.append((fmap_from_p2p(p2p, PM[:, :k], PN[:, :k], N.mass), p2p))
-    return out
+    p2ps = [fmaps.refine_joint(p2p, [(PM[:, :k], PN[:, :k]), (LM[:, :K], LN[:, :K])], N.mass, iters)
+            for k, K, (_, p2p) in zip(ks, sizes, maps)]  # fmt: skip
+    return [(fmap_from_p2p(p2p, PM[:, :k], PN[:, :k], N.mass), p2p) for k, p2p in zip(ks, p2ps)]
 
 
 def _zoomout_kept(M, N, PM, PN, ks, corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters,
