@@ -1172,7 +1172,7 @@ def test_benchmark_table_is_this_runs_jobs(tiny_run, tmp_path):
         "q=150 sigma=0.05 normalize=True",
         "eigenpairs=40",
         "gt, no17 (icp=2 n_lb=40 orient=10.0 fixed_iters=5 start=own), "
-        "zoomout (k0=10 icp=2 n_lb=40 orient=10.0 fixed_iters=5 upsample=own init=k0 polish=0)",
+        "zoomout (k0=10 icp=2 n_lb=40 orient=10.0 fixed_iters=5 upsample=own init=k0 polish=k)",
     ):
         assert html.escape(text) in page, text
     # Snakemake's summary names the jobs of this DAG, not a leftover of an earlier run (another sigma)
