@@ -445,6 +445,11 @@ def test_bad_parameters_stop_the_plan(user_meshes, change, message):
         ),
         ({"no17": {"icp": "five"}}, "config no17.icp: 'five' is not of type 'integer'"),
         ({"zoomout": {"upsample": "pcgau"}}, "config zoomout.upsample: 'pcgau' is not one of ['own', 'lb', 'auto']"),
+        (
+            {"zoomout": {"polish": "kk"}},
+            "config zoomout.polish: 'kk' is not valid under any of the given schemas; use an integer >= 0, or k "
+            "(as many LB eigenfunctions as the basis has atoms)",
+        ),
         ({"metrics": {"t": 2.5}}, "config metrics.t: 2.5 is not of type 'integer'"),
     ],
 )

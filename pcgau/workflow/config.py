@@ -173,4 +173,5 @@ SCHEMA_HINTS = {
         "use a list of vertex ids (or .vts rows), {fps: N} or {fps: N, seed: S}, "
         "or (correspondence: none) one list per shape"
     ),
+    "polish": "use an integer >= 0, or k (as many LB eigenfunctions as the basis has atoms)",
 }
