@@ -113,5 +113,11 @@ def second_paths(params):
     return {v for n, v in acting(params).items() if n in SECOND_PATHS}
 
 
+def polish_size(polish, k):
+    """The LB eigenfunctions ZoomOut's ``polish`` stacks beside a basis of k atoms: k for ``"k"``,
+    else ``polish`` itself (0: none)."""
+    return k if polish == "k" else polish
+
+
 PLUGINS_ENV = "PCGAU_PLUGINS"
 """The environment variable naming the plug-in modules or files (see :mod:`pcgau.registry`)."""

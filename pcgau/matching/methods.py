@@ -26,7 +26,7 @@ calls them through the registry):
 import numpy as np
 
 from ..defaults import DEFAULTS as _D
-from ..defaults import LB, UPSAMPLE, ZOOMOUT_INITS
+from ..defaults import LB, UPSAMPLE, ZOOMOUT_INITS, polish_size
 from ..errors import InputError, check_positive_int
 from ..evaluation.metrics import spectral_leak
 from ..params import Param, positive_int
@@ -196,8 +196,8 @@ def run_zoomout_sizes(
     first k0 atoms of each path's bases, and ZoomOut from there; ``init="auto"``: both, keeping
     the map of lower spectral leak (:func:`_lowest_leak`, the judge of ``upsample="auto"``).
     Then each kept map is polished (:func:`_polished`)."""
-    if polish != "k":  # "k": as many LB eigenfunctions as the basis has atoms, at each k
-        polish = check_positive_int("polish", polish) if polish != 0 else 0  # at most n - 1 are solved for
+    if polish not in (0, "k"):  # "k": as many LB eigenfunctions as the basis has atoms, at each k
+        polish = check_positive_int("polish", polish)  # at most n - 1 are solved for
     args = (corr, landmarks, descriptors, alt, k0, icp, n_lb, upsample, final_iters, orient, fixed_iters)
     maps = _zoomout_kept(M, N, PM, PN, ks, *args, init, start)
     return _polished(maps, M, N, PM, PN, ks, polish, final_iters)
@@ -209,7 +209,7 @@ def _polished(maps, M, N, PM, PN, ks, polish, iters):
     of both shapes at once (:func:`~pcgau.matching.fmaps.refine_joint`), C projected in PM, PN."""
     if not polish:
         return maps
-    sizes = list(ks) if polish == "k" else [polish] * len(ks)
+    sizes = [polish_size(polish, k) for k in ks]
     LM, LN = M.lb(max(sizes))[1], N.lb(max(sizes))[1]
     p2ps = [fmaps.refine_joint(p2p, [(PM[:, :k], PN[:, :k]), (LM[:, :K], LN[:, :K])], N.mass, iters)
             for k, K, (_, p2p) in zip(ks, sizes, maps)]  # fmt: skip

@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass, field
 
 from .. import registry
-from ..defaults import DEFAULTS, LB, acting, second_paths
+from ..defaults import DEFAULTS, LB, acting, polish_size, second_paths
 from ..geometry.geodesics import BASIS_METHODS
 from .figures import FigureWiring
 from .paths import PATHS, TABLE_FILES, WILDCARDS
@@ -167,7 +167,7 @@ class Plan(FigureWiring):
         ds = self.datasets[dataset]
         needs_descr = any(registry.method(m).needs_descriptors for m in ds.methods)
         polish = self.values.get(("zoomout", "polish"), 0) if "zoomout" in ds.methods else 0
-        return max(self.kmax, self.n_lb if needs_descr else 0, self.kmax if polish == "k" else polish)
+        return max(self.kmax, self.n_lb if needs_descr else 0, polish_size(polish, self.kmax))
 
     def basis_slugs(self):
         return [st.slug for st in self.settings()]
