@@ -102,15 +102,15 @@ def write_clouds(src, out, keep=0.8, noise=0.0, seed=0, fmt="xyz"):
     ``out`` as ``NAME.<fmt>`` with its ``NAME.vts`` (and ``NAME.sym.vts`` from the mesh's), and
     ``src/test_pairs.txt`` copied when there is one. Each mesh's draw is seeded by ``seed`` and its
     name. Returns the names written."""
-    meshes = [m for m in sorted(glob.glob(os.path.join(src, "*.off"))) if os.path.isfile(m[: -len(".off")] + ".vts")]
-    if not meshes:
+    stems = [os.path.splitext(m)[0] for m in sorted(glob.glob(os.path.join(src, "*.off")))]
+    stems = [stem for stem in stems if os.path.isfile(stem + ".vts")]
+    if not stems:
         raise InputError(src, "no mesh NAME.off with its NAME.vts beside it")
     os.makedirs(out, exist_ok=True)
     names = []
-    for mesh in meshes:
-        stem = os.path.splitext(mesh)[0]
+    for stem in stems:
         name = os.path.basename(stem)
-        V, F = load_mesh(mesh, warn=False)
+        V, F = load_mesh(stem + ".off", warn=False)
         P, _, nearest = mesh_to_cloud(V, F, keep, noise, [seed, zlib.crc32(name.encode())])
         write_cloud(os.path.join(out, f"{name}.{fmt}"), P)
         for suffix in (".vts", ".sym.vts"):
