@@ -32,7 +32,7 @@ def case_pairs(pairs, case, have):
 
 def set_rows(run, partial, ds, k):
     """The Markdown rows of one set: each case and basis."""
-    from pcgau.evaluation.span import atom_residuals, banded, slanted_rank
+    from pcgau.evaluation.span import banded, pair_residuals
     from pcgau.geometry.correspondence import of_shapes
     from pcgau.geometry.geodesics import boundary_distance
     from pcgau.io.artifacts import read_basis, read_shape
@@ -61,8 +61,7 @@ def set_rows(run, partial, ds, k):
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
                     corr = of_shapes("vts", [os.path.join(src, f"{s}.vts") for s in (a, b)], M, N)
-                r = slanted_rank(k, M.mass.sum(), N.mass.sum())
-                res.append(atom_residuals(atoms(a, basis), atoms(b, basis), corr.corr_M, corr.corr_N, N.mass, r))
+                res.append(pair_residuals(M, N, atoms(a, basis), atoms(b, basis), corr.corr_M, corr.corr_N, k))
                 dist.append(d)
             per = [x.per_atom for x in res]
             means = [np.mean([p[:10].mean() for p in per]), np.mean([p[10:].mean() for p in per])]

@@ -61,6 +61,13 @@ def atom_residuals(Phi_M, Phi_N, corr_M, corr_N, mass_N, r=None):
     return Residuals(per_atom, points, (R**2).sum(1), (Y**2).sum(1), w)
 
 
+def pair_residuals(M, N, Phi_M, Phi_N, corr_M, corr_N, k):
+    """:func:`atom_residuals` of a pair of shapes ``M``, ``N`` (their first ``k`` atoms) at the
+    pair's :func:`slanted_rank`: as many of N's atoms as N's share of M's area can carry."""
+    r = slanted_rank(k, M.mass.sum(), N.mass.sum())
+    return atom_residuals(Phi_M[:, :k], Phi_N[:, :k], corr_M, corr_N, N.mass, r)
+
+
 def banded(distance, residuals, bands=BANDS):
     """Relative residual per band of distance to the boundary over one or several pairs:
     ``sqrt(sum of A * residual / sum of A * norm)`` over the points in the band, (bands - 1,) with

@@ -6,7 +6,7 @@ survive the pose."""
 
 import numpy as np
 
-from ..evaluation.span import BANDS, atom_residuals, banded, slanted_rank
+from ..evaluation.span import BANDS, banded, pair_residuals
 from ..io.artifacts import read_basis, read_shape
 from ..io.store import read_artifact
 from ..registry import Figure, register
@@ -55,8 +55,7 @@ def residuals(inp, f):
             (M, _), (N, dist) = shape(src), shape(tgt)
             PM = read_basis(as_list(inp[f"src_{b['name']}"])[i], k)[0]
             PN = read_basis(as_list(inp[f"tgt_{b['name']}"])[i], k)[0]
-            r = slanted_rank(k, M.mass.sum(), N.mass.sum())
-            res.append(atom_residuals(PM, PN, gt["corr_M"], gt["corr_N"], N.mass, r))
+            res.append(pair_residuals(M, N, PM, PN, gt["corr_M"], gt["corr_N"], k))
             dists.append(dist)
             rows.append(res[-1].per_atom)
         atom = np.concatenate([np.arange(len(x)) for x in rows])  # atom j of each pair that has it
