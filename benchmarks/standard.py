@@ -167,24 +167,29 @@ def _names(method):
 
 def pyfm(shapes, ds, a, b, seed, params, first, methods=None):
     """The quick-start pipeline of pyFM on the same pair: its fit, then its ZoomOut."""
+    (M, _), (N, _) = shapes.get(ds, a), shapes.get(ds, b)
+    corr, sym = ground_truths(shapes.data, ds, a, b, M, N)
+    lm = landmarks(M, corr, seed, ds=ds, data=shapes.data)
+    t = time.perf_counter()
+    for method, p2p in pyfm_maps(shapes.data, ds, a, b, lm).items():
+        yield dict(basis="pyfm", method=method, **_errors(M, p2p, corr, sym), seconds=time.perf_counter() - t)
+
+
+def pyfm_maps(data, ds, a, b, lm):
+    """The maps of pyFM's quick start on the meshes ``a``, ``b`` of ``ds`` with the landmark pairs
+    ``lm`` (or none): ``{"fit": after its fit, "zoomout": after its ZoomOut}``, each (n_b,) into ``a``."""
     import warnings
 
     from pyFM.functional import FunctionalMapping
     from pyFM.mesh import TriMesh
 
-    (M, _), (N, _) = shapes.get(ds, a), shapes.get(ds, b)
-    corr, sym = ground_truths(shapes.data, ds, a, b, M, N)
-    lm = landmarks(M, corr, seed, ds=ds, data=shapes.data)
-    meshes = [TriMesh.load(os.path.join(shapes.data, ds, f"{s}.off"), area_normalize=True, center=True) for s in (a, b)]
-    t = time.perf_counter()
+    meshes = [TriMesh.load(os.path.join(data, ds, f"{s}.off"), area_normalize=True, center=True) for s in (a, b)]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         model = FunctionalMapping(*meshes)
         model.preprocess(descr_type="WKS", subsample_step=2, **({"landmarks": np.stack(lm, 1)} if len(lm) else {}))
         model.fit(K=30, w_descr=1e0, w_lap=1e-1, w_dcomm=1e0, w_orient=1e0)
-        maps = {"fit": model.get_p2p(), "zoomout": model.get_p2p(model.zoomout_refine(nit=16, step=5))}
-    for method, p2p in maps.items():
-        yield dict(basis="pyfm", method=method, **_errors(M, p2p, corr, sym), seconds=time.perf_counter() - t)
+        return {"fit": model.get_p2p(), "zoomout": model.get_p2p(model.zoomout_refine(nit=16, step=5))}
 
 
 def run(args):
