@@ -89,12 +89,12 @@ LB = "lb"
 
 UPSAMPLE = ("own", LB, "auto")
 """ZoomOut's paths from k0 to k, and NO17's starts: in the basis itself (the paper), in LB, or
-both (see :func:`pcgau.matching.methods.run_zoomout_sizes` and
+both (see :func:`pcgau.matching.zoomout.run_zoomout_sizes` and
 :func:`~pcgau.matching.methods.run_no17`)."""
 
 ZOOMOUT_INITS = ("k0", "no17", "auto")
 """ZoomOut's first maps: NO17 solved at k0 atoms (the paper), the map of the method ``no17`` at k
-projected onto the first k0 atoms, or both (see :func:`pcgau.matching.methods.run_zoomout_sizes`)."""
+projected onto the first k0 atoms, or both (see :func:`pcgau.matching.zoomout.run_zoomout_sizes`)."""
 
 SECOND_PATHS = ("upsample", "start")
 """The methods' parameters that choose among :data:`UPSAMPLE`: ZoomOut's, NO17's (ZoomOut's too,

@@ -28,7 +28,7 @@ from .defaults import BASIS_PRESETS, PRESETS, UPSAMPLE  # noqa: F401 (named para
 from .defaults import DEFAULTS as _D
 from .errors import InputError, check_positive_int
 from .evaluation.pair_metrics import ground_truth_errors, up_to_symmetry
-from .matching.methods import zoomout_map  # noqa: F401 (ZoomOut from a given C0, public here too)
+from .matching.zoomout import zoomout_map  # noqa: F401 (ZoomOut from a given C0, public here too)
 
 
 def __getattr__(name):
@@ -80,7 +80,8 @@ def match(M, N, Phi_M, Phi_N, method, corr=None, landmarks=(), k=_D["k"], descri
     M, N : :class:`~pcgau.geometry.shape.Shape` source and target
     Phi_M, Phi_N : (n, >= k) bases (any A-orthonormal basis)
     method : a registered method (:mod:`pcgau.registry`): ``gt`` (C from the ground truth ``corr``),
-        ``no17`` or ``zoomout`` (NO17 at k0, then ZoomOut to k; :mod:`pcgau.matching.methods`)
+        ``no17`` (:mod:`pcgau.matching.methods`) or ``zoomout`` (NO17 at k0, then ZoomOut to k;
+        :mod:`pcgau.matching.zoomout`)
     corr : :class:`~pcgau.geometry.correspondence.Correspondence`, needed by ``gt``
     landmarks : (lm_M, lm_N) vertex-id pairs used by NO17's heat-kernel descriptors
     descriptors : (desc_M, desc_N) precomputed :func:`~pcgau.matching.descriptors.no17_descriptors`,

@@ -49,6 +49,7 @@ BUILTINS = (
     "pcgau.bases.variants",
     "pcgau.bases.auto",
     "pcgau.matching.methods",
+    "pcgau.matching.zoomout",
     "pcgau.matching.partial",
     "pcgau.evaluation.shape_metrics",
     "pcgau.evaluation.pair_metrics",

@@ -49,7 +49,7 @@ def test_polish_refines_the_kept_map_beside_lb(torus_pair):
 
 def test_polish_k_takes_as_many_lb_eigenfunctions_as_the_basis_has_atoms(torus_pair):
     """``polish="k"``: K = k at each size of a ZoomOut run, the same maps as the integer K = k."""
-    from pcgau.matching.methods import run_zoomout_sizes
+    from pcgau.matching.zoomout import run_zoomout_sizes
 
     M, N, corr, PM, PN = torus_pair
     lm = corr.landmarks([0, 100, 200, 300, 400, 500])

@@ -1,4 +1,4 @@
 """From two bases to a point-wise map: the conversions (:mod:`.p2p`), NO17, ICP and ZoomOut
-(:mod:`.fmaps`), the descriptors (:mod:`.descriptors`) and the registered methods GT, NO17 and
-ZoomOut (:mod:`.methods`).
+(:mod:`.fmaps`), the descriptors (:mod:`.descriptors`) and the registered methods GT and NO17
+(:mod:`.methods`) and ZoomOut (:mod:`.zoomout`).
 """

@@ -113,7 +113,7 @@ def refine_joint(p2p, bases, mass_N, n_iter=10):
     gets its C from the map (``C = Phi_N.T A_N Phi_M[p2p]``), and the map is the nearest neighbour
     of the stacked transferred embeddings ``[Phi_M C.T, ...]`` among the stacked ``[Phi_N, ...]``.
 
-    ZoomOut's last stage under ``polish`` (:func:`pcgau.matching.methods.run_zoomout_sizes`):
+    ZoomOut's last stage under ``polish`` (:func:`pcgau.matching.zoomout.run_zoomout_sizes`):
     PC-GAU's atoms beside LB's first eigenfunctions, whose errors differ, so that a point must
     be near in both (docs/benchmarks.md, "ZoomOut's polish"). Returns the final map (n_N,).
     """
