@@ -11,7 +11,8 @@ GT, NO17 and ZoomOut through :func:`pcgau.pipeline.match` with the library's def
 landmarks by farthest point sampling (the workflow's ``{fps: 6, seed: 1}``). ``--geodesics`` are
 PC-GAU's Gaussians' distances, ``--evaluation-geodesics`` the AGE's (both ``edges`` by default: a
 cloud's k-nearest-neighbour graph, a mesh's edges; ``heat``: the heat method on either), at unit
-area. One JSON line per map is appended to ``--out``; a rerun skips the pairs it holds.
+area; ``--cloud-neighbours`` the k of a cloud's graph for the Gaussians (the AGE's stays 10). One
+JSON line per map is appended to ``--out``; a rerun skips the pairs it holds.
 ``--summary`` prints the table.
 
     python benchmarks/clouds.py --clouds ~/clouds --sets faust_r --out runs/clouds_faust.jsonl
@@ -37,10 +38,11 @@ METHODS = ("gt", "no17", "zoomout")
 METHODS_GEO = ("auto", "edges", "heat")  # exact needs triangles; auto: heat on a mesh, edges on a cloud
 
 
-def run_pair(folder, ext, a, b, methods, geodesics="edges", evaluation="edges", sigma=None):
+def run_pair(folder, ext, a, b, methods, geodesics="edges", evaluation="edges", sigma=None, neighbours=None):
     """Every (basis, method) map of the pair ``a``, ``b`` of ``folder`` (files ``NAME.<ext>`` with
-    ``NAME.vts``), PC-GAU's Gaussians from the ``geodesics`` backend (of amplitude ``sigma``, None:
-    the library's), the AGE from ``evaluation``'s: one record each."""
+    ``NAME.vts``), PC-GAU's Gaussians from the ``geodesics`` backend (of amplitude ``sigma``, on a
+    cloud's graph of ``neighbours`` neighbours; None: the library's), the AGE from
+    ``evaluation``'s: one record each."""
     from pcgau.geometry.correspondence import Correspondence, landmark_pairs
     from pcgau.geometry.shape import load_shape
     from pcgau.matching.descriptors import no17_descriptors
@@ -54,13 +56,16 @@ def run_pair(folder, ext, a, b, methods, geodesics="edges", evaluation="edges", 
     lm = landmark_pairs({"fps": 6, "seed": 1}, corr, M)
     desc = no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm) if set(methods) - {"gt"} else None
     amplitude = {} if sigma is None else {"sigma": sigma}
+    if neighbours is not None:
+        amplitude["cloud_neighbours"] = neighbours  # a mesh ignores it
     bases = (basis(M, geodesics=geodesics, **amplitude), basis(N, geodesics=geodesics, **amplitude))
     for kind, (BM, BN) in (("pcgau", bases), ("lb", (M.lb(60)[1], N.lb(60)[1]))):
         for method in methods:
             _, p2p = match(M, N, BM, BN, method, corr=corr, landmarks=lm, descriptors=desc)
             age = float(evaluate(M, p2p, corr, geodesics=evaluation)[1])
             yield dict(basis=kind, method=method, age=age, n=M.n, geodesics=geodesics, evaluation=evaluation,
-                       **({} if sigma is None else {"sigma": sigma}))  # fmt: skip
+                       **({} if sigma is None else {"sigma": sigma}),
+                       **({} if neighbours is None or ext == "off" else {"cloud_neighbours": neighbours}))  # fmt: skip
 
 
 def stage(src, dst, ds):
@@ -123,7 +128,7 @@ def run(args):
                     if form not in args.forms or (ds, form, a, b) in done:
                         continue
                     pairs = run_pair(folder, ext, a, b, args.methods, args.geodesics, args.evaluation_geodesics,
-                                     args.sigma)  # fmt: skip
+                                     args.sigma, args.cloud_neighbours)  # fmt: skip
                     rows = [dict(ds=ds, form=form, a=a, b=b, keep=args.keep, noise=args.noise, **r) for r in pairs]
                     out.write("".join(json.dumps(r) + "\n" for r in rows))
                     out.flush()
@@ -140,7 +145,8 @@ def summary(paths):
     for r in rows:
         geo = f"{r.get('geodesics', 'edges')}/{r.get('evaluation', 'edges')}"
         geo += f" sigma {r['sigma']:g}" if "sigma" in r else ""
-        setting = f"mesh {geo}" if r["form"] == "mesh" else f"keep {r['keep']:g}, noise {r['noise']:g}, {geo}"
+        nb = f"neighbours {r['cloud_neighbours']}, " if "cloud_neighbours" in r else ""
+        setting = f"mesh {geo}" if r["form"] == "mesh" else f"keep {r['keep']:g}, noise {r['noise']:g}, {nb}{geo}"
         age[(r["ds"], r["method"], r["basis"], setting)][(r["a"], r["b"])] = 1e3 * r["age"]
     print("| set | cloud | method | basis | pairs | mesh mean | median | worst | cloud mean | median | worst "
           "| cloud / mesh | cloud MRE vs LB | mesh MRE vs LB |")  # fmt: skip
@@ -186,6 +192,12 @@ def main():
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--geodesics", default="edges", choices=METHODS_GEO, help="PC-GAU's Gaussians' distances")
     ap.add_argument("--sigma", type=float, default=None, help="the Gaussians' amplitude (default: the library's)")
+    ap.add_argument(
+        "--cloud-neighbours",
+        type=int,
+        default=None,
+        help="k of a cloud's neighbour graph for PC-GAU's Gaussians (default: the library's, 10)",
+    )
     ap.add_argument("--evaluation-geodesics", default="edges", choices=METHODS_GEO[1:], help="the AGE's distances")
     ap.add_argument("--out", help="JSON lines to append to")
     ap.add_argument("--summary", nargs="+", metavar="OUT", help="print the table of these outputs and stop")
