@@ -55,10 +55,10 @@ def run_pair(folder, ext, a, b, methods, geodesics="edges", evaluation="edges", 
     corr = Correspondence.from_vts(*vts, M.n_file, N.n_file).on(M, N)
     lm = landmark_pairs({"fps": 6, "seed": 1}, corr, M)
     desc = no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm) if set(methods) - {"gt"} else None
-    amplitude = {} if sigma is None else {"sigma": sigma}
+    gaussians = {} if sigma is None else {"sigma": sigma}  # PC-GAU's parameters beside the defaults
     if neighbours is not None:
-        amplitude["cloud_neighbours"] = neighbours  # a mesh ignores it
-    bases = (basis(M, geodesics=geodesics, **amplitude), basis(N, geodesics=geodesics, **amplitude))
+        gaussians["cloud_neighbours"] = neighbours  # a mesh ignores it
+    bases = (basis(M, geodesics=geodesics, **gaussians), basis(N, geodesics=geodesics, **gaussians))
     for kind, (BM, BN) in (("pcgau", bases), ("lb", (M.lb(60)[1], N.lb(60)[1]))):
         for method in methods:
             _, p2p = match(M, N, BM, BN, method, corr=corr, landmarks=lm, descriptors=desc)

@@ -32,7 +32,6 @@ def pair_row(shapes, ds, a, b, seed):
     from pcgau import pipeline
     from pcgau.geometry.laplacian import mass_vector
     from pcgau.matching import fmaps
-    from pcgau.matching.descriptors import no17_descriptors
 
     (M, PM), (N, PN) = shapes.get(ds, a), shapes.get(ds, b)
     corr, _ = standard.ground_truths(shapes.data, ds, a, b, M, N)
@@ -43,8 +42,7 @@ def pair_row(shapes, ds, a, b, seed):
     maps = standard.pyfm_maps(shapes.data, ds, a, b, lm)
     C0 = PN[:, :20].T @ (mass_vector(N.mass)[:, None] * PM[maps["fit"], :20])  # the fitted map's C at k0
     own = pipeline.zoomout_map(M, N, C0, PM, PN, 60, "own")[1]
-    desc = no17_descriptors(M.lb(200), N.lb(200), M.mass, *lm)
-    ours = pipeline.match(M, N, PM, PN, "zoomout", corr=corr, landmarks=lm, descriptors=desc)[1]
+    ours = pipeline.match(M, N, PM, PN, "zoomout", corr=corr, landmarks=lm)[1]  # its descriptors, as the CLI
     return dict(
         ds=ds, a=a, b=b, seed=seed, pyfm_fit=age(maps["fit"]), pyfm=age(maps["zoomout"]),
         pyfm_polished=age(polish(maps["zoomout"])), from_pyfm_fit=age(polish(own)), ours=age(ours),
@@ -75,7 +73,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--data", default=os.environ.get("PCGAU_DATA", "../shared/data"))
     ap.add_argument("--sets", nargs="+", default=["faust_r"], choices=standard.SETS)
-    ap.add_argument("--seed", type=int, default=1, help="landmarks {fps: 6, seed: SEED} (default 1)")
+    ap.add_argument("--seed", type=int, default=1, help="landmarks {fps: 6, seed: SEED} (default 1; -1: none)")
     ap.add_argument("--limit", type=int, default=0, help="the first N pairs of each set (0: all)")
     ap.add_argument("--cache", default="runs/cache", help="bases and LB eigenpairs per shape")
     ap.add_argument("--out", default="runs/pyfm_start.jsonl")
